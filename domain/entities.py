@@ -1,0 +1,119 @@
+"""The things a world is made of: stations, surfaces, objects and robots.
+
+Entities are frozen values; the :class:`~domain.world.World` holds them and keeps their relations
+consistent. Frames follow DESIGN.md: a surface's frame sits at one corner of its top face, x along
+its length, y along its width, z up.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from domain.pose import Pose
+
+BaseKind = Literal["holonomic", "differential"]
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What a robot can do, as the planner sees it (hardware-free).
+
+    may_drive_holding: the robot may drive with an object in its gripper (arm tucked).
+    has_platform: the robot carries a surface of its own on its deck.
+    base_kind: holonomic (may move sideways) or differential (never moves sideways).
+    """
+
+    may_drive_holding: bool
+    has_platform: bool
+    base_kind: BaseKind
+
+    @property
+    def tag(self) -> str:
+        """A short name of this capability set, used to name domain variants."""
+        return "drive_holding" if self.may_drive_holding else "drive_empty"
+
+
+@dataclass(frozen=True)
+class Station:
+    """A named base pose on the floor map: where a robot stands to work [m, rad]."""
+
+    id: str
+    label: str
+    pose: Pose
+
+
+@dataclass(frozen=True)
+class Surface:
+    """A flat top on which objects rest.
+
+    size: (length along x, width along y) [m]; height: top-face height above its parent [m].
+    origin: the corner frame of the top face in the world, or in the carrying robot's base
+    frame when ``carried_by`` is set. station: the station it is worked from (None if carried).
+    """
+
+    id: str
+    label: str
+    kind: str
+    size: tuple[float, float]
+    height: float
+    origin: Pose
+    station: str | None = None
+    carried_by: str | None = None
+
+    def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
+        """Whether the point (x, y) [m] of the surface frame lies on the top, ``margin`` inside."""
+        return margin <= x <= self.size[0] - margin and margin <= y <= self.size[1] - margin
+
+
+@dataclass(frozen=True)
+class OnSurface:
+    """An object resting on a surface; ``local`` is the object's centre frame in the surface frame."""
+
+    surface: str
+    local: Pose
+
+
+@dataclass(frozen=True)
+class InGripper:
+    """An object held by a robot; ``grasp`` is the object's centre frame in the robot's tool frame."""
+
+    robot: str
+    grasp: Pose
+
+
+Location = OnSurface | InGripper
+
+
+@dataclass(frozen=True)
+class WorldObject:
+    """A movable object: box-shaped, ``size`` (x, y, z) [m], ``mass`` [kg]."""
+
+    id: str
+    label: str
+    kind: str
+    size: tuple[float, float, float]
+    mass: float
+    location: Location
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The ways an operator may name it: id, label and kind."""
+        return (self.id, self.label, self.kind)
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A mobile manipulator: ``model`` names its robot profile (e.g. ``little_helper``, ``pr2``).
+
+    pose: base pose in the world; station: the station it stands at, or None when elsewhere.
+    tool: the tool (grasp) frame in the world, as last sensed; None when unknown.
+    """
+
+    id: str
+    label: str
+    model: str
+    capabilities: Capabilities
+    pose: Pose
+    station: str | None = None
+    tool: Pose | None = field(default=None, compare=False)

@@ -1,0 +1,154 @@
+"""The primitive interface skills are written against: the hardware-abstraction boundary.
+
+Each robot backend (robots/ for MuJoCo) implements :class:`Primitives`. Skills never name a robot
+and never import mujoco; everything they need from the hardware goes through these calls.
+
+Frames: poses are in the world frame unless said otherwise. The *tool frame* sits midway between
+the fingertips; its +z axis is the approach direction (out of the palm, along the fingers), its +y
+axis is the axis along which the fingers close. Every call has a timeout and returns a value that
+says how it ended; none raises for a physical failure.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+from typing import Literal, Protocol
+
+from domain.pose import Pose
+
+Frame = Literal["world", "tool", "base"]
+ArmPosture = Literal["home", "transport"]
+
+
+class MotionStatus(Enum):
+    SUCCEEDED = "succeeded"
+    NO_IK = "no_ik"  # no joint configuration reaches the target
+    NO_PATH = "no_path"  # the motion planner found no collision-free path in time
+    TRACKING_ERROR = "tracking_error"  # the arm did not follow the planned path
+    TIMEOUT = "timeout"
+
+
+@dataclass(frozen=True)
+class MotionResult:
+    status: MotionStatus
+    detail: str = ""
+    planning_time_s: float = 0.0
+    tracking_error: float = 0.0  # max joint tracking error along the path [rad]
+
+    @property
+    def ok(self) -> bool:
+        return self.status is MotionStatus.SUCCEEDED
+
+
+class StopReason(Enum):
+    DISTANCE = "distance"  # travelled max_distance
+    CONTACT = "contact"  # force along the motion over the threshold
+    STALLED = "stalled"  # velocity under the threshold
+    TIMEOUT = "timeout"
+    NO_IK = "no_ik"  # the Cartesian path left the arm's workspace
+
+
+@dataclass(frozen=True)
+class CartesianResult:
+    stop: StopReason
+    distance: float  # travelled along the direction [m]
+    force: float  # contact force along the direction at stop [N]
+
+
+@dataclass(frozen=True)
+class GripperState:
+    width: float  # fingertip gap [m]
+    holding: bool  # closed short of its minimum with contact on both fingers
+    force: float = 0.0  # grip force [N]
+
+
+class NavStatus(Enum):
+    ARRIVED = "arrived"
+    NO_PATH = "no_path"
+    BLOCKED = "blocked"
+    TIMEOUT = "timeout"
+
+
+@dataclass(frozen=True)
+class NavigationResult:
+    status: NavStatus
+    position_error: float = 0.0  # [m]
+    heading_error: float = 0.0  # [rad]
+    detail: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.status is NavStatus.ARRIVED
+
+
+@dataclass(frozen=True)
+class Detection:
+    """An object seen by the robot's camera: ``pose`` of its centre in the world frame."""
+
+    object_id: str
+    pose: Pose
+    surface: str | None  # the surface it rests on, None if not resting on a known one
+
+
+class Primitives(Protocol):
+    """What one robot offers the skills. One instance per robot."""
+
+    def detect(self, surface: str | None = None) -> tuple[Detection, ...]:
+        """Objects visible now (field of view, occlusion), optionally only those on ``surface``."""
+        ...
+
+    def move_arm(self, target: Pose, *, timeout_s: float = 5.0) -> MotionResult:
+        """Planned, collision-free arm motion bringing the tool frame to ``target`` (world)."""
+        ...
+
+    def move_arm_posture(self, posture: ArmPosture, *, timeout_s: float = 5.0) -> MotionResult:
+        """Planned, collision-free motion to a named posture of the robot profile."""
+        ...
+
+    def cartesian_move(
+        self,
+        direction: tuple[float, float, float],
+        *,
+        frame: Frame = "world",
+        speed: float = 0.05,
+        max_distance: float = 0.1,
+        stop_force: float | None = None,
+        stop_speed: float | None = None,
+        timeout_s: float = 5.0,
+    ) -> CartesianResult:
+        """TFF-style motion of the tool along ``direction`` (unit, in ``frame``) at ``speed``
+        [m/s] until it has travelled ``max_distance`` [m], or the wrist force along the motion
+        reaches ``stop_force`` [N], or its speed falls under ``stop_speed`` [m/s], or timeout."""
+        ...
+
+    def open_gripper(self, width: float | None = None, *, timeout_s: float = 3.0) -> GripperState:
+        """Open to ``width`` [m] (fully when None)."""
+        ...
+
+    def close_gripper(self, force: float, *, timeout_s: float = 3.0) -> GripperState:
+        """Close with ``force`` [N] until the fingers stop."""
+        ...
+
+    def gripper_state(self) -> GripperState: ...
+
+    def tool_pose(self) -> Pose:
+        """The tool frame in the world, from the joint encoders."""
+        ...
+
+    def base_pose(self) -> Pose:
+        """The base frame on the floor (z = 0) in the world, from localisation."""
+        ...
+
+    def navigate(self, goal: Pose, *, timeout_s: float = 60.0) -> NavigationResult:
+        """Drive the base to ``goal`` (a floor pose) along a collision-free path."""
+        ...
+
+    def attach(self, object_id: str, grasp: Pose, size: tuple[float, float, float]) -> None:
+        """Add the held object (object-in-tool ``grasp``, box ``size``) to the arm's collision
+        model for motion planning."""
+        ...
+
+    def detach(self) -> None:
+        """Remove the held object from the arm's collision model."""
+        ...
