@@ -35,6 +35,34 @@ class Capabilities:
 
 
 @dataclass(frozen=True)
+class Platform:
+    """A carrying surface on a robot's deck: ``size`` (length, width) [m] and its corner frame
+    in the robot's base frame (z at the deck top)."""
+
+    size: tuple[float, float]
+    origin: Pose
+
+
+@dataclass(frozen=True)
+class RobotModel:
+    """The hardware-free description of a robot model that worlds and plans need.
+
+    base_in_station: the base frame in a station's frame. A station pose marks where a robot's
+    front edge centre stands, facing the work surface; each model docks its base behind it.
+    """
+
+    name: str
+    label: str
+    capabilities: Capabilities
+    base_in_station: Pose
+    platform: Platform | None = None
+
+    def base_at(self, station: Pose) -> Pose:
+        """The base pose this model docks to at a station whose pose is ``station``."""
+        return station @ self.base_in_station
+
+
+@dataclass(frozen=True)
 class Station:
     """A named base pose on the floor map: where a robot stands to work [m, rad]."""
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from domain.entities import Capabilities
+from domain.entities import RobotModel
 from domain.pose import Pose
 
 
@@ -16,20 +16,14 @@ from domain.pose import Pose
 class RobotProfile:
     """The skill-facing part of a robot profile.
 
-    base_in_station: the base frame in a station's frame. A station pose marks where the robot's
-    front edge centre stands, facing the work surface; each robot docks its own base behind it.
+    model: the hardware-free model (capabilities, docking, platform).
     arm_mount: the arm's first axis in the base frame (base frame on the floor, x forward).
     shoulder_height: height of the shoulder point above the floor [m] (PR2: torso down).
     reach_min / reach_max: usable distance [m] from the shoulder point to a tool target.
     gripper_max_width: fully open fingertip gap [m]; finger_length [m]; grip_force [N].
-    platform: for robots that carry one, (size (length, width) [m], corner frame in the base
-    frame with z at the deck top); None otherwise.
     """
 
-    model: str
-    label: str
-    capabilities: Capabilities
-    base_in_station: Pose
+    model: RobotModel
     arm_mount: Pose
     shoulder_height: float
     reach_min: float
@@ -37,11 +31,6 @@ class RobotProfile:
     gripper_max_width: float
     finger_length: float
     grip_force: float
-    platform: tuple[tuple[float, float], Pose] | None = None
-
-    def base_at(self, station: Pose) -> Pose:
-        """The base pose the robot docks to at a station whose pose is ``station``."""
-        return station @ self.base_in_station
 
     def shoulder(self, base: Pose) -> tuple[float, float, float]:
         """World position of the shoulder point for a base pose."""
