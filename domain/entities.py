@@ -72,6 +72,17 @@ class Station:
 
 
 @dataclass(frozen=True)
+class Obstacle:
+    """A fixed thing on the floor that no one works at (a machine, a pillar): a box of ``size``
+    (x, y, z) [m] whose ``pose`` is its bottom-centre frame on the floor."""
+
+    id: str
+    label: str
+    size: tuple[float, float, float]
+    pose: Pose
+
+
+@dataclass(frozen=True)
 class Surface:
     """A flat top on which objects rest.
 

@@ -10,7 +10,15 @@ import copy
 from collections.abc import Iterable
 from dataclasses import replace
 
-from domain.entities import InGripper, OnSurface, Robot, Station, Surface, WorldObject
+from domain.entities import (
+    InGripper,
+    Obstacle,
+    OnSurface,
+    Robot,
+    Station,
+    Surface,
+    WorldObject,
+)
 from domain.errors import WorldError, closest
 from domain.pose import Pose
 
@@ -31,6 +39,8 @@ class World:
         self.surfaces: dict[str, Surface] = {}
         self.objects: dict[str, WorldObject] = {}
         self.robots: dict[str, Robot] = {}
+        self.obstacles: dict[str, Obstacle] = {}
+        self.floor: tuple[float, float] = (10.0, 10.0)  # floor size [m], origin at a corner
 
     def copy(self) -> World:
         return copy.deepcopy(self)
@@ -38,12 +48,9 @@ class World:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, World):
             return NotImplemented
-        return (self.stations, self.surfaces, self.objects, self.robots) == (
-            other.stations,
-            other.surfaces,
-            other.objects,
-            other.robots,
-        )
+        mine = (self.stations, self.surfaces, self.objects, self.robots, self.obstacles)
+        theirs = (other.stations, other.surfaces, other.objects, other.robots, other.obstacles)
+        return mine == theirs and self.floor == other.floor
 
     # lookup ------------------------------------------------------------------------------------
     def station(self, station_id: str) -> Station:
@@ -67,7 +74,8 @@ class World:
         return self.robots[robot_id]
 
     def all_ids(self) -> set[str]:
-        return set(self.stations) | set(self.surfaces) | set(self.objects) | set(self.robots)
+        kinds = (self.stations, self.surfaces, self.objects, self.robots, self.obstacles)
+        return set().union(*kinds)
 
     # adding ------------------------------------------------------------------------------------
     def _check_new(self, entity_id: str) -> None:
@@ -79,6 +87,10 @@ class World:
     def add_station(self, station: Station) -> None:
         self._check_new(station.id)
         self.stations[station.id] = station
+
+    def add_obstacle(self, obstacle: Obstacle) -> None:
+        self._check_new(obstacle.id)
+        self.obstacles[obstacle.id] = obstacle
 
     def add_robot(self, robot: Robot) -> None:
         self._check_new(robot.id)
