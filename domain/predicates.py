@@ -18,9 +18,12 @@ ENTITY_TYPES: tuple[EntityType, ...] = ("robot", "station", "surface", "item")
 
 Evaluator = Callable[[World, Sequence[str]], bool]
 
+OFF_STATION = "off_station"
+"""Where a robot that stands at no station is, symbolically (a reserved station id)."""
+
 
 def _robot_at(w: World, a: Sequence[str]) -> bool:
-    return w.robot(a[0]).station == a[1]
+    return (w.robot(a[0]).station or OFF_STATION) == a[1]
 
 
 def _on(w: World, a: Sequence[str]) -> bool:
@@ -67,9 +70,13 @@ class Predicate:
 PREDICATES: dict[str, Predicate] = {
     p.name: p
     for p in (
-        Predicate("robot_at", ("robot", "station"), _robot_at, doc="the robot stands at the station"),
+        Predicate(
+            "robot_at", ("robot", "station"), _robot_at, doc="the robot stands at the station"
+        ),
         Predicate("on", ("item", "surface"), _on, doc="the object rests on the surface"),
-        Predicate("holding", ("robot", "item"), _holding, doc="the object is in the robot's gripper"),
+        Predicate(
+            "holding", ("robot", "item"), _holding, doc="the object is in the robot's gripper"
+        ),
         Predicate("gripper_empty", ("robot",), _gripper_empty, doc="the robot's gripper is empty"),
         Predicate("surface_at", ("surface", "station"), _surface_at, True, "worked from station"),
         Predicate("carries", ("robot", "surface"), _carries, True, "the surface is its platform"),

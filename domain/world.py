@@ -85,6 +85,8 @@ class World:
             raise WorldError(f"duplicate id {entity_id!r}: ids must be unique across the world")
 
     def add_station(self, station: Station) -> None:
+        if station.id == "off_station":
+            raise WorldError("'off_station' is reserved (a robot at no station); choose another id")
         self._check_new(station.id)
         self.stations[station.id] = station
 

@@ -147,7 +147,13 @@ def _add_surface(world: World, t: Table) -> None:
     origin = Pose((o.position[0], o.position[1], height), o.quat)
     sid = t.text("id")
     surface = Surface(
-        sid, t.text("label", sid), t.text("kind", "table"), size, height, origin, t.text("station")  # type: ignore[arg-type]
+        sid,
+        t.text("label", sid),
+        t.text("kind", "table"),
+        size,
+        height,
+        origin,
+        t.text("station"),  # type: ignore[arg-type]
     )
     world.add_surface(surface)
 

@@ -20,7 +20,9 @@ class Table:
 
     def _fail(self, key: str, expected: str, found: object) -> ScenarioError:
         shown = "nothing" if found is None else f"{found!r}"
-        return ScenarioError(f"{self.source}: {self.where}.{key}: expected {expected}, found {shown}")
+        return ScenarioError(
+            f"{self.source}: {self.where}.{key}: expected {expected}, found {shown}"
+        )
 
     def check_keys(self, allowed: set[str]) -> None:
         extra = sorted(set(self.data) - allowed)
@@ -41,7 +43,11 @@ class Table:
 
     def number(self, key: str, *, positive: bool = False) -> float:
         value = self.data.get(key)
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+        ):
             raise self._fail(key, "a number", value)
         if positive and value <= 0:
             raise self._fail(key, "a number > 0", value)

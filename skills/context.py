@@ -1,0 +1,53 @@
+"""What a running skill sees: the world model, its robot, the robot's profile and the backend."""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal, Protocol
+
+from domain.world import World
+from skills.primitives import Primitives
+from skills.profile import RobotProfile
+from skills.results import SkillCall, StepOutcome
+
+if TYPE_CHECKING:
+    from skills.skill import Skill
+
+Phase = Literal["pre", "post"]
+
+
+class Backend(Protocol):
+    """An execution backend: ``sim`` (MuJoCo physics, real primitives) or ``symbolic`` (applies
+    declared effects, no physics). Both inject faults by seed and by name."""
+
+    name: str
+
+    def primitives(self, robot_id: str) -> Primitives:
+        """The robot's primitives (raises for backends without hardware)."""
+        ...
+
+    def perceive(self, ctx: SkillContext, call: SkillCall, phase: Phase) -> None:
+        """Update ``ctx.world`` from the robot's sensing before checking conditions."""
+        ...
+
+    def execute(self, skill: Skill, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        """Carry the call out (sim: ``skill.execute``; symbolic: the declared effects)."""
+        ...
+
+    def sim_time(self) -> float:
+        """Simulated time so far [s] (0 for symbolic)."""
+        ...
+
+
+@dataclass
+class SkillContext:
+    world: World  # the robot's world model (belief), updated from sensing
+    robot: str
+    profile: RobotProfile
+    backend: Backend
+    rng: random.Random = field(default_factory=lambda: random.Random(0))
+
+    @property
+    def primitives(self) -> Primitives:
+        return self.backend.primitives(self.robot)

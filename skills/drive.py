@@ -1,0 +1,65 @@
+"""drive_to_station: station known in the world model -> robot at station."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from domain.actions import ActionSchema, Lit, Param
+from domain.predicates import OFF_STATION
+from skills.context import SkillContext
+from skills.results import SkillCall, StepOutcome
+from skills.skill import Skill
+
+_PARAMS = (
+    Param("robot", "robot"),
+    Param("station", "station", doc="the station to drive to"),
+    Param("origin", "station", "context", "where the robot stands now"),
+)
+_AT = Lit("robot_at", ("robot", "station"), name="robot at station")
+_LEAVES = Lit("robot_at", ("robot", "origin"), False, "robot left its origin")
+_FROM = Lit("robot_at", ("robot", "origin"), name="robot at its origin")
+
+
+class DriveToStation(Skill):
+    name = "drive_to_station"
+    schemas = (
+        ActionSchema(
+            "drive_to_station",
+            "drive_to_station",
+            _PARAMS,
+            (
+                _FROM,
+                Lit("drives_empty_only", ("robot",), name="robot drives empty-handed"),
+                Lit("gripper_empty", ("robot",), name="gripper empty before driving"),
+            ),
+            (_AT, _LEAVES),
+        ),
+        ActionSchema(
+            "drive_to_station_holding",
+            "drive_to_station",
+            _PARAMS,
+            (_FROM, Lit("drives_holding", ("robot",), name="robot may drive holding")),
+            (_AT, _LEAVES),
+        ),
+    )
+
+    def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
+        station = ctx.world.station_id(str(inputs["station"]))
+        robot = ctx.world.robot(ctx.robot)
+        origin = robot.station or OFF_STATION
+        holding = robot.capabilities.may_drive_holding
+        schema = "drive_to_station_holding" if holding else "drive_to_station"
+        return SkillCall.make(
+            self.name, schema, {"robot": ctx.robot, "station": station, "origin": origin}
+        )
+
+    def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        prims = ctx.primitives
+        posture = prims.move_arm_posture("transport")
+        if not posture.ok:
+            return StepOutcome("arm to transport pose", f"{posture.status.value}: {posture.detail}")
+        goal = ctx.profile.model.base_at(ctx.world.station(call.binding["station"]).pose)
+        nav = prims.navigate(goal)
+        if not nav.ok:
+            return StepOutcome("navigate to station", f"{nav.status.value}: {nav.detail}")
+        return StepOutcome()

@@ -1,0 +1,132 @@
+"""pick (paper Table I).
+
+Preconditions: object known in world model, object within reach, gripper empty.
+Execution: redetect and update the object's pose; open gripper; choose grasp and pregrasp; planned
+collision-free motion to the pregrasp; Cartesian motion into the grasp (distance or contact); close
+gripper; Cartesian lift normal to the surface.
+Postconditions: object in gripper, object not at its previous location.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from domain.actions import ActionSchema, Lit, Param
+from domain.entities import OnSurface
+from domain.errors import WorldError
+from skills import grasps
+from skills.checks import OBJECT_WITHIN_REACH
+from skills.context import SkillContext
+from skills.results import SkillCall, StepOutcome
+from skills.skill import Skill
+
+APPROACH = 0.08  # pregrasp offset along the approach [m]
+LIFT = 0.10  # lift height [m]
+CONTACT_FORCE = 15.0  # stop the approach on this contact force [N]
+
+_KNOWN = Lit("on", ("object", "surface"), name="object known in world model")
+_EMPTY = Lit("gripper_empty", ("robot",), name="gripper empty")
+_EFFECTS = (
+    Lit("holding", ("robot", "object"), name="object in gripper"),
+    Lit("on", ("object", "surface"), False, "object not at previous location"),
+    Lit("gripper_empty", ("robot",), False, "gripper not empty"),
+)
+
+
+class Pick(Skill):
+    name = "pick"
+    schemas = (
+        ActionSchema(
+            "pick",
+            "pick",
+            (
+                Param("robot", "robot"),
+                Param("object", "item", doc="a previously detected object"),
+                Param("surface", "surface", "context", "the surface it rests on"),
+                Param("station", "station", "context", "where the robot stands"),
+            ),
+            (
+                Lit("robot_at", ("robot", "station"), name="robot at the object's station"),
+                Lit("surface_at", ("surface", "station"), name="surface worked from station"),
+                _KNOWN,
+                _EMPTY,
+            ),
+            _EFFECTS,
+        ),
+        ActionSchema(
+            "pick_from_platform",
+            "pick",
+            (
+                Param("robot", "robot"),
+                Param("object", "item", doc="a previously detected object"),
+                Param("surface", "surface", "context", "the robot's platform"),
+            ),
+            (
+                Lit("carries", ("robot", "surface"), name="surface is the robot's platform"),
+                _KNOWN,
+                _EMPTY,
+            ),
+            _EFFECTS,
+        ),
+    )
+    pre_checks = (OBJECT_WITHIN_REACH,)
+
+    def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
+        obj = ctx.world.object(str(inputs["object"]))
+        if not isinstance(obj.location, OnSurface):
+            raise WorldError(f"object {obj.id!r} is not resting on a surface; it cannot be picked")
+        surface = ctx.world.surface(obj.location.surface)
+        args: dict[str, Any] = {"robot": ctx.robot, "object": obj.id, "surface": surface.id}
+        if surface.carried_by is not None:
+            return SkillCall.make(self.name, "pick_from_platform", args)
+        args["station"] = surface.station
+        return SkillCall.make(self.name, "pick", args)
+
+    def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        prims, b = ctx.primitives, call.binding
+        seen = {d.object_id: d for d in prims.detect(b["surface"])}
+        if b["object"] not in seen:
+            return StepOutcome("redetect object", f"{b['object']} not seen on {b['surface']}")
+        obj = ctx.world.object(b["object"])
+        ctx.world.put_on(
+            obj.id, b["surface"], ctx.world.surface_pose(b["surface"]).inverse() @ seen[obj.id].pose
+        )
+        prims.open_gripper()
+        options = grasps.candidates(obj, ctx.profile.gripper_max_width, ctx.profile.finger_length)
+        if not options:
+            return StepOutcome("choose grasp", f"{obj.id} is wider than the gripper opens")
+        failures = []
+        for grasp, pose in grasps.ranked(seen[obj.id].pose, options, prims.tool_pose()):
+            motion = prims.move_arm(grasps.pregrasp(pose, APPROACH))
+            if motion.ok:
+                return self._grasp(ctx, call, grasp, pose)
+            failures.append(f"{grasp.name}: {motion.status.value}")
+        return StepOutcome("planned motion to pregrasp", "; ".join(failures))
+
+    def _grasp(
+        self, ctx: SkillContext, call: SkillCall, grasp: grasps.Grasp, pose: Any
+    ) -> StepOutcome:
+        prims, b = ctx.primitives, call.binding
+        prims.cartesian_move(
+            (0.0, 0.0, 1.0),
+            frame="tool",
+            speed=0.04,
+            max_distance=APPROACH,
+            stop_force=CONTACT_FORCE,
+        )
+        state = prims.close_gripper(ctx.profile.grip_force)
+        if not state.holding:
+            prims.open_gripper()
+            return StepOutcome(
+                "close gripper", f"no object between the fingers (width {state.width:.3f} m)"
+            )
+        tool = prims.tool_pose()
+        object_in_tool = tool.inverse() @ ctx.world.object_pose(b["object"])
+        obj = ctx.world.object(b["object"])
+        ctx.world.grasp(obj.id, ctx.robot, object_in_tool)
+        ctx.world.set_tool(ctx.robot, tool)
+        prims.attach(obj.id, object_in_tool, obj.size)
+        lift = prims.cartesian_move((0.0, 0.0, 1.0), frame="world", speed=0.05, max_distance=LIFT)
+        if lift.distance < LIFT * 0.8:
+            return StepOutcome("lift", f"lifted only {lift.distance:.3f} m ({lift.stop.value})")
+        return StepOutcome()

@@ -1,0 +1,125 @@
+"""place (paper Table II).
+
+Parameters: a surface and an (x, y) location [m] in its frame (the placement sampler picks one
+when a plan, not a task script, places the object).
+Preconditions: surface known in world model, place location within reach, object in gripper,
+place location empty.
+Execution: calculate the pre-place and place poses; planned collision-free motion to the
+pre-place pose; Cartesian motion down to contact; open gripper; Cartesian motion away from the
+object (further than the finger length); detach.
+Postconditions: gripper empty, object at the location (within 2 cm), gripper away from object.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from domain.actions import ActionSchema, Lit, Param
+from domain.errors import WorldError
+from domain.pose import Pose
+from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
+from skills.context import SkillContext
+from skills.geometry import place_target
+from skills.placement import sample_spot
+from skills.results import SkillCall, StepOutcome
+from skills.skill import Skill
+
+PREPLACE = 0.08  # height of the pre-place pose above the place pose [m]
+CONTACT_FORCE = 8.0  # stop the descent on this contact force [N]
+RETREAT_MARGIN = 0.03  # retreat this much further than the finger length [m]
+
+_HOLDING = Lit("holding", ("robot", "object"), name="object in gripper")
+_EFFECTS = (
+    Lit("gripper_empty", ("robot",), name="gripper empty"),
+    Lit("on", ("object", "surface"), name="object on the surface"),
+    Lit("holding", ("robot", "object"), False, "object released"),
+)
+_BASE_PARAMS = (
+    Param("robot", "robot"),
+    Param("object", "item", "context", "the object in the gripper"),
+    Param("surface", "surface", doc="a previously detected surface"),
+)
+_XY = (Param("x", "number", doc="[m] along the surface"), Param("y", "number", doc="[m] across"))
+
+
+class Place(Skill):
+    name = "place"
+    schemas = (
+        ActionSchema(
+            "place",
+            "place",
+            (*_BASE_PARAMS, Param("station", "station", "context", "where the robot stands"), *_XY),
+            (
+                Lit("robot_at", ("robot", "station"), name="robot at the surface's station"),
+                Lit("surface_at", ("surface", "station"), name="surface known in world model"),
+                _HOLDING,
+            ),
+            _EFFECTS,
+        ),
+        ActionSchema(
+            "place_on_platform",
+            "place",
+            (*_BASE_PARAMS, *_XY),
+            (Lit("carries", ("robot", "surface"), name="surface known in world model"), _HOLDING),
+            _EFFECTS,
+        ),
+    )
+    pre_checks = (PLACE_WITHIN_REACH, PLACE_EMPTY)
+    post_checks = (OBJECT_AT_LOCATION, GRIPPER_AWAY)
+
+    def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
+        surface = ctx.world.surface(ctx.world.surface_id(str(inputs["surface"])))
+        held = ctx.world.held_by(ctx.robot)
+        if held is None:
+            raise WorldError(f"robot {ctx.robot!r} holds nothing to place")
+        args: dict[str, Any] = {"robot": ctx.robot, "object": held.id, "surface": surface.id}
+        if surface.carried_by is None:
+            args["station"] = surface.station
+        x, y = inputs.get("x"), inputs.get("y")
+        if x is None or y is None:
+            spot = sample_spot(ctx, surface.id, held)
+            if spot is None:
+                raise WorldError(f"no free reachable spot on {surface.id!r} for {held.id!r}")
+            x, y = spot
+        args["x"], args["y"] = float(x), float(y)
+        schema = "place_on_platform" if surface.carried_by is not None else "place"
+        return SkillCall.make(self.name, schema, args)
+
+    def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        prims, b = ctx.primitives, call.binding
+        obj = ctx.world.object(b["object"])
+        grasp = obj.location.grasp  # type: ignore[union-attr]
+        target = place_target(ctx.world, b["surface"], obj, b["x"], b["y"])
+        tool_target = target @ grasp.inverse()
+        preplace = Pose(
+            (*tool_target.position[:2], tool_target.position[2] + PREPLACE), tool_target.quat
+        )
+        motion = prims.move_arm(preplace)
+        if not motion.ok:
+            return StepOutcome(
+                "planned motion to pre-place pose", f"{motion.status.value}: {motion.detail}"
+            )
+        down = prims.cartesian_move(
+            (0.0, 0.0, -1.0),
+            frame="world",
+            speed=0.03,
+            max_distance=PREPLACE + 0.04,
+            stop_force=CONTACT_FORCE,
+        )
+        if down.stop.value not in ("contact", "stalled"):
+            return StepOutcome(
+                "motion down to contact",
+                f"stopped by {down.stop.value} after {down.distance:.3f} m",
+            )
+        prims.open_gripper()
+        prims.detach()
+        retreat = ctx.profile.finger_length + RETREAT_MARGIN
+        away = prims.cartesian_move(
+            (0.0, 0.0, -1.0), frame="tool", speed=0.05, max_distance=retreat
+        )
+        ctx.world.set_tool(ctx.robot, prims.tool_pose())
+        if away.distance < retreat * 0.9:
+            return StepOutcome(
+                "motion away from object", f"moved only {away.distance:.3f} m ({away.stop.value})"
+            )
+        return StepOutcome()

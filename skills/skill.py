@@ -1,0 +1,107 @@
+"""The Skill base class: parameters + preconditions + execution + postconditions.
+
+``run()`` is the template method (never overridden): perceive, check preconditions, execute,
+perceive, check postconditions. Conditions are data: symbolic literals (the schema's ``pre`` and
+``effects``, exported to PDDL as well) and named geometric runtime checks.
+"""
+
+from __future__ import annotations
+
+import time
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any, ClassVar, final
+
+from domain.actions import ActionSchema, Lit
+from domain.errors import SkillplanError
+from skills.context import SkillContext
+from skills.results import ConditionResult, Outcome, SkillCall, SkillResult, StepOutcome
+
+CheckFn = Callable[[SkillContext, Mapping[str, Any]], tuple[bool, str]]
+
+
+@dataclass(frozen=True)
+class Check:
+    """A named runtime check (geometric, or on sensing); ``fn`` returns (ok, detail)."""
+
+    name: str
+    fn: CheckFn
+
+    def evaluate(self, ctx: SkillContext, binding: Mapping[str, Any]) -> ConditionResult:
+        ok, detail = self.fn(ctx, binding)
+        return ConditionResult(self.name, f"check: {self.name}", ok, "" if ok else detail)
+
+
+class Skill(ABC):
+    """Subclasses declare ``name``, ``schemas``, ``pre_checks``, ``post_checks`` and implement
+    ``bind`` (task-script arguments -> a call) and ``execute`` (primitives)."""
+
+    name: ClassVar[str]
+    schemas: ClassVar[tuple[ActionSchema, ...]]
+    pre_checks: ClassVar[tuple[Check, ...]] = ()
+    post_checks: ClassVar[tuple[Check, ...]] = ()
+
+    def schema(self, name: str) -> ActionSchema:
+        for s in self.schemas:
+            if s.name == name:
+                return s
+        raise SkillplanError(f"skill {self.name!r} has no variant {name!r}")
+
+    @final
+    def run(self, ctx: SkillContext, call: SkillCall) -> SkillResult:
+        start, sim0 = time.perf_counter(), ctx.backend.sim_time()
+        schema, binding = self.schema(call.schema), call.binding
+
+        def done(outcome: Outcome, **kw: Any) -> SkillResult:
+            return SkillResult(
+                call,
+                outcome,
+                duration_s=time.perf_counter() - start,
+                sim_time_s=ctx.backend.sim_time() - sim0,
+                **kw,
+            )
+
+        ctx.backend.perceive(ctx, call, "pre")
+        pre = self._conditions(ctx, schema.pre, self.pre_checks, binding)
+        if not all(c.ok for c in pre):
+            return done(Outcome.PRECONDITION_FAILED, preconditions=pre)
+        step = self._guarded_execute(ctx, call)
+        if not step.ok:
+            return done(
+                Outcome.EXECUTION_FAILED,
+                preconditions=pre,
+                failed_step=step.failed_step,
+                reason=step.reason,
+            )
+        ctx.backend.perceive(ctx, call, "post")
+        post = self._conditions(ctx, schema.effects, self.post_checks, binding)
+        outcome = Outcome.SUCCEEDED if all(c.ok for c in post) else Outcome.POSTCONDITION_FAILED
+        return done(outcome, preconditions=pre, postconditions=post)
+
+    def _guarded_execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        return ctx.backend.execute(self, ctx, call)
+
+    @staticmethod
+    def _conditions(
+        ctx: SkillContext,
+        lits: tuple[Lit, ...],
+        checks: tuple[Check, ...],
+        binding: Mapping[str, Any],
+    ) -> tuple[ConditionResult, ...]:
+        out = []
+        for lit in lits:
+            atom = lit.ground(binding)
+            ok = atom.holds(ctx.world)
+            detail = "" if ok else f"observed {'false' if atom.positive else 'true'}"
+            out.append(ConditionResult(lit.label, str(atom), ok, detail))
+        out.extend(c.evaluate(ctx, binding) for c in checks)
+        return tuple(out)
+
+    @abstractmethod
+    def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
+        """The call a task script means by ``inputs`` (context parameters from the world)."""
+
+    @abstractmethod
+    def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        """The skill's execution, built from ``ctx.primitives`` only."""
