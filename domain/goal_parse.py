@@ -1,0 +1,164 @@
+"""Operator goal text -> :class:`~domain.goal.Goal`, with names resolved against a World.
+
+Grammar (case, articles and punctuation do not matter; ``please`` is ignored)::
+
+    goal     := clause { ("and" | "," | ";") clause }
+    clause   := THING ["is" | "are"] ("on" | "onto" | "on top of" | "at" | "in" | "to") PLACE
+              | ("put" | "place" | "set" | "lay" | "bring" | "move" | "take" | "carry"
+                 | "deliver" | "transport" | "fetch" | "get" | "send" | "drive")
+                THING ("to" | "onto" | "into" | "on" | "at" | "in") PLACE
+              | ("go" | "drive" | "navigate" | "travel" | "head" | "move" | "return") "to" PLACE
+              | ROBOT ["is" | "are"] ("holding" | "holds" | "grasping" | "has") ITEM
+              | ("holding" | "hold" | "pick up" | "pick" | "grab" | "grasp") ITEM ["up"]
+    THING    := noun phrase naming items or robots   (see domain/goal_slots.py)
+    PLACE    := noun phrase naming surfaces or stations
+    ROBOT, ITEM := noun phrases naming robots, items
+
+Meaning: an item THING gives ``on(item, surface)``; a station PLACE then means any surface worked
+from it. A robot THING gives ``robot_at(robot, station)``; a surface PLACE then means the
+station it is worked from. ``holding`` gives ``holding(robot, item)``. Where the robot is left
+out (``holding box``, ``go to warehouse``) it is the ``robot`` argument, else the only robot,
+else any robot. Several matches combine as domain/goal_slots.py describes.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from domain.errors import GoalError
+from domain.goal import Clause, Goal
+from domain.goal_check import check_consistent
+from domain.goal_names import resolve
+from domain.goal_slots import Slot, ambiguous, expand, implied_robot, place_slot, thing_slot
+from domain.world import World
+
+_TOKEN = re.compile(r"\w+(?:[.\-'’/]\w+)*")
+_SEPARATOR = re.compile(r"[,;\n]|\band\b", re.IGNORECASE)
+_IS = r"(?:(?:is|are) )?"
+_MOVE_VERBS = "put|place|set|lay|bring|move|take|carry|deliver|transport|fetch|get|send|drive"
+_GO_VERBS = "go|drive|navigate|travel|head|move|return"
+
+
+@dataclass(frozen=True)
+class _Form:
+    """One accepted clause shape: a regex over the normalised clause and its builder."""
+
+    pattern: re.Pattern[str]
+    build: Callable[[re.Match[str], World, str | None, str], list[Clause]]
+
+
+def parse_goal(text: str, world: World, robot: str | None = None) -> Goal:
+    """Parse operator goal ``text`` against ``world``; ``robot`` (an id or label) is the robot
+    the goal is for: it stands in for an implied robot and narrows the phrase "robot".
+
+    Raises :class:`~domain.errors.GoalError` for an empty, unreadable, unresolvable, ambiguous
+    or self-contradicting goal.
+    """
+    robot_id = _robot_argument(world, robot)
+    clauses: list[Clause] = []
+    for fragment in split_clauses(text):
+        for clause in _parse_clause(fragment, world, robot_id):
+            if clause not in clauses:
+                clauses.append(clause)
+    if not clauses:
+        raise GoalError(f"empty goal: say what should be true. {_forms_help(world)}")
+    check_consistent(clauses, world)
+    return Goal(tuple(clauses), text)
+
+
+def split_clauses(text: str) -> list[str]:
+    """The normalised clauses of ``text``: lower-case words separated by single spaces;
+    punctuation inside a word (``box.1``, ``table-2``) is kept, around it dropped."""
+    out = []
+    for part in _SEPARATOR.split(text):
+        tokens = [t for t in _TOKEN.findall(part.lower()) if t != "please"]
+        if tokens:
+            out.append(" ".join(tokens))
+    return out
+
+
+def _parse_clause(clause: str, world: World, robot: str | None) -> list[Clause]:
+    for form in _FORMS:
+        match = form.pattern.fullmatch(clause)
+        if match is not None:
+            return form.build(match, world, robot, clause)
+    raise GoalError(f"cannot read {clause!r} as a goal. {_forms_help(world)}")
+
+
+def _placed(match: re.Match[str], world: World, robot: str | None, clause: str) -> list[Clause]:
+    thing = thing_slot(match["thing"], world, ("item", "robot"), robot)
+    return _at(thing, match["place"], world, clause)
+
+
+def _go(match: re.Match[str], world: World, robot: str | None, clause: str) -> list[Clause]:
+    return _at(implied_robot(world, robot), match["place"], world, clause)
+
+
+def _holds(match: re.Match[str], world: World, robot: str | None, clause: str) -> list[Clause]:
+    holder = thing_slot(match["robot"], world, ("robot",), robot)
+    item = thing_slot(match["item"], world, ("item",), robot)
+    return expand("holding", holder, item, clause)
+
+
+def _hold(match: re.Match[str], world: World, robot: str | None, clause: str) -> list[Clause]:
+    item = thing_slot(match["item"], world, ("item",), robot)
+    return expand("holding", implied_robot(world, robot), item, clause)
+
+
+def _at(thing: Slot, place: str, world: World, clause: str) -> list[Clause]:
+    where = place_slot(place, world, thing.type)
+    return expand("on" if thing.type == "item" else "robot_at", thing, where, clause)
+
+
+_FORMS: tuple[_Form, ...] = (
+    _Form(re.compile(rf"(?:{_GO_VERBS}) (?:back )?to (?P<place>.+)"), _go),
+    _Form(
+        re.compile(
+            rf"(?:{_MOVE_VERBS}) (?P<thing>.+?) (?:to|onto|into|on to|on top of|on|at|in) "
+            r"(?P<place>.+)"
+        ),
+        _placed,
+    ),
+    _Form(re.compile(r"(?:holding|hold|pick up|pick|grab|grasp) (?P<item>.+?)(?: up)?"), _hold),
+    _Form(re.compile(rf"(?P<robot>.+?) {_IS}(?:holding|holds|grasping|has) (?P<item>.+)"), _holds),
+    _Form(
+        re.compile(rf"(?P<thing>.+?) {_IS}(?:on top of|onto|on|at|in|to) (?P<place>.+)"), _placed
+    ),
+)
+
+
+def _robot_argument(world: World, robot: str | None) -> str | None:
+    if robot is None:
+        return None
+    found = resolve(robot, world, ("robot",))
+    if len(found.matches) > 1:
+        raise ambiguous(robot, found.matches, found.tier == "prefix")
+    return found.matches[0].id
+
+
+def _forms_help(world: World) -> str:
+    item = _first_label(world.objects, "box1")
+    surface = _first_label(world.surfaces, "press table")
+    station = _first_label(world.stations, "warehouse")
+    robot = _first_label(world.robots, "little helper")
+    return (
+        "Write one or more clauses joined by 'and' or commas, each one of:\n"
+        f"  <object> on <surface or station>       {item} on {surface}\n"
+        f"  <robot> at <station>                   {robot} at {station}\n"
+        f"  <robot> holding <object>               {robot} holding {item}\n"
+        f"  holding <object>                       holding {item}   (the robot is implied)\n"
+        f"  put/place <object> on <surface>        put the {item} on the {surface}\n"
+        f"  bring/move/take/carry/deliver <object> to <surface or station>\n"
+        f"                                         bring the {item} to the {station}\n"
+        f"  go/drive to <station>                  go to {station}\n"
+        f"  drive <robot> to <station>             drive {robot} to {station}\n"
+        "Say 'a box' for any one box, 'all boxes' for each box, 'the box' only if there is one."
+    )
+
+
+def _first_label(table: Mapping[str, object], default: str) -> str:
+    for key in sorted(table):
+        return str(getattr(table[key], "label", key))
+    return default

@@ -1,0 +1,188 @@
+"""The argument slots of a goal clause: a noun phrase resolved to ids with a quantifier.
+
+    noun phrase := [determiner] name
+    determiner  := the                                   definite: must name exactly one
+                 | a | an | any | some | one | either
+                   | any of the | one of the             indefinite: any one of them
+                 | all | all the | all of the | every | each | both
+                                                         universal: each of them
+
+A bare name (no determiner) that matches several entities is indefinite; a bare or ``the``
+plural ("boxes", "the boxes") is universal. A place (where something goes) is never universal.
+Abbreviations (prefix matches) must be unique whatever the determiner.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+from domain.errors import GoalError
+from domain.goal import AnyOf, Clause
+from domain.goal_names import TYPE_WORDS, Named, Resolution, is_plural, resolve, type_words
+from domain.predicates import Atom, EntityType
+from domain.world import World
+
+Determiner = Literal["the", "a", "all", ""]
+Quantifier = Literal["one", "any", "all"]
+
+_DETERMINERS: tuple[tuple[tuple[str, ...], Determiner], ...] = (
+    (("all", "of", "the"), "all"),
+    (("all", "the"), "all"),
+    (("any", "of", "the"), "a"),
+    (("one", "of", "the"), "a"),
+    (("all",), "all"),
+    (("every",), "all"),
+    (("each",), "all"),
+    (("both",), "all"),
+    (("the",), "the"),
+    (("a",), "a"),
+    (("an",), "a"),
+    (("any",), "a"),
+    (("some",), "a"),
+    (("either",), "a"),
+)
+
+
+@dataclass(frozen=True)
+class Slot:
+    """One argument of a clause: the ``ids`` it may be and how they combine.
+
+    one: a single entity; any: any one of ``ids`` (existential); all: each of ``ids``.
+    """
+
+    phrase: str
+    type: EntityType
+    ids: tuple[str, ...]
+    quantifier: Quantifier
+
+
+def split_determiner(phrase: str) -> tuple[Determiner, str]:
+    """('all', 'boxes') for 'all of the boxes'; ('', 'box') for 'box'."""
+    said = phrase.split()
+    for lead, determiner in _DETERMINERS:
+        if tuple(said[: len(lead)]) == lead and len(said) > len(lead):
+            return determiner, " ".join(said[len(lead) :])
+    return "", phrase
+
+
+def thing_slot(phrase: str, world: World, types: tuple[EntityType, ...], robot: str | None) -> Slot:
+    """The slot of a thing moved, held or standing somewhere (an item or a robot).
+
+    ``robot`` (the robot the goal is for, if given) narrows a non-universal robot phrase that
+    includes it ("robot", "the robot") to that robot.
+    """
+    determiner, name = split_determiner(phrase)
+    found = resolve(name, world, types)
+    kind = _one_type(found)
+    matches = found.matches
+    if robot is not None and kind == "robot" and determiner != "all" and robot in found.ids:
+        matches = tuple(m for m in matches if m.id == robot)
+    if len(matches) == 1:
+        return Slot(phrase, kind, (matches[0].id,), "one")
+    plural = is_plural(name, world, types) and determiner in ("the", "")
+    if determiner == "all" or plural:
+        return Slot(phrase, kind, tuple(m.id for m in matches), "all")
+    if determiner == "the" or found.tier == "prefix":
+        raise ambiguous(phrase, matches, found.tier == "prefix")
+    return Slot(phrase, kind, tuple(m.id for m in matches), "any")
+
+
+def place_slot(phrase: str, world: World, thing: EntityType) -> Slot:
+    """The slot of where a thing goes: surfaces for an item, stations for a robot.
+
+    The phrase may name a surface or a station. For an item a station means any surface worked
+    from it; for a robot a surface means the station it is worked from.
+    """
+    determiner, name = split_determiner(phrase)
+    if determiner == "all":
+        raise GoalError(
+            f"{phrase!r}: 'all', 'every', 'each' and 'both' may only quantify what is moved, held"
+            " or standing, not where it goes; name one place, or say 'a table' for any of them"
+        )
+    found = resolve(name, world, ("surface", "station"))
+    targets = {m: _targets(world, m, thing) for m in found.matches}
+    distinct = set(targets.values())
+    if len(distinct) > 1 and (determiner == "the" or found.tier == "prefix"):
+        raise ambiguous(phrase, found.matches, found.tier == "prefix", each=False)
+    ids = tuple(sorted(set().union(*distinct)))
+    if not ids:
+        raise GoalError(
+            f"{phrase!r} names {', '.join(str(m) for m in found.matches)}, where nothing can be"
+            " put: no surface is worked from it. Name a surface instead"
+        )
+    kind: EntityType = "surface" if thing == "item" else "station"
+    return Slot(phrase, kind, ids, "one" if len(ids) == 1 else "any")
+
+
+def implied_robot(world: World, robot: str | None) -> Slot:
+    """The robot of 'holding box' / 'go to X': the given one, the only one, or any of them."""
+    if robot is not None:
+        return Slot("", "robot", (robot,), "one")
+    ids = tuple(sorted(world.robots))
+    if not ids:
+        raise GoalError("this goal needs a robot, but the world has none")
+    return Slot("", "robot", ids, "one" if len(ids) == 1 else "any")
+
+
+def expand(predicate: str, first: Slot, second: Slot, phrase: str) -> list[Clause]:
+    """The clauses of ``predicate(first, second)``: one per choice of the universal slots, each
+    an Atom, or an AnyOf over the product of the existential slots' choices."""
+    axes = [[(i,) for i in s.ids] if s.quantifier == "all" else [s.ids] for s in (first, second)]
+    out: list[Clause] = []
+    for firsts, seconds in itertools.product(*axes):
+        options = tuple(Atom(predicate, (a, b)) for a in firsts for b in seconds)
+        out.append(options[0] if len(options) == 1 else AnyOf(options, phrase))
+    return out
+
+
+def ambiguous(
+    phrase: str, matches: Sequence[Named], abbreviation: bool = False, each: bool = True
+) -> GoalError:
+    """The error for a phrase that must name one entity but names several; ``each``: whether
+    to suggest the universal 'every ...' (not for places)."""
+    listed = ", ".join(str(m) for m in matches)
+    kinds = type_words(sorted({m.type for m in matches}), plural=True)
+    if abbreviation:
+        return GoalError(
+            f"{phrase!r} is an abbreviation of {len(matches)} {kinds}: {listed}. Type more of"
+            " the name, or its id"
+        )
+    bare = _bare(phrase)
+    every = f", 'every {bare}' for each" if each else ""
+    return GoalError(
+        f"{phrase!r} is ambiguous: it names {len(matches)} {kinds}: {listed}. Name one of them"
+        f" by id or label; or say 'a {bare}' for any one of them{every}"
+    )
+
+
+def _bare(phrase: str) -> str:
+    return split_determiner(phrase)[1]
+
+
+def _one_type(found: Resolution) -> EntityType:
+    if len(found.types) > 1:
+        listed = ", ".join(f"the {TYPE_WORDS[m.type]} {m}" for m in found.matches)
+        raise GoalError(
+            f"{found.phrase!r} is ambiguous: it names {listed}. Use an id or a full label"
+        )
+    return found.matches[0].type
+
+
+def _targets(world: World, named: Named, thing: EntityType) -> frozenset[str]:
+    if thing == "item":
+        if named.type == "surface":
+            return frozenset({named.id})
+        return frozenset(s.id for s in world.surfaces.values() if s.station == named.id)
+    if named.type == "station":
+        return frozenset({named.id})
+    surface = world.surface(named.id)
+    if surface.station is None:
+        raise GoalError(
+            f"{named} is the platform of robot {surface.carried_by!r}, not a place to stand at;"
+            " a robot stands at a station, e.g. "
+            + ", ".join(repr(s.label) for s in world.stations.values())
+        )
+    return frozenset({surface.station})
