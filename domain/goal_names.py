@@ -88,12 +88,10 @@ def singular(word: str) -> str:
 
 
 def entities(world: World, types: Iterable[EntityType]) -> list[Named]:
-    """Every entity of the given types, as :class:`Named`, in type then id order."""
-    wanted = set(types)
+    """Every entity of the given types, as :class:`Named`, in the order of ``types``, then id."""
     out: list[Named] = []
-    for t in ENTITY_TYPES:
-        if t in wanted:
-            out.extend(_of_type(world, t))
+    for t in dict.fromkeys(types):
+        out.extend(_of_type(world, t))
     return out
 
 
@@ -128,7 +126,7 @@ def tier_of(phrase: tuple[str, ...], name: tuple[str, ...]) -> Tier | None:
 
 
 def _abbreviates(short: str, word: str) -> bool:
-    return not short.isdigit() and word.startswith(short)
+    return word == short or (not short.isdigit() and word.startswith(short))
 
 
 def find(phrase: str, world: World, types: Iterable[EntityType]) -> Resolution:
