@@ -238,21 +238,24 @@ def _scalar(value: Any, path: str) -> str:
     return json.dumps(value, ensure_ascii=False)
 
 
-def _render(value: Any, path: str, depth: int) -> str:
-    """Indented JSON: arrays of numbers and small flat objects stay on one line."""
+def _render(value: Any, path: str, depth: int, lead: int = 0) -> str:
+    """Indented JSON: arrays of numbers and small flat objects stay on one line (``lead`` is the
+    column the value starts at; lines stay within 100 columns where a line break can help)."""
     pad, inner = "  " * depth, "  " * (depth + 1)
     if isinstance(value, list):
-        parts = [_render(v, f"{path}[{i}]", depth + 1) for i, v in enumerate(value)]
+        parts = [_render(v, f"{path}[{i}]", depth + 1, len(inner)) for i, v in enumerate(value)]
         if all(not isinstance(v, dict | list) for v in value):
             return "[" + ", ".join(parts) + "]"
         return "[\n" + ",\n".join(inner + p for p in parts) + "\n" + pad + "]"
     if isinstance(value, dict):
+        keys = [json.dumps(k, ensure_ascii=False) for k in value]
         parts = [
-            f"{json.dumps(k)}: {_render(v, f'{path}.{k}', depth + 1)}" for k, v in value.items()
+            f"{key}: {_render(v, f'{path}.{k}', depth + 1, len(inner) + len(key) + 2)}"
+            for key, (k, v) in zip(keys, value.items(), strict=True)
         ]
         flat = all(not isinstance(v, dict) for v in value.values())
         one_line = "{" + ", ".join(parts) + "}"
-        if not parts or (flat and "\n" not in one_line and len(one_line) + len(inner) <= 96):
+        if not parts or (flat and "\n" not in one_line and lead + len(one_line) < 100):
             return one_line
         return "{\n" + ",\n".join(inner + p for p in parts) + "\n" + pad + "}"
     return _scalar(value, path)
@@ -269,10 +272,23 @@ def loads_world(text: str, source: str = "<string>") -> World:
     return world_from_dict(parse_json(text, source), source)
 
 
+def checked_text(world: World, *, compact: bool = False) -> str:
+    """:func:`dumps_world`, checked to load back as an equal world, so that nothing is ever
+    saved that cannot be read again."""
+    text = dumps_world(world, compact=compact)
+    try:
+        back = loads_world(text, "<world to save>")
+    except StoreError as e:
+        raise StoreError(f"cannot save the world, it would not load back: {e}") from e
+    if back != world:
+        raise StoreError("cannot save the world: it does not survive a save/load round trip")
+    return text
+
+
 # files ----------------------------------------------------------------------------------------
 def save_world_json(world: World, path: str | os.PathLike[str]) -> None:
     """Save the world as indented JSON, atomically (an old file survives any failure)."""
-    write_atomic(path, dumps_world(world).encode("utf-8"))
+    write_atomic(path, checked_text(world).encode("utf-8"))
 
 
 def load_world_json(path: str | os.PathLike[str]) -> World:

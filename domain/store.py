@@ -26,7 +26,7 @@ from domain import store_file
 from domain.errors import StoreError
 from domain.journal import JournalEntry, JournalRow
 from domain.json_reader import parse_json
-from domain.serialize import dumps_world, load_world_json, save_world_json, world_from_dict
+from domain.serialize import checked_text, load_world_json, save_world_json, world_from_dict
 from domain.world import World
 
 __all__ = ["JournalEntry", "JournalRow", "WorldStore"]
@@ -39,15 +39,6 @@ def _to_json(value: Any, what: str) -> str:
         return json.dumps(dict(value), allow_nan=False, ensure_ascii=False)
     except (TypeError, ValueError) as e:
         raise StoreError(f"{what} cannot be saved as JSON: {e}") from e
-
-
-def _world_text(world: World) -> str:
-    """Compact JSON of the world, checked to read back as an equal world before it is stored."""
-    text = dumps_world(world, compact=True)
-    back = world_from_dict(parse_json(text, "<world to commit>"), "<world to commit>")
-    if back != world:
-        raise StoreError("the world to commit does not survive a save/load round trip")
-    return text
 
 
 class WorldStore:
@@ -69,7 +60,7 @@ class WorldStore:
             raise StoreError(
                 f"{target} already exists; open it with WorldStore.open, or choose a new path"
             )
-        world_text = _world_text(world)
+        world_text = checked_text(world, compact=True)
         meta_text = _to_json({} if meta is None else meta, "store meta")
         try:
             fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
@@ -174,7 +165,7 @@ class WorldStore:
     def commit(self, world: World, entry: JournalEntry) -> int:
         """Store ``world`` as the current world and append ``entry`` as the next step, in one
         transaction: on any failure neither is stored. Returns the step number (1, 2, ...)."""
-        world_text = _world_text(world)
+        world_text = checked_text(world, compact=True)
         conn = self._conn()
         try:
             conn.execute("BEGIN IMMEDIATE")
