@@ -7,15 +7,14 @@ from __future__ import annotations
 
 import logging
 import random
-from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
-from domain.actions import ActionSchema
 from domain.entities import InGripper, OnSurface
 from domain.errors import SkillplanError
-from domain.pose import Pose
 from domain.world import World
 from skills.context import Phase, SkillContext
+from skills.effects import apply_effects
 from skills.faults import Fault, FaultPlan
 from skills.geometry import occupants
 from skills.primitives import Primitives
@@ -26,8 +25,6 @@ if TYPE_CHECKING:
     from skills.skill import Skill
 
 log = logging.getLogger(__name__)
-
-TOOL_CLEARANCE = 0.05  # [m] the tool's height above an object after a place
 
 
 class SymbolicBackend:
@@ -90,40 +87,15 @@ class SymbolicBackend:
         unmet = [str(a) for a in schema.preconditions(call.binding) if not a.holds(self.truth)]
         if unmet:
             return StepOutcome(f"{call.skill} (symbolic)", "reality disagrees: " + ", ".join(unmet))
-        self._apply(schema, call)
+        obj_id = call.binding.get("object")
+        if obj_id in self.truth.objects:
+            loc = self.truth.object(obj_id).location
+            if isinstance(loc, OnSurface):
+                self._origin[obj_id] = loc
+        apply_effects(self.truth, schema, call, self.profiles)
         for fault in self.faults.due(self.step, call.skill):
             self._after(fault, call)
         return StepOutcome()
-
-    def _apply(self, schema: ActionSchema, call: SkillCall) -> None:
-        """Make the schema's positive effects true in the ground truth (the negative ones follow
-        from the world's invariants); geometric detail comes from the call's numbers."""
-        binding = call.binding
-        for atom in schema.postconditions(binding):
-            if atom.positive and atom.predicate in _EFFECTS:
-                _EFFECTS[atom.predicate](self, atom.args, binding)
-
-    def _robot_at(self, args: tuple[str, ...], binding: Mapping[str, Any]) -> None:
-        robot, station = self.truth.robot(args[0]), self.truth.station(args[1])
-        model = self.profiles[robot.model].model
-        self.truth.move_robot(robot.id, model.base_at(station.pose), station.id)
-        self.truth.set_tool(robot.id, None)
-
-    def _holding(self, args: tuple[str, ...], binding: Mapping[str, Any]) -> None:
-        robot, obj_id = args
-        loc = self.truth.object(obj_id).location
-        if isinstance(loc, OnSurface):
-            self._origin[obj_id] = loc
-        self.truth.set_tool(robot, self.truth.object_pose(obj_id))
-        self.truth.grasp(obj_id, robot, Pose())
-
-    def _on(self, args: tuple[str, ...], binding: Mapping[str, Any]) -> None:
-        obj_id, surface = args
-        self.truth.put_on_at(obj_id, surface, float(binding["x"]), float(binding["y"]), 0.0)
-        robot = self.truth.robot(binding["robot"])
-        lift = self.truth.object(obj_id).size[2] / 2 + self.profiles[robot.model].finger_length
-        above = self.truth.object_pose(obj_id) @ Pose((0.0, 0.0, lift + TOOL_CLEARANCE))
-        self.truth.set_tool(robot.id, above)
 
     # faults -----------------------------------------------------------------------------------
     def _before(self, fault: Fault, call: SkillCall) -> None:
@@ -162,11 +134,3 @@ class SymbolicBackend:
             if far and not occupants(self.truth, surface_id, obj, x, y, gap=0.02):
                 return round(x, 3), round(y, 3)
         return None
-
-
-_Effect = Callable[[SymbolicBackend, tuple[str, ...], Mapping[str, Any]], None]
-_EFFECTS: dict[str, _Effect] = {
-    "robot_at": SymbolicBackend._robot_at,
-    "holding": SymbolicBackend._holding,
-    "on": SymbolicBackend._on,
-}

@@ -1,0 +1,191 @@
+"""Skill declarations + world + goal -> a unified-planning problem, PDDL files, and back.
+
+Robots' capabilities shape the domain: a schema whose static preconditions cannot hold for any
+acting robot (drive while holding, pick from a platform) is left out, so the planner only plans
+what the robots can do. Existential goal clauses become one 0-ary ``goal_K`` fluent each, reached
+by one ``achieve_goal_K_J`` action per option, so the problem stays STRIPS for every planner.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import unified_planning.model as upm
+from unified_planning.io import PDDLWriter
+from unified_planning.shortcuts import BoolType, Fluent, InstantaneousAction, Object, UserType
+
+from domain.actions import ActionSchema
+from domain.goal import AnyOf, Goal
+from domain.pddl_names import NameMap
+from domain.predicates import ENTITY_TYPES, OFF_STATION, PREDICATES, Atom
+from domain.world import World
+
+
+@dataclass
+class Export:
+    """A built problem and what is needed to read its plans back."""
+
+    problem: upm.Problem
+    names: NameMap
+    schemas: dict[str, ActionSchema]  # PDDL action name -> schema
+    goal_actions: dict[str, Atom] = field(default_factory=dict)  # dummy action -> chosen option
+    robots: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class PlannedAction:
+    """One step of a plan read back: a schema and its entity arguments (world ids)."""
+
+    schema: ActionSchema
+    binding: dict[str, str]
+
+
+def _entities(world: World, robots: Sequence[str]) -> dict[str, list[str]]:
+    stations = sorted(world.stations)
+    if any(world.robots[r].station is None for r in robots):
+        stations.append(OFF_STATION)
+    return {
+        "robot": list(robots),
+        "station": stations,
+        "surface": sorted(world.surfaces),
+        "item": sorted(world.objects),
+    }
+
+
+def _true_facts(world: World, entities: dict[str, list[str]]) -> list[Atom]:
+    """Every predicate atom true in the world over the exported entities."""
+    facts = []
+    for pred in PREDICATES.values():
+        pools = [entities[t] for t in pred.params]
+        for args in itertools.product(*pools):
+            atom = Atom(pred.name, tuple(args))
+            if atom.holds(world):
+                facts.append(atom)
+    return facts
+
+
+def _applicable(schema: ActionSchema, facts: set[str]) -> bool:
+    """False when some static precondition has no true fact at all (no robot can do it)."""
+    return all(not PREDICATES[lit.predicate].static or lit.predicate in facts for lit in schema.pre)
+
+
+def build_problem(
+    world: World,
+    goal: Goal,
+    schemas: Iterable[ActionSchema],
+    robots: Sequence[str] | None = None,
+    name: str = "skillplan",
+) -> Export:
+    """The unified-planning problem for ``goal`` in ``world``, acted on by ``robots`` (all robots
+    when None)."""
+    acting = tuple(sorted(robots if robots is not None else world.robots))
+    names = NameMap()
+    types = {t: UserType(t) for t in ENTITY_TYPES}
+    entities = _entities(world, acting)
+    facts = _true_facts(world, entities)
+    used = {f.predicate for f in facts}
+    chosen = [s for s in schemas if _applicable(s, used)]
+    problem = upm.Problem(names.add(name))
+    fluents = {}
+    for pred in PREDICATES.values():
+        params = {f"a{i}": types[t] for i, t in enumerate(pred.params)}
+        fluents[pred.name] = Fluent(pred.name, BoolType(), **params)
+        problem.add_fluent(fluents[pred.name], default_initial_value=False)
+    objects = {}
+    for kind, ids in entities.items():
+        for ident in ids:
+            objects[ident] = Object(names.add(ident), types[kind])
+            problem.add_object(objects[ident])
+    for atom in facts:
+        problem.set_initial_value(fluents[atom.predicate](*(objects[a] for a in atom.args)), True)
+    export = Export(problem, names, {}, robots=acting)
+    for schema in chosen:
+        problem.add_action(_action(schema, types, fluents, names))
+        export.schemas[names.pddl(schema.name)] = schema
+    _add_goal(export, goal, fluents, objects)
+    return export
+
+
+def _action(
+    schema: ActionSchema, types: dict[str, UserType], fluents: dict, names: NameMap
+) -> InstantaneousAction:  # type: ignore[type-arg]
+    params = {p.name: types[p.type] for p in schema.entity_params}
+    act = InstantaneousAction(names.add(schema.name), **params)
+    for lit in schema.pre:
+        expr = fluents[lit.predicate](*(act.parameter(a) for a in lit.args))
+        act.add_precondition(expr if lit.positive else ~expr)
+    for lit in schema.effects:
+        act.add_effect(fluents[lit.predicate](*(act.parameter(a) for a in lit.args)), lit.positive)
+    return act
+
+
+def _add_goal(export: Export, goal: Goal, fluents: dict, objects: dict) -> None:  # type: ignore[type-arg]
+    def expr(atom: Atom) -> upm.FNode:
+        e = fluents[atom.predicate](*(objects[a] for a in atom.args))
+        return e if atom.positive else ~e
+
+    for k, clause in enumerate(goal.clauses):
+        if isinstance(clause, Atom):
+            export.problem.add_goal(expr(clause))
+            continue
+        assert isinstance(clause, AnyOf)
+        flag = Fluent(f"goal_{k}", BoolType())
+        export.problem.add_fluent(flag, default_initial_value=False)
+        for j, option in enumerate(clause.options):
+            act = InstantaneousAction(f"achieve_goal_{k}_{j}")
+            act.add_precondition(expr(option))
+            act.add_effect(flag(), True)
+            export.problem.add_action(act)
+            export.goal_actions[act.name] = option
+        export.problem.add_goal(flag())
+
+
+def write_pddl(export: Export, out_dir: Path) -> tuple[Path, Path]:
+    """Write domain.pddl and problem.pddl with unified-planning's PDDL writer."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    writer = PDDLWriter(export.problem)
+    domain_path, problem_path = out_dir / "domain.pddl", out_dir / "problem.pddl"
+    writer.write_domain(str(domain_path))
+    writer.write_problem(str(problem_path))
+    return domain_path, problem_path
+
+
+def read_up_plan(export: Export, plan: upm.Plan) -> tuple[list[PlannedAction], list[Atom]]:
+    """A unified-planning plan -> skill steps and the existential options it chose."""
+    steps = [
+        (a.action.name, [str(p.object().name) for p in a.actual_parameters])
+        for a in plan.actions  # type: ignore[attr-defined]
+    ]
+    return read_steps(export, steps)
+
+
+def read_plan_text(export: Export, text: str) -> tuple[list[PlannedAction], list[Atom]]:
+    """A plan printed by a PDDL planner ("(pick r o s st)" lines; ';' comments) -> steps."""
+    steps = []
+    for line in text.splitlines():
+        line = line.split(";")[0].strip()
+        if line.startswith("(") and line.endswith(")"):
+            head, *args = line[1:-1].split()
+            steps.append((head.lower(), [a.lower() for a in args]))
+    return read_steps(export, steps)
+
+
+def read_steps(
+    export: Export, steps: Sequence[tuple[str, Sequence[str]]]
+) -> tuple[list[PlannedAction], list[Atom]]:
+    actions, chosen = [], []
+    for name, args in steps:
+        if name in export.goal_actions:
+            chosen.append(export.goal_actions[name])
+            continue
+        schema = export.schemas[name]
+        ids = [export.names.ident(a) for a in args]
+        actions.append(
+            PlannedAction(
+                schema, {p.name: i for p, i in zip(schema.entity_params, ids, strict=True)}
+            )
+        )
+    return actions, chosen

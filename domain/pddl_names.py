@@ -1,0 +1,50 @@
+"""Sanitized, reversible PDDL names for world ids and labels ("box.1" -> "box_1")."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+_RESERVED = {
+    "and", "or", "not", "imply", "forall", "exists", "when", "either", "object", "define",
+    "domain", "problem", "requirements", "types", "constants", "predicates", "action",
+    "parameters", "precondition", "effect", "objects", "init", "goal", "increase", "decrease",
+    "robot", "station", "surface", "item", "number",
+}  # fmt: skip
+
+
+@dataclass
+class NameMap:
+    """A bijection between world ids and PDDL names."""
+
+    to_pddl: dict[str, str] = field(default_factory=dict)
+    from_pddl: dict[str, str] = field(default_factory=dict)
+
+    def add(self, ident: str) -> str:
+        if ident in self.to_pddl:
+            return self.to_pddl[ident]
+        base = sanitize(ident)
+        name, n = base, 1
+        while name in self.from_pddl:
+            n += 1
+            name = f"{base}_{n}"
+        self.to_pddl[ident] = name
+        self.from_pddl[name] = ident
+        return name
+
+    def pddl(self, ident: str) -> str:
+        return self.to_pddl[ident]
+
+    def ident(self, name: str) -> str:
+        """The world id of a PDDL name (case-insensitive, as PDDL is)."""
+        return self.from_pddl[name.lower()]
+
+
+def sanitize(text: str) -> str:
+    """A lower-case PDDL identifier: letters, digits, '_' and '-', starting with a letter."""
+    name = re.sub(r"[^a-z0-9_-]+", "_", text.strip().lower()).strip("_") or "x"
+    if not name[0].isalpha():
+        name = "n_" + name
+    if name in _RESERVED:
+        name += "_"
+    return name

@@ -1,0 +1,1 @@
+"""`skillplan bench planning`: placeholder replaced below."""

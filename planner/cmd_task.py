@@ -1,0 +1,169 @@
+"""`skillplan task`: run a paper-style task script (FILE:FUNCTION) on the scenario's robot."""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from domain.entities import OnSurface
+from domain.errors import BadInputError
+from domain.journal import JournalEntry
+from domain.store import WorldStore
+from domain.world import World
+from planner.backends import BACKENDS, DEFAULT_BACKEND, BackendOptions, make_backend
+from planner.cli_common import EPILOG, EXIT_FAILED, EXIT_OK, add_json, add_scenario, emit_json, say
+from planner.run_dir import new_run_dir, run_meta, write_json
+from planner.session import open_session
+from planner.trace import Trace
+from skills.context import SkillContext
+from skills.faults import parse_faults
+from skills.results import SkillResult
+from skills.task_api import SkillFailed, task_session
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "task",
+        help="run a task script",
+        description="Run a task script: a Python function calling drive_to_station, get_object_id, pick_up and place (skills.task_api).",
+        epilog=EPILOG,
+    )
+    add_scenario(p)
+    p.add_argument(
+        "target",
+        metavar="FILE:FUNCTION",
+        help="the script and the function in it, e.g. examples/get_box_of_rotor_caps.py:get_box_of_rotor_caps",
+    )
+    p.add_argument(
+        "--backend",
+        default=DEFAULT_BACKEND,
+        choices=sorted(BACKENDS),
+        help=f"execution backend (default {DEFAULT_BACKEND})",
+    )
+    p.add_argument("--faults", metavar="SPEC", help="faults to inject (see `skillplan run --help`)")
+    p.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    p.add_argument(
+        "--run-dir", type=Path, metavar="DIR", help="run folder (default runs/SCENARIO-TIME)"
+    )
+    add_json(p)
+    p.set_defaults(run=run)
+
+
+def load_function(target: str) -> Callable[[], Any]:
+    path_text, sep, name = target.rpartition(":")
+    if not sep or not path_text or not name:
+        raise BadInputError(
+            f"expected FILE:FUNCTION, found {target!r} (e.g. examples/get_box_of_rotor_caps.py:get_box_of_rotor_caps)"
+        )
+    path = Path(path_text)
+    if not path.is_file():
+        raise BadInputError(f"task script {path} does not exist")
+    spec = importlib.util.spec_from_file_location(f"skillplan_task_{path.stem}", path)
+    if spec is None or spec.loader is None:
+        raise BadInputError(f"{path} is not a Python file")
+    module = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(module)
+    except Exception as e:
+        raise BadInputError(f"{path} failed to load: {type(e).__name__}: {e}") from e
+    func = getattr(module, name, None)
+    if not callable(func):
+        names = sorted(n for n, v in vars(module).items() if callable(v) and not n.startswith("_"))
+        raise BadInputError(f"{path} has no function {name!r}; functions there: {', '.join(names)}")
+    return func  # type: ignore[no-any-return]
+
+
+def run(args: argparse.Namespace) -> int:
+    func = load_function(args.target)
+    session = open_session(args.scenario, args.robot)
+    world = session.world
+    robot = session.robots[0] if session.robots else _only_robot(world)
+    faults = parse_faults(args.faults, args.seed)
+    run_dir = new_run_dir(args.run_dir, args.scenario)
+    backend = make_backend(
+        args.backend, world.copy(), session.profiles, BackendOptions(faults, args.seed, run_dir)
+    )
+    meta = run_meta(
+        scenario=args.scenario, robot=robot, task=args.target, backend=args.backend, seed=args.seed
+    )
+    write_json(run_dir / "run.json", meta)
+    trace = Trace(run_dir / "trace.jsonl")
+    results: list[SkillResult] = []
+    error = ""
+    with WorldStore.create(run_dir / "world.sqlite", world, meta) as store:
+        ctx = SkillContext(world, robot, session.profiles[world.robot(robot).model], backend)
+
+        def commit(result: SkillResult) -> None:
+            results.append(result)
+            say(f"[step {len(results)}] {result.describe()}")
+            trace.write("step", **result.to_json())
+            now = time.time()
+            store.commit(
+                world,
+                JournalEntry(
+                    result.call.skill,
+                    result.call.binding,
+                    result.outcome.value,
+                    now - result.duration_s,
+                    now,
+                    detail=result.to_json(),
+                    wall_s=result.duration_s,
+                ),
+            )
+
+        try:
+            with task_session(ctx, commit):
+                func()
+        except SkillFailed as e:
+            error = str(e)
+    trace.write("end", status="failed" if error else "succeeded", message=error)
+    trace.close()
+    out = {
+        "status": "failed" if error else "succeeded",
+        "message": error,
+        "steps": [r.to_json() for r in results],
+        "objects": object_poses(world),
+        "run_dir": str(run_dir),
+    }
+    write_json(run_dir / "result.json", out)
+    if args.json:
+        emit_json(out)
+    else:
+        print(
+            f"{out['status']}{': ' + error if error else ''} ({len(results)} skills; run folder {run_dir})"
+        )
+        for oid, where in out["objects"].items():  # type: ignore[union-attr]
+            print(f"  {oid}: {where}")
+    return EXIT_FAILED if error else EXIT_OK
+
+
+def _only_robot(world: World) -> str:
+    if len(world.robots) != 1:
+        raise BadInputError(
+            f"this scenario has several robots; choose one with --robot ({', '.join(sorted(world.robots))})"
+        )
+    return next(iter(world.robots))
+
+
+def object_poses(world: World) -> dict[str, dict[str, Any]]:
+    """Where each object is: surface and (x, y, yaw) in its frame, or the gripper holding it."""
+    out: dict[str, dict[str, Any]] = {}
+    for obj in world.objects.values():
+        loc = obj.location
+        if isinstance(loc, OnSurface):
+            x, y, z = loc.local.position
+            out[obj.id] = {
+                "on": loc.surface,
+                "x": round(x, 4),
+                "y": round(y, 4),
+                "z": round(z, 4),
+                "yaw": round(loc.local.yaw, 4),
+                "world": [round(v, 4) for v in world.object_pose(obj.id).position],
+            }
+        else:
+            out[obj.id] = {"held_by": loc.robot}
+    return out

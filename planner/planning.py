@@ -1,0 +1,182 @@
+"""Goal -> plan through unified-planning engines, bound to skill calls.
+
+Planners: ``pyperplan``, ``fast-downward``, ``fast-downward-opt`` (unified-planning engines) and
+``auto`` (the default), which picks one by problem size (see :data:`AUTO_FD_ABOVE`).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+import warnings
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from enum import Enum
+
+import unified_planning.engines as upe
+from unified_planning.shortcuts import OneshotPlanner, get_environment
+
+from domain.goal import Goal
+from domain.pddl import Export, PlannedAction, build_problem, read_up_plan
+from domain.predicates import Atom
+from domain.world import World
+from planner.errors import PlannerError
+from skills.context import SkillContext
+from skills.effects import apply_effects
+from skills.library import get_skill, planning_schemas
+from skills.profile import RobotProfile
+from skills.results import SkillCall
+from skills.symbolic import SymbolicBackend
+
+log = logging.getLogger(__name__)
+get_environment().credits_stream = None
+
+ENGINES = {
+    "pyperplan": "pyperplan",
+    "fast-downward": "fast-downward",
+    "fast-downward-opt": "fast-downward-opt",
+}
+PLANNERS = (*ENGINES, "auto")
+AUTO_FD_ABOVE = 4000
+"""``auto`` uses pyperplan up to this many candidate ground actions and Fast Downward above it
+(calibrated by ``skillplan bench planning``; see README)."""
+
+
+class PlanStatus(Enum):
+    SOLVED = "solved"
+    UNSOLVABLE = "unsolvable"
+    TIMEOUT = "timeout"
+    ERROR = "error"
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    status: PlanStatus
+    goal: Goal
+    planner: str
+    calls: tuple[SkillCall, ...] = ()
+    chosen: tuple[Atom, ...] = ()  # the options an existential goal was reached by
+    time_s: float = 0.0
+    timings: Mapping[str, float] = field(default_factory=dict)
+    message: str = ""
+
+    @property
+    def solved(self) -> bool:
+        return self.status is PlanStatus.SOLVED
+
+    def to_json(self) -> dict[str, object]:
+        return {
+            "status": self.status.value,
+            "planner": self.planner,
+            "time_s": round(self.time_s, 6),
+            "goal": self.goal.literals,
+            "chosen": [str(a) for a in self.chosen],
+            "plan": [c.to_json() for c in self.calls],
+            "message": self.message,
+        }
+
+
+def ground_size(export: Export) -> int:
+    """Candidate ground actions (product of parameter domains), a cheap size measure."""
+    counts: dict[str, int] = {}
+    for obj in export.problem.all_objects:
+        counts[obj.type.name] = counts.get(obj.type.name, 0) + 1  # type: ignore[attr-defined]
+    total = 0
+    for schema in export.schemas.values():
+        n = 1
+        for p in schema.entity_params:
+            n *= counts.get(p.type, 0)
+        total += n
+    return total
+
+
+def choose_engine(planner: str, export: Export) -> str:
+    if planner == "auto":
+        return "fast-downward" if ground_size(export) > AUTO_FD_ABOVE else "pyperplan"
+    if planner not in ENGINES:
+        raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
+    return ENGINES[planner]
+
+
+def plan(
+    world: World,
+    goal: Goal,
+    profiles: Mapping[str, RobotProfile],
+    *,
+    planner: str = "auto",
+    robots: Sequence[str] | None = None,
+    timeout_s: float = 60.0,
+) -> PlanResult:
+    """Plan for ``goal`` from ``world`` with the acting ``robots`` (all when None)."""
+    if planner not in PLANNERS:
+        raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
+    t0 = time.perf_counter()
+    export = build_problem(world, goal, planning_schemas(), robots)
+    t1 = time.perf_counter()
+    engine = choose_engine(planner, export)
+    status, message, actions, chosen = _solve(export, engine, timeout_s)
+    t2 = time.perf_counter()
+    calls: tuple[SkillCall, ...] = ()
+    if status is PlanStatus.SOLVED:
+        calls = bind_plan(world, actions, profiles)
+    t3 = time.perf_counter()
+    timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}
+    name = f"auto:{engine}" if planner == "auto" else engine
+    return PlanResult(status, goal, name, calls, tuple(chosen), t3 - t0, timings, message)
+
+
+def _solve(
+    export: Export, engine: str, timeout_s: float
+) -> tuple[PlanStatus, str, list[PlannedAction], list[Atom]]:
+    kinds = upe.PlanGenerationResultStatus
+    try:
+        with warnings.catch_warnings(), OneshotPlanner(name=engine) as solver:
+            warnings.simplefilter("ignore", UserWarning)  # "Pyperplan does not support timeout"
+            result = solver.solve(export.problem, timeout=timeout_s)
+    except Exception as e:  # an engine crash is an outcome, not a traceback
+        log.exception("planner %s failed", engine)
+        return PlanStatus.ERROR, f"{engine} failed: {e}", [], []
+    if result.status in (kinds.SOLVED_SATISFICING, kinds.SOLVED_OPTIMALLY):
+        actions, chosen = read_up_plan(export, result.plan)
+        return PlanStatus.SOLVED, "", actions, chosen
+    if result.status in (kinds.UNSOLVABLE_PROVEN, kinds.UNSOLVABLE_INCOMPLETELY):
+        return (
+            PlanStatus.UNSOLVABLE,
+            "no sequence of skills reaches the goal from this world",
+            [],
+            [],
+        )
+    if result.status is kinds.TIMEOUT:
+        return PlanStatus.TIMEOUT, f"{engine} found no plan within {timeout_s:g} s", [], []
+    return PlanStatus.ERROR, f"{engine} ended with {result.status.name}", [], []
+
+
+def bind_plan(
+    world: World, actions: Sequence[PlannedAction], profiles: Mapping[str, RobotProfile]
+) -> tuple[SkillCall, ...]:
+    """Skill calls with every argument bound: place spots from the placement sampler, on a copy
+    of the world progressed by each call's declared effects."""
+    progressed = world.copy()
+    by_model = {r.id: profiles[r.model] for r in world.robots.values()}
+    backend = SymbolicBackend(progressed, profiles)
+    calls = []
+    for action in actions:
+        robot = action.binding["robot"]
+        ctx = SkillContext(progressed, robot, by_model[robot], backend)
+        call = bind_action(ctx, action)
+        apply_effects(progressed, action.schema, call, profiles)
+        calls.append(call)
+    return tuple(calls)
+
+
+def bind_action(ctx: SkillContext, action: PlannedAction) -> SkillCall:
+    """The skill call of one planned action: entity arguments from the plan, numbers (x, y)
+    from the placement sampler."""
+    schema = action.schema
+    args: dict[str, object] = {}
+    numbers = [p.name for p in schema.params if p.type == "number"]
+    if numbers:
+        spot = get_skill(schema.skill).bind(ctx, surface=action.binding["surface"]).binding
+        args.update({n: spot[n] for n in numbers})
+    ordered = {p.name: action.binding.get(p.name, args.get(p.name)) for p in schema.params}
+    return SkillCall.make(schema.skill, schema.name, ordered)
