@@ -5,6 +5,8 @@ yard_world (robots lh and pr2; box.1 red, box.2 blue on table 1; box.3 green on 
 from __future__ import annotations
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from domain.errors import GoalError
 from domain.goal import AnyOf, Goal
@@ -472,3 +474,96 @@ def test_goal_errors_exit_with_code_2(yard_world: World) -> None:
     with pytest.raises(GoalError) as caught:
         parse_goal("", yard_world)
     assert caught.value.exit_code == 2
+
+
+# laws ------------------------------------------------------------------------------------------
+_FIXTURE_OK = settings(suppress_health_check=[HealthCheck.function_scoped_fixture])
+_CLAUSES = (
+    ("red box", "on", "table 2"),
+    ("blue box", "on", "inspection table"),
+    ("pr2", "at", "charging dock"),
+    ("little helper", "holding", "green box"),
+)
+
+
+@st.composite
+def _spelled(draw: st.DrawFn, clauses: list[tuple[str, str, str]]) -> str:
+    """The clauses written with random articles, quotes, case, spacing and punctuation."""
+
+    def name(words: str) -> str:
+        article = draw(st.sampled_from(["", "the ", "The "]))
+        quote = draw(st.sampled_from(["", "'", '"']))
+        return f"{article}{quote}{words}{quote}"
+
+    said = [f"{name(s)} {relation} {name(o)}" for s, relation, o in clauses]
+    text = draw(st.sampled_from([" and ", ", ", "; ", ", and "])).join(said)
+    text += draw(st.sampled_from(["", ".", "!", " ."]))
+    text = "".join(c.upper() if draw(st.booleans()) else c for c in text)
+    return text.replace(" ", " " * draw(st.integers(1, 3)))
+
+
+@_FIXTURE_OK
+@given(data=st.data(), chosen=st.lists(st.sampled_from(_CLAUSES), min_size=1, unique=True))
+def test_case_articles_quotes_and_punctuation_do_not_change_the_goal(
+    yard_world: World, data: st.DataObject, chosen: list[tuple[str, str, str]]
+) -> None:
+    plain = " and ".join(" ".join(c) for c in chosen)
+    text = data.draw(_spelled(chosen))
+    assert parse_goal(text, yard_world).literals == parse_goal(plain, yard_world).literals
+
+
+@_FIXTURE_OK
+@given(chosen=st.permutations(_CLAUSES))
+def test_the_order_of_clauses_does_not_change_what_they_require(
+    yard_world: World, chosen: list[tuple[str, str, str]]
+) -> None:
+    text = ", ".join(" ".join(c) for c in chosen)
+    reference = ", ".join(" ".join(c) for c in _CLAUSES)
+    assert set(parse_goal(text, yard_world).clauses) == set(
+        parse_goal(reference, yard_world).clauses
+    )
+
+
+@_FIXTURE_OK
+@given(data=st.data())
+def test_every_item_label_on_every_surface_label_parses_to_their_ids(
+    rotor_world: World, data: st.DataObject
+) -> None:
+    item = data.draw(st.sampled_from(sorted(rotor_world.objects.values(), key=lambda o: o.id)))
+    surface = data.draw(st.sampled_from(sorted(rotor_world.surfaces.values(), key=lambda s: s.id)))
+    verb = data.draw(
+        st.sampled_from(["{} on {}", "put the {} on the {}", "bring the {} to the {}"])
+    )
+    goal = parse_goal(verb.format(item.label, surface.label), rotor_world)
+    assert atoms(goal) == [on(item.id, surface.id)]
+
+
+@_FIXTURE_OK
+@given(text=st.text(max_size=60))
+def test_any_text_gives_a_goal_or_a_goal_error(yard_world: World, text: str) -> None:
+    try:
+        goal = parse_goal(text, yard_world)
+    except GoalError as e:
+        assert str(e)
+    else:
+        assert goal.clauses
+
+
+@_FIXTURE_OK
+@given(
+    words=st.lists(
+        st.sampled_from(
+            ["box", "red", "table", "2", "on", "at", "the", "and", "holding", "lh", ","]
+        ),
+        max_size=8,
+    )
+)
+def test_goal_like_word_salad_gives_a_goal_or_a_goal_error(
+    yard_world: World, words: list[str]
+) -> None:
+    try:
+        goal = parse_goal(" ".join(words), yard_world)
+    except GoalError as e:
+        assert str(e)
+    else:
+        assert all(isinstance(c, Atom | AnyOf) for c in goal.clauses)
