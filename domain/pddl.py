@@ -33,6 +33,7 @@ class Export:
     schemas: dict[str, ActionSchema]  # PDDL action name -> schema
     goal_actions: dict[str, Atom] = field(default_factory=dict)  # dummy action -> chosen option
     robots: tuple[str, ...] = ()
+    init: frozenset[Atom] = frozenset()  # the true facts of the initial state
 
 
 @dataclass(frozen=True)
@@ -101,7 +102,7 @@ def build_problem(
             problem.add_object(objects[ident])
     for atom in facts:
         problem.set_initial_value(fluents[atom.predicate](*(objects[a] for a in atom.args)), True)
-    export = Export(problem, names, {}, robots=acting)
+    export = Export(problem, names, {}, robots=acting, init=frozenset(facts))
     for schema in chosen:
         problem.add_action(_action(schema, types, fluents, names))
         export.schemas[names.pddl(schema.name)] = schema
@@ -189,3 +190,44 @@ def read_steps(
             )
         )
     return actions, chosen
+
+
+def _progress(state: set[Atom], action: PlannedAction) -> bool:
+    """Apply a STRIPS step to ``state`` in place; False (state untouched) if inapplicable."""
+    binding = action.binding
+    pre = action.schema.preconditions(binding)
+    if not all((Atom(a.predicate, a.args) in state) == a.positive for a in pre):
+        return False
+    effects = action.schema.postconditions(binding)
+    state.difference_update(Atom(a.predicate, a.args) for a in effects if not a.positive)
+    state.update(a for a in effects if a.positive)
+    return True
+
+
+def _reaches(init: frozenset[Atom], actions: Sequence[PlannedAction], goal: Goal) -> bool:
+    state = set(init)
+    for action in actions:
+        if not _progress(state, action):
+            return False
+    return all(_clause_holds(c, state) for c in goal.clauses)
+
+
+def _clause_holds(clause: Atom | AnyOf, state: set[Atom]) -> bool:
+    options = clause.options if isinstance(clause, AnyOf) else (clause,)
+    return any((Atom(a.predicate, a.args) in state) == a.positive for a in options)
+
+
+def eliminate_redundant(
+    export: Export, actions: list[PlannedAction], goal: Goal
+) -> list[PlannedAction]:
+    """Greedy action elimination: drop every step the plan reaches the goal without (satisficing
+    planners leave detours, e.g. an idle robot driving somewhere)."""
+    plan = list(actions)
+    i = 0
+    while i < len(plan):
+        shorter = plan[:i] + plan[i + 1 :]
+        if _reaches(export.init, shorter, goal):
+            plan = shorter
+        else:
+            i += 1
+    return plan

@@ -17,7 +17,7 @@ import unified_planning.engines as upe
 from unified_planning.shortcuts import OneshotPlanner, get_environment
 
 from domain.goal import Goal
-from domain.pddl import Export, PlannedAction, build_problem, read_up_plan
+from domain.pddl import Export, PlannedAction, build_problem, eliminate_redundant, read_up_plan
 from domain.predicates import Atom
 from domain.world import World
 from planner.errors import PlannerError
@@ -115,9 +115,12 @@ def plan(
     t1 = time.perf_counter()
     engine = choose_engine(planner, export)
     status, message, actions, chosen = _solve(export, engine, timeout_s)
+    if status is PlanStatus.UNSOLVABLE:
+        message += f" (robots that may act: {', '.join(export.robots) or 'none'})"
     t2 = time.perf_counter()
     calls: tuple[SkillCall, ...] = ()
     if status is PlanStatus.SOLVED:
+        actions = eliminate_redundant(export, actions, goal)
         calls = bind_plan(world, actions, profiles)
     t3 = time.perf_counter()
     timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}
