@@ -14,7 +14,6 @@ import contextlib
 import json
 import os
 import sqlite3
-import tempfile
 import time
 from collections.abc import Mapping
 from datetime import UTC, datetime
@@ -23,6 +22,7 @@ from types import TracebackType
 from typing import Any
 
 from domain import store_file
+from domain.atomic_file import fsync_dir, new_temp
 from domain.errors import StoreError
 from domain.journal import JournalEntry, JournalRow
 from domain.json_reader import parse_json
@@ -63,17 +63,18 @@ class WorldStore:
         world_text = checked_text(world, compact=True)
         meta_text = _to_json({} if meta is None else meta, "store meta")
         try:
-            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+            fd, tmp = new_temp(target)
         except OSError as e:
             raise StoreError(f"cannot create world store {target}: {e}") from e
         os.close(fd)
         try:
-            _initialise(Path(tmp), world_text, meta_text)
-            _link_new(Path(tmp), target)
+            _initialise(tmp, world_text, meta_text)
+            _link_new(tmp, target)
         finally:
-            for leftover in (tmp, f"{tmp}-journal"):
+            for leftover in (tmp, Path(f"{tmp}-journal")):
                 with contextlib.suppress(FileNotFoundError):
                     os.unlink(leftover)
+        fsync_dir(target.parent)
         return cls.open(target)
 
     @classmethod

@@ -56,7 +56,7 @@ def side_files(path: Path) -> list[str]:
 # random worlds ----------------------------------------------------------------------------------
 coords = st.floats(-50.0, 50.0, allow_nan=False, allow_infinity=False)
 lengths = st.floats(0.01, 5.0, allow_nan=False, allow_infinity=False)
-names = st.text(st.characters(codec="utf-8", exclude_categories=("Cs",)), min_size=1, max_size=12)
+names = st.text(st.characters(codec="utf-8", exclude_categories=["Cs"]), min_size=1, max_size=12)
 labels = names.filter(lambda s: s.strip() != "")
 
 
@@ -100,7 +100,8 @@ def worlds(draw: st.DrawFn) -> World:
     free = list(robots)
     for oid in ids[n_ob:]:
         location: Location = OnSurface(draw(st.sampled_from(surfaces)), draw(poses()))
-        if free and draw(st.booleans()):
+        grab = draw(st.booleans())
+        if free and grab:
             location = InGripper(free.pop(draw(st.integers(0, len(free) - 1))), draw(poses()))
         size3 = (draw(lengths), draw(lengths), draw(lengths))
         mass = draw(st.floats(0.001, 50.0))
@@ -118,7 +119,7 @@ def moved_world(step: int) -> World:
         oid = boxes[k % len(boxes)]
         held = world.held_by("little_helper")
         if held is not None:
-            target = "platform" if k % 2 else "warehouse_table"
+            target = "platform" if (k // 2) % 2 else "warehouse_table"
             world.put_on_at(held.id, target, 0.1 + 0.001 * k, 0.2, 0.01 * k)
         else:
             world.grasp(oid, "little_helper", Pose.from_xyz_yaw(0, 0, 0.1 + 0.001 * k))

@@ -270,6 +270,6 @@ def test_save_refuses_a_world_that_would_not_load_back(tmp_path: Path) -> None:
     broken = copy.deepcopy(world)
     station = broken.stations.pop("warehouse")  # a surface still names it
     assert station.id == "warehouse"
-    with pytest.raises(StoreError, match="would not load back.*unknown station 'warehouse'"):
+    with pytest.raises(StoreError, match=r"would not load back.*unknown station 'warehouse'"):
         save_world_json(broken, tmp_path / "w.json")
     assert not (tmp_path / "w.json").exists()
