@@ -36,17 +36,23 @@ from domain.world import World
 
 _TOKEN = re.compile(r"\w+(?:[.\-'’/]\w+)*")
 _SEPARATOR = re.compile(r"[,;\n]|\band\b", re.IGNORECASE)
-_IS = r"(?:(?:is|are) )?"
+_IS = "(?:(?:is|are) )?"
 _MOVE_VERBS = "put|place|set|lay|bring|move|take|carry|deliver|transport|fetch|get|send|drive"
 _GO_VERBS = "go|drive|navigate|travel|head|move|return"
+_PICK_VERBS = "holding|hold|pick up|pick|grab|grasp"
+_PREPOSITIONS = "to|onto|into|on to|on top of|on|at|in"
+
+Builder = Callable[[str, str, World, str | None, str], list[Clause]]
 
 
 @dataclass(frozen=True)
 class _Form:
-    """One accepted clause shape: a regex over the normalised clause and its builder."""
+    """One accepted clause shape: a ``head`` (leading verbs) and, for two-part clauses, the
+    ``relation`` words between the parts. ``build(first, second, world, robot, clause)``."""
 
-    pattern: re.Pattern[str]
-    build: Callable[[re.Match[str], World, str | None, str], list[Clause]]
+    head: re.Pattern[str]
+    relation: re.Pattern[str] | None
+    build: Builder
 
 
 def parse_goal(text: str, world: World, robot: str | None = None) -> Goal:
@@ -80,31 +86,58 @@ def split_clauses(text: str) -> list[str]:
 
 
 def _parse_clause(clause: str, world: World, robot: str | None) -> list[Clause]:
+    """The clauses of the first form that fits; a two-part clause splits at the first relation
+    word whose both sides resolve ("box on wheels on table 2"), else reports the first split's
+    error."""
     for form in _FORMS:
-        match = form.pattern.fullmatch(clause)
-        if match is not None:
-            return form.build(match, world, robot, clause)
+        head = form.head.match(clause)
+        rest = clause[head.end() :] if head else ""
+        splits = _splits(rest, form.relation)
+        if not splits:
+            continue
+        errors: list[GoalError] = []
+        for first, second in splits:
+            try:
+                return form.build(first, second, world, robot, clause)
+            except GoalError as e:
+                errors.append(e)
+        raise errors[0]
     raise GoalError(f"cannot read {clause!r} as a goal. {_forms_help(world)}")
 
 
-def _placed(match: re.Match[str], world: World, robot: str | None, clause: str) -> list[Clause]:
-    thing = thing_slot(match["thing"], world, ("item", "robot"), robot)
-    return _at(thing, match["place"], world, clause)
+def _splits(rest: str, relation: re.Pattern[str] | None) -> list[tuple[str, str]]:
+    """(before, after) at each occurrence of ``relation`` in ``rest``, left to right; for a
+    one-part form, ``[(rest, "")]``; empty when the form does not fit."""
+    if not rest:
+        return []
+    if relation is None:
+        return [(rest, "")]
+    out = []
+    for m in relation.finditer(rest):
+        before, after = rest[: m.start()], rest[m.end("words") + 1 :]
+        if before and after:
+            out.append((before, after))
+    return out
 
 
-def _go(match: re.Match[str], world: World, robot: str | None, clause: str) -> list[Clause]:
-    return _at(implied_robot(world, robot), match["place"], world, clause)
+def _placed(thing: str, place: str, world: World, robot: str | None, clause: str) -> list[Clause]:
+    slot = thing_slot(thing, world, ("item", "robot"), robot)
+    return _at(slot, place, world, clause)
 
 
-def _holds(match: re.Match[str], world: World, robot: str | None, clause: str) -> list[Clause]:
-    holder = thing_slot(match["robot"], world, ("robot",), robot)
-    item = thing_slot(match["item"], world, ("item",), robot)
-    return expand("holding", holder, item, clause)
+def _go(place: str, _: str, world: World, robot: str | None, clause: str) -> list[Clause]:
+    return _at(implied_robot(world, robot), place, world, clause)
 
 
-def _hold(match: re.Match[str], world: World, robot: str | None, clause: str) -> list[Clause]:
-    item = thing_slot(match["item"], world, ("item",), robot)
-    return expand("holding", implied_robot(world, robot), item, clause)
+def _holds(holder: str, item: str, world: World, robot: str | None, clause: str) -> list[Clause]:
+    who = thing_slot(holder, world, ("robot",), robot)
+    what = thing_slot(item, world, ("item",), robot)
+    return expand("holding", who, what, clause)
+
+
+def _hold(item: str, _: str, world: World, robot: str | None, clause: str) -> list[Clause]:
+    what = thing_slot(item.removesuffix(" up"), world, ("item",), robot)
+    return expand("holding", implied_robot(world, robot), what, clause)
 
 
 def _at(thing: Slot, place: str, world: World, clause: str) -> list[Clause]:
@@ -112,20 +145,20 @@ def _at(thing: Slot, place: str, world: World, clause: str) -> list[Clause]:
     return expand("on" if thing.type == "item" else "robot_at", thing, where, clause)
 
 
+def _head(verbs: str) -> re.Pattern[str]:
+    return re.compile(rf"(?:{verbs}) " if verbs else "")
+
+
+def _relation(words: str) -> re.Pattern[str]:
+    return re.compile(rf"(?= (?P<words>{words}) )")
+
+
 _FORMS: tuple[_Form, ...] = (
-    _Form(re.compile(rf"(?:{_GO_VERBS}) (?:back )?to (?P<place>.+)"), _go),
-    _Form(
-        re.compile(
-            rf"(?:{_MOVE_VERBS}) (?P<thing>.+?) (?:to|onto|into|on to|on top of|on|at|in) "
-            r"(?P<place>.+)"
-        ),
-        _placed,
-    ),
-    _Form(re.compile(r"(?:holding|hold|pick up|pick|grab|grasp) (?P<item>.+?)(?: up)?"), _hold),
-    _Form(re.compile(rf"(?P<robot>.+?) {_IS}(?:holding|holds|grasping|has) (?P<item>.+)"), _holds),
-    _Form(
-        re.compile(rf"(?P<thing>.+?) {_IS}(?:on top of|onto|on|at|in|to) (?P<place>.+)"), _placed
-    ),
+    _Form(_head(rf"(?:{_GO_VERBS}) (?:back )?to"), None, _go),
+    _Form(_head(_MOVE_VERBS), _relation(_PREPOSITIONS), _placed),
+    _Form(_head(_PICK_VERBS), None, _hold),
+    _Form(_head(""), _relation(f"{_IS}(?:holding|holds|grasping|has)"), _holds),
+    _Form(_head(""), _relation(f"{_IS}(?:on top of|onto|on|at|in|to)"), _placed),
 )
 
 

@@ -8,9 +8,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from domain.entities import OnSurface, WorldObject
 from domain.errors import GoalError
 from domain.goal import AnyOf, Goal
 from domain.goal_parse import parse_goal, split_clauses
+from domain.pose import Pose
 from domain.predicates import Atom
 from domain.world import World
 
@@ -218,6 +220,25 @@ def test_goal_keeps_its_text_and_each_any_of_its_clause(yard_world: World) -> No
     (clause,) = goal.clauses
     assert isinstance(clause, AnyOf)
     assert clause.phrase == "a box on table 2"
+
+
+def test_a_name_containing_a_relation_word_splits_where_both_sides_resolve(
+    yard_world: World,
+) -> None:
+    on_wheels = OnSurface("table.1", Pose())
+    yard_world.add_object(WorldObject("cart", "crate on wheels", "crate", (1, 1, 1), 9, on_wheels))
+    assert atoms(parse_goal("the crate on wheels on table 2", yard_world)) == [
+        on("cart", "table.2")
+    ]
+    assert atoms(parse_goal("put crate on wheels on table 2", yard_world)) == [
+        on("cart", "table.2")
+    ]
+
+
+def test_when_no_split_resolves_the_first_split_is_reported(yard_world: World) -> None:
+    assert "no surface or station is called 'wheels on table 9'" in error(
+        "red box on wheels on table 9", yard_world
+    )
 
 
 # quantifiers -----------------------------------------------------------------------------------
