@@ -84,7 +84,7 @@ def build_problem(
     when None)."""
     acting = tuple(sorted(robots if robots is not None else world.robots))
     names = NameMap()
-    types = {t: UserType(t) for t in ENTITY_TYPES}
+    types: dict[str, UserType] = {t: UserType(t) for t in ENTITY_TYPES}
     entities = _entities(world, acting)
     facts = _true_facts(world, entities)
     used = {f.predicate for f in facts}
@@ -112,7 +112,7 @@ def build_problem(
 
 def _action(
     schema: ActionSchema, types: dict[str, UserType], fluents: dict, names: NameMap
-) -> InstantaneousAction:  # type: ignore[type-arg]
+) -> InstantaneousAction:
     params = {p.name: types[p.type] for p in schema.entity_params}
     act = InstantaneousAction(names.add(schema.name), **params)
     for lit in schema.pre:
@@ -123,7 +123,7 @@ def _action(
     return act
 
 
-def _add_goal(export: Export, goal: Goal, fluents: dict, objects: dict) -> None:  # type: ignore[type-arg]
+def _add_goal(export: Export, goal: Goal, fluents: dict, objects: dict) -> None:
     def expr(atom: Atom) -> upm.FNode:
         e = fluents[atom.predicate](*(objects[a] for a in atom.args))
         return e if atom.positive else ~e
@@ -157,8 +157,7 @@ def write_pddl(export: Export, out_dir: Path) -> tuple[Path, Path]:
 def read_up_plan(export: Export, plan: upm.Plan) -> tuple[list[PlannedAction], list[Atom]]:
     """A unified-planning plan -> skill steps and the existential options it chose."""
     steps = [
-        (a.action.name, [str(p.object().name) for p in a.actual_parameters])
-        for a in plan.actions  # type: ignore[attr-defined]
+        (a.action.name, [str(p.object().name) for p in a.actual_parameters]) for a in plan.actions
     ]
     return read_steps(export, steps)
 

@@ -37,7 +37,7 @@ def _sim(truth: World, profiles: Mapping[str, RobotProfile], opts: BackendOption
         raise BadInputError(
             "the sim backend is not available in this build; use --backend symbolic"
         ) from e
-    return module.SimBackend(truth, profiles, opts)  # type: ignore[no-any-return]
+    return module.SimBackend(truth, profiles, opts)
 
 
 BACKENDS: dict[str, Factory] = {"symbolic": _symbolic, "sim": _sim}

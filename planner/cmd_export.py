@@ -10,7 +10,7 @@ from planner.cli_common import EPILOG, EXIT_OK, add_goal, add_scenario, session_
 from skills.library import planning_schemas
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "export-pddl",
         help="write the PDDL domain and problem",

@@ -17,7 +17,7 @@ from planner.cli_common import (
 from planner.planning import PLANNERS, PlanResult, plan
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "plan",
         help="plan a goal (no execution)",

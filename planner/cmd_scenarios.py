@@ -8,7 +8,7 @@ from planner.cli_common import EXIT_OK
 from scenarios.loader import bundled
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "scenarios", help="list the bundled scenarios", description="List the bundled scenarios."
     )

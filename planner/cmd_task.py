@@ -25,7 +25,7 @@ from skills.results import SkillResult
 from skills.task_api import SkillFailed, task_session
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "task",
         help="run a task script",
@@ -74,7 +74,7 @@ def load_function(target: str) -> Callable[[], Any]:
     if not callable(func):
         names = sorted(n for n, v in vars(module).items() if callable(v) and not n.startswith("_"))
         raise BadInputError(f"{path} has no function {name!r}; functions there: {', '.join(names)}")
-    return func  # type: ignore[no-any-return]
+    return func
 
 
 def run(args: argparse.Namespace) -> int:
@@ -100,6 +100,8 @@ def run(args: argparse.Namespace) -> int:
         def commit(result: SkillResult) -> None:
             results.append(result)
             say(f"[step {len(results)}] {result.describe()}")
+            for event in backend.drain_events():
+                trace.write("fault", what=event)
             trace.write("step", **result.to_json())
             now = time.time()
             store.commit(

@@ -76,7 +76,9 @@ class Executor:
     seed: int = 0
 
     def run(self, goal: Goal) -> RunResult:
-        start, steps, plans = time.perf_counter(), [], []
+        start = time.perf_counter()
+        steps: list[StepRecord] = []
+        plans: list[PlanResult] = []
         rng = random.Random(self.seed)
         replans, message = 0, ""
         while True:
@@ -138,6 +140,8 @@ class Executor:
         return None
 
     def _commit(self, outcome: SkillResult, began: float) -> None:
+        for event in self.backend.drain_events():
+            self.trace.write("fault", what=event)
         record = outcome.to_json()
         self.trace.write("step", **record)
         if self.store is not None:

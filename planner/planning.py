@@ -80,7 +80,7 @@ def ground_size(export: Export) -> int:
     """Candidate ground actions (product of parameter domains), a cheap size measure."""
     counts: dict[str, int] = {}
     for obj in export.problem.all_objects:
-        counts[obj.type.name] = counts.get(obj.type.name, 0) + 1  # type: ignore[attr-defined]
+        counts[obj.type.name] = counts.get(obj.type.name, 0) + 1
     total = 0
     for schema in export.schemas.values():
         n = 1

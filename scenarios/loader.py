@@ -90,7 +90,7 @@ def load_world(source: str | Path, models: Mapping[str, RobotModel]) -> World:
     return load_scenario(source, models).world
 
 
-def _fill(world: World, name: str, data: dict, models: Mapping[str, RobotModel]) -> None:  # type: ignore[type-arg]
+def _fill(world: World, name: str, data: dict, models: Mapping[str, RobotModel]) -> None:
     for t in tables(name, data, "stations", required=True):
         t.check_keys({"id", "label", "pose"})
         world.add_station(Station(t.text("id"), t.text("label", t.text("id")), t.pose2d("pose")))
@@ -150,10 +150,10 @@ def _add_surface(world: World, t: Table) -> None:
         sid,
         t.text("label", sid),
         t.text("kind", "table"),
-        size,
+        (size[0], size[1]),
         height,
         origin,
-        t.text("station"),  # type: ignore[arg-type]
+        t.text("station"),
     )
     world.add_surface(surface)
 

@@ -55,10 +55,12 @@ class Table:
 
     def numbers(self, key: str, n: int, *, positive: bool = False) -> tuple[float, ...]:
         value = self.data.get(key)
-        ok = isinstance(value, list) and len(value) == n
-        ok = ok and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
-        if not ok or (positive and any(v <= 0 for v in value)):
-            kind = "positive numbers" if positive else "numbers"
+        kind = "positive numbers" if positive else "numbers"
+        if not isinstance(value, list) or len(value) != n:
+            raise self._fail(key, f"a list of {n} {kind}", value)
+        if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+            raise self._fail(key, f"a list of {n} {kind}", value)
+        if positive and any(v <= 0 for v in value):
             raise self._fail(key, f"a list of {n} {kind}", value)
         return tuple(float(v) for v in value)
 

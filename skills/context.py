@@ -39,6 +39,10 @@ class Backend(Protocol):
         """Simulated time so far [s] (0 for symbolic)."""
         ...
 
+    def drain_events(self) -> list[str]:
+        """What happened outside the robot's control since the last call (injected faults)."""
+        ...
+
 
 @dataclass
 class SkillContext:

@@ -51,6 +51,10 @@ class SymbolicBackend:
     def sim_time(self) -> float:
         return 0.0
 
+    def drain_events(self) -> list[str]:
+        events, self.events = self.events, []
+        return events
+
     # perception -------------------------------------------------------------------------------
     def perceive(self, ctx: SkillContext, call: SkillCall, phase: Phase) -> None:
         """Copy the truth of the robot itself and of every surface it can see into its model."""
