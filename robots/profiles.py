@@ -1,0 +1,299 @@
+"""Robot profiles: everything the skills and the simulation need to know about a robot model.
+
+Pure data: this module must not import mujoco (the planner imports it for symbolic runs). Names
+of joints, actuators, sites, cameras and sensors are those of the MJCF files in robots/models/;
+in a scene they carry the robot id as a prefix (``little_helper/lwr_j1``).
+
+Gripper convention (both robots): the two finger joints are slides measured from the gripper's
+centre line to the inner face of each pad, so the fingertip gap is ``width = q_left + q_right``
+and each joint sits at ``width / 2``. The actuator named ``gripper`` drives the tendon whose
+length is that gap: its ctrl is the target gap [m] and its forcerange the grip force [N].
+
+Arm actuators: per joint a position servo (``arm_actuators``, ctrl = target angle [rad]) and a
+velocity servo (``arm_velocity_actuators``, ctrl = desired joint velocity [rad/s] as a
+feed-forward; 0 holds still with pure damping). The sum is clamped to the joint's effort limit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+
+from domain.entities import Capabilities, Platform, RobotModel
+from domain.errors import BadInputError
+from domain.pose import Pose
+from skills.profile import RobotProfile
+
+MODELS_DIR = Path(__file__).parent / "models"
+
+Posture = Mapping[str, float]
+
+
+@dataclass(frozen=True)
+class GripperSpec:
+    """A parallel gripper: gap limits [m], grip force limits [N], finger speed [m/s]."""
+
+    min_width: float
+    max_width: float
+    min_force: float
+    max_force: float
+    max_speed: float
+
+    @staticmethod
+    def width_from_joints(q_left: float, q_right: float) -> float:
+        """Fingertip gap [m] from the two finger joint positions [m]."""
+        return q_left + q_right
+
+    @staticmethod
+    def joint_from_width(width: float) -> float:
+        """Each finger joint's position [m] for a fingertip gap ``width`` [m]."""
+        return width / 2.0
+
+    def clamp_width(self, width: float) -> float:
+        """``width`` [m] clamped to the gripper's range."""
+        return min(self.max_width, max(self.min_width, width))
+
+
+@dataclass(frozen=True)
+class BaseLimits:
+    """Base speed caps: forward and sideways [m/s], yaw rate [rad/s], accelerations
+    [m/s^2, rad/s^2]. A differential base has ``sideways == 0``."""
+
+    forward: float
+    sideways: float
+    yaw_rate: float
+    accel: float
+    yaw_accel: float
+
+
+@dataclass(frozen=True)
+class SimProfile:
+    """A robot model for the simulation: the skill-facing profile plus MJCF names and data.
+
+    footprint: (length, width) [m] of the base, centred on the base frame.
+    postures: named joint configurations ``{"home": {...}, "transport": {...}}`` [rad or m],
+    over arm joints and, for the PR2, torso and head joints.
+    arm_velocity_limits / arm_effort_limits: per arm joint [rad/s] / [N m].
+    """
+
+    skill: RobotProfile
+    mjcf: str
+    footprint: tuple[float, float]
+    base_limits: BaseLimits
+    gripper: GripperSpec
+    base_joints: tuple[str, str, str]
+    base_actuators: tuple[str, str, str]
+    arm_joints: tuple[str, ...]
+    arm_actuators: tuple[str, ...]
+    arm_velocity_actuators: tuple[str, ...]
+    arm_velocity_limits: tuple[float, ...]
+    arm_effort_limits: tuple[float, ...]
+    gripper_joints: tuple[str, str]
+    gripper_actuator: str
+    extra_joints: tuple[str, ...]
+    extra_actuators: tuple[str, ...]
+    base_body: str
+    arm_root_body: str
+    gripper_body: str
+    tool_site: str
+    ft_site: str
+    ft_force_sensor: str
+    ft_torque_sensor: str
+    camera: str
+    wrist_camera: str
+    postures: Mapping[str, Posture] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return self.skill.model.name
+
+    @property
+    def mjcf_path(self) -> Path:
+        """Absolute path of the robot's MJCF file."""
+        return MODELS_DIR / self.mjcf
+
+    @property
+    def footprint_radius(self) -> float:
+        """Circumscribed radius [m] of the footprint (what turning in place sweeps)."""
+        return math.hypot(self.footprint[0], self.footprint[1]) / 2.0
+
+    @property
+    def inscribed_radius(self) -> float:
+        """Inscribed radius [m] of the footprint."""
+        return min(self.footprint) / 2.0
+
+    @property
+    def holonomic(self) -> bool:
+        return self.skill.model.capabilities.base_kind == "holonomic"
+
+    def posture(self, name: str) -> Posture:
+        """The named joint configuration; raises BadInputError for an unknown name."""
+        if name not in self.postures:
+            raise BadInputError(
+                f"robot {self.name!r} has no posture {name!r}. Known: {', '.join(self.postures)}"
+            )
+        return self.postures[name]
+
+    def arm_posture(self, name: str) -> tuple[float, ...]:
+        """The named posture's arm joint values [rad], in ``arm_joints`` order."""
+        p = self.posture(name)
+        return tuple(p[j] for j in self.arm_joints)
+
+
+def _frozen(postures: dict[str, dict[str, float]]) -> Mapping[str, Posture]:
+    return MappingProxyType({k: MappingProxyType(v) for k, v in postures.items()})
+
+
+# PR2 ---------------------------------------------------------------------------------------------
+_PR2_ARM = (
+    "r_shoulder_pan_joint",
+    "r_shoulder_lift_joint",
+    "r_upper_arm_roll_joint",
+    "r_elbow_flex_joint",
+    "r_forearm_roll_joint",
+    "r_wrist_flex_joint",
+    "r_wrist_roll_joint",
+)
+_PR2_ACT = tuple(j.removesuffix("_joint") for j in _PR2_ARM)
+_PR2_HEAD = {"torso_lift_joint": 0.0, "head_pan_joint": 0.0, "head_tilt_joint": 0.75}
+# home: arm raised to the right side, out of the head camera's view (elbow 0.33 m beside the base)
+_PR2_HOME = (-1.2, 0.0, 0.0, -1.9, 0.0, -1.0, 0.0)
+# transport: gripper pointing down above the front of the base (tool at about (0.19, 0, 1.0)
+# in the base frame), so a held box is carried upright inside the footprint
+_PR2_TRANSPORT = (-0.035, -0.457, -0.6, -1.777, -0.56, -2.005, 0.0)
+
+PR2_MODEL = RobotModel(
+    name="pr2",
+    label="PR2",
+    capabilities=Capabilities(may_drive_holding=True, has_platform=False, base_kind="holonomic"),
+    # the base frame is the centre of the 0.65 x 0.65 base: front edge at the station point
+    base_in_station=Pose((-0.325, 0.0, 0.0)),
+)
+
+PR2 = SimProfile(
+    skill=RobotProfile(
+        model=PR2_MODEL,
+        arm_mount=Pose((-0.05, -0.188, 0.790675)),  # shoulder pan axis, torso down
+        shoulder_height=0.790675,
+        reach_min=0.35,
+        reach_max=0.95,  # pan axis -> tool fully stretched: 0.1 + 0.4 + 0.321 + 0.18 = 1.001
+        gripper_max_width=0.09,
+        finger_length=0.08,
+        grip_force=25.0,
+    ),
+    mjcf="pr2.xml",
+    footprint=(0.65, 0.65),
+    base_limits=BaseLimits(forward=0.55, sideways=0.1, yaw_rate=1.0, accel=0.5, yaw_accel=1.5),
+    gripper=GripperSpec(
+        min_width=0.0, max_width=0.09, min_force=1.0, max_force=50.0, max_speed=0.2
+    ),
+    base_joints=("base_x", "base_y", "base_yaw"),
+    base_actuators=("base_x", "base_y", "base_yaw"),
+    arm_joints=_PR2_ARM,
+    arm_actuators=_PR2_ACT,
+    arm_velocity_actuators=tuple(f"{a}_vel" for a in _PR2_ACT),
+    arm_velocity_limits=(2.088, 2.082, 3.27, 3.3, 3.6, 3.078, 3.6),
+    arm_effort_limits=(30.0, 30.0, 30.0, 30.0, 30.0, 10.0, 10.0),
+    gripper_joints=("r_gripper_l_finger_joint", "r_gripper_r_finger_joint"),
+    gripper_actuator="gripper",
+    extra_joints=("torso_lift_joint", "head_pan_joint", "head_tilt_joint"),
+    extra_actuators=("torso_lift", "head_pan", "head_tilt"),
+    base_body="base",
+    arm_root_body="r_shoulder_pan_link",
+    gripper_body="r_gripper_palm_link",
+    tool_site="r_tool",
+    ft_site="r_ft_site",
+    ft_force_sensor="r_ft_force",
+    ft_torque_sensor="r_ft_torque",
+    camera="head_camera",
+    wrist_camera="r_wrist_camera",
+    postures=_frozen(
+        {
+            "home": {**dict(zip(_PR2_ARM, _PR2_HOME, strict=True)), **_PR2_HEAD},
+            "transport": {**dict(zip(_PR2_ARM, _PR2_TRANSPORT, strict=True)), **_PR2_HEAD},
+        }
+    ),
+)
+
+# Little Helper -------------------------------------------------------------------------------------
+_LH_ARM = tuple(f"lwr_j{i}" for i in range(1, 8))
+# home: folded, tool pointing down at about (0.6, 0.14, 1.09) in the base frame, turned to the
+# left so that the mast camera (right side) sees the table
+_LH_HOME = (0.5, 0.2, 0.0, 1.6, 0.0, -1.74, 0.0)
+# transport: folded over the front half of the deck (tool at about (0.53, 0, 1.02), pointing
+# down), clear of the platform
+_LH_TRANSPORT = (0.0, 0.55, 0.0, 2.0, 0.0, -1.69, 0.0)
+LH_DECK_HEIGHT = 0.55  # deck top above the floor [m] (robot-facts: about 0.55)
+
+LITTLE_HELPER_MODEL = RobotModel(
+    name="little_helper",
+    label="Little Helper",
+    capabilities=Capabilities(may_drive_holding=False, has_platform=True, base_kind="differential"),
+    # base frame at the centre of the 1.2 x 0.72 footprint: front edge at the station point
+    base_in_station=Pose((-0.6, 0.0, 0.0)),
+    # the free rear half of the deck (modelling choice): corner at the rear right, x forward,
+    # 0.6 x 0.7 m, so that (0.30, 0.55) of its frame lies on it
+    platform=Platform(size=(0.6, 0.7), origin=Pose((-0.6, -0.35, LH_DECK_HEIGHT))),
+)
+
+LITTLE_HELPER = SimProfile(
+    skill=RobotProfile(
+        model=LITTLE_HELPER_MODEL,
+        arm_mount=Pose((0.35, 0.0, LH_DECK_HEIGHT)),  # J1 axis on the deck (modelling choice)
+        shoulder_height=LH_DECK_HEIGHT + 0.3105,  # J2 axis
+        reach_min=0.3,
+        reach_max=0.95,  # J2 -> tool fully stretched: 0.4 + 0.39 + 0.078 + 0.155 = 1.023
+        gripper_max_width=0.11,
+        finger_length=0.078,
+        grip_force=40.0,
+    ),
+    mjcf="little_helper.xml",
+    footprint=(1.2, 0.72),
+    base_limits=BaseLimits(forward=1.0, sideways=0.0, yaw_rate=1.0, accel=0.6, yaw_accel=1.5),
+    gripper=GripperSpec(
+        min_width=0.0054, max_width=0.11, min_force=5.0, max_force=80.0, max_speed=0.42
+    ),
+    base_joints=("base_x", "base_y", "base_yaw"),
+    base_actuators=("base_x", "base_y", "base_yaw"),
+    arm_joints=_LH_ARM,
+    arm_actuators=_LH_ARM,
+    arm_velocity_actuators=tuple(f"{a}_vel" for a in _LH_ARM),
+    arm_velocity_limits=(1.92, 1.92, 2.234, 2.234, 3.56, 3.211, 3.211),
+    arm_effort_limits=(176.0, 176.0, 100.0, 100.0, 100.0, 38.0, 38.0),
+    gripper_joints=("wsg_left_joint", "wsg_right_joint"),
+    gripper_actuator="gripper",
+    extra_joints=(),
+    extra_actuators=(),
+    base_body="base",
+    arm_root_body="lwr_link1",
+    gripper_body="wsg_link",
+    tool_site="tool",
+    ft_site="ft_site",
+    ft_force_sensor="ft_force",
+    ft_torque_sensor="ft_torque",
+    camera="mast_camera",
+    wrist_camera="wrist_camera",
+    postures=_frozen(
+        {
+            "home": dict(zip(_LH_ARM, _LH_HOME, strict=True)),
+            "transport": dict(zip(_LH_ARM, _LH_TRANSPORT, strict=True)),
+        }
+    ),
+)
+
+PROFILES: dict[str, SimProfile] = {"pr2": PR2, "little_helper": LITTLE_HELPER}
+
+MODELS: dict[str, RobotModel] = {name: p.skill.model for name, p in PROFILES.items()}
+"""Hardware-free robot models by name, for ``scenarios.loader.load_world``."""
+
+
+def get_profile(name: str) -> SimProfile:
+    """The profile of robot model ``name``; raises BadInputError listing the known models."""
+    if name not in PROFILES:
+        raise BadInputError(
+            f"unknown robot model {name!r}. Known models: {', '.join(sorted(PROFILES))}"
+        )
+    return PROFILES[name]
