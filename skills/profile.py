@@ -18,7 +18,7 @@ class RobotProfile:
 
     model: the hardware-free model (capabilities, docking, platform).
     arm_mount: the arm's first axis in the base frame (base frame on the floor, x forward).
-    shoulder_height: height of the shoulder point above the floor [m] (PR2: torso down).
+    shoulder_height: height of the shoulder point above the floor [m] (with any torso lowered).
     reach_min / reach_max: usable distance [m] from the shoulder point to a tool target.
     gripper_max_width: fully open fingertip gap [m]; finger_length [m]; grip_force [N].
     """

@@ -1,0 +1,68 @@
+"""place (paper Table II) on the symbolic backend."""
+
+from __future__ import annotations
+
+import pytest
+from skill_helpers import symbolic_ctx
+
+from domain.errors import WorldError
+from skills.results import Outcome
+from skills.task_api import SkillFailed, drive_to_station, pick_up, place, task_session
+
+
+def _holding_box1(session):  # type: ignore[no-untyped-def]
+    ctx = symbolic_ctx(session)
+    with task_session(ctx):
+        drive_to_station("warehouse")
+        pick_up("box1")
+    return ctx
+
+
+def test_places_at_the_given_location_in_the_surface_frame(rotor):  # type: ignore[no-untyped-def]
+    ctx = _holding_box1(rotor)
+    with task_session(ctx):
+        result = place("platform", 0.30, 0.55)
+    assert result.ok
+    assert ctx.world.local_xy("box1") == pytest.approx((0.30, 0.55))
+    names = {c.name for c in result.postconditions}
+    assert {"gripper empty", "object at correct location", "gripper is away from object"} <= names
+
+
+def test_fails_when_place_location_is_occupied(rotor):  # type: ignore[no-untyped-def]
+    ctx = _holding_box1(rotor)
+    with task_session(ctx), pytest.raises(SkillFailed) as failed:
+        place("warehouse table", 0.27, 0.30)  # box2 stands at (0.25, 0.30)
+    result = failed.value.result
+    assert result.outcome is Outcome.PRECONDITION_FAILED
+    assert [c.name for c in result.failed_conditions] == ["place location empty"]
+    assert "box2" in result.failed_conditions[0].detail
+
+
+def test_fails_when_place_location_is_out_of_reach(rotor):  # type: ignore[no-untyped-def]
+    ctx = _holding_box1(rotor)
+    with task_session(ctx), pytest.raises(SkillFailed) as failed:
+        place("rotor press table", 1.40, 0.25)  # the robot is at the warehouse
+    failed_names = [c.name for c in failed.value.result.failed_conditions]
+    assert "place location within reach" in failed_names
+    assert "robot at the surface's station" in failed_names
+
+
+def test_fails_off_the_surface(rotor):  # type: ignore[no-untyped-def]
+    ctx = _holding_box1(rotor)
+    with task_session(ctx), pytest.raises(SkillFailed) as failed:
+        place("platform", 0.59, 0.69)
+    assert "is not on 'platform'" in failed.value.result.failed_conditions[0].detail
+
+
+def test_needs_an_object_in_the_gripper(rotor):  # type: ignore[no-untyped-def]
+    ctx = symbolic_ctx(rotor)
+    with task_session(ctx), pytest.raises(WorldError, match="holds nothing to place"):
+        place("platform", 0.3, 0.55)
+
+
+def test_placement_sampler_finds_a_free_reachable_spot(rotor):  # type: ignore[no-untyped-def]
+    ctx = _holding_box1(rotor)
+    with task_session(ctx):
+        result = place("warehouse table")
+    assert result.ok
+    assert all(c.ok for c in result.preconditions)
