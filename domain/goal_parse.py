@@ -6,13 +6,19 @@ Grammar (case, articles and punctuation do not matter; ``please`` is ignored)::
     clause   := THING ["is" | "are"] ("on" | "onto" | "on top of" | "at" | "in" | "to") PLACE
               | ("put" | "place" | "set" | "lay" | "bring" | "move" | "take" | "carry"
                  | "deliver" | "transport" | "fetch" | "get" | "send" | "drive")
-                THING ("to" | "onto" | "into" | "on" | "at" | "in") PLACE
-              | ("go" | "drive" | "navigate" | "travel" | "head" | "move" | "return") "to" PLACE
+                THING ("to" | "onto" | "into" | "on to" | "on top of" | "on" | "at" | "in") PLACE
+              | ("go" | "drive" | "navigate" | "travel" | "head" | "move" | "return")
+                ["back"] "to" PLACE
               | ROBOT ["is" | "are"] ("holding" | "holds" | "grasping" | "has") ITEM
               | ("holding" | "hold" | "pick up" | "pick" | "grab" | "grasp") ITEM ["up"]
     THING    := noun phrase naming items or robots   (see domain/goal_slots.py)
     PLACE    := noun phrase naming surfaces or stations
     ROBOT, ITEM := noun phrases naming robots, items
+
+The first clause form whose words fit is used. A name may contain a relation word ("crate on
+wheels on table 2") or "and" ("nuts and bolts bin on table 2"): a clause splits at the first
+relation word whose both sides resolve, and a part that does not read alone is read together
+with the parts after it.
 
 Meaning: an item THING gives ``on(item, surface)``; a station PLACE then means any surface worked
 from it. A robot THING gives ``robot_at(robot, station)``; a surface PLACE then means the
@@ -35,7 +41,7 @@ from domain.goal_slots import Slot, ambiguous, expand, implied_robot, place_slot
 from domain.world import World
 
 _TOKEN = re.compile(r"\w+(?:[.\-'’/]\w+)*")
-_SEPARATOR = re.compile(r"[,;\n]|\band\b", re.IGNORECASE)
+_SEPARATOR = re.compile(r"[,;\n]")
 _IS = "(?:(?:is|are) )?"
 _MOVE_VERBS = "put|place|set|lay|bring|move|take|carry|deliver|transport|fetch|get|send|drive"
 _GO_VERBS = "go|drive|navigate|travel|head|move|return"
@@ -64,8 +70,8 @@ def parse_goal(text: str, world: World, robot: str | None = None) -> Goal:
     """
     robot_id = _robot_argument(world, robot)
     clauses: list[Clause] = []
-    for fragment in split_clauses(text):
-        for clause in _parse_clause(fragment, world, robot_id):
+    for part in _SEPARATOR.split(text):
+        for clause in _parse_part(_pieces(part), world, robot_id):
             if clause not in clauses:
                 clauses.append(clause)
     if not clauses:
@@ -75,20 +81,53 @@ def parse_goal(text: str, world: World, robot: str | None = None) -> Goal:
 
 
 def split_clauses(text: str) -> list[str]:
-    """The normalised clauses of ``text``: lower-case words separated by single spaces;
-    punctuation inside a word (``box.1``, ``table-2``) is kept, around it dropped."""
-    out = []
-    for part in _SEPARATOR.split(text):
-        tokens = [t for t in _TOKEN.findall(part.lower()) if t != "please"]
-        if tokens:
-            out.append(" ".join(tokens))
+    """The normalised clauses of ``text`` (split at 'and', commas, semicolons, line breaks):
+    lower-case words separated by single spaces; punctuation inside a word (``box.1``,
+    ``table-2``) is kept, around it dropped."""
+    return [piece for part in _SEPARATOR.split(text) for piece in _pieces(part)]
+
+
+def _pieces(part: str) -> list[str]:
+    """The normalised pieces of ``part`` between the words 'and' (none empty)."""
+    pieces: list[list[str]] = [[]]
+    for token in _TOKEN.findall(part.lower()):
+        if token == "and":
+            pieces.append([])
+        elif token != "please":
+            pieces[-1].append(token)
+    return [" ".join(p) for p in pieces if p]
+
+
+def _parse_part(pieces: list[str], world: World, robot: str | None) -> list[Clause]:
+    """The clauses of pieces once joined by 'and'; a piece that does not read alone is read
+    together with the pieces after it, else its own error is raised."""
+    out: list[Clause] = []
+    start = 0
+    while start < len(pieces):
+        try:
+            clauses = _parse_clause(pieces[start], world, robot, len(pieces) > 1)
+            start += 1
+        except GoalError as alone:
+            start, clauses = _read_joined(pieces, start, world, robot, alone)
+        out += clauses
     return out
 
 
-def _parse_clause(clause: str, world: World, robot: str | None) -> list[Clause]:
+def _read_joined(
+    pieces: list[str], start: int, world: World, robot: str | None, alone: GoalError
+) -> tuple[int, list[Clause]]:
+    for end in range(start + 2, len(pieces) + 1):
+        try:
+            return end, _parse_clause(" and ".join(pieces[start:end]), world, robot, False)
+        except GoalError:
+            continue
+    raise alone
+
+
+def _parse_clause(clause: str, world: World, robot: str | None, several: bool) -> list[Clause]:
     """The clauses of the first form that fits; a two-part clause splits at the first relation
     word whose both sides resolve ("box on wheels on table 2"), else reports the first split's
-    error."""
+    error. ``several``: the clause is one of several joined by 'and' (for the hint)."""
     for form in _FORMS:
         head = form.head.match(clause)
         rest = clause[head.end() :] if head else ""
@@ -102,7 +141,13 @@ def _parse_clause(clause: str, world: World, robot: str | None) -> list[Clause]:
             except GoalError as e:
                 errors.append(e)
         raise errors[0]
-    raise GoalError(f"cannot read {clause!r} as a goal. {_forms_help(world)}")
+    hint = (
+        " Each part joined by 'and' is a clause of its own: write 'box1 on table and box2 on"
+        " table', not 'box1 and box2 on table'."
+        if several
+        else ""
+    )
+    raise GoalError(f"cannot read {clause!r} as a goal.{hint} {_forms_help(world)}")
 
 
 def _splits(rest: str, relation: re.Pattern[str] | None) -> list[tuple[str, str]]:

@@ -235,6 +235,13 @@ def test_a_name_containing_a_relation_word_splits_where_both_sides_resolve(
     ]
 
 
+def test_a_name_containing_and_is_read_whole(yard_world: World) -> None:
+    bin_on = OnSurface("table.1", Pose())
+    yard_world.add_object(WorldObject("bin", "nuts and bolts bin", "bin", (1, 1, 1), 2, bin_on))
+    goal = parse_goal("nuts and bolts bin on table 2 and red box on table 2", yard_world)
+    assert atoms(goal) == [on("bin", "table.2"), on("box.1", "table.2")]
+
+
 def test_when_no_split_resolves_the_first_split_is_reported(yard_world: World) -> None:
     assert "no surface or station is called 'wheels on table 9'" in error(
         "red box on wheels on table 9", yard_world
@@ -347,6 +354,14 @@ def test_unsupported_phrasing_lists_the_accepted_forms_with_examples(
         assert form in message
     assert "drive little helper to assembly station" in message
     assert "'a box' for any one box, 'all boxes' for each box" in message
+
+
+def test_clauses_sharing_a_relation_are_an_error_that_says_how_to_write_them(
+    yard_world: World,
+) -> None:
+    message = error("red box and blue box on table 2", yard_world)
+    assert message.startswith("cannot read 'red box' as a goal.")
+    assert "write 'box1 on table and box2 on table', not 'box1 and box2 on table'" in message
 
 
 def test_an_unknown_name_is_an_error_with_the_closest_names(yard_world: World) -> None:
