@@ -109,10 +109,7 @@ def place_slot(phrase: str, world: World, thing: EntityType) -> Slot:
         raise ambiguous(phrase, found.matches, found.tier == "prefix", each=False)
     ids = tuple(sorted(set().union(*distinct)))
     if not ids:
-        raise GoalError(
-            f"{phrase!r} names {', '.join(str(m) for m in found.matches)}, where nothing can be"
-            " put: no surface is worked from it. Name a surface instead"
-        )
+        raise _nowhere(phrase, found.matches, world, thing)
     kind: EntityType = "surface" if thing == "item" else "station"
     return Slot(phrase, kind, ids, "one" if len(ids) == 1 else "any")
 
@@ -172,17 +169,27 @@ def _one_type(found: Resolution) -> EntityType:
 
 
 def _targets(world: World, named: Named, thing: EntityType) -> frozenset[str]:
+    """The surfaces (for an item) or stations (for a robot) a place match stands for; none
+    for a station without surfaces, or for a robot's platform as a place to stand."""
     if thing == "item":
         if named.type == "surface":
             return frozenset({named.id})
         return frozenset(s.id for s in world.surfaces.values() if s.station == named.id)
     if named.type == "station":
         return frozenset({named.id})
-    surface = world.surface(named.id)
-    if surface.station is None:
-        raise GoalError(
-            f"{named} is the platform of robot {surface.carried_by!r}, not a place to stand at;"
-            " a robot stands at a station, e.g. "
-            + ", ".join(repr(s.label) for s in world.stations.values())
+    station = world.surface(named.id).station
+    return frozenset() if station is None else frozenset({station})
+
+
+def _nowhere(phrase: str, matches: Sequence[Named], world: World, thing: EntityType) -> GoalError:
+    listed = ", ".join(str(m) for m in matches)
+    if thing == "item":
+        return GoalError(
+            f"{phrase!r} names {listed}, where nothing can be put: no surface is worked from it."
+            " Name a surface instead"
         )
-    return frozenset({surface.station})
+    stations = ", ".join(repr(s.label) for s in world.stations.values())
+    return GoalError(
+        f"{phrase!r} names {listed}, carried by a robot: not a place to stand at. A robot stands"
+        f" at a station, e.g. {stations}"
+    )

@@ -445,8 +445,8 @@ def test_a_station_without_surfaces_takes_no_items(yard_world: World) -> None:
 
 def test_a_robot_cannot_stand_at_a_platform(yard_world: World) -> None:
     message = error("pr2 at the platform", yard_world)
-    assert "lh.platform (platform) is the platform of robot 'lh'" in message
-    assert "a robot stands at a station" in message
+    assert "'the platform' names lh.platform (platform), carried by a robot" in message
+    assert "A robot stands at a station, e.g. 'warehouse', 'assembly station'" in message
 
 
 # contradictions --------------------------------------------------------------------------------
