@@ -2,7 +2,8 @@
 
 A phrase names entities of the expected types (item, surface, station, robot) by their id, label
 or kind. Robots are also named by their model and by the word ``robot``; stations by the word
-``station``. Both the phrase and the names are normalised first: lower case; punctuation, ``_``,
+``station``; a robot's platform by the robot's name and the platform's label ("little helper's
+platform"). Both the phrase and the names are normalised first: lower case; punctuation, ``_``,
 ``-`` and ``.`` separate words (``box.1`` = ``box 1`` = ``box_1``); articles and a possessive
 ``'s`` are dropped; simple plurals fold to the singular (boxes -> box, assemblies -> assembly).
 
@@ -22,6 +23,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal, TypeVar
 
+from domain.entities import Surface
 from domain.errors import GoalError, closest
 from domain.predicates import ENTITY_TYPES, EntityType
 from domain.world import World
@@ -99,11 +101,19 @@ def _of_type(world: World, t: EntityType) -> list[Named]:
     if t == "item":
         return [Named(t, o.id, o.label, (o.id, o.label, o.kind)) for o in _by_id(world.objects)]
     if t == "surface":
-        return [Named(t, s.id, s.label, (s.id, s.label, s.kind)) for s in _by_id(world.surfaces)]
+        return [Named(t, s.id, s.label, _surface_names(world, s)) for s in _by_id(world.surfaces)]
     if t == "station":
         return [Named(t, s.id, s.label, (s.id, s.label, "station")) for s in _by_id(world.stations)]
     robots = _by_id(world.robots)
     return [Named(t, r.id, r.label, (r.id, r.label, r.model, "robot")) for r in robots]
+
+
+def _surface_names(world: World, surface: Surface) -> tuple[str, ...]:
+    names = (surface.id, surface.label, surface.kind)
+    carrier = world.robots.get(surface.carried_by or "")
+    if carrier is None:
+        return names
+    return (*names, f"{carrier.label} {surface.label}", f"{carrier.id} {surface.label}")
 
 
 def _by_id(table: dict[str, _V]) -> list[_V]:

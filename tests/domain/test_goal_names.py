@@ -52,6 +52,11 @@ def test_the_word_station_names_every_station(yard_world: World) -> None:
     assert ids("station", yard_world, "station") == ("assembly", "dock", "inspection", "warehouse")
 
 
+@pytest.mark.parametrize("phrase", ["little helper's platform", "lh platform", "LH's platform"])
+def test_a_platform_is_also_named_by_its_robot(yard_world: World, phrase: str) -> None:
+    assert ids(phrase, yard_world, "surface") == ("lh.platform",)
+
+
 def test_word_subset_matches_a_longer_label(rotor_world: World) -> None:
     assert ids("press table", rotor_world, "surface") == ("rotor_press_table",)
 
