@@ -20,7 +20,6 @@ with Python's shortest exact repr, so a round trip gives back an equal world, bi
 from __future__ import annotations
 
 import json
-import math
 import os
 from pathlib import Path
 from typing import Any
@@ -41,6 +40,7 @@ from domain.entities import (
 )
 from domain.errors import StoreError, WorldError
 from domain.json_reader import Node, parse_json, shown
+from domain.json_text import render
 from domain.pose import Pose
 from domain.world import World
 
@@ -232,39 +232,10 @@ def world_from_dict(data: Any, source: str = "<world>") -> World:
 
 
 # text -----------------------------------------------------------------------------------------
-def _scalar(value: Any, path: str) -> str:
-    if isinstance(value, float) and not math.isfinite(value):
-        raise StoreError(f"cannot save the world: {path} is {value}; every number must be finite")
-    return json.dumps(value, ensure_ascii=False)
-
-
-def _render(value: Any, path: str, depth: int, lead: int = 0) -> str:
-    """Indented JSON: arrays of numbers and small flat objects stay on one line (``lead`` is the
-    column the value starts at; lines stay within 100 columns where a line break can help)."""
-    pad, inner = "  " * depth, "  " * (depth + 1)
-    if isinstance(value, list):
-        parts = [_render(v, f"{path}[{i}]", depth + 1, len(inner)) for i, v in enumerate(value)]
-        if all(not isinstance(v, dict | list) for v in value):
-            return "[" + ", ".join(parts) + "]"
-        return "[\n" + ",\n".join(inner + p for p in parts) + "\n" + pad + "]"
-    if isinstance(value, dict):
-        keys = [json.dumps(k, ensure_ascii=False) for k in value]
-        parts = [
-            f"{key}: {_render(v, f'{path}.{k}', depth + 1, len(inner) + len(key) + 2)}"
-            for key, (k, v) in zip(keys, value.items(), strict=True)
-        ]
-        flat = all(not isinstance(v, dict) for v in value.values())
-        one_line = "{" + ", ".join(parts) + "}"
-        if not parts or (flat and "\n" not in one_line and lead + len(one_line) < 100):
-            return one_line
-        return "{\n" + ",\n".join(inner + p for p in parts) + "\n" + pad + "}"
-    return _scalar(value, path)
-
-
 def dumps_world(world: World, *, compact: bool = False) -> str:
     """The world as JSON text: indented for people, or ``compact`` on one line (for stores)."""
     data = world_to_dict(world)
-    text = _render(data, "$", 0)  # validates every number even when compact
+    text = render(data)  # validates every number even when compact
     return json.dumps(data, separators=(",", ":"), ensure_ascii=False) if compact else text + "\n"
 
 

@@ -83,27 +83,27 @@ class WorldStore:
         of this version. A file that fails a check is never written to."""
         target = Path(path)
         if not target.is_file():
-            raise StoreError(
-                f"world store {target} does not exist (create it with WorldStore.create)"
-            )
+            what = "is not a file" if target.exists() else "does not exist"
+            raise StoreError(f"world store {target} {what} (create one with WorldStore.create)")
         store_file.check_header(target)
         try:
             store_file.check_contents(target)
-        except sqlite3.OperationalError:  # hot journal of an interrupted commit
+        except sqlite3.OperationalError:  # only raised for a hot journal of a killed commit
             store_file.recover(target)
             store_file.check_contents(target)
         try:
             conn = sqlite3.connect(store_file.uri(target, "rw"), uri=True, isolation_level=None)
-            conn.execute("PRAGMA journal_mode=DELETE")
-            conn.execute("PRAGMA synchronous=FULL")
-            conn.execute("PRAGMA foreign_keys=ON")
         except sqlite3.Error as e:
             raise StoreError(f"cannot open world store {target} for writing: {e}") from e
         store = cls(target, conn)
         try:
-            store.world()  # every stored world version is validated when read
-        except BaseException:
+            for pragma in ("journal_mode=DELETE", "synchronous=FULL", "foreign_keys=ON"):
+                conn.execute(f"PRAGMA {pragma}")
+            store.world()  # the current world must load
+        except BaseException as e:
             store.close()
+            if isinstance(e, sqlite3.Error):
+                raise StoreError(f"cannot open world store {target} for writing: {e}") from e
             raise
         return store
 
