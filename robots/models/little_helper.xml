@@ -41,7 +41,9 @@
               priority="1" rgba="0.1 0.1 0.1 1"/>
       </default>
       <default class="jaw">
-        <joint type="slide" range="0.0027 0.055" damping="150" armature="0.01"/>
+        <!-- armature 0.1 (reflected drive inertia): with 0.01 the light jaws chatter on a squeezed
+             box at 25-60 N (a contact limit cycle at dt = 2 ms) -->
+        <joint type="slide" range="0.0027 0.055" damping="150" armature="0.1"/>
       </default>
     </default>
   </default>
