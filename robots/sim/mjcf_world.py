@@ -36,8 +36,8 @@ def configure(spec: mujoco.MjSpec, name: str) -> None:
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
     spec.compiler.degree = False
-    spec.visual.global_.offwidth = 1920
-    spec.visual.global_.offheight = 1080
+    spec.visual.global_.offwidth = 3840
+    spec.visual.global_.offheight = 2160
     spec.visual.quality.shadowsize = 8192
     spec.stat.extent = 6.0
     spec.visual.headlight.ambient = [0.25, 0.25, 0.25]
@@ -79,7 +79,7 @@ def add_floor(spec: mujoco.MjSpec, world: World, affinity: int) -> None:
     key = spec.worldbody.add_light(
         name="key", pos=[fx * 0.3, fy * 0.2, 12.0], dir=[0.15, 0.2, -1.0], castshadow=True
     )
-    key.diffuse, key.specular, key.cutoff, key.exponent = [0.7, 0.7, 0.7], [0.1] * 3, 50.0, 1.0
+    key.diffuse, key.specular, key.cutoff, key.exponent = [0.55, 0.55, 0.55], [0.1] * 3, 50.0, 1.0
     fill = spec.worldbody.add_light(name="fill", pos=[fx / 2, fy / 2, 8.0], dir=[-0.5, -0.3, -1.0])
     fill.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
     fill.diffuse, fill.specular, fill.castshadow = [0.3, 0.3, 0.3], [0.0] * 3, False

@@ -17,7 +17,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # effective only if mujoco is not imp
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.errors import SkillplanError
+from domain.errors import BadInputError, SkillplanError
 from robots.sim.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -37,7 +37,7 @@ def _probe(backend: str) -> type:
         from mujoco.osmesa import GLContext
     ctx = GLContext(1, 1)
     ctx.free()
-    return GLContext  # type: ignore[no-any-return]
+    return GLContext
 
 
 def select_backend() -> str:
@@ -52,7 +52,7 @@ def select_backend() -> str:
     errors = []
     for backend in _BACKENDS:
         try:
-            gl_context.GLContext = _probe(backend)  # type: ignore[attr-defined]
+            gl_context.GLContext = _probe(backend)
             os.environ["MUJOCO_GL"] = backend
             log.debug("offscreen rendering with %s", backend)
             return backend
@@ -100,7 +100,7 @@ def camera_id(scene: Scene, camera: str) -> int:
     cid = int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_CAMERA, camera))
     if cid < 0:
         names = [scene.model.camera(i).name for i in range(scene.model.ncam)]
-        raise RenderError(f"no camera {camera!r}. Cameras: {', '.join(names)}; or a robot id")
+        raise BadInputError(f"no camera {camera!r}. Cameras: {', '.join(names)}; or a robot id")
     return cid
 
 
@@ -108,6 +108,11 @@ def render(
     scene: Scene, camera: str | None = None, width: int = 1280, height: int = 720
 ) -> NDArray[np.uint8]:
     """An RGB image (height, width, 3) of the scene from ``camera`` (None: the overview)."""
+    vis = scene.model.vis.global_
+    if not (0 < width <= vis.offwidth and 0 < height <= vis.offheight):
+        raise BadInputError(
+            f"image size {width}x{height} is out of range: at most {vis.offwidth}x{vis.offheight}"
+        )
     renderer = _make_renderer(scene, width, height)
     try:
         cam = overview_camera(scene, width, height) if camera is None else camera_id(scene, camera)

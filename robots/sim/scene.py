@@ -79,7 +79,7 @@ class Scene:
     # poses --------------------------------------------------------------------------------
     def body_pose(self, body_id: int) -> Pose:
         """World pose of a body frame, from the simulation."""
-        return Pose(tuple(self.data.xpos[body_id]), tuple(self.data.xquat[body_id]))  # type: ignore[arg-type]
+        return Pose(tuple(self.data.xpos[body_id]), tuple(self.data.xquat[body_id]))
 
     def object_pose(self, object_id: str) -> Pose:
         """World pose of an object's centre frame, from the simulation (ground truth)."""

@@ -1,0 +1,197 @@
+"""The floor map and path planning for navigation: a networkx grid over the free floor.
+
+Obstacles are oriented rectangles on the floor (tables, obstacles, other robots' footprints,
+objects lying on the floor). A grid cell is free when its clearance (distance to the nearest
+obstacle or floor edge) is at least the robot's circumscribed radius plus a margin, so that the
+robot may turn in place anywhere on the graph. Start and goal poses near tables (a docked robot)
+are joined to the graph by straight legs along their headings: a departure leg driven in
+reverse and a final approach leg driven forward.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import networkx as nx
+import numpy as np
+from numpy.typing import NDArray
+
+from domain.pose import Pose
+
+Points = NDArray[np.float64]  # (n, 2)
+
+
+@dataclass(frozen=True)
+class Rect:
+    """An obstacle on the floor: centre (x, y) [m], heading ``yaw`` [rad], half sizes [m]."""
+
+    name: str
+    x: float
+    y: float
+    yaw: float
+    hx: float
+    hy: float
+
+    def distance(self, pts: Points) -> NDArray[np.float64]:
+        """Distance [m] from each point (n, 2) to the rectangle (0 inside)."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        dx, dy = pts[:, 0] - self.x, pts[:, 1] - self.y
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        qx = np.maximum(np.abs(lx) - self.hx, 0.0)
+        qy = np.maximum(np.abs(ly) - self.hy, 0.0)
+        return np.hypot(qx, qy)
+
+
+@dataclass(frozen=True)
+class FloorMap:
+    """The floor ``size`` (x, y) [m] with its origin at a corner, and its obstacles."""
+
+    size: tuple[float, float]
+    rects: tuple[Rect, ...]
+
+    def clearance(self, pts: Points) -> NDArray[np.float64]:
+        """Distance [m] from each point (n, 2) to the nearest obstacle or floor edge."""
+        edge = np.minimum.reduce(
+            [pts[:, 0], pts[:, 1], self.size[0] - pts[:, 0], self.size[1] - pts[:, 1]]
+        )
+        out = np.asarray(edge, dtype=float)
+        for r in self.rects:
+            out = np.minimum(out, r.distance(pts))
+        return out
+
+    def nearest(self, pts: Points) -> list[str]:
+        """Name of the obstacle nearest to each point."""
+        if not self.rects:
+            return ["floor edge"] * len(pts)
+        d = np.stack([r.distance(pts) for r in self.rects])
+        return [self.rects[int(i)].name for i in np.argmin(d, axis=0)]
+
+
+def footprint_points(pose: Pose, footprint: tuple[float, float], step: float = 0.05) -> Points:
+    """Points (n, 2) covering the footprint rectangle of a base at ``pose`` (world)."""
+    hx, hy = footprint[0] / 2, footprint[1] / 2
+    xs = np.linspace(-hx, hx, max(2, math.ceil(2 * hx / step) + 1))
+    ys = np.linspace(-hy, hy, max(2, math.ceil(2 * hy / step) + 1))
+    gx, gy = np.meshgrid(xs, ys)
+    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+    x = pose.position[0] + c * gx - s * gy
+    y = pose.position[1] + s * gx + c * gy
+    return np.stack([x.ravel(), y.ravel()], axis=1)
+
+
+def leg_is_free(
+    fmap: FloorMap, start: Pose, end: Pose, footprint: tuple[float, float], margin: float
+) -> bool:
+    """Whether the footprint swept from ``start`` to ``end`` (same heading) keeps ``margin``."""
+    n = max(2, math.ceil(start.distance(end) / 0.05) + 1)
+    for k in range(n):
+        a = k / (n - 1)
+        x, y = start.t[:2] * (1 - a) + end.t[:2] * a
+        p = Pose.from_xyz_yaw(float(x), float(y), 0.0, start.yaw)
+        if np.min(fmap.clearance(footprint_points(p, footprint))) < margin:
+            return False
+    return True
+
+
+def along(pose: Pose, d: float) -> Pose:
+    """The floor pose ``d`` [m] ahead of ``pose`` along its heading (behind when d < 0)."""
+    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+    return Pose.from_xyz_yaw(pose.position[0] + c * d, pose.position[1] + s * d, 0.0, pose.yaw)
+
+
+def leg_point(
+    fmap: FloorMap,
+    pose: Pose,
+    sign: float,
+    radius: float,
+    footprint: tuple[float, float],
+    d_min: float,
+    d_max: float = 2.0,
+) -> Pose | None:
+    """The nearest pose at least ``d_min`` [m] along ``sign`` * heading from ``pose`` whose
+    clearance is ``radius`` and whose straight leg from ``pose`` is free; None if none."""
+    d = d_min
+    while d <= d_max + 1e-9:
+        p = along(pose, sign * d)
+        clear = fmap.clearance(p.t[None, :2])[0] >= radius
+        if clear and leg_is_free(fmap, pose, p, footprint, margin=0.005):
+            return p
+        d += 0.05
+    return None
+
+
+def _grid(fmap: FloorMap, res: float) -> tuple[Points, NDArray[np.float64], tuple[int, int]]:
+    nx_, ny_ = int(fmap.size[0] / res), int(fmap.size[1] / res)
+    gx, gy = np.meshgrid((np.arange(nx_) + 0.5) * res, (np.arange(ny_) + 0.5) * res, indexing="ij")
+    pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    return pts, fmap.clearance(pts).reshape(nx_, ny_), (nx_, ny_)
+
+
+def grid_graph(fmap: FloorMap, radius: float, res: float) -> tuple[nx.Graph, float]:
+    """8-connected graph of free cells (clearance >= ``radius``); edge weight = length [m]
+    times a penalty up to 2x for cells within 0.3 m of the clearance limit."""
+    _, clear, (nx_, ny_) = _grid(fmap, res)
+    free = clear >= radius
+    g = nx.Graph()
+    penalty = 1.0 + np.clip((radius + 0.3 - clear) / 0.3, 0.0, 1.0)
+    for i, j in zip(*np.nonzero(free), strict=True):
+        for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+            a, b = i + di, j + dj
+            if 0 <= a < nx_ and 0 <= b < ny_ and free[a, b]:
+                w = res * math.hypot(di, dj) * 0.5 * (penalty[i, j] + penalty[a, b])
+                g.add_edge((int(i), int(j)), (int(a), int(b)), weight=w)
+    return g, res
+
+
+def _cell(g: nx.Graph, res: float, xy: NDArray[np.float64]) -> tuple[int, int] | None:
+    """The graph node nearest to point ``xy``."""
+    best, dist = None, math.inf
+    for n in g.nodes:
+        d = math.hypot((n[0] + 0.5) * res - xy[0], (n[1] + 0.5) * res - xy[1])
+        if d < dist:
+            best, dist = n, d
+    return best if dist <= 3 * res else None
+
+
+def segment_free(fmap: FloorMap, a: Points, b: Points, radius: float) -> bool:
+    """Whether the straight segment a-b keeps clearance ``radius`` [m] all along."""
+    n = max(2, math.ceil(float(np.linalg.norm(b - a)) / 0.05) + 1)
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    return bool(np.all(fmap.clearance(a[None, :] * (1 - t) + b[None, :] * t) >= radius))
+
+
+def shortcut(fmap: FloorMap, pts: list[Points], radius: float) -> list[Points]:
+    """String-pulling: keep a waypoint only where the straight line to a later one is blocked."""
+    out = [pts[0]]
+    i = 0
+    while i < len(pts) - 1:
+        j = len(pts) - 1
+        while j > i + 1 and not segment_free(fmap, pts[i], pts[j], radius):
+            j -= 1
+        out.append(pts[j])
+        i = j
+    return out
+
+
+def plan_route(
+    fmap: FloorMap, a: Pose, b: Pose, radius: float, res: float = 0.1
+) -> list[Points] | None:
+    """A polyline (list of (2,) points) from ``a`` to ``b`` over the free floor, or None."""
+    pa, pb = a.t[:2], b.t[:2]
+    if segment_free(fmap, pa, pb, radius):
+        return [pa, pb]
+    g, res = grid_graph(fmap, radius, res)
+    ca, cb = _cell(g, res, pa), _cell(g, res, pb)
+    if ca is None or cb is None:
+        return None
+
+    def h(u: tuple[int, int], v: tuple[int, int]) -> float:
+        return res * math.hypot(u[0] - v[0], u[1] - v[1])
+
+    try:
+        cells = nx.astar_path(g, ca, cb, heuristic=h, weight="weight")
+    except nx.NetworkXNoPath:
+        return None
+    mid = [np.array([(i + 0.5) * res, (j + 0.5) * res]) for i, j in cells]
+    return shortcut(fmap, [pa, *mid, pb], radius * 0.98)

@@ -1,0 +1,91 @@
+"""Navigation: both robots reach a station 5 m away; the Little Helper never moves sideways."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import pytest
+
+from domain.pose import Pose
+from robots.profiles import get_profile
+from robots.sim.navigation import navigate
+from robots.sim.scene import Scene, build_scene
+from skills.primitives import NavStatus
+from tests.robots.worlds import two_robot_world
+
+pytestmark = pytest.mark.sim
+
+
+def _goal(scene: Scene, robot_id: str, station: str) -> Pose:
+    model = get_profile(scene.world.robots[robot_id].model).skill.model
+    return model.base_at(scene.world.station(station).pose)
+
+
+def test_little_helper_arrives_without_moving_sideways() -> None:
+    scene = build_scene(two_robot_world())
+    goal = _goal(scene, "lh", "table_c_station")
+    assert goal.distance(scene.base_pose("lh")) == pytest.approx(5.0)
+    sideways: list[float] = []
+
+    def measure(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        sideways.append(abs(float(scene.base_velocity("lh")[1])))
+
+    result = navigate(scene, "lh", goal, timeout_s=60.0, on_step=measure)
+    assert result.status is NavStatus.ARRIVED, result.detail
+    assert result.position_error < 0.02
+    assert result.heading_error < math.radians(2.0)
+    assert len(sideways) > 1000
+    assert max(sideways) < 0.01  # [m/s], measured at every physics step in the base frame
+
+
+def test_pr2_backs_out_and_goes_round_the_table() -> None:
+    scene = build_scene(two_robot_world())
+    scene.set_posture("pr2", "transport")
+    goal = _goal(scene, "pr2", "table_b_station")
+    assert goal.distance(scene.base_pose("pr2")) == pytest.approx(5.0)
+    result = navigate(scene, "pr2", goal, timeout_s=60.0)
+    assert result.status is NavStatus.ARRIVED, result.detail
+    assert result.position_error < 0.02
+    assert result.heading_error < math.radians(2.0)
+    assert scene.base_pose("pr2").distance(goal) < 0.02
+
+
+def test_boxes_stay_on_the_little_helpers_platform_while_driving() -> None:
+    scene = build_scene(two_robot_world())
+    before = scene.base_pose("lh").inverse() @ scene.object_pose("carried_box")
+    navigate(scene, "lh", _goal(scene, "lh", "table_c_station"))
+    after = scene.base_pose("lh").inverse() @ scene.object_pose("carried_box")
+    assert after.distance(before) < 0.01
+
+
+def test_reports_blocked_when_something_drops_into_the_way() -> None:
+    scene = build_scene(two_robot_world())
+    body = scene.object_body("far_box")
+    adr = scene.model.jnt_qposadr[scene.model.body_jntadr[body]]
+    dropped: list[bool] = []
+
+    def drop(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if data.time > 1.0 and not dropped:
+            data.qpos[adr : adr + 7] = [4.0, 4.8, 0.05, 1, 0, 0, 0]
+            data.qvel[model.jnt_dofadr[model.body_jntadr[body]] :][:6] = 0.0
+            dropped.append(True)
+
+    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=drop)
+    assert result.status is NavStatus.BLOCKED
+    assert "far_box" in result.detail
+    assert scene.base_pose("lh").position[0] < 4.0 - 0.6
+
+
+def test_no_path_to_a_goal_inside_a_table() -> None:
+    scene = build_scene(two_robot_world())
+    result = navigate(scene, "lh", Pose.from_xyz_yaw(7.45, 2.0, 0.0, 0.0))
+    assert result.status is NavStatus.NO_PATH
+    assert result.detail
+
+
+def test_times_out_with_a_tiny_budget() -> None:
+    scene = build_scene(two_robot_world())
+    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), timeout_s=1.0)
+    assert result.status is NavStatus.TIMEOUT
+    assert scene.time < 2.5

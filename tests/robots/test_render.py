@@ -1,0 +1,39 @@
+"""Offscreen rendering: a PNG of both robots that is not blank."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from domain.errors import BadInputError
+from robots.sim.render import render, render_png
+from robots.sim.scene import build_scene
+from tests.robots.worlds import two_robot_world
+
+pytestmark = pytest.mark.sim
+
+
+def test_png_of_both_robots_is_not_blank(tmp_path: Path) -> None:
+    scene = build_scene(two_robot_world())
+    path = render_png(scene, tmp_path / "both.png", width=640, height=360)
+    img = iio.imread(path)
+    assert img.shape == (360, 640, 3)
+    assert img.std() > 10.0  # not a flat colour
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) > 500
+
+
+def test_robot_camera_sees_the_table() -> None:
+    scene = build_scene(two_robot_world())
+    img = render(scene, camera="pr2", width=320, height=240)
+    table = np.array([0.62, 0.45, 0.3]) * 255
+    brownish = np.linalg.norm(img.astype(float) - table, axis=2) < 80
+    assert brownish.mean() > 0.3  # the PR2's head camera looks at table A
+
+
+def test_unknown_camera_is_bad_input() -> None:
+    scene = build_scene(two_robot_world())
+    with pytest.raises(BadInputError, match="Cameras"):
+        render(scene, camera="nope", width=64, height=48)
