@@ -1,20 +1,18 @@
 """Parallel gripper: open to a width, close with a force limit, and sense its state.
 
 The gripper is one position actuator on a transmission whose length is the fingertip gap
-(a fixed tendon over the two finger slides in both robot models). Force-limited closing uses
-the position servo as a force source: every step the target is set ``force / kp`` inside the
-measured gap, so the servo pushes the fingers together with ``force`` [N] until they stop on
-the object or at their minimum (then the target stays there, holding with that force).
+(a fixed tendon over the two finger slides in both robot models); its force range is the grip
+force (the convention of robots/profiles.py, like the WSG-50's force-limit command). Closing
+with ``force`` [N] sets the force range to +-force and the target to the minimum gap: the servo
+saturates and squeezes with ``force`` once the fingers stop on the object, and keeps holding.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-from numpy.typing import NDArray
 
 from robots.sim.tracking import Stepper
 from skills.primitives import GripperState
@@ -33,34 +31,13 @@ class GripperIO:
     right_pads: frozenset[int]
     robot_bodies: frozenset[int]
 
-    @staticmethod
-    def from_names(
-        model: mujoco.MjModel,
-        actuator: str,
-        left_geoms: Sequence[str],
-        right_geoms: Sequence[str],
-        robot_bodies: Sequence[int],
-        width_range: tuple[float, float] | None = None,
-    ) -> GripperIO:
-        """Resolve names; the width range defaults to the actuator's ctrlrange."""
-        a = model.actuator(actuator).id
-        lo, hi = width_range if width_range else tuple(model.actuator_ctrlrange[a])
-        return GripperIO(
-            a,
-            float(lo),
-            float(hi),
-            frozenset(model.geom(g).id for g in left_geoms),
-            frozenset(model.geom(g).id for g in right_geoms),
-            frozenset(int(b) for b in robot_bodies),
-        )
-
     def width(self, data: mujoco.MjData) -> float:
         """Measured fingertip gap [m]."""
         return float(data.actuator_length[self.actuator])
 
-    def kp(self, model: mujoco.MjModel) -> float:
-        """Position gain [N/m] of the gripper servo."""
-        return float(model.actuator_gainprm[self.actuator, 0])
+    def limit_force(self, model: mujoco.MjModel, force: float) -> None:
+        """Set the servo's force range to +-``force`` [N]."""
+        model.actuator_forcerange[self.actuator] = (-abs(force), abs(force))
 
 
 def finger_contacts(model: mujoco.MjModel, data: mujoco.MjData, grip: GripperIO) -> tuple[int, int]:
@@ -93,21 +70,18 @@ def _settle(
     grip: GripperIO,
     step: Stepper,
     timeout_s: float,
-    force: float | None,
     target: float,
 ) -> None:
-    """Step until the fingers stop (still for 0.1 s), reach ``target`` or time out."""
+    """Step until the fingers reach ``target``, stop (still for 0.1 s after 0.05 s), or time
+    out after ``timeout_s`` [s] of simulated time."""
     dt = model.opt.timestep
     t0, still, last = data.time, 0.0, grip.width(data)
-    kp = grip.kp(model)
     while data.time - t0 < timeout_s:
-        if force is not None:
-            data.ctrl[grip.actuator] = max(grip.width(data) - force / kp, grip.min_width)
         step()
         w = grip.width(data)
         still = still + dt if abs(w - last) < 2e-3 * dt else 0.0
         last = w
-        if still >= 0.1 or (force is None and abs(w - target) < 5e-4):
+        if abs(w - target) < 5e-4 or (still >= 0.1 and data.time - t0 > 0.05):
             return
 
 
@@ -118,13 +92,15 @@ def open_gripper(
     step: Stepper,
     width: float | None = None,
     timeout_s: float = 3.0,
+    max_force: float = 50.0,
 ) -> GripperState:
-    """Open to ``width`` [m] (clamped to the range; fully when None)."""
+    """Open to ``width`` [m] (clamped to the range; fully when None), pushing with at most
+    ``max_force`` [N]."""
     target = (
         grip.max_width if width is None else float(np.clip(width, grip.min_width, grip.max_width))
     )
     data.ctrl[grip.actuator] = target
-    _settle(model, data, grip, step, timeout_s, None, target)
+    _settle(model, data, grip, step, timeout_s, target)
     return state(model, data, grip)
 
 
@@ -137,11 +113,7 @@ def close_gripper(
     timeout_s: float = 3.0,
 ) -> GripperState:
     """Close with ``force`` [N] until the fingers stop; keep holding with that force."""
-    _settle(model, data, grip, step, timeout_s, force, grip.min_width)
-    data.ctrl[grip.actuator] = max(grip.width(data) - force / grip.kp(model), grip.min_width)
+    grip.limit_force(model, force)
+    data.ctrl[grip.actuator] = grip.min_width
+    _settle(model, data, grip, step, timeout_s, grip.min_width)
     return state(model, data, grip)
-
-
-def finger_positions(data: mujoco.MjData, geoms: Sequence[int]) -> NDArray[np.float64]:
-    """World positions (g, 3) of finger geoms (for diagnostics and tests)."""
-    return data.geom_xpos[list(geoms)].copy()

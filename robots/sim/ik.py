@@ -25,9 +25,6 @@ from domain.pose import Pose
 
 log = logging.getLogger(__name__)
 
-# qpsolvers warns on every clarabel call that it converts our dense matrices to sparse ones;
-# the matrices are small (nv <= ~60), so the conversion is cheap and the warning is noise.
-warnings.filterwarnings("ignore", message="Converted matrix", module="qpsolvers")
 
 QPSolver = Literal["clarabel", "daqp"]
 QP_SOLVERS: tuple[QPSolver, ...] = ("clarabel", "daqp")
@@ -83,6 +80,24 @@ def joint_bounds(model: mujoco.MjModel, joints: Sequence[str]) -> NDArray[np.flo
     return out
 
 
+def subset_configuration_limit(
+    model: mujoco.MjModel, dofs: Sequence[int]
+) -> mink.ConfigurationLimit:
+    """A :class:`mink.ConfigurationLimit` on the given dofs only.
+
+    Frozen dofs need no limit rows, and must not get any: a frozen joint resting a hair past its
+    limit (a finger pressed against its stop) would make the QP infeasible."""
+    lim = mink.ConfigurationLimit(model)
+    keep = np.array([i for i in lim.indices if i in set(dofs)], dtype=int)
+    lim.indices = keep
+    lim.projection_matrix = np.eye(model.nv)[keep] if len(keep) else None
+    lim._ball_qposadr = lim._ball_qposadr[:0]
+    lim._ball_dofadr = lim._ball_dofadr[:0]
+    lim._ball_max_angle = lim._ball_max_angle[:0]
+    lim._ball_G, lim._ball_h = lim._ball_G[:0], lim._ball_h[:0]
+    return lim
+
+
 def pose_errors(pos: NDArray, mat: NDArray, target: Pose) -> tuple[float, float]:
     """Position error [m] and rotation angle [rad] of a frame (pos (3,), mat (3, 3)) to a target."""
     dp = float(np.linalg.norm(pos - target.t))
@@ -96,6 +111,8 @@ class IKSolver:
 
     solver: QP back end ("clarabel" default, "daqp" fast). max_step: largest joint move per
     iteration [rad or m]. pos_tol [m] / ori_tol [rad]: convergence tolerances.
+    orientation_cost: weight of the orientation error [1/rad] against the position error
+    [1/m]; 0 solves for the position only (the orientation error is then not checked).
     """
 
     def __init__(
@@ -109,6 +126,7 @@ class IKSolver:
         damping: float = 1e-3,
         pos_tol: float = 5e-4,
         ori_tol: float = np.deg2rad(0.2),
+        orientation_cost: float = 0.5,
     ) -> None:
         if solver not in QP_SOLVERS:
             raise IKSetupError(f"unknown QP solver {solver!r}; choose one of {QP_SOLVERS}")
@@ -119,11 +137,15 @@ class IKSolver:
         self.bounds = joint_bounds(model, joints)
         self.pos_tol, self.ori_tol, self.damping = pos_tol, ori_tol, damping
         self.config = mink.Configuration(model)
-        self.task = mink.FrameTask(site, "site", position_cost=1.0, orientation_cost=0.5)
+        self.task = mink.FrameTask(
+            site, "site", position_cost=1.0, orientation_cost=orientation_cost
+        )
+        if orientation_cost <= 0:
+            self.ori_tol = np.pi
         frozen = sorted(set(range(model.nv)) - set(self.dofs))
         self.constraints = [mink.DofFreezingTask(model, frozen)] if frozen else []
         self.limits = [
-            mink.ConfigurationLimit(model),
+            subset_configuration_limit(model, self.dofs),
             mink.VelocityLimit(model, dict.fromkeys(self.joints, max_step)),
         ]
         self._sid = model.site(site).id
@@ -136,15 +158,19 @@ class IKSolver:
     def step(self, dt: float = 1.0) -> NDArray[np.float64]:
         """One differential-IK QP from the current configuration; returns the tangent velocity
         (nv,) [rad/s or m/s] and integrates it over ``dt`` [s] in place."""
-        v = mink.solve_ik(
-            self.config,
-            [self.task],
-            dt,
-            self.solver,
-            damping=self.damping,
-            limits=self.limits,
-            constraints=self.constraints,
-        )
+        with warnings.catch_warnings():
+            # qpsolvers warns on every clarabel call that it converts the dense matrices to
+            # sparse ones; they are small (nv <= ~60), the conversion is cheap: noise.
+            warnings.filterwarnings("ignore", message="Converted matrix")
+            v = mink.solve_ik(
+                self.config,
+                [self.task],
+                dt,
+                self.solver,
+                damping=self.damping,
+                limits=self.limits,
+                constraints=self.constraints,
+            )
         self.config.integrate_inplace(v, dt)
         return v
 

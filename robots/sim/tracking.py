@@ -97,11 +97,14 @@ def track(
     *,
     timeout_s: float = 10.0,
     abort_error: float = 0.2,
-    settle_tol: float = 0.01,
-    settle_s: float = 1.0,
+    settle_tol: float = 5e-4,
+    accept_tol: float = 0.02,
+    settle_s: float = 1.5,
     on_step: Callable[[], bool] | None = None,
 ) -> TrackResult:
-    """Follow ``traj`` (from now), then settle on its end for at most ``settle_s`` [s].
+    """Follow ``traj`` (from now), then settle on its end: until every joint is within
+    ``settle_tol`` [rad] of it, or for at most ``settle_s`` [s], after which an error up to
+    ``accept_tol`` [rad] still counts as arrived.
 
     Aborts when a joint lags its reference by more than ``abort_error`` [rad], when the
     simulated time exceeds ``timeout_s`` [s], or when ``on_step`` returns False; on abort the
@@ -117,7 +120,9 @@ def track(
         step()
         err = float(np.max(np.abs(arm.q(data) - traj.sample(data.time - t0))))
         worst = max(worst, err) if t <= traj.duration else worst
-        why = _stop_reason(err, t, traj.duration, end, timeout_s, abort_error, settle_tol)
+        why = _stop_reason(
+            err, t, traj.duration, end, timeout_s, abort_error, (settle_tol, accept_tol)
+        )
         if why is None and on_step is not None and not on_step():
             why = "stopped by monitor"
         if why is not None:
@@ -130,14 +135,20 @@ def track(
 
 
 def _stop_reason(
-    err: float, t: float, dur: float, end: float, timeout: float, abort: float, tol: float
+    err: float,
+    t: float,
+    dur: float,
+    end: float,
+    timeout: float,
+    abort: float,
+    tols: tuple[float, float],
 ) -> str | None:
     if err > abort:
         return f"tracking error {err:.3f} rad over {abort} rad"
-    if t >= dur and err <= tol:
+    if t >= dur and err <= tols[0]:
         return "settled"
     if t >= end:
-        return f"did not settle within {tol} rad (error {err:.3f} rad)"
+        return "settled" if err <= tols[1] else f"did not settle: error {err:.3f} rad"
     if t >= timeout:
         return "timeout"
     return None

@@ -1,0 +1,258 @@
+"""The skill primitives of one robot in a MuJoCo scene (implements skills.primitives.Primitives).
+
+Every motion goes through the physics: joint references to the position servos, gripper
+targets and force limits, base velocities (navigation). Nothing is welded or teleported.
+Timeouts bound simulated time; motion planning additionally has a wall-clock budget.
+
+``on_step(model, data)``, if given, runs after every physics step (video frames, monitors).
+
+Base hold: the bases are slides driven by velocity servos, so with zero velocity commands the
+reaction of a fast arm motion makes them creep (mm per motion). While the arm primitives run,
+the base velocity servos hold the base pose of the last stop (proportional gain
+``BASE_HOLD_GAIN``, capped): brakes and wheel friction on the real robots. ``navigate`` hands
+the base to the navigation controller and parks it again where it arrives.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from domain.pose import Pose
+from robots.sim import gripper, perception
+from robots.sim.arm_planner import ArmPlanner, PlannerName, time_parameterize
+from robots.sim.binding import arm_io, gripper_io, wrist_sensor
+from robots.sim.cartesian import CartesianLimits, cartesian_move
+from robots.sim.collision import CollisionChecker
+from robots.sim.ik import IKSolver, QPSolver
+from robots.sim.scene import Scene
+from robots.sim.tracking import track
+from skills.primitives import (
+    ArmPosture,
+    CartesianResult,
+    Detection,
+    Frame,
+    GripperState,
+    MotionResult,
+    MotionStatus,
+    NavigationResult,
+)
+
+log = logging.getLogger(__name__)
+
+StepHook = Callable[[mujoco.MjModel, mujoco.MjData], None]
+BASE_HOLD_GAIN = 5.0  # [1/s]: velocity command per unit of base pose error
+BASE_HOLD_CAP = np.array([0.05, 0.05, 0.1])  # [m/s, m/s, rad/s]
+
+
+class SimPrimitives:
+    """Primitives of robot ``robot_id`` in ``scene``.
+
+    seed: perception noise and IK restarts; ik_solver: QP back end of move_arm's IK (the
+    Cartesian motion always uses daqp: one small QP per control period); planner: OMPL planner;
+    plan_timeout_s: wall-clock planning budget [s]; speed: fraction of the joint velocity
+    limits used by planned motions.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        robot_id: str,
+        *,
+        seed: int = 0,
+        ik_solver: QPSolver = "clarabel",
+        planner: PlannerName = "rrtconnect",
+        plan_timeout_s: float = 1.0,
+        speed: float = 0.5,
+        on_step: StepHook | None = None,
+    ) -> None:
+        self.scene, self.robot_id = scene, robot_id
+        self.model, self.data = scene.model, scene.data
+        self.handle = scene.robot(robot_id)
+        self.arm = arm_io(self.handle)
+        self.grip = gripper_io(self.model, self.handle)
+        self.sensor = wrist_sensor(self.handle)
+        tool = self.handle.name(self.handle.profile.tool_site)
+        self.ik = IKSolver(self.model, tool, self.arm.joints, solver=ik_solver)
+        self.ik_cart = IKSolver(self.model, tool, self.arm.joints, solver="daqp", max_step=0.05)
+        grip_body = self.handle.name(self.handle.profile.gripper_body)
+        self.checker = CollisionChecker(self.model, self.arm.joints, tool, grip_body, seed=seed)
+        self.planner = ArmPlanner(self.checker, planner=planner, seed=seed)
+        self.plan_timeout_s, self.speed = plan_timeout_s, speed
+        self.rng = np.random.default_rng(seed)
+        self.on_step = on_step
+        self.attached: tuple[str, Pose, tuple[float, float, float]] | None = None
+        self._kin = mujoco.MjData(self.model)
+        self.park()
+
+    # stepping ------------------------------------------------------------------------------
+    def park(self) -> None:
+        """Hold the base where it is now during the following arm primitives."""
+        self._hold = self.data.qpos[self.handle.base_qpos].copy()
+
+    def step(self) -> None:
+        """One physics step with the base held, then the hook."""
+        err = self._hold - self.data.qpos[self.handle.base_qpos]
+        cmd = np.clip(BASE_HOLD_GAIN * err, -BASE_HOLD_CAP, BASE_HOLD_CAP)
+        self.data.ctrl[self.handle.base_ctrl] = cmd
+        mujoco.mj_step(self.model, self.data)
+        if self.on_step is not None:
+            self.on_step(self.model, self.data)
+
+    # sensing -------------------------------------------------------------------------------
+    def _kinematics(self) -> mujoco.MjData:
+        """A private MjData with the current joints and forward kinematics done."""
+        self._kin.qpos[:] = self.data.qpos
+        mujoco.mj_kinematics(self.model, self._kin)
+        return self._kin
+
+    def tool_pose(self) -> Pose:
+        d = self._kinematics()
+        s = self.handle.tool_site
+        return Pose.from_rotation(d.site_xmat[s].reshape(3, 3), d.site_xpos[s])
+
+    def base_pose(self) -> Pose:
+        x, y, yaw = self.data.qpos[self.handle.base_qpos]
+        return Pose.from_xyz_yaw(float(x), float(y), 0.0, float(yaw))
+
+    def detect(self, surface: str | None = None) -> tuple[Detection, ...]:
+        d = self._kinematics()
+        mujoco.mj_camlight(self.model, d)
+        targets = [
+            perception.Target(oid, body, tuple(v / 2 for v in self.scene.world.objects[oid].size))
+            for oid, body in self.scene.object_bodies.items()
+        ]
+        robot = frozenset(int(b) for b in self.handle.body_ids)
+        cam = perception.Camera(self.handle.camera)
+        return perception.detect(
+            self.model, d, cam, targets, robot, self._surface_geoms(), self.rng, surface=surface
+        )
+
+    def _surface_geoms(self) -> dict[int, str]:
+        """Geom id -> surface id, for tables and robot platforms."""
+        out = {}
+        for sid, s in self.scene.world.surfaces.items():
+            name = sid if s.carried_by is None else f"{s.carried_by}/platform:{sid}"
+            g = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, name)
+            if g >= 0:
+                out[g] = sid
+        return out
+
+    def gripper_state(self) -> GripperState:
+        return gripper.state(self.model, self.data, self.grip)
+
+    # arm -----------------------------------------------------------------------------------
+    def move_arm(self, target: Pose, *, timeout_s: float = 5.0) -> MotionResult:
+        """IK (arm joints only, base fixed), OMPL plan, then tracking by the servos."""
+        goal = self._ik_goal(target)
+        if isinstance(goal, str):
+            return MotionResult(MotionStatus.NO_IK, goal)
+        return self.move_joints(goal, timeout_s=timeout_s)
+
+    def _ik_goal(self, target: Pose, attempts: int = 3) -> NDArray[np.float64] | str:
+        """A collision-free IK solution (k,) for ``target``, or why there is none."""
+        self.checker.sync(self.data.qpos)
+        why = "no IK solution"
+        for _ in range(attempts):
+            res = self.ik.solve(target, self.data.qpos.copy(), rng=self.rng)
+            if not res.converged:
+                why = (
+                    f"IK did not converge: {res.position_error * 1000:.1f} mm, "
+                    f"{np.rad2deg(res.orientation_error):.2f} deg after {res.iterations} iterations"
+                )
+                continue
+            if self.checker.is_valid(res.q):
+                return res.q
+            why = "every IK solution found is in collision"
+        return why
+
+    def move_joints(self, goal: NDArray[np.float64], *, timeout_s: float = 5.0) -> MotionResult:
+        """Planned, collision-free motion of the arm joints to ``goal`` (k,) [rad]."""
+        self.checker.sync(self.data.qpos)
+        start = self.arm.q(self.data)
+        plan = self.planner.plan(start, goal, timeout_s=min(self.plan_timeout_s, timeout_s))
+        if not plan.ok:
+            return MotionResult(MotionStatus.NO_PATH, plan.detail, plan.planning_time_s)
+        traj = time_parameterize(plan.path, self.arm.vmax, speed=self.speed)
+        res = track(self.model, self.data, self.arm, traj, self.step, timeout_s=timeout_s)
+        if res.ok:
+            return MotionResult(MotionStatus.SUCCEEDED, "", plan.planning_time_s, res.max_error)
+        status = MotionStatus.TIMEOUT if res.detail == "timeout" else MotionStatus.TRACKING_ERROR
+        return MotionResult(status, res.detail, plan.planning_time_s, res.max_error)
+
+    def move_arm_posture(self, posture: ArmPosture, *, timeout_s: float = 5.0) -> MotionResult:
+        """Torso and head to the posture first (their servos), then the planned arm motion."""
+        p = self.handle.profile
+        values = p.posture(posture)
+        for j, act in zip(p.extra_joints, self.handle.extra_ctrl, strict=True):
+            self.data.ctrl[act] = values.get(j, self.data.ctrl[act])
+        self._settle_extras(2.0)
+        return self.move_joints(np.asarray(p.arm_posture(posture)), timeout_s=timeout_s)
+
+    def _settle_extras(self, timeout_s: float) -> None:
+        h = self.handle
+        t0 = self.data.time
+        while len(h.extra_qpos) and self.data.time - t0 < timeout_s:
+            err = np.abs(self.data.qpos[h.extra_qpos] - self.data.ctrl[h.extra_ctrl])
+            if np.max(err) < 2e-3:
+                return
+            self.step()
+
+    def cartesian_move(
+        self,
+        direction: tuple[float, float, float],
+        *,
+        frame: Frame = "world",
+        speed: float = 0.05,
+        max_distance: float = 0.1,
+        stop_force: float | None = None,
+        stop_speed: float | None = None,
+        timeout_s: float = 5.0,
+    ) -> CartesianResult:
+        d = np.asarray(direction, dtype=float)
+        if frame == "tool":
+            d = self.tool_pose().rotation @ d
+        elif frame == "base":
+            d = self.base_pose().rotation @ d
+        lim = CartesianLimits(max_distance, stop_force, stop_speed, timeout_s)
+        return cartesian_move(
+            self.model, self.data, self.arm, self.ik_cart, self.sensor, self.step, d, speed, lim
+        )
+
+    # gripper -------------------------------------------------------------------------------
+    def open_gripper(self, width: float | None = None, *, timeout_s: float = 3.0) -> GripperState:
+        f = self.handle.profile.gripper.max_force
+        return gripper.open_gripper(
+            self.model, self.data, self.grip, self.step, width, timeout_s, max_force=f
+        )
+
+    def close_gripper(self, force: float, *, timeout_s: float = 3.0) -> GripperState:
+        spec = self.handle.profile.gripper
+        f = float(np.clip(force, spec.min_force, spec.max_force))
+        return gripper.close_gripper(self.model, self.data, self.grip, self.step, f, timeout_s)
+
+    # base ----------------------------------------------------------------------------------
+    def navigate(self, goal: Pose, *, timeout_s: float = 60.0) -> NavigationResult:
+        from robots.sim import navigation  # imported late: the base controller is optional here
+
+        result = navigation.navigate(self.scene, self.robot_id, goal, timeout_s=timeout_s)
+        self.park()
+        return result
+
+    # attached object -----------------------------------------------------------------------
+    def attach(self, object_id: str, grasp: Pose, size: tuple[float, float, float]) -> None:
+        self.attached = (object_id, grasp, size)
+        if object_id in self.scene.object_bodies:
+            self.checker.attach(object_id, object_id, grasp)
+        else:
+            log.warning(
+                "attach: object %r has no body in the scene; not collision checked", object_id
+            )
+
+    def detach(self) -> None:
+        self.attached = None
+        self.checker.detach()
