@@ -64,9 +64,10 @@
         <!-- left arm: fixed tucked shape (not actuated) -->
         <body name="l_arm_tucked" pos="0 0.188 0" gravcomp="1">
           <geom class="dark" type="capsule" fromto="0 0 -0.17 0 0 0.05" size="0.1" mass="25.8"/>
-          <geom type="capsule" fromto="0.1 0 0 0.1 0 -0.3" size="0.065" mass="6"/>
-          <geom class="dark" type="capsule" fromto="0.1 0 -0.3 0.33 -0.06 -0.22" size="0.05" mass="2.6"/>
-          <geom class="dark" type="box" size="0.05 0.04 0.03" pos="0.38 -0.07 -0.2" mass="1"/>
+          <!-- folded inside the footprint: forearm ends 0.26 m ahead of the base centre -->
+          <geom type="capsule" fromto="0.1 0 0 0.1 0 -0.28" size="0.065" mass="6"/>
+          <geom class="dark" type="capsule" fromto="0.1 0 -0.28 0.24 -0.07 -0.19" size="0.05" mass="2.6"/>
+          <geom class="dark" type="box" size="0.04 0.035 0.03" pos="0.27 -0.08 -0.17" mass="1"/>
         </body>
 
         <!-- right arm -->

@@ -97,6 +97,7 @@ class Driver:
         self.dt = SUBSTEPS * float(scene.model.opt.timestep)
         self.ticks = 0
         self._base_geoms = self._collision_geoms()
+        self._own = frozenset(int(g) for g in handle.geom_ids)
         self._progress = (scene.time, scene.base_pose(handle.robot_id))
 
     def pose(self) -> Pose:
@@ -104,12 +105,16 @@ class Driver:
 
     # low level ------------------------------------------------------------------------------
     def _collision_geoms(self) -> frozenset[int]:
+        """The robot's collision geoms that must touch nothing while driving: all but the
+        gripper (it may hold an object) and the platform plate (objects rest on it)."""
         m = self.scene.model
+        gripper = {int(b) for b in self.h.gripper_body_ids}
         out = set()
-        for g in self.h.geom_ids:
-            on_base = int(m.geom_bodyid[g]) == self.h.base_body and m.geom_contype[g] != 0
-            if on_base and not m.geom(int(g)).name.startswith(self.h.prefix + "platform:"):
-                out.add(int(g))
+        for g in (int(g) for g in self.h.geom_ids):
+            if m.geom_contype[g] == 0 or int(m.geom_bodyid[g]) in gripper:
+                continue
+            if not m.geom(g).name.startswith(self.h.prefix + "platform:"):
+                out.add(g)
         return frozenset(out)
 
     def drive(self, v: float, vs: float, w: float) -> None:
@@ -154,9 +159,10 @@ class Driver:
         for i in range(d.ncon):
             g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
             for mine, other in ((g1, g2), (g2, g1)):
-                if mine in self._base_geoms and other not in self._base_geoms:
-                    name = self.scene.model.geom(other).name or f"geom {other}"
-                    raise Blocked(f"the base touches {name!r}")
+                if mine in self._base_geoms and other not in self._own:
+                    m = self.scene.model
+                    name = m.geom(other).name or m.body(int(m.geom_bodyid[other])).name
+                    raise Blocked(f"the robot touches {name!r}")
 
     # watching ------------------------------------------------------------------------------
     def _watch(self, leg: Leg, s: float) -> None:

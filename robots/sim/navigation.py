@@ -81,6 +81,22 @@ def plan_legs(
     return legs
 
 
+def overhang(scene: Scene, robot_id: str) -> float:
+    """How far [m] the collision geoms above the base (arm, head, bounding spheres) reach
+    outside the robot's footprint."""
+    h = scene.robot(robot_id)
+    m, d = scene.model, scene.data
+    inv = scene.base_pose(robot_id).inverse()
+    half = np.array(h.profile.footprint) / 2
+    worst = 0.0
+    for g in (int(g) for g in h.geom_ids):
+        if m.geom_contype[g] == 0 or int(m.geom_bodyid[g]) == h.base_body:
+            continue
+        local = inv.apply(d.geom_xpos[g])[:2]
+        worst = max(worst, float(np.max(np.abs(local) + m.geom_rbound[g] - half)))
+    return worst
+
+
 def _errors(scene: Scene, robot_id: str, goal: Pose) -> tuple[float, float]:
     here = scene.base_pose(robot_id)
     dyaw = math.remainder(here.yaw - goal.yaw, 2 * math.pi)
@@ -116,6 +132,14 @@ def navigate(
     """
     cfg = config or NavConfig()
     goal = _floor(goal)
+    out = overhang(scene, robot_id)
+    if out > 0.2:
+        log.warning(
+            "navigate %s: the robot reaches %.2f m outside its footprint; the route only keeps"
+            " the footprint clear (drive in the transport posture)",
+            robot_id,
+            out,
+        )
     plan = plan_legs(scene, robot_id, goal, cfg)
     if isinstance(plan, NavigationResult):
         log.info("navigate %s: %s (%s)", robot_id, plan.status.value, plan.detail)

@@ -1,7 +1,7 @@
 """Offscreen rendering of a scene to PNG.
 
 The OpenGL backend is chosen before mujoco creates a context: ``MUJOCO_GL`` if set, else EGL
-(headless; needs libegl1, libegl-mesa0, libgl1-mesa-dri, libgbm1), falling back to OSMesa
+(headless; needs libegl1, libegl-mesa0, libgl1-mesa-dri, libgbm1, libopengl0), falling back to OSMesa
 (needs libosmesa6) when EGL cannot make a context.
 """
 
@@ -61,7 +61,7 @@ def select_backend() -> str:
     raise RenderError(
         "no offscreen OpenGL backend works ("
         + "; ".join(errors)
-        + "). Install EGL (apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1) or"
+        + "). Install EGL (apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 libopengl0) or"
         " OSMesa (apt-get install -y libosmesa6), or set MUJOCO_GL"
     )
 

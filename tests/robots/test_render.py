@@ -37,3 +37,29 @@ def test_unknown_camera_is_bad_input() -> None:
     scene = build_scene(two_robot_world())
     with pytest.raises(BadInputError, match="Cameras"):
         render(scene, camera="nope", width=64, height=48)
+
+
+def test_render_command_writes_the_rotor_press_scene(tmp_path: Path) -> None:
+    import argparse
+
+    from planner import cmd_render
+
+    parser = argparse.ArgumentParser()
+    cmd_render.add_parser(parser.add_subparsers())
+    out = tmp_path / "rotor_press_pr2.png"
+    args = parser.parse_args(
+        [
+            "render",
+            "rotor_press",
+            "--robot",
+            "pr2",
+            "-o",
+            str(out),
+            "--width",
+            "320",
+            "--height",
+            "180",
+        ]
+    )
+    assert args.run(args) == 0
+    assert iio.imread(out).shape == (180, 320, 3)
