@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import mujoco
 import numpy as np
 
@@ -9,6 +11,18 @@ from robots.sim.cartesian import WristSensor
 from robots.sim.gripper import GripperIO
 from robots.sim.handles import RobotHandle
 from robots.sim.tracking import ArmIO
+
+FreeJoints = Literal["arm", "arm+torso", "arm+base", "arm+base+torso"]
+FREE_JOINTS: tuple[FreeJoints, ...] = ("arm", "arm+torso", "arm+base", "arm+base+torso")
+
+
+def free_joints(handle: RobotHandle, free: FreeJoints = "arm") -> tuple[str, ...]:
+    """Scene names of the joints an IK may move: the arm, plus the base's planar joints (x, y,
+    yaw) and / or the torso lift when asked (a robot without a torso just has none)."""
+    p = handle.profile
+    base = p.base_joints if "base" in free else ()
+    torso = tuple(j for j in p.extra_joints if j.startswith("torso")) if "torso" in free else ()
+    return tuple(handle.name(j) for j in (*base, *torso, *p.arm_joints))
 
 
 def arm_io(handle: RobotHandle) -> ArmIO:

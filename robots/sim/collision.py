@@ -177,7 +177,7 @@ class CollisionChecker:
         pos = np.array([self.model.geom_pos[g] for g in geoms]).reshape(-1, 3)
         rot = np.array([Pose((0, 0, 0), tuple(self.model.geom_quat[g])).rotation for g in geoms])
         self.attached = Attached(object_id, bid, grasp, geoms, pos, rot.reshape(-1, 3, 3))
-        idx = list(geoms)
+        idx = np.array(geoms, dtype=np.int64)
         self.model.geom_contype[idx], self.model.geom_conaffinity[idx] = 1, 3
         self.model.geom_margin[idx] = self.clearance
         grip = self._geom_bodies(self.gripper_bodies)

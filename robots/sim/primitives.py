@@ -23,12 +23,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.pose import Pose
-from robots.sim import gripper, perception
+from robots.sim import gripper, navigation, perception
 from robots.sim.arm_planner import ArmPlanner, PlannerName, time_parameterize
-from robots.sim.binding import arm_io, gripper_io, wrist_sensor
+from robots.sim.binding import FreeJoints, arm_io, free_joints, gripper_io, wrist_sensor
 from robots.sim.cartesian import CartesianLimits, cartesian_move
 from robots.sim.collision import CollisionChecker
-from robots.sim.ik import IKSolver, QPSolver
+from robots.sim.ik import IKResult, IKSolver, QPSolver
 from robots.sim.scene import Scene
 from robots.sim.tracking import track
 from skills.primitives import (
@@ -87,6 +87,7 @@ class SimPrimitives:
         self.on_step = on_step
         self.attached: tuple[str, Pose, tuple[float, float, float]] | None = None
         self._kin = mujoco.MjData(self.model)
+        self._solvers: dict[FreeJoints, IKSolver] = {"arm": self.ik}
         self.park()
 
     # stepping ------------------------------------------------------------------------------
@@ -122,10 +123,10 @@ class SimPrimitives:
     def detect(self, surface: str | None = None) -> tuple[Detection, ...]:
         d = self._kinematics()
         mujoco.mj_camlight(self.model, d)
-        targets = [
-            perception.Target(oid, body, tuple(v / 2 for v in self.scene.world.objects[oid].size))
-            for oid, body in self.scene.object_bodies.items()
-        ]
+        targets = []
+        for oid, body in self.scene.object_bodies.items():
+            sx, sy, sz = self.scene.world.objects[oid].size
+            targets.append(perception.Target(oid, body, (sx / 2, sy / 2, sz / 2)))
         robot = frozenset(int(b) for b in self.handle.body_ids)
         cam = perception.Camera(self.handle.camera)
         return perception.detect(
@@ -152,6 +153,14 @@ class SimPrimitives:
         if isinstance(goal, str):
             return MotionResult(MotionStatus.NO_IK, goal)
         return self.move_joints(goal, timeout_s=timeout_s)
+
+    def solve_ik(self, target: Pose, free: FreeJoints = "arm") -> IKResult:
+        """IK of the tool for ``target`` (world) moving the ``free`` joints (arm only, or with the
+        base planar joints and / or the torso); the simulation is not touched."""
+        if free not in self._solvers:
+            joints = free_joints(self.handle, free)
+            self._solvers[free] = IKSolver(self.model, self.ik.site, joints, solver=self.ik.solver)
+        return self._solvers[free].solve(target, self.data.qpos.copy(), rng=self.rng)
 
     def _ik_goal(self, target: Pose, attempts: int = 3) -> NDArray[np.float64] | str:
         """A collision-free IK solution (k,) for ``target``, or why there is none."""
@@ -237,9 +246,9 @@ class SimPrimitives:
 
     # base ----------------------------------------------------------------------------------
     def navigate(self, goal: Pose, *, timeout_s: float = 60.0) -> NavigationResult:
-        from robots.sim import navigation  # imported late: the base controller is optional here
-
-        result = navigation.navigate(self.scene, self.robot_id, goal, timeout_s=timeout_s)
+        result = navigation.navigate(
+            self.scene, self.robot_id, goal, timeout_s=timeout_s, on_step=self.on_step
+        )
         self.park()
         return result
 

@@ -11,6 +11,7 @@ from sim_worlds import table_world
 
 from domain.pose import Pose
 from robots.sim.ik import IKSetupError, IKSolver
+from robots.sim.primitives import SimPrimitives
 from robots.sim.scene import Scene, build_scene
 
 pytestmark = pytest.mark.sim
@@ -99,6 +100,14 @@ def test_base_joints_extend_the_reach(robot: str) -> None:
     with_base = IKSolver(scene.model, tool, [*base, *_arm_joints(scene)], solver="daqp")
     res = with_base.solve(far, scene.data.qpos.copy())
     assert res.converged and res.position_error <= 0.002
+    prim = SimPrimitives(scene, "r1", ik_solver="daqp")
+    assert not prim.solve_ik(far).converged
+    for free in ("arm+base", "arm+base+torso"):
+        res = prim.solve_ik(far, free)  # type: ignore[arg-type]
+        assert res.converged, free
+        assert len(res.q) == len(_arm_joints(scene)) + 3 + (
+            free.endswith("torso") and robot == "pr2"
+        )
 
 
 def test_daqp_iteration_is_under_a_millisecond() -> None:
