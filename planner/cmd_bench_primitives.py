@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from domain.world import World
 from planner.cli_common import EXIT_OK
 
 
@@ -29,6 +30,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from planner.session import load_scenario_world
     from robots.profiles import get_profile
     from robots.sim.bench import format_table, run_bench
 
@@ -39,6 +41,9 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(f"bench primitives: {msg}\n")
         sys.stderr.flush()
 
-    rows = run_bench(args.robot, args.queries, progress)
+    def physics_world(model: str) -> World:
+        return load_scenario_world("rotor_press", model)
+
+    rows = run_bench(physics_world, args.robot, args.queries, progress)
     print(format_table(rows))
     return EXIT_OK

@@ -2,7 +2,7 @@
 
 Measured (wall clock, this machine):
 
-* physics real-time factor of the ``rotor_press`` scene with the robot in it (arm holding);
+* physics real-time factor of a given scene (the CLI: ``rotor_press`` with the robot in it);
 * IK time per QP iteration, p50 / p95, with clarabel and daqp (7 arm joints, whole scene);
 * OMPL planning time p50 / p95 and success within 1 s over tabletop queries: top-down tool
   poses above a table with a wall and boxes on it, from one pose to the next (planning only,
@@ -16,7 +16,7 @@ import itertools
 import logging
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,7 +29,6 @@ from robots.sim.cartesian import tool_pose
 from robots.sim.ik import IKSolver, QPSolver
 from robots.sim.primitives import SimPrimitives
 from robots.sim.scene import build_scene
-from scenarios.loader import load_world
 
 log = logging.getLogger(__name__)
 Progress = Callable[[str], None]
@@ -54,24 +53,9 @@ def _pct(values: list[float]) -> tuple[float, float]:
     return float(np.percentile(values, 50)), float(np.percentile(values, 95))
 
 
-def rotor_press_world(model: str) -> World:
-    """The rotor_press scenario with its robot replaced by one of ``model`` at the same pose."""
-    world = load_world("rotor_press", MODELS)
-    for old in list(world.robots.values()):
-        if old.model == model:
-            continue
-        platform = world.platform_of(old.id)
-        if platform is not None:
-            world.remove_surface(platform.id)
-        m = MODELS[model]
-        del world.robots[old.id]
-        world.add_robot(replace(old, model=model, capabilities=m.capabilities))
-    return world
-
-
-def realtime_factor(model: str, sim_seconds: float = 4.0) -> float:
-    """Simulated time over wall time for the rotor_press scene."""
-    scene = build_scene(rotor_press_world(model), seed=0)
+def realtime_factor(world: World, sim_seconds: float = 4.0) -> float:
+    """Simulated time over wall time of the scene of ``world`` (robots holding still)."""
+    scene = build_scene(world, seed=0)
     n = round(sim_seconds / scene.model.opt.timestep)
     t = time.perf_counter()
     scene.step(n)
@@ -130,10 +114,13 @@ def ik_iteration_times(
     return times
 
 
-def bench_robot(model: str, queries: int, progress: Progress) -> PrimitivesBench:
+def bench_robot(
+    model: str, physics_world: World, queries: int, progress: Progress
+) -> PrimitivesBench:
+    """All figures for robot ``model``; the real-time factor is measured on ``physics_world``."""
     rng = np.random.default_rng(0)
-    progress(f"{model}: physics real-time factor (rotor_press)")
-    rtf = realtime_factor(model)
+    progress(f"{model}: physics real-time factor ({physics_world.name})")
+    rtf = realtime_factor(physics_world)
     prim = SimPrimitives(build_scene(tabletop_world(model), seed=0), "r1", seed=0)
     progress(f"{model}: IK iterations (clarabel, daqp)")
     ik_c = _pct(ik_iteration_times(prim, "clarabel", 200, rng))
@@ -156,11 +143,17 @@ def bench_robot(model: str, queries: int, progress: Progress) -> PrimitivesBench
 
 
 def run_bench(
-    robots: list[str] | None = None, queries: int = 20, progress: Progress | None = None
+    physics_world: Callable[[str], World],
+    robots: list[str] | None = None,
+    queries: int = 20,
+    progress: Progress | None = None,
 ) -> list[PrimitivesBench]:
-    """Benchmark each robot model (default: all profiles)."""
+    """Benchmark each robot model (default: all profiles). ``physics_world(model)`` gives the
+    world whose scene speed is measured (the CLI passes the rotor_press scenario with that
+    robot; robots/ does not read scenarios)."""
     say = progress or log.info
-    return [bench_robot(r, queries, say) for r in (robots or sorted(PROFILES))]
+    models = robots or sorted(PROFILES)
+    return [bench_robot(r, physics_world(r), queries, say) for r in models]
 
 
 def format_table(rows: list[PrimitivesBench]) -> str:
