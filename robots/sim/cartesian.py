@@ -15,6 +15,11 @@ physics steps in between. Stop criteria, checked every physics step on the measu
 
 On contact or stall the joint reference is reset to the measured joints, so the arm stops
 pushing; on distance the arm holds the last reference.
+
+Force mode (``press_force`` [N] set): the reference advances at an admittance rate,
+``admittance * (press_force - force)`` clipped to +-``speed``, so the tool moves until it presses
+with ``press_force`` along the direction; it stops with ``contact`` once the force has stayed
+within ``press_tol`` (relative) of the target for ``press_hold_s``, and keeps pressing.
 """
 
 from __future__ import annotations
@@ -64,6 +69,10 @@ class CartesianLimits:
     ik_tol: float = 0.01
     force_window: int = 5
     tare_s: float = 0.05
+    press_force: float | None = None
+    admittance: float = 0.002  # [m/s per N]
+    press_tol: float = 0.1
+    press_hold_s: float = 0.2
 
 
 def tool_pose(data: mujoco.MjData, site: int) -> Pose:
@@ -101,10 +110,10 @@ def cartesian_move(
     q_ref = data.qpos.copy()
     forces: deque[float] = deque(maxlen=limits.force_window)
     per = max(1, round(limits.period_s / dt))
-    n, last_p, speed_now, s_ref = 0, start.t, speed, 0.0
+    n, last_p, speed_now, s_ref, held = 0, start.t, speed, 0.0, 0.0
     while True:
         if n % per == 0:
-            s_ref = min(s_ref + speed * per * dt, limits.max_distance + 0.02)
+            s_ref = min(s_ref + _rate(limits, speed, forces) * per * dt, limits.max_distance + 0.02)
             target = Pose(tuple(start.t + d * s_ref), start.quat)
             if not _ik_step(ik, q_ref, target, limits.ik_tol):
                 return _stop(data, arm, site, StopReason.NO_IK, start, d, forces)
@@ -115,9 +124,27 @@ def cartesian_move(
         forces.append(float((sensor.world_force(data) - f0) @ d))
         speed_now = 0.8 * speed_now + 0.2 * float((p - last_p) @ d) / dt
         last_p = p
+        held = held + dt if _pressing(limits, forces) else 0.0
         why = _criterion(limits, float((p - start.t) @ d), forces, speed_now, data.time - t0)
+        if why is None and limits.press_force is not None and held >= limits.press_hold_s:
+            return _stop(data, arm, site, StopReason.CONTACT, start, d, forces, release=False)
         if why is not None:
             return _stop(data, arm, site, why, start, d, forces)
+
+
+def _rate(lim: CartesianLimits, speed: float, forces: deque[float]) -> float:
+    """Reference speed [m/s] along the direction: constant, or the force-mode admittance."""
+    if lim.press_force is None:
+        return speed
+    f = float(np.mean(forces)) if forces else 0.0
+    return float(np.clip(lim.admittance * (lim.press_force - f), -speed, speed))
+
+
+def _pressing(lim: CartesianLimits, forces: deque[float]) -> bool:
+    """Force mode: the mean force is within tolerance of the target."""
+    if lim.press_force is None or not forces:
+        return False
+    return abs(float(np.mean(forces)) - lim.press_force) <= lim.press_tol * lim.press_force
 
 
 def _ik_step(ik: IKSolver, q_ref: NDArray, target: Pose, tol: float) -> bool:
@@ -152,9 +179,12 @@ def _stop(
     start: Pose,
     d: NDArray,
     forces: deque[float],
+    *,
+    release: bool = True,
 ) -> CartesianResult:
-    """Stop (release the push unless the distance was reached) and report."""
-    if why is not StopReason.DISTANCE:
+    """Stop (release the push unless the distance was reached or ``release`` is False) and
+    report."""
+    if release and why is not StopReason.DISTANCE:
         arm.command(data, arm.q(data))
     force = float(np.mean(forces)) if forces else 0.0
     return CartesianResult(why, float((data.site_xpos[site] - start.t) @ d), force)

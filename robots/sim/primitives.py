@@ -222,15 +222,37 @@ class SimPrimitives:
         stop_speed: float | None = None,
         timeout_s: float = 5.0,
     ) -> CartesianResult:
-        d = np.asarray(direction, dtype=float)
-        if frame == "tool":
-            d = self.tool_pose().rotation @ d
-        elif frame == "base":
-            d = self.base_pose().rotation @ d
+        d = self._world_direction(direction, frame)
         lim = CartesianLimits(max_distance, stop_force, stop_speed, timeout_s)
         return cartesian_move(
             self.model, self.data, self.arm, self.ik_cart, self.sensor, self.step, d, speed, lim
         )
+
+    def press(
+        self,
+        direction: tuple[float, float, float],
+        force: float,
+        *,
+        frame: Frame = "world",
+        speed: float = 0.03,
+        max_distance: float = 0.1,
+        timeout_s: float = 5.0,
+    ) -> CartesianResult:
+        """TFF force mode: move along ``direction`` until pressing with ``force`` [N] (held for
+        0.2 s: stop ``contact``), at most ``speed`` [m/s] and ``max_distance`` [m]."""
+        lim = CartesianLimits(max_distance, None, None, timeout_s, press_force=force)
+        d = self._world_direction(direction, frame)
+        return cartesian_move(
+            self.model, self.data, self.arm, self.ik_cart, self.sensor, self.step, d, speed, lim
+        )
+
+    def _world_direction(self, direction: tuple[float, float, float], frame: Frame) -> NDArray:
+        d = np.asarray(direction, dtype=float)
+        if frame == "tool":
+            return self.tool_pose().rotation @ d
+        if frame == "base":
+            return self.base_pose().rotation @ d
+        return d
 
     # gripper -------------------------------------------------------------------------------
     def open_gripper(self, width: float | None = None, *, timeout_s: float = 3.0) -> GripperState:

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from sim_worlds import down_pose, lowest_point, table_world
 
+from robots.sim.gripper import finger_contacts
 from robots.sim.primitives import SimPrimitives
 from robots.sim.scene import build_scene
 from skills.primitives import StopReason
@@ -72,3 +73,16 @@ def test_stall_and_timeout() -> None:
     res = prim.cartesian_move((0, 0, 1), speed=0.001, max_distance=0.1, timeout_s=0.3)
     assert res.stop is StopReason.TIMEOUT
     assert 0.0 <= res.distance < 0.002
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_force_mode_presses_with_the_asked_force(robot: str) -> None:
+    prim = _above_table(robot, height=0.8)
+    prim.close_gripper(10.0)
+    res = prim.press((0, 0, -1), 15.0, max_distance=0.2)
+    assert res.stop is StopReason.CONTACT
+    assert res.force == pytest.approx(15.0, rel=0.1)
+    assert abs(_finger_bottom(prim) - TABLE_TOP) <= 0.005
+    for _ in range(100):  # keeps pressing after the stop: the fingertips stay on the table
+        prim.step()
+    assert min(finger_contacts(prim.model, prim.data, prim.grip)) > 0
