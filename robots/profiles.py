@@ -178,8 +178,10 @@ PR2 = SimProfile(
         model=PR2_MODEL,
         arm_mount=Pose((-0.05, -0.188, 0.790675)),  # shoulder pan axis, torso down
         shoulder_height=0.790675,
-        reach_min=0.35,
-        reach_max=0.95,  # pan axis -> tool fully stretched: 0.1 + 0.4 + 0.321 + 0.18 = 1.001
+        # top-down grasps (tool z down) solved by IK straight ahead: 0.29 .. 0.79 m at z = 0.8,
+        # 0.40 .. 0.83 m at z = 0.65 (fully stretched: 0.1 + 0.4 + 0.321 + 0.18 = 1.001)
+        reach_min=0.32,
+        reach_max=0.78,
         gripper_max_width=0.09,
         finger_length=0.08,
         grip_force=25.0,
@@ -244,8 +246,10 @@ LITTLE_HELPER = SimProfile(
         model=LITTLE_HELPER_MODEL,
         arm_mount=Pose((0.35, 0.0, LH_DECK_HEIGHT)),  # J1 axis on the deck (modelling choice)
         shoulder_height=LH_DECK_HEIGHT + 0.3105,  # J2 axis
-        reach_min=0.3,
-        reach_max=0.95,  # J2 -> tool fully stretched: 0.4 + 0.39 + 0.078 + 0.155 = 1.023
+        # top-down grasps (tool z down) solved by IK straight ahead: 0.37 .. 0.77 m at z = 0.8,
+        # 0.45 .. 0.82 m at z = 0.65 (fully stretched: 0.4 + 0.39 + 0.078 + 0.155 = 1.023)
+        reach_min=0.40,
+        reach_max=0.76,
         gripper_max_width=0.11,
         finger_length=0.078,
         grip_force=40.0,
