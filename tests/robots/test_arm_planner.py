@@ -114,3 +114,15 @@ def test_unknown_planner_is_refused() -> None:
     prim, _ = _wall_scene("pr2", [])
     with pytest.raises(PlannerSetupError, match="rrtconnect"):
         ArmPlanner(prim.checker, planner="prm")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_named_postures(robot: str) -> None:
+    prim = SimPrimitives(build_scene(table_world(robot)), "r1", ik_solver="daqp")
+    profile = prim.handle.profile
+    for posture in ("transport", "home"):
+        result = prim.move_arm_posture(posture)  # type: ignore[arg-type]
+        assert result.ok, (posture, result)
+        q = prim.arm.q(prim.data)
+        goal = prim.planner.unwrap_goal(q, np.asarray(profile.arm_posture(posture)))
+        assert np.max(np.abs(q - goal)) < 0.02
