@@ -191,23 +191,32 @@ def read_steps(
     return actions, chosen
 
 
-def _progress(state: set[Atom], action: PlannedAction) -> bool:
-    """Apply a STRIPS step to ``state`` in place; False (state untouched) if inapplicable."""
-    binding = action.binding
-    pre = action.schema.preconditions(binding)
-    if not all((Atom(a.predicate, a.args) in state) == a.positive for a in pre):
-        return False
-    effects = action.schema.postconditions(binding)
-    state.difference_update(Atom(a.predicate, a.args) for a in effects if not a.positive)
-    state.update(a for a in effects if a.positive)
-    return True
+Step = tuple[frozenset[Atom], frozenset[Atom], frozenset[Atom], frozenset[Atom]]
 
 
-def _reaches(init: frozenset[Atom], actions: Sequence[PlannedAction], goal: Goal) -> bool:
+def _ground(action: PlannedAction) -> Step:
+    """(positive pre, negative pre, add, delete) atoms of a planned step."""
+    b = action.binding
+    pre, eff = action.schema.preconditions(b), action.schema.postconditions(b)
+
+    def plain(atoms: Iterable[Atom]) -> frozenset[Atom]:
+        return frozenset(Atom(a.predicate, a.args) for a in atoms)
+
+    return (
+        plain(a for a in pre if a.positive),
+        plain(a for a in pre if not a.positive),
+        plain(a for a in eff if a.positive),
+        plain(a for a in eff if not a.positive),
+    )
+
+
+def _reaches(init: frozenset[Atom], steps: Sequence[Step], goal: Goal) -> bool:
     state = set(init)
-    for action in actions:
-        if not _progress(state, action):
+    for pos, neg, add, delete in steps:
+        if not pos <= state or neg & state:
             return False
+        state -= delete
+        state |= add
     return all(_clause_holds(c, state) for c in goal.clauses)
 
 
@@ -222,11 +231,11 @@ def eliminate_redundant(
     """Greedy action elimination: drop every step the plan reaches the goal without (satisficing
     planners leave detours, e.g. an idle robot driving somewhere)."""
     plan = list(actions)
+    steps = [_ground(a) for a in plan]
     i = 0
     while i < len(plan):
-        shorter = plan[:i] + plan[i + 1 :]
-        if _reaches(export.init, shorter, goal):
-            plan = shorter
+        if _reaches(export.init, steps[:i] + steps[i + 1 :], goal):
+            del plan[i], steps[i]
         else:
             i += 1
     return plan

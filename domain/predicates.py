@@ -18,6 +18,9 @@ ENTITY_TYPES: tuple[EntityType, ...] = ("robot", "station", "surface", "item")
 
 Evaluator = Callable[[World, Sequence[str]], bool]
 
+PLATFORM_CAPACITY = 1
+"""Objects a robot's platform carries at once (a modelling choice: the paper carries one box)."""
+
 OFF_STATION = "off_station"
 """Where a robot that stands at no station is, symbolically (a reserved station id)."""
 
@@ -38,6 +41,11 @@ def _holding(w: World, a: Sequence[str]) -> bool:
 
 def _gripper_empty(w: World, a: Sequence[str]) -> bool:
     return w.held_by(a[0]) is None
+
+
+def _platform_free(w: World, a: Sequence[str]) -> bool:
+    s = w.surface(a[0])
+    return s.carried_by is not None and len(w.objects_on(s.id)) < PLATFORM_CAPACITY
 
 
 def _surface_at(w: World, a: Sequence[str]) -> bool:
@@ -78,6 +86,7 @@ PREDICATES: dict[str, Predicate] = {
             "holding", ("robot", "item"), _holding, doc="the object is in the robot's gripper"
         ),
         Predicate("gripper_empty", ("robot",), _gripper_empty, doc="the robot's gripper is empty"),
+        Predicate("platform_free", ("surface",), _platform_free, doc="a platform with room"),
         Predicate("surface_at", ("surface", "station"), _surface_at, True, "worked from station"),
         Predicate("carries", ("robot", "surface"), _carries, True, "the surface is its platform"),
         Predicate("drives_holding", ("robot",), _drives_holding, True, "may drive holding"),

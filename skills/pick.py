@@ -66,7 +66,7 @@ class Pick(Skill):
                 _KNOWN,
                 _EMPTY,
             ),
-            _EFFECTS,
+            (*_EFFECTS, Lit("platform_free", ("surface",), name="room on the platform again")),
         ),
     )
     pre_checks = (OBJECT_WITHIN_REACH,)

@@ -60,8 +60,12 @@ class Place(Skill):
             "place_on_platform",
             "place",
             (*_BASE_PARAMS, *_XY),
-            (Lit("carries", ("robot", "surface"), name="surface known in world model"), _HOLDING),
-            _EFFECTS,
+            (
+                Lit("carries", ("robot", "surface"), name="surface known in world model"),
+                Lit("platform_free", ("surface",), name="room on the platform"),
+                _HOLDING,
+            ),
+            (*_EFFECTS, Lit("platform_free", ("surface",), False, "platform taken")),
         ),
     )
     pre_checks = (PLACE_WITHIN_REACH, PLACE_EMPTY)

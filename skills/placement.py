@@ -1,40 +1,65 @@
-"""The placement sampler: a free, reachable spot on a surface for an object."""
+"""The placement sampler: a free, reachable spot on a surface for an object.
+
+Candidates are a grid over the surface (vectorised); a spot must hold the whole footprint (object
+aligned with the surface frame), be within the arm's reach from where the robot will stand, and
+keep ``GAP`` from the bounding boxes of the objects already there. Among the valid spots it takes
+the one nearest the median reach distance (robust, away from the reach limits), with seeded jitter.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-from domain.entities import WorldObject
+from domain.entities import OnSurface, WorldObject
+from domain.pose import Pose
 from skills.context import SkillContext
-from skills.geometry import fits_on, occupants, place_target
+from skills.geometry import footprint
 
-STEP = 0.05  # grid step [m]
+STEP = 0.025  # grid step [m]
+GAP = 0.03  # clearance to other objects [m]
 
 
-def sample_spot(
-    ctx: SkillContext, surface_id: str, obj: WorldObject, base: object = None
-) -> tuple[float, float] | None:
-    """A free spot (x, y) [m] on the surface, within reach of the robot's base pose, preferring
-    spots near the middle of the reachable area; seeded by ``ctx.rng``. None if there is none."""
+def _robot_base(ctx: SkillContext, surface_id: str) -> Pose:
+    """Where the robot stands when it places on the surface."""
+    surface, robot = ctx.world.surface(surface_id), ctx.world.robot(ctx.robot)
+    if surface.station is None or robot.station == surface.station:
+        return robot.pose
+    return ctx.profile.model.base_at(ctx.world.station(surface.station).pose)
+
+
+def _occupied(ctx: SkillContext, surface_id: str, obj: WorldObject, xy: np.ndarray) -> np.ndarray:
+    """(N,) mask of grid spots whose footprint box touches another object's bounding box."""
+    half = np.array(obj.size[:2]) / 2 + GAP
+    hit = np.zeros(len(xy), dtype=bool)
+    for other in ctx.world.objects_on(surface_id):
+        if other.id == obj.id or not isinstance(other.location, OnSurface):
+            continue
+        quad = footprint(ctx.world, other, surface_id, other.location.local)  # (4, 2)
+        lo, hi = quad.min(axis=0) - half, quad.max(axis=0) + half
+        hit |= np.all((xy > lo) & (xy < hi), axis=1)
+    return hit
+
+
+def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[float, float] | None:
+    """A free spot (x, y) [m] on the surface within reach; None if there is none."""
     surface = ctx.world.surface(surface_id)
-    robot_base = ctx.world.robot(ctx.robot).pose
-    if surface.station is not None and ctx.world.robot(ctx.robot).station != surface.station:
-        robot_base = ctx.profile.model.base_at(ctx.world.station(surface.station).pose)
-    shoulder = np.array(ctx.profile.shoulder(robot_base))
-    spots: list[tuple[float, float, float]] = []
-    for x in np.arange(STEP / 2, surface.size[0], STEP):
-        for y in np.arange(STEP / 2, surface.size[1], STEP):
-            if not fits_on(ctx.world, surface_id, obj, x, y):
-                continue
-            p = place_target(ctx.world, surface_id, obj, x, y).t
-            if not ctx.profile.within_reach(robot_base, (float(p[0]), float(p[1]), float(p[2]))):
-                continue
-            if occupants(ctx.world, surface_id, obj, x, y, gap=0.03):
-                continue
-            d = float(np.linalg.norm(p[:2] - shoulder[:2]))
-            spots.append((d + ctx.rng.uniform(0, 0.02), float(x), float(y)))
-    if not spots:
+    half = np.array(obj.size[:2]) / 2
+    xs = np.arange(half[0], surface.size[0] - half[0] + 1e-9, STEP)
+    ys = np.arange(half[1], surface.size[1] - half[1] + 1e-9, STEP)
+    if not len(xs) or not len(ys):
         return None
-    target = float(np.median([s[0] for s in spots]))
-    best = min(spots, key=lambda s: abs(s[0] - target))
-    return round(best[1], 3), round(best[2], 3)
+    xy = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)  # (N, 2)
+    pose = ctx.world.surface_pose(surface_id)
+    local = np.column_stack([xy, np.full(len(xy), obj.size[2] / 2)])
+    world = local @ pose.rotation.T + pose.t  # (N, 3)
+    shoulder = np.array(ctx.profile.shoulder(_robot_base(ctx, surface_id)))
+    dist = np.linalg.norm(world - shoulder, axis=1)
+    ok = (dist >= ctx.profile.reach_min) & (dist <= ctx.profile.reach_max)
+    ok &= ~_occupied(ctx, surface_id, obj, xy)
+    if not ok.any():
+        return None
+    planar = np.linalg.norm(world[:, :2] - shoulder[:2], axis=1)
+    target = float(np.median(planar[ok]))
+    score = np.abs(planar - target) + np.array([ctx.rng.uniform(0, STEP) for _ in range(len(xy))])
+    best = int(np.argmin(np.where(ok, score, np.inf)))
+    return round(float(xy[best, 0]), 3), round(float(xy[best, 1]), 3)
