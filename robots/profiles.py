@@ -222,9 +222,9 @@ PR2 = SimProfile(
 
 # Little Helper -------------------------------------------------------------------------------------
 _LH_ARM = tuple(f"lwr_j{i}" for i in range(1, 8))
-# home: folded, tool pointing down at about (0.6, 0.14, 1.09) in the base frame, turned to the
-# left so that the mast camera (right side) sees the table
-_LH_HOME = (0.5, 0.2, 0.0, 1.6, 0.0, -1.74, 0.0)
+# home: folded, tool pointing down at about (0.46, 0.28, 1.09) in the base frame, turned to the
+# left so that the mast camera (right side) sees the table in front
+_LH_HOME = (1.2, 0.2, 0.0, 1.6, 0.0, -1.74, 0.0)
 # transport: folded over the front half of the deck (tool at about (0.53, 0, 1.02), pointing
 # down), clear of the platform
 _LH_TRANSPORT = (0.0, 0.55, 0.0, 2.0, 0.0, -1.69, 0.0)

@@ -7,7 +7,8 @@
     * base footprint 1.2 x 0.72 m (larger than the ~1.0 x 0.65 m MP-L655) so that the free rear
       half of the deck holds a 0.6 x 0.7 m carrying platform; deck top 0.55 m; base mass 200 kg;
     * arm mounted on the front half at (0.35, 0, 0.55) in the base frame;
-    * a fixed mast camera at (0.1, -0.32, 1.5) pitched 40 deg down, plus a wrist camera.
+    * a fixed mast camera at (0.14, -0.32, 1.5) pitched 40 deg down and turned 15 deg to the
+      left, plus a wrist camera.
   The root body "base" is the footprint centre on the floor, x forward. The base is modelled as
   x/y slides + a yaw hinge driven by velocity actuators; the differential constraint (no
   sideways motion) is enforced by the navigation controller, which only commands a forward
@@ -68,7 +69,10 @@
       <!-- camera mast (modelling choice) -->
       <geom name="mast" class="grey" type="cylinder" size="0.02 0.475" pos="0.1 -0.32 1.025" mass="2"/>
       <geom class="visual" type="box" size="0.03 0.07 0.02" pos="0.11 -0.32 1.52" rgba="0.15 0.15 0.17 1"/>
-      <camera name="mast_camera" pos="0.14 -0.32 1.5" xyaxes="0 -1 0 0.6428 0 0.7660" fovy="44.3"/>
+      <!-- Kinect-class camera (57 deg horizontal at 640x480 -> fovy 44.3), pitched 40 deg down and
+           turned 15 deg towards the robot's centre line -->
+      <camera name="mast_camera" pos="0.14 -0.32 1.5" xyaxes="0.2588 -0.9659 0 0.6209 0.1664 0.766"
+              fovy="44.3"/>
 
       <!-- KUKA LWR 4+, link0 on the deck; at zero the arm stands straight up -->
       <body name="lwr_link0" pos="0.35 0 0.55" childclass="lwr">
