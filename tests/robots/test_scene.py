@@ -95,3 +95,19 @@ def test_runs_faster_than_real_time(world: World) -> None:
     scene.step(1000)
     rtf = 1000 * scene.model.opt.timestep / (time.perf_counter() - t)
     assert rtf > 5.0  # about 30x on one core; loose bound for a loaded machine
+
+
+@pytest.mark.parametrize("model", ["pr2", "little_helper"])
+def test_tool_frame_is_between_the_pads_z_along_fingers_y_closing(model: str) -> None:
+    scene = build_scene(holding_world(model, 0.5))
+    h = scene.robots["r"]
+    m, d = scene.model, scene.data
+    pads = [g for g in h.geom_ids if m.geom_condim[g] == 4]  # the two fingertip pads
+    assert len(pads) == 2
+    a, b = (d.geom_xpos[g] for g in pads)
+    tool = scene.tool_pose("r")
+    assert np.linalg.norm((a + b) / 2 - tool.t) < 1e-6
+    closing = (a - b) / np.linalg.norm(a - b)
+    assert abs(closing @ tool.rotation[:, 1]) == pytest.approx(1.0, abs=1e-6)
+    palm = scene.body_pose(int(h.gripper_body_ids[0])).t
+    assert (tool.t - palm) @ tool.rotation[:, 2] > 0.1  # +z points out of the palm
