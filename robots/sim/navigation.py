@@ -132,6 +132,9 @@ def navigate(
     """
     cfg = config or NavConfig()
     goal = _floor(goal)
+    pos_err, yaw_err = _errors(scene, robot_id, goal)
+    if pos_err <= cfg.pos_tol and yaw_err <= cfg.yaw_tol:
+        return NavigationResult(NavStatus.ARRIVED, pos_err, yaw_err, "already there")
     out = overhang(scene, robot_id)
     if out > 0.2:
         log.warning(

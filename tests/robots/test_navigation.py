@@ -89,3 +89,11 @@ def test_times_out_with_a_tiny_budget() -> None:
     result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), timeout_s=1.0)
     assert result.status is NavStatus.TIMEOUT
     assert scene.time < 2.5
+
+
+def test_already_at_the_goal_does_not_move() -> None:
+    scene = build_scene(two_robot_world())
+    here = scene.base_pose("pr2")
+    result = navigate(scene, "pr2", here)
+    assert result.status is NavStatus.ARRIVED
+    assert scene.time == 0.0
