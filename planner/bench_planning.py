@@ -1,1 +1,164 @@
-"""`skillplan bench planning`: placeholder replaced below."""
+"""`skillplan bench planning`: skillplan's ``auto`` (goal text -> bound plan, in process) against
+the Fast Downward driver and the ``pyperplan`` command on the exported PDDL files, side by side in
+one run, from rotor_press and generated problems of growing size.
+
+Baselines: ``fast-downward.py --alias lama-first`` (the driver shipped with up-fast-downward) and
+``pyperplan -H hff -s gbf``. Each time is the median of ``--repeat`` runs; a baseline over
+``--timeout`` counts as that timeout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import up_fast_downward
+
+from domain.goal_parse import parse_goal
+from domain.pddl import build_problem, write_pddl
+from domain.world import World
+from planner.cli_common import EXIT_OK, say
+from planner.planning import plan
+from planner.session import MODELS, SKILL_PROFILES, open_session
+from scenarios.generators import logistics
+from skills.library import planning_schemas
+
+SIZES = ((3, 5, 2), (5, 10, 3), (8, 20, 5), (12, 40, 8), (16, 70, 12), (20, 100, 15))
+FD_DRIVER = Path(up_fast_downward.__file__).parent / "downward" / "fast-downward.py"
+
+
+@dataclass(frozen=True)
+class Row:
+    name: str
+    auto_s: float
+    engine: str
+    fd_s: float
+    pyperplan_s: float
+    steps: int
+
+    @property
+    def fastest(self) -> float:
+        return min(self.auto_s, self.fd_s, self.pyperplan_s)
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "planning",
+        help="auto vs the Fast Downward driver vs the pyperplan command",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--repeat", type=int, default=3, help="runs per measurement (median; default 3)")
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=120.0,
+        metavar="S",
+        help="limit per baseline run [s] (default 120)",
+    )
+    p.add_argument(
+        "--max-size",
+        type=int,
+        default=len(SIZES),
+        metavar="K",
+        help=f"use the first K generated sizes (default {len(SIZES)})",
+    )
+    p.add_argument("--seed", type=int, default=1, help="generator seed (default 1)")
+    p.set_defaults(run=run)
+
+
+def _median(fn: Callable[[], object], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def _command(args: list[str], cwd: Path, timeout: float) -> None:
+    with contextlib.suppress(subprocess.TimeoutExpired):
+        subprocess.run(
+            args,
+            cwd=cwd,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            timeout=timeout,
+            check=False,
+        )
+
+
+def measure(name: str, world: World, goal_text: str, repeat: int, timeout: float) -> Row:
+    def auto() -> object:
+        goal = parse_goal(goal_text, world)
+        result = plan(world, goal, SKILL_PROFILES, planner="auto")
+        if not result.solved:
+            raise RuntimeError(f"{name}: auto did not solve it: {result.message}")
+        return result
+
+    result = auto()
+    auto_s = _median(auto, repeat)
+    with tempfile.TemporaryDirectory(prefix="skillplan-bench-") as tmp:
+        folder = Path(tmp)
+        write_pddl(build_problem(world, parse_goal(goal_text, world), planning_schemas()), folder)
+        fd = [
+            sys.executable,
+            str(FD_DRIVER),
+            "--alias",
+            "lama-first",
+            "domain.pddl",
+            "problem.pddl",
+        ]
+        fd_s = min(timeout, _median(lambda: _command(fd, folder, timeout), repeat))
+        pyperplan = [
+            str(Path(sys.executable).parent / "pyperplan"),
+            "-H",
+            "hff",
+            "-s",
+            "gbf",
+            "domain.pddl",
+            "problem.pddl",
+        ]
+        pp_s = min(timeout, _median(lambda: _command(pyperplan, folder, timeout), repeat))
+    return Row(name, auto_s, result.planner, fd_s, pp_s, len(result.calls))  # type: ignore[attr-defined]
+
+
+def run(args: argparse.Namespace) -> int:
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    rows = []
+    rotor = open_session("rotor_press")
+    say("measuring rotor_press ...")
+    rows.append(
+        measure("rotor_press", rotor.world, "box1 on press table", args.repeat, args.timeout)
+    )
+    for size in SIZES[: args.max_size]:
+        gen = logistics(*size, MODELS, seed=args.seed)
+        say(f"measuring {size[0]} stations / {size[1]} objects / {size[2]} goals ...")
+        rows.append(
+            measure(
+                f"s{size[0]}/o{size[1]}/g{size[2]}", gen.world, gen.goal, args.repeat, args.timeout
+            )
+        )
+    print(table(rows))
+    return EXIT_OK
+
+
+def table(rows: list[Row]) -> str:
+    head = f"{'problem':<14} {'steps':>5} {'auto [s]':>9} {'engine':<18} {'FD drv [s]':>10} {'pyperplan [s]':>13} {'auto/fastest':>12} {'FD/auto':>8}"
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(
+            f"{r.name:<14} {r.steps:>5} {r.auto_s:>9.3f} {r.engine:<18} {r.fd_s:>10.3f} {r.pyperplan_s:>13.3f} "
+            f"{r.auto_s / r.fastest:>12.2f} {r.fd_s / r.auto_s:>8.1f}"
+        )
+    lines.append("targets: auto/fastest <= 1.2 at every size; FD/auto >= 5 on rotor_press")
+    return "\n".join(lines)

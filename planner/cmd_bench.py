@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-BENCHES: tuple = ()
+from planner import bench_planning
+
+BENCHES = (bench_planning,)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

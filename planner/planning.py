@@ -37,7 +37,7 @@ ENGINES = {
     "fast-downward-opt": "fast-downward-opt",
 }
 PLANNERS = (*ENGINES, "auto")
-AUTO_FD_ABOVE = 4000
+AUTO_FD_ABOVE = 2000
 """``auto`` uses pyperplan up to this many candidate ground actions and Fast Downward above it
 (calibrated by ``skillplan bench planning``; see README)."""
 
