@@ -100,29 +100,38 @@ def track(
     settle_tol: float = 5e-4,
     accept_tol: float = 0.02,
     settle_s: float = 1.5,
+    slow_band: tuple[float, float] = (0.005, 0.02),
     on_step: Callable[[], bool] | None = None,
 ) -> TrackResult:
     """Follow ``traj`` (from now), then settle on its end: until every joint is within
     ``settle_tol`` [rad] of it, or for at most ``settle_s`` [s], after which an error up to
     ``accept_tol`` [rad] still counts as arrived.
 
+    Error-aware time scaling keeps the arm on the checked path: the trajectory clock runs at
+    full rate while the largest joint error is under ``slow_band[0]`` [rad], slows linearly
+    and stops at ``slow_band[1]``, so the servos catch up before the reference moves on.
+
     Aborts when a joint lags its reference by more than ``abort_error`` [rad], when the
     simulated time exceeds ``timeout_s`` [s], or when ``on_step`` returns False; on abort the
     arm holds where it is."""
-    t0 = data.time
-    dt = model.opt.timestep
-    worst = 0.0
-    end = traj.duration + settle_s
+    t0, dt = data.time, model.opt.timestep
+    tau, err, worst, done_at = 0.0, 0.0, 0.0, None
+    lo, hi = slow_band
     while True:
-        t = data.time - t0
-        ref = traj.sample(t)
-        arm.command(data, ref, (traj.sample(t + dt) - ref) / dt)
+        rate = float(np.clip((hi - err) / (hi - lo), 0.0, 1.0))
+        ref, nxt = traj.sample(tau), traj.sample(tau + rate * dt)
+        arm.command(data, nxt, (nxt - ref) / dt)
+        tau += rate * dt
         step()
-        err = float(np.max(np.abs(arm.q(data) - traj.sample(data.time - t0))))
-        worst = max(worst, err) if t <= traj.duration else worst
-        why = _stop_reason(
-            err, t, traj.duration, end, timeout_s, abort_error, (settle_tol, accept_tol)
-        )
+        err = float(np.max(np.abs(arm.q(data) - nxt)))
+        if tau < traj.duration:
+            worst = max(worst, err)
+        elif done_at is None:
+            done_at = data.time - t0
+        t = data.time - t0
+        end = np.inf if done_at is None else done_at + settle_s
+        tols = (settle_tol, accept_tol)
+        why = _stop_reason(err, t, done_at is not None, end, timeout_s, abort_error, tols)
         if why is None and on_step is not None and not on_step():
             why = "stopped by monitor"
         if why is not None:
@@ -137,7 +146,7 @@ def track(
 def _stop_reason(
     err: float,
     t: float,
-    dur: float,
+    at_end: bool,
     end: float,
     timeout: float,
     abort: float,
@@ -145,7 +154,7 @@ def _stop_reason(
 ) -> str | None:
     if err > abort:
         return f"tracking error {err:.3f} rad over {abort} rad"
-    if t >= dur and err <= tols[0]:
+    if at_end and err <= tols[0]:
         return "settled"
     if t >= end:
         return "settled" if err <= tols[1] else f"did not settle: error {err:.3f} rad"

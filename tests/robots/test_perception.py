@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 from sim_worlds import table_world, table_xy
 
+from domain.entities import OnSurface, Surface, WorldObject
 from domain.pose import Pose
 from robots.sim.ik import IKSolver
-from robots.sim.perception import GEOM_GROUPS, SIGMA_POS
+from robots.sim.perception import GEOM_GROUPS, SIGMA_POS, Camera, in_view
 from robots.sim.primitives import SimPrimitives
 from robots.sim.scene import build_scene
 
@@ -19,14 +20,16 @@ BOX = (0.05, 0.05, 0.1)
 
 
 def _prims(robot: str, seed: int = 0) -> SimPrimitives:
-    """Three boxes: 'seen' in front, 'hidden' behind a screen, 'aside' outside the view."""
-    boxes = {
-        "seen": (*table_xy(1.35, 1.0), BOX, 0.3),
-        "hidden": (*table_xy(1.6, 1.2), BOX, 0.3),
-        "aside": (*table_xy(1.15, 1.38), BOX, 0.3),
-    }
+    """Boxes: 'seen' in front, 'hidden' behind a screen, 'aside' on a side table beside the
+    robot (80 deg off the cameras' forward view)."""
+    boxes = {"seen": (*table_xy(1.35, 1.0), BOX, 0.3), "hidden": (*table_xy(1.6, 1.2), BOX, 0.3)}
     screen = {"screen": ((0.04, 0.3, 1.2), (1.5, 1.2))}
-    return SimPrimitives(build_scene(table_world(robot, boxes, obstacles=screen)), "r1", seed=seed)
+    world = table_world(robot, boxes, obstacles=screen)
+    side = Pose.from_xyz_yaw(0.3, 2.0, 0.75)
+    world.add_surface(Surface("side", "side table", "table", (0.4, 0.4), 0.75, side, station="st"))
+    on_side = OnSurface("side", Pose((0.2, 0.2, BOX[2] / 2)))
+    world.add_object(WorldObject("aside", "aside", "box", BOX, 0.3, on_side))
+    return SimPrimitives(build_scene(world), "r1", seed=seed)
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
@@ -39,6 +42,13 @@ def test_sees_the_object_in_view_and_misses_occluded_and_out_of_view(robot: str)
     truth = prim.scene.object_pose("seen")
     assert d.pose.distance(truth) < 5 * SIGMA_POS * np.sqrt(3)
     assert d.pose.angle_to(truth) < np.deg2rad(3.0)
+    # why the others are missed: 'hidden' is inside the frustum but occluded, 'aside' is outside
+    kin = prim._kinematics()
+    mujoco.mj_camlight(prim.model, kin)
+    cam = Camera(prim.handle.camera)
+    hidden, aside = prim.scene.object_pose("hidden").t, prim.scene.object_pose("aside").t
+    assert in_view(prim.model, kin, cam, hidden)
+    assert not in_view(prim.model, kin, cam, aside)
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
