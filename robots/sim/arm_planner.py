@@ -40,6 +40,18 @@ PLANNERS: dict[PlannerName, Callable[[ob.SpaceInformation], ob.Planner]] = {
 }
 
 SMOOTHSTEP_PEAK = 1.5  # peak / mean velocity of s(u) = 3u^2 - 2u^3
+_seeded: list[int] = []
+
+
+def seed_ompl(seed: int) -> None:
+    """Seed OMPL's process-wide random generator, once: OMPL derives every sampler's seed from
+    it, so planning is repeatable for a seed and a call order within one process (a later seed
+    cannot take effect and is only logged)."""
+    if not _seeded:
+        ou.RNG.setSeed(seed + 1)  # OMPL wants a positive seed
+        _seeded.append(seed)
+    elif _seeded[0] != seed:
+        log.debug("OMPL already seeded with %d; seed %d ignored", _seeded[0], seed)
 
 
 class PlannerSetupError(BadInputError):
@@ -76,8 +88,7 @@ class ArmPlanner:
         self.checker, self.planner, self.resolution = checker, planner, resolution
         self.k = len(checker.qadr)
         self.continuous = checker.bounds[:, 1] - checker.bounds[:, 0] >= 2 * np.pi - 1e-6
-        if seed:
-            ou.RNG.setSeed(seed)
+        seed_ompl(seed)
         self.checks = 0
 
     def unwrap_goal(self, start: NDArray, goal: NDArray) -> NDArray[np.float64]:
