@@ -162,7 +162,8 @@ class Driver:
                 if mine in self._base_geoms and other not in self._own:
                     m = self.scene.model
                     name = m.geom(other).name or m.body(int(m.geom_bodyid[other])).name
-                    raise Blocked(f"the robot touches {name!r}")
+                    part = m.body(int(m.geom_bodyid[mine])).name.removeprefix(self.h.prefix)
+                    raise Blocked(f"the robot ({part}) touches {name!r}")
 
     # watching ------------------------------------------------------------------------------
     def _watch(self, leg: Leg, s: float) -> None:

@@ -50,51 +50,60 @@ def _floor(p: Pose) -> Pose:
     return Pose.from_xyz_yaw(p.position[0], p.position[1], 0.0, p.yaw)
 
 
+def sweep_radius(scene: Scene, robot_id: str) -> float:
+    """Radius [m] of the circle the robot sweeps turning in place: its footprint's, or more when
+    the arm (or head, or a held object's fingers) reaches further out (bounding spheres)."""
+    h = scene.robot(robot_id)
+    m, d = scene.model, scene.data
+    inv = scene.base_pose(robot_id).inverse()
+    out = h.profile.footprint_radius
+    for g in (int(g) for g in h.geom_ids):
+        if m.geom_contype[g] == 0 or int(m.geom_bodyid[g]) == h.base_body:
+            continue
+        local = inv.apply(d.geom_xpos[g])[:2]
+        out = max(out, float(np.hypot(*local) + m.geom_rbound[g]))
+    return out
+
+
+def _final_legs(route: list[np.ndarray]) -> list[Leg]:
+    """A route ending at the goal: its last segment is the precise final leg."""
+    if len(route) == 2:
+        return [Leg(np.array(route), 1.0, final=True)]
+    return [Leg(np.array(route[:-1]), 1.0, final=False), Leg(np.array(route[-2:]), 1.0, final=True)]
+
+
 def plan_legs(
     scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig
 ) -> list[Leg] | NavigationResult:
-    """The legs to drive from the robot's current pose to ``goal``, or a NO_PATH result."""
-    h = scene.robot(robot_id)
-    prof = h.profile
+    """The legs to drive from the robot's current pose to ``goal``, or a NO_PATH result.
+
+    The goal is approached straight along its heading when there is room for it (docking);
+    a goal in the open may also be reached along the route and then turned to."""
     fmap = floor_map(scene, robot_id)
     start = scene.base_pose(robot_id)
-    radius = prof.footprint_radius + cfg.margin
-    fp = prof.footprint
+    radius = sweep_radius(scene, robot_id) + cfg.margin
+    fp = scene.robot(robot_id).profile.footprint
     here = fmap.clearance(start.t[None, :2])[0] >= radius
     depart = start if here else nav_map.leg_point(fmap, start, -1.0, radius, fp, 0.05)
     if depart is None:
         return NavigationResult(NavStatus.NO_PATH, detail="cannot back out of the start pose")
     pre = nav_map.leg_point(fmap, goal, -1.0, radius, fp, cfg.approach)
-    if pre is None:
+    if pre is None and fmap.clearance(goal.t[None, :2])[0] < radius:
         near = fmap.nearest(goal.t[None, :2])[0]
         return NavigationResult(
-            NavStatus.NO_PATH, detail=f"the goal cannot be approached straight (near {near!r})"
+            NavStatus.NO_PATH, detail=f"no room to reach the goal (near {near!r})"
         )
-    route = nav_map.plan_route(fmap, depart, pre, radius, cfg.grid)
+    route = nav_map.plan_route(fmap, depart, goal if pre is None else pre, radius, cfg.grid)
     if route is None:
         return NavigationResult(NavStatus.NO_PATH, detail="no free route on the floor map")
     legs = []
     if depart is not start:
         legs.append(Leg(np.array([start.t[:2], depart.t[:2]]), -1.0, final=False))
+    if pre is None:
+        return [*legs, *_final_legs(route)]
     legs.append(Leg(np.array(route), 1.0, final=False))
     legs.append(Leg(np.array([pre.t[:2], goal.t[:2]]), 1.0, final=True))
     return legs
-
-
-def overhang(scene: Scene, robot_id: str) -> float:
-    """How far [m] the collision geoms above the base (arm, head, bounding spheres) reach
-    outside the robot's footprint."""
-    h = scene.robot(robot_id)
-    m, d = scene.model, scene.data
-    inv = scene.base_pose(robot_id).inverse()
-    half = np.array(h.profile.footprint) / 2
-    worst = 0.0
-    for g in (int(g) for g in h.geom_ids):
-        if m.geom_contype[g] == 0 or int(m.geom_bodyid[g]) == h.base_body:
-            continue
-        local = inv.apply(d.geom_xpos[g])[:2]
-        worst = max(worst, float(np.max(np.abs(local) + m.geom_rbound[g] - half)))
-    return worst
 
 
 def _errors(scene: Scene, robot_id: str, goal: Pose) -> tuple[float, float]:
@@ -135,14 +144,6 @@ def navigate(
     pos_err, yaw_err = _errors(scene, robot_id, goal)
     if pos_err <= cfg.pos_tol and yaw_err <= cfg.yaw_tol:
         return NavigationResult(NavStatus.ARRIVED, pos_err, yaw_err, "already there")
-    out = overhang(scene, robot_id)
-    if out > 0.2:
-        log.warning(
-            "navigate %s: the robot reaches %.2f m outside its footprint; the route only keeps"
-            " the footprint clear (drive in the transport posture)",
-            robot_id,
-            out,
-        )
     plan = plan_legs(scene, robot_id, goal, cfg)
     if isinstance(plan, NavigationResult):
         log.info("navigate %s: %s (%s)", robot_id, plan.status.value, plan.detail)
