@@ -70,6 +70,9 @@ class ActionSchema:
     params: tuple[Param, ...]
     pre: tuple[Lit, ...]
     effects: tuple[Lit, ...]
+    chain: tuple[str, str] | None = None
+    """(from, to) parameters by which two consecutive calls compose into one: a(from=x, to=y)
+    then a(from=y, to=z) is a(from=x, to=z) (a drive via a detour)."""
 
     def __post_init__(self) -> None:
         names = {p.name for p in self.params}

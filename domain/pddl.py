@@ -236,6 +236,24 @@ def eliminate_redundant(
     while i < len(plan):
         if _reaches(export.init, steps[:i] + steps[i + 1 :], goal):
             del plan[i], steps[i]
-        else:
-            i += 1
+            continue
+        merged = _merge(plan[i], plan[i + 1]) if i + 1 < len(plan) else None
+        if merged is not None:
+            trial = [*steps[:i], _ground(merged), *steps[i + 2 :]]
+            if _reaches(export.init, trial, goal):
+                plan[i : i + 2], steps = [merged], trial
+                continue
+        i += 1
     return plan
+
+
+def _merge(a: PlannedAction, b: PlannedAction) -> PlannedAction | None:
+    """The composition of two consecutive calls of a chained schema, or None."""
+    chain = a.schema.chain
+    if chain is None or a.schema != b.schema:
+        return None
+    src, dst = chain
+    same = all(a.binding[k] == b.binding[k] for k in a.binding if k not in chain)
+    if not same or a.binding[dst] != b.binding[src]:
+        return None
+    return PlannedAction(a.schema, {**a.binding, dst: b.binding[dst]})

@@ -77,12 +77,12 @@ class Pose:
     @staticmethod
     def from_matrix(m: Vec) -> Pose:
         """From a 4x4 homogeneous transform."""
-        return Pose(tuple(m[:3, 3]), tuple(quat_from_matrix(m[:3, :3])))  # type: ignore[arg-type]
+        return Pose(tuple(m[:3, 3]), tuple(quat_from_matrix(m[:3, :3])))
 
     @staticmethod
     def from_rotation(rotation: Vec, position: Vec | tuple[float, float, float]) -> Pose:
         """From a 3x3 rotation matrix and a position [m]."""
-        return Pose(tuple(np.asarray(position, float)), tuple(quat_from_matrix(rotation)))  # type: ignore[arg-type]
+        return Pose(tuple(np.asarray(position, float)), tuple(quat_from_matrix(rotation)))
 
     # views --------------------------------------------------------------------------------
     @property
@@ -121,12 +121,12 @@ class Pose:
         """Composition: ``(a @ b)`` maps b's frame through a into a's parent."""
         t = self.rotation @ other.t + self.t
         q = _quat_mul(np.array(self.quat), np.array(other.quat))
-        return Pose(tuple(t), tuple(q))  # type: ignore[arg-type]
+        return Pose(tuple(t), tuple(q))
 
     def inverse(self) -> Pose:
         r_t = self.rotation.T
         w, x, y, z = self.quat
-        return Pose(tuple(-r_t @ self.t), (w, -x, -y, -z))  # type: ignore[arg-type]
+        return Pose(tuple(-r_t @ self.t), (w, -x, -y, -z))
 
     def apply(self, point: Vec | tuple[float, float, float]) -> Vec:
         """A point [m] given in this frame, expressed in the parent frame."""

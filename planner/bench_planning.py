@@ -50,7 +50,7 @@ class Row:
         return min(self.auto_s, self.fd_s, self.pyperplan_s)
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "planning",
         help="auto vs the Fast Downward driver vs the pyperplan command",

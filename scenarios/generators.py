@@ -84,7 +84,9 @@ def logistics(
 def _add_station(world: World, k: int, side: int) -> None:
     gx, gy = k % side, k // side
     x, y = 1.5 + gx * SPACING, 1.0 + gy * SPACING
-    world.add_station(Station(f"station_{k}", f"station {k}", Pose.from_xyz_yaw(x, y, 0.0, math.pi / 2)))
+    world.add_station(
+        Station(f"station_{k}", f"station {k}", Pose.from_xyz_yaw(x, y, 0.0, math.pi / 2))
+    )
     # the table's near long edge faces the station, 5 cm in front of it
     origin = Pose.from_xyz_yaw(x - TABLE[0] / 2, y + 0.05, TABLE_HEIGHT, 0.0)
     world.add_surface(

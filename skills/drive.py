@@ -33,6 +33,7 @@ class DriveToStation(Skill):
                 Lit("gripper_empty", ("robot",), name="gripper empty before driving"),
             ),
             (_AT, _LEAVES),
+            chain=("origin", "station"),
         ),
         ActionSchema(
             "drive_to_station_holding",
@@ -40,6 +41,7 @@ class DriveToStation(Skill):
             _PARAMS,
             (_FROM, Lit("drives_holding", ("robot",), name="robot may drive holding")),
             (_AT, _LEAVES),
+            chain=("origin", "station"),
         ),
     )
 

@@ -101,7 +101,7 @@ def test_poses_and_locations_are_clearly_named() -> None:
     objects = {o["id"]: o for o in world_to_dict(world)["objects"]}
     assert objects["box1"]["location"] == {
         "on": "warehouse_table",
-        "at": {"xyz": [0.6, 0.25, 0.05], "quat_wxyz": [1.0, 0.0, 0.0, 0.0]},
+        "at": {"xyz": [0.6, 0.2, 0.05], "quat_wxyz": [1.0, 0.0, 0.0, 0.0]},
     }
     assert objects["box2"]["location"] == {
         "held_by": "little_helper",

@@ -16,7 +16,7 @@ def test_arrives_at_the_station(rotor):  # type: ignore[no-untyped-def]
         result = drive_to_station("rotor press station")
     assert result.ok
     assert ctx.world.where_is("little_helper") == "rotor_press_station"
-    assert [c.name for c in result.postconditions][0] == "robot at station"
+    assert next(c.name for c in result.postconditions) == "robot at station"
 
 
 def test_unknown_station_names_the_known_ones(rotor):  # type: ignore[no-untyped-def]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from skill_helpers import symbolic_ctx
+
 from domain.pose import Pose
 from skills.library import get_skill
 from skills.results import Outcome

@@ -31,7 +31,7 @@ def test_places_at_the_given_location_in_the_surface_frame(rotor):  # type: igno
 def test_fails_when_place_location_is_occupied(rotor):  # type: ignore[no-untyped-def]
     ctx = _holding_box1(rotor)
     with task_session(ctx), pytest.raises(SkillFailed) as failed:
-        place("warehouse table", 0.27, 0.30)  # box2 stands at (0.25, 0.30)
+        place("warehouse table", 0.87, 0.22)  # box2 stands at (0.85, 0.20)
     result = failed.value.result
     assert result.outcome is Outcome.PRECONDITION_FAILED
     assert [c.name for c in result.failed_conditions] == ["place location empty"]

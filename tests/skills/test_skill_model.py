@@ -21,12 +21,27 @@ def test_every_schema_speaks_in_known_predicates_with_the_papers_names() -> None
 
 def test_paper_conditions_are_declared() -> None:
     pick, place, drive = (SKILLS[n] for n in ("pick", "place", "drive_to_station"))
-    pick_names = {lit.name for s in pick.schemas for lit in s.pre} | {c.name for c in pick.pre_checks}
+    pick_names = {lit.name for s in pick.schemas for lit in s.pre} | {
+        c.name for c in pick.pre_checks
+    }
     assert {"object known in world model", "object within reach", "gripper empty"} <= pick_names
-    place_pre = {lit.name for s in place.schemas for lit in s.pre} | {c.name for c in place.pre_checks}
-    assert {"surface known in world model", "place location within reach", "object in gripper", "place location empty"} <= place_pre
-    place_post = {lit.name for s in place.schemas for lit in s.effects} | {c.name for c in place.post_checks}
-    assert {"gripper empty", "object at correct location", "gripper is away from object"} <= place_post
+    place_pre = {lit.name for s in place.schemas for lit in s.pre} | {
+        c.name for c in place.pre_checks
+    }
+    assert {
+        "surface known in world model",
+        "place location within reach",
+        "object in gripper",
+        "place location empty",
+    } <= place_pre
+    place_post = {lit.name for s in place.schemas for lit in s.effects} | {
+        c.name for c in place.post_checks
+    }
+    assert {
+        "gripper empty",
+        "object at correct location",
+        "gripper is away from object",
+    } <= place_post
     assert "robot at station" in {lit.name for s in drive.schemas for lit in s.effects}
 
 

@@ -1,0 +1,90 @@
+"""Goal -> plan: the paper's sequence, capabilities shaping plans, every engine, plain failures."""
+
+from __future__ import annotations
+
+import pytest
+
+from domain.goal_parse import parse_goal
+from planner.errors import PlannerError
+from planner.planning import ENGINES, PlanStatus, plan
+
+
+def _skills(result):  # type: ignore[no-untyped-def]
+    return [(c.skill, c.binding.get("surface") or c.binding.get("station")) for c in result.calls]
+
+
+def test_little_helper_uses_its_platform_as_in_the_paper(rotor):  # type: ignore[no-untyped-def]
+    result = plan(rotor.world, parse_goal("box on press table", rotor.world), rotor.profiles)
+    assert result.solved
+    assert _skills(result) == [
+        ("drive_to_station", "warehouse"),
+        ("pick", "warehouse_table"),
+        ("place", "platform"),
+        ("drive_to_station", "rotor_press_station"),
+        ("pick", "platform"),
+        ("place", "rotor_press_table"),
+    ]
+    assert len(result.chosen) == 1  # "box" is existential: the plan says which one
+
+
+def test_pr2_plans_without_a_platform(rotor_pr2):  # type: ignore[no-untyped-def]
+    w = rotor_pr2.world
+    result = plan(
+        w, parse_goal("box on press table", w), rotor_pr2.profiles, robots=rotor_pr2.robots
+    )
+    assert [s for s, _ in _skills(result)] == [
+        "drive_to_station",
+        "pick",
+        "drive_to_station",
+        "place",
+    ]
+
+
+@pytest.mark.parametrize("engine", sorted(ENGINES))
+def test_every_engine_gives_the_same_six_step_plan(rotor, engine):  # type: ignore[no-untyped-def]
+    result = plan(
+        rotor.world, parse_goal("box1 on press table", rotor.world), rotor.profiles, planner=engine
+    )
+    assert result.solved and len(result.calls) == 6
+    assert result.planner == engine
+
+
+def test_place_spots_are_bound_free_and_on_the_surface(rotor):  # type: ignore[no-untyped-def]
+    result = plan(rotor.world, parse_goal("all boxes on press table", rotor.world), rotor.profiles)
+    spots = [
+        (c.binding["x"], c.binding["y"])
+        for c in result.calls
+        if c.skill == "place" and c.binding["surface"] == "rotor_press_table"
+    ]
+    assert len(spots) == 2 and spots[0] != spots[1]
+    table = rotor.world.surface("rotor_press_table")
+    assert all(table.contains(x, y) for x, y in spots)
+
+
+def test_unreachable_goal_says_so(rotor):  # type: ignore[no-untyped-def]
+    w = rotor.world
+    result = plan(
+        w, parse_goal("box1 on press table", w), rotor.profiles, robots=()
+    )  # nobody may act
+    assert result.status is PlanStatus.UNSOLVABLE
+    assert "no sequence of skills" in result.message
+
+
+def test_multi_robot_plans_over_all_robots_unless_one_is_named(factory):  # type: ignore[no-untyped-def]
+    w = factory.world
+    goal = parse_goal("finished pump on packing table and full rotor box on platform", w)
+    both = plan(w, goal, factory.profiles)
+    assert both.solved
+    assert {c.binding["robot"] for c in both.calls} == {"pr2", "little_helper"}
+    only_pr2 = plan(w, goal, factory.profiles, robots=("pr2",))
+    assert only_pr2.status is PlanStatus.UNSOLVABLE  # the platform is the Little Helper's
+
+
+def test_unknown_planner_lists_the_known_ones(rotor):  # type: ignore[no-untyped-def]
+    with pytest.raises(PlannerError, match="pyperplan"):
+        plan(
+            rotor.world,
+            parse_goal("box1 on press table", rotor.world),
+            rotor.profiles,
+            planner="magic",
+        )
