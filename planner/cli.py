@@ -8,10 +8,10 @@ import sys
 from collections.abc import Sequence
 
 from domain.errors import SkillplanError
-from planner import cmd_bench, cmd_export, cmd_plan, cmd_run, cmd_scenarios, cmd_task
+from planner import cmd_bench, cmd_export, cmd_plan, cmd_render, cmd_run, cmd_scenarios, cmd_task
 from planner.cli_common import EPILOG, EXIT_BAD_INPUT
 
-COMMANDS = (cmd_scenarios, cmd_plan, cmd_export, cmd_run, cmd_task, cmd_bench)
+COMMANDS = (cmd_scenarios, cmd_plan, cmd_export, cmd_run, cmd_task, cmd_render, cmd_bench)
 
 
 def build_parser() -> argparse.ArgumentParser:
