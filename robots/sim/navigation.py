@@ -113,14 +113,19 @@ def _errors(scene: Scene, robot_id: str, goal: Pose) -> tuple[float, float]:
 
 
 def _drive(drv: Driver, legs: list[Leg], goal: Pose, cfg: NavConfig) -> None:
+    """Drive the legs and settle; a differential base that stopped beside the goal backs up
+    along the goal heading (where that is free) and approaches again."""
     for leg in legs:
         drv.follow(leg)
     drv.settle(goal, cfg.pos_tol * 0.25)
     for _ in range(cfg.retries if not drv.holonomic else 0):
         pos_err = math.dist(drv.pose().position[:2], goal.position[:2])
-        if pos_err <= cfg.pos_tol * 0.75:
+        if pos_err <= cfg.pos_tol * 0.5:
             break
         back = nav_map.along(goal, -cfg.approach)
+        fmap = floor_map(drv.scene, drv.h.robot_id)
+        if not nav_map.leg_is_free(fmap, goal, back, drv.h.profile.footprint, margin=0.02):
+            break
         drv.follow(Leg(np.array([drv.pose().t[:2], back.t[:2]]), -1.0, final=False))
         drv.follow(Leg(np.array([back.t[:2], goal.t[:2]]), 1.0, final=True))
         drv.settle(goal, cfg.pos_tol * 0.25)
