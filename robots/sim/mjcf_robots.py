@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import mujoco
 
+from domain.entities import Surface
 from domain.world import World
 from robots.profiles import SimProfile, get_profile
 from robots.sim.mjcf_world import WORLD_CONTYPE
@@ -45,15 +46,13 @@ def _set_bits(child: mujoco.MjSpec, own: int, affinity: int) -> None:
         g.contype, g.conaffinity = own, affinity
 
 
-def _add_platform(child: mujoco.MjSpec, profile: SimProfile, surface_id: str) -> None:
-    """The carrying platform as a plate on the deck, its top face at the platform frame."""
-    platform = profile.skill.model.platform
-    if platform is None:
-        return
+def _add_platform(child: mujoco.MjSpec, profile: SimProfile, platform: Surface) -> None:
+    """The carrying platform as a plate on the deck, its top face at the platform frame
+    (``platform.origin``, in the base frame), of the platform surface's size."""
     length, width = platform.size
     centre = platform.origin.apply((length / 2, width / 2, -PLATFORM_THICKNESS / 2))
     child.body(profile.base_body).add_geom(
-        name=f"platform:{surface_id}",
+        name=f"platform:{platform.id}",
         type=mujoco.mjtGeom.mjGEOM_BOX,
         size=[length / 2, width / 2, PLATFORM_THICKNESS / 2],
         pos=list(centre),
@@ -77,7 +76,7 @@ def add_robots(spec: mujoco.MjSpec, world: World) -> dict[str, SimProfile]:
                 others |= bit
         platform = world.platform_of(rid)
         if platform is not None:
-            _add_platform(child, profile, platform.id)
+            _add_platform(child, profile, platform)
         _set_bits(child, bits[rid], others)
         spec.attach(child, prefix=prefix(rid), frame=spec.worldbody.add_frame())
         profiles[rid] = profile
