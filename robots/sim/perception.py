@@ -1,6 +1,6 @@
-"""Object detection from a robot camera: field of view, occlusion by ray casting, pose noise.
+"""Object detection from a robot's cameras: field of view, occlusion by ray casting, pose noise.
 
-An object is seen when at least ``min_points`` of its sample points (centre and the eight
+An object is seen when, for at least one of the cameras, at least ``min_points`` of its sample points (centre and the eight
 corners pulled 20 % toward the centre) are inside the camera's frustum (vertical ``fovy`` of the
 MuJoCo camera, horizontal from the image ``aspect``, depth ``near`` .. ``far``) and the ray
 from the camera to the point first meets the object itself (``mujoco.mj_ray``). The robot's own
@@ -154,7 +154,7 @@ def noisy_pose(data: mujoco.MjData, body: int, rng: np.random.Generator, noise: 
 def detect(
     model: mujoco.MjModel,
     data: mujoco.MjData,
-    cam: Camera,
+    cams: Sequence[Camera],
     targets: Sequence[Target],
     robot_bodies: frozenset[int],
     surface_of: Mapping[int, str],
@@ -163,13 +163,14 @@ def detect(
     surface: str | None = None,
     noise: NoiseModel | None = None,
 ) -> tuple[Detection, ...]:
-    """Detections of the visible targets (optionally only those resting on ``surface``)."""
+    """Detections of the targets visible from any of ``cams`` (optionally only those resting on
+    ``surface``)."""
     mujoco.mj_kinematics(model, data)
     mujoco.mj_camlight(model, data)
     noise = noise or NoiseModel()
     out = []
     for t in targets:
-        if not is_visible(model, data, cam, t, robot_bodies):
+        if not any(is_visible(model, data, c, t, robot_bodies) for c in cams):
             continue
         on = resting_surface(model, data, t, surface_of)
         if surface is not None and on != surface:

@@ -121,6 +121,7 @@ class SimPrimitives:
         return Pose.from_xyz_yaw(float(x), float(y), 0.0, float(yaw))
 
     def detect(self, surface: str | None = None) -> tuple[Detection, ...]:
+        """Objects seen by any of the robot's cameras (see :mod:`robots.sim.perception`)."""
         d = self._kinematics()
         mujoco.mj_camlight(self.model, d)
         targets = []
@@ -128,10 +129,19 @@ class SimPrimitives:
             sx, sy, sz = self.scene.world.objects[oid].size
             targets.append(perception.Target(oid, body, (sx / 2, sy / 2, sz / 2)))
         robot = frozenset(int(b) for b in self.handle.body_ids)
-        cam = perception.Camera(self.handle.camera)
+        cams = [perception.Camera(c) for c in self._cameras()]
         return perception.detect(
-            self.model, d, cam, targets, robot, self._surface_geoms(), self.rng, surface=surface
+            self.model, d, cams, targets, robot, self._surface_geoms(), self.rng, surface=surface
         )
+
+    def _cameras(self) -> list[int]:
+        """The robot's perception cameras, main camera first: every camera on the robot except
+        those on the arm (the wrist camera's view depends on the arm), e.g. a platform camera."""
+        fixed = np.isin(self.model.cam_bodyid, self.handle.body_ids) & ~np.isin(
+            self.model.cam_bodyid, self.handle.arm_body_ids
+        )
+        rest = [int(c) for c in np.flatnonzero(fixed) if int(c) != self.handle.camera]
+        return [self.handle.camera, *rest]
 
     def _surface_geoms(self) -> dict[int, str]:
         """Geom id -> surface id, for tables and robot platforms."""

@@ -9,6 +9,7 @@ from sim_worlds import table_world, table_xy
 
 from domain.entities import OnSurface, Surface, WorldObject
 from domain.pose import Pose
+from robots.profiles import get_profile
 from robots.sim.ik import IKSolver
 from robots.sim.perception import GEOM_GROUPS, SIGMA_POS, Camera, in_view
 from robots.sim.primitives import SimPrimitives
@@ -89,3 +90,20 @@ def test_noise_is_seeded() -> None:
     c = _prims("pr2", seed=4).detect()
     assert a == b
     assert a[0].pose != c[0].pose
+
+
+def test_little_helper_sees_what_its_platform_carries() -> None:
+    world = table_world("little_helper")
+    platform = get_profile("little_helper").skill.model.platform
+    assert platform is not None
+    world.add_surface(
+        Surface(
+            "deck", "platform", "platform", platform.size, 0.0, platform.origin, carried_by="r1"
+        )
+    )
+    on_deck = OnSurface("deck", Pose((0.3, 0.35, BOX[2] / 2)))
+    world.add_object(WorldObject("carried", "carried", "box", BOX, 0.3, on_deck))
+    prim = SimPrimitives(build_scene(world), "r1")
+    seen = {d.object_id: d.surface for d in prim.detect()}
+    assert seen.get("carried") == "deck"
+    assert [d.object_id for d in prim.detect("deck")] == ["carried"]
