@@ -137,3 +137,53 @@ def render_png(
     iio.imwrite(out, render(scene, camera, width, height))
     log.info("rendered %s (%dx%d)", out, width, height)
     return out
+
+
+class Recorder:
+    """Video frames of a scene: use as an ``on_step(model, data)`` hook, then ``write``.
+
+    every: keep one frame per ``every`` physics steps (25 fps at the 0.002 s step with 20).
+    camera: as for :func:`render` (None: the overview). Width and height should be multiples
+    of 16 for H.264.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        camera: str | None = None,
+        width: int = 768,
+        height: int = 432,
+        every: int = 20,
+    ) -> None:
+        self.scene, self.every, self._n = scene, max(1, every), 0
+        self.frames: list[NDArray[np.uint8]] = []
+        self._renderer = _make_renderer(scene, width, height)
+        self._camera = (
+            overview_camera(scene, width, height) if camera is None else camera_id(scene, camera)
+        )
+
+    def __call__(self, model: object, data: object) -> None:
+        self._n += 1
+        if self._n % self.every == 0:
+            self.capture()
+
+    def capture(self) -> None:
+        """Add a frame of the scene as it is now."""
+        self._renderer.update_scene(self.scene.data, camera=self._camera)
+        self.frames.append(np.asarray(self._renderer.render(), dtype=np.uint8).copy())
+
+    def write(self, path: str | Path, fps: float | None = None) -> Path:
+        """Write the frames as a video (.mp4 via ffmpeg, or .gif); returns the path."""
+        import imageio.v3 as iio
+
+        if not self.frames:
+            raise BadInputError("no frames recorded: run the simulation with this hook first")
+        out = Path(path)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        rate = fps or 1.0 / (self.every * float(self.scene.model.opt.timestep))
+        iio.imwrite(out, np.stack(self.frames), fps=rate)
+        log.info("wrote %d frames to %s", len(self.frames), out)
+        return out
+
+    def close(self) -> None:
+        self._renderer.close()

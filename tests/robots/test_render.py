@@ -63,3 +63,17 @@ def test_render_command_writes_the_rotor_press_scene(tmp_path: Path) -> None:
     )
     assert args.run(args) == 0
     assert iio.imread(out).shape == (180, 320, 3)
+
+
+def test_recorder_hook_writes_a_video(tmp_path: Path) -> None:
+    from robots.sim.render import Recorder
+
+    scene = build_scene(two_robot_world())
+    rec = Recorder(scene, camera="lh", width=320, height=240, every=10)
+    for _ in range(50):
+        scene.step()
+        rec(scene.model, scene.data)
+    rec.close()
+    assert len(rec.frames) == 5
+    out = rec.write(tmp_path / "clip.mp4")
+    assert out.stat().st_size > 1000
