@@ -74,7 +74,7 @@
       <camera name="mast_camera" pos="0.14 -0.32 1.5" xyaxes="0.2588 -0.9659 0 0.6209 0.1664 0.766"
               fovy="44.3"/>
       <!-- platform camera (modelling choice): on the mast, looking back and down at the carrying
-           platform, so the robot can see what it carries (perception uses every robot camera) -->
+           platform, so the robot can see what it carries (perception uses every fixed robot camera) -->
       <camera name="platform_camera" pos="0.06 -0.32 1.52"
               xyaxes="0.6644 0.7474 0 -0.6694 0.5950 0.4447" fovy="58"/>
 
