@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import Any
 
 from domain.goal import Goal
@@ -58,3 +59,12 @@ def say(text: str) -> None:
     """Human-readable progress on stderr (stdout stays clean for results)."""
     sys.stderr.write(text + "\n")
     sys.stderr.flush()
+
+
+def add_video(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--video",
+        type=Path,
+        metavar="FILE.mp4",
+        help="record a video of the run (sim backend); keyframe PNGs go to the run folder",
+    )

@@ -15,6 +15,7 @@ from planner.cli_common import (
     add_goal,
     add_json,
     add_scenario,
+    add_video,
     emit_json,
     say,
     session_and_goal,
@@ -63,6 +64,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--run-dir", type=Path, metavar="DIR", help="run folder (default runs/SCENARIO-TIME)"
     )
+    add_video(p)
     add_json(p)
     p.set_defaults(run=run)
 
@@ -73,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
     if args.max_replans < 0:
         raise BadInputError(f"--max-replans must be >= 0, found {args.max_replans}")
     run_dir = new_run_dir(args.run_dir, args.scenario)
-    opts = BackendOptions(faults, args.seed, run_dir)
+    opts = BackendOptions(faults, args.seed, run_dir, args.video)
     backend = make_backend(args.backend, session.world.copy(), session.profiles, opts)
     meta = run_meta(
         scenario=args.scenario,
@@ -86,20 +88,23 @@ def run(args: argparse.Namespace) -> int:
     )
     write_json(run_dir / "run.json", meta)
     trace = Trace(run_dir / "trace.jsonl")
-    with WorldStore.create(run_dir / "world.sqlite", session.world, meta) as store:
-        executor = Executor(
-            session.world,
-            backend,
-            session.profiles,
-            session.robots,
-            args.planner,
-            args.max_replans,
-            store,
-            trace,
-            _progress,
-            args.seed,
-        )
-        result = executor.run(goal)
+    try:
+        with WorldStore.create(run_dir / "world.sqlite", session.world, meta) as store:
+            executor = Executor(
+                session.world,
+                backend,
+                session.profiles,
+                session.robots,
+                args.planner,
+                args.max_replans,
+                store,
+                trace,
+                _progress,
+                args.seed,
+            )
+            result = executor.run(goal)
+    finally:
+        backend.close()
     trace.close()
     write_json(run_dir / "result.json", result_json(result, run_dir))
     if args.json:

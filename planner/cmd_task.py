@@ -15,7 +15,16 @@ from domain.journal import JournalEntry
 from domain.store import WorldStore
 from domain.world import World
 from planner.backends import BACKENDS, DEFAULT_BACKEND, BackendOptions, make_backend
-from planner.cli_common import EPILOG, EXIT_FAILED, EXIT_OK, add_json, add_scenario, emit_json, say
+from planner.cli_common import (
+    EPILOG,
+    EXIT_FAILED,
+    EXIT_OK,
+    add_json,
+    add_scenario,
+    add_video,
+    emit_json,
+    say,
+)
 from planner.run_dir import new_run_dir, run_meta, write_json
 from planner.session import open_session
 from planner.trace import Trace
@@ -49,6 +58,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--run-dir", type=Path, metavar="DIR", help="run folder (default runs/SCENARIO-TIME)"
     )
+    add_video(p)
     add_json(p)
     p.set_defaults(run=run)
 
@@ -85,7 +95,10 @@ def run(args: argparse.Namespace) -> int:
     faults = parse_faults(args.faults, args.seed)
     run_dir = new_run_dir(args.run_dir, args.scenario)
     backend = make_backend(
-        args.backend, world.copy(), session.profiles, BackendOptions(faults, args.seed, run_dir)
+        args.backend,
+        world.copy(),
+        session.profiles,
+        BackendOptions(faults, args.seed, run_dir, args.video),
     )
     meta = run_meta(
         scenario=args.scenario, robot=robot, task=args.target, backend=args.backend, seed=args.seed
@@ -122,6 +135,8 @@ def run(args: argparse.Namespace) -> int:
                 func()
         except SkillFailed as e:
             error = str(e)
+        finally:
+            backend.close()
     trace.write("end", status="failed" if error else "succeeded", message=error)
     trace.close()
     out = {

@@ -43,6 +43,10 @@ class Backend(Protocol):
         """What happened outside the robot's control since the last call (injected faults)."""
         ...
 
+    def close(self) -> None:
+        """Finish recordings and release resources."""
+        ...
+
 
 @dataclass
 class SkillContext:

@@ -51,6 +51,9 @@ class SymbolicBackend:
     def sim_time(self) -> float:
         return 0.0
 
+    def close(self) -> None:
+        return None
+
     def drain_events(self) -> list[str]:
         events, self.events = self.events, []
         return events
