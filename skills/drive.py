@@ -57,7 +57,7 @@ class DriveToStation(Skill):
 
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims = ctx.primitives
-        posture = prims.move_arm_posture("transport")
+        posture = prims.move_arm_posture("transport", timeout_s=20.0)
         if not posture.ok:
             return StepOutcome("arm to transport pose", f"{posture.status.value}: {posture.detail}")
         goal = ctx.profile.model.base_at(ctx.world.station(call.binding["station"]).pose)

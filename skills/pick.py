@@ -22,6 +22,7 @@ from skills.skill import Skill
 
 APPROACH = 0.08  # pregrasp offset along the approach [m]
 LIFT = 0.10  # lift height [m]
+ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
 CONTACT_FORCE = 15.0  # stop the approach on this contact force [N]
 
 _KNOWN = Lit("on", ("object", "surface"), name="object known in world model")
@@ -97,7 +98,7 @@ class Pick(Skill):
             return StepOutcome("choose grasp", f"{obj.id} is wider than the gripper opens")
         failures = []
         for grasp, pose in grasps.ranked(seen[obj.id].pose, options, prims.tool_pose()):
-            motion = prims.move_arm(grasps.pregrasp(pose, APPROACH))
+            motion = prims.move_arm(grasps.pregrasp(pose, APPROACH), timeout_s=ARM_TIMEOUT)
             if motion.ok:
                 return self._grasp(ctx, call, grasp, pose)
             failures.append(f"{grasp.name}: {motion.status.value}")

@@ -25,6 +25,7 @@ from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
 PREPLACE = 0.08  # height of the pre-place pose above the place pose [m]
+ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
 CONTACT_FORCE = 8.0  # stop the descent on this contact force [N]
 RETREAT_MARGIN = 0.03  # retreat this much further than the finger length [m]
 
@@ -98,7 +99,7 @@ class Place(Skill):
         preplace = Pose(
             (*tool_target.position[:2], tool_target.position[2] + PREPLACE), tool_target.quat
         )
-        motion = prims.move_arm(preplace)
+        motion = prims.move_arm(preplace, timeout_s=ARM_TIMEOUT)
         if not motion.ok:
             return StepOutcome(
                 "planned motion to pre-place pose", f"{motion.status.value}: {motion.detail}"
