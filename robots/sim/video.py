@@ -15,8 +15,8 @@ from robots.sim.scene import Scene
 
 log = logging.getLogger(__name__)
 
-FPS = 15  # video frames per simulated second
-SIZE = (640, 480)  # width, height [px]
+FPS = 10  # video frames per simulated second
+SIZE = (480, 360)  # width, height [px]
 
 
 class Recorder:

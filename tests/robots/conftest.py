@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import pytest
+from worlds import two_robot_world
 
 from domain.world import World
-from tests.robots.worlds import two_robot_world
 
 
 @pytest.fixture

@@ -6,13 +6,13 @@ import math
 
 import mujoco
 import pytest
+from worlds import two_robot_world
 
 from domain.pose import Pose
 from robots.profiles import get_profile
 from robots.sim.navigation import navigate
 from robots.sim.scene import Scene, build_scene
 from skills.primitives import NavStatus
-from tests.robots.worlds import two_robot_world
 
 pytestmark = pytest.mark.sim
 

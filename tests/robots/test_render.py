@@ -7,11 +7,11 @@ from pathlib import Path
 import imageio.v3 as iio
 import numpy as np
 import pytest
+from worlds import two_robot_world
 
 from domain.errors import BadInputError
 from robots.sim.render import render, render_png
 from robots.sim.scene import build_scene
-from tests.robots.worlds import two_robot_world
 
 pytestmark = pytest.mark.sim
 

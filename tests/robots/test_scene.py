@@ -7,11 +7,11 @@ import time
 import mujoco
 import numpy as np
 import pytest
+from worlds import holding_world, two_robot_world
 
 from domain.world import World
 from robots.profiles import get_profile
 from robots.sim.scene import build_scene
-from tests.robots.worlds import holding_world, two_robot_world
 
 pytestmark = pytest.mark.sim
 
