@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from planner import bench_planning, cmd_bench_primitives
+from planner import bench_planning, bench_trials, cmd_bench_primitives
 
-BENCHES = (bench_planning, cmd_bench_primitives)
+BENCHES = (bench_planning, bench_trials, cmd_bench_primitives)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

@@ -27,11 +27,10 @@ from planner.cli_common import (
 )
 from planner.run_dir import new_run_dir, run_meta, write_json
 from planner.session import open_session
+from planner.task_runner import run_task
 from planner.trace import Trace
-from skills.context import SkillContext
 from skills.faults import parse_faults
 from skills.results import SkillResult
-from skills.task_api import SkillFailed, task_session
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -105,14 +104,10 @@ def run(args: argparse.Namespace) -> int:
     )
     write_json(run_dir / "run.json", meta)
     trace = Trace(run_dir / "trace.jsonl")
-    results: list[SkillResult] = []
-    error = ""
     with WorldStore.create(run_dir / "world.sqlite", world, meta) as store:
-        ctx = SkillContext(world, robot, session.profiles[world.robot(robot).model], backend)
 
         def commit(result: SkillResult) -> None:
-            results.append(result)
-            say(f"[step {len(results)}] {result.describe()}")
+            say(f"[step {store.last_step() + 1}] {result.describe()}")
             for event in backend.drain_events():
                 trace.write("fault", what=event)
             trace.write("step", **result.to_json())
@@ -131,12 +126,10 @@ def run(args: argparse.Namespace) -> int:
             )
 
         try:
-            with task_session(ctx, commit):
-                func()
-        except SkillFailed as e:
-            error = str(e)
+            outcome = run_task(world, robot, session.profiles, backend, func, commit)
         finally:
             backend.close()
+    results, error = outcome.results, outcome.error
     trace.write("end", status="failed" if error else "succeeded", message=error)
     trace.close()
     out = {
