@@ -10,8 +10,8 @@ MjData: checking never disturbs the simulation. Geoms are split in two classes:
 In the copy, moving geoms collide with everything and static geoms only with moving ones, so
 ``mj_collision`` produces no static-static contacts. A contact is a collision when its distance
 is under the threshold of its pair: ``clearance`` [m] for moving-vs-world, 0 for pairs inside
-the robot. Ignored pairs: geoms of one body, adjacent bodies (parent and child, skipping bodies
-without geoms), pairs inside the gripper, attached object vs gripper, and pairs of robot geoms
+the robot. Ignored pairs: geoms of one body, links up to three apart (skipping bodies without
+geoms; see :meth:`CollisionChecker._adjacent_bodies`), pairs inside the gripper, attached object vs gripper, and pairs of robot geoms
 that collide at the reference configuration or in nearly every random sample (modelling
 overlaps, the allowed-collision matrix of MoveIt's setup assistant).
 """
@@ -27,10 +27,15 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from domain.errors import BadInputError
 from domain.pose import Pose
 from robots.sim.ik import joint_bounds, joint_dofs
 
 log = logging.getLogger(__name__)
+
+
+class CollisionSetupError(BadInputError):
+    """A collision-check request names a body that cannot be used as asked."""
 
 
 def subtree(model: mujoco.MjModel, root: int) -> set[int]:
@@ -51,15 +56,14 @@ def robot_root(model: mujoco.MjModel, body: int) -> int:
 
 @dataclass(frozen=True)
 class Attached:
-    """A held box in the collision model: its body, object-in-tool ``grasp``, geoms' local
-    frames in the body (positions (g, 3), rotations (g, 3, 3))."""
+    """A held box in the collision model: its body, the qpos address of the body's free joint,
+    the body frame in the tool frame (``grasp``) and the body's geoms."""
 
     object_id: str
     body: int
+    qadr: int
     grasp: Pose
     geoms: tuple[int, ...]
-    local_pos: NDArray[np.float64]
-    local_rot: NDArray[np.float64]
 
 
 class CollisionChecker:
@@ -93,6 +97,7 @@ class CollisionChecker:
         self.collidable = (model.geom_contype != 0) | (model.geom_conaffinity != 0)
         self.moving = self.collidable & np.isin(model.geom_bodyid, list(self.arm_bodies))
         self.attached: Attached | None = None
+        self._synced = self.model.qpos0.copy()
         self._apply_classes()
         self.ignore = self._base_ignore()
         self.overlaps = self._learn_overlaps(samples, np.random.default_rng(seed))
@@ -107,6 +112,18 @@ class CollisionChecker:
         m.geom_conaffinity[:] = np.where(self.moving, 3, 0)
         m.geom_margin[:] = np.where(self.moving, self.clearance, 0.0)
         m.geom_gap[:] = 0.0
+        self._body_bits()
+
+    def _body_bits(self) -> None:
+        """Body-level contact bits and margins (the broad phase filters on them): the OR / max
+        over each body's geoms, as the compiler computes them."""
+        m = self.model
+        m.body_contype[:] = 0
+        m.body_conaffinity[:] = 0
+        np.bitwise_or.at(m.body_contype, m.geom_bodyid, m.geom_contype)
+        np.bitwise_or.at(m.body_conaffinity, m.geom_bodyid, m.geom_conaffinity)
+        m.body_margin[:] = 0.0
+        np.maximum.at(m.body_margin, m.geom_bodyid, m.geom_margin)
 
     def _geom_bodies(self, bodies: set[int]) -> NDArray[np.bool_]:
         return np.isin(self.model.geom_bodyid, list(bodies))
@@ -122,17 +139,25 @@ class CollisionChecker:
         ign |= np.outer(grip, grip)
         return ign
 
-    def _adjacent_bodies(self) -> list[tuple[int, int]]:
-        """Pairs (ancestor, body) in the robot with no geom-bearing body between them."""
+    def _adjacent_bodies(self, depth: int = 3) -> list[tuple[int, int]]:
+        """Pairs (ancestor, body) in the robot at most ``depth`` geom-bearing links apart,
+        skipping links without collision geoms.
+
+        Depth 3, not 1, because the models are capsule approximations: the LWR's link-5
+        capsule reaches past the J6 axis and meets the flange and F/T sensor at large J6
+        angles, where the real links clear each other. Links further apart (gripper vs upper
+        arm, arm vs base, torso, head, deck and mast) are checked."""
         m = self.model
         has_geom = np.bincount(m.geom_bodyid[self.collidable], minlength=m.nbody) > 0
         pairs = []
         for b in self.robot_bodies:
-            p = int(m.body_parentid[b])
-            pairs.append((p, b))
-            while p != 0 and not has_geom[p]:
-                p = int(m.body_parentid[p])
+            p, seen = int(m.body_parentid[b]), 0
+            while True:
                 pairs.append((p, b))
+                seen += bool(has_geom[p])
+                if p == 0 or seen >= depth:
+                    break
+                p = int(m.body_parentid[p])
         return pairs
 
     def _robot_pairs_in_contact(self, q: NDArray[np.float64]) -> NDArray[np.bool_]:
@@ -170,16 +195,20 @@ class CollisionChecker:
 
     # attached object -----------------------------------------------------------------------
     def attach(self, object_id: str, body: str, grasp: Pose) -> None:
-        """Carry the body ``body`` (the object's MuJoCo body) at ``grasp`` (object-in-tool)."""
+        """Carry the body ``body`` (the object's MuJoCo body, with a free joint) at ``grasp``
+        (its frame in the tool frame)."""
         self.detach()
         bid = self.model.body(body).id
+        jnt = int(self.model.body_jntadr[bid])
+        if jnt < 0 or int(self.model.jnt_type[jnt]) != int(mujoco.mjtJoint.mjJNT_FREE):
+            raise CollisionSetupError(f"body {body!r} has no free joint: it cannot be carried")
         geoms = tuple(int(g) for g in np.flatnonzero(self.model.geom_bodyid == bid))
-        pos = np.array([self.model.geom_pos[g] for g in geoms]).reshape(-1, 3)
-        rot = np.array([Pose((0, 0, 0), tuple(self.model.geom_quat[g])).rotation for g in geoms])
-        self.attached = Attached(object_id, bid, grasp, geoms, pos, rot.reshape(-1, 3, 3))
+        qadr = int(self.model.jnt_qposadr[jnt])
+        self.attached = Attached(object_id, bid, qadr, grasp, geoms)
         idx = np.array(geoms, dtype=np.int64)
         self.model.geom_contype[idx], self.model.geom_conaffinity[idx] = 1, 3
         self.model.geom_margin[idx] = self.clearance
+        self._body_bits()
         grip = self._geom_bodies(self.gripper_bodies)
         self.ignore[np.ix_(idx, np.flatnonzero(grip))] = True
         self.ignore[np.ix_(np.flatnonzero(grip), idx)] = True
@@ -192,24 +221,29 @@ class CollisionChecker:
         idx = list(self.attached.geoms)
         self.model.geom_contype[idx], self.model.geom_conaffinity[idx] = 2, 0
         self.model.geom_margin[idx] = 0.0
+        self._body_bits()
+        a = self.attached.qadr
+        self.data.qpos[a : a + 7] = self._synced[a : a + 7]  # back where the scene has it
         self.ignore = self._base_ignore() | self.overlaps
         self.attached = None
         self._refresh()
 
     def _place_attached(self) -> None:
+        """Put the carried body at tool @ grasp (its free joint) and redo the kinematics, so
+        that every derived quantity the collision pipeline reads (bounding volumes included)
+        follows; overwriting geom poses alone is not enough for the broad phase."""
         a, d = self.attached, self.data
         assert a is not None
         tool = Pose.from_rotation(d.site_xmat[self.site].reshape(3, 3), d.site_xpos[self.site])
         body = tool @ a.grasp
-        r, t = body.rotation, body.t
-        for k, g in enumerate(a.geoms):
-            d.geom_xpos[g] = r @ a.local_pos[k] + t
-            d.geom_xmat[g] = (r @ a.local_rot[k]).reshape(9)
+        d.qpos[a.qadr : a.qadr + 7] = (*body.position, *body.quat)
+        mujoco.mj_kinematics(self.model, d)
 
     # checks -------------------------------------------------------------------------------
     def sync(self, qpos: NDArray[np.float64]) -> None:
         """Take the rest of the scene (other bodies, base, torso) from a full qpos (nq,)."""
         self.data.qpos[:] = qpos
+        self._synced = np.array(qpos, dtype=float)
 
     def _collide(self, q: NDArray[np.float64]) -> None:
         self.data.qpos[self.qadr] = q

@@ -172,12 +172,17 @@ class SimPrimitives:
             self._solvers[free] = IKSolver(self.model, self.ik.site, joints, solver=self.ik.solver)
         return self._solvers[free].solve(target, self.data.qpos.copy(), rng=self.rng)
 
-    def _ik_goal(self, target: Pose, attempts: int = 3) -> NDArray[np.float64] | str:
-        """A collision-free IK solution (k,) for ``target``, or why there is none."""
+    def _ik_goal(self, target: Pose, attempts: int = 6) -> NDArray[np.float64] | str:
+        """A collision-free IK solution (k,) for ``target``, or why there is none: first from
+        the current joints, then from random arm configurations."""
         self.checker.sync(self.data.qpos)
         why = "no IK solution"
-        for _ in range(attempts):
-            res = self.ik.solve(target, self.data.qpos.copy(), rng=self.rng)
+        for k in range(attempts):
+            start = self.data.qpos.copy()
+            if k > 0:
+                b = self.ik.bounds
+                start[self.ik.qadr] = self.rng.uniform(b[:, 0], b[:, 1])
+            res = self.ik.solve(target, start, rng=self.rng, restarts=2)
             if not res.converged:
                 why = (
                     f"IK did not converge: {res.position_error * 1000:.1f} mm, "
@@ -186,7 +191,10 @@ class SimPrimitives:
                 continue
             if self.checker.is_valid(res.q):
                 return res.q
-            why = "every IK solution found is in collision"
+            pairs = self.checker.colliding_pairs(res.q)
+            why = "every IK solution found is in collision: " + ", ".join(
+                f"{a} vs {b}" for a, b in pairs[:3]
+            )
         return why
 
     def move_joints(self, goal: NDArray[np.float64], *, timeout_s: float = 5.0) -> MotionResult:

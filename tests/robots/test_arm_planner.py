@@ -126,3 +126,20 @@ def test_named_postures(robot: str) -> None:
         q = prim.arm.q(prim.data)
         goal = prim.planner.unwrap_goal(q, np.asarray(profile.arm_posture(posture)))
         assert np.max(np.abs(q - goal)) < 0.02
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_self_collisions_are_detected(robot: str) -> None:
+    prim = SimPrimitives(build_scene(table_world(robot)), "r1", ik_solver="daqp")
+    cc = prim.checker
+    cc.sync(prim.data.qpos)
+    rng = np.random.default_rng(0)
+    found: set[tuple[str, str]] = set()
+    for _ in range(400):
+        q = rng.uniform(cc.bounds[:, 0], cc.bounds[:, 1])
+        found |= {
+            p for p in cc.colliding_pairs(q) if p[0].startswith("r1/") and p[1].startswith("r1/")
+        }
+    # e.g. the gripper against the base, torso or deck: links far apart in the chain
+    assert found, "no self-collision in 400 random configurations"
+    assert cc.is_valid(np.asarray(prim.handle.profile.arm_posture("home")))
