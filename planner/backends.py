@@ -41,7 +41,7 @@ def _sim(truth: World, profiles: Mapping[str, RobotProfile], opts: BackendOption
 
 
 BACKENDS: dict[str, Factory] = {"symbolic": _symbolic, "sim": _sim}
-DEFAULT_BACKEND = "symbolic"
+DEFAULT_BACKEND = "sim"
 
 
 def make_backend(

@@ -17,6 +17,7 @@ from domain.errors import WorldError
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
+from skills.motion import tff
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -108,13 +109,7 @@ class Pick(Skill):
         self, ctx: SkillContext, call: SkillCall, grasp: grasps.Grasp, pose: Any
     ) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
-        prims.cartesian_move(
-            (0.0, 0.0, 1.0),
-            frame="tool",
-            speed=0.04,
-            max_distance=APPROACH,
-            stop_force=CONTACT_FORCE,
-        )
+        tff(prims, (0.0, 0.0, 1.0), "tool", 0.04, APPROACH, CONTACT_FORCE)
         state = prims.close_gripper(ctx.profile.grip_force)
         if not state.holding:
             prims.open_gripper()
@@ -127,7 +122,7 @@ class Pick(Skill):
         ctx.world.grasp(obj.id, ctx.robot, object_in_tool)
         ctx.world.set_tool(ctx.robot, tool)
         prims.attach(obj.id, object_in_tool, obj.size)
-        lift = prims.cartesian_move((0.0, 0.0, 1.0), frame="world", speed=0.05, max_distance=LIFT)
+        lift = tff(prims, (0.0, 0.0, 1.0), "world", 0.05, LIFT)
         if lift.distance < LIFT * 0.8:
             return StepOutcome("lift", f"lifted only {lift.distance:.3f} m ({lift.stop.value})")
         return StepOutcome()

@@ -20,6 +20,7 @@ from domain.pose import Pose
 from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
 from skills.context import SkillContext
 from skills.geometry import place_target
+from skills.motion import tff
 from skills.placement import sample_spot
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
@@ -104,13 +105,7 @@ class Place(Skill):
             return StepOutcome(
                 "planned motion to pre-place pose", f"{motion.status.value}: {motion.detail}"
             )
-        down = prims.cartesian_move(
-            (0.0, 0.0, -1.0),
-            frame="world",
-            speed=0.03,
-            max_distance=PREPLACE + 0.04,
-            stop_force=CONTACT_FORCE,
-        )
+        down = tff(prims, (0.0, 0.0, -1.0), "world", 0.03, PREPLACE + 0.04, CONTACT_FORCE)
         if down.stop.value not in ("contact", "stalled"):
             return StepOutcome(
                 "motion down to contact",
@@ -119,9 +114,7 @@ class Place(Skill):
         prims.open_gripper()
         prims.detach()
         retreat = ctx.profile.finger_length + RETREAT_MARGIN
-        away = prims.cartesian_move(
-            (0.0, 0.0, -1.0), frame="tool", speed=0.05, max_distance=retreat
-        )
+        away = tff(prims, (0.0, 0.0, -1.0), "tool", 0.05, retreat)
         ctx.world.set_tool(ctx.robot, prims.tool_pose())
         if away.distance < retreat * 0.9:
             return StepOutcome(

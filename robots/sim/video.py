@@ -10,7 +10,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from robots.sim.render import overview_camera, select_backend
+from robots.sim.render import RenderError, overview_camera, select_backend
 from robots.sim.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -67,13 +67,20 @@ class Recorder:
         self.frames += 1
 
     def keyframe(self, name: str) -> Path | None:
+        """A PNG of the scene now; without a working OpenGL it warns once and stops trying."""
         if self.keyframes is None:
             return None
         import imageio.v3 as iio
 
+        try:
+            image = self._render()
+        except RenderError as e:
+            log.warning("no keyframes for this run: %s", e)
+            self.keyframes = None
+            return None
         self.keyframes.mkdir(parents=True, exist_ok=True)
         path = self.keyframes / f"{name}.png"
-        iio.imwrite(path, self._render())
+        iio.imwrite(path, image)
         return path
 
     def close(self) -> None:

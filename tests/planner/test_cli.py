@@ -69,6 +69,8 @@ def test_run_writes_the_run_folder(capsys, tmp_path):  # type: ignore[no-untyped
         "box1 on press table",
         "--faults",
         "grasp_slip@2",
+        "--backend",
+        "symbolic",
         "--run-dir",
         str(run_dir),
         "--json",

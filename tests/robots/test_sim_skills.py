@@ -1,0 +1,97 @@
+"""Every skill in MuJoCo: its declared postconditions hold afterwards in the world model and in
+the simulation state; and a reduced series of the seeded physics trials (the full series is
+`skillplan bench trials`)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from domain.entities import InGripper, OnSurface
+from planner.backends import BackendOptions, make_backend
+from planner.bench_trials import TOLERANCE, run_trial
+from planner.session import open_session
+from skills.context import SkillContext
+from skills.faults import FaultPlan
+from skills.library import get_skill
+from skills.results import SkillResult
+from skills.task_api import drive_to_station, pick_up, place, task_session
+
+pytestmark = pytest.mark.sim
+
+
+def _check_in_simulation(backend, world, result: SkillResult) -> None:  # type: ignore[no-untyped-def]
+    """The declared effects, read off the physics rather than the world model."""
+    scene, b = backend.scene, result.call.binding
+    robot = b["robot"]
+    for atom in get_skill(result.call.skill).schema(result.call.schema).postconditions(b):
+        if atom.predicate == "robot_at" and atom.positive:
+            dock = backend.profiles[world.robot(robot).model].model.base_at(
+                world.station(atom.args[1]).pose
+            )
+            base = scene.base_pose(robot)
+            assert dock.distance(base) < 0.02 and dock.angle_to(base) < math.radians(2)
+        elif atom.predicate == "holding" and atom.positive:
+            assert backend.primitives(robot).gripper_state().holding
+            table_top = world.surface_pose(b["surface"]).position[2]
+            assert scene.object_pose(atom.args[1]).position[2] > table_top + 0.08  # lifted
+        elif atom.predicate == "on" and atom.positive:
+            local = world.surface_pose(atom.args[1]).inverse() @ scene.object_pose(atom.args[0])
+            size = world.object(atom.args[0]).size
+            assert abs(local.position[2] - size[2] / 2) < 0.01  # resting on the top
+            assert math.hypot(local.position[0] - b["x"], local.position[1] - b["y"]) < 0.02
+        elif atom.predicate == "gripper_empty" and atom.positive:
+            assert not backend.primitives(robot).gripper_state().holding
+
+
+@pytest.mark.parametrize(("scenario", "robot"), [("rotor_press", None), ("rotor_press", "pr2")])
+def test_declared_postconditions_hold_in_the_model_and_the_physics(scenario, robot):  # type: ignore[no-untyped-def]
+    session = open_session(scenario, robot)
+    world = session.world
+    backend = make_backend("sim", world.copy(), session.profiles, BackendOptions(FaultPlan(), 0))
+    rid = next(iter(world.robots))
+    ctx = SkillContext(world, rid, session.profiles[world.robot(rid).model], backend)
+    results: list[SkillResult] = []
+    with task_session(ctx, results.append):
+        drive_to_station("warehouse")
+        pick_up("box1")
+        if world.platform_of(rid) is not None:
+            place("platform", 0.30, 0.55)
+            drive_to_station("rotor press station")
+            pick_up("box1")
+            place("rotor press table", 1.40, 0.25)  # the paper's spot
+        else:
+            drive_to_station("rotor press station")
+            place("rotor press table")  # the placement sampler's spot
+    assert [r.ok for r in results] == [True] * len(results)
+    for r in results:
+        assert all(c.ok for c in r.postconditions), r.describe()
+    # the world model agrees with the physics after each kind of effect; checked at the end:
+    loc = world.object("box1").location
+    assert isinstance(loc, OnSurface) and loc.surface == "rotor_press_table"
+    _check_in_simulation(backend, world, results[-1])
+    assert not isinstance(world.object("box1").location, InGripper)
+
+
+def test_each_skill_effect_is_real_in_the_physics():  # type: ignore[no-untyped-def]
+    session = open_session("pr2_tabletop")
+    world = session.world
+    backend = make_backend("sim", world.copy(), session.profiles, BackendOptions(FaultPlan(), 0))
+    ctx = SkillContext(world, "pr2", session.profiles["pr2"], backend)
+
+    def check(result: SkillResult) -> None:
+        assert result.ok, result.describe()
+        _check_in_simulation(backend, world, result)
+
+    with task_session(ctx, check):
+        pick_up("red_box")
+        drive_to_station("table 2 station")
+        place("table 2", 0.40, 0.30)
+
+
+@pytest.mark.parametrize(("task", "seed"), [("lh-rotor-cap", 101), ("pr2-tabletop", 102)])
+def test_seeded_trial_with_randomised_poses_and_masses(task: str, seed: int) -> None:
+    trial = run_trial(task, seed)
+    assert trial.ok, trial.failure
+    assert trial.error_m <= TOLERANCE
