@@ -4,9 +4,14 @@ from __future__ import annotations
 
 import argparse
 
-from planner import bench_planning, bench_trials, cmd_bench_primitives
+from planner import (
+    bench_export,
+    bench_planning,
+    bench_trials,
+    cmd_bench_primitives,
+)
 
-BENCHES = (bench_planning, bench_trials, cmd_bench_primitives)
+BENCHES = (bench_planning, bench_trials, cmd_bench_primitives, bench_export)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
