@@ -121,7 +121,16 @@ class InGripper:
     grasp: Pose
 
 
-Location = OnSurface | InGripper
+@dataclass(frozen=True)
+class Missing:
+    """An object not seen where it was last known: ``surface`` and ``local`` say where that was.
+    Planners treat it as nowhere; a search (scanning other stations) may find it again."""
+
+    surface: str
+    local: Pose
+
+
+Location = OnSurface | InGripper | Missing
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,8 @@ Format (version 1), keys always in this order, entities in the world's own order
 
 A pose is ``{"xyz": [x, y, z] [m], "quat_wxyz": [w, x, y, z]}`` in its parent frame; a location is
 ``{"on": surface_id, "at": pose}`` (object centre in the surface's corner frame) or
-``{"held_by": robot_id, "grasp": pose}`` (object centre in the robot's tool frame). Optional
+``{"held_by": robot_id, "grasp": pose}`` (object centre in the robot's tool frame) or
+``{"missing_from": surface_id, "at": pose}`` (not seen where it was last known). Optional
 references (``station``, ``carried_by``, ``tool``) are ``null`` when absent. Numbers are written
 with Python's shortest exact repr, so a round trip gives back an equal world, bit for bit.
 """
@@ -30,6 +31,7 @@ from domain.atomic_file import write_atomic
 from domain.entities import (
     Capabilities,
     InGripper,
+    Missing,
     Location,
     Obstacle,
     OnSurface,
@@ -59,6 +61,8 @@ def pose_to_dict(pose: Pose) -> Json:
 def _location_to_dict(loc: Location) -> Json:
     if isinstance(loc, OnSurface):
         return {"on": loc.surface, "at": pose_to_dict(loc.local)}
+    if isinstance(loc, Missing):
+        return {"missing_from": loc.surface, "at": pose_to_dict(loc.local)}
     return {"held_by": loc.robot, "grasp": pose_to_dict(loc.grasp)}
 
 
@@ -127,8 +131,14 @@ def _location_from_node(node: Node) -> Location:
     if node.has("held_by"):
         node.fields(("held_by", "grasp"))
         return InGripper(node["held_by"].text(), pose_from_node(node["grasp"]))
+    if node.has("missing_from"):
+        node.fields(("missing_from", "at"))
+        return Missing(node["missing_from"].text(), pose_from_node(node["at"]))
     if not node.has("on"):
-        raise node.fail('{"on": surface, "at": pose} or {"held_by": robot, "grasp": pose}')
+        raise node.fail(
+            '{"on": surface, "at": pose}, {"held_by": robot, "grasp": pose}'
+            ' or {"missing_from": surface, "at": pose}'
+        )
     node.fields(("on", "at"))
     return OnSurface(node["on"].text(), pose_from_node(node["at"]))
 

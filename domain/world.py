@@ -1,7 +1,7 @@
 """The world model: entities by id, queries over them, updates that keep relations consistent.
 
-Invariant: every object is either on exactly one known surface or in exactly one robot's gripper,
-and a robot holds at most one object.
+Invariant: every object is either on exactly one known surface, in exactly one robot's gripper, or
+missing (not seen where it was last known), and a robot holds at most one object.
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from dataclasses import replace
 
 from domain.entities import (
     InGripper,
+    Missing,
     Obstacle,
     OnSurface,
     Robot,
@@ -124,7 +125,7 @@ class World:
 
     def _check_location(self, obj: WorldObject) -> None:
         loc = obj.location
-        if isinstance(loc, OnSurface):
+        if isinstance(loc, OnSurface | Missing):
             self.surface(loc.surface)
         else:
             self.robot(loc.robot)
@@ -145,6 +146,16 @@ class World:
         """Rest the object on the surface with its centre over (x, y) [m], turned by yaw [rad]."""
         obj = self.object(object_id)
         self.put_on(object_id, surface_id, Pose.from_xyz_yaw(x, y, obj.size[2] / 2, yaw))
+
+    def mark_missing(self, object_id: str) -> None:
+        """The object was not seen where the model had it; keep where that was."""
+        obj = self.object(object_id)
+        if isinstance(obj.location, OnSurface):
+            loc = obj.location
+            self.objects[object_id] = replace(obj, location=Missing(loc.surface, loc.local))
+
+    def missing(self) -> list[WorldObject]:
+        return [o for o in self.objects.values() if isinstance(o.location, Missing)]
 
     def grasp(self, object_id: str, robot_id: str, grasp: Pose) -> None:
         """The object is now in ``robot_id``'s gripper; ``grasp`` is object-in-tool."""
@@ -261,7 +272,7 @@ class World:
         """World pose of the object's centre frame (best knowledge)."""
         obj = self.object(object_id)
         loc = obj.location
-        if isinstance(loc, OnSurface):
+        if isinstance(loc, OnSurface | Missing):
             return self.surface_pose(loc.surface) @ loc.local
         robot = self.robots[loc.robot]
         tool = robot.tool if robot.tool is not None else robot.pose

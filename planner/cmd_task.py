@@ -9,7 +9,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from domain.entities import OnSurface
+from domain.entities import Missing, OnSurface
 from domain.errors import BadInputError
 from domain.journal import JournalEntry
 from domain.store import WorldStore
@@ -174,6 +174,8 @@ def object_poses(world: World) -> dict[str, dict[str, Any]]:
                 "yaw": round(loc.local.yaw, 4),
                 "world": [round(v, 4) for v in world.object_pose(obj.id).position],
             }
+        elif isinstance(loc, Missing):
+            out[obj.id] = {"missing_from": loc.surface}
         else:
             out[obj.id] = {"held_by": loc.robot}
     return out

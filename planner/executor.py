@@ -2,8 +2,10 @@
 
 Each step runs through ``Skill.run()`` (preconditions on sensing, execution, postconditions on
 sensing); the world model and a journal row are committed after every step. On a failed step the
-executor perceives, replans for the same goal from the world as observed, and goes on, within a
-replanning budget. It never loops forever.
+executor recovers: it perceives (a scan by the robot that failed), searches the other stations for
+goal objects it no longer sees, replans for the same goal from the world as observed, and goes
+on, within a replanning budget. The same failure twice at the same call makes the next attempt
+take an alternative (the next grasp, another place spot). It never loops forever.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import logging
 import random
 import time
+from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
@@ -20,6 +23,7 @@ from domain.journal import JournalEntry
 from domain.store import WorldStore
 from domain.world import World
 from planner.planning import PlanResult, plan
+from planner.recovery import Recovery
 from planner.trace import Trace
 from skills.context import Backend, SkillContext
 from skills.library import get_skill
@@ -53,6 +57,7 @@ class RunResult:
     message: str
     time_s: float
     plans: tuple[PlanResult, ...] = field(default=())
+    replan_latency_s: tuple[float, ...] = ()  # world update + new plan, per replan [s]
 
     @property
     def ok(self) -> bool:
@@ -74,21 +79,58 @@ class Executor:
     trace: Trace = field(default_factory=lambda: Trace(None))
     progress: Progress | None = None
     seed: int = 0
+    steps: list[StepRecord] = field(default_factory=list)
+    first_step: int = 0  # steps committed before this executor started (resume)
+
+    def context(self, robot: str, attempt: int = 0) -> SkillContext:
+        profile = self.profiles[self.world.robot(robot).model]
+        rng = random.Random(self.seed * 1000 + len(self.steps) + attempt)
+        return SkillContext(self.world, robot, profile, self.backend, rng, attempt)
+
+    def run_call(self, call: SkillCall, attempt: int, alternative: int = 0) -> SkillResult:
+        """Run one call and commit its outcome (world + journal + trace)."""
+        began = time.time()
+        outcome = get_skill(call.skill).run(
+            self.context(str(call.binding["robot"]), alternative), call
+        )
+        self.steps.append(StepRecord(self.first_step + len(self.steps) + 1, attempt, outcome))
+        self._commit(outcome, began)
+        return outcome
 
     def run(self, goal: Goal) -> RunResult:
         start = time.perf_counter()
-        steps: list[StepRecord] = []
         plans: list[PlanResult] = []
-        rng = random.Random(self.seed)
-        replans, message = 0, ""
+        latencies: list[float] = []
+        recovery = Recovery(self)
+        seen: Counter[str] = Counter()
+        replans, message, alternative = 0, "", 0
         while True:
-            result = plan(self.world, goal, self.profiles, planner=self.planner, robots=self.robots)
+            t0 = time.perf_counter()
+            result = plan(
+                self.world,
+                goal,
+                self.profiles,
+                planner=self.planner,
+                robots=self.robots,
+                seed=self.seed + replans + alternative,
+            )
+            if not result.solved and recovery.search(goal, replans):
+                result = plan(
+                    self.world,
+                    goal,
+                    self.profiles,
+                    planner=self.planner,
+                    robots=self.robots,
+                    seed=self.seed + replans,
+                )
+            if replans:
+                latencies.append(time.perf_counter() - t0 + recovery.last_scan_s)
             plans.append(result)
             self.trace.write("plan", attempt=replans, **result.to_json())
             if not result.solved:
-                status, message = RunStatus.UNREACHABLE, result.message
+                status, message = RunStatus.UNREACHABLE, recovery.explain(goal, result.message)
                 break
-            failed = self._run_plan(result, replans, steps, rng, start)
+            failed = self._run_plan(result, replans, start, alternative)
             if failed is None and goal.holds(self.world):
                 status, message = RunStatus.SUCCEEDED, "goal reached"
                 break
@@ -98,14 +140,28 @@ class Executor:
                 status = RunStatus.FAILED
                 message = f"gave up after {self.max_replans} replans; last failure: {why}"
                 break
-            self.trace.write("replan", attempt=replans, reason=why)
+            seen[why] += 1
+            alternative = seen[why] - 1  # the same failure again: take the next alternative
+            self.trace.write("replan", attempt=replans, reason=why, alternative=alternative)
             log.info("replanning (%d of %d): %s", replans, self.max_replans, why)
+            t0 = time.perf_counter()
+            recovery.perceive(failed)
+            recovery.last_scan_s = time.perf_counter() - t0
+        return self._finish(goal, status, message, replans, start, plans, latencies)
+
+    def _finish(
+        self,
+        goal: Goal,
+        status: RunStatus,
+        message: str,
+        replans: int,
+        start: float,
+        plans: list[PlanResult],
+        latencies: list[float],
+    ) -> RunResult:
         reached = tuple(str(c) for c in goal.clauses if c.holds(self.world))
         unmet = tuple(str(c) for c in goal.unmet(self.world))
         elapsed = time.perf_counter() - start
-        outcome = RunResult(
-            status, goal, tuple(steps), replans, reached, unmet, message, elapsed, tuple(plans)
-        )
         self.trace.write(
             "end",
             status=status.value,
@@ -114,27 +170,27 @@ class Executor:
             unmet=list(unmet),
             replans=replans,
         )
-        return outcome
+        return RunResult(
+            status,
+            goal,
+            tuple(self.steps),
+            replans,
+            reached,
+            unmet,
+            message,
+            elapsed,
+            tuple(plans),
+            tuple(latencies),
+        )
 
     def _run_plan(
-        self,
-        result: PlanResult,
-        attempt: int,
-        steps: list[StepRecord],
-        rng: random.Random,
-        start: float,
+        self, result: PlanResult, attempt: int, start: float, alternative: int
     ) -> SkillResult | None:
         """Run the plan's calls; the first failed SkillResult, or None when all succeeded."""
         for k, call in enumerate(result.calls, 1):
             if self.progress is not None:
                 self.progress(k, len(result.calls), call, time.perf_counter() - start)
-            robot = str(call.binding["robot"])
-            profile = self.profiles[self.world.robot(robot).model]
-            ctx = SkillContext(self.world, robot, profile, self.backend, rng)
-            began = time.time()
-            outcome = get_skill(call.skill).run(ctx, call)
-            steps.append(StepRecord(len(steps) + 1, attempt, outcome))
-            self._commit(outcome, began)
+            outcome = self.run_call(call, attempt, alternative)
             if not outcome.ok:
                 return outcome
         return None

@@ -7,6 +7,7 @@ Planners: ``pyperplan``, ``fast-downward``, ``fast-downward-opt`` (unified-plann
 from __future__ import annotations
 
 import logging
+import random
 import time
 import warnings
 from collections.abc import Mapping, Sequence
@@ -106,6 +107,7 @@ def plan(
     planner: str = "auto",
     robots: Sequence[str] | None = None,
     timeout_s: float = 60.0,
+    seed: int = 0,
 ) -> PlanResult:
     """Plan for ``goal`` from ``world`` with the acting ``robots`` (all when None)."""
     if planner not in PLANNERS:
@@ -121,7 +123,7 @@ def plan(
     calls: tuple[SkillCall, ...] = ()
     if status is PlanStatus.SOLVED:
         actions = eliminate_redundant(export, actions, goal)
-        calls = bind_plan(world, actions, profiles)
+        calls = bind_plan(world, actions, profiles, seed)
     t3 = time.perf_counter()
     timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}
     name = f"auto:{engine}" if planner == "auto" else engine
@@ -155,7 +157,10 @@ def _solve(
 
 
 def bind_plan(
-    world: World, actions: Sequence[PlannedAction], profiles: Mapping[str, RobotProfile]
+    world: World,
+    actions: Sequence[PlannedAction],
+    profiles: Mapping[str, RobotProfile],
+    seed: int = 0,
 ) -> tuple[SkillCall, ...]:
     """Skill calls with every argument bound: place spots from the placement sampler, on a copy
     of the world progressed by each call's declared effects."""
@@ -165,7 +170,7 @@ def bind_plan(
     calls = []
     for action in actions:
         robot = action.binding["robot"]
-        ctx = SkillContext(progressed, robot, by_model[robot], backend)
+        ctx = SkillContext(progressed, robot, by_model[robot], backend, random.Random(seed))
         call = bind_action(ctx, action)
         apply_effects(progressed, action.schema, call, profiles)
         calls.append(call)

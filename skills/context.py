@@ -55,6 +55,7 @@ class SkillContext:
     profile: RobotProfile
     backend: Backend
     rng: random.Random = field(default_factory=lambda: random.Random(0))
+    attempt: int = 0  # > 0: an earlier attempt failed the same way; take the next alternative
 
     @property
     def primitives(self) -> Primitives:

@@ -20,6 +20,7 @@ FaultKind = Literal[
     "place_occupied",
     "detection_miss",
     "drive_blocked",
+    "object_removed",
 ]
 
 FAULTS: dict[str, tuple[str, str]] = {
@@ -33,7 +34,17 @@ FAULTS: dict[str, tuple[str, str]] = {
     "place_occupied": ("place", "an object appears at the place spot before the place"),
     "detection_miss": ("pick", "the object is not seen once"),
     "drive_blocked": ("drive_to_station", "the way to the station is blocked for a while"),
+    "object_removed": ("pick", "the object is taken out of the factory before the pick"),
 }
+
+SIM_FAULTS = (
+    "grasp_slip",
+    "object_displaced",
+    "place_occupied",
+    "detection_miss",
+    "object_removed",
+)
+"""The kinds the sim backend injects (the others are symbolic only)."""
 
 SKILL_NAMES = ("drive_to_station", "pick", "place", "scan")
 

@@ -98,7 +98,9 @@ class Pick(Skill):
         if not options:
             return StepOutcome("choose grasp", f"{obj.id} is wider than the gripper opens")
         failures = []
-        for grasp, pose in grasps.ranked(seen[obj.id].pose, options, prims.tool_pose()):
+        ranked = grasps.ranked(seen[obj.id].pose, options, prims.tool_pose())
+        k = ctx.attempt % len(ranked)  # after the same failure, start from the next grasp
+        for grasp, pose in ranked[k:] + ranked[:k]:
             motion = prims.move_arm(grasps.pregrasp(pose, APPROACH), timeout_s=ARM_TIMEOUT)
             if motion.ok:
                 return self._grasp(ctx, call, grasp, pose)

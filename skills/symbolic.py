@@ -1,7 +1,7 @@
 """The symbolic backend: no physics. A ground-truth world stands for reality; execution applies
 a call's declared effects to it; perception copies what the robot would see of it into the
-robot's world model. Faults change the ground truth, so the monitoring loop sees them as it would
-on a real robot."""
+robot's world model. Faults change the ground truth (or what is seen), so the monitoring loop
+meets them as it would on a real robot."""
 
 from __future__ import annotations
 
@@ -16,10 +16,10 @@ from domain.world import World
 from skills.context import Phase, SkillContext
 from skills.effects import apply_effects
 from skills.faults import Fault, FaultPlan
-from skills.geometry import occupants
 from skills.primitives import Primitives
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
+from skills.symbolic_faults import BEFORE
 
 if TYPE_CHECKING:
     from skills.skill import Skill
@@ -44,6 +44,8 @@ class SymbolicBackend:
         self.step = 0
         self.events: list[str] = []
         self._origin: dict[str, OnSurface] = {}  # where each held object was picked from
+        self._unseen: set[str] = set()  # objects the next perception misses (detection_miss)
+        self._blocked = False  # the next drive is blocked (drive_blocked)
 
     def primitives(self, robot_id: str) -> Primitives:
         raise SkillplanError("the symbolic backend has no primitives; use --backend sim")
@@ -61,6 +63,10 @@ class SymbolicBackend:
     # perception -------------------------------------------------------------------------------
     def perceive(self, ctx: SkillContext, call: SkillCall, phase: Phase) -> None:
         """Copy the truth of the robot itself and of every surface it can see into its model."""
+        if phase == "pre":
+            self.step += 1
+            for fault in self.faults.due(self.step, call.skill):
+                self._before(fault, call)
         t, b = self.truth, ctx.world
         robot = t.robot(ctx.robot)
         b.move_robot(robot.id, robot.pose, robot.station)
@@ -68,15 +74,25 @@ class SymbolicBackend:
         visible = self._visible_surfaces(ctx.robot)
         for obj in t.objects.values():
             loc = obj.location
+            if obj.id not in b.objects or obj.id in self._unseen:
+                continue
             if isinstance(loc, InGripper) and loc.robot == ctx.robot:
                 b.grasp(obj.id, ctx.robot, loc.grasp)
-            elif isinstance(loc, OnSurface) and loc.surface in visible and obj.id in b.objects:
+            elif isinstance(loc, OnSurface) and loc.surface in visible:
                 b.put_on(obj.id, loc.surface, loc.local)
-        held = b.held_by(ctx.robot)
-        if held is not None and t.held_by(ctx.robot) is None and held.id in t.objects:
-            true_loc = t.object(held.id).location
-            if isinstance(true_loc, OnSurface):
-                b.put_on(held.id, true_loc.surface, true_loc.local)
+        for obj in list(b.objects.values()):
+            if self._lost_from_view(obj.id, b, visible):
+                b.mark_missing(obj.id)
+        self._unseen.clear()
+
+    def _lost_from_view(self, obj_id: str, belief: World, visible: set[str]) -> bool:
+        """Believed on a surface in view, but not seen there."""
+        loc = belief.object(obj_id).location
+        if not isinstance(loc, OnSurface) or loc.surface not in visible:
+            return False
+        true = self.truth.objects.get(obj_id)
+        seen_there = true is not None and true.location == OnSurface(loc.surface, loc.local)
+        return not seen_there or obj_id in self._unseen
 
     def _visible_surfaces(self, robot_id: str) -> set[str]:
         robot = self.truth.robot(robot_id)
@@ -87,9 +103,11 @@ class SymbolicBackend:
 
     # execution --------------------------------------------------------------------------------
     def execute(self, skill: Skill, ctx: SkillContext, call: SkillCall) -> StepOutcome:
-        self.step += 1
-        for fault in self.faults.due(self.step, call.skill):
-            self._before(fault, call)
+        if call.skill == "drive_to_station" and self._blocked:
+            self._blocked = False
+            return StepOutcome(
+                "navigate to station", f"blocked: the way to {call.binding['station']} is blocked"
+            )
         schema = skill.schema(call.schema)
         unmet = [str(a) for a in schema.preconditions(call.binding) if not a.holds(self.truth)]
         if unmet:
@@ -101,43 +119,30 @@ class SymbolicBackend:
                 self._origin[obj_id] = loc
         apply_effects(self.truth, schema, call, self.profiles)
         for fault in self.faults.due(self.step, call.skill):
-            self._after(fault, call)
+            if fault.kind == "grasp_slip":
+                origin = self._origin[call.binding["object"]]
+                self.truth.put_on(call.binding["object"], origin.surface, origin.local)
+                self._fired(
+                    fault,
+                    f"{call.binding['object']} slipped from the gripper onto {origin.surface}",
+                )
         return StepOutcome()
 
     # faults -----------------------------------------------------------------------------------
     def _before(self, fault: Fault, call: SkillCall) -> None:
-        if fault.kind != "object_displaced":
-            return
-        obj_id = call.binding["object"]
-        loc = self.truth.object(obj_id).location
-        if not isinstance(loc, OnSurface):
-            return
-        spot = self._free_spot(obj_id, loc.surface, loc.local.position[:2])
-        if spot is not None:
-            self.truth.put_on_at(obj_id, loc.surface, spot[0], spot[1], self.rng.uniform(-0.3, 0.3))
-            self._fired(fault, f"{obj_id} displaced on {loc.surface} to {spot}")
-
-    def _after(self, fault: Fault, call: SkillCall) -> None:
-        if fault.kind != "grasp_slip":
-            return
         b = call.binding
-        origin = self._origin[b["object"]]
-        self.truth.put_on(b["object"], origin.surface, origin.local)
-        self._fired(fault, f"{b['object']} slipped from the gripper onto {b['surface']}")
+        if fault.kind == "detection_miss" and b.get("object") in self.truth.objects:
+            self._unseen.add(b["object"])
+            self._fired(fault, f"{b['object']} is not seen this time")
+        elif fault.kind == "drive_blocked":
+            self._blocked = True
+            self._fired(fault, f"the way to {b['station']} is blocked for a while")
+        elif fault.kind in BEFORE:
+            what = BEFORE[fault.kind](self.truth, self.rng, b)
+            if what is not None:
+                self._fired(fault, what)
 
     def _fired(self, fault: Fault, what: str) -> None:
         fault.fired = True
         self.events.append(f"{fault.kind}: {what}")
         log.info("fault %s", what)
-
-    def _free_spot(
-        self, obj_id: str, surface_id: str, avoid: tuple[float, ...]
-    ) -> tuple[float, float] | None:
-        s, obj = self.truth.surface(surface_id), self.truth.object(obj_id)
-        for _ in range(50):
-            x = self.rng.uniform(obj.size[0], s.size[0] - obj.size[0])
-            y = self.rng.uniform(obj.size[1], s.size[1] - obj.size[1])
-            far = abs(x - avoid[0]) + abs(y - avoid[1]) > 0.05
-            if far and not occupants(self.truth, surface_id, obj, x, y, gap=0.02):
-                return round(x, 3), round(y, 3)
-        return None

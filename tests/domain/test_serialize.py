@@ -159,7 +159,7 @@ def _load_edited(tmp_path: Path, edit: Any) -> str:
         ),
         (
             lambda d: d["objects"][0].update(location={"under": "x"}),
-            '$.objects[0].location: expected {"on": surface, "at": pose} or {"held_by"',
+            '$.objects[0].location: expected {"on": surface, "at": pose}, {"held_by"',
         ),
         (
             lambda d: d["objects"][1].update(id=d["objects"][0]["id"]),
