@@ -14,9 +14,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from planner.bench_harness import Row  # noqa: E402
+from planner.bench_harness import Row
 
 DPI = 110
 

@@ -7,11 +7,12 @@ import argparse
 from planner import (
     bench_export,
     bench_planning,
+    bench_run,
     bench_trials,
     cmd_bench_primitives,
 )
 
-BENCHES = (bench_planning, bench_trials, cmd_bench_primitives, bench_export)
+BENCHES = (bench_planning, bench_trials, cmd_bench_primitives, bench_export, bench_run)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
