@@ -33,7 +33,14 @@ FD_DRIVER = Path(up_fast_downward.__file__).parent / "downward" / "fast-downward
 PYPERPLAN = Path(sys.executable).parent / "pyperplan"
 FD_UNSOLVABLE = {10, 11, 12}  # translate / search proved unsolvable, incomplete search exhausted
 FD_MEMOUT = {20, 22, 24}  # translate / search out of memory (and time)
-MEMORY_WORDS = ("memoryerror", "bad_alloc", "out of memory", "cannot allocate memory")
+MEMORY_WORDS = (
+    "memoryerror",
+    "bad_alloc",
+    "out of memory",
+    "memory allocation",
+    "cannot allocate",
+    "failed to map segment",
+)
 
 
 class RunStatus(Enum):

@@ -2,8 +2,8 @@
 
 - ``coverage.png``: cumulative coverage over time: for each planner, how many solvable problems
   it solved (valid plan) within t seconds, t on a log axis.
-- ``time_vs_size.png``: planning time [s] over problem size (candidate ground actions, log-log);
-  solved runs as dots, failed runs as crosses at the time they used.
+- ``time_vs_size.png``: planning time [s] over problem size (candidate ground actions, log-log)
+  on the solvable problems: solved runs as dots, failed runs as crosses at the time they used.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.ticker import NullFormatter
 
 from planner.bench_harness import Row
 
@@ -50,9 +51,11 @@ def time_plot(rows: Sequence[Row], path: Path) -> None:
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for k, name in enumerate(_planners(rows)):
         color = f"C{k}"
-        mine = sorted((r for r in rows if r.planner == name), key=lambda r: r.ground_size)
-        ok = [r for r in mine if r.solved or (not r.solvable and r.status == "unsolvable")]
-        bad = [r for r in mine if r not in ok]
+        mine = sorted(
+            (r for r in rows if r.planner == name and r.solvable), key=lambda r: r.ground_size
+        )
+        ok = [r for r in mine if r.solved]
+        bad = [r for r in mine if not r.solved]
         ax.plot([r.ground_size for r in ok], [r.time_s for r in ok], "o-", color=color,
                 label=name, ms=4, lw=1)  # fmt: skip
         if bad:
@@ -61,8 +64,9 @@ def time_plot(rows: Sequence[Row], path: Path) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("problem size [candidate ground actions]")
     ax.set_ylabel("time [s]")
-    ax.set_title("Planning time over problem size (x: timeout / memout / crash)")
-    ax.legend(fontsize=8)
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_title("Planning time over size, solvable problems (x: not solved)")
+    ax.legend(loc="upper left", fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=DPI)
