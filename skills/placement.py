@@ -17,6 +17,7 @@ from skills.geometry import footprint
 
 STEP = 0.025  # grid step [m]
 GAP = 0.03  # clearance to other objects [m]
+EDGE = 0.04  # clearance to the surface's edges [m]
 
 
 def _robot_base(ctx: SkillContext, surface_id: str) -> Pose:
@@ -43,7 +44,7 @@ def _occupied(ctx: SkillContext, surface_id: str, obj: WorldObject, xy: np.ndarr
 def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[float, float] | None:
     """A free spot (x, y) [m] on the surface within reach; None if there is none."""
     surface = ctx.world.surface(surface_id)
-    half = np.array(obj.size[:2]) / 2
+    half = np.array(obj.size[:2]) / 2 + EDGE
     xs = np.arange(half[0], surface.size[0] - half[0] + 1e-9, STEP)
     ys = np.arange(half[1], surface.size[1] - half[1] + 1e-9, STEP)
     if not len(xs) or not len(ys):

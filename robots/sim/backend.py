@@ -8,18 +8,21 @@ base, joint encoders for the tool, the gripper state, and the camera's detection
 from __future__ import annotations
 
 import logging
+import random
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 import mujoco
 
-from domain.entities import InGripper
+from domain.entities import InGripper, OnSurface
+from domain.errors import BadInputError
 from domain.world import World
+from robots.sim.disturbances import AFTER, BEFORE
 from robots.sim.primitives import SimPrimitives
 from robots.sim.scene import build_scene
 from robots.sim.video import Recorder
 from skills.context import Phase, SkillContext
-from skills.faults import FaultPlan
+from skills.faults import SIM_FAULTS, Fault, FaultPlan
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
 
@@ -37,6 +40,15 @@ class SimBackend:
     def __init__(self, truth: World, profiles: Mapping[str, RobotProfile], opts: Any) -> None:
         self.profiles = profiles
         self.faults: FaultPlan = opts.faults
+        unsupported = sorted({f.kind for f in self.faults.faults} - set(SIM_FAULTS))
+        if unsupported:
+            raise BadInputError(
+                f"fault {', '.join(unsupported)} is not available with --backend sim "
+                f"(sim injects {', '.join(SIM_FAULTS)}); use --backend symbolic"
+            )
+        self.layout = truth  # surfaces and object sizes; the state lives in the physics
+        self.rng = random.Random(opts.seed)
+        self._unseen: set[str] = set()
         self.scene = build_scene(truth, seed=opts.seed)
         run_dir = opts.run_dir
         self.recorder = Recorder(self.scene, opts.video, run_dir / "keyframes" if run_dir else None)
@@ -46,6 +58,7 @@ class SimBackend:
         }
         self.step = 0
         self.events: list[str] = []
+        self._origin: dict[str, OnSurface] = {}  # where held objects were picked from (belief)
 
     def _on_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self.recorder.on_step(model, data)
@@ -65,24 +78,42 @@ class SimBackend:
 
     # perception -------------------------------------------------------------------------------
     def perceive(self, ctx: SkillContext, call: SkillCall, phase: Phase) -> None:
+        if phase == "pre":
+            self.step += 1
+            for fault in self.faults.due(self.step, call.skill):
+                self._inject(fault, ctx, call, BEFORE)
         prims, world = self.prims[ctx.robot], ctx.world
         base = prims.base_pose()
         world.move_robot(ctx.robot, base, self._station_at(world, ctx.profile, base))
         world.set_tool(ctx.robot, prims.tool_pose())
         holding = prims.gripper_state().holding
         held = world.held_by(ctx.robot)
+        seen = set()
         for d in prims.detect(None):
-            if d.object_id not in world.objects or d.surface is None:
+            if d.object_id not in world.objects or d.surface is None or d.object_id in self._unseen:
                 continue
             if held is not None and d.object_id == held.id and holding:
                 continue  # seen in the gripper
+            seen.add(d.object_id)
             world.put_on(d.object_id, d.surface, world.surface_pose(d.surface).inverse() @ d.pose)
-        if (
-            held is not None
-            and not holding
-            and isinstance(world.object(held.id).location, InGripper)
-        ):
-            log.warning("%s: gripper is empty but %s was not seen anywhere", ctx.robot, held.id)
+        self._unseen.clear()
+        for obj in list(world.objects.values()):
+            loc = obj.location
+            lost_hold = isinstance(loc, InGripper) and loc.robot == ctx.robot and not holding
+            if obj.id in seen or not (lost_hold or isinstance(loc, OnSurface)):
+                continue
+            if lost_hold or prims.in_view(world.object_pose(obj.id).t):
+                self._lose(world, obj.id)
+
+    def _lose(self, world: World, obj_id: str) -> None:
+        """Not where the model had it: missing (from where it was last known to rest)."""
+        loc = world.object(obj_id).location
+        if isinstance(loc, InGripper):
+            origin = self._origin.get(obj_id)
+            if origin is None:
+                return
+            world.put_on(obj_id, origin.surface, origin.local)
+        world.mark_missing(obj_id)
 
     def _station_at(self, world: World, profile: RobotProfile, base: Any) -> str | None:
         for station in world.stations.values():
@@ -93,10 +124,33 @@ class SimBackend:
 
     # execution --------------------------------------------------------------------------------
     def execute(self, skill: Skill, ctx: SkillContext, call: SkillCall) -> StepOutcome:
-        self.step += 1
         self.recorder.focus = ctx.robot
         self.prims[ctx.robot].park()
+        loc = (
+            ctx.world.object(call.binding["object"]).location if "object" in call.binding else None
+        )
+        if isinstance(loc, OnSurface):
+            self._origin[call.binding["object"]] = loc
         outcome = skill.execute(ctx, call)
+        if outcome.ok:
+            for fault in self.faults.due(self.step, call.skill):
+                self._inject(fault, ctx, call, AFTER)
         if self.recorder.active:
             self.recorder.keyframe(f"{self.step:02d}_{call.skill}")
         return outcome
+
+    def _inject(
+        self, fault: Fault, ctx: SkillContext, call: SkillCall, table: Mapping[str, Any]
+    ) -> None:
+        b = call.binding
+        if fault.kind == "detection_miss" and table is BEFORE:
+            self._unseen.add(b["object"])
+            what: str | None = f"{b['object']} is not seen this time"
+        elif fault.kind in table:
+            what = table[fault.kind](self.layout, self.prims[ctx.robot], self.rng, b)
+        else:
+            return
+        if what is not None:
+            fault.fired = True
+            self.events.append(f"{fault.kind}: {what}")
+            log.info("fault %s", what)

@@ -134,6 +134,14 @@ class SimPrimitives:
             self.model, d, cams, targets, robot, self._surface_geoms(), self.rng, surface=surface
         )
 
+    def in_view(self, point: NDArray[np.float64]) -> bool:
+        """Whether a world point (3,) lies in the field of view of one of the robot's cameras."""
+        d = self._kinematics()
+        mujoco.mj_camlight(self.model, d)
+        return any(
+            perception.in_view(self.model, d, perception.Camera(c), point) for c in self._cameras()
+        )
+
     def _cameras(self) -> list[int]:
         """The robot's perception cameras, main camera first: every camera on the robot except
         those on the arm (the wrist camera's view depends on the arm), e.g. a platform camera."""
