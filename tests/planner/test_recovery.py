@@ -1,0 +1,72 @@
+"""Recovery from every fault kind on the symbolic backend: the replans are in the trace, the goal
+is reached; and a plain failure where recovery is impossible."""
+
+from __future__ import annotations
+
+import pytest
+
+from domain.goal_parse import parse_goal
+from planner.executor import Executor, RunStatus
+from planner.session import SKILL_PROFILES, open_session
+from planner.trace import Trace
+from skills.faults import parse_faults
+from skills.symbolic import SymbolicBackend
+
+
+def _run(scenario: str, goal: str, faults: str, robot: str | None = None):  # type: ignore[no-untyped-def]
+    session = open_session(scenario, robot)
+    backend = SymbolicBackend(session.world.copy(), SKILL_PROFILES, parse_faults(faults, 3), seed=3)
+    trace = Trace(None)
+    ex = Executor(session.world, backend, SKILL_PROFILES, session.robots, trace=trace, seed=3)
+    return ex.run(parse_goal(goal, session.world)), trace, backend
+
+
+@pytest.mark.parametrize(
+    "fault",
+    [
+        "grasp_slip@2",
+        "object_moved@pick",
+        "place_occupied@place",
+        "detection_miss@pick",
+        "drive_blocked@drive_to_station",
+    ],
+)
+def test_recovers_to_the_goal_with_the_replan_in_the_trace(fault: str) -> None:
+    result, trace, backend = _run("factory_small", "box1 on packing table", fault, "little_helper")
+    assert result.ok, result.message
+    events = [e["event"] for e in trace.events]
+    assert "fault" in events and "replan" in events, events
+    assert result.replans >= 1
+    truth = backend.truth.object("box1").location
+    assert truth.surface == "packing_table"  # type: ignore[union-attr]
+
+
+def test_object_moved_to_another_station_is_found_by_a_search() -> None:
+    result, trace, _ = _run(
+        "factory_small", "box1 on packing table", "object_moved@pick", "little_helper"
+    )
+    scans = [e for e in trace.events if e["event"] == "step" and e["skill"] == "scan"]
+    assert result.ok and len(scans) >= 2
+
+
+def test_an_object_taken_out_of_the_factory_is_a_plain_failure() -> None:
+    result, _, _ = _run("rotor_press", "box1 on press table", "object_removed@pick")
+    assert result.status is RunStatus.UNREACHABLE
+    assert "box1 not found anywhere" in result.message
+    assert "warehouse" in result.message and "rotor_press_station" in result.message
+
+
+def test_no_object_is_lost_or_duplicated_by_recovery() -> None:
+    result, _, backend = _run(
+        "factory_small",
+        "box1 on packing table and box5 on warehouse table",
+        "grasp_slip@2,place_occupied@place",
+    )
+    assert result.ok
+    assert set(backend.truth.objects) == {f"box{i}" for i in range(1, 7)}
+
+
+def test_replanning_latency_is_measured() -> None:
+    result, _, _ = _run("rotor_press", "box1 on press table", "grasp_slip@2")
+    assert len(result.replan_latency_s) == result.replans == 1
+    assert result.replan_latency_s[0] > 0
