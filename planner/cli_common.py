@@ -18,10 +18,11 @@ EPILOG = (
 )
 
 
-def add_scenario(p: argparse.ArgumentParser) -> None:
+def add_scenario(p: argparse.ArgumentParser, optional: bool = False) -> None:
     p.add_argument(
         "scenario",
         metavar="SCENARIO",
+        nargs="?" if optional else None,
         help="a bundled scenario name (see `skillplan scenarios`) or a path to a .toml file",
     )
     p.add_argument(
@@ -31,12 +32,12 @@ def add_scenario(p: argparse.ArgumentParser) -> None:
     )
 
 
-def add_goal(p: argparse.ArgumentParser) -> None:
+def add_goal(p: argparse.ArgumentParser, optional: bool = False) -> None:
     p.add_argument(
         "--goal",
-        required=True,
+        required=not optional,
         metavar="TEXT",
-        help='what the operator wants, e.g. "box on press table", "bring the rotor box to the press table"',
+        help='what the operator wants, e.g. "box on press table", "bring the full rotor box to the press table"',
     )
 
 

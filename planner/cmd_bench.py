@@ -6,13 +6,14 @@ import argparse
 
 from planner import (
     bench_export,
+    bench_lab,
     bench_planning,
     bench_run,
     bench_trials,
     cmd_bench_primitives,
 )
 
-BENCHES = (bench_planning, bench_trials, cmd_bench_primitives, bench_export, bench_run)
+BENCHES = (bench_planning, bench_trials, cmd_bench_primitives, bench_export, bench_run, bench_lab)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 from pathlib import Path
 
 from domain.errors import BadInputError
+from domain.goal import Goal
+from domain.goal_parse import parse_goal
 from domain.store import WorldStore
 from planner.backends import BACKENDS, DEFAULT_BACKEND, BackendOptions, make_backend
 from planner.cli_common import (
@@ -22,8 +25,11 @@ from planner.cli_common import (
 )
 from planner.executor import Executor, RunResult
 from planner.planning import PLANNERS
+from planner.resume import open_run_folder, open_store, resumed_faults
 from planner.run_dir import new_run_dir, run_meta, write_json
+from planner.session import Session, open_session
 from planner.trace import Trace
+from skills.context import Backend
 from skills.faults import FAULTS, parse_faults
 from skills.results import SkillCall
 
@@ -43,8 +49,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description="Plan a goal and execute it, checking every condition and replanning on failure.",
         epilog=EPILOG,
     )
-    add_scenario(p)
-    add_goal(p)
+    add_scenario(p, optional=True)
+    add_goal(p, optional=True)
     p.add_argument(
         "--backend",
         default=DEFAULT_BACKEND,
@@ -64,19 +70,33 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--run-dir", type=Path, metavar="DIR", help="run folder (default runs/SCENARIO-TIME)"
     )
+    p.add_argument(
+        "--resume",
+        type=Path,
+        metavar="RUN_DIR",
+        help="continue a crashed or interrupted run from its last committed step (same goal, backend and faults)",
+    )
     add_video(p)
     add_json(p)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    session, goal = session_and_goal(args)
-    faults = parse_faults(args.faults, args.seed)
     if args.max_replans < 0:
         raise BadInputError(f"--max-replans must be >= 0, found {args.max_replans}")
+    if args.resume is not None:
+        return _resume(args)
+    if args.scenario is None or args.goal is None:
+        raise BadInputError("give SCENARIO and --goal TEXT, or --resume RUN_DIR")
+    session, goal = session_and_goal(args)
+    faults = parse_faults(args.faults, args.seed)
     run_dir = new_run_dir(args.run_dir, args.scenario)
-    opts = BackendOptions(faults, args.seed, run_dir, args.video)
-    backend = make_backend(args.backend, session.world.copy(), session.profiles, opts)
+    backend = make_backend(
+        args.backend,
+        session.world.copy(),
+        session.profiles,
+        BackendOptions(faults, args.seed, run_dir, args.video),
+    )
     meta = run_meta(
         scenario=args.scenario,
         robot=args.robot,
@@ -85,11 +105,44 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         faults=args.faults,
         planner=args.planner,
+        max_replans=args.max_replans,
     )
     write_json(run_dir / "run.json", meta)
+    store = WorldStore.create(run_dir / "world.sqlite", session.world, meta)
+    return _execute(args, session, goal, backend, store, run_dir, 0)
+
+
+def _resume(args: argparse.Namespace) -> int:
+    folder = open_run_folder(args.resume)
+    meta = folder.meta
+    session = open_session(meta["scenario"], meta.get("robot"))
+    store = open_store(folder)
+    world = store.world()
+    session = replace(session, world=world)
+    robot = session.robots[0] if session.robots and len(session.robots) == 1 else None
+    goal = parse_goal(meta["goal"], world, robot)
+    seed = int(meta.get("seed", 0))
+    opts = BackendOptions(resumed_faults(folder), seed + store.last_step(), folder.path, args.video)
+    backend = make_backend(meta["backend"], world.copy(), session.profiles, opts)
+    say(f"resuming {folder.path} after step {store.last_step()}")
+    args.planner, args.seed = meta.get("planner", args.planner), seed
+    return _execute(args, session, goal, backend, store, folder.path, store.last_step())
+
+
+def _execute(
+    args: argparse.Namespace,
+    session: Session,
+    goal: Goal,
+    backend: Backend,
+    store: WorldStore,
+    run_dir: Path,
+    first_step: int,
+) -> int:
     trace = Trace(run_dir / "trace.jsonl")
+    if first_step:
+        trace.write("resume", after_step=first_step)
     try:
-        with WorldStore.create(run_dir / "world.sqlite", session.world, meta) as store:
+        with store:
             executor = Executor(
                 session.world,
                 backend,
@@ -101,11 +154,12 @@ def run(args: argparse.Namespace) -> int:
                 trace,
                 _progress,
                 args.seed,
+                first_step=first_step,
             )
             result = executor.run(goal)
     finally:
         backend.close()
-    trace.close()
+        trace.close()
     write_json(run_dir / "result.json", result_json(result, run_dir))
     if args.json:
         emit_json(result_json(result, run_dir))

@@ -1,0 +1,178 @@
+"""`skillplan bench lab SUITE_DIR --out DIR`: the same (problem, planner) jobs as `bench run`, as a
+Downward Lab experiment (the ``lab`` package).
+
+The command writes ``DIR/experiment.py``, a lab experiment script whose only machine-specific line
+is ``ENVIRONMENT = LocalEnvironment(...)``, and runs its steps ``build start parse fetch
+summarize`` locally. Each lab run is one job: ``python -m planner.bench_lab job SUITE PROBLEM
+PLANNER TIMEOUT MEMORY`` runs :func:`planner.bench_harness.run_job` in the run folder (the same
+limits, status rules and plan validation as `bench run`) and writes ``row.json``; a lab parser
+turns that into the run's properties; ``summarize`` writes results.csv, results.json,
+summary.txt and the plots into DIR from the fetched properties. On a Slurm cluster, replace the
+ENVIRONMENT line by a ``SlurmEnvironment`` subclass (see README, "Planning benchmarks").
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from lab.environments import Environment
+from lab.experiment import Experiment
+from lab.parser import Parser
+
+from domain.errors import BadInputError
+from planner.bench_harness import Row, run_job
+from planner.bench_jobs import BENCH_PLANNERS, DEFAULT_PLANNERS, Job, parse_planners
+from planner.bench_plots import write_plots
+from planner.bench_report import auto_vs_best, summary, write_results
+from planner.bench_suite import load_suite
+from planner.cli_common import EXIT_FAILED, EXIT_OK, say
+
+STEPS = ("build", "start", "parse", "fetch", "summarize")
+ROW = "row.json"
+LAB_SLACK_S = 120.0  # lab's own wall-clock limit is the job's limit plus this backstop [s]
+
+SCRIPT = '''#! /usr/bin/env python
+"""Downward Lab experiment written by `skillplan bench lab`. Run steps with
+`python experiment.py build start parse fetch summarize` (or --all). On a Slurm cluster, replace
+ENVIRONMENT by a SlurmEnvironment subclass and run the same steps; see README."""
+
+from pathlib import Path
+
+from lab.environments import LocalEnvironment
+
+from planner.bench_lab import build_experiment
+
+ENVIRONMENT = LocalEnvironment(processes={jobs!r})
+
+HERE = Path(__file__).resolve().parent
+exp = build_experiment(
+    Path({suite!r}), {planners!r}, {timeout!r}, {memory!r}, HERE / "exp", HERE, ENVIRONMENT
+)
+exp.run_steps()
+'''
+
+
+def build_experiment(
+    suite_dir: Path,
+    planners: Sequence[str],
+    timeout_s: float,
+    memory_mb: int,
+    path: Path,
+    results: Path,
+    environment: Environment,
+) -> Experiment:
+    """A lab experiment at ``path`` with one run per (problem, planner) of the suite; the
+    ``summarize`` step writes the result files into ``results``."""
+    suite = load_suite(suite_dir)
+    exp = Experiment(path=str(path), environment=environment)
+    exp.add_parser(row_parser())
+    for problem in suite.problems:
+        for name in planners:
+            run = exp.add_run()
+            cmd = [sys.executable, "-m", "planner.bench_lab", "job", str(suite_dir.resolve()),
+                   problem.id, name, f"{timeout_s:g}", str(memory_mb)]  # fmt: skip
+            run.add_command("job", cmd, wall_time_limit=timeout_s + LAB_SLACK_S)
+            run.set_property("id", [name, problem.id])
+            run.set_property("algorithm", name)
+            run.set_property("domain", problem.family)
+            run.set_property("problem", problem.id)
+    exp.add_step("build", exp.build)
+    exp.add_step("start", exp.start_runs)
+    exp.add_step("parse", exp.parse)
+    exp.add_fetcher(name="fetch", merge=False)
+    exp.add_step("summarize", summarize, Path(exp.eval_dir), results, timeout_s)
+    return exp
+
+
+def _read_row(content: str, props: Any) -> None:
+    props.update(json.loads(content))
+
+
+def row_parser() -> Parser:
+    parser = Parser()
+    parser.add_function(_read_row, file=ROW)
+    return parser
+
+
+def summarize(eval_dir: Path, results: Path, timeout_s: float) -> None:
+    """results.csv/json, summary.txt and the plots from the fetched lab properties."""
+    props = json.loads((eval_dir / "properties").read_text(encoding="utf-8"))
+    names = Row.__dataclass_fields__
+    rows = sorted(
+        (
+            Row(**{k: v for k, v in p.items() if k in names})
+            for p in props.values()
+            if "status" in p
+        ),
+        key=lambda r: (r.problem, r.planner),
+    )
+    write_results(rows, results, {"lab_experiment": str(eval_dir), "timeout_s": timeout_s})
+    text = summary(rows) + "\n\n" + auto_vs_best(rows) + "\n"
+    (results / "summary.txt").write_text(text, encoding="utf-8")
+    write_plots(rows, results, timeout_s)
+
+
+def job(argv: Sequence[str]) -> int:
+    """``SUITE PROBLEM PLANNER TIMEOUT MEMORY``: one job in the current folder -> row.json."""
+    suite_dir, problem_id, planner, timeout, memory = argv
+    suite = load_suite(Path(suite_dir))
+    problem = next(p for p in suite.problems if p.id == problem_id)
+    row = run_job(Job(suite, problem, planner, Path.cwd() / "job", float(timeout)), int(memory))
+    Path(ROW).write_text(json.dumps(row.to_json()) + "\n", encoding="utf-8")
+    return 0
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "lab",
+        help="run a suite as a Downward Lab experiment (locally; Slurm: see README)",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("suite", type=Path, metavar="SUITE_DIR", help="a folder from `bench export`")
+    p.add_argument(
+        "--planners",
+        default=DEFAULT_PLANNERS,
+        help=f"comma-separated, from {', '.join(BENCH_PLANNERS)} (default {DEFAULT_PLANNERS})",
+    )
+    p.add_argument("--timeout", type=float, default=60.0, metavar="S", help="per job [s] (60)")
+    p.add_argument("--memory", type=int, default=2048, metavar="MB", help="per job [MB] (2048)")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="lab processes (default 2)")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="a new or empty folder")
+    p.set_defaults(run=run)
+
+
+def write_script(args: argparse.Namespace, planners: Sequence[str]) -> Path:
+    script = args.out / "experiment.py"
+    text = SCRIPT.format(
+        jobs=args.jobs, suite=str(args.suite.resolve()), planners=tuple(planners),
+        timeout=args.timeout, memory=args.memory,
+    )  # fmt: skip
+    script.write_text(text, encoding="utf-8")
+    return script
+
+
+def run(args: argparse.Namespace) -> int:
+    planners = parse_planners(args.planners)
+    load_suite(args.suite)  # a clear error before lab starts
+    if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
+        raise BadInputError(f"--out {args.out} is not an empty folder; give a new or empty one")
+    args.out.mkdir(parents=True, exist_ok=True)
+    script = write_script(args, planners)
+    say(f"wrote {script}; running steps {' '.join(STEPS)}")
+    done = subprocess.run([sys.executable, str(script), *STEPS], cwd=args.out, check=False)
+    if done.returncode != 0 or not (args.out / "summary.txt").is_file():
+        say(f"lab experiment failed (exit {done.returncode}); see {args.out / 'exp'}")
+        return EXIT_FAILED
+    print((args.out / "summary.txt").read_text(encoding="utf-8"), end="")
+    return EXIT_OK
+
+
+if __name__ == "__main__" and sys.argv[1:2] == ["job"]:
+    sys.exit(job(sys.argv[2:]))
