@@ -86,7 +86,7 @@ def build_experiment(
     exp.add_step("start", exp.start_runs)
     exp.add_step("parse", exp.parse)
     exp.add_fetcher(name="fetch", merge=False)
-    exp.add_step("summarize", summarize, Path(exp.eval_dir), results, timeout_s)
+    exp.add_step("summarize", summarize, Path(exp.eval_dir), results, planners, timeout_s)
     return exp
 
 
@@ -100,8 +100,9 @@ def row_parser() -> Parser:
     return parser
 
 
-def summarize(eval_dir: Path, results: Path, timeout_s: float) -> None:
+def summarize(eval_dir: Path, results: Path, planners: Sequence[str], timeout_s: float) -> None:
     """results.csv/json, summary.txt and the plots from the fetched lab properties."""
+    order = {name: k for k, name in enumerate(planners)}
     props = json.loads((eval_dir / "properties").read_text(encoding="utf-8"))
     names = Row.__dataclass_fields__
     rows = sorted(
@@ -110,9 +111,10 @@ def summarize(eval_dir: Path, results: Path, timeout_s: float) -> None:
             for p in props.values()
             if "status" in p
         ),
-        key=lambda r: (r.problem, r.planner),
+        key=lambda r: (r.problem, order.get(r.planner, len(order))),
     )
-    write_results(rows, results, {"lab_experiment": str(eval_dir), "timeout_s": timeout_s})
+    meta = {"lab_experiment": str(eval_dir), "planners": list(planners), "timeout_s": timeout_s}
+    write_results(rows, results, meta)
     text = summary(rows) + "\n\n" + auto_vs_best(rows) + "\n"
     (results / "summary.txt").write_text(text, encoding="utf-8")
     write_plots(rows, results, timeout_s)
@@ -166,7 +168,8 @@ def run(args: argparse.Namespace) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     script = write_script(args, planners)
     say(f"wrote {script}; running steps {' '.join(STEPS)}")
-    done = subprocess.run([sys.executable, str(script), *STEPS], cwd=args.out, check=False)
+    steps = [sys.executable, str(script), *STEPS]
+    done = subprocess.run(steps, cwd=args.out, stdout=2, check=False)  # lab logs to stderr
     if done.returncode != 0 or not (args.out / "summary.txt").is_file():
         say(f"lab experiment failed (exit {done.returncode}); see {args.out / 'exp'}")
         return EXIT_FAILED

@@ -8,12 +8,21 @@ from planner import (
     bench_export,
     bench_lab,
     bench_planning,
+    bench_reliability,
     bench_run,
     bench_trials,
     cmd_bench_primitives,
 )
 
-BENCHES = (bench_planning, bench_trials, cmd_bench_primitives, bench_export, bench_run, bench_lab)
+BENCHES = (
+    bench_planning,
+    bench_trials,
+    bench_reliability,
+    cmd_bench_primitives,
+    bench_export,
+    bench_run,
+    bench_lab,
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
