@@ -48,6 +48,10 @@ def _platform_free(w: World, a: Sequence[str]) -> bool:
     return s.carried_by is not None and len(w.objects_on(s.id)) < PLATFORM_CAPACITY
 
 
+def _may_reach(w: World, a: Sequence[str]) -> bool:
+    return (a[0], a[1]) not in w.out_of_reach
+
+
 def _surface_at(w: World, a: Sequence[str]) -> bool:
     return w.surface(a[0]).station == a[1]
 
@@ -87,6 +91,7 @@ PREDICATES: dict[str, Predicate] = {
         ),
         Predicate("gripper_empty", ("robot",), _gripper_empty, doc="the robot's gripper is empty"),
         Predicate("platform_free", ("surface",), _platform_free, doc="a platform with room"),
+        Predicate("may_reach", ("robot", "item"), _may_reach, True, "not found out of its reach"),
         Predicate("surface_at", ("surface", "station"), _surface_at, True, "worked from station"),
         Predicate("carries", ("robot", "surface"), _carries, True, "the surface is its platform"),
         Predicate("drives_holding", ("robot",), _drives_holding, True, "may drive holding"),

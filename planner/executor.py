@@ -140,6 +140,7 @@ class Executor:
                 status = RunStatus.FAILED
                 message = f"gave up after {self.max_replans} replans; last failure: {why}"
                 break
+            self._learn(failed)
             seen[why] += 1
             alternative = seen[why] - 1  # the same failure again: take the next alternative
             self.trace.write("replan", attempt=replans, reason=why, alternative=alternative)
@@ -148,6 +149,14 @@ class Executor:
             recovery.perceive(failed)
             recovery.last_scan_s = time.perf_counter() - t0
         return self._finish(goal, status, message, replans, start, plans, latencies)
+
+    def _learn(self, failed: SkillResult | None) -> None:
+        """A pick that found its object out of reach: plan it for another robot next time."""
+        if failed is None or failed.call.skill != "pick":
+            return
+        if any(c.name == "object within reach" for c in failed.failed_conditions):
+            b = failed.call.binding
+            self.world.out_of_reach.add((str(b["robot"]), str(b["object"])))
 
     def _finish(
         self,

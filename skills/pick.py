@@ -27,6 +27,7 @@ ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated t
 CONTACT_FORCE = 15.0  # stop the approach on this contact force [N]
 
 _KNOWN = Lit("on", ("object", "surface"), name="object known in world model")
+_REACH = Lit("may_reach", ("robot", "object"), name="object not found out of this robot's reach")
 _EMPTY = Lit("gripper_empty", ("robot",), name="gripper empty")
 _EFFECTS = (
     Lit("holding", ("robot", "object"), name="object in gripper"),
@@ -51,6 +52,7 @@ class Pick(Skill):
                 Lit("robot_at", ("robot", "station"), name="robot at the object's station"),
                 Lit("surface_at", ("surface", "station"), name="surface worked from station"),
                 _KNOWN,
+                _REACH,
                 _EMPTY,
             ),
             _EFFECTS,
