@@ -18,6 +18,9 @@ _PARAMS = (
 _AT = Lit("robot_at", ("robot", "station"), name="robot at station")
 _LEAVES = Lit("robot_at", ("robot", "origin"), False, "robot left its origin")
 _FROM = Lit("robot_at", ("robot", "origin"), name="robot at its origin")
+_FREE = Lit("station_free", ("station",), name="no other robot at the station")
+_TAKES = Lit("station_free", ("station",), False, "station taken")
+_FREES = Lit("station_free", ("origin",), name="origin free again")
 
 
 class DriveToStation(Skill):
@@ -29,18 +32,19 @@ class DriveToStation(Skill):
             _PARAMS,
             (
                 _FROM,
+                _FREE,
                 Lit("drives_empty_only", ("robot",), name="robot drives empty-handed"),
                 Lit("gripper_empty", ("robot",), name="gripper empty before driving"),
             ),
-            (_AT, _LEAVES),
+            (_AT, _LEAVES, _TAKES, _FREES),
             chain=("origin", "station"),
         ),
         ActionSchema(
             "drive_to_station_holding",
             "drive_to_station",
             _PARAMS,
-            (_FROM, Lit("drives_holding", ("robot",), name="robot may drive holding")),
-            (_AT, _LEAVES),
+            (_FROM, _FREE, Lit("drives_holding", ("robot",), name="robot may drive holding")),
+            (_AT, _LEAVES, _TAKES, _FREES),
             chain=("origin", "station"),
         ),
     )
