@@ -48,7 +48,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=DEFAULT_PLANNERS,
         help=f"comma-separated, from {', '.join(BENCH_PLANNERS)} (default {DEFAULT_PLANNERS})",
     )
-    p.add_argument("--timeout", type=float, default=60.0, metavar="S", help="per job [s] (60)")
+    p.add_argument("--timeout", type=float, default=30.0, metavar="S", help="per job [s] (30)")
     p.add_argument("--memory", type=int, default=2048, metavar="MB", help="per job [MB] (2048)")
     p.add_argument("--jobs", type=int, default=2, metavar="N", help="parallel jobs (default 2)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="a new or empty folder")

@@ -66,7 +66,7 @@ FAMILIES: dict[str, Family] = {
     )
 }
 
-DEFAULT_SPEC = "3x5x2,4x8x3,6x12x4,8x20x5"
+DEFAULT_SPEC = "3x5x2,4x8x3,6x12x4,8x20x5,10x30x6,12x40x8,16x70x12"
 """The default sizes of a suite (stations x objects x goals, comma-separated)."""
 
 
