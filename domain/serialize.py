@@ -31,8 +31,8 @@ from domain.atomic_file import write_atomic
 from domain.entities import (
     Capabilities,
     InGripper,
-    Missing,
     Location,
+    Missing,
     Obstacle,
     OnSurface,
     Robot,
