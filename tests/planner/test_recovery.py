@@ -70,3 +70,21 @@ def test_replanning_latency_is_measured() -> None:
     result, _, _ = _run("rotor_press", "box1 on press table", "grasp_slip@2")
     assert len(result.replan_latency_s) == result.replans == 1
     assert result.replan_latency_s[0] > 0
+
+
+def test_the_same_failure_twice_takes_an_alternative() -> None:
+    result, trace, _ = _run("rotor_press", "box1 on press table", "grasp_slip@2,grasp_slip@4")
+    replans = [e for e in trace.events if e["event"] == "replan"]
+    assert [r["alternative"] for r in replans] == [0, 1]
+    assert result.ok
+
+
+def test_a_robot_that_cannot_reach_is_replaced_by_one_that_can() -> None:
+    session = open_session("factory_small")
+    world = session.world
+    world.out_of_reach.add(("pr2", "box5"))
+    from planner.planning import plan
+
+    result = plan(world, parse_goal("finished pump on packing table", world), SKILL_PROFILES)
+    picks = [c for c in result.calls if c.skill == "pick"]
+    assert picks and all(c.binding["robot"] == "little_helper" for c in picks)
