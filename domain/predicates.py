@@ -52,6 +52,10 @@ def _station_free(w: World, a: Sequence[str]) -> bool:
     return a[0] == OFF_STATION or all(r.station != a[0] for r in w.robots.values())
 
 
+def _station_known(w: World, a: Sequence[str]) -> bool:
+    return a[0] in w.stations
+
+
 def _may_reach(w: World, a: Sequence[str]) -> bool:
     return (a[0], a[1]) not in w.out_of_reach
 
@@ -96,6 +100,7 @@ PREDICATES: dict[str, Predicate] = {
         Predicate("gripper_empty", ("robot",), _gripper_empty, doc="the robot's gripper is empty"),
         Predicate("platform_free", ("surface",), _platform_free, doc="a platform with room"),
         Predicate("station_free", ("station",), _station_free, doc="no robot stands there"),
+        Predicate("station_known", ("station",), _station_known, True, "a station of the map"),
         Predicate("may_reach", ("robot", "item"), _may_reach, True, "not found out of its reach"),
         Predicate("surface_at", ("surface", "station"), _surface_at, True, "worked from station"),
         Predicate("carries", ("robot", "surface"), _carries, True, "the surface is its platform"),

@@ -67,6 +67,29 @@ def draw(seed: int) -> tuple[str, str, str]:
 
 
 def run_episode(seed: int) -> Episode:
+    """One episode; a bug in it is recorded as that episode's failure, not the run's end."""
+    try:
+        return _episode(seed)
+    except Exception as e:  # a crash is a result of this benchmark
+        scenario, goal, faults = draw(seed)
+        return Episode(
+            seed,
+            scenario,
+            goal,
+            faults,
+            "object_removed" not in faults,
+            "crashed",
+            False,
+            0,
+            0,
+            0,
+            0.0,
+            (),
+            f"{type(e).__name__}: {e}",
+        )
+
+
+def _episode(seed: int) -> Episode:
     from domain.goal_parse import parse_goal
     from planner.backends import BackendOptions, make_backend
     from planner.executor import Executor

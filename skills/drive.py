@@ -18,6 +18,7 @@ _PARAMS = (
 _AT = Lit("robot_at", ("robot", "station"), name="robot at station")
 _LEAVES = Lit("robot_at", ("robot", "origin"), False, "robot left its origin")
 _FROM = Lit("robot_at", ("robot", "origin"), name="robot at its origin")
+_KNOWN = Lit("station_known", ("station",), name="station known in world model")
 _FREE = Lit("station_free", ("station",), name="no other robot at the station")
 _TAKES = Lit("station_free", ("station",), False, "station taken")
 _FREES = Lit("station_free", ("origin",), name="origin free again")
@@ -31,6 +32,7 @@ class DriveToStation(Skill):
             "drive_to_station",
             _PARAMS,
             (
+                _KNOWN,
                 _FROM,
                 _FREE,
                 Lit("drives_empty_only", ("robot",), name="robot drives empty-handed"),
@@ -43,7 +45,12 @@ class DriveToStation(Skill):
             "drive_to_station_holding",
             "drive_to_station",
             _PARAMS,
-            (_FROM, _FREE, Lit("drives_holding", ("robot",), name="robot may drive holding")),
+            (
+                _KNOWN,
+                _FROM,
+                _FREE,
+                Lit("drives_holding", ("robot",), name="robot may drive holding"),
+            ),
             (_AT, _LEAVES, _TAKES, _FREES),
             chain=("origin", "station"),
         ),
