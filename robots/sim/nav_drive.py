@@ -194,6 +194,8 @@ class Driver:
         end_tol = 0.003 if leg.final else 0.05
         turning = False
         self._progress = (self.scene.time, self.pose())
+        if leg.final and not self.holonomic:
+            self._align(leg)
         while True:
             pose = self.pose()
             s, cross = leg.project(pose.t[:2])
@@ -213,6 +215,21 @@ class Driver:
             w = v * 2.0 * math.sin(bearing) / max(math.hypot(lx, ly), 1e-3)
             vs = -1.5 * cross if self.holonomic and leg.final else 0.0
             self.drive(leg.sign * v, vs, w)
+
+    def _align(self, leg: Leg, tol: float = 0.03) -> None:
+        """Turn in place to face along a straight final leg before driving it (a differential
+        base that enters a docking leg at an angle would sweep its corners into the table)."""
+        end = leg.points[-1]
+        while True:
+            pose = self.pose()
+            local = pose.inverse().apply((float(end[0]), float(end[1]), 0.0))
+            if math.hypot(local[0], local[1]) < 0.02:
+                return
+            bearing = math.atan2(leg.sign * local[1], leg.sign * local[0])
+            if abs(bearing) < tol:
+                return
+            self._watch(leg, 0.0)
+            self.drive(0.0, 0.0, self._turn_rate(bearing))
 
     def _speed(self, remaining: float, bearing: float, final: bool) -> float:
         lim = self.limits
