@@ -154,7 +154,8 @@ class Executor:
         """A pick that found its object out of reach: plan it for another robot next time."""
         if failed is None or failed.call.skill != "pick":
             return
-        if any(c.name == "object within reach" for c in failed.failed_conditions):
+        no_grasp = failed.failed_step == "planned motion to pregrasp"  # every grasp failed
+        if no_grasp or any(c.name == "object within reach" for c in failed.failed_conditions):
             b = failed.call.binding
             self.world.out_of_reach.add((str(b["robot"]), str(b["object"])))
 

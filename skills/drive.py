@@ -7,6 +7,7 @@ from typing import Any
 from domain.actions import ActionSchema, Lit, Param
 from domain.predicates import OFF_STATION
 from skills.context import SkillContext
+from skills.motion import planned
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -68,7 +69,7 @@ class DriveToStation(Skill):
 
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims = ctx.primitives
-        posture = prims.move_arm_posture("transport", timeout_s=20.0)
+        posture = planned(prims, lambda: prims.move_arm_posture("transport", timeout_s=20.0))
         if not posture.ok:
             return StepOutcome("arm to transport pose", f"{posture.status.value}: {posture.detail}")
         goal = ctx.profile.model.base_at(ctx.world.station(call.binding["station"]).pose)

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from skills.primitives import CartesianResult, Frame, Primitives
+from collections.abc import Callable
+
+from skills.primitives import CartesianResult, Frame, MotionResult, MotionStatus, Primitives
 
 TIME_MARGIN = 2.0  # a Cartesian motion may take this many times its nominal duration, plus 2 s
 
@@ -26,3 +28,16 @@ def tff(
         stop_force=stop_force,
         timeout_s=timeout,
     )
+
+
+ESCAPE = 0.05  # [m] lift before retrying a planned motion whose start is in contact
+
+
+def planned(prims: Primitives, move: Callable[[], MotionResult]) -> MotionResult:
+    """A planned arm motion; when its start is in collision (the fingers touching what they just
+    released), lift the tool straight up by ``ESCAPE`` and plan once more."""
+    result = move()
+    if result.status is MotionStatus.NO_PATH and "start" in result.detail.lower():
+        tff(prims, (0.0, 0.0, 1.0), "world", 0.05, ESCAPE)
+        result = move()
+    return result

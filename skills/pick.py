@@ -9,6 +9,7 @@ Postconditions: object in gripper, object not at its previous location.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
@@ -17,7 +18,7 @@ from domain.errors import WorldError
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
-from skills.motion import tff
+from skills.motion import planned, tff
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -103,7 +104,8 @@ class Pick(Skill):
         ranked = grasps.ranked(seen[obj.id].pose, options, prims.tool_pose())
         k = ctx.attempt % len(ranked)  # after the same failure, start from the next grasp
         for grasp, pose in ranked[k:] + ranked[:k]:
-            motion = prims.move_arm(grasps.pregrasp(pose, APPROACH), timeout_s=ARM_TIMEOUT)
+            target = grasps.pregrasp(pose, APPROACH)
+            motion = planned(prims, partial(prims.move_arm, target, timeout_s=ARM_TIMEOUT))
             if motion.ok:
                 return self._grasp(ctx, call, grasp, pose)
             failures.append(f"{grasp.name}: {motion.status.value}")

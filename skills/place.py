@@ -20,7 +20,7 @@ from domain.pose import Pose
 from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
 from skills.context import SkillContext
 from skills.geometry import place_target
-from skills.motion import tff
+from skills.motion import planned, tff
 from skills.placement import sample_spot
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
@@ -100,7 +100,7 @@ class Place(Skill):
         preplace = Pose(
             (*tool_target.position[:2], tool_target.position[2] + PREPLACE), tool_target.quat
         )
-        motion = prims.move_arm(preplace, timeout_s=ARM_TIMEOUT)
+        motion = planned(prims, lambda: prims.move_arm(preplace, timeout_s=ARM_TIMEOUT))
         if not motion.ok:
             return StepOutcome(
                 "planned motion to pre-place pose", f"{motion.status.value}: {motion.detail}"

@@ -2,8 +2,9 @@
 
 Candidates are a grid over the surface (vectorised); a spot must hold the whole footprint (object
 aligned with the surface frame), be within the arm's reach from where the robot will stand, and
-keep ``GAP`` from the bounding boxes of the objects already there. Among the valid spots it takes
-the one nearest the median reach distance (robust, away from the reach limits), with seeded jitter.
+keep ``GAP`` from the bounding boxes of the objects already there. Among the valid spots it prefers
+those straight ahead of the robot (in its cameras' view, so the place can be verified) and near the
+median reach distance (away from the reach limits), with seeded jitter.
 """
 
 from __future__ import annotations
@@ -59,8 +60,12 @@ def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[f
     ok &= ~_occupied(ctx, surface_id, obj, xy)
     if not ok.any():
         return None
+    base = _robot_base(ctx, surface_id)
+    rel = (world[:, :2] - base.t[:2]) @ base.rotation[:2, :2]  # (N, 2) in the base frame
     planar = np.linalg.norm(world[:, :2] - shoulder[:2], axis=1)
     target = float(np.median(planar[ok]))
-    score = np.abs(planar - target) + np.array([ctx.rng.uniform(0, STEP) for _ in range(len(xy))])
+    # straight ahead of the robot (where its cameras look), at a comfortable reach
+    jitter = np.array([ctx.rng.uniform(0, STEP) for _ in range(len(xy))])
+    score = np.abs(rel[:, 1]) + 0.5 * np.abs(planar - target) + jitter
     best = int(np.argmin(np.where(ok, score, np.inf)))
     return round(float(xy[best, 0]), 3), round(float(xy[best, 1]), 3)
