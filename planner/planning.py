@@ -39,8 +39,10 @@ ENGINES = {
 }
 PLANNERS = (*ENGINES, "auto")
 AUTO_FD_ABOVE = 2000
-"""``auto`` uses pyperplan up to this many candidate ground actions and Fast Downward above it
-(calibrated by ``skillplan bench planning``; see README)."""
+"""``auto`` uses pyperplan up to this many candidate ground actions and Fast Downward above it.
+Calibrated with ``skillplan bench run`` (README, "Planning benchmarks"): in-process pyperplan is
+2-5x faster up to ~1100, the two tie between ~1400 and ~1800, Fast Downward wins from ~2100 and
+pyperplan runs out of its 20-30 s budget from ~4900."""
 
 
 class PlanStatus(Enum):
