@@ -45,6 +45,7 @@ class Problem:
     solvable: bool
     ground_size: int
     goal: str
+    robots: tuple[str, ...] = ()  # the acting robots' models, in order
 
     def instance(self) -> Instance:
         """The generated instance this problem was written from."""
@@ -113,6 +114,7 @@ def export_suite(
                 inst.solvable,
                 ground_size(export),
                 inst.goal,
+                tuple(inst.world.robots[r].model for r in _acting(inst)),
             )
         )
     texts.update(domains)
@@ -151,4 +153,9 @@ def load_suite(folder: Path) -> Suite:
         raise BadInputError(
             f"{path}: manifest format {data.get('format')!r}, expected {FORMAT}; re-export it"
         )
-    return Suite(folder, tuple(Problem(**p) for p in data["problems"]))
+    problems = (Problem(**{**p, "robots": tuple(p.get("robots", ()))}) for p in data["problems"])
+    return Suite(folder, tuple(problems))
+
+
+def _acting(inst: Instance) -> list[str]:
+    return list(inst.acting) if inst.acting is not None else list(inst.world.robots)

@@ -48,6 +48,7 @@ def test_manifest_names_each_problems_domain_and_parameters(tmp_path: Path) -> N
     }
     first = suite.problems[0]
     assert (first.size, first.seed, first.unsolvable) == ("3x5x2", 4, False)
+    assert first.robots == ("little_helper",) and suite.problems[2].robots == ("pr2",)
     assert first.instance().goal == first.goal  # the parameters rebuild the problem
 
 
