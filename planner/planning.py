@@ -38,6 +38,9 @@ ENGINES = {
     "fast-downward-opt": "fast-downward-opt",
 }
 PLANNERS = (*ENGINES, "auto")
+ENGINE_PARAMS: dict[str, dict[str, str]] = {"pyperplan": {"search": "gbf", "heuristic": "hff"}}
+"""Engine options: pyperplan's greedy best-first search with h_FF (the engine's default, weighted
+A* with h_add, is about twice as slow on these domains; `skillplan bench run` shows it)."""
 AUTO_FD_ABOVE = 2000
 """``auto`` uses pyperplan up to this many candidate ground actions and Fast Downward above it.
 Calibrated with ``skillplan bench run`` (README, "Planning benchmarks"): in-process pyperplan is
@@ -137,7 +140,10 @@ def _solve(
 ) -> tuple[PlanStatus, str, list[PlannedAction], list[Atom]]:
     kinds = upe.PlanGenerationResultStatus
     try:
-        with warnings.catch_warnings(), OneshotPlanner(name=engine) as solver:
+        with (
+            warnings.catch_warnings(),
+            OneshotPlanner(name=engine, params=ENGINE_PARAMS.get(engine)) as solver,
+        ):
             warnings.simplefilter("ignore", UserWarning)  # "Pyperplan does not support timeout"
             result = solver.solve(export.problem, timeout=timeout_s)
     except Exception as e:  # an engine crash is an outcome, not a traceback
