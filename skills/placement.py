@@ -65,7 +65,7 @@ def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[f
     planar = np.linalg.norm(world[:, :2] - shoulder[:2], axis=1)
     target = float(np.median(planar[ok]))
     # straight ahead of the robot (where its cameras look), at a comfortable reach
-    jitter = np.array([ctx.rng.uniform(0, STEP) for _ in range(len(xy))])
+    jitter = np.random.default_rng(ctx.rng.getrandbits(32)).uniform(0.0, STEP, len(xy))
     score = np.abs(rel[:, 1]) + 0.5 * np.abs(planar - target) + jitter
     best = int(np.argmin(np.where(ok, score, np.inf)))
     return round(float(xy[best, 0]), 3), round(float(xy[best, 1]), 3)
