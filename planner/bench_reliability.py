@@ -128,12 +128,12 @@ def _episode(seed: int) -> Episode:
 def _audit(world, backend, removed: bool) -> tuple[int, int]:  # type: ignore[no-untyped-def]
     """Objects lost in the physics, and objects the model places where the physics does not."""
     from domain.entities import OnSurface
-    from robots.sim.disturbances import _resting
+    from robots.sim.disturbances import resting
 
     scene, layout = backend.scene, backend.layout
     lost = dup = 0
     for oid in layout.objects:
-        rest = _resting(layout, scene, oid)
+        rest = resting(layout, scene, oid)
         held = any(p.gripper_state().holding for p in backend.prims.values())
         far = math.hypot(*scene.object_pose(oid).position[:2]) > 20  # taken out of the factory
         if rest is None and not held and not (removed and far):

@@ -106,23 +106,9 @@ class Executor:
         replans, message, alternative = 0, "", 0
         while True:
             t0 = time.perf_counter()
-            result = plan(
-                self.world,
-                goal,
-                self.profiles,
-                planner=self.planner,
-                robots=self.robots,
-                seed=self.seed + replans + alternative,
-            )
+            result = self._plan(goal, self.seed + replans + alternative)
             if not result.solved and recovery.search(goal, replans):
-                result = plan(
-                    self.world,
-                    goal,
-                    self.profiles,
-                    planner=self.planner,
-                    robots=self.robots,
-                    seed=self.seed + replans,
-                )
+                result = self._plan(goal, self.seed + replans + alternative)
             if replans:
                 latencies.append(time.perf_counter() - t0 + recovery.last_scan_s)
             plans.append(result)
@@ -191,6 +177,11 @@ class Executor:
             elapsed,
             tuple(plans),
             tuple(latencies),
+        )
+
+    def _plan(self, goal: Goal, seed: int) -> PlanResult:
+        return plan(
+            self.world, goal, self.profiles, planner=self.planner, robots=self.robots, seed=seed
         )
 
     def _run_plan(

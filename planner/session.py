@@ -6,7 +6,7 @@ takes the place and start pose of a single-robot scenario's robot (``rotor_press
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 from domain.entities import Robot
@@ -79,7 +79,7 @@ def port(world: World, old: Robot, model_name: str) -> str:
         pose = model.base_at(world.station(old.station).pose)
     new = Robot(model.name, model.label, model.name, model.capabilities, pose, old.station)
     del world.robots[old.id]
-    world.robots[new.id] = replace(new)
+    world.robots[new.id] = new
     if model.platform is not None and platform is not None:
         add_platform(world, new.id, model, platform.id, platform.label)
     return new.id

@@ -36,7 +36,7 @@ def rectangles_overlap(a: np.ndarray, b: np.ndarray, gap: float = 0.0) -> bool:
     return True
 
 
-def footprint(world: World, obj: WorldObject, surface_id: str, local: Pose) -> np.ndarray:
+def footprint(obj: WorldObject, local: Pose) -> np.ndarray:
     """The object's footprint (4, 2) in the surface frame for centre frame ``local``."""
     return _corners(local.position[0], local.position[1], local.yaw, obj.size[0], obj.size[1])
 
@@ -51,7 +51,7 @@ def occupants(
         if other.id == obj.id:
             continue
         local = other.location.local  # type: ignore[union-attr]
-        if rectangles_overlap(mine, footprint(world, other, surface_id, local), gap):
+        if rectangles_overlap(mine, footprint(other, local), gap):
             hits.append(other.id)
     return hits
 

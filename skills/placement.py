@@ -36,7 +36,7 @@ def _occupied(ctx: SkillContext, surface_id: str, obj: WorldObject, xy: np.ndarr
     for other in ctx.world.objects_on(surface_id):
         if other.id == obj.id or not isinstance(other.location, OnSurface):
             continue
-        quad = footprint(ctx.world, other, surface_id, other.location.local)  # (4, 2)
+        quad = footprint(other, other.location.local)  # (4, 2)
         lo, hi = quad.min(axis=0) - half, quad.max(axis=0) + half
         hit |= np.all((xy > lo) & (xy < hi), axis=1)
     return hit

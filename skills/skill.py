@@ -66,7 +66,7 @@ class Skill(ABC):
         pre = self._conditions(ctx, schema.pre, self.pre_checks, binding)
         if not all(c.ok for c in pre):
             return done(Outcome.PRECONDITION_FAILED, preconditions=pre)
-        step = self._guarded_execute(ctx, call)
+        step = ctx.backend.execute(self, ctx, call)
         if not step.ok:
             return done(
                 Outcome.EXECUTION_FAILED,
@@ -78,9 +78,6 @@ class Skill(ABC):
         post = self._conditions(ctx, schema.effects, self.post_checks, binding)
         outcome = Outcome.SUCCEEDED if all(c.ok for c in post) else Outcome.POSTCONDITION_FAILED
         return done(outcome, preconditions=pre, postconditions=post)
-
-    def _guarded_execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
-        return ctx.backend.execute(self, ctx, call)
 
     @staticmethod
     def _conditions(

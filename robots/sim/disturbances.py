@@ -37,7 +37,7 @@ def _settle(prims: SimPrimitives) -> None:
         prims.step()
 
 
-def _resting(world: World, scene: Scene, object_id: str) -> tuple[str, Pose] | None:
+def resting(world: World, scene: Scene, object_id: str) -> tuple[str, Pose] | None:
     """(surface, local pose) of an object resting on a surface in the physics, or None."""
     pose = scene.object_pose(object_id)
     for s in world.surfaces.values():
@@ -66,7 +66,7 @@ def _put_on(
 def object_displaced(
     world: World, prims: SimPrimitives, rng: random.Random, b: Mapping[str, Any]
 ) -> str | None:
-    rest = _resting(world, prims.scene, b["object"])
+    rest = resting(world, prims.scene, b["object"])
     if rest is None:
         return None
     surface, local = rest
@@ -91,7 +91,7 @@ def _clear(world: World, scene: Scene, obj_id: str, surface: str, x: float, y: f
     for other in world.objects:
         if other == obj_id:
             continue
-        rest = _resting(world, scene, other)
+        rest = resting(world, scene, other)
         if rest is not None and rest[0] == surface:
             ox, oy = rest[1].position[:2]
             if (
@@ -107,7 +107,7 @@ def place_occupied(
 ) -> str | None:
     """Another resting object is put where the place is about to go."""
     for other in sorted(world.objects):
-        if other != b["object"] and _resting(world, prims.scene, other) is not None:
+        if other != b["object"] and resting(world, prims.scene, other) is not None:
             _put_on(world, prims.scene, other, b["surface"], float(b["x"]), float(b["y"]), 0.0)
             _settle(prims)
             return f"{other} put on {b['surface']} at ({b['x']:.3f}, {b['y']:.3f})"
@@ -131,7 +131,7 @@ def grasp_slip(
         return None
     prims.open_gripper()
     _settle(prims)
-    where = _resting(world, prims.scene, b["object"])
+    where = resting(world, prims.scene, b["object"])
     return f"{b['object']} slipped from the gripper" + (f" onto {where[0]}" if where else "")
 
 

@@ -13,33 +13,21 @@ yard_world: two robots, three stations, several boxes on several tables, dotted 
 
 from __future__ import annotations
 
-import math
-
 import pytest
 
 import scenarios.loader
 from domain.entities import (
-    Capabilities,
     OnSurface,
-    Platform,
     Robot,
-    RobotModel,
     Station,
     Surface,
     WorldObject,
 )
 from domain.pose import Pose
 from domain.world import World
+from robots.profiles import MODELS
 
-LH = RobotModel(
-    "little_helper",
-    "little helper",
-    Capabilities(False, True, "differential"),
-    Pose.from_xyz_yaw(-0.6, 0),
-    Platform((0.6, 0.7), Pose.from_xyz_yaw(0, 0.35, 0.55, math.pi)),
-)
-PR2 = RobotModel("pr2", "pr2", Capabilities(True, False, "holonomic"), Pose.from_xyz_yaw(-0.35, 0))
-MODELS = {"little_helper": LH, "pr2": PR2}
+LH, PR2 = MODELS["little_helper"], MODELS["pr2"]  # the real robot models (robots/profiles.py)
 
 
 @pytest.fixture

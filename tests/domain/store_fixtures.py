@@ -20,23 +20,16 @@ from domain.entities import (
     Location,
     Obstacle,
     OnSurface,
-    Platform,
     Robot,
-    RobotModel,
     Station,
     Surface,
     WorldObject,
 )
 from domain.pose import Pose
 from domain.world import World
+from robots.profiles import MODELS
 
-LH = RobotModel(
-    "little_helper",
-    "little helper",
-    Capabilities(False, True, "differential"),
-    Pose.from_xyz_yaw(-0.6, 0),
-    Platform((0.6, 0.7), Pose.from_xyz_yaw(0, 0.35, 0.55, math.pi)),
-)
+LH = MODELS["little_helper"]  # the real robot model (robots/profiles.py)
 
 
 def rotor_world() -> World:
