@@ -19,8 +19,8 @@ from domain.errors import BadInputError
 from domain.world import World
 from robots.sim.disturbances import AFTER, BEFORE
 from robots.sim.primitives import SimPrimitives
-from robots.sim.scene import build_scene
-from robots.sim.video import Recorder
+from robots.sim.sensing.video import Recorder
+from robots.sim.world.scene import build_scene
 from skills.context import Phase, SkillContext
 from skills.faults import SIM_FAULTS, Fault, FaultPlan
 from skills.profile import RobotProfile

@@ -25,10 +25,10 @@ from domain.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldO
 from domain.pose import Pose
 from domain.world import World
 from robots.profiles import MODELS, PROFILES, get_profile
-from robots.sim.cartesian import tool_pose
-from robots.sim.ik import IKSolver, QPSolver
+from robots.sim.arm.cartesian import tool_pose
+from robots.sim.arm.ik import IKSolver, QPSolver
 from robots.sim.primitives import SimPrimitives
-from robots.sim.scene import build_scene
+from robots.sim.world.scene import build_scene
 
 log = logging.getLogger(__name__)
 Progress = Callable[[str], None]

@@ -15,7 +15,7 @@ import mujoco
 from domain.pose import Pose
 from domain.world import World
 from robots.sim.primitives import SimPrimitives
-from robots.sim.scene import Scene
+from robots.sim.world.scene import Scene
 
 SETTLE_S = 1.0  # physics time to let a moved object come to rest [s]
 OUTSIDE = (-30.0, -30.0)  # where objects taken out of the factory go [m]

@@ -23,14 +23,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.pose import Pose
-from robots.sim import gripper, navigation, perception
-from robots.sim.arm_planner import ArmPlanner, PlannerName, time_parameterize
-from robots.sim.binding import FreeJoints, arm_io, free_joints, gripper_io, wrist_sensor
-from robots.sim.cartesian import CartesianLimits, cartesian_move
-from robots.sim.collision import CollisionChecker
-from robots.sim.ik import IKResult, IKSolver, QPSolver
-from robots.sim.scene import Scene
-from robots.sim.tracking import track
+from robots.sim.arm import gripper
+from robots.sim.arm.binding import FreeJoints, arm_io, free_joints, gripper_io, wrist_sensor
+from robots.sim.arm.cartesian import CartesianLimits, cartesian_move
+from robots.sim.arm.collision import CollisionChecker
+from robots.sim.arm.ik import IKResult, IKSolver, QPSolver
+from robots.sim.arm.planner import ArmPlanner, PlannerName, time_parameterize
+from robots.sim.arm.tracking import track
+from robots.sim.base import navigation
+from robots.sim.sensing import perception
+from robots.sim.world.scene import Scene
 from skills.primitives import (
     ArmPosture,
     CartesianResult,
@@ -121,7 +123,7 @@ class SimPrimitives:
         return Pose.from_xyz_yaw(float(x), float(y), 0.0, float(yaw))
 
     def detect(self, surface: str | None = None) -> tuple[Detection, ...]:
-        """Objects seen by any of the robot's cameras (see :mod:`robots.sim.perception`)."""
+        """Objects seen by any of the robot's cameras (see :mod:`robots.sim.sensing.perception`)."""
         d = self._kinematics()
         mujoco.mj_camlight(self.model, d)
         targets = []

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from domain.goal_parse import parse_goal
 from domain.pddl import build_problem, read_plan_text, write_pddl
 from domain.pddl_names import NameMap, sanitize
-from planner.session import open_session
+from planner.execution.session import open_session
 from skills.library import planning_schemas
 
 FD = Path(up_fast_downward.__file__).parent / "downward" / "fast-downward.py"

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from planner.bench_suite import export_suite
-from planner.cli import main
+from planner.bench.planning.suite import export_suite
+from planner.cli.app import main
 from scenarios.families import Size
 
 

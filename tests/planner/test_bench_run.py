@@ -12,12 +12,12 @@ from pathlib import Path
 
 import pytest
 
-from planner.bench_harness import run_job
-from planner.bench_jobs import Job, RunStatus
-from planner.bench_limits import run_limited
-from planner.bench_suite import Suite, export_suite, load_suite
-from planner.bench_validate import validate
-from planner.cli import main
+from planner.bench.planning.harness import run_job
+from planner.bench.planning.jobs import Job, RunStatus
+from planner.bench.planning.limits import run_limited
+from planner.bench.planning.suite import Suite, export_suite, load_suite
+from planner.bench.planning.validate import validate
+from planner.cli.app import main
 from scenarios.families import Size
 
 

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from planner.bench_jobs import FD_DRIVER, PYPERPLAN
-from planner.bench_suite import export_suite, load_suite
-from planner.bench_validate import validate
-from planner.cli import main
+from planner.bench.planning.jobs import FD_DRIVER, PYPERPLAN
+from planner.bench.planning.suite import export_suite, load_suite
+from planner.bench.planning.validate import validate
+from planner.cli.app import main
 from scenarios.families import Size
 
 ARGS = ["bench", "export", "logistics,multi-robot", "--sizes", "3x5x2,4x6x2", "--seed", "2"]

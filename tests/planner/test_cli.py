@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from planner.cli import main
+from planner.cli.app import main
 
 ROOT = Path(__file__).parents[2]
 EXAMPLE = ROOT / "examples" / "get_box_of_rotor_caps.py"

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from domain.goal_parse import parse_goal
-from planner.executor import Executor, RunStatus
-from planner.session import SKILL_PROFILES
-from planner.trace import Trace
+from planner.execution.executor import Executor, RunStatus
+from planner.execution.session import SKILL_PROFILES
+from planner.execution.trace import Trace
 from skills.faults import parse_faults
 from skills.symbolic import SymbolicBackend
 

@@ -17,9 +17,9 @@ import pytest
 
 from domain.entities import OnSurface
 from domain.store import WorldStore
-from planner.cli import main
+from planner.cli.app import main
 
-SKILLPLAN = [sys.executable, "-c", "import sys; from planner.cli import main; sys.exit(main())"]
+SKILLPLAN = [sys.executable, "-c", "import sys; from planner.cli.app import main; sys.exit(main())"]
 
 
 def _steps(run_dir: Path) -> int:

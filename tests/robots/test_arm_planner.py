@@ -9,9 +9,9 @@ from sim_worlds import STATION, down_pose, table_world
 
 from domain.pose import Pose
 from robots.profiles import get_profile
-from robots.sim.arm_planner import SMOOTHSTEP_PEAK, ArmPlanner, PlannerSetupError, time_parameterize
+from robots.sim.arm.planner import SMOOTHSTEP_PEAK, ArmPlanner, PlannerSetupError, time_parameterize
 from robots.sim.primitives import SimPrimitives
-from robots.sim.scene import build_scene
+from robots.sim.world.scene import build_scene
 from skills.primitives import MotionStatus
 
 pytestmark = pytest.mark.sim

@@ -8,7 +8,7 @@ from dataclasses import replace
 import pytest
 from sim_worlds import table_world
 
-from planner import cmd_bench_primitives
+from planner.cli.bench import primitives as cmd_bench_primitives
 from robots.sim.bench import PrimitivesBench, format_table, realtime_factor
 
 pytestmark = pytest.mark.sim

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from sim_worlds import down_pose, lowest_point, table_world
 
-from robots.sim.gripper import finger_contacts
+from robots.sim.arm.gripper import finger_contacts
 from robots.sim.primitives import SimPrimitives
-from robots.sim.scene import build_scene
+from robots.sim.world.scene import build_scene
 from skills.primitives import StopReason
 
 pytestmark = pytest.mark.sim

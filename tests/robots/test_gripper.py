@@ -7,7 +7,7 @@ from sim_worlds import down_pose, table_world, table_xy
 
 from domain.pose import Pose
 from robots.sim.primitives import SimPrimitives
-from robots.sim.scene import build_scene
+from robots.sim.world.scene import build_scene
 from skills.primitives import StopReason
 
 pytestmark = pytest.mark.sim

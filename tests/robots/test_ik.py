@@ -10,9 +10,9 @@ import pytest
 from sim_worlds import table_world
 
 from domain.pose import Pose
-from robots.sim.ik import IKSetupError, IKSolver
+from robots.sim.arm.ik import IKSetupError, IKSolver
 from robots.sim.primitives import SimPrimitives
-from robots.sim.scene import Scene, build_scene
+from robots.sim.world.scene import Scene, build_scene
 
 pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]

@@ -10,8 +10,8 @@ from worlds import two_robot_world
 
 from domain.pose import Pose
 from robots.profiles import get_profile
-from robots.sim.navigation import navigate
-from robots.sim.scene import Scene, build_scene
+from robots.sim.base.navigation import navigate
+from robots.sim.world.scene import Scene, build_scene
 from skills.primitives import NavStatus
 
 pytestmark = pytest.mark.sim

@@ -10,10 +10,10 @@ from sim_worlds import table_world, table_xy
 from domain.entities import OnSurface, Surface, WorldObject
 from domain.pose import Pose
 from robots.profiles import get_profile
-from robots.sim.ik import IKSolver
-from robots.sim.perception import GEOM_GROUPS, SIGMA_POS, Camera, in_view
+from robots.sim.arm.ik import IKSolver
 from robots.sim.primitives import SimPrimitives
-from robots.sim.scene import build_scene
+from robots.sim.sensing.perception import GEOM_GROUPS, SIGMA_POS, Camera, in_view
+from robots.sim.world.scene import build_scene
 
 pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]

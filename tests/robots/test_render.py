@@ -10,8 +10,8 @@ import pytest
 from worlds import two_robot_world
 
 from domain.errors import BadInputError
-from robots.sim.render import render, render_png
-from robots.sim.scene import build_scene
+from robots.sim.sensing.render import render, render_png
+from robots.sim.world.scene import build_scene
 
 pytestmark = pytest.mark.sim
 
@@ -42,7 +42,7 @@ def test_unknown_camera_is_bad_input() -> None:
 def test_render_command_writes_the_rotor_press_scene(tmp_path: Path) -> None:
     import argparse
 
-    from planner import cmd_render
+    from planner.cli import render as cmd_render
 
     parser = argparse.ArgumentParser()
     cmd_render.add_parser(parser.add_subparsers())
@@ -66,7 +66,7 @@ def test_render_command_writes_the_rotor_press_scene(tmp_path: Path) -> None:
 
 
 def test_recorder_hook_writes_a_video(tmp_path: Path) -> None:
-    from robots.sim.render import Recorder
+    from robots.sim.sensing.render import Recorder
 
     scene = build_scene(two_robot_world())
     rec = Recorder(scene, camera="lh", width=320, height=240, every=10)

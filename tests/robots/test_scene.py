@@ -11,7 +11,7 @@ from worlds import holding_world, two_robot_world
 
 from domain.world import World
 from robots.profiles import get_profile
-from robots.sim.scene import build_scene
+from robots.sim.world.scene import build_scene
 
 pytestmark = pytest.mark.sim
 

@@ -6,10 +6,10 @@ from __future__ import annotations
 import pytest
 
 from domain.goal_parse import parse_goal
-from planner.backends import BackendOptions, make_backend
-from planner.executor import Executor
-from planner.session import open_session
-from planner.trace import Trace
+from planner.execution.backends import BackendOptions, make_backend
+from planner.execution.executor import Executor
+from planner.execution.session import open_session
+from planner.execution.trace import Trace
 from skills.faults import parse_faults
 
 pytestmark = pytest.mark.sim

@@ -9,9 +9,9 @@ import math
 import pytest
 
 from domain.entities import InGripper, OnSurface
-from planner.backends import BackendOptions, make_backend
-from planner.bench_trials import TOLERANCE, run_trial
-from planner.session import open_session
+from planner.bench.sim.trials import TOLERANCE, run_trial
+from planner.execution.backends import BackendOptions, make_backend
+from planner.execution.session import open_session
 from skills.context import SkillContext
 from skills.faults import FaultPlan
 from skills.library import get_skill

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from domain.goal_parse import parse_goal
-from planner.executor import Executor
+from planner.execution.executor import Executor
+from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan
-from planner.session import SKILL_PROFILES, open_session
 from scenarios.catalogue import CATALOGUE, Case
 from skills.faults import FaultPlan
 from skills.symbolic import SymbolicBackend

@@ -6,8 +6,8 @@ from __future__ import annotations
 import pytest
 
 from domain.goal_parse import parse_goal
+from planner.execution.session import MODELS, SKILL_PROFILES
 from planner.planning import PlanStatus, plan
-from planner.session import MODELS, SKILL_PROFILES
 from scenarios.errors import ScenarioError
 from scenarios.families import FAMILIES, IDLE, Size, generate, parse_spec
 

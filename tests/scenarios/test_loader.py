@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from planner.session import MODELS
+from planner.execution.session import MODELS
 from scenarios.errors import ScenarioError
 from scenarios.loader import bundled, load_scenario, load_world
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from planner.session import Session, open_session
+from planner.execution.session import Session, open_session
 
 
 @pytest.fixture

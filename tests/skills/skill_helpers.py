@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from planner.session import SKILL_PROFILES, Session
+from planner.execution.session import SKILL_PROFILES, Session
 from skills.context import SkillContext
 from skills.symbolic import SymbolicBackend
 

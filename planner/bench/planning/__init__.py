@@ -1,0 +1,1 @@
+"""Planning benchmarks: IPC-style suites, planners under limits, validation, reports, Downward Lab."""

@@ -1,0 +1,1 @@
+"""Simulation benchmarks: seeded physics trials and reliability episodes with faults."""

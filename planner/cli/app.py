@@ -1,0 +1,54 @@
+"""The `skillplan` command line: an explicit registry of subcommands."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from collections.abc import Sequence
+
+from domain.errors import SkillplanError
+from planner.cli import bench, export, plan, render, run, scenarios, task
+from planner.cli.common import EPILOG, EXIT_BAD_INPUT
+
+COMMANDS = (scenarios, plan, export, run, task, render, bench)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="skillplan",
+        description="Task-level programming of mobile manipulators: say what you want "
+        '("box on press table"), get a plan of skills, run it on a simulated robot.',
+        epilog=EPILOG,
+    )
+    parser.add_argument("-v", "--verbose", action="store_true", help="log what happens inside")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for command in COMMANDS:
+        command.add_parser(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(
+        level=logging.INFO if args.verbose else logging.WARNING,
+        format="%(levelname)s %(name)s: %(message)s",
+    )
+    try:
+        return int(args.run(args))
+    except SkillplanError as e:
+        sys.stderr.write(f"skillplan {args.command}: error: {e}\n")
+        return e.exit_code
+    except OSError as e:
+        sys.stderr.write(
+            f"skillplan {args.command}: error: {e.strerror or e}: {e.filename or ''}\n"
+        )
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        sys.stderr.write("interrupted; the run folder keeps every committed step\n")
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

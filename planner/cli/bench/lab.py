@@ -1,0 +1,57 @@
+"""`skillplan bench lab SUITE_DIR --out DIR`: the same (problem, planner) jobs as `bench run`, as a
+Downward Lab experiment (the ``lab`` package).
+
+The command writes ``DIR/experiment.py``, a lab experiment script whose only machine-specific line
+is ``ENVIRONMENT = LocalEnvironment(...)``, and runs its steps ``build start parse fetch
+summarize`` locally. Each lab run is one job (``python -m planner.bench.planning.lab job ...``:
+the same limits, status rules and plan validation as `bench run`); ``summarize`` writes
+results.csv, results.json, summary.txt and the plots into DIR. On a Slurm cluster, replace the
+ENVIRONMENT line by a ``SlurmEnvironment`` subclass (see README, "Planning benchmarks").
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from domain.errors import BadInputError
+from planner.bench.planning.jobs import BENCH_PLANNERS, DEFAULT_PLANNERS, parse_planners
+from planner.bench.planning.lab import STEPS, run_steps, write_script
+from planner.bench.planning.suite import load_suite
+from planner.cli.common import EXIT_FAILED, EXIT_OK, say
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "lab",
+        help="run a suite as a Downward Lab experiment (locally; Slurm: see README)",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("suite", type=Path, metavar="SUITE_DIR", help="a folder from `bench export`")
+    p.add_argument(
+        "--planners",
+        default=DEFAULT_PLANNERS,
+        help=f"comma-separated, from {', '.join(BENCH_PLANNERS)} (default {DEFAULT_PLANNERS})",
+    )
+    p.add_argument("--timeout", type=float, default=60.0, metavar="S", help="per job [s] (60)")
+    p.add_argument("--memory", type=int, default=2048, metavar="MB", help="per job [MB] (2048)")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="lab processes (default 2)")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="a new or empty folder")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    planners = parse_planners(args.planners)
+    load_suite(args.suite)  # a clear error before lab starts
+    if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
+        raise BadInputError(f"--out {args.out} is not an empty folder; give a new or empty one")
+    args.out.mkdir(parents=True, exist_ok=True)
+    script = write_script(args.out, args.suite, planners, args.jobs, args.timeout, args.memory)
+    say(f"wrote {script}; running steps {' '.join(STEPS)}")
+    code = run_steps(script)
+    if code != 0 or not (args.out / "summary.txt").is_file():
+        say(f"lab experiment failed (exit {code}); see {args.out / 'exp'}")
+        return EXIT_FAILED
+    print((args.out / "summary.txt").read_text(encoding="utf-8"), end="")
+    return EXIT_OK

@@ -1,0 +1,108 @@
+"""`skillplan bench run SUITE_DIR|FAMILY --planners ... --timeout S --memory MB --jobs N --out DIR`
+
+Runs every planner on every problem of a suite (a folder written by `skillplan bench export`, or
+FAMILY[,FAMILY...]: a suite of those families is exported to DIR/suite first, with --sizes,
+--seed and --unsolvable as for export). Each (problem, planner) is a subprocess limited to
+--memory MB of address space and --timeout S of wall-clock time (the process group is killed);
+a timeout, memout or crash is recorded and the run goes on. Every plan is checked by
+unified-planning's sequential plan validator.
+
+Writes to DIR (new or empty): results.csv, results.json, summary.txt, coverage.png,
+time_vs_size.png and runs/<problem>-<planner>/ (each job's files and output). Prints the summary
+(coverage, median and total time per planner) and auto against the best planner at each size.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from domain.errors import BadInputError
+from planner.bench.planning.harness import Bar, run_suite
+from planner.bench.planning.jobs import BENCH_PLANNERS, DEFAULT_PLANNERS, parse_planners
+from planner.bench.planning.plots import write_plots
+from planner.bench.planning.report import auto_vs_best, summary, write_results
+from planner.bench.planning.suite import MANIFEST, Suite, load_suite
+from planner.cli.bench.export import add_suite_options, suite_from_args
+from planner.cli.common import EXIT_OK, say
+
+DEFAULT_TARGET = "logistics,multi-robot"
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "run",
+        help="run planners on a suite under time and memory limits; CSV, JSON, table, plots",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument(
+        "target",
+        metavar="SUITE_DIR|FAMILY",
+        nargs="?",
+        default=DEFAULT_TARGET,
+        help=f"a suite folder or family names, comma-separated (default {DEFAULT_TARGET})",
+    )
+    p.add_argument(
+        "--planners",
+        default=DEFAULT_PLANNERS,
+        help=f"comma-separated, from {', '.join(BENCH_PLANNERS)} (default {DEFAULT_PLANNERS})",
+    )
+    p.add_argument("--timeout", type=float, default=30.0, metavar="S", help="per job [s] (30)")
+    p.add_argument("--memory", type=int, default=2048, metavar="MB", help="per job [MB] (2048)")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="parallel jobs (default 2)")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="a new or empty folder")
+    add_suite_options(p, positional=False)
+    p.set_defaults(run=run)
+
+
+def _check_args(args: argparse.Namespace) -> None:
+    if args.timeout <= 0 or args.memory <= 0 or args.jobs <= 0:
+        raise BadInputError(
+            f"--timeout {args.timeout:g}, --memory {args.memory}, --jobs {args.jobs}: "
+            "each must be positive"
+        )
+    if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
+        raise BadInputError(f"--out {args.out} is not an empty folder; give a new or empty one")
+
+
+def _suite(args: argparse.Namespace) -> Suite:
+    folder = Path(args.target)
+    if (folder / MANIFEST).is_file():
+        return load_suite(folder)
+    if folder.is_dir() or "/" in args.target:
+        return load_suite(folder)  # names the missing manifest
+    return suite_from_args(args, args.target, args.out / "suite")
+
+
+def run(args: argparse.Namespace) -> int:
+    planners = parse_planners(args.planners)
+    _check_args(args)
+    suite = _suite(args)
+    args.out.mkdir(parents=True, exist_ok=True)
+    say(
+        f"{len(suite.problems)} problems x {len(planners)} planners, {args.jobs} at a time, "
+        f"limits {args.timeout:g} s / {args.memory} MB"
+    )
+    rows = run_suite(
+        suite, planners, args.out / "runs", timeout_s=args.timeout, memory_mb=args.memory,
+        jobs=args.jobs, progress=Bar(),
+    )  # fmt: skip
+    meta = {
+        "suite": str(suite.folder),
+        "planners": list(planners),
+        "timeout_s": args.timeout,
+        "memory_mb": args.memory,
+        "jobs": args.jobs,
+    }
+    write_results(rows, args.out, meta)
+    text = summary(rows)
+    versus = auto_vs_best(rows)
+    (args.out / "summary.txt").write_text(text + "\n\n" + versus + "\n", encoding="utf-8")
+    for path in write_plots(rows, args.out, args.timeout):
+        say(f"wrote {path}")
+    print(text)
+    if versus:
+        print()
+        print(versus)
+    return EXIT_OK

@@ -1,0 +1,71 @@
+"""Shared CLI pieces: argument helpers, output, the scenario/goal loading every command does."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from domain.goal import Goal
+from domain.goal_parse import parse_goal
+from planner.execution.session import Session, open_session
+
+EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED = 0, 2, 3
+EPILOG = (
+    "exit codes: 0 success, 2 bad input (message on stderr), 3 goal unreachable or execution failed"
+)
+
+
+def add_scenario(p: argparse.ArgumentParser, optional: bool = False) -> None:
+    p.add_argument(
+        "scenario",
+        metavar="SCENARIO",
+        nargs="?" if optional else None,
+        help="a bundled scenario name (see `skillplan scenarios`) or a path to a .toml file",
+    )
+    p.add_argument(
+        "--robot",
+        metavar="NAME",
+        help="the robot that may act, or a robot model (pr2, little_helper) that takes the place of a single-robot scenario's robot",
+    )
+
+
+def add_goal(p: argparse.ArgumentParser, optional: bool = False) -> None:
+    p.add_argument(
+        "--goal",
+        required=not optional,
+        metavar="TEXT",
+        help='what the operator wants, e.g. "box on press table", "bring the full rotor box to the press table"',
+    )
+
+
+def add_json(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+
+
+def session_and_goal(args: argparse.Namespace) -> tuple[Session, Goal]:
+    session = open_session(args.scenario, args.robot)
+    robot = session.robots[0] if session.robots and len(session.robots) == 1 else None
+    return session, parse_goal(args.goal, session.world, robot)
+
+
+def emit_json(obj: Any) -> None:
+    json.dump(obj, sys.stdout, indent=2, default=str)
+    sys.stdout.write("\n")
+
+
+def say(text: str) -> None:
+    """Human-readable progress on stderr (stdout stays clean for results)."""
+    sys.stderr.write(text + "\n")
+    sys.stderr.flush()
+
+
+def add_video(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--video",
+        type=Path,
+        metavar="FILE.mp4",
+        help="record a video of the run (sim backend); keyframe PNGs go to the run folder",
+    )

@@ -1,0 +1,71 @@
+"""`skillplan plan`: goal text -> a numbered plan of skill calls."""
+
+from __future__ import annotations
+
+import argparse
+
+from planner.cli.common import (
+    EPILOG,
+    EXIT_FAILED,
+    EXIT_OK,
+    add_goal,
+    add_json,
+    add_scenario,
+    emit_json,
+    session_and_goal,
+)
+from planner.planning import PLANNERS, PlanResult, plan
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "plan",
+        help="plan a goal (no execution)",
+        description="Turn an operator's goal into a plan of skill calls.",
+        epilog=EPILOG,
+    )
+    add_scenario(p)
+    add_goal(p)
+    p.add_argument(
+        "--planner", default="auto", choices=PLANNERS, help="planner engine (default: auto)"
+    )
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=60.0,
+        metavar="S",
+        help="planning time limit [s] (default 60)",
+    )
+    add_json(p)
+    p.set_defaults(run=run)
+
+
+def format_plan(result: PlanResult) -> str:
+    lines = [f"goal: {' and '.join(result.goal.literals)}"]
+    if result.chosen:
+        lines.append("chosen: " + ", ".join(str(a) for a in result.chosen))
+    if not result.solved:
+        lines.append(f"{result.status.value}: {result.message}")
+        return "\n".join(lines)
+    lines.append(
+        f"plan ({len(result.calls)} steps, {result.planner}, {result.time_s * 1000:.0f} ms):"
+    )
+    lines += [f"  {k}. {call}" for k, call in enumerate(result.calls, 1)]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    session, goal = session_and_goal(args)
+    result = plan(
+        session.world,
+        goal,
+        session.profiles,
+        planner=args.planner,
+        robots=session.robots,
+        timeout_s=args.timeout,
+    )
+    if args.json:
+        emit_json(result.to_json())
+    else:
+        print(format_plan(result))
+    return EXIT_OK if result.solved else EXIT_FAILED

@@ -1,0 +1,1 @@
+"""Plan -> execution: the executor with monitoring and recovery, sessions, traces, run folders, resume."""

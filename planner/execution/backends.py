@@ -1,0 +1,51 @@
+"""The execution backends by name (an explicit registry)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+from domain.errors import BadInputError
+from domain.world import World
+from skills.context import Backend
+from skills.faults import FaultPlan
+from skills.profile import RobotProfile
+from skills.symbolic import SymbolicBackend
+
+
+@dataclass(frozen=True)
+class BackendOptions:
+    faults: FaultPlan
+    seed: int = 0
+    run_dir: Path | None = None
+    video: Path | None = None
+
+
+Factory = Callable[[World, Mapping[str, RobotProfile], BackendOptions], Backend]
+
+
+def _symbolic(truth: World, profiles: Mapping[str, RobotProfile], opts: BackendOptions) -> Backend:
+    return SymbolicBackend(truth, profiles, opts.faults, opts.seed)
+
+
+def _sim(truth: World, profiles: Mapping[str, RobotProfile], opts: BackendOptions) -> Backend:
+    try:  # imported here: the symbolic backend needs no MuJoCo
+        from robots.sim.backend import SimBackend
+    except ModuleNotFoundError as e:
+        raise BadInputError(
+            f"the sim backend is not available ({e}); use --backend symbolic"
+        ) from e
+    return SimBackend(truth, profiles, opts)
+
+
+BACKENDS: dict[str, Factory] = {"symbolic": _symbolic, "sim": _sim}
+DEFAULT_BACKEND = "sim"
+
+
+def make_backend(
+    name: str, truth: World, profiles: Mapping[str, RobotProfile], opts: BackendOptions
+) -> Backend:
+    if name not in BACKENDS:
+        raise BadInputError(f"unknown backend {name!r}; choose one of {', '.join(BACKENDS)}")
+    return BACKENDS[name](truth, profiles, opts)

@@ -1,0 +1,214 @@
+"""Plan -> execution with monitoring and replanning.
+
+Each step runs through ``Skill.run()`` (preconditions on sensing, execution, postconditions on
+sensing); the world model and a journal row are committed after every step. On a failed step the
+executor recovers: it perceives (a scan by the robot that failed), searches the other stations for
+goal objects it no longer sees, replans for the same goal from the world as observed, and goes
+on, within a replanning budget. The same failure twice at the same call makes the next attempt
+take an alternative (the next grasp, another place spot). It never loops forever.
+"""
+
+from __future__ import annotations
+
+import logging
+import random
+import time
+from collections import Counter
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from enum import Enum
+
+from domain.goal import Goal
+from domain.journal import JournalEntry
+from domain.store import WorldStore
+from domain.world import World
+from planner.execution.recovery import Recovery
+from planner.execution.trace import Trace
+from planner.planning import PlanResult, plan
+from skills.context import Backend, SkillContext
+from skills.library import get_skill
+from skills.profile import RobotProfile
+from skills.results import SkillCall, SkillResult
+
+log = logging.getLogger(__name__)
+
+
+class RunStatus(Enum):
+    SUCCEEDED = "succeeded"
+    UNREACHABLE = "unreachable"  # no plan from the observed world
+    FAILED = "failed"  # the replanning budget ran out
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    index: int  # 1-based over the whole run
+    attempt: int  # which plan (0 = the first, 1 = after the first replan, ...)
+    result: SkillResult
+
+
+@dataclass(frozen=True)
+class RunResult:
+    status: RunStatus
+    goal: Goal
+    steps: tuple[StepRecord, ...]
+    replans: int
+    reached: tuple[str, ...]
+    unmet: tuple[str, ...]
+    message: str
+    time_s: float
+    plans: tuple[PlanResult, ...] = field(default=())
+    replan_latency_s: tuple[float, ...] = ()  # world update + new plan, per replan [s]
+
+    @property
+    def ok(self) -> bool:
+        return self.status is RunStatus.SUCCEEDED
+
+
+Progress = Callable[[int, int, SkillCall, float], None]
+
+
+@dataclass
+class Executor:
+    world: World  # the robots' world model; updated in place
+    backend: Backend
+    profiles: Mapping[str, RobotProfile]  # by model name
+    robots: Sequence[str] | None = None
+    planner: str = "auto"
+    max_replans: int = 3
+    store: WorldStore | None = None
+    trace: Trace = field(default_factory=lambda: Trace(None))
+    progress: Progress | None = None
+    seed: int = 0
+    steps: list[StepRecord] = field(default_factory=list)
+    first_step: int = 0  # steps committed before this executor started (resume)
+
+    def context(self, robot: str, attempt: int = 0) -> SkillContext:
+        profile = self.profiles[self.world.robot(robot).model]
+        rng = random.Random(self.seed * 1000 + len(self.steps) + attempt)
+        return SkillContext(self.world, robot, profile, self.backend, rng, attempt)
+
+    def run_call(self, call: SkillCall, attempt: int, alternative: int = 0) -> SkillResult:
+        """Run one call and commit its outcome (world + journal + trace)."""
+        began = time.time()
+        outcome = get_skill(call.skill).run(
+            self.context(str(call.binding["robot"]), alternative), call
+        )
+        self.steps.append(StepRecord(self.first_step + len(self.steps) + 1, attempt, outcome))
+        self._commit(outcome, began)
+        return outcome
+
+    def run(self, goal: Goal) -> RunResult:
+        start = time.perf_counter()
+        plans: list[PlanResult] = []
+        latencies: list[float] = []
+        recovery = Recovery(self)
+        seen: Counter[str] = Counter()
+        replans, message, alternative = 0, "", 0
+        while True:
+            t0 = time.perf_counter()
+            result = self._plan(goal, self.seed + replans + alternative)
+            if not result.solved and recovery.search(goal, replans):
+                result = self._plan(goal, self.seed + replans + alternative)
+            if replans:
+                latencies.append(time.perf_counter() - t0 + recovery.last_scan_s)
+            plans.append(result)
+            self.trace.write("plan", attempt=replans, **result.to_json())
+            if not result.solved:
+                status, message = RunStatus.UNREACHABLE, recovery.explain(goal, result.message)
+                break
+            failed = self._run_plan(result, replans, start, alternative)
+            if failed is None and goal.holds(self.world):
+                status, message = RunStatus.SUCCEEDED, "goal reached"
+                break
+            why = failed.describe() if failed else "goal not met after the plan"
+            replans += 1
+            if replans > self.max_replans:
+                status = RunStatus.FAILED
+                message = f"gave up after {self.max_replans} replans; last failure: {why}"
+                break
+            self._learn(failed)
+            seen[why] += 1
+            alternative = seen[why] - 1  # the same failure again: take the next alternative
+            self.trace.write("replan", attempt=replans, reason=why, alternative=alternative)
+            log.info("replanning (%d of %d): %s", replans, self.max_replans, why)
+            t0 = time.perf_counter()
+            recovery.perceive(failed)
+            recovery.last_scan_s = time.perf_counter() - t0
+        return self._finish(goal, status, message, replans, start, plans, latencies)
+
+    def _learn(self, failed: SkillResult | None) -> None:
+        """A pick that found its object out of reach: plan it for another robot next time."""
+        if failed is None or failed.call.skill != "pick":
+            return
+        no_grasp = failed.failed_step == "planned motion to pregrasp"  # every grasp failed
+        if no_grasp or any(c.name == "object within reach" for c in failed.failed_conditions):
+            b = failed.call.binding
+            self.world.out_of_reach.add((str(b["robot"]), str(b["object"])))
+
+    def _finish(
+        self,
+        goal: Goal,
+        status: RunStatus,
+        message: str,
+        replans: int,
+        start: float,
+        plans: list[PlanResult],
+        latencies: list[float],
+    ) -> RunResult:
+        reached = tuple(str(c) for c in goal.clauses if c.holds(self.world))
+        unmet = tuple(str(c) for c in goal.unmet(self.world))
+        elapsed = time.perf_counter() - start
+        self.trace.write(
+            "end",
+            status=status.value,
+            message=message,
+            reached=list(reached),
+            unmet=list(unmet),
+            replans=replans,
+        )
+        return RunResult(
+            status,
+            goal,
+            tuple(self.steps),
+            replans,
+            reached,
+            unmet,
+            message,
+            elapsed,
+            tuple(plans),
+            tuple(latencies),
+        )
+
+    def _plan(self, goal: Goal, seed: int) -> PlanResult:
+        return plan(
+            self.world, goal, self.profiles, planner=self.planner, robots=self.robots, seed=seed
+        )
+
+    def _run_plan(
+        self, result: PlanResult, attempt: int, start: float, alternative: int
+    ) -> SkillResult | None:
+        """Run the plan's calls; the first failed SkillResult, or None when all succeeded."""
+        for k, call in enumerate(result.calls, 1):
+            if self.progress is not None:
+                self.progress(k, len(result.calls), call, time.perf_counter() - start)
+            outcome = self.run_call(call, attempt, alternative)
+            if not outcome.ok:
+                return outcome
+        return None
+
+    def _commit(self, outcome: SkillResult, began: float) -> None:
+        for event in self.backend.drain_events():
+            self.trace.write("fault", what=event)
+        record = outcome.to_json()
+        self.trace.write("step", **record)
+        if self.store is not None:
+            entry = JournalEntry(
+                outcome.call.skill,
+                outcome.call.binding,
+                outcome.outcome.value,
+                began,
+                time.time(),
+                detail=record,
+                wall_s=outcome.duration_s,
+            )
+            self.store.commit(self.world, entry)

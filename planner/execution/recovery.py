@@ -1,0 +1,95 @@
+"""Recovery after a failed step: perceive, and search the other stations for goal objects the
+world model no longer knows where to find."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from typing import Protocol
+
+from domain.entities import Missing
+from domain.goal import AnyOf, Goal
+from domain.predicates import Atom
+from domain.world import World
+from skills.context import SkillContext
+from skills.library import get_skill
+from skills.results import SkillCall, SkillResult
+
+log = logging.getLogger(__name__)
+
+
+class StepRunner(Protocol):
+    """What recovery needs of the executor: the belief, the acting robots, and running a call."""
+
+    world: World
+    robots: Sequence[str] | None  # the robots that may act (None: all)
+
+    def context(self, robot: str) -> SkillContext: ...
+
+    def run_call(self, call: SkillCall, attempt: int) -> SkillResult: ...
+
+
+class Recovery:
+    def __init__(self, executor: StepRunner) -> None:
+        self.ex = executor
+        self.searched: set[str] = set()  # stations searched this run
+        self.last_scan_s = 0.0
+
+    def _robots(self) -> list[str]:
+        return list(self.ex.robots) if self.ex.robots is not None else sorted(self.ex.world.robots)
+
+    def perceive(self, failed: SkillResult | None) -> None:
+        """A scan by the robot that failed (or every acting robot)."""
+        robots = [str(failed.call.binding["robot"])] if failed is not None else self._robots()
+        for robot in robots:
+            self._scan(robot)
+            station = self.ex.world.robot(robot).station
+            if station is not None:
+                self.searched.add(station)
+
+    def _scan(self, robot: str) -> SkillResult:
+        ctx = self.ex.context(robot)
+        call = get_skill("scan").bind(ctx)
+        return self.ex.run_call(call, attempt=-1)
+
+    def missing_goal_objects(self, goal: Goal) -> list[str]:
+        atoms: list[Atom] = []
+        for clause in goal.clauses:
+            atoms += list(clause.options) if isinstance(clause, AnyOf) else [clause]
+        ids = {a for atom in atoms for a in atom.args if a in self.ex.world.objects}
+        return sorted(i for i in ids if isinstance(self.ex.world.object(i).location, Missing))
+
+    def search(self, goal: Goal, attempt: int) -> bool:
+        """Drive to the stations not searched yet, nearest first, and scan, until every missing
+        goal object is seen again. True when something was found (replan), False otherwise."""
+        missing = self.missing_goal_objects(goal)
+        if not missing:
+            return False
+        world = self.ex.world
+        robot = next((r for r in self._robots() if world.held_by(r) is None), None)
+        if robot is None:
+            return False
+        here = world.robot(robot).pose
+        order = sorted(world.stations.values(), key=lambda s: s.pose.distance(here))
+        log.info("searching for %s with %s", ", ".join(missing), robot)
+        for station in order:
+            if station.id in self.searched:
+                continue
+            self.searched.add(station.id)
+            if world.robot(robot).station != station.id:
+                drive = get_skill("drive_to_station").bind(
+                    self.ex.context(robot), station=station.id
+                )
+                if not self.ex.run_call(drive, attempt).ok:
+                    continue
+            self._scan(robot)
+            if not any(isinstance(world.object(m).location, Missing) for m in missing):
+                return True
+        return False
+
+    def explain(self, goal: Goal, message: str) -> str:
+        missing = self.missing_goal_objects(goal)
+        if not missing:
+            return message
+        where = ", ".join(sorted(self.searched)) or "none"
+        return f"{', '.join(missing)} not found anywhere (stations searched: {where}); {message}"

@@ -1,0 +1,76 @@
+"""Resuming a run after a crash: the run folder's world store holds the world after the last
+committed step; the run continues from there for the same goal."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from domain.errors import BadInputError, StoreError
+from domain.store import WorldStore
+from planner.execution.run_dir import RUN_FORMAT, RUN_VERSION
+from skills.faults import FaultPlan, parse_faults
+
+
+@dataclass(frozen=True)
+class RunFolder:
+    path: Path
+    meta: dict[str, Any]
+
+
+def open_run_folder(path: Path) -> RunFolder:
+    """The run folder's metadata, checked: a folder of another version or a corrupt one is
+    refused with a message; nothing in it is changed."""
+    meta_path = path / "run.json"
+    if not path.is_dir():
+        raise BadInputError(f"run folder {path} does not exist")
+    if not meta_path.is_file() or not (path / "world.sqlite").is_file():
+        raise BadInputError(
+            f"{path} is not a skillplan run folder (run.json and world.sqlite are missing)"
+        )
+    try:
+        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise StoreError(f"{meta_path} is corrupt ({e}); the run cannot be resumed") from e
+    if not isinstance(meta, dict) or meta.get("format") != RUN_FORMAT:
+        raise StoreError(f"{meta_path} is not a skillplan run description")
+    if meta.get("version") != RUN_VERSION:
+        raise StoreError(
+            f"{path} was written by another version of skillplan (run format version {meta.get('version')!r}, this one reads {RUN_VERSION}); resume it with that version"
+        )
+    for key in ("scenario", "goal", "backend"):
+        if not isinstance(meta.get(key), str):
+            raise StoreError(f"{meta_path}: {key} is missing; the run cannot be resumed")
+    return RunFolder(path, meta)
+
+
+def fired_faults(trace: Path) -> Counter[str]:
+    """How often each fault kind already fired, from the trace."""
+    fired: Counter[str] = Counter()
+    if trace.is_file():
+        for line in trace.read_text(encoding="utf-8", errors="replace").splitlines():
+            try:
+                event = json.loads(line)
+            except json.JSONDecodeError:
+                continue  # a line cut by the crash
+            if isinstance(event, dict) and event.get("event") == "fault":
+                fired[str(event.get("what", "")).split(":")[0]] += 1
+    return fired
+
+
+def resumed_faults(folder: RunFolder) -> FaultPlan:
+    """The run's fault plan with the faults that already fired marked as such."""
+    plan = parse_faults(folder.meta.get("faults"), int(folder.meta.get("seed", 0)))
+    fired = fired_faults(folder.path / "trace.jsonl")
+    for fault in plan.faults:
+        if fired[fault.kind] > 0:
+            fired[fault.kind] -= 1
+            fault.fired = True
+    return plan
+
+
+def open_store(folder: RunFolder) -> WorldStore:
+    return WorldStore.open(folder.path / "world.sqlite")

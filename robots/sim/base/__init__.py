@@ -1,0 +1,1 @@
+"""The mobile base: the navigation map, obstacles, route planning and driving."""

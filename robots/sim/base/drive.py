@@ -1,0 +1,257 @@
+"""The base controller: pure pursuit along legs, turning in place, settling on a goal.
+
+Commands are body-frame (forward v [m/s], sideways vs [m/s], yaw rate w [rad/s]), rate-limited by
+the profile's accelerations and capped by its speeds; a differential base always gets vs = 0.
+Every physics step turns the command into the world-frame velocity servo targets using the
+current heading, so the base moves exactly along its heading.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cached_property
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from domain.errors import SkillplanError
+from domain.pose import Pose
+from robots.sim.base.obstacles import first_in_way, heading_to
+from robots.sim.world.handles import RobotHandle
+from robots.sim.world.scene import Scene
+
+SUBSTEPS = 10  # physics steps per control period
+LOOKAHEAD = 0.45  # pure pursuit lookahead [m] while travelling
+LOOKAHEAD_FINAL = 0.25  # on the final approach leg [m]
+TURN_START, TURN_STOP = 0.6, 0.12  # |bearing| [rad] at which to start / stop turning in place
+WATCH_EVERY = 10  # control periods between checks of the way ahead
+WATCH_AHEAD = 1.5  # [m] of path watched for unmapped things
+WATCH_MARGIN = 0.05  # [m]
+STALL_S = 4.0  # no progress for this long [s] means blocked
+
+
+class Blocked(SkillplanError):
+    """Something not on the map is in the way (internal to navigation)."""
+
+
+class TimedOut(SkillplanError):
+    """The navigation time budget ran out (internal to navigation)."""
+
+
+@dataclass(frozen=True)
+class Leg:
+    """A polyline ``points`` (k, 2) [m] driven forwards (sign +1) or in reverse (-1)."""
+
+    points: NDArray[np.float64]
+    sign: float
+    final: bool
+
+    @cached_property
+    def lengths(self) -> NDArray[np.float64]:
+        """Cumulative arc length [m] at each vertex, (k,)."""
+        seg = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+        return np.concatenate([[0.0], np.cumsum(seg)])
+
+    def at(self, s: float) -> NDArray[np.float64]:
+        """The point at arc length ``s`` [m]; beyond the end, along the last segment."""
+        cum = self.lengths
+        i = int(np.clip(np.searchsorted(cum, s) - 1, 0, len(cum) - 2))
+        a, b = self.points[i], self.points[i + 1]
+        seg = max(float(cum[i + 1] - cum[i]), 1e-9)
+        return a + (b - a) * (s - cum[i]) / seg
+
+    def project(self, p: NDArray[np.float64]) -> tuple[float, float]:
+        """(arc length [m], signed cross-track error [m], left positive) of point p."""
+        cum = self.lengths
+        best = (math.inf, 0.0, 0.0)
+        for i in range(len(self.points) - 1):
+            a, b = self.points[i], self.points[i + 1]
+            d = b - a
+            n2 = max(float(d @ d), 1e-12)
+            t = float(np.clip((p - a) @ d / n2, 0.0, 1.0))
+            q = a + t * d
+            dist = float(np.linalg.norm(p - q))
+            if dist < best[0]:
+                cross = float(d[0] * (p - a)[1] - d[1] * (p - a)[0]) / math.sqrt(n2)
+                best = (dist, float(cum[i] + t * math.sqrt(n2)), cross)
+        return best[1], best[2]
+
+
+class Driver:
+    """Drives one robot's base, stepping the scene, until a deadline [s of sim time]."""
+
+    def __init__(
+        self,
+        scene: Scene,
+        handle: RobotHandle,
+        deadline: float,
+        on_step: Callable[[mujoco.MjModel, mujoco.MjData], None] | None,
+    ) -> None:
+        self.scene, self.h, self.deadline, self.on_step = scene, handle, deadline, on_step
+        self.limits = handle.profile.base_limits
+        self.holonomic = handle.profile.holonomic
+        self.cmd = np.zeros(3)
+        self.dt = SUBSTEPS * float(scene.model.opt.timestep)
+        self.ticks = 0
+        self._base_geoms = self._collision_geoms()
+        self._own = frozenset(int(g) for g in handle.geom_ids)
+        self._progress = (scene.time, scene.base_pose(handle.robot_id))
+
+    def pose(self) -> Pose:
+        return self.scene.base_pose(self.h.robot_id)
+
+    # low level ------------------------------------------------------------------------------
+    def _collision_geoms(self) -> frozenset[int]:
+        """The robot's collision geoms that must touch nothing while driving: all but the
+        gripper (it may hold an object) and the platform plate (objects rest on it)."""
+        m = self.scene.model
+        gripper = {int(b) for b in self.h.gripper_body_ids}
+        out = set()
+        for g in (int(g) for g in self.h.geom_ids):
+            if m.geom_contype[g] == 0 or int(m.geom_bodyid[g]) in gripper:
+                continue
+            if not m.geom(g).name.startswith(self.h.prefix + "platform:"):
+                out.add(g)
+        return frozenset(out)
+
+    def drive(self, v: float, vs: float, w: float) -> None:
+        """One control period with target command (v, vs, w), rate-limited and capped."""
+        lim = self.limits
+        target = np.array(
+            [
+                np.clip(v, -lim.forward, lim.forward),
+                np.clip(vs, -lim.sideways, lim.sideways) if self.holonomic else 0.0,
+                np.clip(w, -lim.yaw_rate, lim.yaw_rate),
+            ]
+        )
+        step = np.array([lim.accel, lim.accel, lim.yaw_accel]) * self.dt
+        self.cmd = self.cmd + np.clip(target - self.cmd, -step, step)
+        d, m = self.scene.data, self.scene.model
+        for _ in range(SUBSTEPS):
+            yaw = float(d.qpos[self.h.base_qpos[2]])
+            c, s = math.cos(yaw), math.sin(yaw)
+            v_f, v_s, w_z = self.cmd
+            d.ctrl[self.h.base_ctrl] = [c * v_f - s * v_s, s * v_f + c * v_s, w_z]
+            mujoco.mj_step(m, d)
+            if self.on_step is not None:
+                self.on_step(m, d)
+        self.ticks += 1
+        if self.scene.time > self.deadline:
+            raise TimedOut("navigation time budget used up")
+        self._check_contacts()
+
+    def stop(self) -> None:
+        """Brake to standstill within the acceleration limits, then hold zero velocity."""
+        for _ in range(200):
+            if not np.any(self.cmd):
+                break
+            try:
+                self.drive(0.0, 0.0, 0.0)
+            except (TimedOut, Blocked):
+                continue
+        self.scene.data.ctrl[self.h.base_ctrl] = 0.0
+
+    def _check_contacts(self) -> None:
+        d = self.scene.data
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
+            for mine, other in ((g1, g2), (g2, g1)):
+                if mine in self._base_geoms and other not in self._own:
+                    m = self.scene.model
+                    name = m.geom(other).name or m.body(int(m.geom_bodyid[other])).name
+                    part = m.body(int(m.geom_bodyid[mine])).name.removeprefix(self.h.prefix)
+                    raise Blocked(f"the robot ({part}) touches {name!r}")
+
+    # watching ------------------------------------------------------------------------------
+    def _watch(self, leg: Leg, s: float) -> None:
+        if self.ticks % WATCH_EVERY:
+            return
+        now = self.pose()
+        poses = [now]
+        total = float(leg.lengths[-1])
+        for k in range(1, int(WATCH_AHEAD / 0.15) + 1):
+            a = min(s + 0.15 * k, total)
+            q, ahead = leg.at(a - 0.05), leg.at(a)
+            heading = heading_to(q, ahead) if leg.sign > 0 else heading_to(ahead, q)
+            poses.append(Pose.from_xyz_yaw(float(ahead[0]), float(ahead[1]), 0.0, heading))
+        hit = first_in_way(self.scene, self.h.robot_id, poses, WATCH_MARGIN)
+        if hit is not None:
+            raise Blocked(f"{hit[0]!r} is in the way at ({hit[1][0]:.2f}, {hit[1][1]:.2f})")
+        t0, p0 = self._progress
+        if now.distance(p0) > 0.05 or abs(math.remainder(now.yaw - p0.yaw, 2 * math.pi)) > 0.1:
+            self._progress = (self.scene.time, now)
+        elif self.scene.time - t0 > STALL_S:
+            raise Blocked(f"no progress for {STALL_S:.0f} s")
+
+    # behaviours ----------------------------------------------------------------------------
+    def follow(self, leg: Leg) -> None:
+        """Pure pursuit along ``leg`` until its end (within 3 mm on a final leg, else 5 cm)."""
+        total = float(leg.lengths[-1])
+        lookahead = LOOKAHEAD_FINAL if leg.final else LOOKAHEAD
+        end_tol = 0.003 if leg.final else 0.05
+        turning = False
+        self._progress = (self.scene.time, self.pose())
+        if leg.final and not self.holonomic:
+            self._align(leg)
+        while True:
+            pose = self.pose()
+            s, cross = leg.project(pose.t[:2])
+            remaining = total - s
+            if remaining < end_tol:
+                return
+            self._watch(leg, s)
+            target = leg.at(s + lookahead)
+            local = pose.inverse().apply((float(target[0]), float(target[1]), 0.0))
+            lx, ly = leg.sign * local[0], leg.sign * local[1]
+            bearing = math.atan2(ly, lx)
+            turning = abs(bearing) > (TURN_STOP if turning else TURN_START)
+            if turning:
+                self.drive(0.0, 0.0, self._turn_rate(bearing))
+                continue
+            v = self._speed(remaining, bearing, leg.final)
+            w = v * 2.0 * math.sin(bearing) / max(math.hypot(lx, ly), 1e-3)
+            vs = -1.5 * cross if self.holonomic and leg.final else 0.0
+            self.drive(leg.sign * v, vs, w)
+
+    def _align(self, leg: Leg, tol: float = 0.03) -> None:
+        """Turn in place to face along a straight final leg before driving it (a differential
+        base that enters a docking leg at an angle would sweep its corners into the table)."""
+        end = leg.points[-1]
+        while True:
+            pose = self.pose()
+            local = pose.inverse().apply((float(end[0]), float(end[1]), 0.0))
+            if math.hypot(local[0], local[1]) < 0.02:
+                return
+            bearing = math.atan2(leg.sign * local[1], leg.sign * local[0])
+            if abs(bearing) < tol:
+                return
+            self._watch(leg, 0.0)
+            self.drive(0.0, 0.0, self._turn_rate(bearing))
+
+    def _speed(self, remaining: float, bearing: float, final: bool) -> float:
+        lim = self.limits
+        v = min(lim.forward, math.sqrt(2.0 * 0.8 * lim.accel * remaining), 2.0 * remaining + 0.01)
+        v *= max(0.3, math.cos(bearing))
+        return max(v, 0.01 if final else 0.03)
+
+    def _turn_rate(self, err: float) -> float:
+        w = float(np.clip(2.0 * err, -self.limits.yaw_rate, self.limits.yaw_rate))
+        return math.copysign(max(abs(w), 0.02), err)
+
+    def settle(self, goal: Pose, pos_tol: float, max_s: float = 10.0) -> None:
+        """Fine alignment on ``goal``: turn in place (differential) or planar P control."""
+        t_end = self.scene.time + max_s
+        while self.scene.time < t_end:
+            pose = self.pose()
+            local = pose.inverse().apply(goal.t)
+            eyaw = math.remainder(goal.yaw - pose.yaw, 2 * math.pi)
+            close = math.hypot(local[0], local[1]) < pos_tol or not self.holonomic
+            if close and abs(eyaw) < 0.003:
+                return
+            if self.holonomic:
+                self.drive(1.5 * local[0], 1.5 * local[1], 2.0 * eyaw)
+            else:
+                self.drive(0.0, 0.0, self._turn_rate(eyaw))

@@ -1,0 +1,178 @@
+"""Base navigation in the simulation: plan a route on the floor map, then drive it.
+
+``navigate(scene, robot_id, goal)`` plans with :mod:`robots.sim.base.map` (networkx grid, departure
+and approach legs along the start and goal headings) and follows the legs with pure pursuit,
+stepping the physics. A differential base (Little Helper) is only ever commanded a forward speed
+along its heading and a yaw rate: it turns in place where needed and never moves sideways. A
+holonomic base (PR2) also corrects its cross-track error sideways within its sideways cap and
+settles on the goal with a full planar P controller. The world-frame base velocity servos are
+re-commanded from the current heading at every physics step.
+
+Ends with ARRIVED (within ``pos_tol`` and ``yaw_tol``), NO_PATH, BLOCKED (something not on the
+map is in the way, the base touches something, or it stops making progress) or TIMEOUT.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from domain.pose import Pose
+from robots.sim.base import map as nav_map
+from robots.sim.base.drive import Blocked, Driver, Leg, TimedOut
+from robots.sim.base.obstacles import floor_map
+from robots.sim.world.scene import Scene
+from skills.primitives import NavigationResult, NavStatus
+
+log = logging.getLogger(__name__)
+
+StepHook = Callable[[mujoco.MjModel, mujoco.MjData], None]
+
+
+@dataclass(frozen=True)
+class NavConfig:
+    """Navigation tuning. Distances [m], angles [rad], times [s]."""
+
+    pos_tol: float = 0.02
+    yaw_tol: float = math.radians(2.0)
+    margin: float = 0.05  # extra clearance over the circumscribed radius on the graph
+    approach: float = 0.4  # minimum length of the final straight approach leg
+    grid: float = 0.1  # grid resolution
+    retries: int = 2  # re-approaches of a differential base that arrived off the line
+
+
+def _floor(p: Pose) -> Pose:
+    return Pose.from_xyz_yaw(p.position[0], p.position[1], 0.0, p.yaw)
+
+
+def sweep_radius(scene: Scene, robot_id: str) -> float:
+    """Radius [m] of the circle the robot sweeps turning in place: its footprint's, or more when
+    the arm (or head, or a held object's fingers) reaches further out (bounding spheres)."""
+    h = scene.robot(robot_id)
+    m, d = scene.model, scene.data
+    inv = scene.base_pose(robot_id).inverse()
+    out = h.profile.footprint_radius
+    for g in (int(g) for g in h.geom_ids):
+        if m.geom_contype[g] == 0 or int(m.geom_bodyid[g]) == h.base_body:
+            continue
+        local = inv.apply(d.geom_xpos[g])[:2]
+        out = max(out, float(np.hypot(*local) + m.geom_rbound[g]))
+    return out
+
+
+def _final_legs(route: list[np.ndarray]) -> list[Leg]:
+    """A route ending at the goal: its last segment is the precise final leg."""
+    if len(route) == 2:
+        return [Leg(np.array(route), 1.0, final=True)]
+    return [Leg(np.array(route[:-1]), 1.0, final=False), Leg(np.array(route[-2:]), 1.0, final=True)]
+
+
+def plan_legs(
+    scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig
+) -> list[Leg] | NavigationResult:
+    """The legs to drive from the robot's current pose to ``goal``, or a NO_PATH result.
+
+    The goal is approached straight along its heading when there is room for it (docking);
+    a goal in the open may also be reached along the route and then turned to."""
+    fmap = floor_map(scene, robot_id)
+    start = scene.base_pose(robot_id)
+    radius = sweep_radius(scene, robot_id) + cfg.margin
+    fp = scene.robot(robot_id).profile.footprint
+    here = fmap.clearance(start.t[None, :2])[0] >= radius
+    depart = start if here else nav_map.leg_point(fmap, start, -1.0, radius, fp, 0.05)
+    if depart is None:
+        return NavigationResult(NavStatus.NO_PATH, detail="cannot back out of the start pose")
+    pre = nav_map.leg_point(fmap, goal, -1.0, radius, fp, cfg.approach)
+    if pre is None and fmap.clearance(goal.t[None, :2])[0] < radius:
+        near = fmap.nearest(goal.t[None, :2])[0]
+        return NavigationResult(
+            NavStatus.NO_PATH, detail=f"no room to reach the goal (near {near!r})"
+        )
+    route = nav_map.plan_route(fmap, depart, goal if pre is None else pre, radius, cfg.grid)
+    if route is None:
+        return NavigationResult(NavStatus.NO_PATH, detail="no free route on the floor map")
+    legs = []
+    if depart is not start:
+        legs.append(Leg(np.array([start.t[:2], depart.t[:2]]), -1.0, final=False))
+    if pre is None:
+        return [*legs, *_final_legs(route)]
+    legs.append(Leg(np.array(route), 1.0, final=False))
+    legs.append(Leg(np.array([pre.t[:2], goal.t[:2]]), 1.0, final=True))
+    return legs
+
+
+def _errors(scene: Scene, robot_id: str, goal: Pose) -> tuple[float, float]:
+    here = scene.base_pose(robot_id)
+    dyaw = math.remainder(here.yaw - goal.yaw, 2 * math.pi)
+    return math.dist(here.position[:2], goal.position[:2]), abs(dyaw)
+
+
+def _drive(drv: Driver, legs: list[Leg], goal: Pose, cfg: NavConfig) -> None:
+    """Drive the legs and settle; a differential base that stopped beside the goal backs up
+    along the goal heading (where that is free) and approaches again."""
+    for leg in legs:
+        drv.follow(leg)
+    drv.settle(goal, cfg.pos_tol * 0.25)
+    for _ in range(cfg.retries if not drv.holonomic else 0):
+        pos_err = math.dist(drv.pose().position[:2], goal.position[:2])
+        if pos_err <= cfg.pos_tol * 0.5:
+            break
+        back = nav_map.along(goal, -cfg.approach)
+        fmap = floor_map(drv.scene, drv.h.robot_id)
+        if not nav_map.leg_is_free(fmap, goal, back, drv.h.profile.footprint, margin=0.02):
+            break
+        drv.follow(Leg(np.array([drv.pose().t[:2], back.t[:2]]), -1.0, final=False))
+        drv.follow(Leg(np.array([back.t[:2], goal.t[:2]]), 1.0, final=True))
+        drv.settle(goal, cfg.pos_tol * 0.25)
+
+
+def navigate(
+    scene: Scene,
+    robot_id: str,
+    goal: Pose,
+    *,
+    timeout_s: float = 60.0,
+    on_step: StepHook | None = None,
+    config: NavConfig | None = None,
+) -> NavigationResult:
+    """Drive ``robot_id``'s base to the floor pose ``goal`` (world), stepping the physics.
+
+    timeout_s: simulated time budget [s]; on_step: called after every physics step (video).
+    """
+    cfg = config or NavConfig()
+    goal = _floor(goal)
+    pos_err, yaw_err = _errors(scene, robot_id, goal)
+    if pos_err <= cfg.pos_tol and yaw_err <= cfg.yaw_tol:
+        return NavigationResult(NavStatus.ARRIVED, pos_err, yaw_err, "already there")
+    plan = plan_legs(scene, robot_id, goal, cfg)
+    if isinstance(plan, NavigationResult):
+        log.info("navigate %s: %s (%s)", robot_id, plan.status.value, plan.detail)
+        return plan
+    drv = Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step)
+    status, detail = NavStatus.ARRIVED, ""
+    try:
+        _drive(drv, plan, goal, cfg)
+    except Blocked as exc:
+        status, detail = NavStatus.BLOCKED, str(exc)
+    except TimedOut as exc:
+        status, detail = NavStatus.TIMEOUT, str(exc)
+    finally:
+        drv.stop()
+    pos_err, yaw_err = _errors(scene, robot_id, goal)
+    if status is NavStatus.ARRIVED and (pos_err > cfg.pos_tol or yaw_err > cfg.yaw_tol):
+        status = NavStatus.TIMEOUT
+        detail = f"stopped {pos_err * 100:.1f} cm / {math.degrees(yaw_err):.1f} deg off the goal"
+    log.info(
+        "navigate %s: %s, %.1f mm, %.2f deg %s",
+        robot_id,
+        status.value,
+        pos_err * 1000,
+        math.degrees(yaw_err),
+        detail,
+    )
+    return NavigationResult(status, pos_err, yaw_err, detail)

@@ -1,0 +1,91 @@
+"""What stands on the floor, for navigation: the static map and the things not on it.
+
+The static map is the world's tables and obstacles. Other robots (their footprints, at their
+simulated poses) and objects lying on the floor (simulated poses) are *unmapped*: they are added
+to the map when a route is planned, and watched while driving (a robot or object that moves into
+the way makes navigation report BLOCKED).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from domain.pose import Pose
+from robots.sim.base.map import FloorMap, Rect, footprint_points
+from robots.sim.world.scene import Scene
+
+FLOOR_OBJECT_Z = 0.4  # an object whose centre is lower than this [m] lies on the floor
+
+
+def static_rects(scene: Scene) -> list[Rect]:
+    """Tables (surfaces not carried by a robot) and obstacles of the scene's world."""
+    w = scene.world
+    out = []
+    for s in w.surfaces.values():
+        if s.carried_by is not None:
+            continue
+        top = w.surface_pose(s.id)
+        c = top.apply((s.size[0] / 2, s.size[1] / 2, 0.0))
+        out.append(Rect(s.id, c[0], c[1], top.yaw, s.size[0] / 2, s.size[1] / 2))
+    for ob in w.obstacles.values():
+        p = ob.pose
+        out.append(Rect(ob.id, p.position[0], p.position[1], p.yaw, ob.size[0] / 2, ob.size[1] / 2))
+    return out
+
+
+def _robot_rect(scene: Scene, robot_id: str) -> Rect:
+    p = scene.base_pose(robot_id)
+    fx, fy = scene.robot(robot_id).profile.footprint
+    return Rect(robot_id, p.position[0], p.position[1], p.yaw, fx / 2, fy / 2)
+
+
+def unmapped_rects(scene: Scene, robot_id: str) -> list[Rect]:
+    """Other robots' footprints and objects lying on the floor (not on or in any robot)."""
+    robots = [_robot_rect(scene, r) for r in scene.robots]
+    out = [r for r in robots if r.name != robot_id]
+    for oid in scene.object_bodies:
+        p = scene.object_pose(oid)
+        if p.position[2] > FLOOR_OBJECT_Z:
+            continue
+        xy = p.t[None, :2]
+        if any(r.distance(xy)[0] <= 0.0 for r in robots):
+            continue
+        size = scene.world.objects[oid].size
+        half = max(size[0], size[1]) / 2  # conservative: its largest half extent both ways
+        out.append(Rect(oid, p.position[0], p.position[1], p.yaw, half, half))
+    return out
+
+
+def floor_map(scene: Scene, robot_id: str) -> FloorMap:
+    """The map for planning ``robot_id``'s route: static map plus what is unmapped now."""
+    size = scene.world.floor
+    return FloorMap(
+        (float(size[0]), float(size[1])), (*static_rects(scene), *unmapped_rects(scene, robot_id))
+    )
+
+
+def _rect_points(r: Rect) -> np.ndarray:
+    pose = Pose.from_xyz_yaw(r.x, r.y, 0.0, r.yaw)
+    return footprint_points(pose, (2 * r.hx, 2 * r.hy), step=0.1)
+
+
+def first_in_way(
+    scene: Scene, robot_id: str, poses: list[Pose], margin: float
+) -> tuple[str, tuple[float, float]] | None:
+    """The first unmapped thing (name, position) within ``margin`` [m] of the robot's footprint
+    at any of ``poses`` (its path ahead), or None."""
+    fx, fy = scene.robot(robot_id).profile.footprint
+    things = [(r, _rect_points(r)) for r in unmapped_rects(scene, robot_id)]
+    for pose in poses:
+        me = Rect(robot_id, pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
+        for r, pts in things:
+            if float(np.min(me.distance(pts))) < margin:
+                return r.name, (r.x, r.y)
+    return None
+
+
+def heading_to(a: np.ndarray, b: np.ndarray) -> float:
+    """Heading [rad] of the direction from point a to point b."""
+    return math.atan2(float(b[1] - a[1]), float(b[0] - a[0]))

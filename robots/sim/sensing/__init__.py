@@ -1,0 +1,1 @@
+"""Sensing and pictures: camera perception, offscreen rendering, video."""

@@ -1,0 +1,1 @@
+"""The MuJoCo world: MJCF of robots and scene, the scene builder, handles into the model."""
