@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import logging
 import math
+from typing import Any
 from pathlib import Path
 
 import mujoco
@@ -28,7 +29,7 @@ class Recorder:
         self.focus: str | None = None  # the robot the camera follows
         self._next = 0.0
         self._renderer: mujoco.Renderer | None = None
-        self._writer = None
+        self._writer: Any = None
         self.frames = 0
 
     @property
@@ -63,7 +64,7 @@ class Recorder:
             self._writer = imageio.get_writer(
                 self.video, fps=FPS, codec="libx264", quality=6, macro_block_size=8
             )
-        self._writer.append_data(self._render())  # type: ignore[attr-defined]
+        self._writer.append_data(self._render())
         self.frames += 1
 
     def keyframe(self, name: str) -> Path | None:
@@ -85,8 +86,8 @@ class Recorder:
 
     def close(self) -> None:
         if self._writer is not None:
-            self._writer.close()  # type: ignore[attr-defined]
-            self._writer = None
+            self._writer.close()
+            self._writer: Any = None
             log.info("wrote %s (%d frames)", self.video, self.frames)
         if self._renderer is not None:
             self._renderer.close()
