@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import logging
 import math
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
