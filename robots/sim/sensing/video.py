@@ -87,7 +87,7 @@ class Recorder:
     def close(self) -> None:
         if self._writer is not None:
             self._writer.close()
-            self._writer: Any = None
+            self._writer = None
             log.info("wrote %s (%d frames)", self.video, self.frames)
         if self._renderer is not None:
             self._renderer.close()
