@@ -26,6 +26,7 @@ from planner.execution.backends import BACKENDS, DEFAULT_BACKEND, BackendOptions
 from planner.execution.executor import Executor, RunResult
 from planner.execution.resume import open_run_folder, open_store, resumed_faults
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
+from planner.execution.run_json import result_json
 from planner.execution.session import Session, open_session
 from planner.execution.trace import Trace
 from planner.planning import PLANNERS
@@ -170,22 +171,6 @@ def _execute(
 
 def _progress(k: int, n: int, call: SkillCall, elapsed: float) -> None:
     say(f"[step {k}/{n}] {call}  ({elapsed:.1f} s)")
-
-
-def result_json(result: RunResult, run_dir: Path) -> dict[str, object]:
-    return {
-        "status": result.status.value,
-        "goal": result.goal.literals,
-        "reached": list(result.reached),
-        "unmet": list(result.unmet),
-        "replans": result.replans,
-        "message": result.message,
-        "time_s": round(result.time_s, 4),
-        "steps": [
-            {"index": s.index, "attempt": s.attempt, **s.result.to_json()} for s in result.steps
-        ],
-        "run_dir": str(run_dir),
-    }
 
 
 def format_result(result: RunResult, run_dir: Path) -> str:

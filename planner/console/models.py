@@ -1,0 +1,155 @@
+"""The console API's models: requests in, responses out; the OpenAPI schema is made from them.
+
+Plan and run responses are the objects `skillplan plan --json` and `skillplan run --json` print
+(``PlanResult.to_json`` and ``result_json``); their models allow extra keys, so that a field the
+CLI adds is served as it is.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+Backend = Literal["symbolic", "sim"]  # planner.execution.backends.BACKENDS (a test checks)
+Planner = Literal["auto", "pyperplan", "fast-downward", "fast-downward-opt"]  # PLANNERS
+RunStateName = Literal["queued", "running", "done"]
+
+MAX_GOAL_CHARS = 2000
+
+
+class Open(BaseModel):
+    """A response model that passes on keys it does not declare."""
+
+    model_config = ConfigDict(extra="allow")
+
+
+class Scenario(BaseModel):
+    name: str
+    description: str
+    origin: Literal["bundled", "file", "upload"]
+
+
+class ScenarioList(BaseModel):
+    default: str
+    scenarios: list[Scenario]
+
+
+class Upload(BaseModel):
+    filename: str = Field("upload.toml", max_length=200, description="shown in error messages")
+    toml: str = Field(description="the scenario file's text")
+
+
+class GoalRequest(BaseModel):
+    scenario: str
+    goal: str = Field(max_length=MAX_GOAL_CHARS)
+    robot: str | None = Field(None, description="the robot that may act, or a robot model")
+
+
+class PlanRequest(GoalRequest):
+    planner: Planner = "auto"
+    timeout_s: float = Field(60.0, gt=0, le=600)
+
+
+class RunRequest(GoalRequest):
+    backend: Backend = "symbolic"
+    faults: str | None = Field(None, max_length=500, examples=["grasp_slip@2"])
+    seed: int = Field(0, ge=0, le=2**31 - 1)
+    planner: Planner = "auto"
+    max_replans: int = Field(3, ge=0, le=20)
+    video: bool = Field(False, description="record video.mp4 (sim backend)")
+
+
+class NameMatch(BaseModel):
+    phrase: str
+    tier: Literal["exact", "subset", "prefix"] | None
+    ids: list[str]
+    ambiguous: bool
+
+
+class ClauseExplanation(BaseModel):
+    text: str
+    ok: bool
+    meaning: str
+    literals: list[str]
+    error: str
+    names: list[NameMatch]
+    unknown: list[str]
+
+
+class GoalExplanation(BaseModel):
+    text: str
+    ok: bool
+    clauses: list[ClauseExplanation]
+    literals: list[str]
+    error: str
+
+
+class PlanStep(Open):
+    skill: str
+    args: dict[str, Any]
+
+
+class PlanResponse(Open):
+    """The `skillplan plan --json` object."""
+
+    status: str
+    planner: str
+    time_s: float
+    goal: list[str]
+    chosen: list[str]
+    plan: list[PlanStep]
+    message: str
+
+
+class Pddl(BaseModel):
+    domain: str
+    problem: str
+
+
+class RunCreated(BaseModel):
+    id: str
+
+
+class RunState(Open):
+    """The `skillplan run --json` object (its fields once the run is done) plus ``state``."""
+
+    id: str
+    state: RunStateName
+    scenario: str | None = None
+    goal_text: str | None = None
+    backend: str | None = None
+    live: bool = Field(description="run by this server (else read from its folder)")
+    status: str | None = None
+    goal: list[str] | None = None
+    reached: list[str] | None = None
+    unmet: list[str] | None = None
+    replans: int | None = None
+    message: str | None = None
+    time_s: float | None = None
+    steps: list[dict[str, Any]] | None = None
+    run_dir: str | None = None
+    keyframes: int = 0
+    video: bool = False
+
+
+class RunList(BaseModel):
+    runs: list[RunState]
+
+
+class WorldView(Open):
+    """The robots' world model as a map (world x, y [m]) and a table of objects."""
+
+    name: str
+    floor: list[float]
+    stations: list[dict[str, Any]]
+    surfaces: list[dict[str, Any]]
+    obstacles: list[dict[str, Any]]
+    robots: list[dict[str, Any]]
+    objects: list[dict[str, Any]]
+
+
+class Stopped(BaseModel):
+    id: str
+    state: RunStateName
+    message: str

@@ -1,0 +1,1 @@
+"""One router per resource: scenarios, plans (goal resolution, plan, PDDL), runs."""

@@ -1,0 +1,43 @@
+"""/api/goal/explain, /api/plan, /api/pddl: what a goal means, its plan, its PDDL."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from typing import Annotated
+
+from fastapi import APIRouter, Depends
+
+from planner.console import adapter
+from planner.console.models import GoalExplanation, GoalRequest, Pddl, PlanRequest, PlanResponse
+from planner.console.state import Console, console
+
+router = APIRouter(prefix="/api", tags=["plans"])
+Dep = Annotated[Console, Depends(console)]
+
+
+@router.post("/goal/explain")
+def explain_goal(body: GoalRequest, c: Dep) -> GoalExplanation:
+    """How each clause of the goal resolves against the scenario's world, as typed: its
+    meaning, the names it matched (ambiguous ones with their candidates), unknown words."""
+    found = adapter.explain(c.catalogue.session(body.scenario, body.robot), body.goal)
+    data = asdict(found)
+    for clause, explained in zip(data["clauses"], found.clauses, strict=True):
+        for name, match in zip(clause["names"], explained.names, strict=True):
+            name["ambiguous"] = match.ambiguous
+    return GoalExplanation.model_validate(data)
+
+
+@router.post("/plan")
+def plan_goal(body: PlanRequest, c: Dep) -> PlanResponse:
+    """The `skillplan plan --json` object: status, planner, goal literals, the chosen options
+    and the plan of skill calls (an unreachable goal is status "unreachable", not an error)."""
+    session = c.catalogue.session(body.scenario, body.robot)
+    result = adapter.plan_goal(session, body.goal, body.planner, body.timeout_s)
+    return PlanResponse.model_validate(result.to_json())
+
+
+@router.post("/pddl")
+def export_pddl(body: GoalRequest, c: Dep) -> Pddl:
+    """domain.pddl and problem.pddl as `skillplan export-pddl` writes them."""
+    domain, problem = adapter.export_pddl(c.catalogue.session(body.scenario, body.robot), body.goal)
+    return Pddl(domain=domain, problem=problem)

@@ -1,0 +1,201 @@
+"""Runs in background threads, their events pushed to subscribers, a safe stop.
+
+Each run has a worker thread that builds the backend (in that thread: the sim renderer's GL
+context lives there), runs the executor and writes result.json. Everything it reports goes into
+the run's ordered list of items, which the events stream replays from any index:
+
+    trace     a trace.jsonl record (plan, step, fault, replan, end), as written
+    progress  a step about to start: {"k", "n", "robot", "call", "skill", "args"}
+    world     the robots' world model after a plan or step (world_view)
+    keyframe  a new camera keyframe of the sim backend: {"index", "name"}
+    state     {"state", "status"} when the run starts and ends
+
+A stop request is honoured between steps: the step under way finishes and is committed (world
+store, journal, trace) before the run ends with status "stopped". One run at a time per robot.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from domain.errors import SkillplanError
+from planner.console.adapter import RunJob, RunSpec
+from planner.console.errors import ConsoleError
+from planner.console.models import RunStateName
+from planner.console.world_view import world_view
+from planner.execution.run_dir import write_json
+from planner.execution.run_json import result_json
+from planner.execution.session import Session
+from planner.execution.trace import Trace
+from skills.results import SkillCall
+
+log = logging.getLogger(__name__)
+Item = tuple[str, dict[str, Any]]
+StepGate = Callable[[str, int], None]  # (run id, step k) -> None; may block (tests)
+
+
+class RunStopped(Exception):
+    """Raised between steps in the worker when a stop was requested."""
+
+
+class LiveTrace(Trace):
+    """The run's trace.jsonl, each record also pushed to the run's subscribers."""
+
+    def __init__(self, path: Path, run: LiveRun) -> None:
+        super().__init__(path)
+        self.run = run
+
+    def write(self, event: str, **fields: Any) -> None:
+        super().write(event, **fields)
+        self.run.on_trace(self.events[-1])
+
+
+@dataclass
+class LiveRun:
+    id: str
+    run_dir: Path
+    scenario: str
+    spec: RunSpec
+    robots: frozenset[tuple[str, str]]  # (scenario, robot id) pairs it holds
+    state: RunStateName = "queued"
+    result: dict[str, Any] | None = None
+    items: list[Item] = field(default_factory=list)
+    stop_requested: threading.Event = field(default_factory=threading.Event)
+    job: RunJob | None = None
+    last_seen: dict[str, float] = field(default_factory=dict)
+    _lock: threading.Lock = field(default_factory=threading.Lock)
+    _keyframes: int = 0
+
+    def push(self, kind: str, data: dict[str, Any]) -> None:
+        with self._lock:
+            self.items.append((kind, data))
+
+    def since(self, index: int) -> tuple[list[Item], bool]:
+        """The items from ``index`` on, and whether the run was done before they were read."""
+        done = self.state == "done"
+        with self._lock:
+            return self.items[index:], done
+
+    def on_trace(self, record: dict[str, Any]) -> None:
+        self.push("trace", record)
+        if record["event"] == "step":
+            for value in record.get("args", {}).values():
+                self.last_seen[str(value)] = record["time"]
+        if record["event"] in ("plan", "step", "end") and self.job is not None:
+            self.push("world", world_view(self.job.world, self.last_seen))
+        self._new_keyframes()
+
+    def _new_keyframes(self) -> None:
+        folder = self.run_dir / "keyframes"
+        frames = sorted(p.name for p in folder.glob("*.png")) if folder.is_dir() else []
+        for k in range(self._keyframes, len(frames)):
+            self.push("keyframe", {"index": k, "name": frames[k]})
+        self._keyframes = len(frames)
+
+    def world(self) -> dict[str, Any] | None:
+        return world_view(self.job.world, self.last_seen) if self.job is not None else None
+
+
+class RunManager:
+    def __init__(self, runs_root: Path, step_gate: StepGate | None = None) -> None:
+        self.runs_root = runs_root
+        self.step_gate = step_gate
+        self.live: dict[str, LiveRun] = {}
+        self._lock = threading.Lock()
+
+    def start(self, scenario: str, session: Session, spec: RunSpec) -> LiveRun:
+        """Start a run in a worker thread; 409 when one of its robots is busy."""
+        acting = session.robots or tuple(sorted(session.world.robots))
+        wanted = frozenset((scenario, r) for r in acting)
+        with self._lock:
+            for other in self.live.values():
+                busy = sorted(r for _, r in other.robots & wanted)
+                if other.state != "done" and busy:
+                    raise ConsoleError(
+                        409,
+                        f"robot {busy[0]} is busy with run {other.id} ({other.state}); wait for"
+                        f" it to end or stop it (POST /api/runs/{other.id}/stop)",
+                    )
+            run_dir = self._new_folder(scenario)
+            run = LiveRun(run_dir.name, run_dir, scenario, spec, wanted)
+            self.live[run.id] = run
+        threading.Thread(
+            target=self._work, args=(run, session), name=f"run-{run.id}", daemon=True
+        ).start()
+        return run
+
+    def stop(self, run_id: str) -> LiveRun:
+        run = self.live.get(run_id)
+        if run is None:
+            raise ConsoleError(404, f"run {run_id!r} is not running on this server")
+        run.stop_requested.set()
+        return run
+
+    def _new_folder(self, scenario: str) -> Path:
+        """A fresh folder runs_root/SCENARIO-TIME (then ~2, ~3, ... within the same second)."""
+        name, n = f"{scenario}-{time.strftime('%Y%m%d-%H%M%S')}", 1
+        while True:
+            path = self.runs_root / (name if n == 1 else f"{name}~{n}")
+            try:
+                path.mkdir(parents=True)
+                return path
+            except FileExistsError:
+                n += 1
+
+    def _work(self, run: LiveRun, session: Session) -> None:
+        run.state = "running"
+        run.push("state", {"state": "running", "status": None})
+        trace = LiveTrace(run.run_dir / "trace.jsonl", run)
+        began = time.perf_counter()
+        try:
+            run.job = RunJob(session, run.spec, run.run_dir, trace, self._progress(run))
+            out = result_json(run.job.execute(), run.run_dir)
+        except RunStopped:
+            out = self._stopped(run, trace, time.perf_counter() - began)
+        except SkillplanError as e:
+            out = _error(run, str(e))
+        except Exception as e:  # a bug: reported in the run, logged with its traceback
+            log.exception("run %s failed", run.id)
+            out = _error(run, f"internal error ({type(e).__name__}: {e}); see the server log")
+        finally:
+            trace.close()
+        write_json(run.run_dir / "result.json", out)
+        run.result = out
+        run.state = "done"
+        run.push("state", {"state": "done", "status": out["status"]})
+
+    def _progress(self, run: LiveRun) -> Callable[[int, int, SkillCall, float], None]:
+        def progress(k: int, n: int, call: SkillCall, elapsed: float) -> None:
+            if self.step_gate is not None:
+                self.step_gate(run.id, k)
+            if run.stop_requested.is_set():
+                raise RunStopped
+            step = {"k": k, "n": n, "robot": str(call.binding.get("robot", "")), "call": str(call)}
+            run.push("progress", {**step, **call.to_json(), "elapsed_s": round(elapsed, 3)})
+
+        return progress
+
+    def _stopped(self, run: LiveRun, trace: Trace, elapsed: float) -> dict[str, Any]:
+        assert run.job is not None  # RunStopped comes from the executor's progress callback
+        done = len(run.job.executor.steps)
+        message = f"stopped by the operator after step {done}; every committed step is kept"
+        result = run.job.stopped(message, elapsed)
+        trace.write(
+            "end",
+            status="stopped",
+            message=message,
+            reached=list(result.reached),
+            unmet=list(result.unmet),
+            replans=result.replans,
+        )
+        return {**result_json(result, run.run_dir), "status": "stopped"}
+
+
+def _error(run: LiveRun, message: str) -> dict[str, Any]:
+    return {"status": "error", "message": message, "goal": [], "steps": [], "run_dir": str(run.run_dir)}
