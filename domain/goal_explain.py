@@ -19,11 +19,13 @@ from domain.predicates import ENTITY_TYPES
 from domain.world import World
 
 # words of the goal grammar (verbs, relations, determiners): they never name an entity
-GRAMMAR_WORDS = frozenset(
+_VERBS = (
     "put place set lay bring move take carry deliver transport fetch get send drive go navigate"
-    " travel head return back to onto into on top of at in is are holding holds hold grasping"
-    " grasp grab has pick up the a an any some one either all every each both please".split()
+    " travel head return back pick up hold grab grasp please"
 )
+_RELATIONS = "to onto into on top of at in is are holding holds grasping has"
+_DETERMINERS = "the a an any some one either all every each both"
+GRAMMAR_WORDS = frozenset(w for group in (_VERBS, _RELATIONS, _DETERMINERS) for w in group.split())
 _RELATION = {"on": "on", "robot_at": "at", "holding": "holding"}
 
 
@@ -110,7 +112,9 @@ def _explain_clause(clause: str, world: World, robot: str | None) -> ClauseExpla
     except GoalError as e:
         return ClauseExplanation(clause, False, error=str(e), names=names, unknown=unknown)
     meaning = "; ".join(describe(c) for c in goal.clauses)
-    return ClauseExplanation(clause, True, f"{clause} -> {meaning}", tuple(goal.literals), "", names)
+    return ClauseExplanation(
+        clause, True, f"{clause} -> {meaning}", tuple(goal.literals), "", names
+    )
 
 
 def describe(clause: Clause) -> str:

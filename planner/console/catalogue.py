@@ -36,7 +36,9 @@ class Catalogue:
         self.upload_dir = upload_dir
         self._lock = threading.Lock()
         self.entries = {n: Entry(n, d, n, "bundled") for n, d in bundled().items()}
-        self.default = "rotor_press" if "rotor_press" in self.entries else next(iter(self.entries), "")
+        self.default = (
+            "rotor_press" if "rotor_press" in self.entries else next(iter(self.entries), "")
+        )
         if given is not None:
             self.default = self._add_given(given)
 

@@ -76,7 +76,9 @@ class History:
     def keyframe(self, run_id: str, index: int) -> Path:
         frames = self.keyframes(run_id)
         if not 0 <= index < len(frames):
-            raise ConsoleError(404, f"run {run_id!r} has {len(frames)} keyframes; ask for 0..{len(frames) - 1}")
+            raise ConsoleError(
+                404, f"run {run_id!r} has {len(frames)} keyframes; ask for 0..{len(frames) - 1}"
+            )
         return frames[index]
 
     def video(self, run_id: str) -> Path | None:

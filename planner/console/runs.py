@@ -198,4 +198,10 @@ class RunManager:
 
 
 def _error(run: LiveRun, message: str) -> dict[str, Any]:
-    return {"status": "error", "message": message, "goal": [], "steps": [], "run_dir": str(run.run_dir)}
+    return {
+        "status": "error",
+        "message": message,
+        "goal": [],
+        "steps": [],
+        "run_dir": str(run.run_dir),
+    }

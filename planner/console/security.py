@@ -59,7 +59,10 @@ class BodyLimit:
         body = json.dumps(
             {"detail": f"request body over the limit of {self.limit} bytes; send a smaller file"}
         ).encode()
-        headers = [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]
+        headers = [
+            (b"content-type", b"application/json"),
+            (b"content-length", str(len(body)).encode()),
+        ]
         await send({"type": "http.response.start", "status": 413, "headers": headers})
         await send({"type": "http.response.body", "body": body})
 

@@ -20,7 +20,9 @@ def list_scenarios(c: Dep) -> ScenarioList:
     entries = c.catalogue.entries.values()
     return ScenarioList(
         default=c.catalogue.default,
-        scenarios=[Scenario(name=e.name, description=e.description, origin=e.origin) for e in entries],
+        scenarios=[
+            Scenario(name=e.name, description=e.description, origin=e.origin) for e in entries
+        ],
     )
 
 

@@ -275,7 +275,8 @@ function drawMap() {
     stations[s.id] = s.xy;
     const [x, y] = s.xy;
     g.push(svg("rect", { class: "station", x: x - 0.07, y: H - y - 0.07, width: 0.14, height: 0.14, transform: `rotate(45 ${x} ${H - y})` }));
-    g.push(svg("text", { class: "label", x: x + 0.14, y: H - y - 0.12 }, s.label));
+    const lx = x - 0.3 * Math.cos(s.yaw), ly = y - 0.3 * Math.sin(s.yaw);  // behind it
+    g.push(svg("text", { class: "label", x: lx, y: H - ly + 0.05, "text-anchor": Math.cos(s.yaw) > 0.5 ? "end" : "middle" }, s.label));
   }
   g.push(...routes(stations, P));
   for (const o of w.objects) {
@@ -284,7 +285,7 @@ function drawMap() {
   for (const r of w.robots) {
     const [x, y] = r.xy;
     const hx = x + 0.38 * Math.cos(r.yaw), hy = y + 0.38 * Math.sin(r.yaw);
-    const grp = svg("g", { class: "robot", "data-id": r.id, "data-x": x.toFixed(3), "data-y": y.toFixed(3) });
+    const grp = svg("g", { class: "robot", "data-id": r.id, "data-x": x.toFixed(3), "data-y": y.toFixed(3), "data-station": r.station || "" });
     grp.append(svg("circle", { class: "robot-body", cx: x, cy: H - y, r: 0.3, fill: colorOf(r.id) }));
     grp.append(svg("line", { class: "heading", x1: x, y1: H - y, x2: hx, y2: H - hy }));
     grp.append(svg("text", { class: "label", x: x, y: H - y + 0.48, "text-anchor": "middle" }, r.label + (r.holding ? ` (holding ${r.holding})` : "")));

@@ -53,7 +53,9 @@ class Gate:
 def test_scenarios_lists_the_bundled_ones_with_rotor_press_first(client: TestClient) -> None:
     data = client.get("/api/scenarios").json()
     assert data["default"] == "rotor_press"
-    assert {"rotor_press", "pr2_tabletop", "factory_small"} <= {s["name"] for s in data["scenarios"]}
+    assert {"rotor_press", "pr2_tabletop", "factory_small"} <= {
+        s["name"] for s in data["scenarios"]
+    }
 
 
 def test_scenario_world_is_the_map_of_the_world_model(client: TestClient) -> None:
@@ -110,7 +112,12 @@ def test_goal_explain_shows_each_clause_its_names_and_unknown_words(client: Test
     first, second = ex["clauses"]
     assert not ex["ok"]
     assert first["ok"] and first["meaning"].endswith("any of box1, box2 on rotor_press_table")
-    assert first["names"][0] == {"phrase": "box", "tier": "exact", "ids": ["box1", "box2"], "ambiguous": True}
+    assert first["names"][0] == {
+        "phrase": "box",
+        "tier": "exact",
+        "ids": ["box1", "box2"],
+        "ambiguous": True,
+    }
     assert not second["ok"] and "wearhouse" in second["error"]
     assert second["unknown"] == ["wearhouse"]
 
@@ -139,7 +146,11 @@ def test_unsolvable_goal_is_a_plan_status_not_an_error(client: TestClient) -> No
         ({"scenario": "rotor_press", "goal": "x" * 3000}, 422, "at most 2000 characters"),
         ({**GOAL, "planner": "magic"}, 422, "planner"),
         ({**GOAL, "robot": "r2d2"}, 422, "neither a robot of this scenario"),
-        ({"scenario": "rotor_press", "goal": "box1 on press table, holding box1"}, 422, "contradictory"),
+        (
+            {"scenario": "rotor_press", "goal": "box1 on press table, holding box1"},
+            422,
+            "contradictory",
+        ),
     ],
 )
 def test_bad_plan_requests_are_4xx_with_a_message(
@@ -185,7 +196,10 @@ def test_run_json_has_the_keys_of_the_cli_run_json(
     printed = json.loads(capsys.readouterr().out)
     served = client.get(f"/api/runs/{run_id}").json()
     assert set(printed) <= set(served)
-    timeless = [[{k: v for k, v in s.items() if k != "duration_s"} for s in r["steps"]] for r in (served, printed)]
+    timeless = [
+        [{k: v for k, v in s.items() if k != "duration_s"} for s in r["steps"]]
+        for r in (served, printed)
+    ]
     assert timeless[0] == timeless[1]
 
 
@@ -324,7 +338,15 @@ def test_the_page_loads_nothing_from_elsewhere(client: TestClient) -> None:
 
 def test_openapi_is_generated_from_the_models(client: TestClient) -> None:
     spec = client.get("/api/openapi.json").json()
-    assert {"/api/plan", "/api/runs", "/api/runs/{run_id}", "/api/runs/{run_id}/stop"} <= set(spec["paths"])
+    assert {"/api/plan", "/api/runs", "/api/runs/{run_id}", "/api/runs/{run_id}/stop"} <= set(
+        spec["paths"]
+    )
     schemas = spec["components"]["schemas"]
-    assert set(schemas["RunRequest"]["properties"]) >= {"scenario", "goal", "backend", "faults", "seed"}
+    assert set(schemas["RunRequest"]["properties"]) >= {
+        "scenario",
+        "goal",
+        "backend",
+        "faults",
+        "seed",
+    }
     assert "state" in schemas["RunState"]["properties"]
