@@ -275,8 +275,12 @@ function drawMap() {
     stations[s.id] = s.xy;
     const [x, y] = s.xy;
     g.push(svg("rect", { class: "station", x: x - 0.07, y: H - y - 0.07, width: 0.14, height: 0.14, transform: `rotate(45 ${x} ${H - y})` }));
-    const lx = x - 0.3 * Math.cos(s.yaw), ly = y - 0.3 * Math.sin(s.yaw);  // behind it
-    g.push(svg("text", { class: "label", x: lx, y: H - ly + 0.05, "text-anchor": Math.cos(s.yaw) > 0.5 ? "end" : "middle" }, s.label));
+    // the label on the station's right-hand side, clear of its surface and of a docked robot
+    const c = Math.cos(s.yaw), sn = Math.sin(s.yaw);
+    const side = Math.abs(sn) > 0.5;  // facing up or down: the label beside it, else above it
+    const lx = side ? x + 0.25 * sn : x + 0.1 * c, ly = side ? y : y + 0.4;
+    const anchor = side ? (sn > 0 ? "start" : "end") : (c > 0 ? "end" : "start");
+    g.push(svg("text", { class: "label", x: lx, y: H - ly + 0.05, "text-anchor": anchor }, s.label));
   }
   g.push(...routes(stations, P));
   for (const o of w.objects) {
