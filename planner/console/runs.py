@@ -69,8 +69,9 @@ class LiveRun:
     stop_requested: threading.Event = field(default_factory=threading.Event)
     job: RunJob | None = None
     last_seen: dict[str, float] = field(default_factory=dict)
+    view: dict[str, Any] | None = None  # the latest world view, made in the worker thread
+    keyframes: int = 0
     _lock: threading.Lock = field(default_factory=threading.Lock)
-    _keyframes: int = 0
 
     def push(self, kind: str, data: dict[str, Any]) -> None:
         with self._lock:
@@ -88,18 +89,16 @@ class LiveRun:
             for value in record.get("args", {}).values():
                 self.last_seen[str(value)] = record["time"]
         if record["event"] in ("plan", "step", "end") and self.job is not None:
-            self.push("world", world_view(self.job.world, self.last_seen))
+            self.view = world_view(self.job.world, self.last_seen)
+            self.push("world", self.view)
         self._new_keyframes()
 
     def _new_keyframes(self) -> None:
         folder = self.run_dir / "keyframes"
         frames = sorted(p.name for p in folder.glob("*.png")) if folder.is_dir() else []
-        for k in range(self._keyframes, len(frames)):
+        for k in range(self.keyframes, len(frames)):
             self.push("keyframe", {"index": k, "name": frames[k]})
-        self._keyframes = len(frames)
-
-    def world(self) -> dict[str, Any] | None:
-        return world_view(self.job.world, self.last_seen) if self.job is not None else None
+        self.keyframes = len(frames)
 
 
 class RunManager:

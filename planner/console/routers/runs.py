@@ -91,7 +91,7 @@ def run_trace(run_id: str, c: Dep) -> list[dict[str, Any]]:
 def run_world(run_id: str, c: Dep) -> WorldView:
     """The robots' world model of a live run, as it is now."""
     run = c.runs.live.get(run_id)
-    view = run.world() if run is not None else None
+    view = run.view if run is not None else None
     if view is None:
         raise ConsoleError(404, f"run {run_id!r} has no live world on this server")
     return WorldView(**view)
@@ -114,13 +114,14 @@ def run_video(run_id: str, c: Dep) -> FileResponse:
 
 def _state(c: Console, run_id: str) -> RunState:
     run = c.runs.live.get(run_id)
-    if run is None or run.state == "done":
-        data: dict[str, Any] = c.history.summary(run_id)
-    else:
-        data = {"id": run.id, "state": run.state, "goal_text": run.spec.goal}
-        data |= {"scenario": run.scenario, "backend": run.spec.backend}
-        data["keyframes"] = len(c.history.keyframes(run_id)) if run.job else 0
-    return RunState(**{**data, "live": run is not None})
+    if run is None:
+        return RunState(**c.history.summary(run_id), live=False)
+    data: dict[str, Any] = {"id": run.id, "state": run.state, "goal_text": run.spec.goal}
+    data |= {"scenario": run.scenario, "backend": run.spec.backend, "keyframes": run.keyframes}
+    if run.result is not None:
+        data |= run.result
+        data["video"] = (run.run_dir / "video.mp4").is_file()
+    return RunState(**data, live=True)
 
 
 def _sse(index: int, item: Item) -> str:

@@ -99,8 +99,11 @@ function callText(step) {
   return `${step.skill}(${args.join(", ")})`;
 }
 function duration(step) {
-  const d = step.duration_s ?? step.est_duration_s ?? step.duration;
-  return typeof d === "number" ? `~${d.toFixed(1)} s` : "";
+  // estimated durations when the plan has them: a schedule's start_s / end_s, or a duration_s
+  if (typeof step.start_s === "number" && typeof step.end_s === "number") {
+    return `~${(step.end_s - step.start_s).toFixed(1)} s, at ${step.start_s.toFixed(1)} s`;
+  }
+  return typeof step.duration_s === "number" ? `~${step.duration_s.toFixed(1)} s` : "";
 }
 function show(id, text) { const n = $(id); n.textContent = text || ""; n.hidden = !text; }
 function setStatus(text) {
@@ -202,7 +205,8 @@ function renderPlan(plan) {
     drawMap();
     return;
   }
-  $("plan-meta").textContent = `${plan.status} · ${plan.planner} · ${(plan.time_s * 1000).toFixed(0)} ms`;
+  const makespan = typeof plan.makespan_s === "number" ? ` · makespan ~${plan.makespan_s.toFixed(0)} s` : "";
+  $("plan-meta").textContent = `${plan.status} · ${plan.planner} · ${(plan.time_s * 1000).toFixed(0)} ms${makespan}`;
   if (plan.status !== "solved") {
     $("plan").replaceChildren(el("p", { class: "error-text", text: `${plan.status}: ${plan.message}` }));
     drawMap();

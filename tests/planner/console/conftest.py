@@ -50,6 +50,12 @@ def free_port() -> int:
 
 
 @pytest.fixture
+def loopback_port() -> int:
+    """A port free on 127.0.0.1 now."""
+    return free_port()
+
+
+@pytest.fixture
 def server(runs_root: Path) -> Iterator[str]:
     """A real uvicorn server on 127.0.0.1 (a free port) in a thread; yields its base URL."""
     import uvicorn

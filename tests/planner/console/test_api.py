@@ -84,6 +84,9 @@ def test_upload_is_validated_and_then_offered(client: TestClient, tmp_path: Path
     assert name in [s["name"] for s in client.get("/api/scenarios").json()["scenarios"]]
     plan = client.post("/api/plan", json={**GOAL, "scenario": name}).json()
     assert plan["status"] == "solved"
+    again = client.post("/api/scenarios", json={"filename": "../../my cell.toml", "toml": text})
+    assert again.json()["name"] == "my_cell-2"  # the server names the file; no path is taken
+    assert not (tmp_path.parent / "my cell.toml").exists()
 
 
 def test_malformed_upload_is_422_naming_the_file_and_key(client: TestClient) -> None:
