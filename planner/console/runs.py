@@ -166,8 +166,8 @@ class RunManager:
             trace.close()
         write_json(run.run_dir / "result.json", out)
         run.result = out
-        run.state = "done"
         run.push("state", {"state": "done", "status": out["status"]})
+        run.state = "done"  # after the last item: a stream that sees "done" has every item
 
     def _progress(self, run: LiveRun) -> Callable[[int, int, SkillCall, float], None]:
         def progress(k: int, n: int, call: SkillCall, elapsed: float) -> None:
