@@ -343,7 +343,7 @@ async function startRun() {
   };
   try {
     const { id } = await api("/api/runs", body);
-    state.run = { id, stepsDone: 0, planOffset: 0 };
+    state.run = { id, stepsDone: 0 };
     state.current = {};
     $("run-id").textContent = id;
     $("log").replaceChildren();
@@ -353,6 +353,8 @@ async function startRun() {
     $("run").disabled = true;
     setStatus("queued");
     await streamEvents(`/api/runs/${encodeURIComponent(id)}/events`, onRunEvent);
+    const final = await api(`/api/runs/${encodeURIComponent(id)}`);  // also after a cut stream
+    if (final.state === "done") setStatus(final.status); else setStatus(final.state + " (stream lost)");
   } catch (e) {
     show("run-error", e.message);
   } finally {
@@ -390,8 +392,9 @@ function onRunEvent(kind, data) {
     setWorld(data);
   } else if (kind === "progress") {
     state.current[data.robot] = data;
-    markStep(data.k - 1 + state.run.planOffset, "current");
+    markStep(data.k - 1, "current");
     renderRobotsNow();
+    drawMap();
   } else if (kind === "keyframe") {
     showKeyframe(data);
   } else if (kind === "trace") {
@@ -401,7 +404,6 @@ function onRunEvent(kind, data) {
 
 function onTrace(t) {
   if (t.event === "plan") {
-    state.run.planOffset = 0;
     state.run.stepsDone = 0;
     if (t.status === "solved") renderPlan(t);
     log(t.status === "solved" ? "ok" : "bad", t.attempt ? `new plan (attempt ${t.attempt})` : "plan",

@@ -15,6 +15,7 @@ from domain.store import WorldStore
 from planner.cli.app import main
 from planner.console import Settings, create_app
 
+ROTOR_PRESS = Path(__file__).resolve().parents[3] / "scenarios" / "bundled" / "rotor_press.toml"
 GOAL = {"scenario": "rotor_press", "goal": "box1 on press table"}
 BAD_TOML = '[scenario]\nname = "broken"\n\n[[stations]]\nid = "a"\nlabel = "a"\npose = [1.0]\n'
 
@@ -76,7 +77,7 @@ def test_unknown_scenario_is_404_with_the_known_names(client: TestClient) -> Non
 
 
 def test_upload_is_validated_and_then_offered(client: TestClient, tmp_path: Path) -> None:
-    text = Path("scenarios/bundled/rotor_press.toml").read_text(encoding="utf-8")
+    text = ROTOR_PRESS.read_text(encoding="utf-8")
     r = client.post("/api/scenarios", json={"filename": "my cell.toml", "toml": text})
     assert r.status_code == 201, r.text
     name = r.json()["name"]

@@ -1,4 +1,5 @@
-"""`skillplan serve`: the bind and token rules, refused before anything listens."""
+"""`skillplan serve`: the bind and token rules (refused before anything listens), the server as
+a user starts it, the scenario given on the command line."""
 
 from __future__ import annotations
 
@@ -19,6 +20,8 @@ from planner.console import Settings, create_app
 from planner.console.models import Backend, Planner
 from planner.execution.backends import BACKENDS
 from planner.planning import PLANNERS
+
+ROTOR_PRESS = Path(__file__).resolve().parents[3] / "scenarios" / "bundled" / "rotor_press.toml"
 
 
 @pytest.mark.parametrize("host", ["0.0.0.0", "192.0.2.7", "::", "example.org"])
@@ -82,7 +85,7 @@ def test_serve_answers_on_the_loopback(tmp_path: Path, loopback_port: int) -> No
 
 def test_the_scenario_given_to_serve_comes_first(tmp_path: Path) -> None:
     path = tmp_path / "my_cell.toml"
-    path.write_text(Path("scenarios/bundled/rotor_press.toml").read_text(encoding="utf-8"))
+    path.write_text(ROTOR_PRESS.read_text(encoding="utf-8"))
     client = TestClient(create_app(Settings(runs_root=tmp_path / "runs", scenario=str(path))))
     data = client.get("/api/scenarios").json()
     assert data["default"] == "my_cell"
