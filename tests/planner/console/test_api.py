@@ -207,12 +207,15 @@ def test_run_json_has_the_keys_of_the_cli_run_json(
     assert timeless[0] == timeless[1]
 
 
-def test_history_lists_runs_with_trace(client: TestClient) -> None:
+def test_history_lists_runs_with_trace(client: TestClient, runs_root: Path) -> None:
     run_id, _ = run_to_end(client)
-    runs = client.get("/api/runs").json()["runs"]
-    assert runs[0]["id"] == run_id and runs[0]["status"] == "succeeded"
-    trace = client.get(f"/api/runs/{run_id}/trace").json()
+    later = TestClient(create_app(Settings(runs_root=runs_root)))  # a server started later
+    runs = later.get("/api/runs").json()["runs"]
+    assert runs[0]["id"] == run_id and runs[0]["status"] == "succeeded" and not runs[0]["live"]
+    trace = later.get(f"/api/runs/{run_id}/trace").json()
     assert trace[0]["event"] == "plan" and trace[-1]["event"] == "end"
+    assert events(later, run_id) == [("trace", record) for record in trace]  # replayed
+    assert later.get(f"/api/runs/{run_id}").json()["goal_text"] == GOAL["goal"]
 
 
 def test_run_folders_are_found_by_id_only(client: TestClient) -> None:
@@ -354,3 +357,15 @@ def test_openapi_is_generated_from_the_models(client: TestClient) -> None:
         "seed",
     }
     assert "state" in schemas["RunState"]["properties"]
+
+
+@pytest.mark.sim
+def test_sim_run_streams_its_camera_keyframes(client: TestClient) -> None:
+    """The sim backend built and run in the worker thread: keyframes as they are written."""
+    run_id, stream = run_to_end(client, goal="go to warehouse", backend="sim")
+    assert stream[-1][1]["status"] == "succeeded"
+    frames = [d for k, d in stream if k == "keyframe"]
+    assert frames == [{"index": 0, "name": "01_drive_to_station.png"}]
+    png = client.get(f"/api/runs/{run_id}/keyframes/0")
+    assert png.headers["content-type"] == "image/png" and png.content.startswith(b"\x89PNG")
+    assert client.get(f"/api/runs/{run_id}").json()["keyframes"] == 1
