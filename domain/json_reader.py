@@ -11,9 +11,11 @@ import json
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal, TypeVar, overload
 
 from domain.errors import StoreError
+
+T = TypeVar("T", bound=str)
 
 
 def shown(value: object, limit: int = 60) -> str:
@@ -117,10 +119,11 @@ class Node:
             raise self.fail("true or false")
         return self.value
 
-    def choice(self, options: tuple[str, ...]) -> str:
-        if self.value not in options:
-            raise self.fail(f"one of {', '.join(repr(o) for o in options)}")
-        return str(self.value)
+    def choice(self, options: tuple[T, ...]) -> T:
+        for option in options:
+            if self.value == option:
+                return option
+        raise self.fail(f"one of {', '.join(repr(o) for o in options)}")
 
     def integer(self) -> int:
         if isinstance(self.value, bool) or not isinstance(self.value, int):
@@ -137,6 +140,14 @@ class Node:
             raise self.fail("a number >= 0")
         return float(v)
 
+    @overload
+    def numbers(self, n: Literal[2], *, positive: bool = False) -> tuple[float, float]: ...
+    @overload
+    def numbers(self, n: Literal[3], *, positive: bool = False) -> tuple[float, float, float]: ...
+    @overload
+    def numbers(
+        self, n: Literal[4], *, positive: bool = False
+    ) -> tuple[float, float, float, float]: ...
     def numbers(self, n: int, *, positive: bool = False) -> tuple[float, ...]:
         if not isinstance(self.value, list) or len(self.value) != n:
             what = "positive numbers" if positive else "numbers"

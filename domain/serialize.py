@@ -29,6 +29,7 @@ import numpy as np
 
 from domain.atomic_file import write_atomic
 from domain.entities import (
+    BaseKind,
     Capabilities,
     InGripper,
     Location,
@@ -48,7 +49,7 @@ from domain.world import World
 
 FORMAT = "skillplan-world"
 VERSION = 1
-BASE_KINDS = ("holonomic", "differential")
+BASE_KINDS: tuple[BaseKind, ...] = ("holonomic", "differential")
 
 Json = dict[str, Any]
 
@@ -121,7 +122,7 @@ def pose_from_node(node: Node) -> Pose:
     norm = float(np.linalg.norm(quat))
     if norm < 1e-9:
         raise node["quat_wxyz"].fail("a non-zero quaternion (w, x, y, z)")
-    pose = Pose(xyz, quat)  # type: ignore[arg-type]
+    pose = Pose(xyz, quat)
     if abs(norm - 1.0) <= 1e-12 and quat[0] >= 0:
         object.__setattr__(pose, "quat", quat)  # renormalising would move the last bit
     return pose
@@ -154,7 +155,7 @@ def _robot(n: Node) -> Robot:
     caps = Capabilities(
         c["may_drive_holding"].boolean(),
         c["has_platform"].boolean(),
-        c["base_kind"].choice(BASE_KINDS),  # type: ignore[arg-type]
+        c["base_kind"].choice(BASE_KINDS),
     )
     tool = pose_from_node(n["tool"]) if n.has("tool") else None
     pose = pose_from_node(n["pose"])
@@ -168,7 +169,7 @@ def _surface(n: Node) -> Surface:
         n["id"].text(),
         n["label"].text(),
         n["kind"].text(),
-        n["size"].numbers(2, positive=True),  # type: ignore[arg-type]
+        n["size"].numbers(2, positive=True),
         n["height"].number(nonnegative=True),
         pose_from_node(n["origin"]),
         n["station"].optional_text(),
@@ -179,7 +180,7 @@ def _surface(n: Node) -> Surface:
 def _obstacle(n: Node) -> Obstacle:
     n.fields(("id", "label", "size", "pose"))
     size = n["size"].numbers(3, positive=True)
-    return Obstacle(n["id"].text(), n["label"].text(), size, pose_from_node(n["pose"]))  # type: ignore[arg-type]
+    return Obstacle(n["id"].text(), n["label"].text(), size, pose_from_node(n["pose"]))
 
 
 def _object(n: Node) -> WorldObject:
@@ -188,7 +189,7 @@ def _object(n: Node) -> WorldObject:
         n["id"].text(),
         n["label"].text(),
         n["kind"].text(),
-        n["size"].numbers(3, positive=True),  # type: ignore[arg-type]
+        n["size"].numbers(3, positive=True),
         n["mass"].number(positive=True),
         _location_from_node(n["location"]),
     )
@@ -231,7 +232,7 @@ def world_from_dict(data: Any, source: str = "<world>") -> World:
     keys = tuple(name for name, _, _ in _SECTIONS)
     root.fields(("format", "version", "name", "floor", *keys))
     world = World(root["name"].text())
-    world.floor = root["floor"].numbers(2, positive=True)  # type: ignore[assignment]
+    world.floor = root["floor"].numbers(2, positive=True)
     for key, build, add in _SECTIONS:
         for item in root[key].items():
             try:

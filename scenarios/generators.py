@@ -60,15 +60,17 @@ def logistics(
             add_platform(world, rid, model, f"{rid}_platform", f"{rid} platform")
     free = [(f"table_{k}", x, y) for k in range(stations) for x in SLOTS_X for y in SLOTS_Y]
     rng.shuffle(free)
+    table_of: dict[int, str] = {}
     for n in range(objects):
         table, x, y = free.pop()
+        table_of[n] = table
         local = Pose.from_xyz_yaw(x, y, BOX[2] / 2)
         world.add_object(
             WorldObject(f"box_{n}", f"box {n}", "box", BOX, 1.0, OnSurface(table, local))
         )
     clauses = []
     for n in rng.sample(range(objects), goals):
-        here = world.objects[f"box_{n}"].location.surface  # type: ignore[union-attr]
+        here = table_of[n]
         target = rng.choice([t for t in (f"table_{k}" for k in range(stations)) if t != here])
         clauses.append(f"box_{n} on {target}")
     params = {

@@ -78,7 +78,7 @@ def load_scenario(source: str | Path, models: Mapping[str, RobotModel]) -> Scena
     head.check_keys({"name", "description", "floor"})
     world = World(head.text("name", Path(name).stem))
     if "floor" in head.data:
-        world.floor = head.numbers("floor", 2, positive=True)  # type: ignore[assignment]
+        world.floor = head.numbers("floor", 2, positive=True)
     try:
         _fill(world, name, data, models)
     except WorldError as e:
@@ -102,7 +102,7 @@ def _fill(world: World, name: str, data: dict, models: Mapping[str, RobotModel])
         t.check_keys({"id", "label", "size", "pose"})
         size = t.numbers("size", 3, positive=True)
         world.add_obstacle(
-            Obstacle(t.text("id"), t.text("label", t.text("id")), size, t.pose2d("pose"))  # type: ignore[arg-type]
+            Obstacle(t.text("id"), t.text("label", t.text("id")), size, t.pose2d("pose"))
         )
     for t in tables(name, data, "objects", required=False):
         _add_object(world, t)
@@ -174,7 +174,7 @@ def _add_object(world: World, t: Table) -> None:
         oid,
         t.text("label", oid),
         t.text("kind", "box"),
-        size,  # type: ignore[arg-type]
+        size,
         t.number("mass", positive=True),
         OnSurface(surface.id, local),
     )

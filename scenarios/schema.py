@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal, overload
 
 from domain.pose import Pose
 from scenarios.errors import ScenarioError
@@ -53,6 +53,14 @@ class Table:
             raise self._fail(key, "a number > 0", value)
         return float(value)
 
+    @overload
+    def numbers(
+        self, key: str, n: Literal[2], *, positive: bool = False
+    ) -> tuple[float, float]: ...
+    @overload
+    def numbers(
+        self, key: str, n: Literal[3], *, positive: bool = False
+    ) -> tuple[float, float, float]: ...
     def numbers(self, key: str, n: int, *, positive: bool = False) -> tuple[float, ...]:
         value = self.data.get(key)
         kind = "positive numbers" if positive else "numbers"

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from domain.entities import WorldObject
+from domain.entities import OnSurface, WorldObject
 from domain.pose import Pose
 from domain.world import World
 
@@ -50,7 +50,8 @@ def occupants(
     for other in world.objects_on(surface_id):
         if other.id == obj.id:
             continue
-        local = other.location.local  # type: ignore[union-attr]
+        assert isinstance(other.location, OnSurface)  # objects_on returns only these
+        local = other.location.local
         if rectangles_overlap(mine, footprint(other, local), gap):
             hits.append(other.id)
     return hits

@@ -15,6 +15,7 @@ from __future__ import annotations
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
+from domain.entities import InGripper
 from domain.errors import WorldError
 from domain.pose import Pose
 from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
@@ -94,7 +95,8 @@ class Place(Skill):
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
         obj = ctx.world.object(b["object"])
-        grasp = obj.location.grasp  # type: ignore[union-attr]
+        assert isinstance(obj.location, InGripper), "the precondition 'holding' was checked"
+        grasp = obj.location.grasp
         target = place_target(ctx.world, b["surface"], obj, b["x"], b["y"])
         tool_target = target @ grasp.inverse()
         preplace = Pose(

@@ -110,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
         "status": "failed" if error else "succeeded",
         "message": error,
         "steps": [r.to_json() for r in results],
-        "objects": object_poses(world),
+        "objects": (objects := object_poses(world)),
         "run_dir": str(run_dir),
     }
     write_json(run_dir / "result.json", out)
@@ -120,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"{out['status']}{': ' + error if error else ''} ({len(results)} skills; run folder {run_dir})"
         )
-        for oid, where in out["objects"].items():  # type: ignore[union-attr]
+        for oid, where in objects.items():
             print(f"  {oid}: {where}")
     return EXIT_FAILED if error else EXIT_OK
 

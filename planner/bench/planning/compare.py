@@ -24,7 +24,7 @@ from domain.pddl import build_problem, write_pddl
 from domain.world import World
 from planner.bench.planning.jobs import FD_DRIVER
 from planner.execution.session import MODELS, SKILL_PROFILES, open_session
-from planner.planning import plan
+from planner.planning import PlanResult, plan
 from scenarios.generators import logistics
 from skills.library import planning_schemas
 
@@ -67,7 +67,7 @@ def _command(args: list[str], cwd: Path, timeout: float) -> None:
 
 
 def measure(name: str, world: World, goal_text: str, repeat: int, timeout: float) -> Row:
-    def auto() -> object:
+    def auto() -> PlanResult:
         goal = parse_goal(goal_text, world)
         result = plan(world, goal, SKILL_PROFILES, planner="auto")
         if not result.solved:
@@ -98,7 +98,7 @@ def measure(name: str, world: World, goal_text: str, repeat: int, timeout: float
             "problem.pddl",
         ]
         pp_s = min(timeout, _median(lambda: _command(pyperplan, folder, timeout), repeat))
-    return Row(name, auto_s, result.planner, fd_s, pp_s, len(result.calls))  # type: ignore[attr-defined]
+    return Row(name, auto_s, result.planner, fd_s, pp_s, len(result.calls))
 
 
 def measure_all(

@@ -68,7 +68,7 @@ def run_job(job: Job, memory_mb: int) -> Row:
         text = (job.workdir / spec.plan_file).read_text(encoding="utf-8")
         valid = validate(job.workdir / "domain.pddl", job.workdir / "problem.pddl", text)
         length = len(plan_steps(text))
-    time_s = float(report["time_s"]) if "time_s" in report else outcome.wall_s  # type: ignore[arg-type]
+    time_s = float(report["time_s"]) if "time_s" in report else outcome.wall_s
     p = job.problem
     return Row(
         p.id, p.family, p.size, p.ground_size, p.solvable, job.planner,

@@ -22,6 +22,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
+from typing import Any
 
 import up_fast_downward
 
@@ -153,7 +154,7 @@ def _output(workdir: Path) -> str:
     return "\n".join(p.read_text(errors="replace")[-20000:] for p in parts if p.is_file())
 
 
-def worker_report(job: Job) -> dict[str, object]:
+def worker_report(job: Job) -> dict[str, Any]:
     """What :mod:`planner.bench.planning.worker` wrote (empty for command planners or a killed worker)."""
     path = job.workdir / "worker.json"
     if not BENCH_PLANNERS[job.planner].worker or not path.is_file():

@@ -11,6 +11,11 @@ import random
 import statistics
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from domain.world import World
+    from robots.sim.backend import SimBackend
 
 GOALS = {
     "rotor_press": ("box1 on press table",),
@@ -86,17 +91,17 @@ def run_episode(seed: int) -> Episode:
 
 def _episode(seed: int) -> Episode:
     from domain.goal_parse import parse_goal
-    from planner.execution.backends import BackendOptions, make_backend
+    from planner.execution.backends import BackendOptions
     from planner.execution.executor import Executor
     from planner.execution.session import open_session
+    from robots.sim.backend import SimBackend
     from skills.faults import parse_faults
 
     scenario, goal_text, faults = draw(seed)
     session = open_session(scenario)
     world = session.world
-    backend = make_backend(
-        "sim", world.copy(), session.profiles, BackendOptions(parse_faults(faults, seed), seed)
-    )
+    opts = BackendOptions(parse_faults(faults, seed), seed)
+    backend = SimBackend(world.copy(), session.profiles, opts)
     start = time.perf_counter()
     result = Executor(world, backend, session.profiles, seed=seed).run(parse_goal(goal_text, world))
     wall = time.perf_counter() - start
@@ -120,7 +125,7 @@ def _episode(seed: int) -> Episode:
     )
 
 
-def _audit(world, backend, removed: bool) -> tuple[int, int]:  # type: ignore[no-untyped-def]
+def _audit(world: World, backend: SimBackend, removed: bool) -> tuple[int, int]:
     """Objects lost in the physics, and objects the model places where the physics does not."""
     from domain.entities import OnSurface
     from robots.sim.disturbances import resting

@@ -13,8 +13,15 @@ from __future__ import annotations
 import math
 import statistics
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from domain.pose import Pose
+    from domain.world import World
+    from skills.results import SkillResult
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 TOLERANCE = 0.03  # [m]
@@ -81,17 +88,18 @@ class Trial:
 def run_trial(spec_name: str, seed: int) -> Trial:
     """One seeded trial in a fresh scene (runs in a worker process)."""
     from domain.goal_parse import parse_goal
-    from planner.execution.backends import BackendOptions, make_backend
+    from planner.execution.backends import BackendOptions
     from planner.execution.executor import Executor
     from planner.execution.session import open_session
     from planner.execution.task_runner import load_function, run_task
+    from robots.sim.backend import SimBackend
     from scenarios.perturb import perturb
     from skills.faults import FaultPlan
 
     spec = SPECS[spec_name]
     session = open_session(spec.scenario, spec.robot)
     world = perturb(session.world, seed)
-    backend = make_backend("sim", world.copy(), session.profiles, BackendOptions(FaultPlan(), seed))
+    backend = SimBackend(world.copy(), session.profiles, BackendOptions(FaultPlan(), seed))
     start = time.perf_counter()
     if spec.script is not None:
         robot = next(iter(world.robots))
@@ -102,7 +110,7 @@ def run_trial(spec_name: str, seed: int) -> Trial:
         run = Executor(world, backend, session.profiles, session.robots, max_replans=0).run(goal)
         results, failure = [s.result for s in run.steps], "" if run.ok else run.message
     wall = time.perf_counter() - start
-    scene = backend.scene  # type: ignore[attr-defined]
+    scene = backend.scene
     err = _placement_error(world, scene.object_pose(spec.obj), spec, results)
     ok = not failure and err <= TOLERANCE
     if not failure and not ok:
@@ -111,7 +119,7 @@ def run_trial(spec_name: str, seed: int) -> Trial:
     return Trial(spec_name, seed, ok, err, failure, scene.time, wall, skills)
 
 
-def _placement_error(world, pose, spec: Spec, results) -> float:  # type: ignore[no-untyped-def]
+def _placement_error(world: World, pose: Pose, spec: Spec, results: Sequence[SkillResult]) -> float:
     """Distance [m] of the simulated object from the target on the target surface."""
     local = world.surface_pose(spec.surface).inverse() @ pose
     x, y, z = local.position

@@ -133,7 +133,7 @@ def grid_graph(fmap: FloorMap, radius: float, res: float) -> tuple[nx.Graph, flo
     times a penalty up to 2x for cells within 0.3 m of the clearance limit."""
     _, clear, (nx_, ny_) = _grid(fmap, res)
     free = clear >= radius
-    g = nx.Graph()
+    g: nx.Graph[tuple[int, int]] = nx.Graph()
     penalty = 1.0 + np.clip((radius + 0.3 - clear) / 0.3, 0.0, 1.0)
     for i, j in zip(*np.nonzero(free), strict=True):
         for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):

@@ -11,6 +11,7 @@ import logging
 import math
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # effective only if mujoco is not imported yet
 
@@ -19,6 +20,9 @@ from numpy.typing import NDArray
 
 from domain.errors import BadInputError, SkillplanError
 from robots.sim.world.scene import Scene
+
+if TYPE_CHECKING:
+    import mujoco  # untyped: these annotations are Any for mypy
 
 log = logging.getLogger(__name__)
 
@@ -66,14 +70,14 @@ def select_backend() -> str:
     )
 
 
-def _make_renderer(scene: Scene, width: int, height: int):  # type: ignore[no-untyped-def]
+def _make_renderer(scene: Scene, width: int, height: int) -> mujoco.Renderer:
     import mujoco
 
     select_backend()
     return mujoco.Renderer(scene.model, height=height, width=width)
 
 
-def overview_camera(scene: Scene, width: int, height: int):  # type: ignore[no-untyped-def]
+def overview_camera(scene: Scene, width: int, height: int) -> mujoco.MjvCamera:
     """A free camera looking at the floor centre from the south-west, framing the whole floor."""
     import mujoco
 
