@@ -140,12 +140,3 @@ class Pose:
         """Rotation angle [rad] between the two orientations, in [0, pi]."""
         d = abs(float(np.dot(self.quat, other.quat)))
         return 2.0 * math.acos(min(1.0, d))
-
-    def to_list(self) -> list[float]:
-        return [*self.position, *self.quat]
-
-    @staticmethod
-    def from_list(values: list[float] | tuple[float, ...]) -> Pose:
-        if len(values) != 7:
-            raise ValueError(f"a pose needs 7 numbers (x y z qw qx qy qz), got {len(values)}")
-        return Pose(tuple(values[:3]), tuple(values[3:]))  # type: ignore[arg-type]

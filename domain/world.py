@@ -176,11 +176,6 @@ class World:
     def set_tool(self, robot_id: str, tool: Pose | None) -> None:
         self.robots[robot_id] = replace(self.robot(robot_id), tool=tool)
 
-    def replace_robot(self, robot: Robot) -> None:
-        """Swap a robot for another model at the same id (``--robot`` porting)."""
-        self.robot(robot.id)
-        self.robots[robot.id] = robot
-
     def remove_surface(self, surface_id: str) -> None:
         on = self.objects_on(surface_id)
         if on:
@@ -252,10 +247,6 @@ class World:
                 return o
         return None
 
-    def where_is(self, robot_id: str) -> str | None:
-        """The station the robot stands at, or None."""
-        return self.robot(robot_id).station
-
     def platform_of(self, robot_id: str) -> Surface | None:
         for s in self.surfaces.values():
             if s.carried_by == robot_id:
@@ -279,10 +270,3 @@ class World:
         robot = self.robots[loc.robot]
         tool = robot.tool if robot.tool is not None else robot.pose
         return tool @ loc.grasp
-
-    def local_xy(self, object_id: str) -> tuple[float, float]:
-        """(x, y) [m] of a resting object's centre in its surface frame."""
-        loc = self.object(object_id).location
-        if not isinstance(loc, OnSurface):
-            raise WorldError(f"object {object_id!r} is not on a surface")
-        return loc.local.position[0], loc.local.position[1]

@@ -2,12 +2,8 @@
 
 from __future__ import annotations
 
-from domain.errors import BadInputError, UnreachableError
+from domain.errors import BadInputError
 
 
 class PlannerError(BadInputError):
     """A bad planner option (unknown planner name, bad budget)."""
-
-
-class GoalUnreachable(UnreachableError):
-    """The goal cannot be reached from the current world, or execution failed. Exit code 3."""

@@ -121,11 +121,6 @@ class SimProfile:
         return math.hypot(self.footprint[0], self.footprint[1]) / 2.0
 
     @property
-    def inscribed_radius(self) -> float:
-        """Inscribed radius [m] of the footprint."""
-        return min(self.footprint) / 2.0
-
-    @property
     def holonomic(self) -> bool:
         return self.skill.model.capabilities.base_kind == "holonomic"
 

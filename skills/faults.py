@@ -23,7 +23,7 @@ FaultKind = Literal[
     "object_removed",
 ]
 
-FAULTS: dict[str, tuple[str, str]] = {
+FAULTS: dict[FaultKind, tuple[str, str]] = {
     # kind: (skill it applies to, what happens)
     "grasp_slip": ("pick", "the object drops back onto the surface after the lift"),
     "object_displaced": (
@@ -37,7 +37,7 @@ FAULTS: dict[str, tuple[str, str]] = {
     "object_removed": ("pick", "the object is taken out of the factory before the pick"),
 }
 
-SIM_FAULTS = (
+SIM_FAULTS: tuple[FaultKind, ...] = (
     "grasp_slip",
     "object_displaced",
     "place_occupied",
@@ -51,7 +51,7 @@ SKILL_NAMES = ("drive_to_station", "pick", "place", "scan")
 
 @dataclass
 class Fault:
-    kind: str
+    kind: FaultKind
     step: int | None = None  # fire at the first applicable step >= step
     skill: str | None = None  # or at the first call of this skill
     fired: bool = False
@@ -90,10 +90,11 @@ def parse_faults(spec: str | None, seed: int = 0) -> FaultPlan:
     for raw in (p.strip() for p in spec.split(",")):
         if not raw:
             continue
-        kind, _, when = raw.partition("@")
-        if kind not in FAULTS:
+        name, _, when = raw.partition("@")
+        kind = next((k for k in FAULTS if k == name), None)
+        if kind is None:
             raise BadInputError(
-                f"unknown fault {kind!r} in --faults {spec!r}; known: {', '.join(FAULTS)}"
+                f"unknown fault {name!r} in --faults {spec!r}; known: {', '.join(FAULTS)}"
             )
         if not when:
             faults.append(Fault(kind, step=rng.randint(1, 6)))

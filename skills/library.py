@@ -22,11 +22,3 @@ def get_skill(name: str) -> Skill:
 def planning_schemas() -> tuple[ActionSchema, ...]:
     """Every schema with a symbolic effect (what a planner may choose)."""
     return tuple(s for skill in SKILLS.values() for s in skill.schemas if s.effects)
-
-
-def schema_named(name: str) -> ActionSchema:
-    for skill in SKILLS.values():
-        for s in skill.schemas:
-            if s.name == name:
-                return s
-    raise BadInputError(f"unknown action {name!r}")

@@ -47,7 +47,7 @@ def die_mid_commit(store: WorldStore) -> None:
         os.kill(os.getpid(), signal.SIGKILL)
 
     store._conn().execute("PRAGMA cache_size=1")
-    domain.store._append = killed  # type: ignore[assignment]
+    domain.store._append = killed
     store.commit(world, entry(store.last_step() + 1))
 
 

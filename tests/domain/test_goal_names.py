@@ -13,7 +13,7 @@ from domain.world import World
 
 
 def ids(phrase: str, world: World, *types: str) -> tuple[str, ...]:
-    return find(phrase, world, types).ids  # type: ignore[arg-type]
+    return find(phrase, world, types).ids
 
 
 @pytest.mark.parametrize("phrase", ["box.1", "BOX.1", "box 1", "box_1", "Box-1", "box1"])

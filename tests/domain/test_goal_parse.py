@@ -32,7 +32,7 @@ def holding(robot: str, item: str) -> Atom:
 def atoms(goal: Goal) -> list[Atom]:
     """The clauses of a goal that are single atoms (fails on an AnyOf)."""
     assert all(isinstance(c, Atom) for c in goal.clauses), goal.literals
-    return list(goal.clauses)  # type: ignore[arg-type]
+    return list(goal.clauses)
 
 
 def options(goal: Goal) -> set[Atom]:

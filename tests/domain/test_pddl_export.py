@@ -33,7 +33,7 @@ def _export(
     scenario: str = "rotor_press",
     goal: str = "box1 on press table",
     robot: str | None = None,
-):  # type: ignore[no-untyped-def]
+):
     session = open_session(scenario, robot)
     export = build_problem(
         session.world, parse_goal(goal, session.world), planning_schemas(), session.robots

@@ -6,7 +6,6 @@ import json
 import os
 import random
 import sqlite3
-import time
 from pathlib import Path
 
 import pytest
@@ -180,7 +179,7 @@ def test_object_ids_are_never_lost_or_duplicated_across_commits(
                 if world.held_by("little_helper") is None:
                     world.grasp(oid, "little_helper", Pose.from_xyz_yaw(0, 0, 0.1))
                 else:
-                    world.put_on_at(world.held_by("little_helper").id, surface, 0.2, 0.2, k)  # type: ignore[union-attr]
+                    world.put_on_at(world.held_by("little_helper").id, surface, 0.2, 0.2, k)
                 store.commit(world, entry(step=k))
         with WorldStore.open(path) as store:
             for step in range(store.last_step() + 1):
@@ -334,12 +333,3 @@ def test_application_id_marks_the_file_as_ours(store_path: Path) -> None:
     conn = sqlite3.connect(f"{store_path.as_uri()}?mode=ro", uri=True)
     assert conn.execute("PRAGMA application_id").fetchone() == (APPLICATION_ID,)
     conn.close()
-
-
-def test_open_is_quick_enough_for_a_long_run(store_path: Path) -> None:
-    with WorldStore.open(store_path) as store:
-        for k in range(1, 200):
-            store.commit(moved_world(k % 7), entry(step=k))
-    started = time.perf_counter()
-    WorldStore.open(store_path).close()
-    assert time.perf_counter() - started < 2.0

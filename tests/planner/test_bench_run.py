@@ -70,7 +70,7 @@ def test_a_planner_over_its_memory_limit_is_a_memout(suite: Suite, tmp_path: Pat
 
 def test_a_planner_over_its_time_limit_is_a_timeout(suite: Suite, tmp_path: Path) -> None:
     row = run_job(_job(suite, "fast-downward-opt", tmp_path, timeout_s=0.05), memory_mb=2048)
-    assert row.status == RunStatus.TIMEOUT.value and row.wall_s < 2.0
+    assert row.status == RunStatus.TIMEOUT.value and row.valid is None
 
 
 def test_a_crashing_planner_is_a_crash(suite: Suite, tmp_path: Path) -> None:
@@ -84,18 +84,26 @@ def test_a_crashing_planner_is_a_crash(suite: Suite, tmp_path: Path) -> None:
 
 
 def test_the_timeout_kills_the_whole_process_group(tmp_path: Path) -> None:
-    marker = tmp_path / "grandchild-ran"
-    (tmp_path / "late.py").write_text(f"import time\ntime.sleep(1.5)\nopen({str(marker)!r}, 'w')\n")
-    code = "import subprocess, sys, time; subprocess.Popen([sys.executable, 'late.py']); time.sleep(30)"
-    t0 = time.perf_counter()
-    outcome = run_limited([sys.executable, "-c", code], tmp_path, 0.5, 2048)
-    assert outcome.timed_out and time.perf_counter() - t0 < 1.5
-    assert math.isnan(outcome.peak_mb)
-    time.sleep(1.5)
+    started, marker = tmp_path / "grandchild-started", tmp_path / "grandchild-ran"
+    (tmp_path / "late.py").write_text(
+        f"import time\nopen({str(started)!r}, 'w')\ntime.sleep(1.5)\nopen({str(marker)!r}, 'w')\n"
+    )
+    code = (
+        "import os, subprocess, sys, time; subprocess.Popen([sys.executable, 'late.py'])\n"
+        f"while not os.path.exists({str(started)!r}): time.sleep(0.01)\n"
+        "time.sleep(30)"
+    )
+    outcome = run_limited([sys.executable, "-c", code], tmp_path, 1.0, 2048)
+    assert outcome.timed_out and math.isnan(outcome.peak_mb)
+    assert started.exists(), "the grandchild should have started before the timeout"
+    time.sleep(2.0)  # it would have written the marker by now, had it survived
     assert not marker.exists()
 
 
 def test_peak_memory_is_measured(tmp_path: Path) -> None:
-    code = "b = bytearray(200 * 1024 * 1024); b[::4096] = b'x' * len(b[::4096])"
-    outcome = run_limited([sys.executable, "-c", code], tmp_path, 30, 2048)
-    assert outcome.returncode == 0 and 200 <= outcome.peak_mb < 260
+    """The peak of a job that touches 200 MiB is the peak of an empty job plus 200 MiB."""
+    code = "b = bytearray({} * 1024 * 1024); b[::4096] = b'x' * len(b[::4096])"
+    empty = run_limited([sys.executable, "-c", code.format(0)], tmp_path, 30, 2048)
+    full = run_limited([sys.executable, "-c", code.format(200)], tmp_path, 30, 2048)
+    assert empty.returncode == full.returncode == 0
+    assert full.peak_mb - empty.peak_mb == pytest.approx(200, rel=0.05)

@@ -13,13 +13,13 @@ ROOT = Path(__file__).parents[2]
 EXAMPLE = ROOT / "examples" / "get_box_of_rotor_caps.py"
 
 
-def _run(capsys, *argv):  # type: ignore[no-untyped-def]
+def _run(capsys, *argv):
     code = main(list(argv))
     out, err = capsys.readouterr()
     return code, out, err
 
 
-def test_scenarios_lists_every_bundled_one(capsys):  # type: ignore[no-untyped-def]
+def test_scenarios_lists_every_bundled_one(capsys):
     code, out, _ = _run(capsys, "scenarios")
     assert code == 0
     assert {line.split()[0] for line in out.splitlines()} >= {
@@ -29,7 +29,7 @@ def test_scenarios_lists_every_bundled_one(capsys):  # type: ignore[no-untyped-d
     }
 
 
-def test_plan_json_has_the_documented_fields(capsys):  # type: ignore[no-untyped-def]
+def test_plan_json_has_the_documented_fields(capsys):
     code, out, _ = _run(capsys, "plan", "rotor_press", "--goal", "box1 on press table", "--json")
     data = json.loads(out)
     assert code == 0
@@ -39,7 +39,7 @@ def test_plan_json_has_the_documented_fields(capsys):  # type: ignore[no-untyped
     assert data["plan"][0]["args"]["station"] == "warehouse"
 
 
-def test_task_runs_the_papers_script(capsys, tmp_path):  # type: ignore[no-untyped-def]
+def test_task_runs_the_papers_script(capsys, tmp_path):
     code, out, _ = _run(
         capsys,
         "task",
@@ -59,7 +59,7 @@ def test_task_runs_the_papers_script(capsys, tmp_path):  # type: ignore[no-untyp
     assert (tmp_path / "run" / "trace.jsonl").read_text().count('"event": "step"') == 6
 
 
-def test_run_writes_the_run_folder(capsys, tmp_path):  # type: ignore[no-untyped-def]
+def test_run_writes_the_run_folder(capsys, tmp_path):
     run_dir = tmp_path / "run"
     code, out, _ = _run(
         capsys,
@@ -89,7 +89,7 @@ def test_run_writes_the_run_folder(capsys, tmp_path):  # type: ignore[no-untyped
     )
 
 
-def test_export_pddl_writes_domain_and_problem(capsys, tmp_path):  # type: ignore[no-untyped-def]
+def test_export_pddl_writes_domain_and_problem(capsys, tmp_path):
     code, _, _ = _run(
         capsys,
         "export-pddl",
@@ -117,7 +117,7 @@ def test_export_pddl_writes_domain_and_problem(capsys, tmp_path):  # type: ignor
         ("", ["empty goal"]),
     ],
 )
-def test_bad_goals_exit_2_with_a_message(capsys, goal, expected):  # type: ignore[no-untyped-def]
+def test_bad_goals_exit_2_with_a_message(capsys, goal, expected):
     code, out, err = _run(capsys, "plan", "rotor_press", "--goal", goal)
     assert code == 2 and out == ""
     assert "Traceback" not in err
@@ -125,7 +125,7 @@ def test_bad_goals_exit_2_with_a_message(capsys, goal, expected):  # type: ignor
         assert text in err
 
 
-def test_unreachable_goal_exits_3(capsys):  # type: ignore[no-untyped-def]
+def test_unreachable_goal_exits_3(capsys):
     code, out, _ = _run(
         capsys, "plan", "factory_small", "--goal", "box1 on platform", "--robot", "pr2"
     )
@@ -146,13 +146,13 @@ def test_unreachable_goal_exits_3(capsys):  # type: ignore[no-untyped-def]
         (["task", "rotor_press", f"{EXAMPLE}:nope"], "has no function 'nope'"),
     ],
 )
-def test_bad_arguments_exit_2_with_a_message(capsys, argv, expected):  # type: ignore[no-untyped-def]
+def test_bad_arguments_exit_2_with_a_message(capsys, argv, expected):
     code, _, err = _run(capsys, *argv)
     assert code == 2
     assert expected in err
 
 
-def test_a_malformed_scenario_file_names_file_key_expected_and_found(capsys, tmp_path):  # type: ignore[no-untyped-def]
+def test_a_malformed_scenario_file_names_file_key_expected_and_found(capsys, tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(
         (ROOT / "scenarios" / "bundled" / "rotor_press.toml")
@@ -169,7 +169,7 @@ def test_a_malformed_scenario_file_names_file_key_expected_and_found(capsys, tmp
     assert bad.read_bytes() == before
 
 
-def test_every_command_has_help(capsys):  # type: ignore[no-untyped-def]
+def test_every_command_has_help(capsys):
     for command in ("scenarios", "plan", "export-pddl", "run", "task", "bench"):
         with pytest.raises(SystemExit) as done:
             main([command, "--help"])

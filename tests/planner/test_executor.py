@@ -10,7 +10,7 @@ from skills.faults import parse_faults
 from skills.symbolic import SymbolicBackend
 
 
-def _run(session, goal_text, faults=None, max_replans=3):  # type: ignore[no-untyped-def]
+def _run(session, goal_text, faults=None, max_replans=3):
     backend = SymbolicBackend(session.world.copy(), SKILL_PROFILES, parse_faults(faults))
     trace = Trace(None)
     executor = Executor(
@@ -19,38 +19,38 @@ def _run(session, goal_text, faults=None, max_replans=3):  # type: ignore[no-unt
     return executor.run(parse_goal(goal_text, session.world)), trace, backend
 
 
-def test_reaches_the_goal_without_faults(rotor):  # type: ignore[no-untyped-def]
+def test_reaches_the_goal_without_faults(rotor):
     result, trace, _ = _run(rotor, "box1 on press table")
     assert result.status is RunStatus.SUCCEEDED and result.replans == 0
     assert [e["event"] for e in trace.events].count("step") == 6
 
 
-def test_grasp_slip_is_seen_by_the_postcondition_and_replanned(rotor):  # type: ignore[no-untyped-def]
+def test_grasp_slip_is_seen_by_the_postcondition_and_replanned(rotor):
     result, trace, backend = _run(rotor, "box1 on press table", "grasp_slip@2")
     assert result.ok and result.replans == 1
     failed = [s for s in result.steps if not s.result.ok]
     assert next(c.name for c in failed[0].result.failed_conditions) == "object in gripper"
     events = [e["event"] for e in trace.events]
     assert "fault" in events and "replan" in events
-    assert backend.truth.object("box1").location.surface == "rotor_press_table"  # type: ignore[union-attr]
+    assert backend.truth.object("box1").location.surface == "rotor_press_table"
 
 
-def test_object_displaced_before_the_pick_is_redetected(rotor):  # type: ignore[no-untyped-def]
-    before = rotor.world.local_xy("box1")
+def test_object_displaced_before_the_pick_is_redetected(rotor):
+    before = tuple(rotor.world.object("box1").location.local.position[:2])
     result, trace, _ = _run(rotor, "box1 on press table", "object_displaced@pick")
     assert result.ok
     assert any(e["event"] == "fault" for e in trace.events)
-    assert rotor.world.local_xy("box1") != before
+    assert tuple(rotor.world.object("box1").location.local.position[:2]) != before
 
 
-def test_the_budget_ends_a_run_that_keeps_failing(rotor):  # type: ignore[no-untyped-def]
+def test_the_budget_ends_a_run_that_keeps_failing(rotor):
     result, _, _ = _run(rotor, "box1 on press table", "grasp_slip@1,grasp_slip@3", max_replans=1)
     assert result.status is RunStatus.FAILED
     assert "gave up after 1 replans" in result.message
     assert result.unmet == ("on(box1, rotor_press_table)",)
 
 
-def test_world_model_tracks_the_truth_after_a_run(rotor):  # type: ignore[no-untyped-def]
+def test_world_model_tracks_the_truth_after_a_run(rotor):
     result, _, backend = _run(rotor, "all boxes on press table", "grasp_slip@2")
     assert result.ok
     assert rotor.world.objects == backend.truth.objects

@@ -9,11 +9,11 @@ from planner.errors import PlannerError
 from planner.planning import ENGINES, PlanStatus, plan
 
 
-def _skills(result):  # type: ignore[no-untyped-def]
+def _skills(result):
     return [(c.skill, c.binding.get("surface") or c.binding.get("station")) for c in result.calls]
 
 
-def test_little_helper_uses_its_platform_as_in_the_paper(rotor):  # type: ignore[no-untyped-def]
+def test_little_helper_uses_its_platform_as_in_the_paper(rotor):
     result = plan(rotor.world, parse_goal("box on press table", rotor.world), rotor.profiles)
     assert result.solved
     assert _skills(result) == [
@@ -27,7 +27,7 @@ def test_little_helper_uses_its_platform_as_in_the_paper(rotor):  # type: ignore
     assert len(result.chosen) == 1  # "box" is existential: the plan says which one
 
 
-def test_pr2_plans_without_a_platform(rotor_pr2):  # type: ignore[no-untyped-def]
+def test_pr2_plans_without_a_platform(rotor_pr2):
     w = rotor_pr2.world
     result = plan(
         w, parse_goal("box on press table", w), rotor_pr2.profiles, robots=rotor_pr2.robots
@@ -41,7 +41,7 @@ def test_pr2_plans_without_a_platform(rotor_pr2):  # type: ignore[no-untyped-def
 
 
 @pytest.mark.parametrize("engine", sorted(ENGINES))
-def test_every_engine_gives_the_same_six_step_plan(rotor, engine):  # type: ignore[no-untyped-def]
+def test_every_engine_gives_the_same_six_step_plan(rotor, engine):
     result = plan(
         rotor.world, parse_goal("box1 on press table", rotor.world), rotor.profiles, planner=engine
     )
@@ -49,7 +49,7 @@ def test_every_engine_gives_the_same_six_step_plan(rotor, engine):  # type: igno
     assert result.planner == engine
 
 
-def test_place_spots_are_bound_free_and_on_the_surface(rotor):  # type: ignore[no-untyped-def]
+def test_place_spots_are_bound_free_and_on_the_surface(rotor):
     result = plan(rotor.world, parse_goal("all boxes on press table", rotor.world), rotor.profiles)
     spots = [
         (c.binding["x"], c.binding["y"])
@@ -61,7 +61,7 @@ def test_place_spots_are_bound_free_and_on_the_surface(rotor):  # type: ignore[n
     assert all(table.contains(x, y) for x, y in spots)
 
 
-def test_unreachable_goal_says_so(rotor):  # type: ignore[no-untyped-def]
+def test_unreachable_goal_says_so(rotor):
     w = rotor.world
     result = plan(
         w, parse_goal("box1 on press table", w), rotor.profiles, robots=()
@@ -70,7 +70,7 @@ def test_unreachable_goal_says_so(rotor):  # type: ignore[no-untyped-def]
     assert "no sequence of skills" in result.message
 
 
-def test_multi_robot_plans_over_all_robots_unless_one_is_named(factory):  # type: ignore[no-untyped-def]
+def test_multi_robot_plans_over_all_robots_unless_one_is_named(factory):
     w = factory.world
     goal = parse_goal("finished pump on packing table and full rotor box on platform", w)
     both = plan(w, goal, factory.profiles)
@@ -80,7 +80,7 @@ def test_multi_robot_plans_over_all_robots_unless_one_is_named(factory):  # type
     assert only_pr2.status is PlanStatus.UNSOLVABLE  # the platform is the Little Helper's
 
 
-def test_unknown_planner_lists_the_known_ones(rotor):  # type: ignore[no-untyped-def]
+def test_unknown_planner_lists_the_known_ones(rotor):
     with pytest.raises(PlannerError, match="pyperplan"):
         plan(
             rotor.world,

@@ -13,7 +13,7 @@ from skills.faults import parse_faults
 from skills.symbolic import SymbolicBackend
 
 
-def _run(scenario: str, goal: str, faults: str, robot: str | None = None):  # type: ignore[no-untyped-def]
+def _run(scenario: str, goal: str, faults: str, robot: str | None = None):
     session = open_session(scenario, robot)
     backend = SymbolicBackend(session.world.copy(), SKILL_PROFILES, parse_faults(faults, 3), seed=3)
     trace = Trace(None)
@@ -38,7 +38,7 @@ def test_recovers_to_the_goal_with_the_replan_in_the_trace(fault: str) -> None:
     assert "fault" in events and "replan" in events, events
     assert result.replans >= 1
     truth = backend.truth.object("box1").location
-    assert truth.surface == "packing_table"  # type: ignore[union-attr]
+    assert truth.surface == "packing_table"
 
 
 def test_object_moved_to_another_station_is_found_by_a_search() -> None:

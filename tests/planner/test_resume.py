@@ -70,7 +70,7 @@ def test_kill_9_then_resume_reaches_the_goal(tmp_path: Path) -> None:
     assert json.loads((run_dir / "result.json").read_text())["status"] == "succeeded"
 
 
-def _symbolic_run(tmp_path: Path, capsys) -> Path:  # type: ignore[no-untyped-def]
+def _symbolic_run(tmp_path: Path, capsys) -> Path:
     run_dir = tmp_path / "run"
     assert (
         main(
@@ -119,7 +119,7 @@ def _digest(folder: Path) -> dict[str, str]:
 )
 def test_a_bad_run_folder_is_refused_and_left_as_it_was(
     tmp_path: Path, capsys, damage, message
-) -> None:  # type: ignore[no-untyped-def]
+) -> None:
     run_dir = _symbolic_run(tmp_path, capsys)
     damage(run_dir)
     before = _digest(run_dir)
@@ -128,7 +128,7 @@ def test_a_bad_run_folder_is_refused_and_left_as_it_was(
     assert _digest(run_dir) == before
 
 
-def test_resuming_a_finished_run_has_nothing_left_to_do(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+def test_resuming_a_finished_run_has_nothing_left_to_do(tmp_path: Path, capsys) -> None:
     run_dir = _symbolic_run(tmp_path, capsys)
     assert main(["run", "--resume", str(run_dir), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

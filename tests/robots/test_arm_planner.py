@@ -113,7 +113,7 @@ def test_time_parameterization_respects_velocity_limits() -> None:
 def test_unknown_planner_is_refused() -> None:
     prim, _ = _wall_scene("pr2", [])
     with pytest.raises(PlannerSetupError, match="rrtconnect"):
-        ArmPlanner(prim.checker, planner="prm")  # type: ignore[arg-type]
+        ArmPlanner(prim.checker, planner="prm")
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
@@ -121,7 +121,7 @@ def test_named_postures(robot: str) -> None:
     prim = SimPrimitives(build_scene(table_world(robot)), "r1", ik_solver="daqp")
     profile = prim.handle.profile
     for posture in ("transport", "home"):
-        result = prim.move_arm_posture(posture)  # type: ignore[arg-type]
+        result = prim.move_arm_posture(posture)
         assert result.ok, (posture, result)
         q = prim.arm.q(prim.data)
         goal = prim.planner.unwrap_goal(q, np.asarray(profile.arm_posture(posture)))

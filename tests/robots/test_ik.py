@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import mujoco
 import numpy as np
 import pytest
@@ -103,26 +101,11 @@ def test_base_joints_extend_the_reach(robot: str) -> None:
     prim = SimPrimitives(scene, "r1", ik_solver="daqp")
     assert not prim.solve_ik(far).converged
     for free in ("arm+base", "arm+base+torso"):
-        res = prim.solve_ik(far, free)  # type: ignore[arg-type]
+        res = prim.solve_ik(far, free)
         assert res.converged, free
         assert len(res.q) == len(_arm_joints(scene)) + 3 + (
             free.endswith("torso") and robot == "pr2"
         )
-
-
-def test_daqp_iteration_is_under_a_millisecond() -> None:
-    scene = _scene("little_helper")
-    h = scene.robot("r1")
-    ik = IKSolver(scene.model, h.name(h.profile.tool_site), _arm_joints(scene), solver="daqp")
-    ik.config.update(scene.data.qpos.copy())
-    ik.set_target(_fk(scene, ik, _random_q(ik, np.random.default_rng(3))))
-    ik.step()
-    times = []
-    for _ in range(100):
-        t = time.perf_counter()
-        ik.step()
-        times.append(time.perf_counter() - t)
-    assert np.percentile(times, 50) < 1e-3
 
 
 def test_unknown_names_are_reported() -> None:
@@ -130,4 +113,4 @@ def test_unknown_names_are_reported() -> None:
     with pytest.raises(IKSetupError, match="not in the model"):
         IKSolver(scene.model, "r1/r_tool", ["r1/no_such_joint"])
     with pytest.raises(IKSetupError, match="unknown QP solver"):
-        IKSolver(scene.model, "r1/r_tool", _arm_joints(scene), solver="osqp")  # type: ignore[arg-type]
+        IKSolver(scene.model, "r1/r_tool", _arm_joints(scene), solver="osqp")

@@ -6,6 +6,7 @@ import math
 
 import mujoco
 import pytest
+from scene_probes import base_velocity, set_posture
 from worlds import two_robot_world
 
 from domain.pose import Pose
@@ -29,7 +30,7 @@ def test_little_helper_arrives_without_moving_sideways() -> None:
     sideways: list[float] = []
 
     def measure(model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        sideways.append(abs(float(scene.base_velocity("lh")[1])))
+        sideways.append(abs(float(base_velocity(scene, "lh")[1])))
 
     result = navigate(scene, "lh", goal, timeout_s=60.0, on_step=measure)
     assert result.status is NavStatus.ARRIVED, result.detail
@@ -41,7 +42,7 @@ def test_little_helper_arrives_without_moving_sideways() -> None:
 
 def test_pr2_backs_out_and_goes_round_the_table() -> None:
     scene = build_scene(two_robot_world())
-    scene.set_posture("pr2", "transport")
+    set_posture(scene, "pr2", "transport")
     goal = _goal(scene, "pr2", "table_b_station")
     assert goal.distance(scene.base_pose("pr2")) == pytest.approx(5.0)
     result = navigate(scene, "pr2", goal, timeout_s=60.0)

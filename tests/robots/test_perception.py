@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from scene_probes import set_arm_joints
 from sim_worlds import table_world, table_xy
 
 from domain.entities import OnSurface, Surface, WorldObject
@@ -66,7 +67,7 @@ def test_own_arm_does_not_occlude(robot: str) -> None:
     blocked = False
     for frac, dz in ((0.6, 0.0), (0.6, 0.01), (0.5, -0.01), (0.7, 0.01)):
         res = ik.solve(Pose(tuple(eye + frac * (box - eye) + (0, 0, dz))), prim.data.qpos.copy())
-        prim.scene.set_arm_joints("r1", res.q)
+        set_arm_joints(prim.scene, "r1", res.q)
         d = prim._kinematics()
         hit = np.zeros(1, dtype=np.int32)
         mujoco.mj_ray(prim.model, d, eye, u, GEOM_GROUPS, 1, -1, hit)

@@ -54,14 +54,14 @@ def test_platform_holds_the_rotor_cap_place_point() -> None:
 
 
 @pytest.mark.parametrize("profile", [PR2, LITTLE_HELPER], ids=["pr2", "little_helper"])
-def test_docking_puts_the_front_edge_at_the_station(profile) -> None:  # type: ignore[no-untyped-def]
+def test_docking_puts_the_front_edge_at_the_station(profile) -> None:
     offset = profile.skill.model.base_in_station.position
     assert offset[0] == pytest.approx(-profile.footprint[0] / 2)
     assert offset[1] == 0.0
 
 
 @pytest.mark.parametrize("profile", [PR2, LITTLE_HELPER], ids=["pr2", "little_helper"])
-def test_gripper_width_maps_to_two_symmetric_joints(profile) -> None:  # type: ignore[no-untyped-def]
+def test_gripper_width_maps_to_two_symmetric_joints(profile) -> None:
     g = profile.gripper
     q = g.joint_from_width(0.07)
     assert g.width_from_joints(q, q) == pytest.approx(0.07)
@@ -70,7 +70,7 @@ def test_gripper_width_maps_to_two_symmetric_joints(profile) -> None:  # type: i
 
 
 @pytest.mark.parametrize("profile", [PR2, LITTLE_HELPER], ids=["pr2", "little_helper"])
-def test_postures_name_every_arm_joint(profile) -> None:  # type: ignore[no-untyped-def]
+def test_postures_name_every_arm_joint(profile) -> None:
     for name in ("home", "transport"):
         assert len(profile.arm_posture(name)) == len(profile.arm_joints) == 7
     with pytest.raises(BadInputError, match="home"):
@@ -79,4 +79,4 @@ def test_postures_name_every_arm_joint(profile) -> None:  # type: ignore[no-unty
 
 def test_footprint_radii() -> None:
     assert LITTLE_HELPER.footprint_radius == pytest.approx(math.hypot(1.2, 0.72) / 2)
-    assert PR2.inscribed_radius == pytest.approx(0.325)
+    assert min(PR2.footprint) / 2 == pytest.approx(0.325)  # inscribed radius

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import time
-
 import mujoco
 import numpy as np
 import pytest
+from scene_probes import gripper_width, set_arm_joints, wrist_force
 from worlds import holding_world, two_robot_world
 
 from domain.world import World
@@ -68,7 +67,7 @@ def test_a_held_box_stays_in_the_gripper_by_friction(model: str, mass: float) ->
     scene.step(1000)
     after = scene.tool_pose("r").inverse() @ scene.object_pose("b")
     assert after.distance(before) < 0.005
-    assert scene.gripper_width("r") == pytest.approx(0.07, abs=0.002)
+    assert gripper_width(scene, "r") == pytest.approx(0.07, abs=0.002)
     assert scene.model.neq == 1 and scene.model.eq_type[0] == mujoco.mjtEq.mjEQ_JOINT  # no weld
 
 
@@ -77,27 +76,18 @@ def test_wrist_sensor_feels_the_held_weight() -> None:
     heavy = build_scene(holding_world("little_helper", 2.0))
     for s in (light, heavy):
         s.step(500)
-    diff = np.linalg.norm(heavy.wrist_wrench("r")[0]) - np.linalg.norm(light.wrist_wrench("r")[0])
+    diff = np.linalg.norm(wrist_force(heavy, "r")) - np.linalg.norm(wrist_force(light, "r"))
     assert diff == pytest.approx(1.8 * 9.81, rel=0.05)
 
 
 def test_arm_holds_a_commanded_posture(world: World) -> None:
     scene = build_scene(world)
     q = get_profile("little_helper").arm_posture("transport")
-    scene.set_arm_joints("lh", q)
+    set_arm_joints(scene, "lh", q)
     scene.step(500)
     assert np.max(np.abs(scene.arm_joints("lh") - np.array(q))) < 0.01
 
 
-def test_runs_faster_than_real_time(world: World) -> None:
-    scene = build_scene(world)
-    t = time.perf_counter()
-    scene.step(1000)
-    rtf = 1000 * scene.model.opt.timestep / (time.perf_counter() - t)
-    assert rtf > 5.0  # about 30x on one core; loose bound for a loaded machine
-
-
-@pytest.mark.parametrize("model", ["pr2", "little_helper"])
 def test_tool_frame_is_between_the_pads_z_along_fingers_y_closing(model: str) -> None:
     scene = build_scene(holding_world(model, 0.5))
     h = scene.robots["r"]

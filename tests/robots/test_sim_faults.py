@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 
+from domain.errors import BadInputError
 from domain.goal_parse import parse_goal
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor
@@ -38,7 +39,7 @@ def test_recovers_in_the_physics(fault: str, failed: str | None) -> None:
         assert failed in names
         assert any(e["event"] == "replan" for e in trace.events)
     # the physics agrees: box1 rests on the rotor press table
-    scene = backend.scene  # type: ignore[attr-defined]
+    scene = backend.scene
     local = session.world.surface_pose("rotor_press_table").inverse() @ scene.object_pose("box1")
     assert session.world.surface("rotor_press_table").contains(*local.position[:2])
     assert abs(local.position[2] - 0.05) < 0.01
@@ -46,7 +47,7 @@ def test_recovers_in_the_physics(fault: str, failed: str | None) -> None:
 
 def test_faults_the_physics_cannot_inject_are_refused() -> None:
     session = open_session("rotor_press")
-    with pytest.raises(Exception, match="not available with --backend sim"):
+    with pytest.raises(BadInputError, match="not available with --backend sim"):
         make_backend(
             "sim",
             session.world.copy(),

@@ -21,7 +21,7 @@ from skills.task_api import drive_to_station, pick_up, place, task_session
 pytestmark = pytest.mark.sim
 
 
-def _check_in_simulation(backend, world, result: SkillResult) -> None:  # type: ignore[no-untyped-def]
+def _check_in_simulation(backend, world, result: SkillResult) -> None:
     """The declared effects, read off the physics rather than the world model."""
     scene, b = backend.scene, result.call.binding
     robot = b["robot"]
@@ -46,7 +46,7 @@ def _check_in_simulation(backend, world, result: SkillResult) -> None:  # type: 
 
 
 @pytest.mark.parametrize(("scenario", "robot"), [("rotor_press", None), ("rotor_press", "pr2")])
-def test_declared_postconditions_hold_in_the_model_and_the_physics(scenario, robot):  # type: ignore[no-untyped-def]
+def test_declared_postconditions_hold_in_the_model_and_the_physics(scenario, robot):
     session = open_session(scenario, robot)
     world = session.world
     backend = make_backend("sim", world.copy(), session.profiles, BackendOptions(FaultPlan(), 0))
@@ -74,7 +74,7 @@ def test_declared_postconditions_hold_in_the_model_and_the_physics(scenario, rob
     assert not isinstance(world.object("box1").location, InGripper)
 
 
-def test_each_skill_effect_is_real_in_the_physics():  # type: ignore[no-untyped-def]
+def test_each_skill_effect_is_real_in_the_physics():
     session = open_session("pr2_tabletop")
     world = session.world
     backend = make_backend("sim", world.copy(), session.profiles, BackendOptions(FaultPlan(), 0))

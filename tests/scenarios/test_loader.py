@@ -26,7 +26,7 @@ def test_rotor_press_is_the_papers_task() -> None:
     assert w.get_object_id("full rotor box", near="warehouse") == "box1"
     assert w.surface("rotor_press_table").size[0] >= 1.5
     assert w.surface("rotor_press_table").contains(1.40, 0.25)
-    assert w.platform_of("little_helper").contains(0.30, 0.55)  # type: ignore[union-attr]
+    assert w.platform_of("little_helper").contains(0.30, 0.55)
     assert w.robot("little_helper").station is None  # starts away from both stations
 
 

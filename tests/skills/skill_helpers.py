@@ -9,7 +9,7 @@ from skills.symbolic import SymbolicBackend
 
 def symbolic_ctx(session: Session, robot: str | None = None, **backend_kw: object) -> SkillContext:
     robot = robot or next(iter(session.world.robots))
-    backend = SymbolicBackend(session.world.copy(), SKILL_PROFILES, **backend_kw)  # type: ignore[arg-type]
+    backend = SymbolicBackend(session.world.copy(), SKILL_PROFILES, **backend_kw)
     return SkillContext(
         session.world, robot, SKILL_PROFILES[session.world.robot(robot).model], backend
     )

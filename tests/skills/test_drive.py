@@ -10,22 +10,22 @@ from skills.results import Outcome
 from skills.task_api import SkillFailed, drive_to_station, pick_up, task_session
 
 
-def test_arrives_at_the_station(rotor):  # type: ignore[no-untyped-def]
+def test_arrives_at_the_station(rotor):
     ctx = symbolic_ctx(rotor)
     with task_session(ctx):
         result = drive_to_station("rotor press station")
     assert result.ok
-    assert ctx.world.where_is("little_helper") == "rotor_press_station"
+    assert ctx.world.robot("little_helper").station == "rotor_press_station"
     assert next(c.name for c in result.postconditions) == "robot at station"
 
 
-def test_unknown_station_names_the_known_ones(rotor):  # type: ignore[no-untyped-def]
+def test_unknown_station_names_the_known_ones(rotor):
     ctx = symbolic_ctx(rotor)
     with task_session(ctx), pytest.raises(WorldError, match="warehouse"):
         drive_to_station("paint shop")
 
 
-def test_little_helper_may_not_drive_holding(rotor):  # type: ignore[no-untyped-def]
+def test_little_helper_may_not_drive_holding(rotor):
     ctx = symbolic_ctx(rotor)
     with task_session(ctx):
         drive_to_station("warehouse")
@@ -37,7 +37,7 @@ def test_little_helper_may_not_drive_holding(rotor):  # type: ignore[no-untyped-
     assert [c.name for c in result.failed_conditions] == ["gripper empty before driving"]
 
 
-def test_pr2_drives_holding(rotor_pr2):  # type: ignore[no-untyped-def]
+def test_pr2_drives_holding(rotor_pr2):
     ctx = symbolic_ctx(rotor_pr2)
     with task_session(ctx):
         drive_to_station("warehouse")

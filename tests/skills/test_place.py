@@ -10,7 +10,7 @@ from skills.results import Outcome
 from skills.task_api import SkillFailed, drive_to_station, pick_up, place, task_session
 
 
-def _holding_box1(session):  # type: ignore[no-untyped-def]
+def _holding_box1(session):
     ctx = symbolic_ctx(session)
     with task_session(ctx):
         drive_to_station("warehouse")
@@ -18,17 +18,17 @@ def _holding_box1(session):  # type: ignore[no-untyped-def]
     return ctx
 
 
-def test_places_at_the_given_location_in_the_surface_frame(rotor):  # type: ignore[no-untyped-def]
+def test_places_at_the_given_location_in_the_surface_frame(rotor):
     ctx = _holding_box1(rotor)
     with task_session(ctx):
         result = place("platform", 0.30, 0.55)
     assert result.ok
-    assert ctx.world.local_xy("box1") == pytest.approx((0.30, 0.55))
+    assert ctx.world.object("box1").location.local.position[:2] == pytest.approx((0.30, 0.55))
     names = {c.name for c in result.postconditions}
     assert {"gripper empty", "object at correct location", "gripper is away from object"} <= names
 
 
-def test_fails_when_place_location_is_occupied(rotor):  # type: ignore[no-untyped-def]
+def test_fails_when_place_location_is_occupied(rotor):
     ctx = _holding_box1(rotor)
     with task_session(ctx), pytest.raises(SkillFailed) as failed:
         place("warehouse table", 0.87, 0.22)  # box2 stands at (0.85, 0.20)
@@ -38,7 +38,7 @@ def test_fails_when_place_location_is_occupied(rotor):  # type: ignore[no-untype
     assert "box2" in result.failed_conditions[0].detail
 
 
-def test_fails_when_place_location_is_out_of_reach(rotor):  # type: ignore[no-untyped-def]
+def test_fails_when_place_location_is_out_of_reach(rotor):
     ctx = _holding_box1(rotor)
     with task_session(ctx), pytest.raises(SkillFailed) as failed:
         place("rotor press table", 1.40, 0.25)  # the robot is at the warehouse
@@ -47,20 +47,20 @@ def test_fails_when_place_location_is_out_of_reach(rotor):  # type: ignore[no-un
     assert "robot at the surface's station" in failed_names
 
 
-def test_fails_off_the_surface(rotor):  # type: ignore[no-untyped-def]
+def test_fails_off_the_surface(rotor):
     ctx = _holding_box1(rotor)
     with task_session(ctx), pytest.raises(SkillFailed) as failed:
         place("platform", 0.59, 0.69)
     assert "is not on 'platform'" in failed.value.result.failed_conditions[0].detail
 
 
-def test_needs_an_object_in_the_gripper(rotor):  # type: ignore[no-untyped-def]
+def test_needs_an_object_in_the_gripper(rotor):
     ctx = symbolic_ctx(rotor)
     with task_session(ctx), pytest.raises(WorldError, match="holds nothing to place"):
         place("platform", 0.3, 0.55)
 
 
-def test_placement_sampler_finds_a_free_reachable_spot(rotor):  # type: ignore[no-untyped-def]
+def test_placement_sampler_finds_a_free_reachable_spot(rotor):
     ctx = _holding_box1(rotor)
     with task_session(ctx):
         result = place("warehouse table")

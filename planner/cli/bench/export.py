@@ -16,8 +16,6 @@ from planner.bench.planning.suite import Suite, export_suite
 from planner.cli.common import EXIT_OK, say
 from scenarios.families import DEFAULT_SPEC, FAMILIES, family, parse_spec
 
-DEFAULT_FAMILIES = "logistics,multi-robot"
-
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(

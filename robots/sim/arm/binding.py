@@ -13,7 +13,6 @@ from robots.sim.arm.tracking import ArmIO
 from robots.sim.world.handles import RobotHandle
 
 FreeJoints = Literal["arm", "arm+torso", "arm+base", "arm+base+torso"]
-FREE_JOINTS: tuple[FreeJoints, ...] = ("arm", "arm+torso", "arm+base", "arm+base+torso")
 
 
 def free_joints(handle: RobotHandle, free: FreeJoints = "arm") -> tuple[str, ...]:

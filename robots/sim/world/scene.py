@@ -99,48 +99,9 @@ class Scene:
         x, y, yaw = self.data.qpos[self.robot(robot_id).base_qpos]
         return Pose.from_xyz_yaw(float(x), float(y), 0.0, float(yaw))
 
-    def base_velocity(self, robot_id: str) -> NDArray[np.float64]:
-        """(forward, sideways, yaw rate) of the base in its own frame [m/s, m/s, rad/s]."""
-        h = self.robot(robot_id)
-        vx, vy, w = self.data.qvel[h.base_dof]
-        yaw = float(self.data.qpos[h.base_qpos[2]])
-        c, s = np.cos(yaw), np.sin(yaw)
-        return np.array([c * vx + s * vy, -s * vx + c * vy, w])
-
-    def wrist_wrench(self, robot_id: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """(force [N], torque [N m]) measured at the wrist F/T site, in the site frame."""
-        h = self.robot(robot_id)
-        f = self.data.sensordata[h.ft_force_adr : h.ft_force_adr + 3].copy()
-        t = self.data.sensordata[h.ft_torque_adr : h.ft_torque_adr + 3].copy()
-        return f, t
-
-    # test helpers -------------------------------------------------------------------------
-    def set_base_pose(self, robot_id: str, pose: Pose) -> None:
-        """Teleport the base (tests and set-up only): joints, velocities and ctrl zeroed."""
-        h = self.robot(robot_id)
-        self.data.qpos[h.base_qpos] = [pose.position[0], pose.position[1], pose.yaw]
-        self.data.qvel[h.base_dof] = 0.0
-        self.data.ctrl[h.base_ctrl] = 0.0
-        self.forward()
-
-    def set_arm_joints(self, robot_id: str, q: NDArray[np.float64] | tuple[float, ...]) -> None:
-        """Set arm joints [rad] and hold them there (position ctrl = q, velocities zero)."""
-        h = self.robot(robot_id)
-        self.data.qpos[h.arm_qpos] = q
-        self.data.qvel[h.arm_dof] = 0.0
-        self.data.ctrl[h.arm_ctrl] = q
-        self.data.ctrl[h.arm_vel_ctrl] = 0.0
-        self.forward()
-
     def arm_joints(self, robot_id: str) -> NDArray[np.float64]:
         """The arm's joint positions [rad] (encoders)."""
         return self.data.qpos[self.robot(robot_id).arm_qpos].copy()
-
-    def set_posture(self, robot_id: str, name: str) -> None:
-        """Put the robot in a named posture of its profile (arm, torso, head), instantly."""
-        h = self.robot(robot_id)
-        _apply_posture(self.model, self.data, h, name)
-        self.forward()
 
     def set_gripper(self, robot_id: str, width: float, force: float | None = None) -> None:
         """Command the gripper gap [m] with a force limit [N] (default: the profile's max)."""
@@ -149,12 +110,6 @@ class Scene:
         f = spec.max_force if force is None else force
         self.data.ctrl[h.gripper_ctrl] = spec.clamp_width(width)
         self.model.actuator_forcerange[h.gripper_ctrl] = [-f, f]
-
-    def gripper_width(self, robot_id: str) -> float:
-        """Fingertip gap [m] from the finger joints."""
-        h = self.robot(robot_id)
-        ql, qr = self.data.qpos[h.gripper_qpos]
-        return h.profile.gripper.width_from_joints(float(ql), float(qr))
 
 
 def _apply_posture(model: mujoco.MjModel, data: mujoco.MjData, h: RobotHandle, name: str) -> None:
