@@ -42,10 +42,21 @@ def bundled() -> dict[str, str]:
     return out
 
 
+def is_bundled_name(source: str) -> bool:
+    """Whether ``source`` names a bundled scenario (else it is a path to a TOML file)."""
+    return not source.endswith(".toml") and "/" not in source
+
+
+def scenario_ref(source: str) -> str:
+    """The scenario as a run records it: a bundled name as is, a file as an absolute path (so
+    that a run resumed from another folder finds it)."""
+    return source if is_bundled_name(source) else str(Path(source).resolve())
+
+
 def _read(source: str | Path) -> tuple[str, str]:
     """(display name, TOML text) for a bundled name or a file path."""
     text_source = str(source)
-    if not text_source.endswith(".toml") and "/" not in text_source:
+    if is_bundled_name(text_source):
         names = bundled()
         if text_source not in names:
             raise ScenarioError(

@@ -29,6 +29,7 @@ from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.session import Session, open_session
 from planner.execution.trace import Trace
 from planner.planning import PLANNERS
+from scenarios.loader import scenario_ref
 from skills.context import Backend
 from skills.faults import FAULTS, parse_faults
 from skills.results import SkillCall
@@ -98,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
         BackendOptions(faults, args.seed, run_dir, args.video),
     )
     meta = run_meta(
-        scenario=args.scenario,
+        scenario=scenario_ref(args.scenario),
         robot=args.robot,
         goal=args.goal,
         backend=args.backend,

@@ -27,6 +27,7 @@ from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.session import open_session
 from planner.execution.task_runner import load_function, run_task
 from planner.execution.trace import Trace
+from scenarios.loader import scenario_ref
 from skills.faults import parse_faults
 from skills.results import SkillResult
 
@@ -74,7 +75,11 @@ def run(args: argparse.Namespace) -> int:
         BackendOptions(faults, args.seed, run_dir, args.video),
     )
     meta = run_meta(
-        scenario=args.scenario, robot=robot, task=args.target, backend=args.backend, seed=args.seed
+        scenario=scenario_ref(args.scenario),
+        robot=robot,
+        task=args.target,
+        backend=args.backend,
+        seed=args.seed,
     )
     write_json(run_dir / "run.json", meta)
     trace = Trace(run_dir / "trace.jsonl")

@@ -13,19 +13,29 @@ from scenarios.families import Size
 
 
 def test_local_lab_run_gives_the_same_rows_as_bench_run(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    export_suite(["logistics"], [Size(3, 5, 2)], 1, tmp_path / "suite", unsolvable=True)
-    out = tmp_path / "lab"
-    argv = ["bench", "lab", str(tmp_path / "suite"), "--planners", "pyperplan", "--jobs", "1"]
-    assert main([*argv, "--timeout", "30", "--out", str(out)]) == 0
-    rows = json.loads((out / "results.json").read_text())["rows"]
-    assert [(r["problem"], r["planner"], r["status"], r["valid"]) for r in rows] == [
-        ("p01", "pyperplan", "solved", True),
-        ("p02", "pyperplan", "unsolvable", None),
-    ]
-    assert "ENVIRONMENT = LocalEnvironment(processes=1)" in (out / "experiment.py").read_text()
-    assert (out / "coverage.png").is_file() and (out / "exp-eval" / "properties").is_file()
+    """Relative paths throughout, run from the folder that holds them."""
+    monkeypatch.chdir(tmp_path)
+    export_suite(["logistics"], [Size(3, 5, 2)], 1, Path("suite"), unsolvable=True)
+    common = ["suite", "--planners", "pyperplan,auto", "--jobs", "1", "--timeout", "30"]
+    assert main(["bench", "run", *common, "--out", "run"]) == 0
+    assert main(["bench", "lab", *common, "--out", "lab"]) == 0
+
+    def rows(folder: str) -> list[tuple[object, ...]]:
+        data = json.loads((tmp_path / folder / "results.json").read_text())["rows"]
+        keys = ("problem", "planner", "status", "valid", "plan_length")
+        return sorted(tuple(r[k] for k in keys) for r in data)
+
+    ran = rows("run")
+    assert len(ran) == 4 and {r[2] for r in ran} == {"solved", "unsolvable"}
+    assert rows("lab") == ran
+    assert (
+        "ENVIRONMENT = LocalEnvironment(processes=1)"
+        in (tmp_path / "lab/experiment.py").read_text()
+    )
+    assert (tmp_path / "lab/coverage.png").is_file()
+    assert (tmp_path / "lab/exp-eval/properties").is_file()
     assert "pyperplan" in capsys.readouterr().out
 
 

@@ -14,7 +14,6 @@ from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import build_scene
 from skills.primitives import MotionStatus
 
-pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]
 
 
@@ -39,6 +38,7 @@ def _wall_scene(robot: str, hits: list[float]) -> tuple[SimPrimitives, float]:
     return SimPrimitives(scene, "r1", ik_solver="daqp", on_step=watch), sy
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_plans_around_a_wall_without_touching_it(robot: str) -> None:
     hits: list[float] = []
@@ -79,6 +79,7 @@ def test_goal_in_collision_is_refused(robot: str) -> None:
     assert result.status is MotionStatus.NO_IK
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_attached_box_is_collision_checked(robot: str) -> None:
     boxes = {"box1": (0.1, 0.1, (0.05, 0.05, 0.1), 0.5)}
@@ -116,6 +117,7 @@ def test_unknown_planner_is_refused() -> None:
         ArmPlanner(prim.checker, planner="prm")
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_named_postures(robot: str) -> None:
     prim = SimPrimitives(build_scene(table_world(robot)), "r1", ik_solver="daqp")

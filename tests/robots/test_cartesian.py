@@ -11,7 +11,6 @@ from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import build_scene
 from skills.primitives import StopReason
 
-pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]
 TABLE_TOP = 0.75
 
@@ -27,6 +26,7 @@ def _finger_bottom(prim: SimPrimitives) -> float:
     return lowest_point(prim.model, prim.data, geoms)
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_move_down_until_contact_stops_at_the_table(robot: str) -> None:
     prim = _above_table(robot)
@@ -42,6 +42,7 @@ def test_move_down_until_contact_stops_at_the_table(robot: str) -> None:
     assert np.linalg.norm(f) < 60.0
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_free_motion_stops_after_the_distance(robot: str) -> None:
     prim = _above_table(robot)
@@ -55,6 +56,7 @@ def test_free_motion_stops_after_the_distance(robot: str) -> None:
     assert prim.tool_pose().angle_to(start) < np.deg2rad(1.0)
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_tool_frame_direction(robot: str) -> None:
     prim = _above_table(robot)
@@ -64,6 +66,7 @@ def test_tool_frame_direction(robot: str) -> None:
     assert prim.tool_pose().t[2] == pytest.approx(start.t[2] - 0.04, abs=0.003)  # tool z is down
 
 
+@pytest.mark.sim
 def test_stall_and_timeout() -> None:
     prim = _above_table("little_helper")
     prim.close_gripper(10.0)
@@ -75,6 +78,7 @@ def test_stall_and_timeout() -> None:
     assert 0.0 <= res.distance < 0.002
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_force_mode_presses_with_the_asked_force(robot: str) -> None:
     prim = _above_table(robot, height=0.8)

@@ -10,7 +10,6 @@ from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import build_scene
 from skills.primitives import StopReason
 
-pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]
 HEIGHT = 0.65  # table top [m]: low enough for the PR2 (torso down) to lift 0.2 m top-down
 SIZE = (0.05, 0.05, 0.1)
@@ -31,6 +30,7 @@ def _grasped(robot: str, mass: float) -> tuple[SimPrimitives, Pose]:
     return prim, prim.tool_pose().inverse() @ prim.scene.object_pose("box")
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 @pytest.mark.parametrize("mass", [0.2, 1.5])
 def test_box_lifted_and_held_for_three_seconds_without_slip(robot: str, mass: float) -> None:
@@ -48,6 +48,7 @@ def test_box_lifted_and_held_for_three_seconds_without_slip(robot: str, mass: fl
     assert prim.gripper_state().holding
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_closing_on_nothing_is_not_holding(robot: str) -> None:
     prim = SimPrimitives(build_scene(table_world(robot)), "r1", ik_solver="daqp")
@@ -59,6 +60,7 @@ def test_closing_on_nothing_is_not_holding(robot: str) -> None:
     assert not state.holding
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_released_box_stays_on_the_table(robot: str) -> None:
     prim, _ = _grasped(robot, 0.5)

@@ -12,7 +12,6 @@ from robots.sim.arm.ik import IKSetupError, IKSolver
 from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import Scene, build_scene
 
-pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]
 
 

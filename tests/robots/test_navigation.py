@@ -15,14 +15,13 @@ from robots.sim.base.navigation import navigate
 from robots.sim.world.scene import Scene, build_scene
 from skills.primitives import NavStatus
 
-pytestmark = pytest.mark.sim
-
 
 def _goal(scene: Scene, robot_id: str, station: str) -> Pose:
     model = get_profile(scene.world.robots[robot_id].model).skill.model
     return model.base_at(scene.world.station(station).pose)
 
 
+@pytest.mark.sim
 def test_little_helper_arrives_without_moving_sideways() -> None:
     scene = build_scene(two_robot_world())
     goal = _goal(scene, "lh", "table_c_station")
@@ -40,6 +39,7 @@ def test_little_helper_arrives_without_moving_sideways() -> None:
     assert max(sideways) < 0.01  # [m/s], measured at every physics step in the base frame
 
 
+@pytest.mark.sim
 def test_pr2_backs_out_and_goes_round_the_table() -> None:
     scene = build_scene(two_robot_world())
     set_posture(scene, "pr2", "transport")
@@ -52,6 +52,7 @@ def test_pr2_backs_out_and_goes_round_the_table() -> None:
     assert scene.base_pose("pr2").distance(goal) < 0.02
 
 
+@pytest.mark.sim
 def test_boxes_stay_on_the_little_helpers_platform_while_driving() -> None:
     scene = build_scene(two_robot_world())
     before = scene.base_pose("lh").inverse() @ scene.object_pose("carried_box")
@@ -60,6 +61,7 @@ def test_boxes_stay_on_the_little_helpers_platform_while_driving() -> None:
     assert after.distance(before) < 0.01
 
 
+@pytest.mark.sim
 def test_reports_blocked_when_something_drops_into_the_way() -> None:
     scene = build_scene(two_robot_world())
     body = scene.object_body("far_box")
@@ -85,6 +87,7 @@ def test_no_path_to_a_goal_inside_a_table() -> None:
     assert result.detail
 
 
+@pytest.mark.sim
 def test_times_out_with_a_tiny_budget() -> None:
     scene = build_scene(two_robot_world())
     result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), timeout_s=1.0)

@@ -16,7 +16,6 @@ from robots.sim.primitives import SimPrimitives
 from robots.sim.sensing.perception import GEOM_GROUPS, SIGMA_POS, Camera, in_view
 from robots.sim.world.scene import build_scene
 
-pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]
 BOX = (0.05, 0.05, 0.1)
 
@@ -53,6 +52,7 @@ def test_sees_the_object_in_view_and_misses_occluded_and_out_of_view(robot: str)
     assert not in_view(prim.model, kin, cam, aside)
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_own_arm_does_not_occlude(robot: str) -> None:
     prim = _prims(robot)

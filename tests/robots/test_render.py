@@ -13,8 +13,6 @@ from domain.errors import BadInputError
 from robots.sim.sensing.render import render, render_png
 from robots.sim.world.scene import build_scene
 
-pytestmark = pytest.mark.sim
-
 
 def test_png_of_both_robots_is_not_blank(tmp_path: Path) -> None:
     scene = build_scene(two_robot_world())
@@ -39,6 +37,7 @@ def test_unknown_camera_is_bad_input() -> None:
         render(scene, camera="nope", width=64, height=48)
 
 
+@pytest.mark.sim
 def test_render_command_writes_the_rotor_press_scene(tmp_path: Path) -> None:
     import argparse
 
@@ -65,6 +64,7 @@ def test_render_command_writes_the_rotor_press_scene(tmp_path: Path) -> None:
     assert iio.imread(out).shape == (180, 320, 3)
 
 
+@pytest.mark.sim
 def test_recorder_hook_writes_a_video(tmp_path: Path) -> None:
     from robots.sim.sensing.render import Recorder
 

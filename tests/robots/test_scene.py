@@ -12,8 +12,6 @@ from domain.world import World
 from robots.profiles import get_profile
 from robots.sim.world.scene import build_scene
 
-pytestmark = pytest.mark.sim
-
 
 def test_both_robots_are_in_one_scene_with_prefixed_names(world: World) -> None:
     scene = build_scene(world)
@@ -32,6 +30,7 @@ def test_robots_start_in_the_home_posture(world: World) -> None:
         assert np.allclose(scene.arm_joints(rid), h.profile.arm_posture("home"))
 
 
+@pytest.mark.sim
 def test_boxes_rest_on_tables_after_one_second(world: World) -> None:
     scene = build_scene(world)
     start = {oid: scene.object_pose(oid) for oid in world.objects}
@@ -49,6 +48,7 @@ def test_the_platform_is_on_the_deck(world: World) -> None:
     assert top == pytest.approx(0.55, abs=1e-6)
 
 
+@pytest.mark.sim
 def test_same_seed_same_scene_and_motion() -> None:
     a, b = build_scene(two_robot_world(), seed=3), build_scene(two_robot_world(), seed=3)
     assert np.array_equal(a.model.geom_friction, b.model.geom_friction)
@@ -59,6 +59,7 @@ def test_same_seed_same_scene_and_motion() -> None:
     assert not np.array_equal(a.model.geom_friction, c.model.geom_friction)
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("model", ["pr2", "little_helper"])
 @pytest.mark.parametrize("mass", [0.2, 2.0])
 def test_a_held_box_stays_in_the_gripper_by_friction(model: str, mass: float) -> None:
@@ -71,6 +72,7 @@ def test_a_held_box_stays_in_the_gripper_by_friction(model: str, mass: float) ->
     assert scene.model.neq == 1 and scene.model.eq_type[0] == mujoco.mjtEq.mjEQ_JOINT  # no weld
 
 
+@pytest.mark.sim
 def test_wrist_sensor_feels_the_held_weight() -> None:
     light = build_scene(holding_world("little_helper", 0.2))
     heavy = build_scene(holding_world("little_helper", 2.0))
@@ -80,6 +82,7 @@ def test_wrist_sensor_feels_the_held_weight() -> None:
     assert diff == pytest.approx(1.8 * 9.81, rel=0.05)
 
 
+@pytest.mark.sim
 def test_arm_holds_a_commanded_posture(world: World) -> None:
     scene = build_scene(world)
     q = get_profile("little_helper").arm_posture("transport")
@@ -88,6 +91,7 @@ def test_arm_holds_a_commanded_posture(world: World) -> None:
     assert np.max(np.abs(scene.arm_joints("lh") - np.array(q))) < 0.01
 
 
+@pytest.mark.parametrize("model", ["pr2", "little_helper"])
 def test_tool_frame_is_between_the_pads_z_along_fingers_y_closing(model: str) -> None:
     scene = build_scene(holding_world(model, 0.5))
     h = scene.robots["r"]

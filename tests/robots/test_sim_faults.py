@@ -13,9 +13,8 @@ from planner.execution.session import open_session
 from planner.execution.trace import Trace
 from skills.faults import parse_faults
 
-pytestmark = pytest.mark.sim
 
-
+@pytest.mark.sim
 @pytest.mark.parametrize(
     ("fault", "failed"),
     [

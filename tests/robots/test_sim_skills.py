@@ -18,8 +18,6 @@ from skills.library import get_skill
 from skills.results import SkillResult
 from skills.task_api import drive_to_station, pick_up, place, task_session
 
-pytestmark = pytest.mark.sim
-
 
 def _check_in_simulation(backend, world, result: SkillResult) -> None:
     """The declared effects, read off the physics rather than the world model."""
@@ -45,6 +43,7 @@ def _check_in_simulation(backend, world, result: SkillResult) -> None:
             assert not backend.primitives(robot).gripper_state().holding
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize(("scenario", "robot"), [("rotor_press", None), ("rotor_press", "pr2")])
 def test_declared_postconditions_hold_in_the_model_and_the_physics(scenario, robot):
     session = open_session(scenario, robot)
@@ -74,6 +73,7 @@ def test_declared_postconditions_hold_in_the_model_and_the_physics(scenario, rob
     assert not isinstance(world.object("box1").location, InGripper)
 
 
+@pytest.mark.sim
 def test_each_skill_effect_is_real_in_the_physics():
     session = open_session("pr2_tabletop")
     world = session.world
@@ -90,6 +90,7 @@ def test_each_skill_effect_is_real_in_the_physics():
         place("table 2", 0.40, 0.30)
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize(("task", "seed"), [("lh-rotor-cap", 101), ("pr2-tabletop", 102)])
 def test_seeded_trial_with_randomised_poses_and_masses(task: str, seed: int) -> None:
     trial = run_trial(task, seed)
