@@ -19,9 +19,7 @@ from domain.errors import WorldError
 from domain.pose import Pose
 from domain.world import World
 from scenarios.errors import ScenarioError
-from scenarios.schema import Table, tables
-
-_TOP_KEYS = {"scenario", "stations", "surfaces", "obstacles", "robots", "objects"}
+from scenarios.schema import ObjectSpec, RobotSpec, ScenarioFile, parse_scenario_file
 
 
 @dataclass(frozen=True)
@@ -80,66 +78,59 @@ def load_scenario(source: str | Path, models: Mapping[str, RobotModel]) -> Scena
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ScenarioError(f"{name}: not valid TOML: {e}") from e
-    extra = sorted(set(data) - _TOP_KEYS)
-    if extra:
-        raise ScenarioError(
-            f"{name}: unknown top-level key {extra[0]!r}; allowed: {', '.join(sorted(_TOP_KEYS))}"
-        )
-    head = Table(name, "scenario", data.get("scenario", {}))
-    head.check_keys({"name", "description", "floor"})
-    world = World(head.text("name", Path(name).stem))
-    if "floor" in head.data:
-        world.floor = head.numbers("floor", 2, positive=True)
+    spec = parse_scenario_file(data, name)
+    world = World(spec.scenario.name or Path(name).stem)
+    if spec.scenario.floor is not None:
+        world.floor = spec.scenario.floor
     try:
-        _fill(world, name, data, models)
+        _fill(world, name, spec, models)
     except WorldError as e:
         raise ScenarioError(f"{name}: {e}") from e
-    return Scenario(world.name, str(head.data.get("description", "")), name, world)
+    return Scenario(world.name, spec.scenario.description, name, world)
 
 
 def load_world(source: str | Path, models: Mapping[str, RobotModel]) -> World:
     return load_scenario(source, models).world
 
 
-def _fill(world: World, name: str, data: dict, models: Mapping[str, RobotModel]) -> None:
-    for t in tables(name, data, "stations", required=True):
-        t.check_keys({"id", "label", "pose"})
-        world.add_station(Station(t.text("id"), t.text("label", t.text("id")), t.pose2d("pose")))
-    for t in tables(name, data, "robots", required=True):
-        _add_robot(world, t, models)
-    for t in tables(name, data, "surfaces", required=True):
-        _add_surface(world, t)
-    for t in tables(name, data, "obstacles", required=False):
-        t.check_keys({"id", "label", "size", "pose"})
-        size = t.numbers("size", 3, positive=True)
-        world.add_obstacle(
-            Obstacle(t.text("id"), t.text("label", t.text("id")), size, t.pose2d("pose"))
+def _pose2d(xy_yaw: tuple[float, float, float], z: float = 0.0) -> Pose:
+    """[x, y, yaw_deg] -> a pose at height ``z``."""
+    x, y, yaw = xy_yaw
+    return Pose.from_xyz_yaw(x, y, z, math.radians(yaw))
+
+
+def _fill(world: World, name: str, spec: ScenarioFile, models: Mapping[str, RobotModel]) -> None:
+    for s in spec.stations:
+        world.add_station(Station(s.id, s.label or s.id, _pose2d(s.pose)))
+    for i, r in enumerate(spec.robots):
+        _add_robot(world, f"{name}: robots[{i}]", r, models)
+    for t in spec.surfaces:
+        origin = _pose2d(t.origin, t.height)
+        world.add_surface(
+            Surface(t.id, t.label or t.id, t.kind, t.size, t.height, origin, t.station)
         )
-    for t in tables(name, data, "objects", required=False):
-        _add_object(world, t)
+    for o in spec.obstacles:
+        world.add_obstacle(Obstacle(o.id, o.label or o.id, o.size, _pose2d(o.pose)))
+    for i, obj in enumerate(spec.objects):
+        _add_object(world, f"{name}: objects[{i}]", obj)
 
 
-def _add_robot(world: World, t: Table, models: Mapping[str, RobotModel]) -> None:
-    t.check_keys({"id", "label", "model", "start", "station", "platform"})
-    model_name = t.text("model")
-    if model_name not in models:
+def _add_robot(world: World, where: str, r: RobotSpec, models: Mapping[str, RobotModel]) -> None:
+    if r.model not in models:
         raise ScenarioError(
-            f"{t.source}: {t.where}.model: expected one of {', '.join(sorted(models))}, "
-            f"found {model_name!r}"
+            f"{where}.model: expected one of {', '.join(sorted(models))}, found {r.model!r}"
         )
-    model = models[model_name]
-    station = t.optional_text("station")
-    if station is not None:
-        pose = model.base_at(world.station(station).pose)
-    elif "start" in t.data:
-        pose = t.pose2d("start")
+    model = models[r.model]
+    if r.station is not None:
+        pose = model.base_at(world.station(r.station).pose)
+    elif r.start is not None:
+        pose = _pose2d(r.start)
     else:
-        raise ScenarioError(f"{t.source}: {t.where}: expected 'start' or 'station', found neither")
-    rid = t.text("id")
-    world.add_robot(Robot(rid, t.text("label", rid), model.name, model.capabilities, pose, station))
-    platform = t.sub("platform")
-    if platform is not None:
-        add_platform(world, rid, model, platform.text("id"), platform.text("label", "platform"))
+        raise ScenarioError(f"{where}: expected 'start' or 'station', found neither")
+    robot = Robot(r.id, r.label or r.id, model.name, model.capabilities, pose, r.station)
+    world.add_robot(robot)
+    if r.platform is not None:
+        add_platform(world, r.id, model, r.platform.id, r.platform.label)
 
 
 def add_platform(world: World, robot_id: str, model: RobotModel, sid: str, label: str) -> None:
@@ -150,43 +141,14 @@ def add_platform(world: World, robot_id: str, model: RobotModel, sid: str, label
     world.add_surface(Surface(sid, label, "platform", p.size, 0.0, p.origin, carried_by=robot_id))
 
 
-def _add_surface(world: World, t: Table) -> None:
-    t.check_keys({"id", "label", "kind", "size", "height", "origin", "station"})
-    size = t.numbers("size", 2, positive=True)
-    height = t.number("height", positive=True)
-    o = t.pose2d("origin")
-    origin = Pose((o.position[0], o.position[1], height), o.quat)
-    sid = t.text("id")
-    surface = Surface(
-        sid,
-        t.text("label", sid),
-        t.text("kind", "table"),
-        (size[0], size[1]),
-        height,
-        origin,
-        t.text("station"),
-    )
-    world.add_surface(surface)
-
-
-def _add_object(world: World, t: Table) -> None:
-    t.check_keys({"id", "label", "kind", "size", "mass", "on", "at"})
-    size = t.numbers("size", 3, positive=True)
-    surface = world.surface(t.text("on"))
-    x, y, yaw = t.numbers("at", 3)
+def _add_object(world: World, where: str, o: ObjectSpec) -> None:
+    surface = world.surface(o.on)
+    x, y, yaw = o.at
     if not surface.contains(x, y):
         raise ScenarioError(
-            f"{t.source}: {t.where}.at: expected a point on {surface.id!r} "
+            f"{where}.at: expected a point on {surface.id!r} "
             f"(0..{surface.size[0]} x 0..{surface.size[1]} m), found ({x}, {y})"
         )
-    local = Pose.from_xyz_yaw(x, y, size[2] / 2, math.radians(yaw))
-    oid = t.text("id")
-    obj = WorldObject(
-        oid,
-        t.text("label", oid),
-        t.text("kind", "box"),
-        size,
-        t.number("mass", positive=True),
-        OnSurface(surface.id, local),
-    )
+    local = Pose.from_xyz_yaw(x, y, o.size[2] / 2, math.radians(yaw))
+    obj = WorldObject(o.id, o.label or o.id, o.kind, o.size, o.mass, OnSurface(surface.id, local))
     world.add_object(obj)

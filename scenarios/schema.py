@@ -1,95 +1,206 @@
-"""Typed reading of scenario TOML tables, with messages naming file, key, expected and found."""
+"""The scenario file format as pydantic models: validation with messages naming file, key, expected
+and found, and the JSON Schema that editors validate scenario files with (`skillplan schema`)."""
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-from typing import Any, Literal, overload
+from typing import Annotated, Any, get_args
 
-from domain.pose import Pose
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    Strict,
+    StringConstraints,
+    ValidationError,
+    WrapValidator,
+)
+from pydantic.json_schema import GenerateJsonSchema, JsonSchemaValue
+from pydantic_core import ErrorDetails, PydanticCustomError, core_schema
+
 from scenarios.errors import ScenarioError
 
-
-@dataclass(frozen=True)
-class Table:
-    """One TOML table and where it came from, for error messages."""
-
-    source: str
-    where: str  # e.g. "objects[2]"
-    data: dict[str, Any]
-
-    def _fail(self, key: str, expected: str, found: object) -> ScenarioError:
-        shown = "nothing" if found is None else f"{found!r}"
-        return ScenarioError(
-            f"{self.source}: {self.where}.{key}: expected {expected}, found {shown}"
-        )
-
-    def check_keys(self, allowed: set[str]) -> None:
-        extra = sorted(set(self.data) - allowed)
-        if extra:
-            raise ScenarioError(
-                f"{self.source}: {self.where}: unknown key {extra[0]!r}; "
-                f"allowed keys: {', '.join(sorted(allowed))}"
-            )
-
-    def text(self, key: str, default: str | None = None) -> str:
-        value = self.data.get(key, default)
-        if not isinstance(value, str) or not value.strip():
-            raise self._fail(key, "a non-empty string", value)
-        return value.strip()
-
-    def optional_text(self, key: str) -> str | None:
-        return self.text(key) if key in self.data else None
-
-    def number(self, key: str, *, positive: bool = False) -> float:
-        value = self.data.get(key)
-        if (
-            isinstance(value, bool)
-            or not isinstance(value, int | float)
-            or not math.isfinite(value)
-        ):
-            raise self._fail(key, "a number", value)
-        if positive and value <= 0:
-            raise self._fail(key, "a number > 0", value)
-        return float(value)
-
-    @overload
-    def numbers(
-        self, key: str, n: Literal[2], *, positive: bool = False
-    ) -> tuple[float, float]: ...
-    @overload
-    def numbers(
-        self, key: str, n: Literal[3], *, positive: bool = False
-    ) -> tuple[float, float, float]: ...
-    def numbers(self, key: str, n: int, *, positive: bool = False) -> tuple[float, ...]:
-        value = self.data.get(key)
-        kind = "positive numbers" if positive else "numbers"
-        if not isinstance(value, list) or len(value) != n:
-            raise self._fail(key, f"a list of {n} {kind}", value)
-        if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
-            raise self._fail(key, f"a list of {n} {kind}", value)
-        if positive and any(v <= 0 for v in value):
-            raise self._fail(key, f"a list of {n} {kind}", value)
-        return tuple(float(v) for v in value)
-
-    def pose2d(self, key: str) -> Pose:
-        """[x, y, yaw_deg] -> floor pose."""
-        x, y, yaw = self.numbers(key, 3)
-        return Pose.from_xyz_yaw(x, y, 0.0, math.radians(yaw))
-
-    def sub(self, key: str) -> Table | None:
-        value = self.data.get(key)
-        if value is None:
-            return None
-        if not isinstance(value, dict):
-            raise self._fail(key, "a table", value)
-        return Table(self.source, f"{self.where}.{key}", value)
+Text = Annotated[str, Strict(), StringConstraints(strip_whitespace=True, min_length=1)]
+Number = Annotated[float, Strict(), Field(allow_inf_nan=False)]
+Positive = Annotated[float, Strict(), Field(gt=0, allow_inf_nan=False)]
 
 
-def tables(source: str, data: dict[str, Any], key: str, *, required: bool) -> list[Table]:
-    value = data.get(key, [])
-    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
-        raise ScenarioError(f"{source}: [[{key}]]: expected an array of tables, found {value!r}")
-    if required and not value:
-        raise ScenarioError(f"{source}: [[{key}]]: expected at least one entry, found none")
-    return [Table(source, f"{key}[{i}]", v) for i, v in enumerate(value)]
+def _expected(what: str) -> WrapValidator:
+    """Report any error inside a compound value as one: ``expected <what>``."""
+
+    def check(value: Any, handler: Any) -> Any:
+        try:
+            return handler(value)
+        except ValidationError as e:
+            raise PydanticCustomError("expected", what) from e
+
+    return WrapValidator(check)
+
+
+Pair = Annotated[tuple[Positive, Positive], _expected("a list of 2 positive numbers")]
+Size = Annotated[
+    tuple[Positive, Positive, Positive],
+    _expected("a list of 3 positive numbers"),
+    Field(description="x, y, z [m]"),
+]
+Pose2D = Annotated[
+    tuple[Number, Number, Number],
+    _expected("a list of 3 numbers"),
+    Field(description="x, y [m], yaw [deg]"),
+]
+
+
+class _Table(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Head(_Table):
+    name: Text | None = Field(default=None, description="default: the file name")
+    description: str = Field(default="", description="one line for `skillplan scenarios`")
+    floor: Pair | None = Field(default=None, description="floor size [m], origin at a corner")
+
+
+class StationSpec(_Table):
+    """Where a robot's front edge centre stands, facing its work."""
+
+    id: Text
+    label: Text | None = None
+    pose: Pose2D
+
+
+class SurfaceSpec(_Table):
+    id: Text
+    label: Text | None = None
+    kind: Text = "table"
+    size: Pair = Field(description="length (x), width (y) [m]")
+    height: Positive = Field(description="top face [m]")
+    origin: Pose2D = Field(description="the corner frame of the top face: x, y [m], yaw [deg]")
+    station: Text = Field(description="the station it is worked from")
+
+
+class ObstacleSpec(_Table):
+    id: Text
+    label: Text | None = None
+    size: Size
+    pose: Pose2D
+
+
+class PlatformSpec(_Table):
+    id: Text
+    label: Text = "platform"
+
+
+class RobotSpec(_Table):
+    id: Text
+    label: Text | None = None
+    model: Text = Field(description="a robot model: little_helper or pr2")
+    start: Pose2D | None = Field(default=None, description="the start pose, or give `station`")
+    station: Text | None = Field(default=None, description="start docked at this station")
+    platform: PlatformSpec | None = Field(
+        default=None, description="for a robot model that carries one"
+    )
+
+
+class ObjectSpec(_Table):
+    id: Text
+    label: Text | None = None
+    kind: Text = "box"
+    size: Size
+    mass: Positive = Field(description="[kg]")
+    on: Text = Field(description="the surface it rests on")
+    at: Pose2D = Field(description="x, y [m] in the surface frame, yaw [deg]")
+
+
+class ScenarioFile(_Table):
+    """A skillplan scenario (TOML): stations, surfaces, obstacles, robots and objects."""
+
+    scenario: Head = Head()
+    stations: list[StationSpec] = Field(min_length=1)
+    robots: list[RobotSpec] = Field(min_length=1)
+    surfaces: list[SurfaceSpec] = Field(min_length=1)
+    obstacles: list[ObstacleSpec] = []
+    objects: list[ObjectSpec] = []
+
+
+def parse_scenario_file(data: dict[str, Any], source: str) -> ScenarioFile:
+    """Validate parsed TOML; raises ScenarioError naming the file, key, expected and found."""
+    try:
+        return ScenarioFile.model_validate(data)
+    except ValidationError as e:
+        errors = e.errors()
+        more = f" (and {len(errors) - 1} more problems)" if len(errors) > 1 else ""
+        raise ScenarioError(f"{source}: {_message(errors[0])}{more}") from None
+
+
+class _TomlJsonSchema(GenerateJsonSchema):
+    """Draft 7, which editors' TOML validators (Taplo) read: a fixed-length list of one kind is
+    ``items`` + ``minItems``/``maxItems`` (no 2020-12 ``prefixItems``); TOML has no null, so an
+    optional key is one that may be left out."""
+
+    schema_dialect = "http://json-schema.org/draft-07/schema#"
+
+    def tuple_schema(self, schema: core_schema.TupleSchema) -> JsonSchemaValue:
+        items = [self.generate_inner(s) for s in schema["items_schema"]]
+        if not items or any(i != items[0] for i in items):
+            return super().tuple_schema(schema)
+        return {"type": "array", "items": items[0], "minItems": len(items), "maxItems": len(items)}
+
+    def nullable_schema(self, schema: core_schema.NullableSchema) -> JsonSchemaValue:
+        return self.generate_inner(schema["schema"])
+
+    def default_schema(self, schema: core_schema.WithDefaultSchema) -> JsonSchemaValue:
+        if schema.get("default", ...) is None:
+            return self.generate_inner(schema["schema"])
+        return super().default_schema(schema)
+
+
+def scenario_json_schema() -> dict[str, Any]:
+    """The JSON Schema (draft 7) of a scenario file, as its TOML parses."""
+    schema = ScenarioFile.model_json_schema(schema_generator=_TomlJsonSchema)
+    return {"$schema": _TomlJsonSchema.schema_dialect, **schema}
+
+
+_EXPECTED = {
+    "float_type": "a number",
+    "finite_number": "a finite number",
+    "string_type": "a non-empty string",
+    "string_too_short": "a non-empty string",
+    "missing": "a value for this required key",
+    "model_type": "a table",
+    "list_type": "an array of tables",
+}
+
+
+def _message(err: ErrorDetails) -> str:
+    loc, kind, ctx = err["loc"], err["type"], err.get("ctx", {})
+    if kind == "extra_forbidden":
+        allowed = ", ".join(_model_at(loc[:-1]).model_fields)
+        return f"{_where(loc[:-1])}unknown key {loc[-1]!r}; allowed keys: {allowed}"
+    if kind == "expected":
+        expected = err["msg"]
+    elif kind == "greater_than":
+        expected = f"a number > {ctx['gt']:g}"
+    elif kind == "too_short":
+        expected = f"at least {ctx['min_length']} entry"
+    else:
+        expected = _EXPECTED.get(kind, err["msg"])
+    found = "nothing" if kind == "missing" else repr(err["input"])
+    return f"{_where(loc)}expected {expected}, found {found}"
+
+
+def _where(loc: tuple[int | str, ...]) -> str:
+    text = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")
+    return f"{text}: " if text else ""
+
+
+def _model_at(loc: tuple[int | str, ...]) -> type[BaseModel]:
+    """The model class of the table at ``loc``."""
+    model: type[BaseModel] = ScenarioFile
+    for part in (p for p in loc if isinstance(p, str)):
+        pending = [model.model_fields[part].annotation]
+        while pending:
+            t = pending.pop()
+            if isinstance(t, type) and issubclass(t, BaseModel):
+                model = t
+                break
+            pending.extend(get_args(t))
+    return model

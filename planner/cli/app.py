@@ -8,10 +8,10 @@ import sys
 from collections.abc import Sequence
 
 from domain.errors import SkillplanError
-from planner.cli import bench, export, plan, render, run, scenarios, task
+from planner.cli import bench, export, plan, render, run, scenarios, schema, task
 from planner.cli.common import EPILOG, EXIT_BAD_INPUT
 
-COMMANDS = (scenarios, plan, export, run, task, render, bench)
+COMMANDS = (scenarios, plan, export, run, task, render, bench, schema)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import json
+import tomllib
+from importlib import resources
 from pathlib import Path
 
 import pytest
+from jsonschema import Draft7Validator
 
+from planner.cli.app import main
 from planner.execution.session import MODELS
 from scenarios.errors import ScenarioError
 from scenarios.loader import bundled, load_scenario, load_world
@@ -77,3 +82,16 @@ def test_malformed_files_name_the_problem(tmp_path: Path, old: str, new: str, me
 def test_unknown_bundled_name_lists_the_bundled_ones() -> None:
     with pytest.raises(ScenarioError, match="rotor_press"):
         load_scenario("rotorpress", MODELS)
+
+
+def test_the_published_json_schema_accepts_the_bundled_files_and_refuses_a_broken_one(
+    tmp_path: Path,
+) -> None:
+    """`skillplan schema scenario` is what an editor checks a file against as it is typed."""
+    assert main(["schema", "scenario", "--out", str(tmp_path / "s" / "scenario.json")]) == 0
+    checker = Draft7Validator(json.loads((tmp_path / "s" / "scenario.json").read_text()))
+    for name in bundled():
+        text = resources.files("scenarios").joinpath("bundled", f"{name}.toml").read_text()
+        assert not list(checker.iter_errors(tomllib.loads(text))), name
+    broken = tomllib.loads(ROTOR.read_text().replace("size = [1.2, 0.8]", "size = [1.2]", 1))
+    assert [list(e.absolute_path) for e in checker.iter_errors(broken)] == [["surfaces", 0, "size"]]
