@@ -1,4 +1,6 @@
-"""`skillplan schema scenario [--out FILE]`: the JSON Schema of a file format, for editors."""
+"""`skillplan schema scenario [--out FILE]`: the JSON Schema (draft 7) of a skillplan file format,
+generated from the models that validate it; an editor that knows it checks scenario files as they
+are typed (README, "Scenario format")."""
 
 from __future__ import annotations
 
@@ -16,15 +18,9 @@ SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"scenario": scenario_json_sc
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "schema",
-        help="print the JSON Schema of the scenario file format (for editors)",
-        description=(
-            "Print the JSON Schema (draft 7) of a skillplan file format, generated from the"
-            " models that validate it. An editor that knows the schema checks scenario files as"
-            " they are typed (see README, 'Scenario format')."
-        ),
-    )
+    about = "print the JSON Schema of the scenario file format (for editors)"
+    text = "Print the JSON Schema (draft 7) of a skillplan file format, generated from the models that validate it; an editor that knows it checks scenario files as they are typed (README, 'Scenario format')."
+    p = sub.add_parser("schema", help=about, description=text)
     p.add_argument("format", choices=sorted(SCHEMAS), help="the file format")
     p.add_argument("--out", metavar="FILE", help="write the schema to FILE instead of stdout")
     p.set_defaults(run=run)
