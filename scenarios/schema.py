@@ -3,7 +3,7 @@ and found, and the JSON Schema that editors validate scenario files with (`skill
 
 from __future__ import annotations
 
-from typing import Annotated, Any, get_args
+from typing import Annotated, Any
 
 from pydantic import (
     BaseModel,
@@ -12,11 +12,11 @@ from pydantic import (
     Strict,
     StringConstraints,
     ValidationError,
-    WrapValidator,
 )
 from pydantic.json_schema import GenerateJsonSchema, JsonSchemaValue
-from pydantic_core import ErrorDetails, PydanticCustomError, core_schema
+from pydantic_core import core_schema
 
+from domain.validation import Style, expected_as, first_problem
 from scenarios.errors import ScenarioError
 
 Text = Annotated[str, Strict(), StringConstraints(strip_whitespace=True, min_length=1)]
@@ -24,29 +24,20 @@ Number = Annotated[float, Strict(), Field(allow_inf_nan=False)]
 Positive = Annotated[float, Strict(), Field(gt=0, allow_inf_nan=False)]
 
 
-def _expected(what: str) -> WrapValidator:
-    """Report any error inside a compound value as one: ``expected <what>``."""
-
-    def check(value: Any, handler: Any) -> Any:
-        try:
-            return handler(value)
-        except ValidationError as e:
-            raise PydanticCustomError("expected", what) from e
-
-    return WrapValidator(check)
-
-
-Pair = Annotated[tuple[Positive, Positive], _expected("a list of 2 positive numbers")]
+Pair = Annotated[tuple[Positive, Positive], expected_as("a list of 2 positive numbers")]
 Size = Annotated[
     tuple[Positive, Positive, Positive],
-    _expected("a list of 3 positive numbers"),
+    expected_as("a list of 3 positive numbers"),
     Field(description="x, y, z [m]"),
 ]
 Pose2D = Annotated[
     tuple[Number, Number, Number],
-    _expected("a list of 3 numbers"),
+    expected_as("a list of 3 numbers"),
     Field(description="x, y [m], yaw [deg]"),
 ]
+
+
+_STYLE = Style("", repr, {"model_type": "a table", "list_type": "an array of tables"})
 
 
 class _Table(BaseModel):
@@ -126,9 +117,7 @@ def parse_scenario_file(data: dict[str, Any], source: str) -> ScenarioFile:
     try:
         return ScenarioFile.model_validate(data)
     except ValidationError as e:
-        errors = e.errors()
-        more = f" (and {len(errors) - 1} more problems)" if len(errors) > 1 else ""
-        raise ScenarioError(f"{source}: {_message(errors[0])}{more}") from None
+        raise ScenarioError(f"{source}: {first_problem(e, ScenarioFile, _STYLE)}") from None
 
 
 class _TomlJsonSchema(GenerateJsonSchema):
@@ -157,50 +146,3 @@ def scenario_json_schema() -> dict[str, Any]:
     """The JSON Schema (draft 7) of a scenario file, as its TOML parses."""
     schema = ScenarioFile.model_json_schema(schema_generator=_TomlJsonSchema)
     return {"$schema": _TomlJsonSchema.schema_dialect, **schema}
-
-
-_EXPECTED = {
-    "float_type": "a number",
-    "finite_number": "a finite number",
-    "string_type": "a non-empty string",
-    "string_too_short": "a non-empty string",
-    "missing": "a value for this required key",
-    "model_type": "a table",
-    "list_type": "an array of tables",
-}
-
-
-def _message(err: ErrorDetails) -> str:
-    loc, kind, ctx = err["loc"], err["type"], err.get("ctx", {})
-    if kind == "extra_forbidden":
-        allowed = ", ".join(_model_at(loc[:-1]).model_fields)
-        return f"{_where(loc[:-1])}unknown key {loc[-1]!r}; allowed keys: {allowed}"
-    if kind == "expected":
-        expected = err["msg"]
-    elif kind == "greater_than":
-        expected = f"a number > {ctx['gt']:g}"
-    elif kind == "too_short":
-        expected = f"at least {ctx['min_length']} entry"
-    else:
-        expected = _EXPECTED.get(kind, err["msg"])
-    found = "nothing" if kind == "missing" else repr(err["input"])
-    return f"{_where(loc)}expected {expected}, found {found}"
-
-
-def _where(loc: tuple[int | str, ...]) -> str:
-    text = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")
-    return f"{text}: " if text else ""
-
-
-def _model_at(loc: tuple[int | str, ...]) -> type[BaseModel]:
-    """The model class of the table at ``loc``."""
-    model: type[BaseModel] = ScenarioFile
-    for part in (p for p in loc if isinstance(p, str)):
-        pending = [model.model_fields[part].annotation]
-        while pending:
-            t = pending.pop()
-            if isinstance(t, type) and issubclass(t, BaseModel):
-                model = t
-                break
-            pending.extend(get_args(t))
-    return model
