@@ -22,31 +22,34 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from pydantic import ValidationError
+import numpy as np
 
-from domain import world_doc as doc
 from domain.atomic_file import write_atomic
 from domain.entities import (
+    BaseKind,
+    Capabilities,
+    InGripper,
     Location,
     Missing,
+    Obstacle,
     OnSurface,
     Robot,
+    Station,
     Surface,
     WorldObject,
 )
 from domain.errors import StoreError, WorldError
-from domain.json_reader import described, parse_json, shown
+from domain.json_reader import Node, parse_json, shown
 from domain.json_text import render
 from domain.pose import Pose
-from domain.validation import Style, first_problem
 from domain.world import World
 
 FORMAT = "skillplan-world"
 VERSION = 1
+BASE_KINDS: tuple[BaseKind, ...] = ("holonomic", "differential")
 
 Json = dict[str, Any]
 
@@ -111,35 +114,112 @@ def world_to_dict(world: World) -> Json:
 
 
 # dict -> World --------------------------------------------------------------------------------
-_STYLE = Style("$", described, {})
+def pose_from_node(node: Node) -> Pose:
+    """A pose; a quaternion that is already unit with w >= 0 is kept exactly as written."""
+    node.fields(("xyz", "quat_wxyz"))
+    xyz = node["xyz"].numbers(3)
+    quat = node["quat_wxyz"].numbers(4)
+    norm = float(np.linalg.norm(quat))
+    if norm < 1e-9:
+        raise node["quat_wxyz"].fail("a non-zero quaternion (w, x, y, z)")
+    pose = Pose(xyz, quat)
+    if abs(norm - 1.0) <= 1e-12 and quat[0] >= 0:
+        object.__setattr__(pose, "quat", quat)  # renormalising would move the last bit
+    return pose
 
-_SECTIONS: tuple[tuple[str, Callable[[Any], Any], str], ...] = (
-    ("stations", doc.station, "add_station"),
-    ("robots", doc.robot, "add_robot"),
-    ("surfaces", doc.surface, "add_surface"),
-    ("obstacles", doc.obstacle, "add_obstacle"),
-    ("objects", doc.world_object, "add_object"),
+
+def _location_from_node(node: Node) -> Location:
+    if node.has("held_by"):
+        node.fields(("held_by", "grasp"))
+        return InGripper(node["held_by"].text(), pose_from_node(node["grasp"]))
+    if node.has("missing_from"):
+        node.fields(("missing_from", "at"))
+        return Missing(node["missing_from"].text(), pose_from_node(node["at"]))
+    if not node.has("on"):
+        raise node.fail(
+            '{"on": surface, "at": pose}, {"held_by": robot, "grasp": pose}'
+            ' or {"missing_from": surface, "at": pose}'
+        )
+    node.fields(("on", "at"))
+    return OnSurface(node["on"].text(), pose_from_node(node["at"]))
+
+
+def _station(n: Node) -> Station:
+    n.fields(("id", "label", "pose"))
+    return Station(n["id"].text(), n["label"].text(), pose_from_node(n["pose"]))
+
+
+def _robot(n: Node) -> Robot:
+    n.fields(("id", "label", "model", "capabilities", "pose"), ("station", "tool"))
+    c = n["capabilities"].fields(("may_drive_holding", "has_platform", "base_kind"))
+    caps = Capabilities(
+        c["may_drive_holding"].boolean(),
+        c["has_platform"].boolean(),
+        c["base_kind"].choice(BASE_KINDS),
+    )
+    tool = pose_from_node(n["tool"]) if n.has("tool") else None
+    pose = pose_from_node(n["pose"])
+    station = n["station"].optional_text()
+    return Robot(n["id"].text(), n["label"].text(), n["model"].text(), caps, pose, station, tool)
+
+
+def _surface(n: Node) -> Surface:
+    n.fields(("id", "label", "kind", "size", "height", "origin"), ("station", "carried_by"))
+    return Surface(
+        n["id"].text(),
+        n["label"].text(),
+        n["kind"].text(),
+        n["size"].numbers(2, positive=True),
+        n["height"].number(nonnegative=True),
+        pose_from_node(n["origin"]),
+        n["station"].optional_text(),
+        n["carried_by"].optional_text(),
+    )
+
+
+def _obstacle(n: Node) -> Obstacle:
+    n.fields(("id", "label", "size", "pose"))
+    size = n["size"].numbers(3, positive=True)
+    return Obstacle(n["id"].text(), n["label"].text(), size, pose_from_node(n["pose"]))
+
+
+def _object(n: Node) -> WorldObject:
+    n.fields(("id", "label", "kind", "size", "mass", "location"))
+    return WorldObject(
+        n["id"].text(),
+        n["label"].text(),
+        n["kind"].text(),
+        n["size"].numbers(3, positive=True),
+        n["mass"].number(positive=True),
+        _location_from_node(n["location"]),
+    )
+
+
+_SECTIONS: tuple[tuple[str, Any, str], ...] = (
+    ("stations", _station, "add_station"),
+    ("robots", _robot, "add_robot"),
+    ("surfaces", _surface, "add_surface"),
+    ("obstacles", _obstacle, "add_obstacle"),
+    ("objects", _object, "add_object"),
 )
 
 
-def check_header(data: Any, source: str) -> None:
+def check_header(root: Node) -> None:
     """Refuse a document that is not a skillplan world, or is from another format version."""
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        found = data.get("format") if isinstance(data, dict) else data
+    if not isinstance(root.value, dict) or root.value.get("format") != FORMAT:
+        found = root.value.get("format") if isinstance(root.value, dict) else root.value
         raise StoreError(
-            f"{source}: not a skillplan world file: expected {{'format': {FORMAT!r}, ...}}, "
+            f"{root.source}: not a skillplan world file: expected {{'format': {FORMAT!r}, ...}}, "
             f"found format {shown(found)}. Give a file written by `save_world_json` or `export`."
         )
-    version = data.get("version")
-    if isinstance(version, bool) or not isinstance(version, int):
-        raise StoreError(f"{source}: $.version: expected an integer, found {described(version)}")
+    version = root["version"].integer()
     if version > VERSION:
         raise StoreError(
-            f"{source}: world format version {version} is newer than this skillplan reads "
+            f"{root.source}: world format version {version} is newer than this skillplan reads "
             f"(version {VERSION}); upgrade skillplan to load it"
         )
     if version != VERSION:
-        raise StoreError(f"{source}: $.version: expected version {VERSION}, found {version}")
+        raise root["version"].fail(f"version {VERSION}")
 
 
 def world_from_dict(data: Any, source: str = "<world>") -> World:
@@ -147,19 +227,18 @@ def world_from_dict(data: Any, source: str = "<world>") -> World:
 
     Raises StoreError naming ``source``, the JSON path of the bad value, expected and found.
     """
-    check_header(data, source)
-    try:
-        document = doc.WorldDoc.model_validate(data)
-    except ValidationError as e:
-        raise StoreError(f"{source}: {first_problem(e, doc.WorldDoc, _STYLE)}") from None
-    world = World(document.name)
-    world.floor = document.floor
+    root = Node(data, source)
+    check_header(root)
+    keys = tuple(name for name, _, _ in _SECTIONS)
+    root.fields(("format", "version", "name", "floor", *keys))
+    world = World(root["name"].text())
+    world.floor = root["floor"].numbers(2, positive=True)
     for key, build, add in _SECTIONS:
-        for i, item in enumerate(getattr(document, key)):
+        for item in root[key].items():
             try:
                 getattr(world, add)(build(item))
             except WorldError as e:
-                raise StoreError(f"{source}: $.{key}[{i}]: {e}") from e
+                raise item.error(str(e)) from e
     return world
 
 

@@ -16,8 +16,8 @@ from pydantic import (
 from pydantic.json_schema import GenerateJsonSchema, JsonSchemaValue
 from pydantic_core import core_schema
 
-from domain.validation import Style, expected_as, first_problem
 from scenarios.errors import ScenarioError
+from scenarios.validation import expected_as, first_problem
 
 Text = Annotated[str, Strict(), StringConstraints(strip_whitespace=True, min_length=1)]
 Number = Annotated[float, Strict(), Field(allow_inf_nan=False)]
@@ -35,9 +35,6 @@ Pose2D = Annotated[
     expected_as("a list of 3 numbers"),
     Field(description="x, y [m], yaw [deg]"),
 ]
-
-
-_STYLE = Style("", repr, {"model_type": "a table", "list_type": "an array of tables"})
 
 
 class _Table(BaseModel):
@@ -117,7 +114,7 @@ def parse_scenario_file(data: dict[str, Any], source: str) -> ScenarioFile:
     try:
         return ScenarioFile.model_validate(data)
     except ValidationError as e:
-        raise ScenarioError(f"{source}: {first_problem(e, ScenarioFile, _STYLE)}") from None
+        raise ScenarioError(f"{source}: {first_problem(e, ScenarioFile)}") from None
 
 
 class _TomlJsonSchema(GenerateJsonSchema):
