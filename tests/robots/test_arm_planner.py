@@ -14,7 +14,6 @@ from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import build_scene
 from skills.primitives import MotionStatus
 
-pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]
 
 
@@ -39,6 +38,7 @@ def _wall_scene(robot: str, hits: list[float]) -> tuple[SimPrimitives, float]:
     return SimPrimitives(scene, "r1", ik_solver="daqp", on_step=watch), sy
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_plans_around_a_wall_without_touching_it(robot: str) -> None:
     hits: list[float] = []
@@ -79,6 +79,7 @@ def test_goal_in_collision_is_refused(robot: str) -> None:
     assert result.status is MotionStatus.NO_IK
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_attached_box_is_collision_checked(robot: str) -> None:
     boxes = {"box1": (0.1, 0.1, (0.05, 0.05, 0.1), 0.5)}
@@ -113,15 +114,16 @@ def test_time_parameterization_respects_velocity_limits() -> None:
 def test_unknown_planner_is_refused() -> None:
     prim, _ = _wall_scene("pr2", [])
     with pytest.raises(PlannerSetupError, match="rrtconnect"):
-        ArmPlanner(prim.checker, planner="prm")  # type: ignore[arg-type]
+        ArmPlanner(prim.checker, planner="prm")
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_named_postures(robot: str) -> None:
     prim = SimPrimitives(build_scene(table_world(robot)), "r1", ik_solver="daqp")
     profile = prim.handle.profile
     for posture in ("transport", "home"):
-        result = prim.move_arm_posture(posture)  # type: ignore[arg-type]
+        result = prim.move_arm_posture(posture)
         assert result.ok, (posture, result)
         q = prim.arm.q(prim.data)
         goal = prim.planner.unwrap_goal(q, np.asarray(profile.arm_posture(posture)))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from scene_probes import set_arm_joints
 from sim_worlds import table_world, table_xy
 
 from domain.entities import OnSurface, Surface, WorldObject
@@ -15,7 +16,6 @@ from robots.sim.primitives import SimPrimitives
 from robots.sim.sensing.perception import GEOM_GROUPS, SIGMA_POS, Camera, in_view
 from robots.sim.world.scene import build_scene
 
-pytestmark = pytest.mark.sim
 ROBOTS = ["pr2", "little_helper"]
 BOX = (0.05, 0.05, 0.1)
 
@@ -52,6 +52,7 @@ def test_sees_the_object_in_view_and_misses_occluded_and_out_of_view(robot: str)
     assert not in_view(prim.model, kin, cam, aside)
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_own_arm_does_not_occlude(robot: str) -> None:
     prim = _prims(robot)
@@ -66,7 +67,7 @@ def test_own_arm_does_not_occlude(robot: str) -> None:
     blocked = False
     for frac, dz in ((0.6, 0.0), (0.6, 0.01), (0.5, -0.01), (0.7, 0.01)):
         res = ik.solve(Pose(tuple(eye + frac * (box - eye) + (0, 0, dz))), prim.data.qpos.copy())
-        prim.scene.set_arm_joints("r1", res.q)
+        set_arm_joints(prim.scene, "r1", res.q)
         d = prim._kinematics()
         hit = np.zeros(1, dtype=np.int32)
         mujoco.mj_ray(prim.model, d, eye, u, GEOM_GROUPS, 1, -1, hit)
