@@ -1,4 +1,4 @@
-"""Offscreen rendering: a PNG of both robots that is not blank."""
+"""Offscreen rendering: a PNG of both robots that is not blank; renderers sized and reused."""
 
 from __future__ import annotations
 
@@ -10,7 +10,8 @@ import pytest
 from worlds import two_robot_world
 
 from domain.errors import BadInputError
-from robots.sim.sensing.render import render, render_png
+from robots.sim.sensing.render import make_renderer, render, render_png, renderers
+from robots.sim.world.offscreen import BEFORE, LEAN
 from robots.sim.world.scene import build_scene
 
 pytestmark = pytest.mark.sim
@@ -65,15 +66,33 @@ def test_render_command_writes_the_rotor_press_scene(tmp_path: Path) -> None:
     assert iio.imread(out).shape == (180, 320, 3)
 
 
-def test_recorder_hook_writes_a_video(tmp_path: Path) -> None:
-    from robots.sim.sensing.render import Recorder
-
+def test_buffer_follows_the_requested_size() -> None:
     scene = build_scene(two_robot_world())
-    rec = Recorder(scene, camera="lh", width=320, height=240, every=10)
-    for _ in range(50):
-        scene.step()
-        rec(scene.model, scene.data)
-    rec.close()
-    assert len(rec.frames) == 5
-    out = rec.write(tmp_path / "clip.mp4")
-    assert out.stat().st_size > 1000
+    before = scene.model.vis.global_.offwidth, scene.model.vis.global_.offheight
+    renderer = make_renderer(scene.model, 320, 176, LEAN)
+    ctx = renderer._mjr_context  # the GL buffer MuJoCo allocated
+    assert (ctx.offWidth, ctx.offHeight) == (320, 176)
+    assert (scene.model.vis.global_.offwidth, scene.model.vis.global_.offheight) == before
+    renderer.close()
+
+
+def test_fixed_buffer_of_the_before_settings_bounds_the_size() -> None:
+    scene = build_scene(two_robot_world())
+    with pytest.raises(BadInputError, match="larger than the offscreen buffer"):
+        make_renderer(scene.model, 4000, 100, BEFORE)
+
+
+def test_one_renderer_per_size_is_reused() -> None:
+    scene = build_scene(two_robot_world())
+    render(scene, width=160, height=96)
+    first = renderers(scene).get(160, 96)
+    render(scene, camera="pr2", width=160, height=96)
+    render(scene, width=96, height=64)
+    assert renderers(scene).get(160, 96) is first
+    assert len(renderers(scene)) == 2
+
+
+def test_image_size_out_of_range_is_bad_input() -> None:
+    scene = build_scene(two_robot_world())
+    with pytest.raises(BadInputError, match="out of range"):
+        render(scene, width=0, height=48)

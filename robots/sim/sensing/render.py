@@ -1,4 +1,4 @@
-"""Offscreen rendering of a scene to PNG.
+"""Offscreen rendering of a scene: images and PNGs, renderers made to the size they draw.
 
 The OpenGL backend is chosen before mujoco creates a context: ``MUJOCO_GL`` if set, else EGL
 (headless; needs libegl1, libegl-mesa0, libgl1-mesa-dri, libgbm1, libopengl0), falling back to OSMesa
@@ -10,14 +10,18 @@ from __future__ import annotations
 import logging
 import math
 import os
+import weakref
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # effective only if mujoco is not imported yet
 
+import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
 from domain.errors import BadInputError, SkillplanError
+from robots.sim.world import offscreen
+from robots.sim.world.offscreen import RenderSettings
 from robots.sim.world.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -66,17 +70,87 @@ def select_backend() -> str:
     )
 
 
-def _make_renderer(scene: Scene, width: int, height: int):  # type: ignore[no-untyped-def]
-    import mujoco
+MAX_SIZE = 8192  # [px] the largest image side a renderer is made for
 
+
+def check_size(width: int, height: int) -> None:
+    """Refuse an image size no offscreen buffer is made for."""
+    if not (0 < width <= MAX_SIZE and 0 < height <= MAX_SIZE):
+        raise BadInputError(
+            f"image size {width}x{height} is out of range: each side from 1 to {MAX_SIZE} px"
+        )
+
+
+def make_renderer(
+    model: mujoco.MjModel, width: int, height: int, settings: RenderSettings | None = None
+) -> mujoco.Renderer:
+    """A renderer of ``width`` x ``height`` images made with ``settings`` (default: the
+    process's, :func:`robots.sim.world.offscreen.current`).
+
+    With ``settings.fit_buffer`` its offscreen buffer is exactly the image size; otherwise it is
+    ``settings.buffer``. The model's visual fields are set while the renderer is made and then
+    restored: the physics never sees them."""
+    s = settings or offscreen.current()
+    if not s.enabled:
+        raise RenderError(f"offscreen rendering is off ({offscreen.ENV}=off)")
+    check_size(width, height)
+    buffer = (width, height) if s.fit_buffer else s.buffer
+    if width > buffer[0] or height > buffer[1]:
+        raise BadInputError(
+            f"image size {width}x{height} is larger than the offscreen buffer"
+            f" {buffer[0]}x{buffer[1]} of the {s.name!r} render settings"
+        )
     select_backend()
-    return mujoco.Renderer(scene.model, height=height, width=width)
+    glob, quality = model.vis.global_, model.vis.quality
+    saved = (glob.offwidth, glob.offheight, quality.shadowsize, quality.offsamples)
+    glob.offwidth, glob.offheight = buffer
+    quality.shadowsize, quality.offsamples = s.shadowsize, s.samples
+    try:
+        renderer = mujoco.Renderer(model, height=height, width=width)
+    finally:
+        glob.offwidth, glob.offheight, quality.shadowsize, quality.offsamples = saved
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = s.shadows
+    return renderer
 
 
-def overview_camera(scene: Scene, width: int, height: int):  # type: ignore[no-untyped-def]
+class Renderers:
+    """One renderer per image size for ``model``, made on first use and then reused.
+
+    A renderer's OpenGL context belongs to the thread that uses it: keep a pool per thread."""
+
+    def __init__(self, model: mujoco.MjModel, settings: RenderSettings | None = None) -> None:
+        self.model, self.settings = model, settings or offscreen.current()
+        self._by_size: dict[tuple[int, int], mujoco.Renderer] = {}
+
+    def get(self, width: int, height: int) -> mujoco.Renderer:
+        key = (width, height)
+        if key not in self._by_size:
+            self._by_size[key] = make_renderer(self.model, width, height, self.settings)
+        return self._by_size[key]
+
+    def __len__(self) -> int:
+        return len(self._by_size)
+
+    def close(self) -> None:
+        for r in self._by_size.values():
+            r.close()
+        self._by_size.clear()
+
+
+_POOLS: dict[int, Renderers] = {}  # by id(scene), dropped when the scene is
+
+
+def renderers(scene: Scene) -> Renderers:
+    """The main thread's renderer pool of ``scene`` (freed with the scene)."""
+    key = id(scene)
+    if key not in _POOLS:
+        _POOLS[key] = Renderers(scene.model)
+        weakref.finalize(scene, _POOLS.pop, key, None)
+    return _POOLS[key]
+
+
+def overview_camera(scene: Scene, width: int, height: int) -> mujoco.MjvCamera:
     """A free camera looking at the floor centre from the south-west, framing the whole floor."""
-    import mujoco
-
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
     fx, fy = scene.world.floor
@@ -95,8 +169,6 @@ def camera_id(scene: Scene, camera: str) -> int:
     camera)."""
     if camera in scene.robots:
         return scene.robots[camera].camera
-    import mujoco
-
     cid = int(mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_CAMERA, camera))
     if cid < 0:
         names = [scene.model.camera(i).name for i in range(scene.model.ncam)]
@@ -108,18 +180,11 @@ def render(
     scene: Scene, camera: str | None = None, width: int = 1280, height: int = 720
 ) -> NDArray[np.uint8]:
     """An RGB image (height, width, 3) of the scene from ``camera`` (None: the overview)."""
-    vis = scene.model.vis.global_
-    if not (0 < width <= vis.offwidth and 0 < height <= vis.offheight):
-        raise BadInputError(
-            f"image size {width}x{height} is out of range: at most {vis.offwidth}x{vis.offheight}"
-        )
-    renderer = _make_renderer(scene, width, height)
-    try:
-        cam = overview_camera(scene, width, height) if camera is None else camera_id(scene, camera)
-        renderer.update_scene(scene.data, camera=cam)
-        return np.asarray(renderer.render(), dtype=np.uint8)
-    finally:
-        renderer.close()
+    check_size(width, height)
+    cam = overview_camera(scene, width, height) if camera is None else camera_id(scene, camera)
+    renderer = renderers(scene).get(width, height)
+    renderer.update_scene(scene.data, camera=cam)
+    return np.asarray(renderer.render(), dtype=np.uint8)
 
 
 def render_png(
@@ -137,53 +202,3 @@ def render_png(
     iio.imwrite(out, render(scene, camera, width, height))
     log.info("rendered %s (%dx%d)", out, width, height)
     return out
-
-
-class Recorder:
-    """Video frames of a scene: use as an ``on_step(model, data)`` hook, then ``write``.
-
-    every: keep one frame per ``every`` physics steps (25 fps at the 0.002 s step with 20).
-    camera: as for :func:`render` (None: the overview). Width and height should be multiples
-    of 16 for H.264.
-    """
-
-    def __init__(
-        self,
-        scene: Scene,
-        camera: str | None = None,
-        width: int = 768,
-        height: int = 432,
-        every: int = 20,
-    ) -> None:
-        self.scene, self.every, self._n = scene, max(1, every), 0
-        self.frames: list[NDArray[np.uint8]] = []
-        self._renderer = _make_renderer(scene, width, height)
-        self._camera = (
-            overview_camera(scene, width, height) if camera is None else camera_id(scene, camera)
-        )
-
-    def __call__(self, model: object, data: object) -> None:
-        self._n += 1
-        if self._n % self.every == 0:
-            self.capture()
-
-    def capture(self) -> None:
-        """Add a frame of the scene as it is now."""
-        self._renderer.update_scene(self.scene.data, camera=self._camera)
-        self.frames.append(np.asarray(self._renderer.render(), dtype=np.uint8).copy())
-
-    def write(self, path: str | Path, fps: float | None = None) -> Path:
-        """Write the frames as a video (.mp4 via ffmpeg, or .gif); returns the path."""
-        import imageio.v3 as iio
-
-        if not self.frames:
-            raise BadInputError("no frames recorded: run the simulation with this hook first")
-        out = Path(path)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        rate = fps or 1.0 / (self.every * float(self.scene.model.opt.timestep))
-        iio.imwrite(out, np.stack(self.frames), fps=rate)
-        log.info("wrote %d frames to %s", len(self.frames), out)
-        return out
-
-    def close(self) -> None:
-        self._renderer.close()

@@ -10,8 +10,13 @@ from typing import Any
 
 import mujoco
 import numpy as np
+from numpy.typing import NDArray
 
-from robots.sim.sensing.render import RenderError, overview_camera, select_backend
+from domain.errors import BadInputError
+from robots.sim.sensing.render import Renderers, RenderError, overview_camera
+from robots.sim.sensing.worker import RenderWorker, Sink
+from robots.sim.world import offscreen
+from robots.sim.world.offscreen import RenderSettings
 from robots.sim.world.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -22,13 +27,33 @@ SIZE = (480, 360)  # width, height [px]
 
 class Recorder:
     """Frames of ``scene`` into ``video`` (MP4) and PNG keyframes into ``keyframes``; either may
-    be None. Call :meth:`on_step` after physics steps, :meth:`keyframe` at skill ends."""
+    be None. Call :meth:`on_step` after physics steps, :meth:`keyframe` at skill ends, and
+    :meth:`close` at the end (it waits for the frames still being drawn).
 
-    def __init__(self, scene: Scene, video: Path | None, keyframes: Path | None) -> None:
+    settings: how frames are drawn (default: the process's, ``SKILLPLAN_RENDER``). With
+    ``settings.worker`` a render thread draws and encodes them while the physics runs on;
+    otherwise they are drawn between physics steps. Video frames are encoded as they come."""
+
+    def __init__(
+        self,
+        scene: Scene,
+        video: Path | None,
+        keyframes: Path | None,
+        settings: RenderSettings | None = None,
+    ) -> None:
+        self.settings = settings or offscreen.current()
+        if not self.settings.enabled:
+            if video is not None:
+                raise BadInputError(
+                    f"--video needs offscreen rendering, which {offscreen.ENV}=off turns off;"
+                    f" unset {offscreen.ENV} or drop --video"
+                )
+            keyframes = None
         self.scene, self.video, self.keyframes = scene, video, keyframes
         self.focus: str | None = None  # the robot the camera follows
         self._next = 0.0
-        self._renderer: mujoco.Renderer | None = None
+        self._pool = Renderers(scene.model, self.settings)
+        self._worker: RenderWorker | None = None
         self._writer: Any = None
         self.frames = 0
 
@@ -36,12 +61,17 @@ class Recorder:
     def active(self) -> bool:
         return self.video is not None or self.keyframes is not None
 
-    def _render(self) -> np.ndarray:
-        if self._renderer is None:
-            select_backend()
-            self._renderer = mujoco.Renderer(self.scene.model, height=SIZE[1], width=SIZE[0])
-        self._renderer.update_scene(self.scene.data, camera=self._camera())
-        return np.asarray(self._renderer.render(), dtype=np.uint8)
+    def _draw(self, sink: Sink) -> None:
+        """Draw the scene as it is now into ``sink``, here or in the render thread."""
+        camera = self._camera()
+        if self.settings.worker:
+            if self._worker is None:
+                self._worker = RenderWorker(self.scene.model, *SIZE, self.settings)
+            self._worker.submit(self.scene.data.qpos, camera, sink)
+            return
+        renderer = self._pool.get(*SIZE)
+        renderer.update_scene(self.scene.data, camera=camera)
+        sink(np.asarray(renderer.render(), dtype=np.uint8))
 
     def _camera(self) -> mujoco.MjvCamera:
         cam = overview_camera(self.scene, *SIZE)
@@ -58,37 +88,56 @@ class Recorder:
             return
         self._next = data.time + 1.0 / FPS
         if self._writer is None:
-            import imageio.v2 as imageio
-
-            self.video.parent.mkdir(parents=True, exist_ok=True)
-            self._writer = imageio.get_writer(
-                self.video, fps=FPS, codec="libx264", quality=6, macro_block_size=8
-            )
-        self._writer.append_data(self._render())
+            self._writer = open_writer(self.video)
+        self._draw(self._writer.append_data)
         self.frames += 1
 
     def keyframe(self, name: str) -> Path | None:
-        """A PNG of the scene now; without a working OpenGL it warns once and stops trying."""
+        """A PNG of the scene now (written when drawn); without a working OpenGL it warns once
+        and stops trying."""
         if self.keyframes is None:
-            return None
-        import imageio.v3 as iio
-
-        try:
-            image = self._render()
-        except RenderError as e:
-            log.warning("no keyframes for this run: %s", e)
-            self.keyframes = None
             return None
         self.keyframes.mkdir(parents=True, exist_ok=True)
         path = self.keyframes / f"{name}.png"
-        iio.imwrite(path, image)
+        try:
+            self._draw(lambda image: write_png(path, image))
+        except RenderError as e:
+            self._no_keyframes(e)
+            return None
         return path
 
+    def _no_keyframes(self, e: RenderError) -> None:
+        log.warning("no keyframes for this run: %s", e)
+        self.keyframes = None
+
     def close(self) -> None:
-        if self._writer is not None:
-            self._writer.close()
-            self._writer = None
-            log.info("wrote %s (%d frames)", self.video, self.frames)
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+        """Finish drawing and encoding; a render error stops keyframes with a warning and is
+        raised when a video was asked for."""
+        worker, self._worker = self._worker, None
+        try:
+            if worker is not None:
+                worker.close()
+        except RenderError as e:
+            if self.video is not None:
+                raise
+            self._no_keyframes(e)
+        finally:
+            if self._writer is not None:
+                self._writer.close()
+                self._writer = None
+                log.info("wrote %s (%d frames)", self.video, self.frames)
+            self._pool.close()
+
+
+def open_writer(path: Path) -> Any:
+    """An H.264 MP4 writer at ``FPS``, fed one frame at a time (ffmpeg encodes as they come)."""
+    import imageio.v2 as imageio
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return imageio.get_writer(path, fps=FPS, codec="libx264", quality=6, macro_block_size=8)
+
+
+def write_png(path: Path, image: NDArray[np.uint8]) -> None:
+    import imageio.v3 as iio
+
+    iio.imwrite(path, image)

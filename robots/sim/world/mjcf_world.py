@@ -18,6 +18,7 @@ import numpy as np
 
 from domain.pose import Pose
 from domain.world import World
+from robots.sim.world import offscreen
 
 WORLD_CONTYPE = 1
 OBJECT_FRICTION = 0.6  # cardboard / plastic box on wood [-]
@@ -36,9 +37,10 @@ def configure(spec: mujoco.MjSpec, name: str) -> None:
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
     spec.compiler.degree = False
-    spec.visual.global_.offwidth = 3840
-    spec.visual.global_.offheight = 2160
-    spec.visual.quality.shadowsize = 8192
+    render = offscreen.current()
+    spec.visual.global_.offwidth, spec.visual.global_.offheight = render.buffer
+    spec.visual.quality.shadowsize = render.shadowsize
+    spec.visual.quality.offsamples = render.samples
     spec.stat.extent = 6.0
     spec.visual.headlight.ambient = [0.25, 0.25, 0.25]
     spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]

@@ -1,0 +1,84 @@
+"""How a scene's pictures are made: offscreen buffer, shadows, multisampling, render thread.
+
+Two settings are kept side by side: :data:`BEFORE` (issue 13's starting point: one 3840x2160
+buffer and an 8192 px shadow map for every renderer, whatever it draws, frames drawn between
+physics steps) and :data:`LEAN` (the default: each renderer's buffer is the size it draws,
+shadows from a 2048 px map, video and keyframes drawn by a render thread while the physics runs).
+``skillplan bench render`` measures one against the other.
+
+The environment variable ``SKILLPLAN_RENDER`` chooses them for a process: ``lean`` (default),
+``before``, or ``off`` (no offscreen rendering: runs write no keyframes and ``--video`` is
+refused; for machines without OpenGL and for memory baselines). None of this touches the
+physics: only ``model.vis`` fields, read when a renderer is made.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Literal
+
+from domain.errors import BadInputError
+
+ENV = "SKILLPLAN_RENDER"
+Mode = Literal["lean", "before", "off"]
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    """name: as in ``SKILLPLAN_RENDER``; buffer: the model's offscreen buffer (width, height)
+    [px]; fit_buffer: each renderer gets a buffer of its own image size instead (the model's
+    ``offwidth``/``offheight`` are set while it is made, then restored); shadowsize: side of the
+    shadow map [px]; shadows: whether lights cast shadows; samples: multisampling of the
+    offscreen buffer [samples per pixel]; worker: video frames and keyframes drawn and encoded
+    by a render thread fed with the joint positions to draw; enabled: False draws nothing."""
+
+    name: Mode
+    buffer: tuple[int, int]
+    fit_buffer: bool
+    shadowsize: int
+    shadows: bool
+    samples: int
+    worker: bool
+    enabled: bool = True
+
+
+BEFORE = RenderSettings(
+    name="before",
+    buffer=(3840, 2160),
+    fit_buffer=False,
+    shadowsize=8192,
+    shadows=True,
+    samples=4,
+    worker=False,
+)
+LEAN = RenderSettings(
+    name="lean",
+    buffer=(640, 480),
+    fit_buffer=True,
+    shadowsize=2048,
+    shadows=True,
+    samples=4,
+    worker=True,
+)
+OFF = RenderSettings(
+    name="off",
+    buffer=(640, 480),
+    fit_buffer=True,
+    shadowsize=1024,
+    shadows=False,
+    samples=0,
+    worker=False,
+    enabled=False,
+)
+SETTINGS: dict[str, RenderSettings] = {s.name: s for s in (LEAN, BEFORE, OFF)}
+
+
+def current() -> RenderSettings:
+    """The settings chosen by ``SKILLPLAN_RENDER`` (default ``lean``)."""
+    name = os.environ.get(ENV, "lean").strip().lower() or "lean"
+    if name not in SETTINGS:
+        raise BadInputError(
+            f"{ENV}={name!r} is not a render setting; use one of {', '.join(SETTINGS)}"
+        )
+    return SETTINGS[name]
