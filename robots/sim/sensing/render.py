@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from domain.errors import BadInputError, SkillplanError
 from robots.sim.world import offscreen
-from robots.sim.world.offscreen import RenderSettings
+from robots.sim.world.offscreen import Quality, RenderSettings
 from robots.sim.world.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -82,10 +82,15 @@ def check_size(width: int, height: int) -> None:
 
 
 def make_renderer(
-    model: mujoco.MjModel, width: int, height: int, settings: RenderSettings | None = None
+    model: mujoco.MjModel,
+    width: int,
+    height: int,
+    settings: RenderSettings | None = None,
+    quality: Quality | None = None,
 ) -> mujoco.Renderer:
     """A renderer of ``width`` x ``height`` images made with ``settings`` (default: the
-    process's, :func:`robots.sim.world.offscreen.current`).
+    process's, :func:`robots.sim.world.offscreen.current`) at ``quality`` (default: the
+    settings' ``still``).
 
     With ``settings.fit_buffer`` its offscreen buffer is exactly the image size; otherwise it is
     ``settings.buffer``. The model's visual fields are set while the renderer is made and then
@@ -100,32 +105,36 @@ def make_renderer(
             f"image size {width}x{height} is larger than the offscreen buffer"
             f" {buffer[0]}x{buffer[1]} of the {s.name!r} render settings"
         )
+    q = quality or s.still
     select_backend()
-    glob, quality = model.vis.global_, model.vis.quality
-    saved = (glob.offwidth, glob.offheight, quality.shadowsize, quality.offsamples)
+    glob, vq = model.vis.global_, model.vis.quality
+    saved = (glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples)
     glob.offwidth, glob.offheight = buffer
-    quality.shadowsize, quality.offsamples = s.shadowsize, s.samples
+    vq.shadowsize, vq.offsamples = q.shadowsize, q.samples
     try:
         renderer = mujoco.Renderer(model, height=height, width=width)
     finally:
-        glob.offwidth, glob.offheight, quality.shadowsize, quality.offsamples = saved
-    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = s.shadows
+        glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = saved
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = q.shadows
     return renderer
 
 
 class Renderers:
-    """One renderer per image size for ``model``, made on first use and then reused.
+    """One renderer per image size (and quality) for ``model``, made on first use and then
+    reused.
 
     A renderer's OpenGL context belongs to the thread that uses it: keep a pool per thread."""
 
     def __init__(self, model: mujoco.MjModel, settings: RenderSettings | None = None) -> None:
         self.model, self.settings = model, settings or offscreen.current()
-        self._by_size: dict[tuple[int, int], mujoco.Renderer] = {}
+        self._by_size: dict[tuple[int, int, Quality], mujoco.Renderer] = {}
 
-    def get(self, width: int, height: int) -> mujoco.Renderer:
-        key = (width, height)
+    def get(self, width: int, height: int, quality: Quality | None = None) -> mujoco.Renderer:
+        """The renderer of this size at ``quality`` (default: the settings' ``still``)."""
+        q = quality or self.settings.still
+        key = (width, height, q)
         if key not in self._by_size:
-            self._by_size[key] = make_renderer(self.model, width, height, self.settings)
+            self._by_size[key] = make_renderer(self.model, width, height, self.settings, q)
         return self._by_size[key]
 
     def __len__(self) -> int:

@@ -13,10 +13,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.errors import BadInputError
-from robots.sim.sensing.render import Renderers, RenderError, overview_camera
+from robots.sim.sensing.render import RenderError, Renderers, overview_camera
 from robots.sim.sensing.worker import RenderWorker, Sink
 from robots.sim.world import offscreen
-from robots.sim.world.offscreen import RenderSettings
+from robots.sim.world.offscreen import Quality, RenderSettings
 from robots.sim.world.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -61,19 +61,20 @@ class Recorder:
     def active(self) -> bool:
         return self.video is not None or self.keyframes is not None
 
-    def _draw(self, sink: Sink) -> None:
+    def _draw(self, sink: Sink, quality: Quality) -> None:
         """Draw the scene as it is now into ``sink``, here or in the render thread."""
-        camera = self._camera()
+        camera = self.camera()
         if self.settings.worker:
             if self._worker is None:
                 self._worker = RenderWorker(self.scene.model, *SIZE, self.settings)
-            self._worker.submit(self.scene.data.qpos, camera, sink)
+            self._worker.submit(self.scene.data.qpos, camera, sink, quality)
             return
-        renderer = self._pool.get(*SIZE)
+        renderer = self._pool.get(*SIZE, quality)
         renderer.update_scene(self.scene.data, camera=camera)
         sink(np.asarray(renderer.render(), dtype=np.uint8))
 
-    def _camera(self) -> mujoco.MjvCamera:
+    def camera(self) -> mujoco.MjvCamera:
+        """The overview, or behind ``focus`` (the acting robot) when it is set."""
         cam = overview_camera(self.scene, *SIZE)
         if self.focus is not None:
             base = self.scene.base_pose(self.focus)
@@ -89,7 +90,7 @@ class Recorder:
         self._next = data.time + 1.0 / FPS
         if self._writer is None:
             self._writer = open_writer(self.video)
-        self._draw(self._writer.append_data)
+        self._draw(self._writer.append_data, self.settings.video)
         self.frames += 1
 
     def keyframe(self, name: str) -> Path | None:
@@ -100,7 +101,7 @@ class Recorder:
         self.keyframes.mkdir(parents=True, exist_ok=True)
         path = self.keyframes / f"{name}.png"
         try:
-            self._draw(lambda image: write_png(path, image))
+            self._draw(lambda image: write_png(path, image), self.settings.still)
         except RenderError as e:
             self._no_keyframes(e)
             return None

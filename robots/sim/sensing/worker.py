@@ -22,12 +22,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robots.sim.sensing.render import RenderError, Renderers
-from robots.sim.world.offscreen import RenderSettings
+from robots.sim.world.offscreen import Quality, RenderSettings
 
 log = logging.getLogger(__name__)
 
 Sink = Callable[[NDArray[np.uint8]], None]
-_Job = tuple[NDArray[np.float64], mujoco.MjvCamera, Sink]
+_Job = tuple[NDArray[np.float64], mujoco.MjvCamera, Quality | None, Sink]
 
 
 def pose_state(model: mujoco.MjModel, data: mujoco.MjData, qpos: NDArray[np.float64]) -> None:
@@ -60,11 +60,18 @@ class RenderWorker:
         self._thread = threading.Thread(target=self._loop, name="render", daemon=True)
         self._thread.start()
 
-    def submit(self, qpos: NDArray[np.float64], camera: mujoco.MjvCamera, sink: Sink) -> None:
-        """Queue a frame of joint positions ``qpos`` (copied) seen by ``camera`` for ``sink``."""
+    def submit(
+        self,
+        qpos: NDArray[np.float64],
+        camera: mujoco.MjvCamera,
+        sink: Sink,
+        quality: Quality | None = None,
+    ) -> None:
+        """Queue a frame of joint positions ``qpos`` (copied) seen by ``camera`` at ``quality``
+        (default: the settings' ``still``) for ``sink``."""
         if self.error is not None:
             raise self.error
-        self._jobs.put((np.array(qpos, dtype=np.float64), camera, sink))
+        self._jobs.put((np.array(qpos, dtype=np.float64), camera, quality, sink))
 
     def _loop(self) -> None:
         pool = Renderers(self.model, self.settings)
@@ -77,9 +84,9 @@ class RenderWorker:
             pool.close()
 
     def _draw(self, pool: Renderers, data: mujoco.MjData, job: _Job) -> None:
-        qpos, camera, sink = job
+        qpos, camera, quality, sink = job
         try:
-            renderer = pool.get(*self.size)
+            renderer = pool.get(*self.size, quality)
             pose_state(self.model, data, qpos)
             renderer.update_scene(data, camera=camera)
             sink(np.asarray(renderer.render(), dtype=np.uint8))

@@ -39,8 +39,8 @@ def configure(spec: mujoco.MjSpec, name: str) -> None:
     spec.compiler.degree = False
     render = offscreen.current()
     spec.visual.global_.offwidth, spec.visual.global_.offheight = render.buffer
-    spec.visual.quality.shadowsize = render.shadowsize
-    spec.visual.quality.offsamples = render.samples
+    spec.visual.quality.shadowsize = render.still.shadowsize
+    spec.visual.quality.offsamples = render.still.samples
     spec.stat.extent = 6.0
     spec.visual.headlight.ambient = [0.25, 0.25, 0.25]
     spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]

@@ -25,49 +25,53 @@ Mode = Literal["lean", "before", "off"]
 
 
 @dataclass(frozen=True)
+class Quality:
+    """shadows: whether lights cast shadows; shadowsize: side of the shadow map [px];
+    samples: multisampling of the offscreen buffer [samples per pixel, 0: none]."""
+
+    shadows: bool
+    shadowsize: int
+    samples: int
+
+
+@dataclass(frozen=True)
 class RenderSettings:
     """name: as in ``SKILLPLAN_RENDER``; buffer: the model's offscreen buffer (width, height)
     [px]; fit_buffer: each renderer gets a buffer of its own image size instead (the model's
-    ``offwidth``/``offheight`` are set while it is made, then restored); shadowsize: side of the
-    shadow map [px]; shadows: whether lights cast shadows; samples: multisampling of the
-    offscreen buffer [samples per pixel]; worker: video frames and keyframes drawn and encoded
-    by a render thread fed with the joint positions to draw; enabled: False draws nothing."""
+    ``offwidth``/``offheight`` are set while it is made, then restored); still: the quality of
+    keyframes and ``skillplan render`` pictures; video: of video frames (ten per simulated
+    second, so it is what a video run pays for); worker: video frames and keyframes drawn and
+    encoded by a render thread fed with the joint positions to draw; enabled: False draws
+    nothing."""
 
     name: Mode
     buffer: tuple[int, int]
     fit_buffer: bool
-    shadowsize: int
-    shadows: bool
-    samples: int
+    still: Quality
+    video: Quality
     worker: bool
     enabled: bool = True
 
 
+_SHARP = Quality(shadows=True, shadowsize=8192, samples=4)
 BEFORE = RenderSettings(
-    name="before",
-    buffer=(3840, 2160),
-    fit_buffer=False,
-    shadowsize=8192,
-    shadows=True,
-    samples=4,
-    worker=False,
+    name="before", buffer=(3840, 2160), fit_buffer=False, still=_SHARP, video=_SHARP, worker=False
 )
 LEAN = RenderSettings(
     name="lean",
     buffer=(640, 480),
     fit_buffer=True,
-    shadowsize=2048,
-    shadows=True,
-    samples=4,
+    still=Quality(shadows=True, shadowsize=2048, samples=4),
+    video=Quality(shadows=True, shadowsize=2048, samples=0),
     worker=True,
 )
+_NONE = Quality(shadows=False, shadowsize=1024, samples=0)
 OFF = RenderSettings(
     name="off",
     buffer=(640, 480),
     fit_buffer=True,
-    shadowsize=1024,
-    shadows=False,
-    samples=0,
+    still=_NONE,
+    video=_NONE,
     worker=False,
     enabled=False,
 )
