@@ -10,7 +10,8 @@ Figures:
   render`` picture (1280 x 720, the overview), drawn in this process with each setting;
 * the real-time factor of a ``--video`` run: simulated seconds (the steps' sum, exact) over
   the command's wall time, with the 1-minute load average before and after it (the machine
-  is shared: quiet it, repeat with ``repeat``).
+  is shared: quiet it, repeat with ``repeat``); and, steadier on a busy machine, simulated
+  seconds per CPU second of the run (its threads and ffmpeg included).
 
 The settings are chosen per child with ``SKILLPLAN_RENDER`` (``before``, ``lean``, ``off``).
 """
@@ -40,11 +41,13 @@ MB = 1024.0  # ru_maxrss is in KiB on Linux
 
 @dataclass(frozen=True)
 class RunFigures:
-    """One child run: peak_rss_mb [MB], wall_s [s], sim_s: simulated seconds (None: no
+    """One child run: peak_rss_mb [MB], wall_s [s], cpu_s: user + system CPU [s] of the child,
+    its threads and its waited-for children (ffmpeg), sim_s: simulated seconds (None: no
     physics), load: 1-minute load average before and after, exit_code."""
 
     peak_rss_mb: float
     wall_s: float
+    cpu_s: float
     sim_s: float | None
     load: tuple[float, float]
     exit_code: int
@@ -53,6 +56,11 @@ class RunFigures:
     def rtf(self) -> float | None:
         """Real-time factor: simulated over wall seconds."""
         return None if self.sim_s is None else self.sim_s / self.wall_s
+
+    @property
+    def sim_per_cpu(self) -> float | None:
+        """Simulated seconds per CPU second: the real-time factor one idle core would give."""
+        return None if self.sim_s is None else self.sim_s / self.cpu_s
 
 
 @dataclass(frozen=True)
@@ -85,7 +93,8 @@ def run_child(argv: Sequence[str], mode: str, workdir: Path) -> RunFigures:
         tail = (workdir / "stderr").read_text(errors="replace")[-800:]
         raise RuntimeError(f"skillplan {' '.join(args)} exited with {code} ({mode}):\n{tail}")
     sim = _sim_seconds((workdir / "stdout").read_text())
-    return RunFigures(usage.ru_maxrss / MB, wall, sim, (load0, os.getloadavg()[0]), code)
+    cpu = usage.ru_utime + usage.ru_stime
+    return RunFigures(usage.ru_maxrss / MB, wall, cpu, sim, (load0, os.getloadavg()[0]), code)
 
 
 def _sim_seconds(stdout: str) -> float | None:
@@ -95,33 +104,42 @@ def _sim_seconds(stdout: str) -> float | None:
     except (json.JSONDecodeError, AttributeError):
         return None
     times = [s.get("sim_time_s") for s in steps]
-    return float(sum(times)) if times and all(t is not None for t in times) else None
+    if not times or any(t is None for t in times) or sum(times) <= 0.0:
+        return None  # symbolic: no simulated time
+    return float(sum(times))
 
 
-def frame_times(scene: Scene, settings: RenderSettings, frames: int = 12) -> tuple[float, float]:
+def frame_times(
+    scene: Scene, settings: RenderSettings, frames: int = 12
+) -> tuple[float, float, float, float]:
     """Median wall time [s] of a video frame (480 x 360, following the first robot, at the
     settings' video quality) and of a ``render -o`` picture (1280 x 720, the overview, still
-    quality) of ``scene`` with ``settings``."""
+    quality) of ``scene`` with ``settings``; then the mean CPU time [s] of each (the renderer's
+    threads included: steadier than wall time on a busy machine)."""
     rec = Recorder(scene, None, None, settings)
     rec.focus = sorted(scene.robots)[0]
-    out = []
+    out: list[float] = []
+    cpu: list[float] = []
     shots = (
         (SIZE, rec.camera(), settings.video),
         ((1280, 720), overview_camera(scene, 1280, 720), settings.still),
     )
     for (w, h), cam, quality in shots:
         renderer = make_renderer(scene.model, w, h, settings, quality)
+        renderer.update_scene(scene.data, camera=cam)
+        renderer.render()  # the first frame compiles shaders
         times = []
-        for i in range(frames + 1):
+        c0 = time.process_time()
+        for _ in range(frames):
             t = time.perf_counter()
             renderer.update_scene(scene.data, camera=cam)
             renderer.render()
-            if i:  # the first frame compiles shaders
-                times.append(time.perf_counter() - t)
+            times.append(time.perf_counter() - t)
+        cpu.append((time.process_time() - c0) / frames)
         renderer.close()
         out.append(statistics.median(times))
     rec.close()
-    return out[0], out[1]
+    return out[0], out[1], cpu[0], cpu[1]
 
 
 @dataclass
@@ -129,7 +147,7 @@ class RenderBench:
     """Every figure, in the two columns (before, lean)."""
 
     runs: dict[str, list[tuple[RunFigures, RunFigures]]] = field(default_factory=dict)
-    frames: dict[str, tuple[float, float]] = field(default_factory=dict)  # by settings name
+    frames: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
 
 
 def run_bench(
@@ -147,10 +165,13 @@ def run_bench(
     for c in commands:
         for k in range(repeat):
             pair = []
-            for mode in c.modes:
+            for col, mode in enumerate(c.modes):
                 say(f"{c.label} [{mode}] run {k + 1}/{repeat} (load {os.getloadavg()[0]:.1f})")
-                fig = run_child(c.argv, mode, root / f"{_slug(c.label)}-{mode}-{k}")
-                say(f"  {fig.peak_rss_mb:.0f} MB, {fig.wall_s:.1f} s" + _rtf_text(fig))
+                fig = run_child(c.argv, mode, root / f"{_slug(c.label)}-{col}{mode}-{k}")
+                say(
+                    f"  {fig.peak_rss_mb:.0f} MB, {fig.wall_s:.1f} s, CPU {fig.cpu_s:.1f} s"
+                    + _rtf_text(fig)
+                )
                 pair.append(fig)
             bench.runs.setdefault(c.label, []).append((pair[0], pair[1]))
     if frame_scene is not None:
@@ -182,10 +203,20 @@ def format_table(bench: RenderBench, commands: Sequence[Command]) -> str:
             (f"peak RSS [MB]: {c.label}{tag}", *_med(a, b, "peak_rss_mb"), "%.0f", c.target)
         )
         rows.append((f"wall [s]: {c.label}", *_med(a, b, "wall_s"), "%.1f", ""))
+        rows.append((f"CPU [s]: {c.label}", *_med(a, b, "cpu_s"), "%.1f", ""))
         if a[0].rtf is not None:
             rtf_target = c.target if "x" in c.target else ""
             rows.append((f"real-time factor: {c.label}", *_med(a, b, "rtf"), "%.2fx", rtf_target))
-    for i, what in enumerate(("video frame 480x360 [ms]", "render -o 1280x720 [ms]")):
+            rows.append(
+                (f"simulated s per CPU s: {c.label}", *_med(a, b, "sim_per_cpu"), "%.2f", "")
+            )
+    frame_rows = (
+        "video frame 480x360, wall [ms]",
+        "render -o 1280x720, wall [ms]",
+        "video frame 480x360, CPU [ms]",
+        "render -o 1280x720, CPU [ms]",
+    )
+    for i, what in enumerate(frame_rows):
         if bench.frames:
             before, lean = bench.frames.get("before"), bench.frames.get("lean")
             rows.append((what, _ms(before, i), _ms(lean, i), "%.1f", ""))
@@ -207,7 +238,7 @@ def _med(a: list[RunFigures], b: list[RunFigures], attr: str) -> tuple[float | N
     return med(a), med(b)
 
 
-def _ms(pair: tuple[float, float] | None, i: int) -> float | None:
+def _ms(pair: tuple[float, ...] | None, i: int) -> float | None:
     return None if pair is None else 1e3 * pair[i]
 
 
