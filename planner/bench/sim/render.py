@@ -71,7 +71,8 @@ class Command:
     label: str
     argv: tuple[str, ...]
     modes: tuple[str, str] = ("before", "lean")  # SKILLPLAN_RENDER for the two columns
-    target: str = ""  # e.g. "< 400 MB", shown beside the figures
+    rss_target: str = ""  # e.g. "< 400 MB", shown beside the peak memory
+    rtf_target: str = ""  # e.g. ">= 2x", shown beside the real-time factor
 
 
 def run_child(argv: Sequence[str], mode: str, workdir: Path) -> RunFigures:
@@ -200,13 +201,12 @@ def format_table(bench: RenderBench, commands: Sequence[Command]) -> str:
         a, b = ([p[i] for p in pairs] for i in (0, 1))
         tag = f" [{c.modes[0]} / {c.modes[1]}]" if c.modes != ("before", "lean") else ""
         rows.append(
-            (f"peak RSS [MB]: {c.label}{tag}", *_med(a, b, "peak_rss_mb"), "%.0f", c.target)
+            (f"peak RSS [MB]: {c.label}{tag}", *_med(a, b, "peak_rss_mb"), "%.0f", c.rss_target)
         )
         rows.append((f"wall [s]: {c.label}", *_med(a, b, "wall_s"), "%.1f", ""))
         rows.append((f"CPU [s]: {c.label}", *_med(a, b, "cpu_s"), "%.1f", ""))
         if a[0].rtf is not None:
-            rtf_target = c.target if "x" in c.target else ""
-            rows.append((f"real-time factor: {c.label}", *_med(a, b, "rtf"), "%.2fx", rtf_target))
+            rows.append((f"real-time factor: {c.label}", *_med(a, b, "rtf"), "%.2fx", c.rtf_target))
             rows.append(
                 (f"simulated s per CPU s: {c.label}", *_med(a, b, "sim_per_cpu"), "%.2f", "")
             )

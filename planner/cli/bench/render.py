@@ -100,9 +100,11 @@ def _commands(args: argparse.Namespace) -> list[Command]:
 
     sim = ("run", args.scenario, "--goal", args.goal, "--run-dir", "{dir}/run", "--json")
     out = [
-        Command(f"{args.scenario} sim + keyframes", sim, target="< 400 MB"),
+        Command(f"{args.scenario} sim + keyframes", sim, rss_target="< 400 MB"),
         Command(f"{args.scenario} sim, rendering off", sim, modes=("off", "off")),
-        Command(f"{args.scenario} symbolic", (*sim, "--backend", "symbolic"), target="< 250 MB"),
+        Command(
+            f"{args.scenario} symbolic", (*sim, "--backend", "symbolic"), rss_target="< 250 MB"
+        ),
     ]
     if not args.no_video:
         video = (
@@ -116,5 +118,5 @@ def _commands(args: argparse.Namespace) -> list[Command]:
             "{dir}/run",
             "--json",
         )
-        out.append(Command(f"{args.video_scenario} --video", video, target=">= 2x"))
+        out.append(Command(f"{args.video_scenario} --video", video, rtf_target=">= 2x"))
     return out
