@@ -89,7 +89,7 @@ class Recorder:
             return
         self._next = data.time + 1.0 / FPS
         if self._writer is None:
-            self._writer = open_writer(self.video)
+            self._writer = open_writer(self.video, self.settings.preset)
         self._draw(self._writer.append_data, self.settings.video)
         self.frames += 1
 
@@ -130,12 +130,20 @@ class Recorder:
             self._pool.close()
 
 
-def open_writer(path: Path) -> Any:
-    """An H.264 MP4 writer at ``FPS``, fed one frame at a time (ffmpeg encodes as they come)."""
+def open_writer(path: Path, preset: str = "medium") -> Any:
+    """An H.264 MP4 writer at ``FPS`` with x264 ``preset``, fed one frame at a time (ffmpeg
+    encodes them as they come)."""
     import imageio.v2 as imageio
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    return imageio.get_writer(path, fps=FPS, codec="libx264", quality=6, macro_block_size=8)
+    return imageio.get_writer(
+        path,
+        fps=FPS,
+        codec="libx264",
+        quality=6,
+        macro_block_size=8,
+        ffmpeg_params=["-preset", preset],
+    )
 
 
 def write_png(path: Path, image: NDArray[np.uint8]) -> None:
