@@ -31,8 +31,9 @@ class Recorder:
     :meth:`close` at the end (it waits for the frames still being drawn).
 
     settings: how frames are drawn (default: the process's, ``SKILLPLAN_RENDER``). With
-    ``settings.worker`` a render thread draws and encodes them while the physics runs on;
-    otherwise they are drawn between physics steps. Video frames are encoded as they come."""
+    ``settings.worker`` a render thread draws and encodes video frames while the physics runs
+    on; otherwise they are drawn between physics steps. Video frames are encoded as they come;
+    keyframes are drawn between skills."""
 
     def __init__(
         self,
@@ -61,10 +62,11 @@ class Recorder:
     def active(self) -> bool:
         return self.video is not None or self.keyframes is not None
 
-    def _draw(self, sink: Sink, quality: Quality) -> None:
-        """Draw the scene as it is now into ``sink``, here or in the render thread."""
+    def _draw(self, sink: Sink, quality: Quality, *, here: bool = False) -> None:
+        """Draw the scene as it is now into ``sink``: in the render thread when the settings
+        have one, else (or with ``here``) in this thread."""
         camera = self.camera()
-        if self.settings.worker:
+        if self.settings.worker and not here:
             if self._worker is None:
                 self._worker = RenderWorker(self.scene.model, *SIZE, self.settings)
             self._worker.submit(self.scene.data.qpos, camera, sink, quality)
@@ -94,14 +96,17 @@ class Recorder:
         self.frames += 1
 
     def keyframe(self, name: str) -> Path | None:
-        """A PNG of the scene now (written when drawn); without a working OpenGL it warns once
-        and stops trying."""
+        """A PNG of the scene now; without a working OpenGL it warns once and stops trying.
+
+        Drawn in this thread, between skills: a keyframe in the render thread would compete
+        for the CPU with the motion planning that starts the next skill (OMPL plans within a
+        wall-clock budget)."""
         if self.keyframes is None:
             return None
         self.keyframes.mkdir(parents=True, exist_ok=True)
         path = self.keyframes / f"{name}.png"
         try:
-            self._draw(lambda image: write_png(path, image), self.settings.still)
+            self._draw(lambda image: write_png(path, image), self.settings.still, here=True)
         except RenderError as e:
             self._no_keyframes(e)
             return None

@@ -13,6 +13,7 @@ Frames are drawn in the order they were submitted; at most ``depth`` wait, after
 from __future__ import annotations
 
 import logging
+import os
 import queue
 import threading
 from collections.abc import Callable
@@ -38,6 +39,20 @@ def pose_state(model: mujoco.MjModel, data: mujoco.MjData, qpos: NDArray[np.floa
     mujoco.mj_comPos(model, data)
     mujoco.mj_camlight(model, data)
     mujoco.mj_tendon(model, data)
+
+
+NICE = 5  # the render thread's (and its GL threads') niceness above the physics thread's
+
+
+def _yield_cpu() -> None:
+    """Lower this thread's priority (Linux: niceness is per thread, and the rasterizer threads
+    llvmpipe starts from it inherit it): when the cores are busy, physics and motion planning
+    (which plans within a wall-clock budget) go first and frames wait in the queue."""
+    try:
+        tid = threading.get_native_id()
+        os.setpriority(os.PRIO_PROCESS, tid, os.getpriority(os.PRIO_PROCESS, tid) + NICE)
+    except (AttributeError, OSError):  # not Linux, or not permitted: same priority
+        pass
 
 
 class RenderWorker:
@@ -74,6 +89,7 @@ class RenderWorker:
         self._jobs.put((np.array(qpos, dtype=np.float64), camera, quality, sink))
 
     def _loop(self) -> None:
+        _yield_cpu()
         pool = Renderers(self.model, self.settings)
         data = mujoco.MjData(self.model)
         try:
