@@ -64,7 +64,7 @@ LEAN = RenderSettings(
     buffer=(640, 480),
     fit_buffer=True,
     still=Quality(shadows=True, shadowsize=2048, samples=4),
-    video=Quality(shadows=True, shadowsize=2048, samples=0),
+    video=Quality(shadows=True, shadowsize=1024, samples=0),
     worker=True,
     preset="veryfast",
 )
