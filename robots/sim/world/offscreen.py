@@ -2,9 +2,11 @@
 
 Two settings are kept side by side: :data:`BEFORE` (issue 13's starting point: one 3840x2160
 buffer and an 8192 px shadow map for every renderer, whatever it draws, frames drawn between
-physics steps) and :data:`LEAN` (the default: each renderer's buffer is the size it draws,
-shadows from a 2048 px map, video and keyframes drawn by a render thread while the physics runs).
-``skillplan bench render`` measures one against the other.
+physics steps) and :data:`LEAN` (the default: each renderer's buffer is the size it draws;
+keyframes and pictures with shadows from a 2048 px map and 4x multisampling; video frames
+without shadows or multisampling (a twentieth of the CPU of a frame before: shadows were two
+thirds of it), drawn by a render thread while the physics runs). ``skillplan bench render``
+measures one against the other.
 
 The environment variable ``SKILLPLAN_RENDER`` chooses them for a process: ``lean`` (default),
 ``before``, or ``off`` (no offscreen rendering: runs write no keyframes and ``--video`` is
@@ -64,7 +66,7 @@ LEAN = RenderSettings(
     buffer=(640, 480),
     fit_buffer=True,
     still=Quality(shadows=True, shadowsize=2048, samples=4),
-    video=Quality(shadows=True, shadowsize=1024, samples=0),
+    video=Quality(shadows=False, shadowsize=1024, samples=0),
     worker=True,
     preset="veryfast",
 )
