@@ -43,9 +43,9 @@ class RenderSettings:
     ``offwidth``/``offheight`` are set while it is made, then restored); still: the quality of
     keyframes and ``skillplan render`` pictures; video: of video frames (ten per simulated
     second, so it is what a video run pays for); worker: video frames drawn and encoded by a
-    render thread (keyframes stay between skills) fed with the joint positions to draw; preset: the x264 preset
-    the video is encoded with (``veryfast`` takes half the CPU of ``medium`` for files of the
-    same size at 480x360); enabled: False draws nothing."""
+    render thread fed with the joint positions to draw (keyframes stay between skills);
+    preset: the x264 preset the video is encoded with (``veryfast`` takes half the CPU of
+    ``medium`` for files of the same size at 480x360); enabled: False draws nothing."""
 
     name: Mode
     buffer: tuple[int, int]
