@@ -70,6 +70,21 @@ class BaseLimits:
 
 
 @dataclass(frozen=True)
+class SkillDurations:
+    """Measured simulated seconds of a robot's skills, the data behind plan durations (action
+    costs): median ``pick_s`` / ``place_s`` [s] per call, and ``drive_extra_s`` [s] that a drive
+    takes beyond the route estimate (docking, settling). ``measured_by``: the command."""
+
+    pick_s: float
+    place_s: float
+    drive_extra_s: float
+    measured_by: str
+
+
+MEASURED_BY = "skillplan bench trials --trials 4 --jobs 1"
+
+
+@dataclass(frozen=True)
 class SimProfile:
     """A robot model for the simulation: the skill-facing profile plus MJCF names and data.
 
@@ -105,6 +120,7 @@ class SimProfile:
     camera: str
     wrist_camera: str
     postures: Mapping[str, Posture] = field(default_factory=dict)
+    durations: SkillDurations = SkillDurations(8.0, 8.0, 1.0, "assumed")
 
     @property
     def name(self) -> str:
@@ -218,6 +234,8 @@ PR2 = SimProfile(
             "transport": {**dict(zip(_PR2_ARM, _PR2_TRANSPORT, strict=True)), **_PR2_HEAD},
         }
     ),
+    # pick 6.81 s (pr2-tabletop) and 5.71 s (pr2-rotor-cap), place 7.87 / 7.68 s, sim medians
+    durations=SkillDurations(6.3, 7.8, 1.0, MEASURED_BY),
 )
 
 # Little Helper -------------------------------------------------------------------------------------
@@ -286,6 +304,8 @@ LITTLE_HELPER = SimProfile(
             "transport": dict(zip(_LH_ARM, _LH_TRANSPORT, strict=True)),
         }
     ),
+    # lh-rotor-cap: pick 6.83 s, place 9.64 s (sim medians over 8 calls each)
+    durations=SkillDurations(6.8, 9.6, 1.0, MEASURED_BY),
 )
 
 PROFILES: dict[str, SimProfile] = {"pr2": PR2, "little_helper": LITTLE_HELPER}

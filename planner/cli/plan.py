@@ -15,6 +15,7 @@ from planner.cli.common import (
     session_and_goal,
 )
 from planner.planning import PLANNERS, PlanResult, plan
+from planner.planning.schedule import describe
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -51,6 +52,8 @@ def format_plan(result: PlanResult) -> str:
         f"plan ({len(result.calls)} steps, {result.planner}, {result.time_s * 1000:.0f} ms):"
     )
     lines += [f"  {k}. {call}" for k, call in enumerate(result.calls, 1)]
+    if result.schedule is not None and result.calls:
+        lines += describe(result.schedule)
     return "\n".join(lines)
 
 

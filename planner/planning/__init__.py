@@ -8,8 +8,8 @@ from planner.planning.engines import (
     PlanResult,
     PlanStatus,
     ground_size,
-    plan,
 )
+from planner.planning.makespan import plan
 
 __all__ = [
     "AUTO_FD_ABOVE",

@@ -22,6 +22,9 @@ from domain.pddl import Export, PlannedAction, build_problem, eliminate_redundan
 from domain.predicates import Atom
 from domain.world import World
 from planner.errors import PlannerError
+from planner.planning.costs import COSTED_ENGINES, add_costs
+from planner.planning.prune import drop_idle_moves
+from planner.planning.schedule import Schedule
 from skills.context import SkillContext
 from skills.effects import apply_effects
 from skills.library import get_skill, planning_schemas
@@ -65,19 +68,24 @@ class PlanResult:
     time_s: float = 0.0
     timings: Mapping[str, float] = field(default_factory=dict)
     message: str = ""
+    schedule: Schedule | None = None  # partial order and estimated times (planning.makespan)
 
     @property
     def solved(self) -> bool:
         return self.status is PlanStatus.SOLVED
 
     def to_json(self) -> dict[str, object]:
+        timed = self.schedule.steps if self.schedule else ()
+        steps = [c.to_json() for c in self.calls]
         return {
+            "cost_s": round(self.schedule.cost_s, 3) if self.schedule else None,
+            "makespan_s": round(self.schedule.makespan_s, 3) if self.schedule else None,
             "status": self.status.value,
             "planner": self.planner,
             "time_s": round(self.time_s, 6),
             "goal": self.goal.literals,
             "chosen": [str(a) for a in self.chosen],
-            "plan": [c.to_json() for c in self.calls],
+            "plan": [{**c, **t.to_json()} for c, t in zip(steps, timed, strict=True)] or steps,
             "message": self.message,
         }
 
@@ -121,6 +129,8 @@ def plan(
     export = build_problem(world, goal, planning_schemas(), robots)
     t1 = time.perf_counter()
     engine = choose_engine(planner, export)
+    if engine in COSTED_ENGINES:
+        add_costs(export, world)
     status, message, actions, chosen = _solve(export, engine, timeout_s)
     if status is PlanStatus.UNSOLVABLE:
         message += f" (robots that may act: {', '.join(export.robots) or 'none'})"
@@ -128,6 +138,7 @@ def plan(
     calls: tuple[SkillCall, ...] = ()
     if status is PlanStatus.SOLVED:
         actions = eliminate_redundant(export, actions, goal)
+        actions = drop_idle_moves(export.init, actions, goal)
         calls = bind_plan(world, actions, profiles, seed)
     t3 = time.perf_counter()
     timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}

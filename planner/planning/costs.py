@@ -1,0 +1,86 @@
+"""Estimated durations of skill calls: the action costs plans are made and scheduled with.
+
+A drive takes the route estimate of :mod:`robots.sim.base.routes` (route length on the navigation
+map, the robot's speed and acceleration caps, in-place turns at bends and onto the approach leg)
+plus the robot's measured docking extra; a pick or place takes the robot's measured median
+(``SkillDurations`` in robots/profiles.py, with the command that measured them). Costs in the
+PDDL are integers in units of :data:`COST_UNIT`.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterable, Mapping
+
+from domain.actions import ActionSchema
+from domain.pddl import Export
+from domain.pddl_costs import add_action_costs
+from domain.pose import Pose
+from domain.predicates import OFF_STATION
+from domain.world import World
+from robots.profiles import get_profile
+from robots.sim.base import routes
+from skills.results import SkillCall
+
+log = logging.getLogger(__name__)
+
+COST_UNIT = 0.1  # [s] per PDDL cost unit
+COST_PARAMS: dict[str, tuple[str, ...]] = {
+    "drive_to_station": ("robot", "origin", "station"),
+    "pick": ("robot",),
+    "place": ("robot",),
+}
+"""The parameters each skill's duration depends on (the rest do not change it)."""
+COSTED_ENGINES = frozenset({"fast-downward-opt"})
+"""Engines that get action costs: cost-optimal search minimises the sum of durations. The
+satisficing ones ignore costs (pyperplan has none; Fast Downward's lama-first searches with unit
+costs), so ``auto`` weighs durations through the schedule instead (planning.makespan)."""
+UNKNOWN_SKILL_S = 5.0  # [s] for a skill without a duration model (logged)
+
+
+def duration_s(world: World, skill: str, binding: Mapping[str, object]) -> float:
+    """Estimated simulated seconds of ``skill`` with ``binding`` (world ids) from ``world``."""
+    robot = world.robot(str(binding["robot"]))
+    prof = get_profile(robot.model)
+    if skill == "drive_to_station":
+        origin, station = str(binding["origin"]), str(binding["station"])
+        if origin == station:
+            return 0.0
+        goal = prof.skill.model.base_at(world.stations[station].pose)
+        start = _start(world, robot.id, origin)
+        return routes.estimate(world, prof, start, goal).time_s + prof.durations.drive_extra_s
+    if skill == "pick":
+        return prof.durations.pick_s
+    if skill == "place":
+        return prof.durations.place_s
+    log.warning("no duration model for skill %r; assuming %.0f s", skill, UNKNOWN_SKILL_S)
+    return UNKNOWN_SKILL_S
+
+
+def _start(world: World, robot_id: str, origin: str) -> Pose:
+    robot = world.robot(robot_id)
+    if origin == OFF_STATION or origin not in world.stations:
+        return robot.pose
+    return get_profile(robot.model).skill.model.base_at(world.stations[origin].pose)
+
+
+def call_duration_s(world: World, call: SkillCall) -> float:
+    return duration_s(world, call.skill, call.binding)
+
+
+def total_s(world: World, calls: Iterable[SkillCall]) -> float:
+    """The sum of the calls' estimated durations [s] (the plan's cost)."""
+    return sum(call_duration_s(world, c) for c in calls)
+
+
+def add_costs(export: Export, world: World) -> None:
+    """Action costs [COST_UNIT] on ``export``'s problem, from ``world``'s layout and robots."""
+
+    def params(schema: ActionSchema) -> tuple[str, ...]:
+        names = {p.name for p in schema.entity_params}
+        return tuple(n for n in COST_PARAMS.get(schema.skill, ("robot",)) if n in names)
+
+    def cost(schema: ActionSchema, binding: Mapping[str, str]) -> int:
+        return round(duration_s(world, schema.skill, binding) / COST_UNIT)
+
+    add_action_costs(export, params, cost)

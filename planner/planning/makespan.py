@@ -1,0 +1,151 @@
+"""Planning for the time to finish (makespan), not the number of steps.
+
+``plan`` (the one the executor and the CLI call) plans with the chosen engine, schedules the
+result (:mod:`planner.planning.schedule`) and, with ``auto``, also tries task allocation before
+planning: every "object on surface" goal clause is given to one robot (the other robots may not
+pick that object), choosing the assignment with the lowest estimated makespan over all of them
+(exhaustively up to :data:`MAX_ASSIGNMENTS`, else greedily), and planned with the same engine.
+The plan with the lower scheduled makespan wins. Measured with ``skillplan bench makespan``:
+satisficing engines put every goal on whichever robot they reach first, cost-optimal search
+minimises the sum of durations and leaves robots idle; allocation balances the robots.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
+
+from domain.entities import OnSurface
+from domain.goal import Goal
+from domain.predicates import OFF_STATION, Atom
+from domain.world import World
+from planner.planning import engines
+from planner.planning.costs import duration_s
+from planner.planning.engines import PlanResult
+from planner.planning.schedule import schedule
+from skills.profile import RobotProfile
+
+log = logging.getLogger(__name__)
+
+MAX_ASSIGNMENTS = 729  # robots ** clauses up to which every assignment is estimated
+TRIED = 2  # the best estimated assignments that are planned
+MAX_CLAUSES = 8  # no allocation for larger goals (planning time)
+
+Task = tuple[str, str, str]  # (object, from station, to station)
+
+
+def plan(
+    world: World,
+    goal: Goal,
+    profiles: Mapping[str, RobotProfile],
+    *,
+    planner: str = "auto",
+    robots: Sequence[str] | None = None,
+    timeout_s: float = 60.0,
+    seed: int = 0,
+) -> PlanResult:
+    """Plan ``goal`` (see :func:`planner.planning.engines.plan`) with a schedule."""
+    kw = {"planner": planner, "robots": robots, "timeout_s": timeout_s, "seed": seed}
+    best = _scheduled(world, engines.plan(world, goal, profiles, **kw))  # type: ignore[arg-type]
+    if not best.solved or planner != "auto":
+        return best
+    acting = sorted(robots if robots is not None else world.robots)
+    spent = best.time_s
+    for forbid in allocations(world, goal, acting)[:TRIED]:
+        trial = world.copy()
+        trial.out_of_reach |= forbid
+        result = engines.plan(trial, goal, profiles, **kw)  # type: ignore[arg-type]
+        spent += result.time_s
+        if not result.solved:
+            continue
+        result = _scheduled(world, result)
+        assert result.schedule is not None and best.schedule is not None
+        if result.schedule.makespan_s < best.schedule.makespan_s - 1e-6:
+            best = replace(result, planner=f"{result.planner}+allocation")
+    return replace(best, time_s=spent)
+
+
+def _scheduled(world: World, result: PlanResult) -> PlanResult:
+    if not result.solved:
+        return result
+    return replace(result, schedule=schedule(world, result.calls))
+
+
+def tasks(world: World, goal: Goal) -> list[Task]:
+    """The goal's "object on a station's surface" clauses not yet true: (object, from, to)."""
+    out = []
+    for c in goal.clauses:
+        if not isinstance(c, Atom) or c.predicate != "on" or not c.positive or c.holds(world):
+            continue
+        obj, dst = c.args
+        loc = world.objects[obj].location if obj in world.objects else None
+        if not isinstance(loc, OnSurface):
+            continue
+        a, b = world.surface(loc.surface).station, world.surface(dst).station
+        if a is not None and b is not None:
+            out.append((obj, a, b))
+    return out
+
+
+def _task_s(world: World, robot: str, here: str, task: Task) -> float:
+    """Estimated seconds for ``robot`` at station ``here`` to carry out ``task``."""
+    r = world.robot(robot)
+    _obj, a, b = task
+    n = 1 if r.capabilities.may_drive_holding else 2  # else: onto its platform and off again
+    pick = duration_s(world, "pick", {"robot": robot})
+    place = duration_s(world, "place", {"robot": robot})
+    go = duration_s(world, "drive_to_station", {"robot": robot, "origin": here, "station": a})
+    carry = duration_s(world, "drive_to_station", {"robot": robot, "origin": a, "station": b})
+    return go + carry + n * (pick + place)
+
+
+def _robot_s(world: World, robot: str, mine: list[Task]) -> float:
+    best = float("inf")
+    orders = itertools.permutations(mine) if len(mine) <= 3 else [tuple(mine)]
+    for order in orders:
+        here, t = world.robot(robot).station or OFF_STATION, 0.0
+        for task in order:
+            t += _task_s(world, robot, here, task)
+            here = task[2]
+        best = min(best, t)
+    return best
+
+
+def _estimate(world: World, robots: Sequence[str], tasks_: list[Task], who: Sequence[int]) -> float:
+    return max(
+        _robot_s(world, r, [t for t, w in zip(tasks_, who, strict=True) if w == k])
+        for k, r in enumerate(robots)
+    )
+
+
+def allocations(world: World, goal: Goal, robots: Sequence[str]) -> list[set[tuple[str, str]]]:
+    """Assignments of the goal's tasks to robots, best estimated makespan first, each as the
+    (robot, object) pairs it forbids."""
+    todo = tasks(world, goal)
+    if len(robots) < 2 or not todo or len(goal.clauses) > MAX_CLAUSES:
+        return []
+    k, n = len(robots), len(todo)
+    if k**n <= MAX_ASSIGNMENTS:
+        options = list(itertools.product(range(k), repeat=n))
+    else:
+        options = [_greedy(world, robots, todo)]
+    scored = sorted(options, key=lambda who: (_estimate(world, robots, todo, who), who))
+    return [
+        {(r, t[0]) for t, w in zip(todo, who, strict=True) for j, r in enumerate(robots) if j != w}
+        for who in scored
+    ]
+
+
+def _greedy(world: World, robots: Sequence[str], todo: list[Task]) -> tuple[int, ...]:
+    """Longest task first, each to the robot that would finish it earliest."""
+    who = [0] * len(todo)
+    load: list[list[Task]] = [[] for _ in robots]
+    order = sorted(range(len(todo)), key=lambda i: -_task_s(world, robots[0], OFF_STATION, todo[i]))
+    for i in order:
+        ends = [_robot_s(world, r, [*load[k], todo[i]]) for k, r in enumerate(robots)]
+        k = min(range(len(robots)), key=lambda j: ends[j])
+        who[i] = k
+        load[k].append(todo[i])
+    return tuple(who)

@@ -1,0 +1,184 @@
+"""A plan's partial order and its schedule: which steps wait for which, and when each runs.
+
+Orderings (step i before step j, i earlier in the plan) come from interference between their
+declared conditions and effects, which covers causal links and threats:
+
+- i adds an atom j needs, or deletes an atom j needs false (a causal link);
+- i needs an atom j deletes, or needs false an atom j adds (j would threaten i's condition);
+- i deletes an atom j needs, or i and j change one atom in opposite ways (a threat to a link
+  between them, or a conflict of effects);
+- i and j are calls of the same robot (one robot does one thing at a time).
+
+A station holds one robot because a drive needs ``station_free`` of its destination and frees
+its origin: the rules above order the drives. Every linearisation of this order reaches what
+the plan reaches (each precondition keeps its producer and no step in between undoes it), so the
+steps may run concurrently wherever it leaves them unordered. The schedule starts every step as
+early as its predecessors allow (they end before it starts), in plan order, with one exception:
+a drive that waits only for another robot to leave its destination (the link is ``station_free``)
+may start once that robot has started leaving, timed to arrive no earlier than it arrives where
+it goes (:func:`release_lag`); the navigation sees a robot still in the way and waits for it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+from domain.predicates import Atom
+from domain.world import World
+from planner.planning.costs import call_duration_s
+from skills.library import get_skill
+from skills.results import SkillCall
+
+
+@dataclass(frozen=True)
+class Scheduled:
+    """One step: its robot, estimated start and end [s] from the plan's start, and the
+    0-based indices of the steps it waits for (direct predecessors only)."""
+
+    index: int
+    call: SkillCall
+    robot: str
+    start_s: float
+    end_s: float
+    after: tuple[int, ...]
+    released_by: tuple[int, ...] = ()  # of ``after``: drives it only waits to see leave
+
+    @property
+    def duration_s(self) -> float:
+        return self.end_s - self.start_s
+
+    def to_json(self) -> dict[str, object]:
+        return {
+            "robot": self.robot,
+            "start_s": round(self.start_s, 3),
+            "end_s": round(self.end_s, 3),
+            "after": list(self.after),
+        }
+
+
+@dataclass(frozen=True)
+class Schedule:
+    steps: tuple[Scheduled, ...]
+
+    @property
+    def cost_s(self) -> float:
+        """The sum of the estimated durations [s]."""
+        return sum(s.duration_s for s in self.steps)
+
+    @property
+    def makespan_s(self) -> float:
+        """Estimated time from the first start to the last end [s], robots working at once."""
+        return max((s.end_s for s in self.steps), default=0.0)
+
+    def by_robot(self) -> dict[str, list[Scheduled]]:
+        out: dict[str, list[Scheduled]] = {}
+        for s in sorted(self.steps, key=lambda s: (s.start_s, s.index)):
+            out.setdefault(s.robot, []).append(s)
+        return out
+
+
+Effects = tuple[frozenset[Atom], frozenset[Atom], frozenset[Atom], frozenset[Atom]]
+
+
+def _plain(atoms: Sequence[Atom], positive: bool) -> frozenset[Atom]:
+    return frozenset(Atom(a.predicate, a.args) for a in atoms if a.positive == positive)
+
+
+def effects(call: SkillCall) -> Effects:
+    """(needs true, needs false, adds, deletes) of a call's declared schema."""
+    schema = get_skill(call.skill).schema(call.schema)
+    pre, eff = schema.preconditions(call.binding), schema.postconditions(call.binding)
+    return _plain(pre, True), _plain(pre, False), _plain(eff, True), _plain(eff, False)
+
+
+def interferes(a: Effects, b: Effects) -> bool:
+    """Whether a step with ``a`` earlier in the plan must stay before one with ``b``."""
+    pos_a, neg_a, add_a, del_a = a
+    pos_b, neg_b, add_b, del_b = b
+    return bool(
+        add_a & pos_b
+        or del_a & neg_b
+        or pos_a & del_b
+        or neg_a & add_b
+        or del_a & pos_b
+        or add_a & del_b
+        or del_a & add_b
+    )
+
+
+def releases(a: Effects, b: Effects) -> bool:
+    """Whether a step with ``a`` (another robot's drive) stays before ``b`` only because it
+    frees a station ``b`` drives to."""
+    pos_a, neg_a, add_a, del_a = a
+    pos_b, neg_b, add_b, del_b = b
+    link = add_a & pos_b
+    only = not (del_a & neg_b or pos_a & del_b or neg_a & add_b or del_a & pos_b)
+    no_effects = not ((add_a & del_b) - link or del_a & add_b)
+    return bool(link) and only and no_effects and all(x.predicate == "station_free" for x in link)
+
+
+def release_lag(d_a: float, d_b: float) -> float:
+    """Start of a released drive after the start of the drive it waits for [s]: it arrives
+    no earlier than the other one does (``d_a``, ``d_b``: their durations [s])."""
+    return max(0.0, d_a - d_b)
+
+
+def orderings(calls: Sequence[SkillCall]) -> dict[int, set[int]]:
+    """For each step (0-based), every earlier step it must follow (not transitively reduced)."""
+    eff = [effects(c) for c in calls]
+    robots = [str(c.binding["robot"]) for c in calls]
+    before: dict[int, set[int]] = {j: set() for j in range(len(calls))}
+    for j in range(len(calls)):
+        for i in range(j):
+            if robots[i] == robots[j] or interferes(eff[i], eff[j]):
+                before[j].add(i)
+    return before
+
+
+def _reduce(before: Mapping[int, set[int]]) -> dict[int, tuple[int, ...]]:
+    """Direct predecessors: drop i from j's set when some other predecessor k follows i."""
+    reach: dict[int, set[int]] = {}
+    for j in sorted(before):
+        reach[j] = set(before[j]).union(*(reach[i] for i in before[j]))
+    out = {}
+    for j, preds in before.items():
+        implied = set().union(*(reach[k] for k in preds))
+        out[j] = tuple(sorted(preds - implied))
+    return out
+
+
+def schedule(
+    world: World, calls: Sequence[SkillCall], durations: Sequence[float] | None = None
+) -> Schedule:
+    """Start every step as early as its orderings allow; durations [s] default to the
+    estimates of :mod:`planner.planning.costs` from ``world`` (the plan's initial world)."""
+    if durations is None:
+        durations = [call_duration_s(world, c) for c in calls]
+    after = _reduce(orderings(calls))
+    eff = [effects(c) for c in calls]
+    starts: list[float] = []
+    steps = []
+    for j, call in enumerate(calls):
+        rel = tuple(i for i in after[j] if releases(eff[i], eff[j]))
+        start = 0.0
+        for i in after[j]:
+            if i in rel:
+                start = max(start, starts[i] + release_lag(durations[i], durations[j]))
+            else:
+                start = max(start, starts[i] + durations[i])
+        starts.append(start)
+        robot = str(call.binding["robot"])
+        steps.append(Scheduled(j, call, robot, start, start + durations[j], after[j], rel))
+    return Schedule(tuple(steps))
+
+
+def describe(sched: Schedule) -> list[str]:
+    """The steps per robot in time order, one line each (1-based step numbers)."""
+    lines = [f"schedule: makespan {sched.makespan_s:.1f} s, sum of durations {sched.cost_s:.1f} s"]
+    for robot, steps in sched.by_robot().items():
+        lines.append(f"  {robot}:")
+        for s in steps:
+            waits = f"  after {', '.join(str(i + 1) for i in s.after)}" if s.after else ""
+            lines.append(f"    {s.start_s:6.1f}-{s.end_s:6.1f} s  {s.index + 1}. {s.call}{waits}")
+    return lines
