@@ -23,6 +23,7 @@ from planner.cli.common import (
     session_and_goal,
 )
 from planner.execution.backends import BACKENDS, DEFAULT_BACKEND, BackendOptions, make_backend
+from planner.execution.dispatch import CONCURRENCY
 from planner.execution.executor import Executor, RunResult
 from planner.execution.resume import open_run_folder, open_store, resumed_faults
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
@@ -76,6 +77,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="RUN_DIR",
         help="continue a crashed or interrupted run from its last committed step (same goal, backend and faults)",
     )
+    p.add_argument(
+        "--concurrency",
+        default="parallel",
+        choices=CONCURRENCY,
+        help="parallel: robots run their steps at the same time, by the plan's partial order; "
+        "sequential: one step at a time (default parallel)",
+    )
     add_video(p)
     add_json(p)
     p.set_defaults(run=run)
@@ -106,6 +114,7 @@ def run(args: argparse.Namespace) -> int:
         faults=args.faults,
         planner=args.planner,
         max_replans=args.max_replans,
+        concurrency=args.concurrency,
     )
     write_json(run_dir / "run.json", meta)
     store = WorldStore.create(run_dir / "world.sqlite", session.world, meta)
@@ -126,6 +135,7 @@ def _resume(args: argparse.Namespace) -> int:
     backend = make_backend(meta["backend"], world.copy(), session.profiles, opts)
     say(f"resuming {folder.path} after step {store.last_step()}")
     args.planner, args.seed = meta.get("planner", args.planner), seed
+    args.concurrency = meta.get("concurrency", "sequential")
     return _execute(args, session, goal, backend, store, folder.path, store.last_step())
 
 
@@ -155,6 +165,7 @@ def _execute(
                 _progress,
                 args.seed,
                 first_step=first_step,
+                concurrency=args.concurrency,
             )
             result = executor.run(goal)
     finally:
@@ -181,8 +192,18 @@ def result_json(result: RunResult, run_dir: Path) -> dict[str, object]:
         "replans": result.replans,
         "message": result.message,
         "time_s": round(result.time_s, 4),
+        "makespan_s": round(result.makespan_s, 3),
+        "robot_contacts": result.robot_contacts,
         "steps": [
-            {"index": s.index, "attempt": s.attempt, **s.result.to_json()} for s in result.steps
+            {
+                "index": s.index,
+                "attempt": s.attempt,
+                "robot": s.result.call.binding.get("robot"),
+                "start_s": None if s.start_s is None else round(s.start_s, 3),
+                "end_s": None if s.end_s is None else round(s.end_s, 3),
+                **s.result.to_json(),
+            }
+            for s in result.steps
         ],
         "run_dir": str(run_dir),
     }
@@ -194,5 +215,6 @@ def format_result(result: RunResult, run_dir: Path) -> str:
         lines.append(f"  {s.index}. {s.result.describe()}")
     if result.unmet:
         lines.append("not reached: " + ", ".join(result.unmet))
+    lines.append(f"makespan: {result.makespan_s:.1f} s (simulated)")
     lines.append(f"replans: {result.replans}; run folder: {run_dir}")
     return "\n".join(lines)

@@ -22,6 +22,7 @@ from domain.goal import Goal
 from domain.journal import JournalEntry
 from domain.store import WorldStore
 from domain.world import World
+from planner.execution.dispatch import Concurrency, Dispatcher
 from planner.execution.recovery import Recovery
 from planner.execution.trace import Trace
 from planner.planning import PlanResult, plan
@@ -44,6 +45,8 @@ class StepRecord:
     index: int  # 1-based over the whole run
     attempt: int  # which plan (0 = the first, 1 = after the first replan, ...)
     result: SkillResult
+    start_s: float | None = None  # simulated start and end [s] (planner.execution.dispatch)
+    end_s: float | None = None
 
 
 @dataclass(frozen=True)
@@ -58,6 +61,8 @@ class RunResult:
     time_s: float
     plans: tuple[PlanResult, ...] = field(default=())
     replan_latency_s: tuple[float, ...] = ()  # world update + new plan, per replan [s]
+    makespan_s: float = 0.0  # simulated, first step's start to last step's end [s]
+    robot_contacts: int = 0  # physics ticks with robot-robot contact (sim, parallel)
 
     @property
     def ok(self) -> bool:
@@ -81,6 +86,10 @@ class Executor:
     seed: int = 0
     steps: list[StepRecord] = field(default_factory=list)
     first_step: int = 0  # steps committed before this executor started (resume)
+    concurrency: Concurrency = "sequential"  # "parallel": several robots at once
+
+    def __post_init__(self) -> None:
+        self.dispatcher = Dispatcher(self, self.concurrency)
 
     def context(self, robot: str, attempt: int = 0) -> SkillContext:
         profile = self.profiles[self.world.robot(robot).model]
@@ -93,9 +102,21 @@ class Executor:
         outcome = get_skill(call.skill).run(
             self.context(str(call.binding["robot"]), alternative), call
         )
-        self.steps.append(StepRecord(self.first_step + len(self.steps) + 1, attempt, outcome))
-        self._commit(outcome, began)
+        self.commit_step(outcome, attempt, began)
         return outcome
+
+    def commit_step(
+        self,
+        outcome: SkillResult,
+        attempt: int,
+        began: float,
+        start_s: float | None = None,
+        end_s: float | None = None,
+    ) -> None:
+        """Record a finished step and commit it (world + journal + trace) in one transaction."""
+        index = self.first_step + len(self.steps) + 1
+        self.steps.append(StepRecord(index, attempt, outcome, start_s, end_s))
+        self._commit(outcome, began)
 
     def run(self, goal: Goal) -> RunResult:
         start = time.perf_counter()
@@ -177,6 +198,8 @@ class Executor:
             elapsed,
             tuple(plans),
             tuple(latencies),
+            self.dispatcher.makespan_s,
+            self.dispatcher.contacts,
         )
 
     def _plan(self, goal: Goal, seed: int) -> PlanResult:
@@ -188,13 +211,7 @@ class Executor:
         self, result: PlanResult, attempt: int, start: float, alternative: int
     ) -> SkillResult | None:
         """Run the plan's calls; the first failed SkillResult, or None when all succeeded."""
-        for k, call in enumerate(result.calls, 1):
-            if self.progress is not None:
-                self.progress(k, len(result.calls), call, time.perf_counter() - start)
-            outcome = self.run_call(call, attempt, alternative)
-            if not outcome.ok:
-                return outcome
-        return None
+        return self.dispatcher.run_plan(result, attempt, alternative)
 
     def _commit(self, outcome: SkillResult, began: float) -> None:
         for event in self.backend.drain_events():

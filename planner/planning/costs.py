@@ -44,8 +44,8 @@ def duration_s(world: World, skill: str, binding: Mapping[str, object]) -> float
     prof = get_profile(robot.model)
     if skill == "drive_to_station":
         origin, station = str(binding["origin"]), str(binding["station"])
-        if origin == station:
-            return 0.0
+        if origin == station or station not in world.stations:
+            return 0.0  # no drive, or one the planner never takes (to the off-station)
         goal = prof.skill.model.base_at(world.stations[station].pose)
         start = _start(world, robot.id, origin)
         return routes.estimate(world, prof, start, goal).time_s + prof.durations.drive_extra_s

@@ -58,6 +58,7 @@ class SimBackend:
         }
         self.step = 0
         self.events: list[str] = []
+        self.keyframes_due: list[str] = []
         self._origin: dict[str, OnSurface] = {}  # where held objects were picked from (belief)
 
     def _on_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -124,7 +125,7 @@ class SimBackend:
 
     # execution --------------------------------------------------------------------------------
     def execute(self, skill: Skill, ctx: SkillContext, call: SkillCall) -> StepOutcome:
-        self.recorder.focus = ctx.robot
+        self.recorder.focus = ctx.robot if self.scene.lockstep is None else None  # all: the floor
         self.prims[ctx.robot].park()
         loc = (
             ctx.world.object(call.binding["object"]).location if "object" in call.binding else None
@@ -135,8 +136,10 @@ class SimBackend:
         if outcome.ok:
             for fault in self.faults.due(self.step, call.skill):
                 self._inject(fault, ctx, call, AFTER)
-        if self.recorder.active:
+        if self.recorder.active and self.scene.lockstep is None:
             self.recorder.keyframe(f"{self.step:02d}_{call.skill}")
+        elif self.recorder.active:  # rendered by the stepping thread (robots.sim.concurrent)
+            self.keyframes_due.append(f"{self.step:02d}_{call.skill}_{ctx.robot}")
         return outcome
 
     def _inject(

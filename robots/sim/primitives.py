@@ -97,11 +97,21 @@ class SimPrimitives:
         """Hold the base where it is now during the following arm primitives."""
         self._hold = self.data.qpos[self.handle.base_qpos].copy()
 
+    def hold_base(self) -> None:
+        """Servo the base towards its parked pose (this tick's command; idle robots)."""
+        err = self._hold - self.data.qpos[self.handle.base_qpos]
+        self.data.ctrl[self.handle.base_ctrl] = np.clip(
+            BASE_HOLD_GAIN * err, -BASE_HOLD_CAP, BASE_HOLD_CAP
+        )
+
     def step(self) -> None:
         """One physics step with the base held, then the hook."""
         err = self._hold - self.data.qpos[self.handle.base_qpos]
         cmd = np.clip(BASE_HOLD_GAIN * err, -BASE_HOLD_CAP, BASE_HOLD_CAP)
         self.data.ctrl[self.handle.base_ctrl] = cmd
+        if self.scene.in_lockstep(self.robot_id):  # the dispatcher steps the physics
+            self.scene.lockstep.tick(self.robot_id)  # type: ignore[union-attr]
+            return
         mujoco.mj_step(self.model, self.data)
         if self.on_step is not None:
             self.on_step(self.model, self.data)

@@ -135,6 +135,9 @@ class Driver:
             c, s = math.cos(yaw), math.sin(yaw)
             v_f, v_s, w_z = self.cmd
             d.ctrl[self.h.base_ctrl] = [c * v_f - s * v_s, s * v_f + c * v_s, w_z]
+            if self.scene.in_lockstep(self.h.robot_id):  # the dispatcher steps the physics
+                self.scene.lockstep.tick(self.h.robot_id)  # type: ignore[union-attr]
+                continue
             mujoco.mj_step(m, d)
             if self.on_step is not None:
                 self.on_step(m, d)

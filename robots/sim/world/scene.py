@@ -22,6 +22,7 @@ from domain.world import World
 from robots.profiles import SimProfile
 from robots.sim.world import mjcf_robots, mjcf_world
 from robots.sim.world.handles import RobotHandle, make_handle
+from robots.sim.world.lockstep import Lockstep
 
 log = logging.getLogger(__name__)
 
@@ -39,6 +40,11 @@ class Scene:
     robots: dict[str, RobotHandle]
     object_bodies: dict[str, int]
     static_geoms: dict[str, int] = field(default_factory=dict)  # tables and obstacles by id
+    lockstep: Lockstep | None = None  # set while several robots run skills at once
+
+    def in_lockstep(self, robot_id: str) -> bool:
+        """Whether ``robot_id``'s primitives step in lockstep (call ``lockstep.tick``)."""
+        return self.lockstep is not None and self.lockstep.owns(robot_id)
 
     # lookup -------------------------------------------------------------------------------
     def robot(self, robot_id: str) -> RobotHandle:

@@ -1,0 +1,225 @@
+"""Dispatching a plan's steps by its partial order, several robots at once.
+
+A step is dispatched when its robot is free and the steps it waits for are done (a drive
+released by another robot leaving its destination: once that one has started, timed as the
+schedule says; see :mod:`planner.planning.schedule`), in plan order. ``sequential`` runs one step
+at a time in plan order. Time is one clock:
+
+- ``sim``: the physics. In parallel every running skill has a thread in lockstep with the
+  stepping loop (:mod:`robots.sim.concurrent`): deterministic for a seed. Robot-robot contact
+  fails the steps of the robots that touched. Sequential runs skills in this thread, as before.
+- ``symbolic``: a simulated clock. A step's skill runs (conditions, declared effects) when it is
+  dispatched and ends its estimated duration later.
+
+Each step commits (world + journal + trace) when it ends, in the order steps end. When one
+fails, no new step starts; the running ones finish and commit; then the executor observes and
+replans for all robots.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any, Literal
+
+from planner.planning import PlanResult
+from planner.planning.schedule import Schedule, Scheduled, release_lag, schedule
+from skills.library import get_skill
+from skills.results import Outcome, SkillResult
+
+if TYPE_CHECKING:
+    from planner.execution.executor import Executor
+
+log = logging.getLogger(__name__)
+
+Concurrency = Literal["parallel", "sequential"]
+CONCURRENCY: tuple[Concurrency, ...] = ("parallel", "sequential")
+CONTACT_STEP = "no contact with another robot"
+
+
+@dataclass
+class _Running:
+    step: Scheduled
+    start_s: float
+    began: float  # wall clock [s since the epoch]
+    end_s: float = 0.0
+    outcome: SkillResult | None = None
+    touched: bool = False
+
+
+class Dispatcher:
+    """Runs plans for an :class:`~planner.execution.executor.Executor` on one clock."""
+
+    def __init__(self, ex: Executor, mode: Concurrency) -> None:
+        if mode not in CONCURRENCY:
+            raise ValueError(f"concurrency must be one of {CONCURRENCY}, not {mode!r}")
+        self.ex, self.mode = ex, mode
+        self.sim = ex.backend.name == "sim"
+        self.t = 0.0  # the symbolic clock [s]
+        self.first: float | None = None
+        self.last = 0.0
+        self.contacts = 0
+        self._wall0 = time.perf_counter()
+
+    @property
+    def makespan_s(self) -> float:
+        """From the first step's start to the last step's end [s of simulated time]."""
+        return 0.0 if self.first is None else self.last - self.first
+
+    def now(self) -> float:
+        return self.ex.backend.sim_time() if self.sim else self.t
+
+    def run_plan(self, result: PlanResult, attempt: int, alternative: int) -> SkillResult | None:
+        """Run the plan's steps; the first failed SkillResult, or None when all succeeded."""
+        sched = result.schedule or schedule(self.ex.world, result.calls)
+        if self.sim and self.mode == "parallel":
+            return self._run_lockstep(sched, attempt, alternative)
+        return self._run_events(sched, attempt, alternative)
+
+    # readiness ------------------------------------------------------------------------------
+    def _ready(
+        self,
+        s: Scheduled,
+        sched: Schedule,
+        started: dict[int, float],
+        done: set[int],
+        busy: set[str],
+    ) -> bool:
+        if s.robot in busy:
+            return False
+        if self.mode == "sequential":
+            return not busy and all(i in done for i in range(s.index))
+        for i in s.after:
+            if i in done:
+                continue
+            if i not in s.released_by or i not in started:
+                return False
+            lag = release_lag(sched.steps[i].duration_s, s.duration_s)
+            if self.now() < started[i] + lag - 1e-9:
+                return False
+        return True
+
+    def _release_times(
+        self, pending: list[Scheduled], sched: Schedule, started: dict[int, float]
+    ) -> list[float]:
+        out: list[float] = []
+        if self.mode == "sequential":
+            return out
+        for s in pending:
+            for i in s.released_by:
+                if i in started:
+                    out.append(started[i] + release_lag(sched.steps[i].duration_s, s.duration_s))
+        return [t for t in out if t > self.now() + 1e-9]
+
+    # bookkeeping ----------------------------------------------------------------------------
+    def _begin(self, s: Scheduled, n: int, start: float) -> None:
+        if self.first is None:
+            self.first = start
+        if self.ex.progress is not None:
+            self.ex.progress(s.index + 1, n, s.call, time.perf_counter() - self._wall0)
+        self.ex.trace.write("step_start", robot=s.robot, plan_step=s.index + 1, t=round(start, 4))
+
+    def _end(self, run: _Running, attempt: int) -> SkillResult:
+        outcome = run.outcome
+        assert outcome is not None
+        if run.touched and outcome.ok:
+            reason = f"{run.step.robot} touched another robot"
+            outcome = replace(
+                outcome, outcome=Outcome.EXECUTION_FAILED, failed_step=CONTACT_STEP, reason=reason
+            )
+        self.last = max(self.last, run.end_s)
+        self.ex.trace.write(
+            "step_end", robot=run.step.robot, plan_step=run.step.index + 1, t=round(run.end_s, 4)
+        )
+        self.ex.commit_step(outcome, attempt, run.began, run.start_s, run.end_s)
+        return outcome
+
+    # the symbolic clock, and sequential sim -------------------------------------------------
+    def _run_events(self, sched: Schedule, attempt: int, alternative: int) -> SkillResult | None:
+        pending = list(sched.steps)
+        started: dict[int, float] = {}
+        done: set[int] = set()
+        running: dict[str, _Running] = {}
+        failed: SkillResult | None = None
+        while pending or running:
+            if failed is None:
+                for s in list(pending):
+                    if self._ready(s, sched, started, done, set(running)):
+                        pending.remove(s)
+                        started[s.index] = self.now()
+                        running[s.robot] = self._run_now(s, len(sched.steps), alternative)
+            if not running:
+                waits = self._release_times(pending, sched, started) if failed is None else []
+                if not waits:
+                    break  # nothing can start: the goal check finds what is missing
+                self.t = min(waits)
+                continue
+            t_next = min(r.end_s for r in running.values())
+            if not self.sim:
+                waits = self._release_times(pending, sched, started)
+                self.t = min([t_next, *waits])
+            for robot, r in sorted(running.items(), key=lambda kv: (kv[1].end_s, kv[0])):
+                if r.end_s <= self.now() + 1e-9:
+                    del running[robot]
+                    done.add(r.step.index)
+                    outcome = self._end(r, attempt)
+                    if not outcome.ok and failed is None:
+                        failed = outcome
+        return failed
+
+    def _run_now(self, s: Scheduled, n: int, alternative: int) -> _Running:
+        start, began = self.now(), time.time()
+        self._begin(s, n, start)
+        ctx = self.ex.context(s.robot, alternative)
+        outcome = get_skill(s.call.skill).run(ctx, s.call)
+        end = self.now() if self.sim else start + s.duration_s
+        return _Running(s, start, began, end, outcome)
+
+    # sim in parallel: lockstep threads ------------------------------------------------------
+    def _run_lockstep(self, sched: Schedule, attempt: int, alternative: int) -> SkillResult | None:
+        from robots.sim.concurrent import SimClock  # the sim backend only
+
+        clock = SimClock(self.ex.backend)  # type: ignore[arg-type]
+        pending = list(sched.steps)
+        started: dict[int, float] = {}
+        done: set[int] = set()
+        running: dict[str, _Running] = {}
+        failed: SkillResult | None = None
+        try:
+            while pending or running:
+                if failed is None:
+                    for s in list(pending):
+                        if self._ready(s, sched, started, done, set(running)):
+                            pending.remove(s)
+                            started[s.index] = self.now()
+                            running[s.robot] = self._spawn(clock, s, len(sched.steps), alternative)
+                if not running and (
+                    failed is not None or not self._release_times(pending, sched, started)
+                ):
+                    break
+                for robot, value, error in clock.advance():
+                    if error is not None:
+                        raise error
+                    r = running.pop(robot)
+                    r.outcome, r.end_s = value, self.now()
+                    done.add(r.step.index)
+                    outcome = self._end(r, attempt)
+                    if not outcome.ok and failed is None:
+                        failed = outcome
+                for robot in clock.touching & set(running):
+                    running[robot].touched = True
+        finally:
+            self.contacts += clock.contacts
+            clock.close()
+        return failed
+
+    def _spawn(self, clock: Any, s: Scheduled, n: int, alternative: int) -> _Running:
+        start, began = self.now(), time.time()
+        self._begin(s, n, start)
+        ctx = self.ex.context(s.robot, alternative)
+        skill = get_skill(s.call.skill)
+        body: Callable[[], SkillResult] = lambda: skill.run(ctx, s.call)  # noqa: E731
+        clock.start(s.robot, body)
+        return _Running(s, start, began)
