@@ -235,7 +235,7 @@ PR2 = SimProfile(
         }
     ),
     # pick 6.81 s (pr2-tabletop) and 5.71 s (pr2-rotor-cap), place 7.87 / 7.68 s, sim medians
-    durations=SkillDurations(6.3, 7.8, 1.0, MEASURED_BY),
+    durations=SkillDurations(6.3, 7.8, 1.5, MEASURED_BY),  # drive extra: factory_small runs
 )
 
 # Little Helper -------------------------------------------------------------------------------------
@@ -305,7 +305,7 @@ LITTLE_HELPER = SimProfile(
         }
     ),
     # lh-rotor-cap: pick 6.83 s, place 9.64 s (sim medians over 8 calls each)
-    durations=SkillDurations(6.8, 9.6, 1.0, MEASURED_BY),
+    durations=SkillDurations(6.8, 9.6, 3.0, MEASURED_BY),  # drive extra: factory_small runs
 )
 
 PROFILES: dict[str, SimProfile] = {"pr2": PR2, "little_helper": LITTLE_HELPER}

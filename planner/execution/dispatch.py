@@ -37,6 +37,7 @@ log = logging.getLogger(__name__)
 Concurrency = Literal["parallel", "sequential"]
 CONCURRENCY: tuple[Concurrency, ...] = ("parallel", "sequential")
 CONTACT_STEP = "no contact with another robot"
+LEAVE_M = 1.0  # [m] from its dock: a robot driving away has left the station
 
 
 @dataclass
@@ -97,8 +98,25 @@ class Dispatcher:
             if i not in s.released_by or i not in started:
                 return False
             lag = release_lag(sched.steps[i].duration_s, s.duration_s)
-            if self.now() < started[i] + lag - 1e-9:
+            if self.now() < started[i] + lag - 1e-9 or not self._has_left(sched.steps[i]):
                 return False
+        return True
+
+    def _has_left(self, s: Scheduled) -> bool:
+        """Whether a drive's robot is away from the station it leaves (localisation; the
+        robot's belief then has it at no station). The symbolic backend moved it already."""
+        if not self.sim:
+            return True
+        origin = str(s.call.binding.get("origin"))
+        world = self.ex.world
+        if origin not in world.stations:
+            return True
+        robot = world.robot(s.robot)
+        here = self.ex.backend.primitives(s.robot).base_pose()
+        dock = self.ex.profiles[robot.model].model.base_at(world.stations[origin].pose)
+        if here.distance(dock) < LEAVE_M:
+            return False
+        world.move_robot(s.robot, here, None)
         return True
 
     def _release_times(

@@ -30,7 +30,7 @@ from skills.profile import RobotProfile
 log = logging.getLogger(__name__)
 
 MAX_ASSIGNMENTS = 729  # robots ** clauses up to which every assignment is estimated
-TRIED = 2  # the best estimated assignments that are planned
+TRIED = 4  # the best estimated assignments that are planned
 MAX_CLAUSES = 8  # no allocation for larger goals (planning time)
 
 Task = tuple[str, str, str]  # (object, from station, to station)

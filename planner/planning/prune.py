@@ -81,12 +81,13 @@ def drop_idle_moves(
             for k in range(len(run), 1, -1):  # the longest sub-run first
                 for s in range(len(run) - k + 1):
                     sub = run[s : s + k]
-                    trial = _without(plan, sub, None)
-                    if not reaches(init, trial, goal):
-                        merged = _collapsed(plan, sub)
-                        trial = _without(plan, sub, merged) if merged else []
-                    if trial and reaches(init, trial, goal):
-                        plan, changed = trial, True
+                    merged = _collapsed(plan, sub)
+                    trials = [_without(plan, sub, None)]
+                    if merged is not None:  # one drive, where the run began or where it ended
+                        trials += [_without(plan, sub, merged, k) for k in (sub[0], sub[-1])]
+                    good = [t for t in trials if reaches(init, t, goal)]
+                    if good:
+                        plan, changed = good[0], True
                         break
                 if changed:
                     break
@@ -96,12 +97,15 @@ def drop_idle_moves(
 
 
 def _without(
-    plan: Sequence[PlannedAction], drop: list[int], put: PlannedAction | None
+    plan: Sequence[PlannedAction],
+    drop: list[int],
+    put: PlannedAction | None,
+    at: int | None = None,
 ) -> list[PlannedAction]:
-    """``plan`` without the steps ``drop``; ``put`` in place of the first of them."""
+    """``plan`` without the steps ``drop``; ``put`` in place of step ``at`` (one of them)."""
     out = []
     for i, a in enumerate(plan):
-        if i == drop[0] and put is not None:
+        if i == at and put is not None:
             out.append(put)
         elif i not in drop:
             out.append(a)

@@ -34,7 +34,12 @@ STALL_S = 4.0  # no progress for this long [s] means blocked
 
 
 class Blocked(SkillplanError):
-    """Something not on the map is in the way (internal to navigation)."""
+    """Something not on the map is in the way (internal to navigation); ``thing``: its name
+    when it was seen ahead (a robot, an object), "" when the robot touched something."""
+
+    def __init__(self, message: str, thing: str = "") -> None:
+        super().__init__(message)
+        self.thing = thing
 
 
 class TimedOut(SkillplanError):
@@ -182,7 +187,8 @@ class Driver:
             poses.append(Pose.from_xyz_yaw(float(ahead[0]), float(ahead[1]), 0.0, heading))
         hit = first_in_way(self.scene, self.h.robot_id, poses, WATCH_MARGIN)
         if hit is not None:
-            raise Blocked(f"{hit[0]!r} is in the way at ({hit[1][0]:.2f}, {hit[1][1]:.2f})")
+            where = f"({hit[1][0]:.2f}, {hit[1][1]:.2f})"
+            raise Blocked(f"{hit[0]!r} is in the way at {where}", thing=hit[0])
         t0, p0 = self._progress
         if now.distance(p0) > 0.05 or abs(math.remainder(now.yaw - p0.yaw, 2 * math.pi)) > 0.1:
             self._progress = (self.scene.time, now)

@@ -44,6 +44,8 @@ class NavConfig:
     approach: float = 0.4  # minimum length of the final straight approach leg
     grid: float = 0.1  # grid resolution
     retries: int = 2  # re-approaches of a differential base that arrived off the line
+    wait_s: float = 10.0  # longest wait for another robot in the way, per encounter
+    reroutes: int = 2  # new routes around robots that stay in the way
 
 
 def _floor(p: Pose) -> Pose:
@@ -131,6 +133,19 @@ def _drive(drv: Driver, legs: list[Leg], goal: Pose, cfg: NavConfig) -> None:
         drv.settle(goal, cfg.pos_tol * 0.25)
 
 
+def _wait_for(drv: Driver, other: str, wait_s: float) -> None:
+    """Stand still until robot ``other`` has moved 0.3 m (and 1 s more), at most ``wait_s`` [s]."""
+    scene = drv.scene
+    t_end, there, moved = scene.time + wait_s, scene.base_pose(other), None
+    log.info("navigate %s: waiting for %s", drv.h.robot_id, other)
+    while scene.time < t_end:
+        drv.drive(0.0, 0.0, 0.0)
+        if moved is None and scene.base_pose(other).distance(there) > 0.3:
+            moved = scene.time
+        if moved is not None and scene.time - moved > 1.0:
+            return
+
+
 def navigate(
     scene: Scene,
     robot_id: str,
@@ -156,8 +171,23 @@ def navigate(
     drv = Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step)
     status, detail = NavStatus.ARRIVED, ""
     try:
-        _drive(drv, plan, goal, cfg)
-    except Blocked as exc:
+        for turn in range(cfg.reroutes + 1):
+            try:
+                _drive(drv, plan, goal, cfg)
+                status = NavStatus.ARRIVED
+                break
+            except Blocked as exc:
+                status, detail = NavStatus.BLOCKED, str(exc)
+                if exc.thing not in scene.robots or turn == cfg.reroutes:
+                    break
+                drv.stop()
+                _wait_for(drv, exc.thing, cfg.wait_s)
+                again = plan_legs(scene, robot_id, goal, cfg)  # around it, wherever it is now
+                if isinstance(again, NavigationResult):
+                    status, detail = again.status, f"{detail}; {again.detail}"
+                    break
+                plan = again
+    except Blocked as exc:  # touched something while waiting
         status, detail = NavStatus.BLOCKED, str(exc)
     except TimedOut as exc:
         status, detail = NavStatus.TIMEOUT, str(exc)
