@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 from dataclasses import replace
 from pathlib import Path
 
@@ -23,7 +24,7 @@ from planner.cli.common import (
     session_and_goal,
 )
 from planner.execution.backends import BACKENDS, DEFAULT_BACKEND, BackendOptions, make_backend
-from planner.execution.dispatch import CONCURRENCY
+from planner.execution.dispatch import CONCURRENCY, in_flight
 from planner.execution.executor import Executor, RunResult
 from planner.execution.resume import open_run_folder, open_store, resumed_faults
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
@@ -148,9 +149,11 @@ def _execute(
     run_dir: Path,
     first_step: int,
 ) -> int:
-    trace = Trace(run_dir / "trace.jsonl")
-    if first_step:
-        trace.write("resume", after_step=first_step)
+    path = run_dir / "trace.jsonl"
+    before = [json.loads(x) for x in path.read_text().splitlines() if x] if path.exists() else []
+    trace = Trace(path)
+    if first_step:  # the steps in flight at the crash are re-verified: replanned from sensing
+        trace.write("resume", after_step=first_step, in_flight=in_flight(before))
     try:
         with store:
             executor = Executor(

@@ -148,10 +148,10 @@ class Dispatcher:
                 outcome, outcome=Outcome.EXECUTION_FAILED, failed_step=CONTACT_STEP, reason=reason
             )
         self.last = max(self.last, run.end_s)
+        self.ex.commit_step(outcome, attempt, run.began, run.start_s, run.end_s)
         self.ex.trace.write(
             "step_end", robot=run.step.robot, plan_step=run.step.index + 1, t=round(run.end_s, 4)
         )
-        self.ex.commit_step(outcome, attempt, run.began, run.start_s, run.end_s)
         return outcome
 
     # the symbolic clock, and sequential sim -------------------------------------------------
@@ -241,3 +241,18 @@ class Dispatcher:
         body: Callable[[], SkillResult] = lambda: skill.run(ctx, s.call)  # noqa: E731
         clock.start(s.robot, body)
         return _Running(s, start, began)
+
+
+def in_flight(trace: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The steps a trace shows started and never ended (in flight at a crash), per robot."""
+    open_: dict[str, dict[str, Any]] = {}
+    for e in trace:
+        if e.get("event") == "step_start":
+            open_[str(e["robot"])] = e
+        elif e.get("event") == "step_end":
+            open_.pop(str(e["robot"]), None)
+        elif e.get("event") == "resume":
+            open_.clear()
+    return [
+        {"robot": r, "plan_step": e["plan_step"], "t": e["t"]} for r, e in sorted(open_.items())
+    ]

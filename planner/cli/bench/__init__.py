@@ -4,9 +4,18 @@ from __future__ import annotations
 
 import argparse
 
-from planner.cli.bench import export, lab, planning, primitives, reliability, run, trials
+from planner.cli.bench import (
+    export,
+    lab,
+    makespan,
+    planning,
+    primitives,
+    reliability,
+    run,
+    trials,
+)
 
-BENCHES = (planning, trials, reliability, primitives, export, run, lab)
+BENCHES = (planning, trials, reliability, primitives, export, run, lab, makespan)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

@@ -1,0 +1,52 @@
+"""`skillplan bench makespan`: planned and executed makespan of multi-robot goals, parallel
+against sequential execution of the same goal, and against a lower bound (see
+planner/bench/sim/makespan.py), on the bundled goals and on generated 2- and 3-robot problems;
+a table and a Gantt chart (PNG) of the first run."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from domain.errors import BadInputError
+from planner.bench.sim.makespan import Row, format_table, gantt, problems, run_all
+from planner.cli.common import EXIT_FAILED, EXIT_OK, say
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "makespan",
+        help="planned vs executed makespan, parallel vs sequential, against a lower bound",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument(
+        "--backend",
+        default="symbolic",
+        choices=("symbolic", "sim"),
+        help="execution backend (default symbolic: estimated durations; sim: physics)",
+    )
+    p.add_argument("--generated", type=int, default=20, help="generated problems (default 20)")
+    p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
+    p.add_argument("--bundled-only", action="store_true", help="only the bundled goals")
+    p.add_argument(
+        "--gantt", type=Path, default=Path("makespan_gantt.png"), help="Gantt chart PNG path"
+    )
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.generated < 0:
+        raise BadInputError(f"--generated must be >= 0, found {args.generated}")
+    items = list(problems(0 if args.bundled_only else args.generated, args.seed))
+
+    def progress(k: int, n: int, row: Row) -> None:
+        say(
+            f"[{k}/{n}] {row.problem}: parallel {row.parallel_s:.1f} s, sequential {row.sequential_s:.1f} s"
+        )
+
+    rows, first = run_all(items, args.backend, args.seed, progress)
+    print(format_table(rows))
+    if first is not None:
+        say(f"Gantt chart: {gantt(first, args.gantt, items[0].name[:60])}")
+    return EXIT_OK if all(r.ok and r.contacts == 0 for r in rows) else EXIT_FAILED

@@ -1,0 +1,95 @@
+"""Partial order and schedule: every schedule respects every ordering, and every order of the
+steps by start time reaches the goal (property tests over generated multi-robot problems)."""
+
+from __future__ import annotations
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from domain.goal_parse import parse_goal
+from domain.predicates import Atom
+from planner.execution.session import SKILL_PROFILES, open_session
+from planner.planning import plan
+from planner.planning.schedule import effects, orderings, release_lag, schedule
+from robots.profiles import MODELS
+from scenarios.families import Size, generate
+
+GOAL = "finished pump on packing table and full rotor box on assembly table"
+
+
+def _instance(seed: int, goals: int):  # type: ignore[no-untyped-def]
+    inst = generate("multi-robot", Size(4, 6, goals), MODELS, seed)
+    return inst.world, inst.goal
+
+
+def _valid_in_start_order(world, result) -> bool:  # type: ignore[no-untyped-def]
+    """Apply the steps in schedule start order (ties: plan order) to the initial facts."""
+    from domain.pddl import build_problem
+    from skills.library import planning_schemas
+
+    state = set(build_problem(world, result.goal, planning_schemas()).init)
+    steps = sorted(result.schedule.steps, key=lambda s: (s.start_s, s.index))
+    for s in steps:
+        pos, neg, add, delete = effects(s.call)
+        if not pos <= state or neg & state:
+            return False
+        state = (state - delete) | add
+    return all(
+        any((Atom(o.predicate, o.args) in state) == o.positive for o in getattr(c, "options", (c,)))
+        for c in result.goal.clauses
+    )
+
+
+@settings(max_examples=6, deadline=None)
+@given(seed=st.integers(0, 10_000), goals=st.integers(1, 3))
+def test_schedules_respect_every_ordering(seed: int, goals: int) -> None:
+    world, goal_text = _instance(seed, goals)
+    goal = parse_goal(goal_text, world)
+    result = plan(world, goal, SKILL_PROFILES)
+    assert result.solved and result.schedule is not None
+    sched = result.schedule
+    before = orderings(result.calls)
+    for j, preds in before.items():
+        s = sched.steps[j]
+        for i in preds:
+            p = sched.steps[i]
+            if i in s.released_by:
+                assert s.start_s >= p.start_s + release_lag(p.duration_s, s.duration_s) - 1e-9
+                assert s.end_s >= p.end_s - 1e-9  # it arrives after the other one left
+            else:
+                assert s.start_s >= p.end_s - 1e-9
+    for robot, steps in sched.by_robot().items():  # one robot does one thing at a time
+        assert all(a.end_s <= b.start_s + 1e-9 for a, b in zip(steps, steps[1:], strict=False))
+        assert all(st_.robot == robot for st_ in steps)
+    assert _valid_in_start_order(world, result)
+
+
+def test_the_two_robots_overlap_on_factory_small() -> None:
+    session = open_session("factory_small")
+    goal = parse_goal(GOAL, session.world)
+    result = plan(session.world, goal, SKILL_PROFILES)
+    assert result.schedule is not None
+    by_robot = result.schedule.by_robot()
+    assert set(by_robot) == {"little_helper", "pr2"}
+    lh, pr2 = by_robot["little_helper"], by_robot["pr2"]
+    assert lh[0].start_s < pr2[-1].end_s and pr2[0].start_s < lh[-1].end_s
+    assert result.schedule.makespan_s < 0.75 * result.schedule.cost_s
+
+
+def test_no_idle_drives_of_the_little_helper() -> None:
+    """The issue's plan had the Little Helper drive off-station -> packing -> warehouse for
+    nothing; every drive left serves a goal."""
+    session = open_session("factory_small")
+    goal = parse_goal(GOAL, session.world)
+    for planner in ("pyperplan", "fast-downward", "auto"):
+        result = plan(session.world, goal, SKILL_PROFILES, planner=planner)
+        robots_that_drive = {
+            c.binding["robot"] for c in result.calls if c.skill == "drive_to_station"
+        }
+        robots_that_pick = {c.binding["robot"] for c in result.calls if c.skill == "pick"}
+        assert robots_that_drive <= robots_that_pick, (planner, result.calls)
+
+
+def test_schedule_of_an_empty_plan() -> None:
+    session = open_session("factory_small")
+    assert schedule(session.world, ()).makespan_s == 0.0
