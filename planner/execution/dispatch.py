@@ -75,8 +75,8 @@ class Dispatcher:
     def run_plan(self, result: PlanResult, attempt: int, alternative: int) -> SkillResult | None:
         """Run the plan's steps; the first failed SkillResult, or None when all succeeded."""
         sched = result.schedule or schedule(self.ex.world, result.calls)
-        if self.sim and self.mode == "parallel":
-            return self._run_lockstep(sched, attempt, alternative)
+        if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
+            return self._run_lockstep(sched, attempt, alternative)  # one robot: no threads
         return self._run_events(sched, attempt, alternative)
 
     # readiness ------------------------------------------------------------------------------

@@ -3,6 +3,8 @@ steps by start time reaches the goal (property tests over generated multi-robot 
 
 from __future__ import annotations
 
+import itertools
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -59,7 +61,7 @@ def test_schedules_respect_every_ordering(seed: int, goals: int) -> None:
             else:
                 assert s.start_s >= p.end_s - 1e-9
     for robot, steps in sched.by_robot().items():  # one robot does one thing at a time
-        assert all(a.end_s <= b.start_s + 1e-9 for a, b in zip(steps, steps[1:], strict=False))
+        assert all(a.end_s <= b.start_s + 1e-9 for a, b in itertools.pairwise(steps))
         assert all(st_.robot == robot for st_ in steps)
     assert _valid_in_start_order(world, result)
 
