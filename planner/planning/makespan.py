@@ -14,17 +14,22 @@ from __future__ import annotations
 
 import itertools
 import logging
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 from domain.entities import OnSurface
 from domain.goal import Goal
+from domain.pddl import build_problem
 from domain.predicates import OFF_STATION, Atom
 from domain.world import World
 from planner.planning import engines
+from planner.planning.compose import actions_of, merge, subgoal
 from planner.planning.costs import duration_s
-from planner.planning.engines import PlanResult
+from planner.planning.engines import PlanResult, PlanStatus
+from planner.planning.prune import reaches
 from planner.planning.schedule import schedule
+from skills.library import planning_schemas
 from skills.profile import RobotProfile
 
 log = logging.getLogger(__name__)
@@ -52,19 +57,57 @@ def plan(
     if not best.solved or planner != "auto":
         return best
     acting = sorted(robots if robots is not None else world.robots)
-    spent = best.time_s
-    for forbid in allocations(world, goal, acting)[:TRIED]:
+    t0 = time.perf_counter()
+    for who in assignments(world, goal, acting)[:TRIED]:
         trial = world.copy()
-        trial.out_of_reach |= forbid
-        result = engines.plan(trial, goal, profiles, **kw)  # type: ignore[arg-type]
-        spent += result.time_s
-        if not result.solved:
+        trial.out_of_reach |= _forbidden(world, goal, acting, who)
+        candidates = [
+            _scheduled(world, engines.plan(trial, goal, profiles, **kw)),  # type: ignore[arg-type]
+            _composed(world, goal, profiles, acting, who, seed, timeout_s),
+        ]
+        for result in candidates:
+            if result is None or not result.solved:
+                continue
+            assert result.schedule is not None and best.schedule is not None
+            if result.schedule.makespan_s < best.schedule.makespan_s - 1e-6:
+                best = replace(result, planner=f"{result.planner}+allocation")
+    return replace(best, time_s=best.time_s + time.perf_counter() - t0)
+
+
+def _composed(
+    world: World,
+    goal: Goal,
+    profiles: Mapping[str, RobotProfile],
+    robots: Sequence[str],
+    who: Sequence[int],
+    seed: int,
+    timeout_s: float,
+) -> PlanResult | None:
+    """Each robot's clauses planned with it alone, merged (planning.compose); None if that
+    fails."""
+    index = task_clauses(world, goal)
+    if len(index) != len(goal.clauses):
+        return None  # clauses other than "object on table": no split
+    plans = {}
+    engine = "auto"
+    for k, r in enumerate(robots):
+        mine = [index[i] for i, w in enumerate(who) if w == k]
+        if not mine:
             continue
-        result = _scheduled(world, result)
-        assert result.schedule is not None and best.schedule is not None
-        if result.schedule.makespan_s < best.schedule.makespan_s - 1e-6:
-            best = replace(result, planner=f"{result.planner}+allocation")
-    return replace(best, time_s=spent)
+        sub = subgoal(goal, mine)
+        res = engines.plan(world, sub, profiles, robots=[r], timeout_s=timeout_s, seed=seed)
+        if not res.solved:
+            return None
+        engine = res.planner
+        plans[r] = actions_of(res.calls)
+    merged = merge(world, plans)
+    init = build_problem(world, goal, planning_schemas(), robots).init
+    if merged is None or not reaches(init, merged, goal):
+        log.info("composed plan rejected for %s", who)
+        return None
+    calls = engines.bind_plan(world, merged, profiles, seed)
+    sched = schedule(world, calls)
+    return PlanResult(PlanStatus.SOLVED, goal, f"{engine}+composed", calls, schedule=sched)
 
 
 def _scheduled(world: World, result: PlanResult) -> PlanResult:
@@ -75,8 +118,17 @@ def _scheduled(world: World, result: PlanResult) -> PlanResult:
 
 def tasks(world: World, goal: Goal) -> list[Task]:
     """The goal's "object on a station's surface" clauses not yet true: (object, from, to)."""
+    return [t for _, t in _tasks(world, goal)]
+
+
+def task_clauses(world: World, goal: Goal) -> list[int]:
+    """The indices of the clauses :func:`tasks` returns, in the same order."""
+    return [k for k, _ in _tasks(world, goal)]
+
+
+def _tasks(world: World, goal: Goal) -> list[tuple[int, Task]]:
     out = []
-    for c in goal.clauses:
+    for k, c in enumerate(goal.clauses):
         if not isinstance(c, Atom) or c.predicate != "on" or not c.positive or c.holds(world):
             continue
         obj, dst = c.args
@@ -85,7 +137,7 @@ def tasks(world: World, goal: Goal) -> list[Task]:
             continue
         a, b = world.surface(loc.surface).station, world.surface(dst).station
         if a is not None and b is not None:
-            out.append((obj, a, b))
+            out.append((k, (obj, a, b)))
     return out
 
 
@@ -120,9 +172,19 @@ def _estimate(world: World, robots: Sequence[str], tasks_: list[Task], who: Sequ
     )
 
 
-def allocations(world: World, goal: Goal, robots: Sequence[str]) -> list[set[tuple[str, str]]]:
-    """Assignments of the goal's tasks to robots, best estimated makespan first, each as the
-    (robot, object) pairs it forbids."""
+def _forbidden(
+    world: World, goal: Goal, robots: Sequence[str], who: Sequence[int]
+) -> set[tuple[str, str]]:
+    """The (robot, object) pairs an assignment forbids: every other robot's objects."""
+    todo = tasks(world, goal)
+    return {
+        (r, t[0]) for t, w in zip(todo, who, strict=True) for j, r in enumerate(robots) if j != w
+    }
+
+
+def assignments(world: World, goal: Goal, robots: Sequence[str]) -> list[tuple[int, ...]]:
+    """Assignments of the goal's tasks (:func:`tasks`) to robots (indices into ``robots``),
+    best estimated makespan first."""
     todo = tasks(world, goal)
     if len(robots) < 2 or not todo or len(goal.clauses) > MAX_CLAUSES:
         return []
@@ -131,11 +193,7 @@ def allocations(world: World, goal: Goal, robots: Sequence[str]) -> list[set[tup
         options = list(itertools.product(range(k), repeat=n))
     else:
         options = [_greedy(world, robots, todo)]
-    scored = sorted(options, key=lambda who: (_estimate(world, robots, todo, who), who))
-    return [
-        {(r, t[0]) for t, w in zip(todo, who, strict=True) for j, r in enumerate(robots) if j != w}
-        for who in scored
-    ]
+    return sorted(options, key=lambda who: (_estimate(world, robots, todo, who), who))
 
 
 def _greedy(world: World, robots: Sequence[str], todo: list[Task]) -> tuple[int, ...]:

@@ -136,14 +136,19 @@ def orderings(calls: Sequence[SkillCall]) -> dict[int, set[int]]:
     return before
 
 
-def _reduce(before: Mapping[int, set[int]]) -> dict[int, tuple[int, ...]]:
-    """Direct predecessors: drop i from j's set when some other predecessor k follows i."""
-    reach: dict[int, set[int]] = {}
+def _reduce(
+    before: Mapping[int, set[int]], released: Mapping[int, set[int]]
+) -> dict[int, tuple[int, ...]]:
+    """Direct predecessors: drop i from j's set when another predecessor k waits for i to end
+    (through a chain of orderings; a released drive does not wait for the end of the drive
+    that releases it, only for what that one waits for)."""
+    ended: dict[int, set[int]] = {}  # steps that end before j starts
     for j in sorted(before):
-        reach[j] = set(before[j]).union(*(reach[i] for i in before[j]))
+        full = before[j] - released[j]
+        ended[j] = set(full).union(*(ended[i] for i in before[j]))
     out = {}
     for j, preds in before.items():
-        implied = set().union(*(reach[k] for k in preds))
+        implied = set().union(*(ended[k] for k in preds))
         out[j] = tuple(sorted(preds - implied))
     return out
 
@@ -155,12 +160,18 @@ def schedule(
     estimates of :mod:`planner.planning.costs` from ``world`` (the plan's initial world)."""
     if durations is None:
         durations = [call_duration_s(world, c) for c in calls]
-    after = _reduce(orderings(calls))
+    before = orderings(calls)
     eff = [effects(c) for c in calls]
+    robots = [str(c.binding["robot"]) for c in calls]
+    released = {
+        j: {i for i in preds if robots[i] != robots[j] and releases(eff[i], eff[j])}
+        for j, preds in before.items()
+    }
+    after = _reduce(before, released)
     starts: list[float] = []
     steps = []
     for j, call in enumerate(calls):
-        rel = tuple(i for i in after[j] if releases(eff[i], eff[j]))
+        rel = tuple(i for i in after[j] if i in released[j])
         start = 0.0
         for i in after[j]:
             if i in rel:

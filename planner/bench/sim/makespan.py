@@ -11,11 +11,13 @@ that sum over the number of robots. The bound is the larger of the two.
 
 from __future__ import annotations
 
+import random
 import statistics
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from domain.entities import OnSurface
 from domain.goal_parse import parse_goal
 from domain.predicates import OFF_STATION
 from domain.world import World
@@ -25,8 +27,6 @@ from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan
 from planner.planning.costs import duration_s
 from planner.planning.makespan import tasks
-from robots.profiles import MODELS
-from scenarios.generators import logistics
 from skills.faults import FaultPlan
 
 BUNDLED = (
@@ -38,7 +38,6 @@ BUNDLED = (
         "and motor housing on warehouse table",
     ),
 )
-FLEETS = {2: ("little_helper", "pr2"), 3: ("little_helper", "little_helper", "pr2")}
 
 
 @dataclass(frozen=True)
@@ -65,13 +64,36 @@ class Row:
         return self.parallel_s / self.sequential_s if self.sequential_s else float("nan")
 
 
+LAYOUTS = {2: "factory_small", 3: "factory_trio"}
+"""Generated problems use these layouts (every object within the robots' reach where it rests,
+which the planning families do not promise) with random goals."""
+
+
 def problems(generated: int, seed: int) -> Iterator[Problem]:
     for scenario, goal in BUNDLED:
         yield Problem(f"{scenario}: {goal}", open_session(scenario).world, goal)
     for k in range(generated):
         robots = 2 + k % 2
-        gen = logistics(4, 6, 2 + k % 3, MODELS, FLEETS[robots], seed + k)
-        yield Problem(f"gen-{robots}r-{seed + k}", gen.world, gen.goal)
+        world = open_session(LAYOUTS[robots]).world
+        yield Problem(f"gen-{robots}r-{seed + k}", world, random_goal(world, 2 + k % 2, seed + k))
+
+
+def random_goal(world: World, goals: int, seed: int) -> str:
+    """``goals`` clauses "OBJECT on TABLE", each object to another station's table, at most two
+    onto one table (room for the placement sampler)."""
+    rng = random.Random(seed)
+    tables = sorted(s.id for s in world.surfaces.values() if s.station is not None)
+    objs = rng.sample(sorted(world.objects), goals)
+    used: dict[str, int] = {}
+    clauses = []
+    for obj in objs:
+        loc = world.object(obj).location
+        here = loc.surface if isinstance(loc, OnSurface) else None
+        options = [t for t in tables if t != here and used.get(t, 0) < 2]
+        target = rng.choice(options)
+        used[target] = used.get(target, 0) + 1
+        clauses.append(f"{obj} on {target}")
+    return " and ".join(clauses)
 
 
 def lower_bound(world: World, goal_text: str) -> float:
