@@ -97,3 +97,40 @@ def test_already_at_the_goal_does_not_move() -> None:
     result = navigate(scene, "pr2", here)
     assert result.status is NavStatus.ARRIVED
     assert scene.time == 0.0
+
+
+def _move_base(scene: Scene, robot_id: str, x: float, y: float) -> None:
+    """Put a robot's base at (x, y) (test set-up, like dropping a box into the way)."""
+    h = scene.robot(robot_id)
+    scene.data.qpos[h.base_qpos] = [x, y, 0.0]
+    scene.data.qvel[h.base_dof] = 0.0
+    scene.data.ctrl[h.base_ctrl] = 0.0
+
+
+def test_a_robot_that_stays_in_the_way_is_waited_for_then_driven_round(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from robots.sim.base import navigation
+
+    scene = build_scene(two_robot_world())
+    waits: list[str] = []
+    real_wait = navigation._wait_for
+
+    def wait(drv, other, wait_s):  # type: ignore[no-untyped-def]
+        waits.append(other)
+        t0 = scene.time
+        real_wait(drv, other, wait_s)
+        assert scene.time - t0 == pytest.approx(wait_s, abs=0.2)  # it never moved: bounded
+
+    monkeypatch.setattr(navigation, "_wait_for", wait)
+    moved: list[bool] = []
+
+    def step_in(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if data.time > 1.0 and not moved:
+            _move_base(scene, "pr2", 4.0, 5.0)  # onto the Little Helper's straight line
+            moved.append(True)
+
+    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=step_in)
+    assert waits == ["pr2"]
+    assert result.status is NavStatus.ARRIVED, result.detail
+    assert scene.base_pose("pr2").distance(Pose.from_xyz_yaw(4.0, 5.0, 0.0, 0.0)) < 0.05
