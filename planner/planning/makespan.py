@@ -141,7 +141,7 @@ def _tasks(world: World, goal: Goal) -> list[tuple[int, Task]]:
     return out
 
 
-def _task_s(world: World, robot: str, here: str, task: Task) -> float:
+def task_s(world: World, robot: str, here: str, task: Task) -> float:
     """Estimated seconds for ``robot`` at station ``here`` to carry out ``task``."""
     r = world.robot(robot)
     _obj, a, b = task
@@ -159,7 +159,7 @@ def _robot_s(world: World, robot: str, mine: list[Task]) -> float:
     for order in orders:
         here, t = world.robot(robot).station or OFF_STATION, 0.0
         for task in order:
-            t += _task_s(world, robot, here, task)
+            t += task_s(world, robot, here, task)
             here = task[2]
         best = min(best, t)
     return best
@@ -200,7 +200,7 @@ def _greedy(world: World, robots: Sequence[str], todo: list[Task]) -> tuple[int,
     """Longest task first, each to the robot that would finish it earliest."""
     who = [0] * len(todo)
     load: list[list[Task]] = [[] for _ in robots]
-    order = sorted(range(len(todo)), key=lambda i: -_task_s(world, robots[0], OFF_STATION, todo[i]))
+    order = sorted(range(len(todo)), key=lambda i: -task_s(world, robots[0], OFF_STATION, todo[i]))
     for i in order:
         ends = [_robot_s(world, r, [*load[k], todo[i]]) for k, r in enumerate(robots)]
         k = min(range(len(robots)), key=lambda j: ends[j])

@@ -1,16 +1,18 @@
 """`skillplan bench makespan`: planned and executed makespan, parallel against sequential, and
 a lower bound, on the bundled multi-robot goals and on generated 2- and 3-robot problems.
 
-Lower bound (:func:`lower_bound`), with the estimated durations and without hand-overs of an
-object between robots: every goal "object on table" needs some robot to drive to the object,
-pick it, carry it and place it, so the makespan is at least the largest, over goals, of the
-fastest robot's time for that goal from where it starts; and all the robots together do at
-least the sum, over goals, of the cheapest pick + carry + place, so the makespan is at least
-that sum over the number of robots. The bound is the larger of the two.
+Lower bound (:func:`lower_bound`): the least makespan of a relaxation, exact for these sizes.
+With the estimated durations, an object carried by one robot (no hand-overs) and every robot
+carrying one object at a time (the PR2 holds one; the Little Helper's platform takes one and it
+may not drive holding), each robot needs at least the time to do its objects alone in the best
+order (drive to the object, pick, carry, place; the Little Helper via its platform); a plan's
+makespan is at least the largest of these for its assignment of objects to robots, so at least
+the least such largest over every assignment. Station conflicts and waiting are relaxed away.
 """
 
 from __future__ import annotations
 
+import itertools
 import random
 import statistics
 from collections.abc import Callable, Iterator, Sequence
@@ -25,8 +27,7 @@ from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan
-from planner.planning.costs import duration_s
-from planner.planning.makespan import tasks
+from planner.planning.makespan import Task, task_s, tasks
 from skills.faults import FaultPlan
 
 BUNDLED = (
@@ -75,7 +76,8 @@ def problems(generated: int, seed: int) -> Iterator[Problem]:
     for k in range(generated):
         robots = 2 + k % 2
         world = open_session(LAYOUTS[robots]).world
-        yield Problem(f"gen-{robots}r-{seed + k}", world, random_goal(world, 2 + k % 2, seed + k))
+        goals = 2 + (k // 2) % 2
+        yield Problem(f"gen-{robots}r-{seed + k}", world, random_goal(world, goals, seed + k))
 
 
 def random_goal(world: World, goals: int, seed: int) -> str:
@@ -100,22 +102,35 @@ def lower_bound(world: World, goal_text: str) -> float:
     """The makespan lower bound of the module docstring [s]."""
     goal = parse_goal(goal_text, world)
     robots = sorted(world.robots)
-    per_goal, work = [], 0.0
-    for _obj, a, b in tasks(world, goal):
-        best, cheapest = float("inf"), float("inf")
-        for r in robots:
-            here = world.robot(r).station or OFF_STATION
-            handle = duration_s(world, "pick", {"robot": r}) + duration_s(
-                world, "place", {"robot": r}
-            )
-            if not world.robot(r).capabilities.may_drive_holding:
-                handle *= 2  # onto its platform and off again
-            carry = duration_s(world, "drive_to_station", {"robot": r, "origin": a, "station": b})
-            go = duration_s(world, "drive_to_station", {"robot": r, "origin": here, "station": a})
-            best, cheapest = min(best, go + handle + carry), min(cheapest, handle + carry)
-        per_goal.append(best)
-        work += cheapest
-    return max(max(per_goal, default=0.0), work / max(1, len(robots)))
+    todo = tasks(world, goal)
+    if not todo:
+        return 0.0
+    best = float("inf")
+    for who in itertools.product(range(len(robots)), repeat=len(todo)):
+        per_robot = []
+        for k, r in enumerate(robots):
+            mine = [t for t, w in zip(todo, who, strict=True) if w == k]
+            per_robot.append(_alone_s(world, r, mine))
+        best = min(best, max(per_robot))
+    return best
+
+
+def _alone_s(world: World, robot: str, mine: list[Task]) -> float:
+    """The least time [s] ``robot`` alone needs for ``mine``, one object at a time: the best
+    order (up to 6 tasks; beyond, the handling and carrying alone)."""
+    if not mine:
+        return 0.0
+    orders = itertools.permutations(mine) if len(mine) <= 6 else None
+    if orders is None:
+        return sum(task_s(world, robot, t[1], t) for t in mine)
+    best = float("inf")
+    for order in orders:
+        here, t = world.robot(robot).station or OFF_STATION, 0.0
+        for task in order:
+            t += task_s(world, robot, here, task)
+            here = task[2]
+        best = min(best, t)
+    return best
 
 
 def execute(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:
