@@ -72,13 +72,16 @@ class BaseLimits:
 @dataclass(frozen=True)
 class SkillDurations:
     """Measured simulated seconds of a robot's skills, the data behind plan durations (action
-    costs): median ``pick_s`` / ``place_s`` [s] per call, and ``drive_extra_s`` [s] that a drive
-    takes beyond the route estimate (docking, settling). ``measured_by``: the command."""
+    costs): median ``pick_s`` / ``place_s`` [s] per call, ``drive_extra_s`` [s] that a drive
+    takes beyond the route estimate (docking, settling), and ``leave_s`` [s] from the start of a
+    drive until the robot is 1 m from the dock it leaves (backing out, turning; measured on
+    factory_small with ``skillplan run``). ``measured_by``: the command."""
 
     pick_s: float
     place_s: float
     drive_extra_s: float
     measured_by: str
+    leave_s: float = 5.0
 
 
 MEASURED_BY = "skillplan bench trials --trials 4 --jobs 1"
@@ -120,7 +123,7 @@ class SimProfile:
     camera: str
     wrist_camera: str
     postures: Mapping[str, Posture] = field(default_factory=dict)
-    durations: SkillDurations = SkillDurations(8.0, 8.0, 1.0, "assumed")
+    durations: SkillDurations = SkillDurations(8.0, 8.0, 1.0, "assumed", 5.0)
 
     @property
     def name(self) -> str:
@@ -235,7 +238,9 @@ PR2 = SimProfile(
         }
     ),
     # pick 6.81 s (pr2-tabletop) and 5.71 s (pr2-rotor-cap), place 7.87 / 7.68 s, sim medians
-    durations=SkillDurations(6.3, 7.8, 1.5, MEASURED_BY),  # drive extra: factory_small runs
+    durations=SkillDurations(
+        6.3, 7.8, 1.5, MEASURED_BY, leave_s=4.0
+    ),  # extra, leave: factory_small
 )
 
 # Little Helper -------------------------------------------------------------------------------------
@@ -305,7 +310,9 @@ LITTLE_HELPER = SimProfile(
         }
     ),
     # lh-rotor-cap: pick 6.83 s, place 9.64 s (sim medians over 8 calls each)
-    durations=SkillDurations(6.8, 9.6, 3.0, MEASURED_BY),  # drive extra: factory_small runs
+    durations=SkillDurations(
+        6.8, 9.6, 3.0, MEASURED_BY, leave_s=10.4
+    ),  # extra, leave: factory_small
 )
 
 PROFILES: dict[str, SimProfile] = {"pr2": PR2, "little_helper": LITTLE_HELPER}

@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, Literal
 
 from planner.planning import PlanResult
-from planner.planning.schedule import Schedule, Scheduled, release_lag, schedule
+from planner.planning.schedule import Schedule, Scheduled, schedule
 from skills.library import get_skill
 from skills.results import Outcome, SkillResult
 
@@ -97,7 +97,7 @@ class Dispatcher:
                 continue
             if i not in s.released_by or i not in started:
                 return False
-            lag = release_lag(sched.steps[i].duration_s, s.duration_s)
+            lag = s.lag_s(i)
             if self.now() < started[i] + lag - 1e-9 or not self._has_left(sched.steps[i]):
                 return False
         return True
@@ -128,7 +128,7 @@ class Dispatcher:
         for s in pending:
             for i in s.released_by:
                 if i in started:
-                    out.append(started[i] + release_lag(sched.steps[i].duration_s, s.duration_s))
+                    out.append(started[i] + s.lag_s(i))
         return [t for t in out if t > self.now() + 1e-9]
 
     # bookkeeping ----------------------------------------------------------------------------

@@ -57,6 +57,11 @@ def duration_s(world: World, skill: str, binding: Mapping[str, object]) -> float
     return UNKNOWN_SKILL_S
 
 
+def leave_s(world: World, robot_id: str) -> float:
+    """Seconds [s] from the start of a drive until the robot is clear of the station it leaves."""
+    return get_profile(world.robot(robot_id).model).durations.leave_s
+
+
 def _start(world: World, robot_id: str, origin: str) -> Pose:
     robot = world.robot(robot_id)
     if origin == OFF_STATION or origin not in world.stations:

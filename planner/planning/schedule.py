@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 from domain.predicates import Atom
 from domain.world import World
-from planner.planning.costs import call_duration_s
+from planner.planning.costs import call_duration_s, leave_s
 from skills.library import get_skill
 from skills.results import SkillCall
 
@@ -43,6 +43,11 @@ class Scheduled:
     end_s: float
     after: tuple[int, ...]
     released_by: tuple[int, ...] = ()  # of ``after``: drives it only waits to see leave
+    lags_s: tuple[float, ...] = ()  # per ``released_by``: its start after theirs [s]
+
+    def lag_s(self, i: int) -> float:
+        """The release lag [s] after step ``i`` (one of ``released_by``)."""
+        return self.lags_s[self.released_by.index(i)]
 
     @property
     def duration_s(self) -> float:
@@ -118,10 +123,11 @@ def releases(a: Effects, b: Effects) -> bool:
     return bool(link) and only and no_effects and all(x.predicate == "station_free" for x in link)
 
 
-def release_lag(d_a: float, d_b: float) -> float:
-    """Start of a released drive after the start of the drive it waits for [s]: it arrives
-    no earlier than the other one does (``d_a``, ``d_b``: their durations [s])."""
-    return max(0.0, d_a - d_b)
+def release_lag(d_a: float, d_b: float, leave_a: float) -> float:
+    """Start of a released drive after the start of the drive it waits for [s]: once the other
+    robot is clear of the station (``leave_a`` [s] into its drive), and arriving no earlier than
+    it arrives where it goes (``d_a``, ``d_b``: the two drives' durations [s])."""
+    return max(leave_a, d_a - d_b)
 
 
 def orderings(calls: Sequence[SkillCall]) -> dict[int, set[int]]:
@@ -172,15 +178,18 @@ def schedule(
     steps = []
     for j, call in enumerate(calls):
         rel = tuple(i for i in after[j] if i in released[j])
+        lags = tuple(
+            release_lag(durations[i], durations[j], leave_s(world, robots[i])) for i in rel
+        )
         start = 0.0
         for i in after[j]:
             if i in rel:
-                start = max(start, starts[i] + release_lag(durations[i], durations[j]))
+                start = max(start, starts[i] + lags[rel.index(i)])
             else:
                 start = max(start, starts[i] + durations[i])
         starts.append(start)
         robot = str(call.binding["robot"])
-        steps.append(Scheduled(j, call, robot, start, start + durations[j], after[j], rel))
+        steps.append(Scheduled(j, call, robot, start, start + durations[j], after[j], rel, lags))
     return Schedule(tuple(steps))
 
 

@@ -12,7 +12,7 @@ from domain.goal_parse import parse_goal
 from domain.predicates import Atom
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan
-from planner.planning.schedule import effects, orderings, release_lag, schedule
+from planner.planning.schedule import effects, orderings, schedule
 from robots.profiles import MODELS
 from scenarios.families import Size, generate
 
@@ -56,7 +56,8 @@ def test_schedules_respect_every_ordering(seed: int, goals: int) -> None:
         for i in preds:
             p = sched.steps[i]
             if i in s.released_by:
-                assert s.start_s >= p.start_s + release_lag(p.duration_s, s.duration_s) - 1e-9
+                assert s.start_s >= p.start_s + s.lag_s(i) - 1e-9
+                assert s.lag_s(i) >= 0.0
                 assert s.end_s >= p.end_s - 1e-9  # it arrives after the other one left
             else:
                 assert s.start_s >= p.end_s - 1e-9

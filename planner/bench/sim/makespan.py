@@ -164,14 +164,28 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
 
 def run_all(
     items: Sequence[Problem], backend: str, seed: int, progress: Callable[[int, int, Row], None]
-) -> tuple[list[Row], RunResult | None]:
-    rows, first = [], None
+) -> tuple[list[Row], list[RunResult]]:
+    rows, runs = [], []
     for k, p in enumerate(items, 1):
         row, par = measure(p, backend, seed)
-        first = first or par
         rows.append(row)
+        runs.append(par)
         progress(k, len(items), row)
-    return rows, first
+    return rows, runs
+
+
+def timeline(run: RunResult) -> list[dict[str, object]]:
+    """A parallel run's steps: robot, call, outcome, simulated start and end [s]."""
+    return [
+        {
+            "robot": s.result.call.binding.get("robot"),
+            "call": str(s.result.call),
+            "outcome": s.result.outcome.value,
+            "start_s": s.start_s,
+            "end_s": s.end_s,
+        }
+        for s in run.steps
+    ]
 
 
 def format_table(rows: Sequence[Row]) -> str:

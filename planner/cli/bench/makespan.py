@@ -6,10 +6,12 @@ a table and a Gantt chart (PNG) of the first run."""
 from __future__ import annotations
 
 import argparse
+import json
+from dataclasses import asdict
 from pathlib import Path
 
 from domain.errors import BadInputError
-from planner.bench.sim.makespan import Row, format_table, gantt, problems, run_all
+from planner.bench.sim.makespan import Row, format_table, gantt, problems, run_all, timeline
 from planner.cli.common import EXIT_FAILED, EXIT_OK, say
 
 
@@ -32,6 +34,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--gantt", type=Path, default=Path("makespan_gantt.png"), help="Gantt chart PNG path"
     )
+    p.add_argument("--out", type=Path, help="write results.json (rows and parallel timelines) here")
     p.set_defaults(run=run)
 
 
@@ -45,8 +48,15 @@ def run(args: argparse.Namespace) -> int:
             f"[{k}/{n}] {row.problem}: parallel {row.parallel_s:.1f} s, sequential {row.sequential_s:.1f} s"
         )
 
-    rows, first = run_all(items, args.backend, args.seed, progress)
+    rows, runs = run_all(items, args.backend, args.seed, progress)
     print(format_table(rows))
-    if first is not None:
-        say(f"Gantt chart: {gantt(first, args.gantt, items[0].name[:60])}")
+    if runs:
+        say(f"Gantt chart: {gantt(runs[0], args.gantt, items[0].name[:60])}")
+    if args.out is not None:
+        data = [
+            {**asdict(r), "goal": p.goal, "timeline": timeline(run)}
+            for r, p, run in zip(rows, items, runs, strict=True)
+        ]
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "results.json").write_text(json.dumps(data, indent=1))
     return EXIT_OK if all(r.ok and r.contacts == 0 for r in rows) else EXIT_FAILED
