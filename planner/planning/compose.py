@@ -62,8 +62,13 @@ def _dest(a: PlannedAction) -> str | None:
     return a.binding.get("station") if a.schema.chain is not None else None
 
 
-def merge(world: World, plans: Mapping[str, list[PlannedAction]]) -> list[PlannedAction] | None:
-    """The robots' plans merged (see the module docstring), or None when the merge is stuck."""
+def merge(
+    world: World, plans: Mapping[str, list[PlannedAction]], priority: Sequence[str] = ()
+) -> list[PlannedAction] | None:
+    """The robots' plans merged (see the module docstring), or None when the merge is stuck.
+    ``priority``: robots in the order they take a station several of them need (a robot waits
+    for those before it that still have to go there); by default, whoever can go first."""
+    rank = {r: k for k, r in enumerate(priority)}
     robots = {
         r: _Robot(r, list(plans.get(r, [])), world.robot(r).station or OFF_STATION)
         for r in sorted(world.robots)
@@ -77,6 +82,8 @@ def merge(world: World, plans: Mapping[str, list[PlannedAction]]) -> list[Planne
             return _ordered(robots)
         best: tuple[float, str] | None = None
         for rb in active:
+            if _yields(rb, active, rank):
+                continue
             t = _start(world, rb, holder, left)
             if t is not None and (best is None or (t, rb.id) < best):
                 best = (t, rb.id)
@@ -88,6 +95,19 @@ def merge(world: World, plans: Mapping[str, list[PlannedAction]]) -> list[Planne
         a = rb.queue.pop(0)
         _place(world, rb, a, best[0], holder, left, holding)
     return None
+
+
+def _yields(rb: _Robot, active: Sequence[_Robot], rank: Mapping[str, int]) -> bool:
+    """Whether ``rb``'s next drive waits for a robot ranked before it that still has to go to
+    the same station."""
+    dst = _dest(rb.queue[0])
+    if dst is None or rb.id not in rank:
+        return False
+    return any(
+        rank.get(o.id, len(rank)) < rank[rb.id] and any(_dest(a) == dst for a in o.queue)
+        for o in active
+        if o is not rb
+    )
 
 
 def _start(
@@ -173,6 +193,11 @@ def _fix_origins(rb: _Robot) -> None:
 def _ordered(robots: Mapping[str, _Robot]) -> list[PlannedAction]:
     steps = [(t, r, k, a) for r, rb in robots.items() for k, (t, a) in enumerate(rb.placed)]
     return [a for _, _, _, a in sorted(steps, key=lambda s: (s[0], s[1], s[2]))]
+
+
+def unbound(actions: Sequence[PlannedAction]) -> list[SkillCall]:
+    """Calls with the entity arguments only (enough to schedule: durations ignore x, y)."""
+    return [SkillCall.make(a.schema.skill, a.schema.name, a.binding) for a in actions]
 
 
 def subgoal(goal: Goal, clauses: Sequence[int]) -> Goal:

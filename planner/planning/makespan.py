@@ -20,11 +20,11 @@ from dataclasses import replace
 
 from domain.entities import OnSurface
 from domain.goal import Goal
-from domain.pddl import build_problem
+from domain.pddl import PlannedAction, build_problem
 from domain.predicates import OFF_STATION, Atom
 from domain.world import World
 from planner.planning import engines
-from planner.planning.compose import actions_of, merge, subgoal
+from planner.planning.compose import actions_of, merge, subgoal, unbound
 from planner.planning.costs import duration_s
 from planner.planning.engines import PlanResult, PlanStatus
 from planner.planning.prune import reaches
@@ -100,12 +100,19 @@ def _composed(
             return None
         engine = res.planner
         plans[r] = actions_of(res.calls)
-    merged = merge(world, plans)
     init = build_problem(world, goal, planning_schemas(), robots).init
-    if merged is None or not reaches(init, merged, goal):
-        log.info("composed plan rejected for %s", who)
+    best: tuple[float, list[PlannedAction]] | None = None
+    for order in [(), *itertools.permutations(sorted(plans))]:
+        merged = merge(world, plans, order)
+        if merged is None or not reaches(init, merged, goal):
+            continue
+        span = schedule(world, unbound(merged)).makespan_s
+        if best is None or span < best[0] - 1e-6:
+            best = (span, merged)
+    if best is None:
+        log.info("no composed plan for %s", who)
         return None
-    calls = engines.bind_plan(world, merged, profiles, seed)
+    calls = engines.bind_plan(world, best[1], profiles, seed)
     sched = schedule(world, calls)
     return PlanResult(PlanStatus.SOLVED, goal, f"{engine}+composed", calls, schedule=sched)
 

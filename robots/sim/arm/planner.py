@@ -43,6 +43,13 @@ SMOOTHSTEP_PEAK = 1.5  # peak / mean velocity of s(u) = 3u^2 - 2u^3
 _seeded: list[int] = []
 
 
+CHECKS_PER_S = 20_000
+"""Validity checks per second of a planning budget: motion planning ends after a number of
+checks, not of wall-clock seconds, so a seeded run plans the same on a loaded machine (about
+1 s on 2 busy shared cores, 14 000 checks/s measured)."""
+WALL_CAP = 5.0  # the wall-clock safety net, in multiples of the budget [s/s]
+
+
 def seed_ompl(seed: int) -> None:
     """Seed OMPL's process-wide random generator, once: OMPL derives every sampler's seed from
     it, so planning is repeatable for a seed and a call order within one process (a later seed
@@ -144,6 +151,15 @@ class ArmPlanner:
         n = max(2, int(np.ceil(np.max(np.abs(b - a)) / self.resolution)) + 1)
         return all(self.checker.is_valid(a + (b - a) * s, slack) for s in np.linspace(0, 1, n))
 
+    def _budget(self, checks: float, wall_s: float) -> ob.PlannerTerminationCondition:
+        """Stop after ``checks`` more validity checks (the same for a seed on any machine:
+        runs stay deterministic under load) or, as a safety net, ``wall_s`` [s]."""
+        last = self.checks + max(1, int(checks))
+        by_checks = ob.PlannerTerminationCondition(lambda: self.checks >= last)
+        return ob.plannerOrTerminationCondition(
+            by_checks, ob.timedPlannerTerminationCondition(wall_s)
+        )
+
     def _ompl(
         self, start: NDArray, goal: NDArray, slack: float, timeout_s: float, t0: float
     ) -> PlanResult:
@@ -163,10 +179,10 @@ class ArmPlanner:
         for i in range(k):
             s[i], g[i] = float(start[i]), float(goal[i])
         ss.setStartAndGoalStates(s, g)
-        status = ss.solve(max(timeout_s - (time.perf_counter() - t0), 1e-3))
+        status = ss.solve(self._budget(timeout_s * CHECKS_PER_S, timeout_s * WALL_CAP))
         if not ss.haveExactSolutionPath():
             return PlanResult(False, np.zeros((0, k)), time.perf_counter() - t0, str(status))
-        ss.simplifySolution(min(0.2, max(timeout_s - (time.perf_counter() - t0), 0.01)))
+        ss.simplifySolution(self._budget(0.2 * CHECKS_PER_S, 0.2 * WALL_CAP))
         path = ss.getSolutionPath()
         out = np.array(
             [[path.getState(j)[i] for i in range(k)] for j in range(path.getStateCount())]
