@@ -16,7 +16,9 @@ import itertools
 import random
 import statistics
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from multiprocessing import get_context
 from pathlib import Path
 
 from domain.entities import OnSurface
@@ -143,11 +145,20 @@ def execute(world: World, goal_text: str, backend: str, concurrency: str, seed: 
         be.close()
 
 
+def _fresh(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:
+    """:func:`execute` in a new process of its own: MuJoCo and OMPL (whose random generator
+    takes its seed once per process) start from the seed as in a ``skillplan run``."""
+    ctx = get_context("spawn")
+    with ProcessPoolExecutor(max_workers=1, mp_context=ctx, max_tasks_per_child=1) as pool:
+        return pool.submit(execute, world, goal_text, backend, concurrency, seed).result()
+
+
 def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
     goal = parse_goal(p.goal, p.world)
     planned = plan(p.world, goal, SKILL_PROFILES)
-    par = execute(p.world, p.goal, backend, "parallel", seed)
-    seq = execute(p.world, p.goal, backend, "sequential", seed)
+    run = execute if backend == "symbolic" else _fresh
+    par = run(p.world, p.goal, backend, "parallel", seed)
+    seq = run(p.world, p.goal, backend, "sequential", seed)
     row = Row(
         p.name,
         len(p.world.robots),
