@@ -1,13 +1,15 @@
 """Planning for the time to finish (makespan), not the number of steps.
 
-``plan`` (the one the executor and the CLI call) plans with the chosen engine, schedules the
-result (:mod:`planner.planning.schedule`) and, with ``auto``, also tries task allocation before
-planning: every "object on surface" goal clause is given to one robot (the other robots may not
-pick that object), choosing the assignment with the lowest estimated makespan over all of them
-(exhaustively up to :data:`MAX_ASSIGNMENTS`, else greedily), and planned with the same engine.
-The plan with the lower scheduled makespan wins. Measured with ``skillplan bench makespan``:
-satisficing engines put every goal on whichever robot they reach first, cost-optimal search
-minimises the sum of durations and leaves robots idle; allocation balances the robots.
+``plan`` (the one the executor and the CLI call) plans with the chosen engine and schedules the
+result (:mod:`planner.planning.schedule`). With ``auto`` it also tries task allocation: every
+"object on surface" goal clause is given to one robot, the assignments ranked by an estimated
+makespan (every robot doing its objects alone in the best order; exhaustively up to
+:data:`MAX_ASSIGNMENTS`, else greedily), and the best :data:`TRIED` planned two ways: the whole
+problem with the other robots barred from each object, and each robot's clauses planned alone
+and merged (:mod:`planner.planning.compose`). The plan with the lowest scheduled makespan wins.
+Measured with ``skillplan bench makespan``: satisficing engines put the goals on whichever robot
+they reach first, and cost-optimal search (``fast-downward-opt`` with the action costs) minimises
+the sum of durations and leaves robots idle; allocation balances the robots.
 """
 
 from __future__ import annotations

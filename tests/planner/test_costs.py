@@ -1,0 +1,63 @@
+"""Durations as action costs: the route estimate's formulas, the measured figures, the PDDL
+export with `:action-costs`, and a cost-optimal plan that minimises the sum of durations."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from domain.goal_parse import parse_goal
+from domain.pddl import build_problem, write_pddl
+from planner.execution.session import SKILL_PROFILES, open_session
+from planner.planning import plan
+from planner.planning.costs import add_costs, duration_s, total_s
+from robots.profiles import PROFILES, BaseLimits
+from robots.sim.base.routes import straight_time, turn_time
+from skills.library import planning_schemas
+
+GOAL = "finished pump on packing table and full rotor box on assembly table"
+
+
+def test_straight_time_is_a_trapezoid_or_a_triangle() -> None:
+    lim = BaseLimits(forward=1.0, sideways=0.0, yaw_rate=1.0, accel=0.5, yaw_accel=1.0)
+    assert straight_time(10.0, lim) == pytest.approx(10.0 / 1.0 + 1.0 / 0.5)
+    assert straight_time(1.0, lim) == pytest.approx(2.0 * math.sqrt(1.0 / 0.5))
+    assert turn_time(math.pi, lim) == pytest.approx(math.pi + 1.0)
+
+
+def test_measured_figures_name_their_command() -> None:
+    for prof in PROFILES.values():
+        assert "skillplan bench trials" in prof.durations.measured_by
+        assert prof.durations.pick_s > 0 and prof.durations.place_s > 0
+
+
+def test_a_longer_drive_takes_longer() -> None:
+    world = open_session("factory_small").world
+    near = duration_s(
+        world, "drive_to_station", {"robot": "pr2", "origin": "assembly", "station": "packing"}
+    )
+    far = duration_s(
+        world, "drive_to_station", {"robot": "pr2", "origin": "warehouse", "station": "packing"}
+    )
+    assert 0 < near < far
+
+
+def test_pddl_has_action_costs(tmp_path: Path) -> None:
+    world = open_session("factory_small").world
+    export = build_problem(world, parse_goal(GOAL, world), planning_schemas())
+    add_costs(export, world)
+    domain, problem = write_pddl(export, tmp_path)
+    assert ":action-costs" in domain.read_text()
+    assert "total-cost" in domain.read_text() and "total-cost" in problem.read_text()
+
+
+def test_cost_optimal_plan_minimises_the_sum_and_auto_the_makespan() -> None:
+    session = open_session("factory_small")
+    goal = parse_goal(GOAL, session.world)
+    opt = plan(session.world, goal, SKILL_PROFILES, planner="fast-downward-opt")
+    auto = plan(session.world, goal, SKILL_PROFILES)
+    assert opt.schedule is not None and auto.schedule is not None
+    assert total_s(session.world, opt.calls) <= total_s(session.world, auto.calls) + 1e-6
+    assert auto.schedule.makespan_s < opt.schedule.makespan_s
