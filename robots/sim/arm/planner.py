@@ -110,6 +110,8 @@ class ArmPlanner:
         c = self.continuous
         lo[c] = np.minimum(start[c], goal[c]) - np.pi
         hi[c] = np.maximum(start[c], goal[c]) + np.pi
+        # a joint the physics pushed a hair past its limit still starts inside the space
+        lo, hi = np.minimum(lo, np.minimum(start, goal)), np.maximum(hi, np.maximum(start, goal))
         space = ob.RealVectorStateSpace(self.k)
         bounds = ob.RealVectorBounds(self.k)
         for i in range(self.k):
