@@ -29,4 +29,12 @@ CATALOGUE: tuple[Case, ...] = (
     Case("factory_small", "finished pump on packing table and full rotor box on assembly table"),
     Case("factory_small", "bring the screw box to the packing station"),
     Case("factory_small", "box1 on platform", robot="pr2", solvable=False),
+    Case(
+        "factory_trio",
+        "finished pump on packing table and full rotor box on assembly table "
+        "and motor housing on warehouse table",
+    ),
+    Case(
+        "factory_trio", "helper a at warehouse and helper b at press and pr2 at assembly", steps=3
+    ),
 )

@@ -60,12 +60,13 @@ def plan(
         return best
     acting = sorted(robots if robots is not None else world.robots)
     t0 = time.perf_counter()
+    solo: dict[tuple[str, tuple[int, ...]], PlanResult] = {}  # per robot and clauses
     for who in assignments(world, goal, acting)[:TRIED]:
         trial = world.copy()
         trial.out_of_reach |= _forbidden(world, goal, acting, who)
         candidates = [
             _scheduled(world, engines.plan(trial, goal, profiles, **kw)),  # type: ignore[arg-type]
-            _composed(world, goal, profiles, acting, who, seed, timeout_s),
+            _composed(world, goal, profiles, acting, who, seed, timeout_s, solo),
         ]
         for result in candidates:
             if result is None or not result.solved:
@@ -84,6 +85,7 @@ def _composed(
     who: Sequence[int],
     seed: int,
     timeout_s: float,
+    solo: dict[tuple[str, tuple[int, ...]], PlanResult],
 ) -> PlanResult | None:
     """Each robot's clauses planned with it alone, merged (planning.compose); None if that
     fails."""
@@ -96,8 +98,13 @@ def _composed(
         mine = [index[i] for i, w in enumerate(who) if w == k]
         if not mine:
             continue
-        sub = subgoal(goal, mine)
-        res = engines.plan(world, sub, profiles, robots=[r], timeout_s=timeout_s, seed=seed)
+        key = (r, tuple(mine))
+        if key not in solo:
+            sub = subgoal(goal, mine)
+            solo[key] = engines.plan(
+                world, sub, profiles, robots=[r], timeout_s=timeout_s, seed=seed
+            )
+        res = solo[key]
         if not res.solved:
             return None
         engine = res.planner

@@ -43,10 +43,11 @@ SMOOTHSTEP_PEAK = 1.5  # peak / mean velocity of s(u) = 3u^2 - 2u^3
 _seeded: list[int] = []
 
 
-CHECKS_PER_S = 20_000
+CHECKS_PER_S = 40_000
 """Validity checks per second of a planning budget: motion planning ends after a number of
-checks, not of wall-clock seconds, so a seeded run plans the same on a loaded machine (about
-1 s on 2 busy shared cores, 14 000 checks/s measured)."""
+checks, not of wall-clock seconds, so a seeded run plans the same on a loaded machine (14 000
+checks/s measured on 2 busy shared cores; the PR2's pregrasp for the pump on factory_trio's
+assembly table needs about 27 000)."""
 WALL_CAP = 5.0  # the wall-clock safety net, in multiples of the budget [s/s]
 
 
