@@ -72,8 +72,8 @@ LAYOUTS = {2: "factory_small", 3: "factory_trio"}
 which the planning families do not promise) with random goals."""
 
 
-def problems(generated: int, seed: int) -> Iterator[Problem]:
-    for scenario, goal in BUNDLED:
+def problems(generated: int, seed: int, bundled: bool = True) -> Iterator[Problem]:
+    for scenario, goal in BUNDLED if bundled else ():
         yield Problem(f"{scenario}: {goal}", open_session(scenario).world, goal)
     for k in range(generated):
         robots = 2 + k % 2

@@ -31,6 +31,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--generated", type=int, default=20, help="generated problems (default 20)")
     p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
     p.add_argument("--bundled-only", action="store_true", help="only the bundled goals")
+    p.add_argument("--generated-only", action="store_true", help="only the generated problems")
     p.add_argument(
         "--gantt", type=Path, default=Path("makespan_gantt.png"), help="Gantt chart PNG path"
     )
@@ -41,7 +42,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.generated < 0:
         raise BadInputError(f"--generated must be >= 0, found {args.generated}")
-    items = list(problems(0 if args.bundled_only else args.generated, args.seed))
+    if args.bundled_only and args.generated_only:
+        raise BadInputError("give --bundled-only or --generated-only, not both")
+    n = 0 if args.bundled_only else args.generated
+    items = list(problems(n, args.seed, bundled=not args.generated_only))
 
     def progress(k: int, n: int, row: Row) -> None:
         say(
