@@ -28,7 +28,6 @@ from domain.world import World
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session
-from planner.planning import plan
 from planner.planning.makespan import Task, task_s, tasks
 from skills.faults import FaultPlan
 
@@ -154,16 +153,19 @@ def _fresh(world: World, goal_text: str, backend: str, concurrency: str, seed: i
 
 
 def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
+    """Planned makespan: of the first plan of the parallel run itself (planning can differ from
+    process to process: pyperplan iterates over sets of strings, whose order follows the
+    process's hash seed)."""
     goal = parse_goal(p.goal, p.world)
-    planned = plan(p.world, goal, SKILL_PROFILES)
     run = execute if backend == "symbolic" else _fresh
     par = run(p.world, p.goal, backend, "parallel", seed)
     seq = run(p.world, p.goal, backend, "sequential", seed)
+    first = par.plans[0].schedule if par.plans else None
     row = Row(
         p.name,
         len(p.world.robots),
         len(goal.clauses),
-        planned.schedule.makespan_s if planned.schedule else float("nan"),
+        first.makespan_s if first is not None else float("nan"),
         lower_bound(p.world, p.goal),
         par.makespan_s,
         seq.makespan_s,
