@@ -13,6 +13,7 @@ the least such largest over every assignment. Station conflicts and waiting are 
 from __future__ import annotations
 
 import itertools
+import os
 import random
 import statistics
 from collections.abc import Callable, Iterator, Sequence
@@ -146,10 +147,19 @@ def execute(world: World, goal_text: str, backend: str, concurrency: str, seed: 
 
 def _fresh(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:
     """:func:`execute` in a new process of its own: MuJoCo and OMPL (whose random generator
-    takes its seed once per process) start from the seed as in a ``skillplan run``."""
+    takes its seed once per process) start from the seed as in a ``skillplan run``, and string
+    hashing (the planners' set orders) from the seed too."""
     ctx = get_context("spawn")
-    with ProcessPoolExecutor(max_workers=1, mp_context=ctx, max_tasks_per_child=1) as pool:
-        return pool.submit(execute, world, goal_text, backend, concurrency, seed).result()
+    before = os.environ.get("PYTHONHASHSEED")
+    os.environ["PYTHONHASHSEED"] = str(seed)  # the same plan in the parallel and sequential run
+    try:
+        with ProcessPoolExecutor(max_workers=1, mp_context=ctx, max_tasks_per_child=1) as pool:
+            return pool.submit(execute, world, goal_text, backend, concurrency, seed).result()
+    finally:
+        if before is None:
+            os.environ.pop("PYTHONHASHSEED", None)
+        else:
+            os.environ["PYTHONHASHSEED"] = before
 
 
 def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
