@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 from dataclasses import replace
 from pathlib import Path
 
@@ -23,6 +24,7 @@ from planner.cli.common import (
     session_and_goal,
 )
 from planner.execution.backends import BACKENDS, DEFAULT_BACKEND, BackendOptions, make_backend
+from planner.execution.dispatch import CONCURRENCY, in_flight
 from planner.execution.executor import Executor, RunResult
 from planner.execution.resume import open_run_folder, open_store, resumed_faults
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
@@ -78,6 +80,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="RUN_DIR",
         help="continue a crashed or interrupted run from its last committed step (same goal, backend and faults)",
     )
+    p.add_argument(
+        "--concurrency",
+        default="parallel",
+        choices=CONCURRENCY,
+        help="parallel: robots run their steps at the same time, by the plan's partial order; "
+        "sequential: one step at a time (default parallel)",
+    )
     add_video(p)
     add_json(p)
     p.set_defaults(run=run)
@@ -108,6 +117,7 @@ def run(args: argparse.Namespace) -> int:
         faults=args.faults,
         planner=args.planner,
         max_replans=args.max_replans,
+        concurrency=args.concurrency,
     )
     write_json(run_dir / "run.json", meta)
     store = WorldStore.create(run_dir / "world.sqlite", session.world, meta)
@@ -128,6 +138,7 @@ def _resume(args: argparse.Namespace) -> int:
     backend = make_backend(meta["backend"], world.copy(), session.profiles, opts)
     say(f"resuming {folder.path} after step {store.last_step()}")
     args.planner, args.seed = meta.get("planner", args.planner), seed
+    args.concurrency = meta.get("concurrency", "sequential")
     return _execute(args, session, goal, backend, store, folder.path, store.last_step())
 
 
@@ -140,9 +151,11 @@ def _execute(
     run_dir: Path,
     first_step: int,
 ) -> int:
-    trace = Trace(run_dir / "trace.jsonl")
-    if first_step:
-        trace.write("resume", after_step=first_step)
+    path = run_dir / "trace.jsonl"
+    before = [json.loads(x) for x in path.read_text().splitlines() if x] if path.exists() else []
+    trace = Trace(path)
+    if first_step:  # the steps in flight at the crash are re-verified: replanned from sensing
+        trace.write("resume", after_step=first_step, in_flight=in_flight(before))
     try:
         with store:
             executor = Executor(
@@ -157,6 +170,7 @@ def _execute(
                 _progress,
                 args.seed,
                 first_step=first_step,
+                concurrency=args.concurrency,
             )
             result = executor.run(goal)
     finally:
@@ -180,5 +194,6 @@ def format_result(result: RunResult, run_dir: Path) -> str:
         lines.append(f"  {s.index}. {s.result.describe()}")
     if result.unmet:
         lines.append("not reached: " + ", ".join(result.unmet))
+    lines.append(f"makespan: {result.makespan_s:.1f} s (simulated)")
     lines.append(f"replans: {result.replans}; run folder: {run_dir}")
     return "\n".join(lines)

@@ -17,8 +17,18 @@ def result_json(result: RunResult, run_dir: Path) -> dict[str, object]:
         "replans": result.replans,
         "message": result.message,
         "time_s": round(result.time_s, 4),
+        "makespan_s": round(result.makespan_s, 3),
+        "robot_contacts": result.robot_contacts,
         "steps": [
-            {"index": s.index, "attempt": s.attempt, **s.result.to_json()} for s in result.steps
+            {
+                "index": s.index,
+                "attempt": s.attempt,
+                "robot": s.result.call.binding.get("robot"),
+                "start_s": None if s.start_s is None else round(s.start_s, 3),
+                "end_s": None if s.end_s is None else round(s.end_s, 3),
+                **s.result.to_json(),
+            }
+            for s in result.steps
         ],
         "run_dir": str(run_dir),
     }

@@ -1,0 +1,265 @@
+"""`skillplan bench makespan`: planned and executed makespan, parallel against sequential, and
+a lower bound, on the bundled multi-robot goals and on generated 2- and 3-robot problems.
+
+Lower bound (:func:`lower_bound`): the least makespan of a relaxation, exact for these sizes.
+With the estimated durations, an object carried by one robot (no hand-overs) and every robot
+carrying one object at a time (the PR2 holds one; the Little Helper's platform takes one and it
+may not drive holding), each robot needs at least the time to do its objects alone in the best
+order (drive to the object, pick, carry, place; the Little Helper via its platform); a plan's
+makespan is at least the largest of these for its assignment of objects to robots, so at least
+the least such largest over every assignment. Station conflicts and waiting are relaxed away.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import random
+import statistics
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+
+from domain.entities import OnSurface
+from domain.goal_parse import parse_goal
+from domain.predicates import OFF_STATION
+from domain.world import World
+from planner.execution.backends import BackendOptions, make_backend
+from planner.execution.executor import Executor, RunResult
+from planner.execution.session import SKILL_PROFILES, open_session
+from planner.planning.makespan import Task, task_s, tasks
+from skills.faults import FaultPlan
+
+BUNDLED = (
+    ("factory_small", "finished pump on packing table and full rotor box on assembly table"),
+    ("factory_small", "bring the screw box to the packing station"),
+    (
+        "factory_trio",
+        "finished pump on packing table and full rotor box on assembly table "
+        "and motor housing on warehouse table",
+    ),
+)
+
+
+@dataclass(frozen=True)
+class Problem:
+    name: str
+    world: World
+    goal: str
+
+
+@dataclass(frozen=True)
+class Row:
+    problem: str
+    robots: int
+    goals: int
+    planned_s: float
+    bound_s: float
+    parallel_s: float
+    sequential_s: float
+    ok: bool
+    contacts: int
+
+    @property
+    def ratio(self) -> float:
+        return self.parallel_s / self.sequential_s if self.sequential_s else float("nan")
+
+
+LAYOUTS = {2: "factory_small", 3: "factory_trio"}
+"""Generated problems use these layouts (every object within the robots' reach where it rests,
+which the planning families do not promise) with random goals."""
+
+
+def problems(generated: int, seed: int, bundled: bool = True) -> Iterator[Problem]:
+    for scenario, goal in BUNDLED if bundled else ():
+        yield Problem(f"{scenario}: {goal}", open_session(scenario).world, goal)
+    for k in range(generated):
+        robots = 2 + k % 2
+        world = open_session(LAYOUTS[robots]).world
+        goals = 2 + (k // 2) % 2
+        yield Problem(f"gen-{robots}r-{seed + k}", world, random_goal(world, goals, seed + k))
+
+
+def random_goal(world: World, goals: int, seed: int) -> str:
+    """``goals`` clauses "OBJECT on TABLE", each object to another station's table, at most two
+    onto one table (room for the placement sampler)."""
+    rng = random.Random(seed)
+    tables = sorted(s.id for s in world.surfaces.values() if s.station is not None)
+    objs = rng.sample(sorted(world.objects), goals)
+    used: dict[str, int] = {}
+    clauses = []
+    for obj in objs:
+        loc = world.object(obj).location
+        here = loc.surface if isinstance(loc, OnSurface) else None
+        options = [t for t in tables if t != here and used.get(t, 0) < 2]
+        target = rng.choice(options)
+        used[target] = used.get(target, 0) + 1
+        clauses.append(f"{obj} on {target}")
+    return " and ".join(clauses)
+
+
+def lower_bound(world: World, goal_text: str) -> float:
+    """The makespan lower bound of the module docstring [s]."""
+    goal = parse_goal(goal_text, world)
+    robots = sorted(world.robots)
+    todo = tasks(world, goal)
+    if not todo:
+        return 0.0
+    best = float("inf")
+    for who in itertools.product(range(len(robots)), repeat=len(todo)):
+        per_robot = []
+        for k, r in enumerate(robots):
+            mine = [t for t, w in zip(todo, who, strict=True) if w == k]
+            per_robot.append(_alone_s(world, r, mine))
+        best = min(best, max(per_robot))
+    return best
+
+
+def _alone_s(world: World, robot: str, mine: list[Task]) -> float:
+    """The least time [s] ``robot`` alone needs for ``mine``, one object at a time: the best
+    order (up to 6 tasks; beyond, the handling and carrying alone)."""
+    if not mine:
+        return 0.0
+    orders = itertools.permutations(mine) if len(mine) <= 6 else None
+    if orders is None:
+        return sum(task_s(world, robot, t[1], t) for t in mine)
+    best = float("inf")
+    for order in orders:
+        here, t = world.robot(robot).station or OFF_STATION, 0.0
+        for task in order:
+            t += task_s(world, robot, here, task)
+            here = task[2]
+        best = min(best, t)
+    return best
+
+
+def execute(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:
+    goal = parse_goal(goal_text, world)
+    be = make_backend(backend, world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), seed))
+    try:
+        ex = Executor(world.copy(), be, SKILL_PROFILES, concurrency=concurrency, seed=seed)  # type: ignore[arg-type]
+        return ex.run(goal)
+    finally:
+        be.close()
+
+
+def _fresh(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:
+    """:func:`execute` in a new process of its own: MuJoCo and OMPL (whose random generator
+    takes its seed once per process) start from the seed as in a ``skillplan run``, and string
+    hashing (the planners' set orders) from the seed too."""
+    ctx = get_context("spawn")
+    before = os.environ.get("PYTHONHASHSEED")
+    os.environ["PYTHONHASHSEED"] = str(seed)  # the same plan in the parallel and sequential run
+    try:
+        with ProcessPoolExecutor(max_workers=1, mp_context=ctx, max_tasks_per_child=1) as pool:
+            return pool.submit(execute, world, goal_text, backend, concurrency, seed).result()
+    finally:
+        if before is None:
+            os.environ.pop("PYTHONHASHSEED", None)
+        else:
+            os.environ["PYTHONHASHSEED"] = before
+
+
+def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
+    """Planned makespan: of the first plan of the parallel run itself (planning can differ from
+    process to process: pyperplan iterates over sets of strings, whose order follows the
+    process's hash seed)."""
+    goal = parse_goal(p.goal, p.world)
+    run = execute if backend == "symbolic" else _fresh
+    par = run(p.world, p.goal, backend, "parallel", seed)
+    seq = run(p.world, p.goal, backend, "sequential", seed)
+    first = par.plans[0].schedule if par.plans else None
+    row = Row(
+        p.name,
+        len(p.world.robots),
+        len(goal.clauses),
+        first.makespan_s if first is not None else float("nan"),
+        lower_bound(p.world, p.goal),
+        par.makespan_s,
+        seq.makespan_s,
+        par.ok and seq.ok,
+        par.robot_contacts,
+    )
+    return row, par
+
+
+def run_all(
+    items: Sequence[Problem], backend: str, seed: int, progress: Callable[[int, int, Row], None]
+) -> tuple[list[Row], list[RunResult]]:
+    rows, runs = [], []
+    for k, p in enumerate(items, 1):
+        row, par = measure(p, backend, seed)
+        rows.append(row)
+        runs.append(par)
+        progress(k, len(items), row)
+    return rows, runs
+
+
+def timeline(run: RunResult) -> list[dict[str, object]]:
+    """A parallel run's steps: robot, call, outcome, simulated start and end [s]."""
+    return [
+        {
+            "robot": s.result.call.binding.get("robot"),
+            "call": str(s.result.call),
+            "outcome": s.result.outcome.value,
+            "start_s": s.start_s,
+            "end_s": s.end_s,
+        }
+        for s in run.steps
+    ]
+
+
+def format_table(rows: Sequence[Row]) -> str:
+    head = (
+        f"{'problem':<44} {'rob':>3} {'goals':>5} {'planned':>8} {'bound':>7} {'pl/bd':>6} "
+        f"{'parallel':>9} {'sequent.':>9} {'par/seq':>8} {'exec/pl':>8} {'ok':>3} {'contacts':>8}"
+    )
+    lines = [head]
+    for r in rows:
+        lines.append(
+            f"{r.problem[:44]:<44} {r.robots:>3} {r.goals:>5} {r.planned_s:>8.1f} {r.bound_s:>7.1f} "
+            f"{r.planned_s / r.bound_s:>6.2f} {r.parallel_s:>9.1f} {r.sequential_s:>9.1f} "
+            f"{r.ratio:>8.2f} {r.parallel_s / r.planned_s:>8.2f} {'yes' if r.ok else 'NO':>3} "
+            f"{r.contacts:>8}"
+        )
+    gen = [r for r in rows if r.problem.startswith("gen-")]
+    if gen:
+        fast = sum(r.ratio <= 0.7 for r in gen)
+        near = sum(r.planned_s <= 1.2 * r.bound_s for r in gen)
+        lines += [
+            "",
+            f"generated: parallel <= 0.7x sequential on {fast}/{len(gen)}; "
+            f"planned <= 1.2x bound on {near}/{len(gen)}; "
+            f"median par/seq {statistics.median(r.ratio for r in gen):.2f}",
+        ]
+    return "\n".join(lines)
+
+
+def gantt(run: RunResult, path: Path, title: str) -> Path:
+    """A Gantt chart (PNG) of a run's steps per robot over simulated time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    steps = [s for s in run.steps if s.start_s is not None and s.end_s is not None]
+    robots = sorted({str(s.result.call.binding["robot"]) for s in steps})
+    colours = {"drive_to_station": "tab:blue", "pick": "tab:green", "place": "tab:orange"}
+    fig, ax = plt.subplots(figsize=(10, 1.0 + 0.7 * len(robots)))
+    for s in steps:
+        y = robots.index(str(s.result.call.binding["robot"]))
+        start, end = float(s.start_s), float(s.end_s)  # type: ignore[arg-type]
+        colour = colours.get(s.result.call.skill, "tab:gray") if s.result.ok else "tab:red"
+        ax.barh(y, end - start, left=start, color=colour, edgecolor="black", height=0.6)
+        label = s.result.call.skill.replace("drive_to_station", "drive")
+        ax.text(start + 0.3, y, label, va="center", fontsize=7)
+    ax.set_yticks(range(len(robots)), robots)
+    ax.set_xlabel("simulated time [s]")
+    ax.set_title(f"{title}: makespan {run.makespan_s:.1f} s")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
