@@ -111,6 +111,7 @@ def _move_base(scene: Scene, robot_id: str, x: float, y: float) -> None:
     scene.data.ctrl[h.base_ctrl] = 0.0
 
 
+@pytest.mark.sim
 def test_a_robot_that_stays_in_the_way_is_waited_for_then_driven_round(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

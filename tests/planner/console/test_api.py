@@ -177,7 +177,7 @@ def test_symbolic_run_succeeds_and_streams_its_trace(client: TestClient, runs_ro
     kinds = [k for k, _ in stream]
     assert kinds[0] == "state" and stream[-1] == ("state", {"state": "done", "status": "succeeded"})
     traced = [d["event"] for k, d in stream if k == "trace"]
-    assert traced == ["plan"] + ["step"] * 6 + ["end"]
+    assert traced == ["plan"] + ["step_start", "step", "step_end"] * 6 + ["end"]
     assert kinds.count("progress") == 6 and kinds.count("world") == 8
     last_world = [d for k, d in stream if k == "world"][-1]
     box1 = next(o for o in last_world["objects"] if o["id"] == "box1")
@@ -254,7 +254,8 @@ def test_stop_mid_run_finishes_the_step_and_keeps_the_store_consistent(
     gate.release.set()
     stream = events(client, run_id)
     traced = [d for k, d in stream if k == "trace"]
-    assert [d["event"] for d in traced] == ["plan", "step", "step", "end"]
+    steps = ["step_start", "step", "step_end"] * 2
+    assert [d["event"] for d in traced] == ["plan", *steps, "end"]
     assert traced[-1]["status"] == "stopped"
     state = client.get(f"/api/runs/{run_id}").json()
     assert state["status"] == "stopped" and len(state["steps"]) == 2
