@@ -8,8 +8,6 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from domain.goal import Goal
-from domain.goal_parse import parse_goal
 from planner.execution.session import Session, open_session
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED = 0, 2, 3
@@ -45,10 +43,9 @@ def add_json(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
 
 
-def session_and_goal(args: argparse.Namespace) -> tuple[Session, Goal]:
-    session = open_session(args.scenario, args.robot)
-    robot = session.robots[0] if session.robots and len(session.robots) == 1 else None
-    return session, parse_goal(args.goal, session.world, robot)
+def session_of(args: argparse.Namespace) -> Session:
+    """The session of a command's SCENARIO and --robot."""
+    return open_session(args.scenario, args.robot)
 
 
 def emit_json(obj: Any) -> None:

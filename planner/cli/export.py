@@ -5,9 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from domain.pddl import build_problem, write_pddl
-from planner.cli.common import EPILOG, EXIT_OK, add_goal, add_scenario, session_and_goal
-from skills.library import planning_schemas
+from planner.cli.common import EPILOG, EXIT_OK, add_goal, add_scenario, session_of
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -30,8 +28,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    session, goal = session_and_goal(args)
-    export = build_problem(session.world, goal, planning_schemas(), session.robots)
-    domain, problem = write_pddl(export, args.out)
+    domain, problem = session_of(args).export_pddl(args.out, args.goal)
     print(f"wrote {domain} and {problem}")
     return EXIT_OK

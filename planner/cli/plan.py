@@ -12,9 +12,9 @@ from planner.cli.common import (
     add_json,
     add_scenario,
     emit_json,
-    session_and_goal,
+    session_of,
 )
-from planner.planning import PLANNERS, PlanResult, plan
+from planner.planning import PLANNERS, PlanResult
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -55,15 +55,7 @@ def format_plan(result: PlanResult) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    session, goal = session_and_goal(args)
-    result = plan(
-        session.world,
-        goal,
-        session.profiles,
-        planner=args.planner,
-        robots=session.robots,
-        timeout_s=args.timeout,
-    )
+    result = session_of(args).plan(args.goal, planner=args.planner, timeout_s=args.timeout)
     if args.json:
         emit_json(result.to_json())
     else:

@@ -17,6 +17,7 @@ from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
+from pathlib import Path
 
 from domain.goal import Goal
 from domain.journal import JournalEntry
@@ -58,10 +59,27 @@ class RunResult:
     time_s: float
     plans: tuple[PlanResult, ...] = field(default=())
     replan_latency_s: tuple[float, ...] = ()  # world update + new plan, per replan [s]
+    run_dir: Path | None = None  # the run folder (set by the session)
 
     @property
     def ok(self) -> bool:
         return self.status is RunStatus.SUCCEEDED
+
+    def to_json(self) -> dict[str, object]:
+        """What `skillplan run --json` prints and result.json holds."""
+        return {
+            "status": self.status.value,
+            "goal": self.goal.literals,
+            "reached": list(self.reached),
+            "unmet": list(self.unmet),
+            "replans": self.replans,
+            "message": self.message,
+            "time_s": round(self.time_s, 4),
+            "steps": [
+                {"index": s.index, "attempt": s.attempt, **s.result.to_json()} for s in self.steps
+            ],
+            "run_dir": str(self.run_dir) if self.run_dir is not None else None,
+        }
 
 
 Progress = Callable[[int, int, SkillCall, float], None]

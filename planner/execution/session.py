@@ -1,42 +1,248 @@
-"""Scenario + robot choice -> the world a command works on, and the robot profiles it needs.
+"""The Python API: a scenario + robot choice, opened once, that plans, runs and exports goals.
 
-``--robot NAME`` either names a robot of the scenario (only it may act) or a robot model that
-takes the place and start pose of a single-robot scenario's robot (``rotor_press --robot pr2``).
+``from planner import open_session`` is the short form::
+
+    s = open_session("rotor_press")             # a bundled name or a TOML path; robot="pr2"
+    p = s.plan("box on press table")            # PlanResult, the object `plan --json` prints
+    r = s.run("box on press table", backend="symbolic", faults="grasp_slip@2")  # RunResult
+    s.export_pddl("out/")                       # domain.pddl + problem.pddl of the last goal
+
+The CLI commands ``plan``, ``export-pddl`` and ``run`` call these methods (one code path), so
+the same inputs give the same plan from both.
+
+``robot`` either names a robot of the scenario (only it may act) or a robot model that takes the
+place and start pose of a single-robot scenario's robot (``rotor_press`` with ``robot="pr2"``).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from domain.entities import Robot
 from domain.errors import BadInputError
+from domain.goal import Goal
+from domain.goal_parse import parse_goal
+from domain.pddl import build_problem, write_pddl
+from domain.store import WorldStore
 from domain.world import World
+from planner.errors import PlannerError
+from planner.execution.backends import DEFAULT_BACKEND, BackendOptions, make_backend
+from planner.execution.executor import Executor, Progress, RunResult
+from planner.execution.resume import open_run_folder, open_store, resumed_faults
+from planner.execution.run_dir import new_run_dir, run_meta, write_json
+from planner.execution.trace import Trace
+from planner.planning import PLANNERS, PlanResult, plan
 from robots.profiles import PROFILES
 from scenarios.loader import Scenario, add_platform, load_scenario
+from skills.context import Backend
+from skills.faults import parse_faults
+from skills.library import planning_schemas
 from skills.profile import RobotProfile
 
 SKILL_PROFILES: dict[str, RobotProfile] = {name: p.skill for name, p in PROFILES.items()}
 MODELS = {name: p.model for name, p in SKILL_PROFILES.items()}
 
 
-@dataclass(frozen=True)
+@dataclass
 class Session:
+    """An opened scenario: its world model (updated in place by :meth:`run`), the robots that
+    may act, and the goal last planned, run or exported."""
+
     scenario: Scenario
     world: World
     robots: tuple[str, ...] | None  # the robots that may act (None: all)
+    source: str = ""  # the scenario as given (bundled name or path)
+    robot: str | None = None  # the robot choice as given
+    last_goal: str | None = field(default=None, compare=False)
 
     @property
-    def profiles(self) -> dict[str, RobotProfile]:
+    def profiles(self) -> Mapping[str, RobotProfile]:
+        """The skill-level robot profiles by model name."""
         return SKILL_PROFILES
+
+    def goal(self, goal_text: str) -> Goal:
+        """``goal_text`` parsed against this session's world (the acting robot, when there is
+        exactly one, stands in for an implied robot). Raises GoalError on bad text."""
+        robot = self.robots[0] if self.robots and len(self.robots) == 1 else None
+        return parse_goal(goal_text, self.world, robot)
+
+    def with_robot(self, robot: str | None) -> Session:
+        """This session, or (``robot`` given) the same scenario opened fresh with that robot."""
+        if robot is None:
+            return self
+        return _open(self.scenario, self.source, robot)
+
+    def plan(
+        self,
+        goal_text: str,
+        *,
+        planner: str = "auto",
+        robot: str | None = None,
+        timeout_s: float = 60.0,
+        seed: int = 0,
+    ) -> PlanResult:
+        """Plan ``goal_text`` from the current world; no execution.
+
+        planner: one of :data:`planner.planning.PLANNERS`; robot: a robot choice for this plan
+        only (see the module doc); timeout_s: planning time limit [s]; seed: placement sampling.
+        Returns the PlanResult that ``skillplan plan --json`` prints (``.to_json()``).
+        """
+        if planner not in PLANNERS:
+            raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
+        if timeout_s <= 0:
+            raise PlannerError(f"the planning time limit must be > 0 s, found {timeout_s:g}")
+        s = self.with_robot(robot)
+        goal = s.goal(goal_text)
+        self.last_goal = goal_text
+        return plan(
+            s.world,
+            goal,
+            s.profiles,
+            planner=planner,
+            robots=s.robots,
+            timeout_s=timeout_s,
+            seed=seed,
+        )
+
+    def export_pddl(self, out: str | Path, goal_text: str | None = None) -> tuple[Path, Path]:
+        """Write ``out``/domain.pddl and ``out``/problem.pddl for ``goal_text`` (default: the
+        goal last planned or run in this session); returns the two paths."""
+        text = goal_text if goal_text is not None else self.last_goal
+        if text is None:
+            raise BadInputError("export_pddl needs a goal: pass goal_text or plan a goal first")
+        goal = self.goal(text)
+        self.last_goal = text
+        export = build_problem(self.world, goal, planning_schemas(), self.robots)
+        return write_pddl(export, Path(out))
+
+    def run(
+        self,
+        goal_text: str,
+        *,
+        backend: str = DEFAULT_BACKEND,
+        planner: str = "auto",
+        faults: str | None = None,
+        seed: int = 0,
+        max_replans: int = 3,
+        run_dir: str | Path | None = None,
+        video: str | Path | None = None,
+        progress: Progress | None = None,
+    ) -> RunResult:
+        """Plan ``goal_text`` and execute it, checking every condition and replanning on failure.
+
+        backend: ``"sim"`` (MuJoCo physics) or ``"symbolic"`` (declared effects);
+        faults: ``KIND[@WHEN],...`` (see skills.faults); seed: faults, noise and sampling;
+        max_replans: replanning budget (>= 0); run_dir: the run folder (must be empty or absent;
+        default runs/SCENARIO-TIME); video: an .mp4 to record (sim); progress: called as
+        ``progress(k, n, call, elapsed_s)`` before each step. The world model of this session
+        is updated in place; the run folder holds run.json, world.sqlite, trace.jsonl and
+        result.json (``RunResult.to_json()``).
+        """
+        if max_replans < 0:
+            raise BadInputError(f"--max-replans must be >= 0, found {max_replans}")
+        if planner not in PLANNERS:
+            raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
+        goal = self.goal(goal_text)
+        self.last_goal = goal_text
+        fault_plan = parse_faults(faults, seed)
+        folder = new_run_dir(Path(run_dir) if run_dir is not None else None, self.source)
+        video_path = Path(video) if video is not None else None
+        opts = BackendOptions(fault_plan, seed, folder, video_path)
+        truth = make_backend(backend, self.world.copy(), self.profiles, opts)
+        meta = run_meta(
+            scenario=self.source,
+            robot=self.robot,
+            goal=goal_text,
+            backend=backend,
+            seed=seed,
+            faults=faults,
+            planner=planner,
+            max_replans=max_replans,
+        )
+        write_json(folder / "run.json", meta)
+        store = WorldStore.create(folder / "world.sqlite", self.world, meta)
+        return _execute(
+            self, goal, truth, store, folder, RunSettings(planner, max_replans, seed), progress
+        )
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    planner: str = "auto"
+    max_replans: int = 3
+    seed: int = 0
+    first_step: int = 0  # steps committed before (resume)
+
+
+def resume_run(
+    run_dir: str | Path, *, video: str | Path | None = None, progress: Progress | None = None
+) -> RunResult:
+    """Continue a crashed or interrupted run from its last committed step (same goal, backend
+    and faults, read from the run folder)."""
+    folder = open_run_folder(Path(run_dir))
+    meta = folder.meta
+    session = open_session(meta["scenario"], meta.get("robot"))
+    store = open_store(folder)
+    session.world = store.world()
+    goal = session.goal(meta["goal"])
+    seed = int(meta.get("seed", 0))
+    first = store.last_step()
+    video_path = Path(video) if video is not None else None
+    opts = BackendOptions(resumed_faults(folder), seed + first, folder.path, video_path)
+    truth = make_backend(meta["backend"], session.world.copy(), session.profiles, opts)
+    settings = RunSettings(
+        str(meta.get("planner", "auto")), int(meta.get("max_replans", 3)), seed, first
+    )
+    return _execute(session, goal, truth, store, folder.path, settings, progress)
+
+
+def _execute(
+    session: Session,
+    goal: Goal,
+    backend: Backend,
+    store: WorldStore,
+    run_dir: Path,
+    settings: RunSettings,
+    progress: Progress | None,
+) -> RunResult:
+    trace = Trace(run_dir / "trace.jsonl")
+    if settings.first_step:
+        trace.write("resume", after_step=settings.first_step)
+    try:
+        with store:
+            executor = Executor(
+                session.world,
+                backend,
+                session.profiles,
+                session.robots,
+                settings.planner,
+                settings.max_replans,
+                store,
+                trace,
+                progress,
+                settings.seed,
+                first_step=settings.first_step,
+            )
+            result = replace(executor.run(goal), run_dir=run_dir)
+    finally:
+        backend.close()
+        trace.close()
+    write_json(run_dir / "result.json", result.to_json())
+    return result
 
 
 def open_session(source: str | Path, robot: str | None = None) -> Session:
-    scenario = load_scenario(source, MODELS)
+    """Open a scenario (a bundled name, see ``skillplan scenarios``, or a .toml path) with an
+    optional robot choice (see the module doc). Raises BadInputError on a bad file or name."""
+    return _open(load_scenario(source, MODELS), str(source), robot)
+
+
+def _open(scenario: Scenario, source: str, robot: str | None) -> Session:
     world = scenario.world.copy()
-    if robot is None:
-        return Session(scenario, world, None)
-    return Session(scenario, world, choose_robot(world, robot))
+    robots = None if robot is None else choose_robot(world, robot)
+    return Session(scenario, world, robots, source, robot)
 
 
 def load_scenario_world(source: str | Path, robot: str | None = None) -> World:
