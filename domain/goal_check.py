@@ -7,9 +7,15 @@ Two atoms conflict when they give one thing two places at once:
     holding(r, o1)  and holding(r, o2)     a robot holding two objects
     holding(r1, o)  and holding(r2, o)     an object in two grippers
     holding(r, o)   and on(o, s)           an object both held and resting on a surface
+    on(o1, p)       and on(o2, p)          two objects on one robot's platform (it holds one)
+    robot_at(r1, a) and robot_at(r2, a)    two robots at one station (it holds one)
 
 Atoms (definite clauses, including each atom of a universal phrase) are checked pairwise; an
 AnyOf contradicts the goal only when every one of its options conflicts with some atom.
+
+Clauses hold jointly in the final state, so existential clauses must be satisfiable by one
+choice of options that conflict neither with each other nor with the atoms:
+:func:`joint_choice` searches for one (a goal with none is unreachable in any world state).
 """
 
 from __future__ import annotations
@@ -48,6 +54,39 @@ def _check_any_of(clause: AnyOf, atoms: Sequence[Atom], world: World) -> None:
     )
 
 
+def joint_choice(
+    clauses: Sequence[Clause], world: World, budget: int = 20000
+) -> tuple[Atom, ...] | None:
+    """One option per existential clause, pairwise free of conflicts with each other and with
+    the atoms, or None if there is none. ``budget`` bounds the options tried; when it runs out
+    the search gives up optimistically (returns the options tried so far padded by each clause's
+    first option), so None always means no joint choice exists."""
+    atoms = [c for c in clauses if isinstance(c, Atom)]
+    open_ = [
+        [o for o in c.options if all(conflict(a, o, world) is None for a in atoms)]
+        for c in clauses
+        if isinstance(c, AnyOf)
+    ]
+    open_.sort(key=len)  # fewest options first
+    tried = [0]
+
+    def extend(chosen: list[Atom], k: int) -> list[Atom] | None:
+        if k == len(open_):
+            return chosen
+        for option in open_[k]:
+            tried[0] += 1
+            if tried[0] > budget:
+                return chosen + [o[0] for o in open_[k:] if o]
+            if all(conflict(c, option, world) is None for c in chosen):
+                found = extend([*chosen, option], k + 1)
+                if found is not None:
+                    return found
+        return None
+
+    found = extend([], 0)
+    return None if found is None else tuple(found)
+
+
 def conflict(a: Atom, b: Atom, world: World) -> str | None:
     """Why atoms ``a`` and ``b`` cannot both hold, or None if they can."""
     if a == b or not (a.positive and b.positive):
@@ -63,6 +102,10 @@ def conflict(a: Atom, b: Atom, world: World) -> str | None:
     if pair == {"holding"} and a.args[1] == b.args[1]:
         robots = " and ".join(_name(world, x.args[0]) for x in (a, b))
         return f"{_name(world, a.args[1])} cannot be held by both {robots}"
+    if pair == {"on"} and a.args[1] == b.args[1] and _is_platform(world, a.args[1]):
+        return f"{_name(world, a.args[1])} holds one object, not {_places(world, a, b, 0)}"
+    if pair == {"robot_at"} and a.args[1] == b.args[1]:
+        return f"{_name(world, a.args[1])} holds one robot, not {_places(world, a, b, 0)}"
     if pair == {"holding", "on"}:
         held, on = (a, b) if a.predicate == "holding" else (b, a)
         if held.args[1] == on.args[0]:
@@ -73,8 +116,12 @@ def conflict(a: Atom, b: Atom, world: World) -> str | None:
     return None
 
 
-def _places(world: World, a: Atom, b: Atom) -> str:
-    return " and ".join(_name(world, x.args[1]) for x in (a, b))
+def _places(world: World, a: Atom, b: Atom, arg: int = 1) -> str:
+    return " and ".join(_name(world, x.args[arg]) for x in (a, b))
+
+
+def _is_platform(world: World, surface: str) -> bool:
+    return surface in world.surfaces and world.surfaces[surface].carried_by is not None
 
 
 def _name(world: World, entity_id: str) -> str:

@@ -2,8 +2,16 @@
 
 Robots' capabilities shape the domain: a schema whose static preconditions cannot hold for any
 acting robot (drive while holding, pick from a platform) is left out, so the planner only plans
-what the robots can do. Existential goal clauses become one 0-ary ``goal_K`` fluent each, reached
-by one ``achieve_goal_K_J`` action per option, so the problem stays STRIPS for every planner.
+what the robots can do.
+
+Existential goal clauses hold in the final state, jointly. They are compiled to STRIPS (so every
+planner reads them) with a final phase: every skill action needs the 0-ary fluent ``acting``,
+which is true initially; the action ``finish`` ends the acting phase (deletes ``acting``, adds
+``finished``); then one ``achieve_goal_K_J`` action per option J of clause K, which needs
+``finished`` and the option, adds the flag ``goal_K``. The goal is every flag and every named
+atom. Nothing changes the world after ``finish``, so each flag certifies its option in the final
+state, and options of different clauses are true together (two clauses about one box's place
+need two boxes). A goal without existential clauses has no phase.
 """
 
 from __future__ import annotations
@@ -19,7 +27,7 @@ from unified_planning.shortcuts import BoolType, Fluent, InstantaneousAction, Ob
 
 from domain.actions import ActionSchema
 from domain.goal import AnyOf, Goal
-from domain.pddl_names import NameMap
+from domain.pddl_names import ACTING, FINISH, FINISHED, GOAL_FLAG, NameMap, sanitize
 from domain.predicates import ENTITY_TYPES, OFF_STATION, PREDICATES, Atom
 from domain.world import World
 
@@ -103,27 +111,62 @@ def build_problem(
     for atom in facts:
         problem.set_initial_value(fluents[atom.predicate](*(objects[a] for a in atom.args)), True)
     export = Export(problem, names, {}, robots=acting, init=frozenset(facts))
+    phase = _final_phase(problem) if any(isinstance(c, AnyOf) for c in goal.clauses) else None
     for schema in chosen:
-        problem.add_action(_action(schema, types, fluents, names))
+        act = _action(schema, types, fluents, names)
+        if phase is not None:
+            act.add_precondition(phase.acting())
+        problem.add_action(act)
         export.schemas[names.pddl(schema.name)] = schema
-    _add_goal(export, goal, fluents, objects)
+    _add_goal(export, goal, fluents, objects, phase)
     return export
 
 
 def _action(
     schema: ActionSchema, types: dict[str, UserType], fluents: dict, names: NameMap
 ) -> InstantaneousAction:
-    params = {p.name: types[p.type] for p in schema.entity_params}
+    """A schema as a PDDL action; parameters get PDDL names (``?object`` is a keyword)."""
+    pname = {p.name: param_name(p.name) for p in schema.entity_params}
+    params = {pname[p.name]: types[p.type] for p in schema.entity_params}
     act = InstantaneousAction(names.add(schema.name), **params)
     for lit in schema.pre:
-        expr = fluents[lit.predicate](*(act.parameter(a) for a in lit.args))
+        expr = fluents[lit.predicate](*(act.parameter(pname[a]) for a in lit.args))
         act.add_precondition(expr if lit.positive else ~expr)
     for lit in schema.effects:
-        act.add_effect(fluents[lit.predicate](*(act.parameter(a) for a in lit.args)), lit.positive)
+        atom = fluents[lit.predicate](*(act.parameter(pname[a]) for a in lit.args))
+        act.add_effect(atom, lit.positive)
     return act
 
 
-def _add_goal(export: Export, goal: Goal, fluents: dict, objects: dict) -> None:
+def param_name(name: str) -> str:
+    """The PDDL variable name of a schema parameter (never a PDDL keyword)."""
+    return sanitize(name)
+
+
+@dataclass(frozen=True)
+class _Phase:
+    """The final phase's fluents (see the module doc)."""
+
+    acting: upm.Fluent
+    finished: upm.Fluent
+
+
+def _final_phase(problem: upm.Problem) -> _Phase:
+    phase = _Phase(Fluent(ACTING, BoolType()), Fluent(FINISHED, BoolType()))
+    problem.add_fluent(phase.acting, default_initial_value=False)
+    problem.add_fluent(phase.finished, default_initial_value=False)
+    problem.set_initial_value(phase.acting(), True)
+    finish = InstantaneousAction(FINISH)
+    finish.add_precondition(phase.acting())
+    finish.add_effect(phase.acting(), False)
+    finish.add_effect(phase.finished(), True)
+    problem.add_action(finish)
+    return phase
+
+
+def _add_goal(
+    export: Export, goal: Goal, fluents: dict, objects: dict, phase: _Phase | None
+) -> None:
     def expr(atom: Atom) -> upm.FNode:
         e = fluents[atom.predicate](*(objects[a] for a in atom.args))
         return e if atom.positive else ~e
@@ -132,11 +175,12 @@ def _add_goal(export: Export, goal: Goal, fluents: dict, objects: dict) -> None:
         if isinstance(clause, Atom):
             export.problem.add_goal(expr(clause))
             continue
-        assert isinstance(clause, AnyOf)
-        flag = Fluent(f"goal_{k}", BoolType())
+        assert isinstance(clause, AnyOf) and phase is not None
+        flag = Fluent(f"{GOAL_FLAG}{k}", BoolType())
         export.problem.add_fluent(flag, default_initial_value=False)
         for j, option in enumerate(clause.options):
-            act = InstantaneousAction(f"achieve_goal_{k}_{j}")
+            act = InstantaneousAction(f"achieve_{GOAL_FLAG}{k}_{j}")
+            act.add_precondition(phase.finished())
             act.add_precondition(expr(option))
             act.add_effect(flag(), True)
             export.problem.add_action(act)
@@ -178,6 +222,8 @@ def read_steps(
 ) -> tuple[list[PlannedAction], list[Atom]]:
     actions, chosen = [], []
     for name, args in steps:
+        if name == FINISH:
+            continue
         if name in export.goal_actions:
             chosen.append(export.goal_actions[name])
             continue
@@ -210,14 +256,30 @@ def _ground(action: PlannedAction) -> Step:
     )
 
 
-def _reaches(init: frozenset[Atom], steps: Sequence[Step], goal: Goal) -> bool:
+def _replay(init: frozenset[Atom], steps: Sequence[Step]) -> set[Atom] | None:
+    """The state after ``steps`` from ``init``, or None if a step is not applicable."""
     state = set(init)
     for pos, neg, add, delete in steps:
         if not pos <= state or neg & state:
-            return False
+            return None
         state -= delete
         state |= add
-    return all(_clause_holds(c, state) for c in goal.clauses)
+    return state
+
+
+def _reaches(init: frozenset[Atom], steps: Sequence[Step], goal: Goal) -> bool:
+    state = _replay(init, steps)
+    return state is not None and all(_clause_holds(c, state) for c in goal.clauses)
+
+
+def chosen_options(export: Export, actions: Sequence[PlannedAction], goal: Goal) -> list[Atom]:
+    """For each existential clause, the first option true in the plan's final state."""
+    state = _replay(export.init, [_ground(a) for a in actions]) or set()
+    return [
+        next(o for o in c.options if _clause_holds(o, state))
+        for c in goal.clauses
+        if isinstance(c, AnyOf) and _clause_holds(c, state)
+    ]
 
 
 def _clause_holds(clause: Atom | AnyOf, state: set[Atom]) -> bool:

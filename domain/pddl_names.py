@@ -10,7 +10,13 @@ _RESERVED = {
     "domain", "problem", "requirements", "types", "constants", "predicates", "action",
     "parameters", "precondition", "effect", "objects", "init", "goal", "increase", "decrease",
     "robot", "station", "surface", "item", "number",
+    "acting", "finish", "finished",
 }  # fmt: skip
+ACTING, FINISHED, FINISH = "acting", "finished", "finish"
+"""The final phase of existential goals (domain/pddl.py): fluents and the action between."""
+GOAL_FLAG = "goal_"
+"""Prefix of the flag fluents of existential clauses (``goal_0``, ...); world names that start
+with it get a trailing ``_``."""
 
 
 @dataclass
@@ -45,6 +51,6 @@ def sanitize(text: str) -> str:
     name = re.sub(r"[^a-z0-9_-]+", "_", text.strip().lower()).strip("_") or "x"
     if not name[0].isalpha():
         name = "n_" + name
-    if name in _RESERVED:
+    if name in _RESERVED or re.fullmatch(rf"(achieve_)?{GOAL_FLAG}[0-9_]+", name):
         name += "_"
     return name

@@ -17,8 +17,16 @@ from enum import Enum
 import unified_planning.engines as upe
 from unified_planning.shortcuts import OneshotPlanner, get_environment
 
-from domain.goal import Goal
-from domain.pddl import Export, PlannedAction, build_problem, eliminate_redundant, read_up_plan
+from domain.goal import AnyOf, Goal
+from domain.goal_check import joint_choice
+from domain.pddl import (
+    Export,
+    PlannedAction,
+    build_problem,
+    chosen_options,
+    eliminate_redundant,
+    read_up_plan,
+)
 from domain.predicates import Atom
 from domain.world import World
 from planner.errors import PlannerError
@@ -118,6 +126,9 @@ def plan(
     if planner not in PLANNERS:
         raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
     t0 = time.perf_counter()
+    if joint_choice(goal.clauses, world) is None:
+        message = _no_joint_choice(goal)
+        return PlanResult(PlanStatus.UNSOLVABLE, goal, planner, message=message)
     export = build_problem(world, goal, planning_schemas(), robots)
     t1 = time.perf_counter()
     engine = choose_engine(planner, export)
@@ -128,11 +139,21 @@ def plan(
     calls: tuple[SkillCall, ...] = ()
     if status is PlanStatus.SOLVED:
         actions = eliminate_redundant(export, actions, goal)
+        chosen = chosen_options(export, actions, goal)
         calls = bind_plan(world, actions, profiles, seed)
     t3 = time.perf_counter()
     timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}
     name = f"auto:{engine}" if planner == "auto" else engine
     return PlanResult(status, goal, name, calls, tuple(chosen), t3 - t0, timings, message)
+
+
+def _no_joint_choice(goal: Goal) -> str:
+    said = [c.phrase or str(c) for c in goal.clauses if isinstance(c, AnyOf)]
+    return (
+        "no choice of objects makes every clause true at once in the end ("
+        + "; ".join(repr(p) for p in said)
+        + "): each object, robot and platform can be in one place; add objects or drop a clause"
+    )
 
 
 def _solve(

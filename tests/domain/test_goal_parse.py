@@ -317,9 +317,8 @@ def test_universal_item_to_an_open_place_gives_one_any_of_per_item(yard_world: W
         assert set(clause.options) == {on(box, "table.1"), on(box, "table.2")}
 
 
-def test_every_robot_at_a_station(yard_world: World) -> None:
-    goal = parse_goal("every robot at the dock", yard_world, robot="lh")
-    assert atoms(goal) == [at("lh", "dock"), at("pr2", "dock")]
+def test_every_robot_at_one_station_is_a_contradiction(yard_world: World) -> None:
+    assert "holds one robot" in error("every robot at the dock", yard_world)
 
 
 def test_an_abbreviation_of_a_station_and_its_surface_is_one_place(yard_world: World) -> None:
