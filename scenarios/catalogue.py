@@ -24,6 +24,12 @@ CATALOGUE: tuple[Case, ...] = (
     Case("rotor_press", "little helper at the rotor press station", steps=1),
     Case("rotor_press", "holding box3", steps=2),
     Case("rotor_press", "box1 on platform and box2 on rotor press table", steps=9),
+    Case("rotor_press", "box on press table and box on platform", steps=9),
+    Case(
+        "rotor_press",
+        "box1 on press table and box on platform and box on warehouse table",
+        solvable=False,
+    ),
     Case("pr2_tabletop", "put the red box on table 2", steps=3),
     Case("pr2_tabletop", "all boxes on table 2"),
     Case("factory_small", "finished pump on packing table and full rotor box on assembly table"),
