@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from domain.errors import GoalError
 from domain.goal import Clause, Goal
 from domain.goal_check import check_consistent
+from domain.goal_limits import check_goal_text
 from domain.goal_names import resolve
 from domain.goal_slots import Slot, ambiguous, expand, implied_robot, place_slot, thing_slot
 from domain.world import World
@@ -66,8 +67,9 @@ def parse_goal(text: str, world: World, robot: str | None = None) -> Goal:
     the goal is for: it stands in for an implied robot and narrows the phrase "robot".
 
     Raises :class:`~domain.errors.GoalError` for an empty, unreadable, unresolvable, ambiguous
-    or self-contradicting goal.
+    or self-contradicting goal, and for one over the limits of domain/goal_limits.py.
     """
+    check_goal_text(text, world)
     robot_id = _robot_argument(world, robot)
     clauses: list[Clause] = []
     for part in _SEPARATOR.split(text):

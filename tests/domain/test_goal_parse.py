@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from domain.entities import OnSurface, WorldObject
 from domain.errors import GoalError
 from domain.goal import AnyOf, Goal
+from domain.goal_limits import MAX_GOAL_CHARS
 from domain.goal_parse import parse_goal, split_clauses
 from domain.pose import Pose
 from domain.predicates import Atom
@@ -602,3 +603,25 @@ def test_goal_like_word_salad_gives_a_goal_or_a_goal_error(
         assert str(e)
     else:
         assert all(isinstance(c, Atom | AnyOf) for c in goal.clauses)
+
+
+# input limits ----------------------------------------------------------------------------------
+def test_a_goal_over_the_length_limit_is_refused(yard_world: World) -> None:
+    text = "box " * 3000 + "on table 2"
+    assert f"at most {MAX_GOAL_CHARS} are accepted" in error(text, yard_world)
+    long_but_fine = " and ".join(["red box on table 2"] * (MAX_GOAL_CHARS // 25))
+    assert len(long_but_fine) <= MAX_GOAL_CHARS
+    assert atoms(parse_goal(long_but_fine, yard_world)) == [on("box.1", "table.2")]
+
+
+@pytest.mark.parametrize("text", ["box box box on table 2", "red box on table table 2"])
+def test_a_name_of_repeated_words_is_refused(yard_world: World, text: str) -> None:
+    assert "twice in a row" in error(text, yard_world)
+
+
+def test_a_repetition_that_is_part_of_a_name_is_accepted(yard_world: World) -> None:
+    obj = WorldObject(
+        "bb", "bye bye box", "box", (0.1, 0.1, 0.1), 1.0, OnSurface("table.1", Pose())
+    )
+    yard_world.add_object(obj)
+    assert atoms(parse_goal("bye bye box on table 2", yard_world)) == [on("bb", "table.2")]

@@ -115,6 +115,8 @@ def test_export_pddl_writes_domain_and_problem(capsys, tmp_path):  # type: ignor
         ("make me a sandwich", ["cannot read", "box on"]),
         ("box1 on warehouse table and box1 on press table", ["contradictory goal", "box1"]),
         ("", ["empty goal"]),
+        ("box " * 3000 + "on press table", ["characters long", "at most 2000"]),
+        ("box box box on press table", ["'box' twice in a row"]),
     ],
 )
 def test_bad_goals_exit_2_with_a_message(capsys, goal, expected):  # type: ignore[no-untyped-def]
