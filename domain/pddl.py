@@ -81,6 +81,18 @@ def _applicable(schema: ActionSchema, facts: set[str]) -> bool:
     return all(not PREDICATES[lit.predicate].static or lit.predicate in facts for lit in schema.pre)
 
 
+def problem_facts(world: World, robots: Sequence[str]) -> tuple[dict[str, list[str]], list[Atom]]:
+    """The exported entities by type and the atoms true over them (``robots``: the acting ones)."""
+    entities = _entities(world, robots)
+    return entities, _true_facts(world, entities)
+
+
+def usable_schemas(schemas: Iterable[ActionSchema], facts: Iterable[Atom]) -> list[ActionSchema]:
+    """The schemas some acting robot can do (each static precondition has a true fact)."""
+    used = {f.predicate for f in facts}
+    return [s for s in schemas if _applicable(s, used)]
+
+
 def build_problem(
     world: World,
     goal: Goal,
@@ -93,10 +105,8 @@ def build_problem(
     acting = tuple(sorted(robots if robots is not None else world.robots))
     names = NameMap()
     types: dict[str, UserType] = {t: UserType(t) for t in ENTITY_TYPES}
-    entities = _entities(world, acting)
-    facts = _true_facts(world, entities)
-    used = {f.predicate for f in facts}
-    chosen = [s for s in schemas if _applicable(s, used)]
+    entities, facts = problem_facts(world, acting)
+    chosen = usable_schemas(schemas, facts)
     problem = upm.Problem(names.add(name))
     fluents = {}
     for pred in PREDICATES.values():
@@ -272,9 +282,12 @@ def _reaches(init: frozenset[Atom], steps: Sequence[Step], goal: Goal) -> bool:
     return state is not None and all(_clause_holds(c, state) for c in goal.clauses)
 
 
-def chosen_options(export: Export, actions: Sequence[PlannedAction], goal: Goal) -> list[Atom]:
-    """For each existential clause, the first option true in the plan's final state."""
-    state = _replay(export.init, [_ground(a) for a in actions]) or set()
+def chosen_options(
+    init: frozenset[Atom], actions: Sequence[PlannedAction], goal: Goal
+) -> list[Atom]:
+    """For each existential clause, the first option true in the plan's final state (from the
+    true facts ``init``)."""
+    state = _replay(init, [_ground(a) for a in actions]) or set()
     return [
         next(o for o in c.options if _clause_holds(o, state))
         for c in goal.clauses
@@ -288,21 +301,21 @@ def _clause_holds(clause: Atom | AnyOf, state: set[Atom]) -> bool:
 
 
 def eliminate_redundant(
-    export: Export, actions: list[PlannedAction], goal: Goal
+    init: frozenset[Atom], actions: Sequence[PlannedAction], goal: Goal
 ) -> list[PlannedAction]:
     """Greedy action elimination: drop every step the plan reaches the goal without (satisficing
-    planners leave detours, e.g. an idle robot driving somewhere)."""
+    planners leave detours, e.g. an idle robot driving somewhere); ``init``: the true facts."""
     plan = list(actions)
     steps = [_ground(a) for a in plan]
     i = 0
     while i < len(plan):
-        if _reaches(export.init, steps[:i] + steps[i + 1 :], goal):
+        if _reaches(init, steps[:i] + steps[i + 1 :], goal):
             del plan[i], steps[i]
             continue
         merged = _merge(plan[i], plan[i + 1]) if i + 1 < len(plan) else None
         if merged is not None:
             trial = [*steps[:i], _ground(merged), *steps[i + 2 :]]
-            if _reaches(export.init, trial, goal):
+            if _reaches(init, trial, goal):
                 plan[i : i + 2], steps = [merged], trial
                 continue
         i += 1

@@ -30,6 +30,8 @@ from domain.pddl import (
 from domain.predicates import Atom
 from domain.world import World
 from planner.errors import PlannerError
+from planner.planning import direct
+from planner.planning.grounding import GroundTask, ground
 from skills.context import SkillContext
 from skills.effects import apply_effects
 from skills.library import get_skill, planning_schemas
@@ -129,22 +131,53 @@ def plan(
     if joint_choice(goal.clauses, world) is None:
         message = _no_joint_choice(goal)
         return PlanResult(PlanStatus.UNSOLVABLE, goal, planner, message=message)
-    export = build_problem(world, goal, planning_schemas(), robots)
-    t1 = time.perf_counter()
-    engine = choose_engine(planner, export)
-    status, message, actions, chosen = _solve(export, engine, timeout_s)
+    if planner == "auto":
+        task = ground(world, goal, planning_schemas(), robots)
+        t1 = time.perf_counter()
+        status, message, actions, engine = _solve_direct(task, timeout_s)
+        init, acting = task.world_facts, _acting(world, robots)
+    else:
+        export = build_problem(world, goal, planning_schemas(), robots)
+        t1 = time.perf_counter()
+        engine = choose_engine(planner, export)
+        status, message, actions, _ = _solve(export, engine, timeout_s)
+        init, acting = export.init, export.robots
     if status is PlanStatus.UNSOLVABLE:
-        message += f" (robots that may act: {', '.join(export.robots) or 'none'})"
+        message += f" (robots that may act: {', '.join(acting) or 'none'})"
     t2 = time.perf_counter()
     calls: tuple[SkillCall, ...] = ()
+    chosen: list[Atom] = []
     if status is PlanStatus.SOLVED:
-        actions = eliminate_redundant(export, actions, goal)
-        chosen = chosen_options(export, actions, goal)
+        actions = eliminate_redundant(init, actions, goal)
+        chosen = chosen_options(init, actions, goal)
         calls = bind_plan(world, actions, profiles, seed)
     t3 = time.perf_counter()
     timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}
     name = f"auto:{engine}" if planner == "auto" else engine
     return PlanResult(status, goal, name, calls, tuple(chosen), t3 - t0, timings, message)
+
+
+def _acting(world: World, robots: Sequence[str] | None) -> tuple[str, ...]:
+    return tuple(sorted(robots if robots is not None else world.robots))
+
+
+_DIRECT_STATUS = {
+    "solved": PlanStatus.SOLVED,
+    "unsolvable": PlanStatus.UNSOLVABLE,
+    "timeout": PlanStatus.TIMEOUT,
+    "error": PlanStatus.ERROR,
+}
+
+
+def _solve_direct(
+    task: GroundTask, timeout_s: float
+) -> tuple[PlanStatus, str, list[PlannedAction], str]:
+    out = direct.solve(task, timeout_s)
+    status = _DIRECT_STATUS[out.status]
+    message = out.message
+    if status is PlanStatus.UNSOLVABLE:
+        message = "no sequence of skills reaches the goal from this world"
+    return status, message, list(out.actions), out.engine
 
 
 def _no_joint_choice(goal: Goal) -> str:

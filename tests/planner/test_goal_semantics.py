@@ -27,8 +27,9 @@ from domain.predicates import Atom
 from domain.world import World
 from planner import open_session
 from planner.execution.session import MODELS, SKILL_PROFILES
-from planner.planning import PlanResult, PlanStatus, plan
+from planner.planning import PlanResult, PlanStatus, direct, plan, sas
 from planner.planning.engines import _solve
+from planner.planning.grounding import ground
 from scenarios.generators import logistics
 from skills.effects import apply_effects
 from skills.library import planning_schemas, schema_named
@@ -126,7 +127,8 @@ def test_every_plan_ends_with_every_clause_true(data: st.DataObject) -> None:
     if goal is None:
         return
     results = {
-        p: plan(world, goal, SKILL_PROFILES, planner=p) for p in ("pyperplan", "fast-downward")
+        p: plan(world, goal, SKILL_PROFILES, planner=p)
+        for p in ("auto", "pyperplan", "fast-downward")
     }
     expected = PlanStatus.SOLVED if reachable(world, goal) else PlanStatus.UNSOLVABLE
     for name, result in results.items():
@@ -150,6 +152,9 @@ def test_fast_downward_and_pyperplan_agree_on_the_compiled_problem(data: st.Data
     for engine in ("pyperplan", "fast-downward"):
         status, message, _, _ = _solve(export, engine, 60.0)
         assert status is expected, f"{engine}: {goal.literals}: {message}"
+    task = ground(world, goal, planning_schemas())  # auto's own routes, both of them
+    assert sas.search(task, 60.0).status == expected.value
+    assert direct.in_process(task)[0] == expected.value
 
 
 @SETTINGS
@@ -170,7 +175,7 @@ def test_more_clauses_than_boxes_is_unreachable(data: st.DataObject) -> None:
     clauses += [AnyOf(tuple(Atom("on", (b, s)) for b in boxes), s) for s in chosen[named:]]
     goal = Goal(tuple(clauses))
     assert not reachable(world, goal)
-    for name in ("pyperplan", "fast-downward"):
+    for name in ("auto", "pyperplan", "fast-downward"):
         result = plan(world, goal, SKILL_PROFILES, planner=name)
         assert result.status is PlanStatus.UNSOLVABLE, f"{name}: {goal.literals}"
 

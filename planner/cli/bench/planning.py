@@ -1,17 +1,11 @@
-"""`skillplan bench planning`: skillplan's ``auto`` (goal text -> bound plan, in process) against
-the Fast Downward driver and the ``pyperplan`` command on the exported PDDL files, side by side in
-one run, from rotor_press and generated problems of growing size.
-
-Baselines: ``fast-downward.py --alias lama-first`` (the driver shipped with up-fast-downward) and
-``pyperplan -H hff -s gbf``. Each time is the median of ``--repeat`` runs; a baseline over
-``--timeout`` counts as that timeout.
-"""
+"""`skillplan bench planning`: see planner/bench/planning/compare.py (the text of --help)."""
 
 from __future__ import annotations
 
 import argparse
 import os
 
+from planner.bench.planning import compare
 from planner.bench.planning.compare import SIZES, measure_all, table
 from planner.cli.common import EXIT_OK, say
 
@@ -20,7 +14,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "planning",
         help="auto vs the Fast Downward driver vs the pyperplan command",
-        description=__doc__,
+        description=compare.__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--repeat", type=int, default=3, help="runs per measurement (median; default 3)")
