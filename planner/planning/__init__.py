@@ -1,7 +1,6 @@
 """Goal -> plan: the planning engines, ``auto``, and plans bound to skill calls."""
 
 from planner.planning.engines import (
-    AUTO_FD_ABOVE,
     ENGINE_PARAMS,
     ENGINES,
     PLANNERS,
@@ -12,7 +11,6 @@ from planner.planning.engines import (
 )
 
 __all__ = [
-    "AUTO_FD_ABOVE",
     "ENGINES",
     "ENGINE_PARAMS",
     "PLANNERS",

@@ -1,7 +1,10 @@
-"""Goal -> plan through unified-planning engines, bound to skill calls.
+"""Goal -> plan, bound to skill calls.
 
-Planners: ``pyperplan``, ``fast-downward``, ``fast-downward-opt`` (unified-planning engines) and
-``auto`` (the default), which picks one by problem size (see :data:`AUTO_FD_ABOVE`).
+Planners: ``auto`` (the default: the task grounded straight from the world model and searched in
+process when small, by the Fast Downward search binary on a SAS+ task otherwise; see
+planner/planning/direct.py), and the unified-planning engines ``pyperplan``, ``fast-downward``
+and ``fast-downward-opt`` (through the PDDL export, domain/pddl.py). Every planner's plan has its
+redundant steps eliminated and is then bound (place spots from the placement sampler).
 """
 
 from __future__ import annotations
@@ -51,11 +54,6 @@ PLANNERS = (*ENGINES, "auto")
 ENGINE_PARAMS: dict[str, dict[str, str]] = {"pyperplan": {"search": "gbf", "heuristic": "hff"}}
 """Engine options: pyperplan's greedy best-first search with h_FF (the engine's default, weighted
 A* with h_add, is about twice as slow on these domains; `skillplan bench run` shows it)."""
-AUTO_FD_ABOVE = 2000
-"""``auto`` uses pyperplan up to this many candidate ground actions and Fast Downward above it.
-Calibrated with ``skillplan bench run`` (README, "Planning benchmarks"): in-process pyperplan is
-2-5x faster up to ~1100, the two tie between ~1400 and ~1800, Fast Downward wins from ~2100 and
-pyperplan runs out of its 20-30 s budget from ~4900."""
 
 
 class PlanStatus(Enum):
@@ -106,9 +104,8 @@ def ground_size(export: Export) -> int:
     return total
 
 
-def choose_engine(planner: str, export: Export) -> str:
-    if planner == "auto":
-        return "fast-downward" if ground_size(export) > AUTO_FD_ABOVE else "pyperplan"
+def choose_engine(planner: str) -> str:
+    """The unified-planning engine of a planner name (``auto`` has its own route)."""
     if planner not in ENGINES:
         raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
     return ENGINES[planner]
@@ -139,7 +136,7 @@ def plan(
     else:
         export = build_problem(world, goal, planning_schemas(), robots)
         t1 = time.perf_counter()
-        engine = choose_engine(planner, export)
+        engine = choose_engine(planner)
         status, message, actions, _ = _solve(export, engine, timeout_s)
         init, acting = export.init, export.robots
     if status is PlanStatus.UNSOLVABLE:

@@ -10,6 +10,7 @@ two agree on what a plan means.
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -68,13 +69,9 @@ def ground(
     static = {f for f in facts if PREDICATES[f.predicate].static}
     init = {f for f in facts if not PREDICATES[f.predicate].static}
     phase = any(isinstance(c, AnyOf) for c in goal.clauses)
-    ops: list[GroundOp] = []
-    for schema in usable_schemas(schemas, facts):
-        template = _Template.of(schema)
-        for binding in _bindings(schema, entities, static):
-            op = _op(schema, template, binding, static, len(ops))
-            if op is not None:
-                ops.append(_in_phase(op) if phase else op)
+    usable = tuple(usable_schemas(schemas, facts))
+    pools = tuple((t, tuple(ids)) for t, ids in entities.items())
+    ops = list(_skill_ops(usable, pools, frozenset(static), phase))
     goal_pos: set[Atom] = set()
     goal_neg: set[Atom] = set()
     if phase:
@@ -97,6 +94,26 @@ def ground(
     return GroundTask(
         frozenset(init), frozenset(goal_pos), frozenset(goal_neg), kept, frozenset(facts)
     )
+
+
+@functools.lru_cache(maxsize=8)
+def _skill_ops(
+    schemas: tuple[ActionSchema, ...],
+    pools: tuple[tuple[str, tuple[str, ...]], ...],
+    static: frozenset[Atom],
+    phase: bool,
+) -> tuple[GroundOp, ...]:
+    """The skill operators; kept between the replans of a run (same entities and static facts,
+    only the fluent facts changed)."""
+    entities = {t: list(ids) for t, ids in pools}
+    ops: list[GroundOp] = []
+    for schema in schemas:
+        template = _Template.of(schema)
+        for binding in _bindings(schema, entities, set(static)):
+            op = _op(schema, template, binding, static, len(ops))
+            if op is not None:
+                ops.append(_in_phase(op) if phase else op)
+    return tuple(ops)
 
 
 def _plain(atom: Atom) -> Atom:
@@ -173,7 +190,7 @@ class _Template:
 
 
 def _op(
-    schema: ActionSchema, t: _Template, b: dict[str, str], static: set[Atom], k: int
+    schema: ActionSchema, t: _Template, b: dict[str, str], static: frozenset[Atom], k: int
 ) -> GroundOp | None:
     def atoms(lits: _Lits) -> frozenset[Atom]:
         return frozenset(Atom(p, tuple(b[a] for a in args)) for p, args in lits)
