@@ -22,14 +22,8 @@ from unified_planning.shortcuts import OneshotPlanner, get_environment
 
 from domain.goal import AnyOf, Goal
 from domain.goal_check import joint_choice
-from domain.pddl import (
-    Export,
-    PlannedAction,
-    build_problem,
-    chosen_options,
-    eliminate_redundant,
-    read_up_plan,
-)
+from domain.pddl import Export, PlannedAction, build_problem, read_up_plan
+from domain.pddl_plans import chosen_options, eliminate_redundant
 from domain.predicates import Atom
 from domain.world import World
 from planner.errors import PlannerError
