@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from domain.goal_limits import MAX_GOAL_CHARS
 from planner.execution.session import Session, open_session
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED = 0, 2, 3
@@ -35,7 +36,8 @@ def add_goal(p: argparse.ArgumentParser, optional: bool = False) -> None:
         "--goal",
         required=not optional,
         metavar="TEXT",
-        help='what the operator wants, e.g. "box on press table", "bring the full rotor box to the press table"',
+        help='what the operator wants, e.g. "box on press table", "bring the full rotor box to the press table"'
+        f" (at most {MAX_GOAL_CHARS} characters)",
     )
 
 

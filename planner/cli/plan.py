@@ -21,13 +21,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "plan",
         help="plan a goal (no execution)",
-        description="Turn an operator's goal into a plan of skill calls.",
+        description="Turn an operator's goal into a plan of skill calls. Every clause of the goal"
+        " must hold when the plan ends, all at once (README, 'Goals').",
         epilog=EPILOG,
     )
     add_scenario(p)
     add_goal(p)
     p.add_argument(
-        "--planner", default="auto", choices=PLANNERS, help="planner engine (default: auto)"
+        "--planner",
+        default="auto",
+        choices=PLANNERS,
+        help="planner (default auto: grounded from the world model, searched in process or by the"
+        " Fast Downward search binary; the others plan through the PDDL export)",
     )
     p.add_argument(
         "--timeout",
