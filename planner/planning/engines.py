@@ -120,8 +120,8 @@ def plan(
         raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
     t0 = time.perf_counter()
     if joint_choice(goal.clauses, world) is None:
-        message = _no_joint_choice(goal)
-        return PlanResult(PlanStatus.UNSOLVABLE, goal, planner, message=message)
+        spent = time.perf_counter() - t0
+        return PlanResult(PlanStatus.UNSOLVABLE, goal, planner, time_s=spent, message=_no_joint_choice(goal))  # fmt: skip
     if planner == "auto":
         task = ground(world, goal, planning_schemas(), robots)
         t1 = time.perf_counter()
@@ -176,7 +176,8 @@ def _no_joint_choice(goal: Goal) -> str:
     return (
         "no choice of objects makes every clause true at once in the end ("
         + "; ".join(repr(p) for p in said)
-        + "): each object, robot and platform can be in one place; add objects or drop a clause"
+        + "): an object is in one place, a platform holds one object, a station one robot;"
+        " add objects or drop a clause"
     )
 
 

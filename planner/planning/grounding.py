@@ -96,6 +96,11 @@ def ground(
     )
 
 
+def clear_cache() -> None:
+    """Forget the skill operators kept between replans (benchmarks measure cold plans)."""
+    _skill_ops.cache_clear()
+
+
 @functools.lru_cache(maxsize=8)
 def _skill_ops(
     schemas: tuple[ActionSchema, ...],
@@ -195,8 +200,8 @@ def _op(
     def atoms(lits: _Lits) -> frozenset[Atom]:
         return frozenset(Atom(p, tuple(b[a] for a in args)) for p, args in lits)
 
-    if not atoms(t.static_pos) <= static or atoms(t.static_neg) & static:
-        return None
+    if t.static_neg and atoms(t.static_neg) & static:
+        return None  # (the positive static conditions hold: the bindings come from their join)
     pre, neg = atoms(t.pre), atoms(t.neg)
     if pre & neg:
         return None

@@ -12,7 +12,6 @@ by the fastest baseline's (below 1: auto is the fastest); ``FD/auto`` is the FD 
 
 from __future__ import annotations
 
-import contextlib
 import multiprocessing
 import statistics
 import subprocess
@@ -29,14 +28,14 @@ from domain.pddl import build_problem, write_pddl
 from domain.world import World
 from planner.bench.planning.jobs import FD_DRIVER
 from planner.execution.session import MODELS, SKILL_PROFILES, open_session
-from planner.planning import plan
+from planner.planning import PlanResult, grounding, plan
 from scenarios.generators import logistics
 from skills.library import planning_schemas
 
 SIZES = ((3, 5, 2), (5, 10, 3), (8, 20, 5), (12, 40, 8), (16, 70, 12), (20, 100, 15))
 
 
-IN_PROCESS = ("pyperplan", "fast-downward")
+IN_PROCESS = ("pyperplan", "fast-downward")  # the Row's up_pyperplan_s and up_fd_s
 """The unified-planning engines measured in process (the planners ``auto`` does not use)."""
 
 
@@ -57,17 +56,16 @@ class Row:
         return min(self.fd_s, self.pyperplan_s, self.up_pyperplan_s, self.up_fd_s)
 
 
-def _median(fn: Callable[[], object], repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+def _timed(fn: Callable[[], object]) -> float:
+    t = time.perf_counter()
+    fn()
+    return time.perf_counter() - t
 
 
-def _command(args: list[str], cwd: Path, timeout: float) -> None:
-    with contextlib.suppress(subprocess.TimeoutExpired):
+def _command(args: list[str], cwd: Path, timeout: float) -> float:
+    """The wall time of a command [s], ``timeout`` when it runs over."""
+    t = time.perf_counter()
+    try:
         subprocess.run(
             args,
             cwd=cwd,
@@ -76,73 +74,77 @@ def _command(args: list[str], cwd: Path, timeout: float) -> None:
             timeout=timeout,
             check=False,
         )
+    except subprocess.TimeoutExpired:
+        return timeout
+    return min(timeout, time.perf_counter() - t)
 
 
-def _plan_times(
-    world: World, goal_text: str, planner: str, repeat: int, out: multiprocessing.Queue
-) -> None:
-    """In a child process: the time of each of ``repeat`` plans [s], one message each."""
-    for _ in range(repeat):
-        t = time.perf_counter()
-        plan(world, parse_goal(goal_text, world), SKILL_PROFILES, planner=planner)
-        out.put(time.perf_counter() - t)
+def _plan_time(world: World, goal_text: str, planner: str, out: multiprocessing.Queue) -> None:
+    """In a child process: the time of one plan [s] (goal text -> bound plan)."""
+    out.put(_timed(lambda: plan(world, parse_goal(goal_text, world), SKILL_PROFILES, planner=planner)))  # fmt: skip
 
 
-def _in_process(world: World, goal_text: str, planner: str, repeat: int, timeout: float) -> float:
-    """The median time of an in-process engine; a run over ``timeout`` counts as ``timeout``."""
+def _in_process(world: World, goal_text: str, planner: str, timeout: float) -> float:
+    """The time of an in-process engine's plan, measured in a child process so that a run over
+    ``timeout`` can be stopped (it counts as ``timeout``)."""
     ctx = multiprocessing.get_context("fork")
     queue: multiprocessing.Queue = ctx.Queue()
-    child = ctx.Process(target=_plan_times, args=(world, goal_text, planner, repeat, queue))
+    child = ctx.Process(target=_plan_time, args=(world, goal_text, planner, queue))
     child.start()
-    times = []
     try:
-        for _ in range(repeat):
-            try:
-                times.append(min(timeout, queue.get(timeout=timeout)))
-            except Empty:
-                times += [timeout] * (repeat - len(times))
-                break
+        return min(timeout, queue.get(timeout=timeout))
+    except Empty:
+        return timeout
     finally:
         child.kill()
         child.join()
-    return statistics.median(times)
 
 
 def measure(name: str, world: World, goal_text: str, repeat: int, timeout: float) -> Row:
-    def auto() -> object:
-        goal = parse_goal(goal_text, world)
-        result = plan(world, goal, SKILL_PROFILES, planner="auto")
+    """Every planner once per round, ``repeat`` rounds (interleaved, so that a change of the
+    machine's load hits all of them alike); medians. A baseline that ran over ``timeout`` once
+    is not run again (its later rounds count as ``timeout``). ``auto`` plans cold each time (the
+    operators it keeps between replans are cleared)."""
+
+    def auto() -> PlanResult:
+        grounding.clear_cache()
+        result = plan(world, parse_goal(goal_text, world), SKILL_PROFILES, planner="auto")
         if not result.solved:
             raise RuntimeError(f"{name}: auto did not solve it: {result.message}")
         return result
 
     result = auto()
-    auto_s = _median(auto, repeat)
-    up = [_in_process(world, goal_text, p, repeat, timeout) for p in IN_PROCESS]
     with tempfile.TemporaryDirectory(prefix="skillplan-bench-") as tmp:
         folder = Path(tmp)
         write_pddl(build_problem(world, parse_goal(goal_text, world), planning_schemas()), folder)
-        fd = [
-            sys.executable,
-            str(FD_DRIVER),
-            "--alias",
-            "lama-first",
-            "domain.pddl",
-            "problem.pddl",
-        ]
-        fd_s = min(timeout, _median(lambda: _command(fd, folder, timeout), repeat))
-        pyperplan = [
-            str(Path(sys.executable).parent / "pyperplan"),
-            "-H",
-            "hff",
-            "-s",
-            "gbf",
-            "domain.pddl",
-            "problem.pddl",
-        ]
-        pp_s = min(timeout, _median(lambda: _command(pyperplan, folder, timeout), repeat))
-    steps = len(result.calls)  # type: ignore[attr-defined]
-    return Row(name, auto_s, result.planner, fd_s, pp_s, steps, *up)  # type: ignore[attr-defined]
+        fd = [sys.executable, str(FD_DRIVER), "--alias", "lama-first", "domain.pddl", "problem.pddl"]  # fmt: skip
+        pp = [str(Path(sys.executable).parent / "pyperplan"), "-H", "hff", "-s", "gbf", "domain.pddl", "problem.pddl"]  # fmt: skip
+        runs: dict[str, Callable[[], float]] = {
+            "auto": lambda: _timed(auto),
+            "fd": lambda: _command(fd, folder, timeout),
+            "pyperplan": lambda: _command(pp, folder, timeout),
+            **{f"up:{p}": _up(world, goal_text, p, timeout) for p in IN_PROCESS},
+        }
+        times: dict[str, list[float]] = {k: [] for k in runs}
+        for _ in range(repeat):
+            for key, run in runs.items():
+                over = key != "auto" and timeout in times[key]
+                times[key].append(timeout if over else run())
+    med = {k: statistics.median(v) for k, v in times.items()}
+    return Row(
+        name,
+        med["auto"],
+        result.planner,
+        med["fd"],
+        med["pyperplan"],
+        len(result.calls),
+        med["up:pyperplan"],
+        med["up:fast-downward"],
+    )
+
+
+def _up(world: World, goal_text: str, planner: str, timeout: float) -> Callable[[], float]:
+    return lambda: _in_process(world, goal_text, planner, timeout)
 
 
 def measure_all(
