@@ -5,7 +5,8 @@ run, from rotor_press and generated problems of growing size.
 
 Baselines: ``fast-downward.py --alias lama-first`` (the driver shipped with up-fast-downward),
 ``pyperplan -H hff -s gbf``, and ``plan(planner="pyperplan")`` / ``plan(planner="fast-downward")``
-(each in a child process, so that it can be stopped). Each time is the median of ``--repeat``
+(each in a child process forked from one where every engine has planned once, so that it can
+be stopped and starts warm). Each time is the median of ``--repeat``
 runs; a baseline over ``--timeout`` counts as that timeout. ``auto/fastest`` divides auto's time
 by the fastest baseline's (below 1: auto is the fastest); ``FD/auto`` is the FD driver's over auto's.
 """
@@ -152,6 +153,8 @@ def measure_all(
 ) -> list[Row]:
     """rotor_press, then the first ``max_size`` generated logistics sizes."""
     rotor = open_session("rotor_press")
+    for p in IN_PROCESS:  # warm: the children forked later start with the engines loaded
+        plan(rotor.world, rotor.goal("box1 on press table"), SKILL_PROFILES, planner=p)
     progress("measuring rotor_press ...")
     rows = [measure("rotor_press", rotor.world, "box1 on press table", repeat, timeout)]
     for size in SIZES[:max_size]:
