@@ -12,9 +12,9 @@ from planner.cli.common import (
     add_json,
     add_scenario,
     emit_json,
-    session_and_goal,
+    session_of,
 )
-from planner.planning import PLANNERS, PlanResult, plan
+from planner.planning import PLANNERS, PlanResult
 from planner.planning.schedule import describe
 
 
@@ -22,13 +22,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "plan",
         help="plan a goal (no execution)",
-        description="Turn an operator's goal into a plan of skill calls.",
+        description="Turn an operator's goal into a plan of skill calls. Every clause of the goal"
+        " must hold when the plan ends, all at once (README, 'Goals').",
         epilog=EPILOG,
     )
     add_scenario(p)
     add_goal(p)
     p.add_argument(
-        "--planner", default="auto", choices=PLANNERS, help="planner engine (default: auto)"
+        "--planner",
+        default="auto",
+        choices=PLANNERS,
+        help="planner (default auto: grounded from the world model, searched in process or by the"
+        " Fast Downward search binary; the others plan through the PDDL export)",
     )
     p.add_argument(
         "--timeout",
@@ -58,15 +63,7 @@ def format_plan(result: PlanResult) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    session, goal = session_and_goal(args)
-    result = plan(
-        session.world,
-        goal,
-        session.profiles,
-        planner=args.planner,
-        robots=session.robots,
-        timeout_s=args.timeout,
-    )
+    result = session_of(args).plan(args.goal, planner=args.planner, timeout_s=args.timeout)
     if args.json:
         emit_json(result.to_json())
     else:

@@ -17,6 +17,7 @@ from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
+from pathlib import Path
 
 from domain.goal import Goal
 from domain.journal import JournalEntry
@@ -48,6 +49,16 @@ class StepRecord:
     start_s: float | None = None  # simulated start and end [s] (planner.execution.dispatch)
     end_s: float | None = None
 
+    def to_json(self) -> dict[str, object]:
+        return {
+            "index": self.index,
+            "attempt": self.attempt,
+            "robot": self.result.call.binding.get("robot"),
+            "start_s": None if self.start_s is None else round(self.start_s, 3),
+            "end_s": None if self.end_s is None else round(self.end_s, 3),
+            **self.result.to_json(),
+        }
+
 
 @dataclass(frozen=True)
 class RunResult:
@@ -63,10 +74,27 @@ class RunResult:
     replan_latency_s: tuple[float, ...] = ()  # world update + new plan, per replan [s]
     makespan_s: float = 0.0  # simulated, first step's start to last step's end [s]
     robot_contacts: int = 0  # physics ticks with robot-robot contact (sim, parallel)
+    run_dir: Path | None = None  # the run folder (set by the session)
 
     @property
     def ok(self) -> bool:
         return self.status is RunStatus.SUCCEEDED
+
+    def to_json(self) -> dict[str, object]:
+        """What `skillplan run --json` prints and result.json holds."""
+        return {
+            "status": self.status.value,
+            "goal": self.goal.literals,
+            "reached": list(self.reached),
+            "unmet": list(self.unmet),
+            "replans": self.replans,
+            "message": self.message,
+            "time_s": round(self.time_s, 4),
+            "makespan_s": round(self.makespan_s, 3),
+            "robot_contacts": self.robot_contacts,
+            "steps": [s.to_json() for s in self.steps],
+            "run_dir": str(self.run_dir) if self.run_dir is not None else None,
+        }
 
 
 Progress = Callable[[int, int, SkillCall, float], None]

@@ -1,7 +1,10 @@
-"""Goal -> plan through unified-planning engines, bound to skill calls.
+"""Goal -> plan, bound to skill calls.
 
-Planners: ``pyperplan``, ``fast-downward``, ``fast-downward-opt`` (unified-planning engines) and
-``auto`` (the default), which picks one by problem size (see :data:`AUTO_FD_ABOVE`).
+Planners: ``auto`` (the default: the task grounded straight from the world model and searched in
+process when small, by the Fast Downward search binary on a SAS+ task otherwise; see
+planner/planning/direct.py), and the unified-planning engines ``pyperplan``, ``fast-downward``
+and ``fast-downward-opt`` (through the PDDL export, domain/pddl.py). Every planner's plan has its
+redundant steps eliminated and is then bound (place spots from the placement sampler).
 """
 
 from __future__ import annotations
@@ -17,12 +20,16 @@ from enum import Enum
 import unified_planning.engines as upe
 from unified_planning.shortcuts import OneshotPlanner, get_environment
 
-from domain.goal import Goal
-from domain.pddl import Export, PlannedAction, build_problem, eliminate_redundant, read_up_plan
+from domain.goal import AnyOf, Goal
+from domain.goal_check import joint_choice
+from domain.pddl import Export, PlannedAction, build_problem, read_up_plan
+from domain.pddl_plans import chosen_options, eliminate_redundant
 from domain.predicates import Atom
 from domain.world import World
 from planner.errors import PlannerError
+from planner.planning import direct
 from planner.planning.costs import COSTED_ENGINES, add_costs
+from planner.planning.grounding import GroundTask, ground
 from planner.planning.prune import drop_idle_moves
 from planner.planning.schedule import Schedule
 from skills.context import SkillContext
@@ -44,11 +51,6 @@ PLANNERS = (*ENGINES, "auto")
 ENGINE_PARAMS: dict[str, dict[str, str]] = {"pyperplan": {"search": "gbf", "heuristic": "hff"}}
 """Engine options: pyperplan's greedy best-first search with h_FF (the engine's default, weighted
 A* with h_add, is about twice as slow on these domains; `skillplan bench run` shows it)."""
-AUTO_FD_ABOVE = 2000
-"""``auto`` uses pyperplan up to this many candidate ground actions and Fast Downward above it.
-Calibrated with ``skillplan bench run`` (README, "Planning benchmarks"): in-process pyperplan is
-2-5x faster up to ~1100, the two tie between ~1400 and ~1800, Fast Downward wins from ~2100 and
-pyperplan runs out of its 20-30 s budget from ~4900."""
 
 
 class PlanStatus(Enum):
@@ -104,9 +106,8 @@ def ground_size(export: Export) -> int:
     return total
 
 
-def choose_engine(planner: str, export: Export) -> str:
-    if planner == "auto":
-        return "fast-downward" if ground_size(export) > AUTO_FD_ABOVE else "pyperplan"
+def choose_engine(planner: str) -> str:
+    """The unified-planning engine of a planner name (``auto`` has its own route)."""
     if planner not in ENGINES:
         raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
     return ENGINES[planner]
@@ -126,24 +127,69 @@ def plan(
     if planner not in PLANNERS:
         raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
     t0 = time.perf_counter()
-    export = build_problem(world, goal, planning_schemas(), robots)
-    t1 = time.perf_counter()
-    engine = choose_engine(planner, export)
-    if engine in COSTED_ENGINES:
-        add_costs(export, world)
-    status, message, actions, chosen = _solve(export, engine, timeout_s)
+    if joint_choice(goal.clauses, world) is None:
+        spent = time.perf_counter() - t0
+        return PlanResult(PlanStatus.UNSOLVABLE, goal, planner, time_s=spent, message=_no_joint_choice(goal))  # fmt: skip
+    if planner == "auto":
+        task = ground(world, goal, planning_schemas(), robots)
+        t1 = time.perf_counter()
+        status, message, actions, engine = _solve_direct(task, timeout_s)
+        init, acting = task.world_facts, _acting(world, robots)
+    else:
+        export = build_problem(world, goal, planning_schemas(), robots)
+        t1 = time.perf_counter()
+        engine = choose_engine(planner)
+        if engine in COSTED_ENGINES:
+            add_costs(export, world)
+        status, message, actions, _ = _solve(export, engine, timeout_s)
+        init, acting = export.init, export.robots
     if status is PlanStatus.UNSOLVABLE:
-        message += f" (robots that may act: {', '.join(export.robots) or 'none'})"
+        message += f" (robots that may act: {', '.join(acting) or 'none'})"
     t2 = time.perf_counter()
     calls: tuple[SkillCall, ...] = ()
+    chosen: list[Atom] = []
     if status is PlanStatus.SOLVED:
-        actions = eliminate_redundant(export, actions, goal)
-        actions = drop_idle_moves(export.init, actions, goal)
+        actions = eliminate_redundant(init, actions, goal)
+        actions = drop_idle_moves(init, actions, goal)
+        chosen = chosen_options(init, actions, goal)
         calls = bind_plan(world, actions, profiles, seed)
     t3 = time.perf_counter()
     timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}
     name = f"auto:{engine}" if planner == "auto" else engine
     return PlanResult(status, goal, name, calls, tuple(chosen), t3 - t0, timings, message)
+
+
+def _acting(world: World, robots: Sequence[str] | None) -> tuple[str, ...]:
+    return tuple(sorted(robots if robots is not None else world.robots))
+
+
+_DIRECT_STATUS = {
+    "solved": PlanStatus.SOLVED,
+    "unsolvable": PlanStatus.UNSOLVABLE,
+    "timeout": PlanStatus.TIMEOUT,
+    "error": PlanStatus.ERROR,
+}
+
+
+def _solve_direct(
+    task: GroundTask, timeout_s: float
+) -> tuple[PlanStatus, str, list[PlannedAction], str]:
+    out = direct.solve(task, timeout_s)
+    status = _DIRECT_STATUS[out.status]
+    message = out.message
+    if status is PlanStatus.UNSOLVABLE:
+        message = "no sequence of skills reaches the goal from this world"
+    return status, message, list(out.actions), out.engine
+
+
+def _no_joint_choice(goal: Goal) -> str:
+    said = [c.phrase or str(c) for c in goal.clauses if isinstance(c, AnyOf)]
+    return (
+        "no choice of objects makes every clause true at once in the end ("
+        + "; ".join(repr(p) for p in said)
+        + "): an object is in one place, a platform holds one object, a station one robot;"
+        " add objects or drop a clause"
+    )
 
 
 def _solve(
