@@ -44,6 +44,27 @@ class Platform:
 
 
 @dataclass(frozen=True)
+class ArmReach:
+    """Where a robot model's arm reaches, hardware-free, for checks at load and before planning.
+
+    arm_mount: the arm's first axis in the base frame; shoulder_height: the shoulder point above
+    the floor [m]; reach_min / reach_max: usable distance [m] from the shoulder point to a tool
+    target; footprint: (length, width) [m] of the base, centred on the base frame.
+    """
+
+    arm_mount: Pose
+    shoulder_height: float
+    reach_min: float
+    reach_max: float
+    footprint: tuple[float, float]
+
+    def shoulder(self, base: Pose) -> tuple[float, float, float]:
+        """World position [m] of the shoulder point for a base pose."""
+        p = (base @ self.arm_mount).t
+        return float(p[0]), float(p[1]), self.shoulder_height
+
+
+@dataclass(frozen=True)
 class RobotModel:
     """The hardware-free description of a robot model that worlds and plans need.
 
@@ -56,6 +77,7 @@ class RobotModel:
     capabilities: Capabilities
     base_in_station: Pose
     platform: Platform | None = None
+    reach: ArmReach | None = None  # the arm's reach and the base footprint, when known
 
     def base_at(self, station: Pose) -> Pose:
         """The base pose this model docks to at a station whose pose is ``station``."""

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 
-from domain.entities import Capabilities, Platform, RobotModel
+from domain.entities import ArmReach, Capabilities, Platform, RobotModel
 from domain.errors import BadInputError
 from domain.pose import Pose
 from skills.profile import RobotProfile
@@ -165,29 +165,38 @@ _PR2_HOME = (-1.2, 0.0, 0.0, -1.9, 0.0, -1.0, 0.0)
 # in the base frame), so a held box is carried upright inside the footprint
 _PR2_TRANSPORT = (-0.035, -0.457, -0.6, -1.777, -0.56, -2.005, 0.0)
 
+# top-down grasps (tool z down) solved by IK straight ahead: 0.29 .. 0.79 m at z = 0.8,
+# 0.40 .. 0.83 m at z = 0.65 (fully stretched: 0.1 + 0.4 + 0.321 + 0.18 = 1.001)
+_PR2_REACH = ArmReach(
+    arm_mount=Pose((-0.05, -0.188, 0.790675)),  # shoulder pan axis, torso down
+    shoulder_height=0.790675,
+    reach_min=0.32,
+    reach_max=0.78,
+    footprint=(0.65, 0.65),
+)
+
 PR2_MODEL = RobotModel(
     name="pr2",
     label="PR2",
     capabilities=Capabilities(may_drive_holding=True, has_platform=False, base_kind="holonomic"),
     # the base frame is the centre of the 0.65 x 0.65 base: front edge at the station point
     base_in_station=Pose((-0.325, 0.0, 0.0)),
+    reach=_PR2_REACH,
 )
 
 PR2 = SimProfile(
     skill=RobotProfile(
         model=PR2_MODEL,
-        arm_mount=Pose((-0.05, -0.188, 0.790675)),  # shoulder pan axis, torso down
-        shoulder_height=0.790675,
-        # top-down grasps (tool z down) solved by IK straight ahead: 0.29 .. 0.79 m at z = 0.8,
-        # 0.40 .. 0.83 m at z = 0.65 (fully stretched: 0.1 + 0.4 + 0.321 + 0.18 = 1.001)
-        reach_min=0.32,
-        reach_max=0.78,
+        arm_mount=_PR2_REACH.arm_mount,
+        shoulder_height=_PR2_REACH.shoulder_height,
+        reach_min=_PR2_REACH.reach_min,
+        reach_max=_PR2_REACH.reach_max,
         gripper_max_width=0.09,
         finger_length=0.08,
         grip_force=25.0,
     ),
     mjcf="pr2.xml",
-    footprint=(0.65, 0.65),
+    footprint=_PR2_REACH.footprint,
     base_limits=BaseLimits(forward=0.55, sideways=0.1, yaw_rate=1.0, accel=0.5, yaw_accel=1.5),
     gripper=GripperSpec(
         min_width=0.0, max_width=0.09, min_force=1.0, max_force=50.0, max_speed=0.2
@@ -230,6 +239,16 @@ _LH_HOME = (1.2, 0.2, 0.0, 1.6, 0.0, -1.74, 0.0)
 _LH_TRANSPORT = (0.0, 0.55, 0.0, 2.0, 0.0, -1.69, 0.0)
 LH_DECK_HEIGHT = 0.55  # deck top above the floor [m] (robot-facts: about 0.55)
 
+# top-down grasps (tool z down) solved by IK straight ahead: 0.37 .. 0.77 m at z = 0.8,
+# 0.45 .. 0.82 m at z = 0.65 (fully stretched: 0.4 + 0.39 + 0.078 + 0.155 = 1.023)
+_LH_REACH = ArmReach(
+    arm_mount=Pose((0.35, 0.0, LH_DECK_HEIGHT)),  # J1 axis on the deck (modelling choice)
+    shoulder_height=LH_DECK_HEIGHT + 0.3105,  # J2 axis
+    reach_min=0.40,
+    reach_max=0.76,
+    footprint=(1.2, 0.72),
+)
+
 LITTLE_HELPER_MODEL = RobotModel(
     name="little_helper",
     label="Little Helper",
@@ -239,23 +258,22 @@ LITTLE_HELPER_MODEL = RobotModel(
     # the free rear half of the deck (modelling choice): corner at the rear right, x forward,
     # 0.6 x 0.7 m, so that (0.30, 0.55) of its frame lies on it
     platform=Platform(size=(0.6, 0.7), origin=Pose((-0.6, -0.35, LH_DECK_HEIGHT))),
+    reach=_LH_REACH,
 )
 
 LITTLE_HELPER = SimProfile(
     skill=RobotProfile(
         model=LITTLE_HELPER_MODEL,
-        arm_mount=Pose((0.35, 0.0, LH_DECK_HEIGHT)),  # J1 axis on the deck (modelling choice)
-        shoulder_height=LH_DECK_HEIGHT + 0.3105,  # J2 axis
-        # top-down grasps (tool z down) solved by IK straight ahead: 0.37 .. 0.77 m at z = 0.8,
-        # 0.45 .. 0.82 m at z = 0.65 (fully stretched: 0.4 + 0.39 + 0.078 + 0.155 = 1.023)
-        reach_min=0.40,
-        reach_max=0.76,
+        arm_mount=_LH_REACH.arm_mount,
+        shoulder_height=_LH_REACH.shoulder_height,
+        reach_min=_LH_REACH.reach_min,
+        reach_max=_LH_REACH.reach_max,
         gripper_max_width=0.11,
         finger_length=0.078,
         grip_force=40.0,
     ),
     mjcf="little_helper.xml",
-    footprint=(1.2, 0.72),
+    footprint=_LH_REACH.footprint,
     base_limits=BaseLimits(forward=1.0, sideways=0.0, yaw_rate=1.0, accel=0.6, yaw_accel=1.5),
     gripper=GripperSpec(
         min_width=0.0054, max_width=0.11, min_force=5.0, max_force=80.0, max_speed=0.42

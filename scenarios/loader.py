@@ -18,6 +18,7 @@ from domain.entities import Obstacle, OnSurface, Robot, RobotModel, Station, Sur
 from domain.errors import WorldError
 from domain.pose import Pose
 from domain.world import World
+from scenarios.checks import check_world
 from scenarios.errors import ScenarioError
 from scenarios.schema import Table, tables
 
@@ -83,6 +84,7 @@ def load_scenario(source: str | Path, models: Mapping[str, RobotModel]) -> Scena
         _fill(world, name, data, models)
     except WorldError as e:
         raise ScenarioError(f"{name}: {e}") from e
+    check_world(world, name, models)
     return Scenario(world.name, str(head.data.get("description", "")), name, world)
 
 

@@ -1,0 +1,171 @@
+"""Sanity checks of a loaded scenario: layouts that cannot work are refused at load.
+
+The checks read the loaded :class:`~domain.world.World` (not the TOML), with the robot models'
+reach (:class:`~domain.entities.ArmReach`, given by the caller with the models):
+
+- every station's surface has a point within the arm's reach of some robot of the scenario
+  docked at that station;
+- no robot starts inside an obstacle, a table or another robot;
+- no two objects on one surface overlap.
+
+Each problem names the file, the key (``surfaces[2]``, ``robots[0].start``, ``objects[3].at``)
+and what to change.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from domain.entities import ArmReach, OnSurface, RobotModel, Surface
+from domain.pose import Pose
+from domain.world import World
+from scenarios.errors import ScenarioError
+
+GRID = 0.05  # spacing of the points tried on a surface [m]
+EDGE = 0.04  # margin from a surface's edges [m]
+ABOVE = 0.05  # height of a tool target over the top face (a small object's centre) [m]
+PENETRATION = 0.01  # overlap [m] beyond which two footprints count as one inside the other
+
+
+def check_world(world: World, source: str, models: Mapping[str, RobotModel]) -> None:
+    """Raise :class:`ScenarioError` listing every problem of the layout; nothing if it is sane."""
+    problems = [
+        *_unreachable_surfaces(world, source, models),
+        *_robots_inside(world, source, models),
+        *_overlapping_objects(world, source),
+    ]
+    if problems:
+        raise ScenarioError("\n".join(problems))
+
+
+# reach ------------------------------------------------------------------------------------------
+def surface_points(surface: Surface, step: float = GRID, edge: float = EDGE) -> np.ndarray:
+    """(N, 3) tool targets over a surface's top (world frame, surface at its own origin)."""
+    xs = np.arange(min(edge, surface.size[0] / 2), surface.size[0] - edge + 1e-9, step)
+    ys = np.arange(min(edge, surface.size[1] / 2), surface.size[1] - edge + 1e-9, step)
+    xs = xs if len(xs) else np.array([surface.size[0] / 2])
+    ys = ys if len(ys) else np.array([surface.size[1] / 2])
+    xy = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    local = np.column_stack([xy, np.full(len(xy), ABOVE)])
+    return local @ surface.origin.rotation.T + surface.origin.t
+
+
+def reach_gap(reach: ArmReach, base: Pose, points: np.ndarray) -> tuple[float, float]:
+    """(how far [m] the best point lies outside the reach shell (0: inside), its distance [m]
+    from the shoulder), over ``points`` (N, 3)."""
+    d = np.linalg.norm(points - np.array(reach.shoulder(base)), axis=1)
+    gap = np.maximum(reach.reach_min - d, 0.0) + np.maximum(d - reach.reach_max, 0.0)
+    k = int(np.argmin(gap))
+    return float(gap[k]), float(d[k])
+
+
+def _unreachable_surfaces(world: World, source: str, models: Mapping[str, RobotModel]) -> list[str]:
+    robot_models = sorted({r.model for r in world.robots.values()})
+    known = {m: models[m].reach for m in robot_models if m in models}
+    reaches = {m: r for m, r in known.items() if r is not None}
+    out: list[str] = []
+    if not reaches or len(reaches) < len(robot_models):
+        return out  # a model without reach data: nothing to check against
+    fixed = [s for s in world.surfaces.values() if s.carried_by is None]
+    for i, s in enumerate(fixed):
+        if s.station is None:
+            continue
+        station = world.station(s.station).pose
+        points, best = surface_points(s), None
+        for name, reach in reaches.items():
+            gap, dist = reach_gap(reach, models[name].base_at(station), points)
+            if gap == 0.0:
+                break
+            if best is None or gap < best[0]:
+                best = (gap, dist, name, reach)
+        else:
+            assert best is not None
+            _, dist, name, reach = best
+            out.append(
+                f"{source}: surfaces[{i}] ({s.id!r}): no point of it is within the arm's reach of "
+                f"any robot ({', '.join(robot_models)}) docked at station {s.station!r}: the best "
+                f"is {dist:.2f} m from {name}'s shoulder, which reaches {reach.reach_min:.2f} .. "
+                f"{reach.reach_max:.2f} m; move the surface's origin toward the station (or the "
+                f"station's pose toward the surface)"
+            )
+    return out
+
+
+# footprints -------------------------------------------------------------------------------------
+def rectangle(center: Pose, size: tuple[float, float]) -> np.ndarray:
+    """The corners (4, 2) [m] of a rectangle of ``size`` centred on a floor pose."""
+    half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * np.array(size) / 2
+    c, s = math.cos(center.yaw), math.sin(center.yaw)
+    return half @ np.array([[c, s], [-s, c]]) + np.array(center.position[:2])
+
+
+def penetration(a: np.ndarray, b: np.ndarray) -> float:
+    """How deep [m] two convex quads (4, 2) overlap (separating axes); <= 0 when apart."""
+    depth = math.inf
+    for quad in (a, b):
+        for i in range(4):
+            edge = quad[(i + 1) % 4] - quad[i]
+            axis = np.array([-edge[1], edge[0]]) / (np.linalg.norm(edge) + 1e-12)
+            pa, pb = a @ axis, b @ axis
+            depth = min(depth, min(pa.max(), pb.max()) - max(pa.min(), pb.min()))
+    return depth
+
+
+def _floor_things(world: World) -> list[tuple[str, np.ndarray]]:
+    out = [
+        (f"obstacle {o.id!r}", rectangle(o.pose, (o.size[0], o.size[1])))
+        for o in world.obstacles.values()
+    ]
+    for s in world.surfaces.values():
+        if s.carried_by is None:
+            centre = s.origin @ Pose((s.size[0] / 2, s.size[1] / 2, 0.0))
+            out.append((f"surface {s.id!r}", rectangle(centre, s.size)))
+    return out
+
+
+def _robots_inside(world: World, source: str, models: Mapping[str, RobotModel]) -> list[str]:
+    out = []
+    things = _floor_things(world)
+    robots = list(world.robots.values())
+    feet = []
+    for r in robots:
+        reach = models[r.model].reach if r.model in models else None
+        feet.append(None if reach is None else rectangle(r.pose, reach.footprint))
+    for i, (r, foot) in enumerate(zip(robots, feet, strict=True)):
+        if foot is None:
+            continue
+        others = things + [
+            (f"robot {o.id!r}", f)
+            for o, f in zip(robots[:i], feet[:i], strict=True)
+            if f is not None
+        ]
+        for what, quad in others:
+            depth = penetration(foot, quad)
+            if depth > PENETRATION:
+                key = "station" if r.station is not None else "start"
+                x, y = r.pose.position[:2]
+                out.append(
+                    f"{source}: robots[{i}].{key} ({r.id!r}): its base at ({x:.2f}, {y:.2f}) "
+                    f"overlaps {what} by {depth:.2f} m; move 'start' to a free spot of the floor"
+                )
+    return out
+
+
+def _overlapping_objects(world: World, source: str) -> list[str]:
+    out = []
+    placed: list[tuple[str, str, np.ndarray]] = []
+    for j, obj in enumerate(world.objects.values()):
+        if not isinstance(obj.location, OnSurface):
+            continue
+        quad = rectangle(obj.location.local, (obj.size[0], obj.size[1]))
+        for other, surface, q in placed:
+            if surface == obj.location.surface and penetration(quad, q) > 0.0:
+                out.append(
+                    f"{source}: objects[{j}].at ({obj.id!r}): overlaps {other!r} on {surface!r}; "
+                    "move it (its 'at') so that the two footprints do not touch"
+                )
+        placed.append((obj.id, obj.location.surface, quad))
+    return out
