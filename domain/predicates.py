@@ -60,6 +60,10 @@ def _may_reach(w: World, a: Sequence[str]) -> bool:
     return (a[0], a[1]) not in w.out_of_reach
 
 
+def _may_place(w: World, a: Sequence[str]) -> bool:
+    return (a[0], a[1]) not in w.cannot_place
+
+
 def _surface_at(w: World, a: Sequence[str]) -> bool:
     return w.surface(a[0]).station == a[1]
 
@@ -102,6 +106,7 @@ PREDICATES: dict[str, Predicate] = {
         Predicate("station_free", ("station",), _station_free, doc="no robot stands there"),
         Predicate("station_known", ("station",), _station_known, True, "a station of the map"),
         Predicate("may_reach", ("robot", "item"), _may_reach, True, "not found out of its reach"),
+        Predicate("may_place", ("robot", "surface"), _may_place, True, "a spot within its reach"),
         Predicate("surface_at", ("surface", "station"), _surface_at, True, "worked from station"),
         Predicate("carries", ("robot", "surface"), _carries, True, "the surface is its platform"),
         Predicate("drives_holding", ("robot",), _drives_holding, True, "may drive holding"),

@@ -44,6 +44,8 @@ class World:
         self.floor: tuple[float, float] = (10.0, 10.0)  # floor size [m], origin at a corner
         # (robot, object) pairs found out of reach at run time; the planner avoids them
         self.out_of_reach: set[tuple[str, str]] = set()
+        # (robot, surface) pairs with no spot within the robot's reach (checked before planning)
+        self.cannot_place: set[tuple[str, str]] = set()
 
     def copy(self) -> World:
         return copy.deepcopy(self)

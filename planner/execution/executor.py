@@ -22,6 +22,7 @@ from domain.goal import Goal
 from domain.journal import JournalEntry
 from domain.store import WorldStore
 from domain.world import World
+from planner.execution.feasibility import Feasibility
 from planner.execution.recovery import Recovery
 from planner.execution.trace import Trace
 from planner.planning import PlanResult, plan
@@ -81,6 +82,8 @@ class Executor:
     seed: int = 0
     steps: list[StepRecord] = field(default_factory=list)
     first_step: int = 0  # steps committed before this executor started (resume)
+    geometry: Feasibility | None = None  # reach and IK of every pick and place, before planning
+    _told: set[str] = field(default_factory=set)
 
     def context(self, robot: str, attempt: int = 0) -> SkillContext:
         profile = self.profiles[self.world.robot(robot).model]
@@ -106,6 +109,7 @@ class Executor:
         replans, message, alternative = 0, "", 0
         while True:
             t0 = time.perf_counter()
+            self._check_geometry(goal)
             result = self._plan(goal, self.seed + replans + alternative)
             if not result.solved and recovery.search(goal, replans):
                 result = self._plan(goal, self.seed + replans + alternative)
@@ -115,6 +119,7 @@ class Executor:
             self.trace.write("plan", attempt=replans, **result.to_json())
             if not result.solved:
                 status, message = RunStatus.UNREACHABLE, recovery.explain(goal, result.message)
+                message = "; ".join([*sorted(self._told), message])
                 break
             failed = self._run_plan(result, replans, start, alternative)
             if failed is None and goal.holds(self.world):
@@ -135,6 +140,18 @@ class Executor:
             recovery.perceive(failed)
             recovery.last_scan_s = time.perf_counter() - t0
         return self._finish(goal, status, message, replans, start, plans, latencies)
+
+    def _check_geometry(self, goal: Goal) -> None:
+        """Reach and IK of every pick and place for every acting robot, as planner facts; what
+        no robot can do for the goal is said before anything moves."""
+        if self.geometry is None:
+            self.geometry = Feasibility(self.profiles, getattr(self.backend, "reach_ik", None))
+        robots = list(self.robots) if self.robots is not None else sorted(self.world.robots)
+        for message in self.geometry.apply(self.world, robots, goal):
+            if message not in self._told:
+                self._told.add(message)
+                log.warning("%s", message)
+                self.trace.write("infeasible", what=message)
 
     def _learn(self, failed: SkillResult | None) -> None:
         """A pick that found its object out of reach: plan it for another robot next time."""

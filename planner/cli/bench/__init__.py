@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from planner.cli.bench import export, lab, planning, primitives, reliability, run, trials
+from planner.cli.bench import export, lab, layouts, planning, primitives, reliability, run, trials
 
-BENCHES = (planning, trials, reliability, primitives, export, run, lab)
+BENCHES = (planning, trials, reliability, layouts, primitives, export, run, lab)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

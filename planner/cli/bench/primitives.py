@@ -46,4 +46,7 @@ def run(args: argparse.Namespace) -> int:
 
     rows = run_bench(physics_world, args.robot, args.queries, progress)
     print(format_table(rows))
+    from planner.bench.sim.reach_cost import format_cost, reach_check_cost
+
+    print(format_cost(reach_check_cost()))
     return EXIT_OK

@@ -1,0 +1,179 @@
+"""Geometry before planning: which robot can pick which object, and place on which surface.
+
+Before each plan, every pick (an object on a station's table) and every place (a station's
+table) is checked for every acting robot, from the pose the robot docks to at that station:
+first the reach shell of the robot profile (shoulder distance within ``reach_min .. reach_max``),
+then, when the backend can solve IK (the sim backend's ``reach_ik``), the arm's IK for the grasp
+poses of the object (any top or side grasp, with its pregrasp) or for a few free spots of the
+surface. Infeasible pairs become planner facts: ``may_reach(robot, object)`` and
+``may_place(robot, surface)`` are false for them, so the plan gives the work to a robot that can
+do it. An object or a goal surface that no acting robot can serve is reported before anything
+moves, e.g. "part 3: out of reach of pr2_1 (0.93 m high, 0.43 m deep) and little_helper_2 (no
+IK)". Verdicts are cached by (robot, target, pose), so a replan pays only for what moved.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from domain.entities import OnSurface, Surface, WorldObject
+from domain.goal import AnyOf, Goal
+from domain.pose import Pose
+from domain.world import World
+from skills import grasps
+from skills.pick import APPROACH
+from skills.profile import RobotProfile
+
+log = logging.getLogger(__name__)
+
+IKProbe = Callable[[str, Pose, Sequence[Pose]], bool]
+"""(robot id, base pose, tool targets) -> whether the arm reaches every target from that base."""
+
+SPOTS = 3  # free spots of a surface tried with IK
+
+
+@dataclass(frozen=True)
+class Verdict:
+    robot: str
+    target: str  # an object id (pick) or a surface id (place)
+    ok: bool
+    why: str = ""  # e.g. "0.93 m high, 0.43 m deep" or "no IK"
+
+
+@dataclass
+class Feasibility:
+    """Checks picks and places before planning; fills the world's planner facts."""
+
+    profiles: Mapping[str, RobotProfile]  # by model name
+    ik: IKProbe | None = None
+    calls: int = 0  # checks done (cache misses)
+    seconds: float = 0.0  # time spent in them [s]
+    _cache: dict[tuple[str, str, tuple[float, ...]], Verdict] = field(default_factory=dict)
+
+    def apply(self, world: World, robots: Sequence[str], goal: Goal | None = None) -> list[str]:
+        """Set ``world.out_of_reach`` / ``world.cannot_place`` from the checks; the messages
+        for goal objects and goal surfaces that no acting robot can serve."""
+        picks = [self.pick(world, r, o) for o in _table_objects(world) for r in robots]
+        places = [self.place(world, r, s) for s in _tables(world) for r in robots]
+        world.out_of_reach |= {(v.robot, v.target) for v in picks if not v.ok}
+        world.cannot_place = {(v.robot, v.target) for v in places if not v.ok}
+        wanted = _goal_ids(goal) if goal is not None else None
+        out = []
+        for verdicts in (picks, places):
+            for target in sorted({v.target for v in verdicts}):
+                mine = [v for v in verdicts if v.target == target]
+                if all(not v.ok for v in mine) and (wanted is None or target in wanted):
+                    out.append(_message(world, target, mine))
+        return out
+
+    # picks -------------------------------------------------------------------------------------
+    def pick(self, world: World, robot: str, object_id: str) -> Verdict:
+        obj = world.object(object_id)
+        pose = world.object_pose(object_id)
+        key = (robot, object_id, tuple(np.round(pose.t, 3)))
+        if key not in self._cache:
+            self._cache[key] = self._timed(lambda: self._pick(world, robot, obj, pose))
+        return self._cache[key]
+
+    def _pick(self, world: World, robot: str, obj: WorldObject, pose: Pose) -> Verdict:
+        profile, station, base = self._docked(world, robot, obj.location.surface)  # type: ignore[union-attr]
+        if not profile.within_reach(base, (float(pose.t[0]), float(pose.t[1]), float(pose.t[2]))):
+            return Verdict(robot, obj.id, False, _where(station, pose))
+        if self.ik is None:
+            return Verdict(robot, obj.id, True)
+        options = grasps.candidates(obj, profile.gripper_max_width, profile.finger_length)
+        if not options:
+            return Verdict(robot, obj.id, False, "wider than its gripper opens")
+        for g in options:
+            grasp = pose @ g.tool_in_object
+            if self.ik(robot, base, (grasps.pregrasp(grasp, APPROACH), grasp)):
+                return Verdict(robot, obj.id, True)
+        return Verdict(robot, obj.id, False, "no IK")
+
+    def _docked(self, world: World, robot: str, surface_id: str) -> tuple[RobotProfile, Pose, Pose]:
+        """The robot's profile, the surface's station pose and the base docked there."""
+        profile = self.profiles[world.robot(robot).model]
+        station = world.station(str(world.surface(surface_id).station)).pose
+        return profile, station, profile.model.base_at(station)
+
+    # places ------------------------------------------------------------------------------------
+    def place(self, world: World, robot: str, surface_id: str) -> Verdict:
+        key = (robot, surface_id, ())
+        if key not in self._cache:
+            self._cache[key] = self._timed(lambda: self._place(world, robot, surface_id))
+        return self._cache[key]
+
+    def _place(self, world: World, robot: str, surface_id: str) -> Verdict:
+        s = world.surface(surface_id)
+        profile, station, base = self._docked(world, robot, surface_id)
+        points = _spots(s)
+        shoulder = np.array(profile.shoulder(base))
+        dist = np.linalg.norm(points - shoulder, axis=1)
+        inside = (dist >= profile.reach_min) & (dist <= profile.reach_max)
+        if not inside.any():
+            k = int(np.argmin(np.abs(dist - (profile.reach_min + profile.reach_max) / 2)))
+            return Verdict(robot, surface_id, False, _where(station, Pose(tuple(points[k]))))
+        if self.ik is None:
+            return Verdict(robot, surface_id, True)
+        mid = (profile.reach_min + profile.reach_max) / 2
+        order = np.argsort(np.where(inside, np.abs(dist - mid), np.inf))[:SPOTS]
+        down = Pose.from_rotation(np.diag([1.0, -1.0, -1.0]), (0.0, 0.0, 0.0))  # tool z down
+        for k in order:
+            if inside[k] and self.ik(robot, base, (Pose(tuple(points[k])) @ down,)):
+                return Verdict(robot, surface_id, True)
+        return Verdict(robot, surface_id, False, "no IK")
+
+    def _timed(self, fn: Callable[[], Verdict]) -> Verdict:
+        t0 = time.perf_counter()
+        try:
+            return fn()
+        finally:
+            self.calls += 1
+            self.seconds += time.perf_counter() - t0
+
+
+def _where(station: Pose, target: Pose) -> str:
+    """How high [m] above the floor and how deep [m] beyond the station point a target is."""
+    local = station.inverse() @ target
+    return f"{target.position[2]:.2f} m high, {local.position[0]:.2f} m deep"
+
+
+def _spots(s: Surface, step: float = 0.1, edge: float = 0.08) -> np.ndarray:
+    """(N, 3) tool targets 0.1 m above a surface's top, on a grid (world frame)."""
+    xs = np.arange(edge, max(edge, s.size[0] - edge) + 1e-9, step)
+    ys = np.arange(edge, max(edge, s.size[1] - edge) + 1e-9, step)
+    xy = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    local = np.column_stack([xy, np.full(len(xy), 0.1)])
+    return local @ s.origin.rotation.T + s.origin.t
+
+
+def _table_objects(world: World) -> list[str]:
+    out = []
+    for o in world.objects.values():
+        if isinstance(o.location, OnSurface) and world.surface(o.location.surface).station:
+            out.append(o.id)
+    return sorted(out)
+
+
+def _tables(world: World) -> list[str]:
+    return sorted(s.id for s in world.surfaces.values() if s.station is not None)
+
+
+def _goal_ids(goal: Goal) -> set[str]:
+    ids: set[str] = set()
+    for clause in goal.clauses:
+        for atom in clause.options if isinstance(clause, AnyOf) else (clause,):
+            ids.update(atom.args)
+    return ids
+
+
+def _message(world: World, target: str, verdicts: list[Verdict]) -> str:
+    label = world.objects[target].label if target in world.objects else world.surface(target).label
+    what = "out of reach of" if target in world.objects else "no reachable spot for"
+    robots = " and ".join(f"{v.robot} ({v.why})" for v in verdicts)
+    return f"{label}: {what} {robots}"
