@@ -4,7 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from skills.primitives import CartesianResult, Frame, MotionResult, MotionStatus, Primitives
+from skills.primitives import (
+    ArmPosture,
+    CartesianResult,
+    Frame,
+    MotionResult,
+    MotionStatus,
+    Primitives,
+)
 
 TIME_MARGIN = 2.0  # a Cartesian motion may take this many times its nominal duration, plus 2 s
 
@@ -41,3 +48,16 @@ def planned(prims: Primitives, move: Callable[[], MotionResult]) -> MotionResult
         tff(prims, (0.0, 0.0, 1.0), "world", 0.05, ESCAPE)
         result = move()
     return result
+
+
+RETREAT_LIFT = 0.05  # [m] straight up before a retreat to a posture
+
+
+def retreat(prims: Primitives, *, holding: bool, lift: float = RETREAT_LIFT) -> MotionResult:
+    """The safe state after a failure: the tool straight up by ``lift`` [m], then a planned
+    motion to a collision-free posture (``transport`` when holding an object: it is carried
+    inside the footprint; ``home`` otherwise)."""
+    if lift > 0:
+        tff(prims, (0.0, 0.0, 1.0), "world", 0.05, lift)
+    posture: ArmPosture = "transport" if holding else "home"
+    return planned(prims, lambda: prims.move_arm_posture(posture, timeout_s=20.0))

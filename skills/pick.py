@@ -18,7 +18,7 @@ from domain.errors import WorldError
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
-from skills.motion import planned, tff
+from skills.motion import planned, retreat, tff
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -26,6 +26,7 @@ APPROACH = 0.08  # pregrasp offset along the approach [m]
 LIFT = 0.10  # lift height [m]
 ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
 CONTACT_FORCE = 15.0  # stop the approach on this contact force [N]
+NOTHING_MOVED = ("redetect object", "choose grasp")  # failed steps before any arm motion
 
 _KNOWN = Lit("on", ("object", "surface"), name="object known in world model")
 _REACH = Lit("may_reach", ("robot", "object"), name="object not found out of this robot's reach")
@@ -88,6 +89,22 @@ class Pick(Skill):
         return SkillCall.make(self.name, "pick", args)
 
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        outcome = self._pick(ctx, call)
+        if not outcome.ok and outcome.failed_step not in NOTHING_MOVED:
+            self._safe(ctx, 0.0 if outcome.failed_step == "planned motion to pregrasp" else LIFT)
+        return outcome
+
+    @staticmethod
+    def _safe(ctx: SkillContext, lift: float) -> None:
+        """After a failed pick: open, let go of the object in the collision model, retreat up
+        and to the home posture (the object, if it was lifted, drops back onto the surface)."""
+        prims = ctx.primitives
+        prims.open_gripper()
+        prims.detach()
+        retreat(prims, holding=False, lift=lift)
+        ctx.world.set_tool(ctx.robot, prims.tool_pose())
+
+    def _pick(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
         if b["object"] not in seen:

@@ -20,7 +20,7 @@ from domain.pose import Pose
 from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
 from skills.context import SkillContext
 from skills.geometry import place_target
-from skills.motion import planned, tff
+from skills.motion import RETREAT_LIFT, planned, retreat, tff
 from skills.placement import sample_spot
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
@@ -54,6 +54,9 @@ class Place(Skill):
             (
                 Lit("robot_at", ("robot", "station"), name="robot at the surface's station"),
                 Lit("surface_at", ("surface", "station"), name="surface known in world model"),
+                Lit(
+                    "may_place", ("robot", "surface"), name="surface not out of this robot's reach"
+                ),
                 _HOLDING,
             ),
             _EFFECTS,
@@ -92,6 +95,26 @@ class Place(Skill):
         return SkillCall.make(self.name, schema, args)
 
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        outcome = self._place(ctx, call)
+        if not outcome.ok:
+            self._safe(ctx, outcome)
+        return outcome
+
+    @staticmethod
+    def _safe(ctx: SkillContext, outcome: StepOutcome) -> None:
+        """After a failed place: while the gripper still holds the object, retreat holding it
+        (up, then the transport posture); once it let go, finish releasing (open, detach) and
+        retreat empty (up, then home). The object is then observed where it lies."""
+        prims = ctx.primitives
+        holding = outcome.failed_step != "motion away from object" and prims.gripper_state().holding
+        if not holding:
+            prims.open_gripper()
+            prims.detach()
+        lift = {"planned motion to pre-place pose": 0.0, "motion down to contact": PREPLACE}
+        retreat(prims, holding=holding, lift=lift.get(str(outcome.failed_step), RETREAT_LIFT))
+        ctx.world.set_tool(ctx.robot, prims.tool_pose())
+
+    def _place(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
         obj = ctx.world.object(b["object"])
         grasp = obj.location.grasp  # type: ignore[union-attr]

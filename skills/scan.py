@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from domain.actions import ActionSchema, Param
+from domain.entities import InGripper
 from skills.context import SkillContext
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
@@ -22,7 +23,13 @@ class Scan(Skill):
 
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         for d in ctx.primitives.detect(None):
-            if d.object_id in ctx.world.objects and d.surface is not None:
+            known = ctx.world.objects.get(d.object_id)
+            # a held object is not on a surface: the backend reconciles grippers and detections
+            if (
+                known is not None
+                and d.surface is not None
+                and not isinstance(known.location, InGripper)
+            ):
                 local = ctx.world.surface_pose(d.surface).inverse() @ d.pose
                 ctx.world.put_on(d.object_id, d.surface, local)
         return StepOutcome()

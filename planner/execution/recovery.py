@@ -1,5 +1,6 @@
-"""Recovery after a failed step: perceive, and search the other stations for goal objects the
-world model no longer knows where to find."""
+"""Recovery after a failed step: perceive, and search for goal objects the world model no longer
+knows where to find: in every robot's gripper and on every platform first, then at the stations
+not searched yet."""
 
 from __future__ import annotations
 
@@ -66,6 +67,8 @@ class Recovery:
         if not missing:
             return False
         world = self.ex.world
+        if self._look_at_robots(missing):
+            return True
         robot = next((r for r in self._robots() if world.held_by(r) is None), None)
         if robot is None:
             return False
@@ -84,6 +87,15 @@ class Recovery:
                     continue
             self._scan(robot)
             if not any(isinstance(world.object(m).location, Missing) for m in missing):
+                return True
+        return False
+
+    def _look_at_robots(self, missing: list[str]) -> bool:
+        """Every robot senses its gripper and looks at its platform and around it (a scan where
+        it stands): a missing object may be held or carried. True when all were found."""
+        for robot in sorted(self.ex.world.robots):
+            self._scan(robot)
+            if not any(isinstance(self.ex.world.object(m).location, Missing) for m in missing):
                 return True
         return False
 

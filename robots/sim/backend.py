@@ -9,14 +9,17 @@ from __future__ import annotations
 
 import logging
 import random
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import mujoco
+import numpy as np
 
 from domain.entities import InGripper, OnSurface
 from domain.errors import BadInputError
+from domain.pose import Pose
 from domain.world import World
+from robots.sim.arm.ik import IKSolver
 from robots.sim.disturbances import AFTER, BEFORE
 from robots.sim.primitives import SimPrimitives
 from robots.sim.sensing.video import Recorder
@@ -32,6 +35,8 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 AT_STATION = (0.05, 0.09)  # [m, rad] within which a base counts as standing at a station
+HELD_NEAR = 0.08  # [m] a detected object this close to a closed gripper's tool is in it
+REACH_IK_ITERS = 80  # iterations per start of the IK reach check before planning
 
 
 class SimBackend:
@@ -59,6 +64,28 @@ class SimBackend:
         self.step = 0
         self.events: list[str] = []
         self._origin: dict[str, OnSurface] = {}  # where held objects were picked from (belief)
+        self._reach_solvers: dict[str, IKSolver] = {}
+        self._handled: dict[str, str] = {}  # robot -> the object of its last pick or place
+
+    def reach_ik(self, robot_id: str, base: Pose, targets: Sequence[Pose]) -> bool:
+        """Whether the robot's arm reaches every tool target (world) by IK with its base at
+        ``base``, arm from its home posture (a kinematic check: the simulation is not
+        touched). The cheap check before planning (planner.execution.feasibility)."""
+        prims = self.prims[robot_id]
+        if robot_id not in self._reach_solvers:
+            site, joints = prims.ik.site, prims.ik.joints
+            self._reach_solvers[robot_id] = IKSolver(self.scene.model, site, joints, solver="daqp")
+        solver, h = self._reach_solvers[robot_id], prims.handle
+        q0 = self.scene.data.qpos.copy()
+        q0[h.base_qpos] = (base.position[0], base.position[1], base.yaw)
+        q0[h.arm_qpos] = h.profile.arm_posture("home")
+        rng = np.random.default_rng(0)
+        for target in targets:
+            res = solver.solve(target, q0, max_iters=REACH_IK_ITERS, restarts=2, rng=rng)
+            if not res.converged:
+                return False
+            q0 = res.qpos
+        return True
 
     def _on_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self.recorder.on_step(model, data)
@@ -87,16 +114,20 @@ class SimBackend:
         world.move_robot(ctx.robot, base, self._station_at(world, ctx.profile, base))
         world.set_tool(ctx.robot, prims.tool_pose())
         holding = prims.gripper_state().holding
-        held = world.held_by(ctx.robot)
         seen = set()
         for d in prims.detect(None):
-            if d.object_id not in world.objects or d.surface is None or d.object_id in self._unseen:
+            if d.object_id not in world.objects or d.object_id in self._unseen:
                 continue
-            if held is not None and d.object_id == held.id and holding:
-                continue  # seen in the gripper
-            seen.add(d.object_id)
-            world.put_on(d.object_id, d.surface, world.surface_pose(d.surface).inverse() @ d.pose)
+            if self._held_by_someone(world, d.object_id, d.pose):
+                continue  # seen in a gripper: held, not on a surface
+            if d.surface is not None:
+                seen.add(d.object_id)
+                world.put_on(
+                    d.object_id, d.surface, world.surface_pose(d.surface).inverse() @ d.pose
+                )
         self._unseen.clear()
+        if holding and world.held_by(ctx.robot) is None:
+            self._adopt(world, ctx.robot)
         for obj in list(world.objects.values()):
             loc = obj.location
             lost_hold = isinstance(loc, InGripper) and loc.robot == ctx.robot and not holding
@@ -104,6 +135,30 @@ class SimBackend:
                 continue
             if lost_hold or prims.in_view(world.object_pose(obj.id).t):
                 self._lose(world, obj.id)
+
+    def _held_by_someone(self, world: World, obj_id: str, pose: Pose) -> bool:
+        """Whether a robot's closed gripper has the detected object between its fingers; the
+        belief is made to say so (an object is never both held and on a surface)."""
+        for rid, prims in self.prims.items():
+            if prims.gripper_state().holding and prims.tool_pose().distance(pose) < HELD_NEAR:
+                held = world.held_by(rid)
+                if held is None:
+                    world.grasp(obj_id, rid, prims.tool_pose().inverse() @ pose)
+                if held is None or held.id == obj_id:
+                    return True
+        return False
+
+    def _adopt(self, world: World, robot_id: str) -> None:
+        """The gripper holds something the belief has nowhere in it: the object this robot
+        handled last (the camera does not see between the fingers)."""
+        last = self._handled.get(robot_id)
+        if last is None or last not in world.objects:
+            return
+        loc = world.object(last).location
+        if isinstance(loc, InGripper) and loc.robot != robot_id:
+            return
+        tool = self.prims[robot_id].tool_pose()
+        world.grasp(last, robot_id, tool.inverse() @ world.object_pose(last))
 
     def _lose(self, world: World, obj_id: str) -> None:
         """Not where the model had it: missing (from where it was last known to rest)."""
@@ -131,6 +186,8 @@ class SimBackend:
         )
         if isinstance(loc, OnSurface):
             self._origin[call.binding["object"]] = loc
+        if "object" in call.binding:
+            self._handled[ctx.robot] = str(call.binding["object"])
         outcome = skill.execute(ctx, call)
         if outcome.ok:
             for fault in self.faults.due(self.step, call.skill):
