@@ -24,7 +24,12 @@ from planner.cli.common import (
 )
 from planner.execution.backends import BACKENDS, DEFAULT_BACKEND, BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
-from planner.execution.resume import open_run_folder, open_store, resumed_faults
+from planner.execution.resume import (
+    open_run_folder,
+    open_store,
+    restore_physics,
+    resumed_faults,
+)
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.session import Session, open_session
 from planner.execution.trace import Trace
@@ -124,7 +129,11 @@ def _resume(args: argparse.Namespace) -> int:
     seed = int(meta.get("seed", 0))
     opts = BackendOptions(resumed_faults(folder), seed + store.last_step(), folder.path, args.video)
     backend = make_backend(meta["backend"], world.copy(), session.profiles, opts)
-    say(f"resuming {folder.path} after step {store.last_step()}")
+    truth = restore_physics(backend, folder, store.last_step())
+    say(
+        f"resuming {folder.path} after step {store.last_step()}"
+        + (" (physics restored)" if truth else "")
+    )
     args.planner, args.seed = meta.get("planner", args.planner), seed
     return _execute(args, session, goal, backend, store, folder.path, store.last_step())
 

@@ -24,6 +24,7 @@ from domain.store import WorldStore
 from domain.world import World
 from planner.execution.feasibility import Feasibility
 from planner.execution.recovery import Recovery
+from planner.execution.resume import save_physics
 from planner.execution.trace import Trace
 from planner.planning import PlanResult, plan
 from skills.context import Backend, SkillContext
@@ -219,6 +220,7 @@ class Executor:
         record = outcome.to_json()
         self.trace.write("step", **record)
         if self.store is not None:
+            save_physics(self.backend, self.store)  # the truth first, then the belief
             entry = JournalEntry(
                 outcome.call.skill,
                 outcome.call.binding,

@@ -1,5 +1,10 @@
-"""Resuming a run after a crash: the run folder's world store holds the world after the last
-committed step; the run continues from there for the same goal."""
+"""Resuming a run after a crash: the run folder's world store holds the belief (the world model)
+after the last committed step, and ``physics/step-NNNN.npz`` the truth (the simulated world's
+physics) after it; the run continues from there for the same goal.
+
+The physics checkpoint of a step is written before the step is committed to the world store, so
+every committed step has one (a checkpoint of a step that a crash kept from being committed is
+ignored)."""
 
 from __future__ import annotations
 
@@ -74,3 +79,30 @@ def resumed_faults(folder: RunFolder) -> FaultPlan:
 
 def open_store(folder: RunFolder) -> WorldStore:
     return WorldStore.open(folder.path / "world.sqlite")
+
+
+PHYSICS = "physics"  # the run folder's checkpoints of the truth
+
+
+def physics_path(run_dir: Path, step: int) -> Path:
+    return run_dir / PHYSICS / f"step-{step:04d}.npz"
+
+
+def save_physics(backend: object, store: WorldStore) -> None:
+    """Checkpoint the backend's truth (sim: the physics) for the step about to be committed."""
+    save = getattr(backend, "checkpoint", None)
+    if save is not None:
+        path = physics_path(store.path.parent, store.last_step() + 1)
+        path.parent.mkdir(exist_ok=True)
+        save(path)
+
+
+def restore_physics(backend: object, folder: RunFolder, step: int) -> bool:
+    """Put the truth of ``step`` back into the backend; False when the run has no checkpoint of
+    it (symbolic backend, step 0, or a run folder of a version without checkpoints)."""
+    restore = getattr(backend, "restore", None)
+    path = physics_path(folder.path, step)
+    if restore is None or not path.is_file():
+        return False
+    restore(path)
+    return True

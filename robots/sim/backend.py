@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 import random
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import mujoco
@@ -23,6 +24,7 @@ from robots.sim.arm.ik import IKSolver
 from robots.sim.disturbances import AFTER, BEFORE
 from robots.sim.primitives import SimPrimitives
 from robots.sim.sensing.video import Recorder
+from robots.sim.world import checkpoint
 from robots.sim.world.scene import build_scene
 from skills.context import Phase, SkillContext
 from skills.faults import SIM_FAULTS, Fault, FaultPlan
@@ -86,6 +88,18 @@ class SimBackend:
                 return False
             q0 = res.qpos
         return True
+
+    # truth -------------------------------------------------------------------------------------
+    def checkpoint(self, path: Path) -> None:
+        """Save the physics (the truth) to ``path``."""
+        checkpoint.save(self.scene.model, self.scene.data, path)
+
+    def restore(self, path: Path) -> None:
+        """Put the physics back as saved at ``path``; the primitives hold the restored base
+        poses and the gripper commands restored."""
+        checkpoint.restore(self.scene.model, self.scene.data, path)
+        for prims in self.prims.values():
+            prims.park()
 
     def _on_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self.recorder.on_step(model, data)
