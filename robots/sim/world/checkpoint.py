@@ -29,7 +29,7 @@ def save(model: mujoco.MjModel, data: mujoco.MjData, path: Path) -> None:
     mujoco.mj_getState(model, data, state, STATE)
     arrays = {name: np.asarray(getattr(model, name)) for name in MODEL_FIELDS}
     buf = io.BytesIO()
-    np.savez(buf, state=state, **arrays)
+    np.savez(buf, state=state, **arrays)  # type: ignore[arg-type]
     write_atomic(path, buf.getvalue())
 
 
