@@ -46,8 +46,8 @@ class PlannedAction:
 
 def _entities(world: World, robots: Sequence[str]) -> dict[str, list[str]]:
     stations = sorted(world.stations)
-    if any(world.robots[r].station is None for r in robots):
-        stations.append(OFF_STATION)
+    if len(robots) > 1 or any(world.robots[r].station is None for r in robots):
+        stations.append(OFF_STATION)  # with several robots, one may park to make way
     return {
         "robot": list(robots),
         "station": stations,

@@ -52,6 +52,10 @@ def _station_free(w: World, a: Sequence[str]) -> bool:
     return a[0] == OFF_STATION or all(r.station != a[0] for r in w.robots.values())
 
 
+def _parking(w: World, a: Sequence[str]) -> bool:
+    return a[0] == OFF_STATION
+
+
 def _station_known(w: World, a: Sequence[str]) -> bool:
     return a[0] in w.stations
 
@@ -105,6 +109,7 @@ PREDICATES: dict[str, Predicate] = {
         Predicate("platform_free", ("surface",), _platform_free, doc="a platform with room"),
         Predicate("station_free", ("station",), _station_free, doc="no robot stands there"),
         Predicate("station_known", ("station",), _station_known, True, "a station of the map"),
+        Predicate("parking", ("station",), _parking, True, "off every station: a parking place"),
         Predicate("may_reach", ("robot", "item"), _may_reach, True, "not found out of its reach"),
         Predicate("may_place", ("robot", "surface"), _may_place, True, "a spot within its reach"),
         Predicate("surface_at", ("surface", "station"), _surface_at, True, "worked from station"),

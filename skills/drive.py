@@ -8,8 +8,11 @@ from domain.actions import ActionSchema, Lit, Param
 from domain.predicates import OFF_STATION
 from skills.context import SkillContext
 from skills.motion import planned
+from skills.parking import parking_poses
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
+
+PARK_TRIES = 3  # parking spots tried, nearest first
 
 _PARAMS = (
     Param("robot", "robot"),
@@ -26,6 +29,9 @@ _FREES = Lit("station_free", ("origin",), name="origin free again")
 
 
 class DriveToStation(Skill):
+    """Drive to a station; or, with ``station = off_station``, park: leave the station for a free
+    spot of the floor (out of the way of the other robots' approaches)."""
+
     name = "drive_to_station"
     schemas = (
         ActionSchema(
@@ -55,14 +61,29 @@ class DriveToStation(Skill):
             (_AT, _LEAVES, _TAKES, _FREES),
             chain=("origin", "station"),
         ),
+        ActionSchema(
+            "park",
+            "drive_to_station",
+            _PARAMS,
+            (
+                Lit("parking", ("station",), name="a parking place (off every station)"),
+                _FROM,
+                Lit("station_known", ("origin",), name="robot at a station"),
+                Lit("gripper_empty", ("robot",), name="gripper empty before driving"),
+            ),
+            (_AT, _LEAVES, _FREES),
+        ),
     )
 
     def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
-        station = ctx.world.station_id(str(inputs["station"]))
+        name = str(inputs["station"])
+        station = OFF_STATION if name == OFF_STATION else ctx.world.station_id(name)
         robot = ctx.world.robot(ctx.robot)
         origin = robot.station or OFF_STATION
         holding = robot.capabilities.may_drive_holding
         schema = "drive_to_station_holding" if holding else "drive_to_station"
+        if station == OFF_STATION:
+            schema = "park"
         return SkillCall.make(
             self.name, schema, {"robot": ctx.robot, "station": station, "origin": origin}
         )
@@ -72,8 +93,20 @@ class DriveToStation(Skill):
         posture = planned(prims, lambda: prims.move_arm_posture("transport", timeout_s=20.0))
         if not posture.ok:
             return StepOutcome("arm to transport pose", f"{posture.status.value}: {posture.detail}")
+        if call.binding["station"] == OFF_STATION:
+            return self._park(ctx)
         goal = ctx.profile.model.base_at(ctx.world.station(call.binding["station"]).pose)
         nav = prims.navigate(goal)
         if not nav.ok:
             return StepOutcome("navigate to station", f"{nav.status.value}: {nav.detail}")
         return StepOutcome()
+
+    @staticmethod
+    def _park(ctx: SkillContext) -> StepOutcome:
+        why = ["no free spot of the floor nearby"]
+        for k, pose in enumerate(parking_poses(ctx.world, ctx.robot, ctx.profile)[:PARK_TRIES]):
+            nav = ctx.primitives.navigate(pose)
+            if nav.ok:
+                return StepOutcome()
+            why.append(f"spot {k + 1}: {nav.status.value}: {nav.detail}")
+        return StepOutcome("navigate to a parking spot", "; ".join(why[1:] or why))

@@ -12,7 +12,9 @@ from typing import Any
 
 from domain.actions import ActionSchema
 from domain.pose import Pose
+from domain.predicates import OFF_STATION
 from domain.world import World
+from skills.parking import parking_poses
 from skills.profile import RobotProfile
 from skills.results import SkillCall
 
@@ -22,7 +24,12 @@ Profiles = Mapping[str, RobotProfile]  # by robot model name
 
 
 def _robot_at(w: World, args: tuple[str, ...], b: Mapping[str, Any], profiles: Profiles) -> None:
-    robot, station = w.robot(args[0]), w.station(args[1])
+    robot = w.robot(args[0])
+    if args[1] == OFF_STATION:  # parked: the nearest free spot, or where it stands
+        spots = parking_poses(w, robot.id, profiles[robot.model])
+        w.move_robot(robot.id, spots[0] if spots else robot.pose, None)
+        return
+    station = w.station(args[1])
     w.move_robot(robot.id, profiles[robot.model].model.base_at(station.pose), station.id)
     w.set_tool(robot.id, None)
 

@@ -94,8 +94,16 @@ def test_existential_goals_stay_strips_and_report_the_choice(tmp_path: Path) -> 
 def test_capabilities_shape_the_domain(tmp_path: Path) -> None:
     lh = {a.name for a in _export(tmp_path / "lh").problem.actions}
     pr2 = {a.name for a in _export(tmp_path / "pr2", robot="pr2").problem.actions}
-    assert lh == {"drive_to_station", "pick", "pick_from_platform", "place", "place_on_platform"}
-    assert pr2 == {"drive_to_station_holding", "pick", "place"}
+    # both start off every station, so "park" (make way for another robot) is exported too
+    assert lh == {
+        "drive_to_station",
+        "pick",
+        "pick_from_platform",
+        "place",
+        "place_on_platform",
+        "park",
+    }
+    assert pr2 == {"drive_to_station_holding", "pick", "place", "park"}
     both = {
         a.name
         for a in _export(

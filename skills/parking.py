@@ -1,0 +1,66 @@
+"""Parking: where a robot can stand out of everyone's way (off every station).
+
+Candidates lie behind and beside where the robot stands now (1.2-2.4 m back, up to 1 m aside,
+same heading); a candidate is free when the robot's footprint (grown by ``CLEARANCE``) stays on
+the floor and off every table, obstacle and station approach (the docking area in front of
+which a robot works), and far enough from every other robot. Best first: nearest.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from domain.pose import Pose
+from domain.world import World
+from skills.geometry import rectangles_overlap
+from skills.profile import RobotProfile
+
+CLEARANCE = 0.15  # [m] around the footprint
+APPROACH = (1.4, 0.9)  # the docking area behind a station point: depth, width [m]
+BACK = (1.2, 1.8, 2.4)  # [m]
+ASIDE = (0.0, 1.0, -1.0)  # [m]
+
+
+def _rect(center: Pose, size: tuple[float, float]) -> np.ndarray:
+    half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * np.array(size) / 2
+    c, s = math.cos(center.yaw), math.sin(center.yaw)
+    return half @ np.array([[c, s], [-s, c]]) + np.array(center.position[:2])
+
+
+def _blocked(world: World) -> list[np.ndarray]:
+    out = [_rect(o.pose, (o.size[0], o.size[1])) for o in world.obstacles.values()]
+    for s in world.surfaces.values():
+        if s.carried_by is None:
+            out.append(_rect(s.origin @ Pose((s.size[0] / 2, s.size[1] / 2, 0.0)), s.size))
+    for st in world.stations.values():
+        out.append(_rect(st.pose @ Pose((-APPROACH[0] / 2, 0.0, 0.0)), APPROACH))
+    return out
+
+
+def parking_poses(world: World, robot_id: str, profile: RobotProfile) -> list[Pose]:
+    """Free parking poses for the robot, nearest first (empty when there is none)."""
+    robot = world.robot(robot_id)
+    reach = profile.model.reach
+    size = reach.footprint if reach is not None else (1.0, 1.0)
+    grown = (size[0] + 2 * CLEARANCE, size[1] + 2 * CLEARANCE)
+    radius = math.hypot(*grown) / 2
+    blocked = _blocked(world)
+    others = [r.pose for r in world.robots.values() if r.id != robot_id]
+    out = []
+    for back in BACK:
+        for aside in ASIDE:
+            pose = robot.pose @ Pose((-back, aside, 0.0))
+            x, y = pose.position[:2]
+            if not (
+                radius <= x <= world.floor[0] - radius and radius <= y <= world.floor[1] - radius
+            ):
+                continue
+            quad = _rect(pose, grown)
+            if any(rectangles_overlap(quad, b) for b in blocked):
+                continue
+            if any(pose.distance(o) < radius + 0.8 for o in others):
+                continue
+            out.append(pose)
+    return sorted(out, key=lambda p: p.distance(robot.pose))
