@@ -46,6 +46,8 @@ class World:
         self.out_of_reach: set[tuple[str, str]] = set()
         # (robot, surface) pairs with no spot within the robot's reach (checked before planning)
         self.cannot_place: set[tuple[str, str]] = set()
+        # (robot, surface, x, y) place spots [m] the robot's arm failed to reach at run time
+        self.bad_spots: set[tuple[str, str, float, float]] = set()
 
     def copy(self) -> World:
         return copy.deepcopy(self)

@@ -8,11 +8,9 @@ from domain.actions import ActionSchema, Lit, Param
 from domain.predicates import OFF_STATION
 from skills.context import SkillContext
 from skills.motion import planned
-from skills.parking import parking_poses
+from skills.parking import park
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
-
-PARK_TRIES = 3  # parking spots tried, nearest first
 
 _PARAMS = (
     Param("robot", "robot"),
@@ -94,19 +92,9 @@ class DriveToStation(Skill):
         if not posture.ok:
             return StepOutcome("arm to transport pose", f"{posture.status.value}: {posture.detail}")
         if call.binding["station"] == OFF_STATION:
-            return self._park(ctx)
+            return park(ctx)
         goal = ctx.profile.model.base_at(ctx.world.station(call.binding["station"]).pose)
         nav = prims.navigate(goal)
         if not nav.ok:
             return StepOutcome("navigate to station", f"{nav.status.value}: {nav.detail}")
         return StepOutcome()
-
-    @staticmethod
-    def _park(ctx: SkillContext) -> StepOutcome:
-        why = ["no free spot of the floor nearby"]
-        for k, pose in enumerate(parking_poses(ctx.world, ctx.robot, ctx.profile)[:PARK_TRIES]):
-            nav = ctx.primitives.navigate(pose)
-            if nav.ok:
-                return StepOutcome()
-            why.append(f"spot {k + 1}: {nav.status.value}: {nav.detail}")
-        return StepOutcome("navigate to a parking spot", "; ".join(why[1:] or why))

@@ -5,12 +5,15 @@ from __future__ import annotations
 from domain.actions import ActionSchema
 from domain.errors import BadInputError
 from skills.drive import DriveToStation
+from skills.parking import MoveAside
 from skills.pick import Pick
 from skills.place import Place
 from skills.scan import Scan
 from skills.skill import Skill
 
-SKILLS: dict[str, Skill] = {s.name: s for s in (DriveToStation(), Pick(), Place(), Scan())}
+SKILLS: dict[str, Skill] = {
+    s.name: s for s in (DriveToStation(), Pick(), Place(), Scan(), MoveAside())
+}
 
 
 def get_skill(name: str) -> Skill:

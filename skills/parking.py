@@ -9,18 +9,24 @@ which a robot works), and far enough from every other robot. Best first: nearest
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
+from domain.actions import ActionSchema, Param
 from domain.pose import Pose
 from domain.world import World
+from skills.context import SkillContext
 from skills.geometry import rectangles_overlap
 from skills.profile import RobotProfile
+from skills.results import SkillCall, StepOutcome
+from skills.skill import Skill
 
 CLEARANCE = 0.15  # [m] around the footprint
 APPROACH = (1.4, 0.9)  # the docking area behind a station point: depth, width [m]
 BACK = (1.2, 1.8, 2.4)  # [m]
 ASIDE = (0.0, 1.0, -1.0)  # [m]
+PARK_TRIES = 3  # parking spots tried, nearest first
 
 
 def _rect(center: Pose, size: tuple[float, float]) -> np.ndarray:
@@ -64,3 +70,32 @@ def parking_poses(world: World, robot_id: str, profile: RobotProfile) -> list[Po
                 continue
             out.append(pose)
     return sorted(out, key=lambda p: p.distance(robot.pose))
+
+
+def park(ctx: SkillContext) -> StepOutcome:
+    """Drive the robot to the nearest free parking pose (trying a few)."""
+    why = []
+    for k, pose in enumerate(parking_poses(ctx.world, ctx.robot, ctx.profile)[:PARK_TRIES]):
+        nav = ctx.primitives.navigate(pose)
+        if nav.ok:
+            return StepOutcome()
+        why.append(f"spot {k + 1}: {nav.status.value}: {nav.detail}")
+    return StepOutcome("navigate to a parking spot", "; ".join(why) or "no free spot nearby")
+
+
+class MoveAside(Skill):
+    """Make way: an idle robot in another's way drives to a free parking pose. No symbolic
+    effect (like scan): planners never choose it; the executor calls it when a drive failed
+    because of this robot (a planned move off a station is ``drive_to_station`` with
+    ``station = off_station``)."""
+
+    name = "move_aside"
+    schemas = (ActionSchema("move_aside", "move_aside", (Param("robot", "robot"),), (), ()),)
+
+    def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
+        return SkillCall.make(self.name, "move_aside", {"robot": ctx.robot})
+
+    def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        if ctx.world.held_by(ctx.robot) is None:
+            ctx.primitives.move_arm_posture("transport", timeout_s=20.0)
+        return park(ctx)

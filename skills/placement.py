@@ -14,11 +14,12 @@ import numpy as np
 from domain.entities import OnSurface, WorldObject
 from domain.pose import Pose
 from skills.context import SkillContext
-from skills.geometry import footprint
+from skills.geometry import footprint, placed_size
 
 STEP = 0.025  # grid step [m]
 GAP = 0.03  # clearance to other objects [m]
 EDGE = 0.04  # clearance to the surface's edges [m]
+BAD_RADIUS = 0.08  # keep this far from spots where a place failed to reach [m]
 
 
 def _robot_base(ctx: SkillContext, surface_id: str) -> Pose:
@@ -31,7 +32,7 @@ def _robot_base(ctx: SkillContext, surface_id: str) -> Pose:
 
 def _occupied(ctx: SkillContext, surface_id: str, obj: WorldObject, xy: np.ndarray) -> np.ndarray:
     """(N,) mask of grid spots whose footprint box touches another object's bounding box."""
-    half = np.array(obj.size[:2]) / 2 + GAP
+    half = np.array(placed_size(ctx.world, surface_id, obj)) / 2 + GAP
     hit = np.zeros(len(xy), dtype=bool)
     for other in ctx.world.objects_on(surface_id):
         if other.id == obj.id or not isinstance(other.location, OnSurface):
@@ -42,10 +43,19 @@ def _occupied(ctx: SkillContext, surface_id: str, obj: WorldObject, xy: np.ndarr
     return hit
 
 
+def _failed_before(ctx: SkillContext, surface_id: str, xy: np.ndarray) -> np.ndarray:
+    """(N,) mask of grid spots near a spot where this robot's place already failed to reach."""
+    bad = [(x, y) for r, s, x, y in ctx.world.bad_spots if r == ctx.robot and s == surface_id]
+    if not bad:
+        return np.zeros(len(xy), dtype=bool)
+    d = np.linalg.norm(xy[:, None, :] - np.array(bad)[None, :, :], axis=2)  # (N, k)
+    return np.any(d < BAD_RADIUS, axis=1)
+
+
 def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[float, float] | None:
     """A free spot (x, y) [m] on the surface within reach; None if there is none."""
     surface = ctx.world.surface(surface_id)
-    half = np.array(obj.size[:2]) / 2 + EDGE
+    half = np.array(placed_size(ctx.world, surface_id, obj)) / 2 + EDGE
     xs = np.arange(half[0], surface.size[0] - half[0] + 1e-9, STEP)
     ys = np.arange(half[1], surface.size[1] - half[1] + 1e-9, STEP)
     if not len(xs) or not len(ys):
@@ -58,6 +68,7 @@ def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[f
     dist = np.linalg.norm(world - shoulder, axis=1)
     ok = (dist >= ctx.profile.reach_min) & (dist <= ctx.profile.reach_max)
     ok &= ~_occupied(ctx, surface_id, obj, xy)
+    ok &= ~_failed_before(ctx, surface_id, xy)
     if not ok.any():
         return None
     base = _robot_base(ctx, surface_id)

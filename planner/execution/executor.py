@@ -132,7 +132,10 @@ class Executor:
                 status = RunStatus.FAILED
                 message = f"gave up after {self.max_replans} replans; last failure: {why}"
                 break
-            self._learn(failed)
+            stop = recovery.learn(failed)
+            if stop is not None:
+                status, message = RunStatus.FAILED, stop
+                break
             seen[why] += 1
             alternative = seen[why] - 1  # the same failure again: take the next alternative
             self.trace.write("replan", attempt=replans, reason=why, alternative=alternative)
@@ -153,15 +156,6 @@ class Executor:
                 self._told.add(message)
                 log.warning("%s", message)
                 self.trace.write("infeasible", what=message)
-
-    def _learn(self, failed: SkillResult | None) -> None:
-        """A pick that found its object out of reach: plan it for another robot next time."""
-        if failed is None or failed.call.skill != "pick":
-            return
-        no_grasp = failed.failed_step == "planned motion to pregrasp"  # every grasp failed
-        if no_grasp or any(c.name == "object within reach" for c in failed.failed_conditions):
-            b = failed.call.binding
-            self.world.out_of_reach.add((str(b["robot"]), str(b["object"])))
 
     def _finish(
         self,

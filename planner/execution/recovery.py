@@ -5,6 +5,8 @@ not searched yet."""
 from __future__ import annotations
 
 import logging
+import re
+from collections import Counter
 from collections.abc import Sequence
 from typing import Protocol
 
@@ -17,6 +19,9 @@ from skills.library import get_skill
 from skills.results import SkillCall, SkillResult
 
 log = logging.getLogger(__name__)
+
+PLACE_REACH = ("planned motion to pre-place pose", "motion down to contact")
+PLACE_TRIES = 3  # spots of one surface a robot tries before the surface counts out of its reach
 
 
 class StepRunner(Protocol):
@@ -35,6 +40,53 @@ class Recovery:
         self.ex = executor
         self.searched: set[str] = set()  # stations searched this run
         self.last_scan_s = 0.0
+        self.failures: Counter[tuple[str, ...]] = Counter()  # (skill, robot, target, step)
+
+    # never the same failed call again ----------------------------------------------------------
+    def learn(self, failed: SkillResult | None) -> str | None:
+        """What a failure teaches, so that the next plan does not repeat it: a pick that no
+        grasp could reach makes the object out of this robot's reach; a place that failed to
+        reach its spot makes the next place on that surface take another spot, and after
+        ``PLACE_TRIES`` such failures the surface out of this robot's reach; a drive blocked by an
+        idle robot makes that robot park. The reason to stop when the same drive failed the
+        same way twice (no alternative left), else None."""
+        if failed is None:
+            return None
+        b, world = failed.call.binding, self.ex.world
+        robot = str(b["robot"])
+        step = failed.failed_step or ",".join(c.name for c in failed.failed_conditions)
+        target = str(
+            b.get("object") if failed.call.skill == "pick" else b.get("surface") or b.get("station")
+        )
+        key = (failed.call.skill, robot, target, step)
+        self.failures[key] += 1
+        if failed.call.skill == "pick" and (
+            step == "planned motion to pregrasp" or "object within reach" in step
+        ):
+            world.out_of_reach.add((robot, target))
+        elif failed.call.skill == "place" and step in PLACE_REACH:
+            world.bad_spots.add((robot, target, float(b["x"]), float(b["y"])))  # another spot
+            if self.failures[key] >= PLACE_TRIES:
+                world.cannot_place.add((robot, target))  # another robot
+        elif failed.call.skill == "drive_to_station":
+            moved = self.make_way(failed)
+            if not moved and self.failures[key] >= 2:
+                return f"the same drive failed twice the same way, nothing left to change: {failed.describe()}"
+        return None
+
+    def make_way(self, failed: SkillResult) -> bool:
+        """Park every idle robot that the failed drive names (in its way); True if one moved."""
+        driver, world = str(failed.call.binding["robot"]), self.ex.world
+        named = set(re.findall(r"'([^']+)'", failed.reason))
+        moved = False
+        for other in sorted(world.robots):
+            if other == driver or world.held_by(other) is not None:
+                continue
+            if any(n == other or n.startswith(f"{other}/") for n in named):
+                log.info("%s is in the way of %s: parking it", other, driver)
+                aside = get_skill("move_aside").bind(self.ex.context(other))
+                moved |= self.ex.run_call(aside, attempt=-1).ok
+        return moved
 
     def _robots(self) -> list[str]:
         return list(self.ex.robots) if self.ex.robots is not None else sorted(self.ex.world.robots)

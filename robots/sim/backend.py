@@ -71,8 +71,10 @@ class SimBackend:
 
     def reach_ik(self, robot_id: str, base: Pose, targets: Sequence[Pose]) -> bool:
         """Whether the robot's arm reaches every tool target (world) by IK with its base at
-        ``base``, arm from its home posture (a kinematic check: the simulation is not
-        touched). The cheap check before planning (planner.execution.feasibility)."""
+        ``base``, arm from its home posture, the first target (a pregrasp or a place pose)
+        collision-free (at the later ones the fingers touch the object). A kinematic check:
+        the simulation is not touched. The cheap check before planning
+        (planner.execution.feasibility)."""
         prims = self.prims[robot_id]
         if robot_id not in self._reach_solvers:
             site, joints = prims.ik.site, prims.ik.joints
@@ -82,12 +84,16 @@ class SimBackend:
         q0[h.base_qpos] = (base.position[0], base.position[1], base.yaw)
         q0[h.arm_qpos] = h.profile.arm_posture("home")
         rng = np.random.default_rng(0)
-        for target in targets:
-            res = solver.solve(target, q0, max_iters=REACH_IK_ITERS, restarts=2, rng=rng)
-            if not res.converged:
-                return False
-            q0 = res.qpos
-        return True
+        prims.checker.sync(q0)  # the scene as it is, this robot docked at ``base``
+        try:
+            for k, target in enumerate(targets):
+                res = solver.solve(target, q0, max_iters=REACH_IK_ITERS, restarts=2, rng=rng)
+                if not res.converged or (k == 0 and not prims.checker.is_valid(res.q)):
+                    return False
+                q0 = res.qpos
+            return True
+        finally:
+            prims.checker.sync(self.scene.data.qpos)
 
     # truth -------------------------------------------------------------------------------------
     def checkpoint(self, path: Path) -> None:

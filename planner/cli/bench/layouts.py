@@ -38,6 +38,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="DIR",
         help="(default bench-layouts)",
     )
+    p.add_argument(
+        "--lab",
+        action="store_true",
+        help="run the same jobs as a Downward Lab experiment (DIR/experiment.py; Slurm: README)",
+    )
     p.set_defaults(run=run)
 
 
@@ -48,6 +53,8 @@ def run(args: argparse.Namespace) -> int:
         raise BadInputError(f"--out {args.out} exists and is not empty; give a new folder")
     args.out.mkdir(parents=True, exist_ok=True)
     seeds = list(range(args.seed, args.seed + args.layouts))
+    if args.lab:
+        return _lab(args, seeds)
     jobs: list[LayoutJob] = []
     for job in in_processes(run_job, [(s, str(args.out)) for s in seeds], args.jobs):
         jobs.append(job)
@@ -58,3 +65,18 @@ def run(args: argparse.Namespace) -> int:
     (args.out / "summary.txt").write_text(table + "\n", encoding="utf-8")
     print(table)
     return EXIT_OK if passed(jobs) else EXIT_FAILED
+
+
+def _lab(args: argparse.Namespace, seeds: list[int]) -> int:
+    from planner.bench.planning.lab import STEPS, run_steps
+    from planner.bench.sim.layouts_lab import write_script
+
+    script = write_script(args.out, seeds, args.jobs)
+    say(f"wrote {script}; running steps {' '.join(STEPS)}")
+    code = run_steps(script)
+    summary = args.out / "summary.txt"
+    if code != 0 or not summary.is_file():
+        say(f"lab experiment failed (exit {code}); see {args.out / 'exp'}")
+        return EXIT_FAILED
+    print(summary.read_text(encoding="utf-8"), end="")
+    return EXIT_OK
