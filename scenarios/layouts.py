@@ -9,14 +9,14 @@ of the layout reaches it from the table's station.
 
 Every layout goes through the load-time checks (:func:`scenarios.checks.check_world`); a layout
 that fails them is *rejected* (:class:`Rejected` names why), never silently fixed. ``goals``
-draws "object on table" goals whose targets have room.
+draws "object on table" goals, optionally among the pairs a geometric check accepts.
 """
 
 from __future__ import annotations
 
 import math
 import random
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -207,17 +207,24 @@ def _crowded(world: World, surface: str, x: float, y: float, size: tuple[float, 
     return False
 
 
-def goals(layout: Layout, rng: random.Random, count: int = 1) -> list[str]:
-    """``count`` goal texts "partK on table J": each object to another station's table."""
+def goals(
+    layout: Layout,
+    rng: random.Random,
+    count: int = 1,
+    feasible: Callable[[str, str], bool] | None = None,
+) -> list[str]:
+    """Up to ``count`` goal texts "partK on table J", each object to another station's table,
+    among the (object, table) pairs that ``feasible`` accepts (default: all)."""
     world = layout.world
     objects = sorted(world.objects)
     rng.shuffle(objects)
     tables = sorted(s.id for s in world.surfaces.values() if s.carried_by is None)
-    out = []
-    for oid in objects[:count]:
+    out: list[str] = []
+    for oid in objects:
         here = world.object(oid).location.surface  # type: ignore[union-attr]
-        target = rng.choice([t for t in tables if t != here])
-        out.append(f"{oid} on {world.surface(target).label}")
+        options = [t for t in tables if t != here and (feasible is None or feasible(oid, t))]
+        if options and len(out) < count:
+            out.append(f"{oid} on {world.surface(rng.choice(options)).label}")
     return out
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,8 +31,9 @@ from skills.profile import RobotProfile
 
 log = logging.getLogger(__name__)
 
-IKProbe = Callable[[str, Pose, Sequence[Pose]], bool]
-"""(robot id, base pose, tool targets) -> whether the arm reaches every target from that base."""
+IKProbe = Callable[[str, Pose, Sequence[Pose], Collection[str]], bool]
+"""(robot id, base pose, tool targets, objects the fingers may touch) -> whether the arm
+reaches every target from that base, the first one without other collisions."""
 
 SPOTS = 3  # free spots of a surface tried with IK
 
@@ -91,7 +92,7 @@ class Feasibility:
             return Verdict(robot, obj.id, False, "wider than its gripper opens")
         for g in options:
             grasp = pose @ g.tool_in_object
-            if self.ik(robot, base, (grasps.pregrasp(grasp, APPROACH), grasp)):
+            if self.ik(robot, base, (grasps.pregrasp(grasp, APPROACH), grasp), (obj.id,)):
                 return Verdict(robot, obj.id, True)
         return Verdict(robot, obj.id, False, "no IK")
 
@@ -123,8 +124,9 @@ class Feasibility:
         mid = (profile.reach_min + profile.reach_max) / 2
         order = np.argsort(np.where(inside, np.abs(dist - mid), np.inf))[:SPOTS]
         down = Pose.from_rotation(np.diag([1.0, -1.0, -1.0]), (0.0, 0.0, 0.0))  # tool z down
+        near = [o.id for o in world.objects_on(surface_id)]  # the sampler keeps clear of them
         for k in order:
-            if inside[k] and self.ik(robot, base, (Pose(tuple(points[k])) @ down,)):
+            if inside[k] and self.ik(robot, base, (Pose(tuple(points[k])) @ down,), near):
                 return Verdict(robot, surface_id, True)
         return Verdict(robot, surface_id, False, "no IK")
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import logging
 import random
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -69,10 +69,13 @@ class SimBackend:
         self._reach_solvers: dict[str, IKSolver] = {}
         self._handled: dict[str, str] = {}  # robot -> the object of its last pick or place
 
-    def reach_ik(self, robot_id: str, base: Pose, targets: Sequence[Pose]) -> bool:
+    def reach_ik(
+        self, robot_id: str, base: Pose, targets: Sequence[Pose], touching: Collection[str] = ()
+    ) -> bool:
         """Whether the robot's arm reaches every tool target (world) by IK with its base at
         ``base``, arm from its home posture, the first target (a pregrasp or a place pose)
-        collision-free (at the later ones the fingers touch the object). A kinematic check:
+        collision-free except with the objects ``touching`` (the one to grasp, or those beside
+        a place spot; at the later targets the fingers touch them). A kinematic check:
         the simulation is not touched. The cheap check before planning
         (planner.execution.feasibility)."""
         prims = self.prims[robot_id]
@@ -88,7 +91,10 @@ class SimBackend:
         try:
             for k, target in enumerate(targets):
                 res = solver.solve(target, q0, max_iters=REACH_IK_ITERS, restarts=2, rng=rng)
-                if not res.converged or (k == 0 and not prims.checker.is_valid(res.q)):
+                if not res.converged:
+                    return False
+                hits = [] if k else prims.checker.colliding_pairs(res.q)
+                if any(not set(pair) & set(touching) for pair in hits):
                     return False
                 q0 = res.qpos
             return True

@@ -1,7 +1,9 @@
 """Random goals on random layouts in the physics, behind `skillplan bench layouts`.
 
 One job per layout seed: draw a layout (:mod:`scenarios.layouts`; a layout its checks reject is
-counted as rejected, not run), draw a goal of one or two "part on table" clauses, run it on the
+counted as rejected, not run), draw a goal of one or two "part on table" clauses among the parts
+and tables that the geometric check before planning (reach and IK, planner.execution.feasibility)
+gives to some robot (a layout with none is rejected too), run it on the
 sim backend with the executor (monitoring, recovery, replanning), and audit the *truth*: every
 object must, in the physics, rest on a surface or be held by a gripper (else it is lost), and the
 belief must have it where the physics has it (else it is duplicated: believed in one place while
@@ -82,9 +84,13 @@ def _job(seed: int, out_dir: str | None) -> LayoutJob:
     if out_dir is not None:
         Path(out_dir, f"layout-{seed}.toml").write_text(to_toml(layout), encoding="utf-8")
     rng = random.Random(seed)
-    text = " and ".join(goals(layout, rng, rng.choice((1, 2))))
     world = layout.world.copy()
     backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), seed))
+    text = " and ".join(goals(layout, rng, rng.choice((1, 2)), _feasible(world, backend)))
+    if not text:
+        why = "no part and table within some robot's reach (reach and IK check)"
+        return LayoutJob(seed, False, f"{layout.summary}: {why}", "", False, "rejected",
+                         "rejected layout", 0, 0, 0, 0, 0.0, 0.0, why)  # fmt: skip
     start = time.perf_counter()
     result = Executor(world, backend, SKILL_PROFILES, seed=seed).run(parse_goal(text, world))
     wall = time.perf_counter() - start
@@ -108,6 +114,23 @@ def _job(seed: int, out_dir: str | None) -> LayoutJob:
         wall,
         result.message,
     )
+
+
+def _feasible(world: Any, backend: Any) -> Any:
+    """(object, table) -> whether some robot may pick the object and some robot may place on
+    the table, by the geometric check the executor runs before planning."""
+    from planner.execution.feasibility import Feasibility
+    from planner.execution.session import SKILL_PROFILES
+
+    probe = world.copy()
+    robots = sorted(probe.robots)
+    Feasibility(SKILL_PROFILES, backend.reach_ik).apply(probe, robots)
+
+    def ok(obj: str, table: str) -> bool:
+        pick = any((r, obj) not in probe.out_of_reach for r in robots)
+        return pick and any((r, table) not in probe.cannot_place for r in robots)
+
+    return ok
 
 
 def failure_cause(result: Any) -> str:
