@@ -1,9 +1,9 @@
 """Parking: where a robot can stand out of everyone's way (off every station).
 
-Candidates lie behind and beside where the robot stands now (1.2-2.4 m back, up to 1 m aside,
+Candidates lie behind and beside where the robot stands now (0.8-2.4 m back, up to 2 m aside,
 same heading); a candidate is free when the robot's footprint (grown by ``CLEARANCE``) stays on
-the floor and off every table, obstacle and station approach (the docking area in front of
-which a robot works), and far enough from every other robot. Best first: nearest.
+the floor and off every table, obstacle and station approach (the docking area behind a station
+point and the way into it), and far enough from every other robot. Best first: nearest.
 """
 
 from __future__ import annotations
@@ -23,9 +23,9 @@ from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
 CLEARANCE = 0.15  # [m] around the footprint
-APPROACH = (1.4, 0.9)  # the docking area behind a station point: depth, width [m]
-BACK = (1.2, 1.8, 2.4)  # [m]
-ASIDE = (0.0, 1.0, -1.0)  # [m]
+APPROACH = (2.6, 1.0)  # the docking area and the way into it behind a station point [m]
+BACK = (0.8, 1.6, 2.4)  # [m]
+ASIDE = (0.0, 1.2, -1.2, 2.0, -2.0)  # [m]
 PARK_TRIES = 3  # parking spots tried, nearest first
 
 

@@ -21,6 +21,7 @@ from skills.results import SkillCall, SkillResult
 log = logging.getLogger(__name__)
 
 PLACE_REACH = ("planned motion to pre-place pose", "motion down to contact")
+IN_THE_WAY = 2.6  # [m] an idle robot this close to a station a drive failed to reach is moved
 PLACE_TRIES = 3  # spots of one surface a robot tries before the surface counts out of its reach
 
 
@@ -75,14 +76,18 @@ class Recovery:
         return None
 
     def make_way(self, failed: SkillResult) -> bool:
-        """Park every idle robot that the failed drive names (in its way); True if one moved."""
+        """Park every idle robot in the way of the failed drive: named by its failure, or
+        standing near the station it drives to. True if one moved."""
         driver, world = str(failed.call.binding["robot"]), self.ex.world
         named = set(re.findall(r"'([^']+)'", failed.reason))
+        station = world.stations.get(str(failed.call.binding["station"]))
         moved = False
         for other in sorted(world.robots):
             if other == driver or world.held_by(other) is not None:
                 continue
-            if any(n == other or n.startswith(f"{other}/") for n in named):
+            pose = world.robot(other).pose
+            near = station is not None and pose.distance(station.pose) < IN_THE_WAY
+            if near or any(n == other or n.startswith(f"{other}/") for n in named):
                 log.info("%s is in the way of %s: parking it", other, driver)
                 aside = get_skill("move_aside").bind(self.ex.context(other))
                 moved |= self.ex.run_call(aside, attempt=-1).ok
