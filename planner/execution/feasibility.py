@@ -55,14 +55,15 @@ class Feasibility:
     calls: int = 0  # checks done (cache misses)
     seconds: float = 0.0  # time spent in them [s]
     _cache: dict[tuple[str, str, tuple[float, ...]], Verdict] = field(default_factory=dict)
+    _marks: dict[str, set[tuple[str, str]]] = field(default_factory=dict)
 
     def apply(self, world: World, robots: Sequence[str], goal: Goal | None = None) -> list[str]:
         """Set ``world.out_of_reach`` / ``world.cannot_place`` from the checks; the messages
         for goal objects and goal surfaces that no acting robot can serve."""
         picks = [self.pick(world, r, o) for o in _table_objects(world) for r in robots]
         places = [self.place(world, r, s) for s in _tables(world) for r in robots]
-        world.out_of_reach |= {(v.robot, v.target) for v in picks if not v.ok}
-        world.cannot_place = {(v.robot, v.target) for v in places if not v.ok}
+        world.out_of_reach = self._mark(world.out_of_reach, picks, "pick")
+        world.cannot_place = self._mark(world.cannot_place, places, "place")
         wanted = _goal_ids(goal) if goal is not None else None
         out = []
         for verdicts in (picks, places):
@@ -71,6 +72,16 @@ class Feasibility:
                 if all(not v.ok for v in mine) and (wanted is None or target in wanted):
                     out.append(_message(world, target, mine))
         return out
+
+    def _mark(
+        self, facts: set[tuple[str, str]], verdicts: list[Verdict], kind: str
+    ) -> set[tuple[str, str]]:
+        """``facts`` with this check's earlier marks replaced by the new ones (what the executor
+        learned at run time stays)."""
+        learned = facts - self._marks.get(kind, set())
+        new = {(v.robot, v.target) for v in verdicts if not v.ok}
+        self._marks[kind] = new - learned
+        return learned | new
 
     # picks -------------------------------------------------------------------------------------
     def pick(self, world: World, robot: str, object_id: str) -> Verdict:
