@@ -3,9 +3,9 @@
 Candidates are a grid over the surface (vectorised); a spot must hold the whole footprint (object
 aligned with the surface frame), be within the arm's reach from where the robot will stand, and
 keep ``GAP`` from the bounding boxes of the objects already there. Among the valid spots it prefers
-those straight ahead of the arm (in the cameras' view, so the place can be verified; an arm
-mounted off-centre, as the PR2's right arm, reaches its own side best) and near the median reach
-distance (away from the reach limits), with seeded jitter.
+those straight ahead of the robot (in its cameras' view, so the place can be verified) and near the
+median reach distance (away from the reach limits), with seeded jitter. Spots near one where this
+robot's place already failed to reach (``World.bad_spots``) are left out.
 """
 
 from __future__ import annotations
@@ -76,10 +76,8 @@ def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[f
     rel = (world[:, :2] - base.t[:2]) @ base.rotation[:2, :2]  # (N, 2) in the base frame
     planar = np.linalg.norm(world[:, :2] - shoulder[:2], axis=1)
     target = float(np.median(planar[ok]))
-    # straight ahead of the arm (an arm mounted off-centre reaches its own side best; the
-    # cameras look ahead), at a comfortable reach
-    side = float(ctx.profile.arm_mount.position[1])
+    # straight ahead of the robot (where its cameras look), at a comfortable reach
     jitter = np.random.default_rng(ctx.rng.getrandbits(32)).uniform(0.0, STEP, len(xy))
-    score = np.abs(rel[:, 1] - side) + 0.5 * np.abs(planar - target) + jitter
+    score = np.abs(rel[:, 1]) + 0.5 * np.abs(planar - target) + jitter
     best = int(np.argmin(np.where(ok, score, np.inf)))
     return round(float(xy[best, 0]), 3), round(float(xy[best, 1]), 3)

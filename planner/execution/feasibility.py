@@ -36,6 +36,8 @@ IKProbe = Callable[[str, Pose, Sequence[Pose], Collection[str]], bool]
 reaches every target from that base, the first one without other collisions."""
 
 SPOTS = 3  # free spots of a surface tried with IK
+ABOVE = 0.1  # tool target over a spot: the grasp of a mid-sized object resting there [m]
+PREPLACE = 0.2  # the pre-place tool target over a spot: a tall object, plus the approach [m]
 
 
 @dataclass(frozen=True)
@@ -137,7 +139,9 @@ class Feasibility:
         down = Pose.from_rotation(np.diag([1.0, -1.0, -1.0]), (0.0, 0.0, 0.0))  # tool z down
         near = [o.id for o in world.objects_on(surface_id)]  # the sampler keeps clear of them
         for k in order:
-            if inside[k] and self.ik(robot, base, (Pose(tuple(points[k])) @ down,), near):
+            spot = Pose(tuple(points[k])) @ down
+            preplace = Pose((0.0, 0.0, PREPLACE - ABOVE)) @ spot  # higher up, tool still down
+            if inside[k] and self.ik(robot, base, (preplace, spot), near):
                 return Verdict(robot, surface_id, True)
         return Verdict(robot, surface_id, False, "no IK")
 
@@ -157,11 +161,11 @@ def _where(station: Pose, target: Pose) -> str:
 
 
 def _spots(s: Surface, step: float = 0.1, edge: float = 0.08) -> np.ndarray:
-    """(N, 3) tool targets 0.1 m above a surface's top, on a grid (world frame)."""
+    """(N, 3) tool targets ``ABOVE`` a surface's top, on a grid (world frame)."""
     xs = np.arange(edge, max(edge, s.size[0] - edge) + 1e-9, step)
     ys = np.arange(edge, max(edge, s.size[1] - edge) + 1e-9, step)
     xy = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
-    local = np.column_stack([xy, np.full(len(xy), 0.1)])
+    local = np.column_stack([xy, np.full(len(xy), ABOVE)])
     return local @ s.origin.rotation.T + s.origin.t
 
 

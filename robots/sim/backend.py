@@ -63,6 +63,9 @@ class SimBackend:
             rid: SimPrimitives(self.scene, rid, seed=opts.seed + k, on_step=self._on_step)
             for k, rid in enumerate(sorted(truth.robots))
         }
+        for obj in truth.objects.values():  # a resumed run: what the belief has in a gripper
+            if isinstance(obj.location, InGripper):
+                self.prims[obj.location.robot].attach(obj.id, obj.location.grasp, obj.size)
         self.step = 0
         self.events: list[str] = []
         self._origin: dict[str, OnSurface] = {}  # where held objects were picked from (belief)
@@ -90,7 +93,7 @@ class SimBackend:
         prims.checker.sync(q0)  # the scene as it is, this robot docked at ``base``
         try:
             for k, target in enumerate(targets):
-                res = solver.solve(target, q0, max_iters=REACH_IK_ITERS, restarts=2, rng=rng)
+                res = solver.solve(target, q0, max_iters=REACH_IK_ITERS, restarts=1, rng=rng)
                 if not res.converged:
                     return False
                 hits = [] if k else prims.checker.colliding_pairs(res.q)
