@@ -29,7 +29,9 @@ from scenarios.errors import ScenarioError
 from scenarios.loader import add_platform
 
 CELL = 4.0  # side of a cell (one station and its table) [m]
-AISLE = 1.5  # width of the aisle along the floor's bottom edge, where free robots start [m]
+AISLE = 2.4  # the aisle along the floor's bottom edge, where free robots start [m]: wide
+# enough for a Little Helper (1.2 x 0.72 m, arm out) to turn in place in it
+SLOT = 2.2  # spacing of the start spots in the aisle [m]
 COLUMNS = 3
 HEIGHTS = (0.6, 0.9)  # table top height range [m]
 LENGTHS, WIDTHS = (0.9, 1.6), (0.55, 0.8)  # table size ranges [m]
@@ -143,9 +145,10 @@ def _add_robots(
 
 
 def _free_spot(world: World, rng: random.Random, i: int) -> Pose:
-    """A start in the aisle along the floor's bottom edge, the ``i``-th robot in its own slot."""
-    slots = max(1, int(world.floor[0] // 1.6))
-    x = (i % slots + 0.5) * world.floor[0] / slots + rng.uniform(-0.15, 0.15)
+    """A start in the middle of the aisle along the floor's bottom edge, the ``i``-th robot in
+    its own slot, at least ``AISLE / 2`` from the floor's ends."""
+    slots = max(1, int((world.floor[0] - AISLE) // SLOT) + 1)
+    x = AISLE / 2 + (i % slots) * SLOT + rng.uniform(0.0, 0.2)
     return Pose.from_xyz_yaw(x, AISLE / 2, 0.0, rng.choice((0.0, math.pi)))
 
 

@@ -77,7 +77,8 @@ class Recovery:
 
     def make_way(self, failed: SkillResult) -> bool:
         """Park every idle robot in the way of the failed drive: named by its failure, or
-        standing near the station it drives to. True if one moved."""
+        standing near the station it drives to (near the driver, when it could not leave its
+        start pose). True if one moved."""
         driver, world = str(failed.call.binding["robot"]), self.ex.world
         named = set(re.findall(r"'([^']+)'", failed.reason))
         station = world.stations.get(str(failed.call.binding["station"]))
@@ -87,6 +88,8 @@ class Recovery:
                 continue
             pose = world.robot(other).pose
             near = station is not None and pose.distance(station.pose) < IN_THE_WAY
+            if "start pose" in failed.reason:  # boxed in where it stands
+                near = pose.distance(world.robot(driver).pose) < IN_THE_WAY
             if near or any(n == other or n.startswith(f"{other}/") for n in named):
                 log.info("%s is in the way of %s: parking it", other, driver)
                 aside = get_skill("move_aside").bind(self.ex.context(other))
