@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -40,6 +40,7 @@ OBJECT_X, OBJECT_Y, OBJECT_Z = (0.06, 0.14), (0.05, 0.07), (0.06, 0.12)  # [m]
 MASS = (0.2, 1.2)  # [kg]; under the PR2's payload
 SPACING = 0.05  # clearance between objects on a table [m]
 MODEL_NAMES = ("little_helper", "pr2")
+MARGIN = 0.04  # objects lie this far inside the arm's reach shell (docking and sensing errors) [m]
 
 
 @dataclass(frozen=True)
@@ -192,11 +193,16 @@ def _reachable_spot(
             continue
         if _crowded(world, table.id, x, y, size):
             continue
-        point = table.origin @ Pose((x, y, size[2] * 0.75))
+        point = table.origin @ Pose((x, y, size[2] / 2))  # the object's centre
         for name in present:
             reach = models[name].reach
             base = models[name].base_at(station)
-            if reach is not None and reach_gap(reach, base, point.t[None, :])[0] == 0.0:
+            if reach is None:
+                continue
+            shell = replace(
+                reach, reach_min=reach.reach_min + MARGIN, reach_max=reach.reach_max - MARGIN
+            )
+            if reach_gap(shell, base, point.t[None, :])[0] == 0.0:
                 return round(x, 3), round(y, 3)
     return None
 

@@ -5,12 +5,15 @@ from __future__ import annotations
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
+from domain.pose import Pose
 from domain.predicates import OFF_STATION
 from skills.context import SkillContext
 from skills.motion import planned
 from skills.parking import park
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
+
+BACK_OFF = 0.25  # [m] backwards before folding the arm when the fold would touch the table
 
 _PARAMS = (
     Param("robot", "robot"),
@@ -89,6 +92,10 @@ class DriveToStation(Skill):
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims = ctx.primitives
         posture = planned(prims, lambda: prims.move_arm_posture("transport", timeout_s=20.0))
+        if not posture.ok and "collision" in posture.detail:
+            # the posture touches the table in front: back off a little, then fold the arm
+            prims.navigate(prims.base_pose() @ Pose((-BACK_OFF, 0.0, 0.0)))
+            posture = planned(prims, lambda: prims.move_arm_posture("transport", timeout_s=20.0))
         if not posture.ok:
             return StepOutcome("arm to transport pose", f"{posture.status.value}: {posture.detail}")
         if call.binding["station"] == OFF_STATION:
