@@ -15,7 +15,6 @@ IK)". Verdicts are cached by (robot, target, pose), so a replan pays only for wh
 from __future__ import annotations
 
 import logging
-import math
 import time
 from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -37,7 +36,6 @@ IKProbe = Callable[[str, Pose, Sequence[Pose], Collection[str]], bool]
 reaches every target from that base, the first one without other collisions."""
 
 SPOTS = 3  # free spots of a surface tried with IK
-MARGIN = 0.02  # [m] inside the reach shell: the docked base and the detections are that good
 ABOVE = 0.1  # tool target over a spot: the grasp of a mid-sized object resting there [m]
 PREPLACE = 0.2  # the pre-place tool target over a spot: a tall object, plus the approach [m]
 
@@ -98,10 +96,8 @@ class Feasibility:
 
     def _pick(self, world: World, robot: str, obj: WorldObject, pose: Pose) -> Verdict:
         profile, station, base = self._docked(world, robot, obj.location.surface)  # type: ignore[union-attr]
-        d = math.dist(
-            profile.shoulder(base), (float(pose.t[0]), float(pose.t[1]), float(pose.t[2]))
-        )
-        if not profile.reach_min + MARGIN <= d <= profile.reach_max - MARGIN:
+        point = (float(pose.t[0]), float(pose.t[1]), float(pose.t[2]))
+        if not profile.within_reach(base, point):  # the pick's own precondition
             return Verdict(robot, obj.id, False, _where(station, pose))
         if self.ik is None:
             return Verdict(robot, obj.id, True)
