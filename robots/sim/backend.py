@@ -94,10 +94,12 @@ class SimBackend:
         try:
             for k, target in enumerate(targets):
                 res = solver.solve(target, q0, max_iters=REACH_IK_ITERS, restarts=1, rng=rng)
+                if not res.converged:  # before saying "no IK", try harder (random starts)
+                    res = solver.solve(target, q0, max_iters=150, restarts=4, rng=rng)
                 if not res.converged:
                     return False
                 hits = [] if k else prims.checker.colliding_pairs(res.q)
-                if any(not set(pair) & set(touching) for pair in hits):
+                if any(not self._ignorable(pair, robot_id, touching) for pair in hits):
                     return False
                 q0 = res.qpos
             return True
@@ -115,6 +117,12 @@ class SimBackend:
         checkpoint.restore(self.scene.model, self.scene.data, path)
         for prims in self.prims.values():
             prims.park()
+
+    def _ignorable(self, pair: Sequence[str], robot_id: str, touching: Collection[str]) -> bool:
+        """A contact the reach check does not count: with an object the fingers may touch, or
+        with another robot (it will have moved: a robot docks at a free station only)."""
+        others = tuple(f"{r}/" for r in self.prims if r != robot_id)
+        return any(n in touching or (others and n.startswith(others)) for n in pair)
 
     def _on_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self.recorder.on_step(model, data)
