@@ -44,6 +44,10 @@ class World:
         self.floor: tuple[float, float] = (10.0, 10.0)  # floor size [m], origin at a corner
         # (robot, object) pairs found out of reach at run time; the planner avoids them
         self.out_of_reach: set[tuple[str, str]] = set()
+        # (robot, surface) pairs with no spot within the robot's reach (checked before planning)
+        self.cannot_place: set[tuple[str, str]] = set()
+        # (robot, surface, x, y) place spots [m] the robot's arm failed to reach at run time
+        self.bad_spots: set[tuple[str, str, float, float]] = set()
 
     def copy(self) -> World:
         return copy.deepcopy(self)
@@ -185,6 +189,13 @@ class World:
         del self.surfaces[self.surface(surface_id).id]
 
     # queries -----------------------------------------------------------------------------------
+    def local_xy(self, object_id: str) -> tuple[float, float]:
+        """(x, y) [m] of a resting object's centre in its surface frame."""
+        loc = self.object(object_id).location
+        if not isinstance(loc, OnSurface):
+            raise WorldError(f"object {object_id!r} is not on a surface")
+        return loc.local.position[0], loc.local.position[1]
+
     def objects_on(self, surface_id: str) -> list[WorldObject]:
         self.surface(surface_id)
         return [

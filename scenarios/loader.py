@@ -18,6 +18,7 @@ from domain.entities import Obstacle, OnSurface, Robot, RobotModel, Station, Sur
 from domain.errors import WorldError
 from domain.pose import Pose
 from domain.world import World
+from scenarios.checks import check_world
 from scenarios.errors import ScenarioError
 from scenarios.schema import ObjectSpec, RobotSpec, ScenarioFile, parse_scenario_file
 
@@ -86,6 +87,7 @@ def load_scenario(source: str | Path, models: Mapping[str, RobotModel]) -> Scena
         _fill(world, name, spec, models)
     except WorldError as e:
         raise ScenarioError(f"{name}: {e}") from e
+    check_world(world, name, models)
     return Scenario(world.name, spec.scenario.description, name, world)
 
 

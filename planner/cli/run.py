@@ -85,6 +85,7 @@ def run(args: argparse.Namespace) -> int:
     if args.max_replans < 0:
         raise BadInputError(f"--max-replans must be >= 0, found {args.max_replans}")
     if args.resume is not None:
+        say(f"resuming {args.resume}")
         result = resume_run(args.resume, video=args.video, progress=_progress)
     elif args.scenario is None or args.goal is None:
         raise BadInputError("give SCENARIO and --goal TEXT, or --resume RUN_DIR")

@@ -24,7 +24,9 @@ from domain.journal import JournalEntry
 from domain.store import WorldStore
 from domain.world import World
 from planner.execution.dispatch import Concurrency, Dispatcher
+from planner.execution.feasibility import Feasibility
 from planner.execution.recovery import Recovery
+from planner.execution.resume import save_physics
 from planner.execution.trace import Trace
 from planner.planning import PlanResult, plan
 from skills.context import Backend, SkillContext
@@ -119,6 +121,9 @@ class Executor:
     def __post_init__(self) -> None:
         self.dispatcher = Dispatcher(self, self.concurrency)
 
+    geometry: Feasibility | None = None  # reach and IK of every pick and place, before planning
+    _told: set[str] = field(default_factory=set)
+
     def context(self, robot: str, attempt: int = 0) -> SkillContext:
         profile = self.profiles[self.world.robot(robot).model]
         rng = random.Random(self.seed * 1000 + len(self.steps) + attempt)
@@ -155,6 +160,7 @@ class Executor:
         replans, message, alternative = 0, "", 0
         while True:
             t0 = time.perf_counter()
+            self._check_geometry(goal)
             result = self._plan(goal, self.seed + replans + alternative)
             if not result.solved and recovery.search(goal, replans):
                 result = self._plan(goal, self.seed + replans + alternative)
@@ -164,6 +170,7 @@ class Executor:
             self.trace.write("plan", attempt=replans, **result.to_json())
             if not result.solved:
                 status, message = RunStatus.UNREACHABLE, recovery.explain(goal, result.message)
+                message = "; ".join([*sorted(self._told), message])
                 break
             failed = self._run_plan(result, replans, start, alternative)
             if failed is None and goal.holds(self.world):
@@ -175,7 +182,10 @@ class Executor:
                 status = RunStatus.FAILED
                 message = f"gave up after {self.max_replans} replans; last failure: {why}"
                 break
-            self._learn(failed)
+            stop = recovery.learn(failed)
+            if stop is not None:
+                status, message = RunStatus.FAILED, stop
+                break
             seen[why] += 1
             alternative = seen[why] - 1  # the same failure again: take the next alternative
             self.trace.write("replan", attempt=replans, reason=why, alternative=alternative)
@@ -185,14 +195,17 @@ class Executor:
             recovery.last_scan_s = time.perf_counter() - t0
         return self._finish(goal, status, message, replans, start, plans, latencies)
 
-    def _learn(self, failed: SkillResult | None) -> None:
-        """A pick that found its object out of reach: plan it for another robot next time."""
-        if failed is None or failed.call.skill != "pick":
-            return
-        no_grasp = failed.failed_step == "planned motion to pregrasp"  # every grasp failed
-        if no_grasp or any(c.name == "object within reach" for c in failed.failed_conditions):
-            b = failed.call.binding
-            self.world.out_of_reach.add((str(b["robot"]), str(b["object"])))
+    def _check_geometry(self, goal: Goal) -> None:
+        """Reach and IK of every pick and place for every acting robot, as planner facts; what
+        no robot can do for the goal is said before anything moves."""
+        if self.geometry is None:
+            self.geometry = Feasibility(self.profiles, getattr(self.backend, "reach_ik", None))
+        robots = list(self.robots) if self.robots is not None else sorted(self.world.robots)
+        for message in self.geometry.apply(self.world, robots, goal):
+            if message not in self._told:
+                self._told.add(message)
+                log.warning("%s", message)
+                self.trace.write("infeasible", what=message)
 
     def _finish(
         self,
@@ -247,6 +260,7 @@ class Executor:
         record = outcome.to_json()
         self.trace.write("step", **record)
         if self.store is not None:
+            save_physics(self.backend, self.store)  # the truth first, then the belief
             entry = JournalEntry(
                 outcome.call.skill,
                 outcome.call.binding,

@@ -1,9 +1,12 @@
-"""Recovery after a failed step: perceive, and search the other stations for goal objects the
-world model no longer knows where to find."""
+"""Recovery after a failed step: perceive, and search for goal objects the world model no longer
+knows where to find: in every robot's gripper and on every platform first, then at the stations
+not searched yet."""
 
 from __future__ import annotations
 
 import logging
+import re
+from collections import Counter
 from collections.abc import Sequence
 from typing import Protocol
 
@@ -16,6 +19,10 @@ from skills.library import get_skill
 from skills.results import SkillCall, SkillResult
 
 log = logging.getLogger(__name__)
+
+PLACE_REACH = ("planned motion to pre-place pose", "motion down to contact")
+IN_THE_WAY = 2.6  # [m] an idle robot this close to a station a drive failed to reach is moved
+PLACE_TRIES = 3  # spots of one surface a robot tries before the surface counts out of its reach
 
 
 class StepRunner(Protocol):
@@ -34,6 +41,60 @@ class Recovery:
         self.ex = executor
         self.searched: set[str] = set()  # stations searched this run
         self.last_scan_s = 0.0
+        self.failures: Counter[tuple[str, ...]] = Counter()  # (skill, robot, target, step)
+
+    # never the same failed call again ----------------------------------------------------------
+    def learn(self, failed: SkillResult | None) -> str | None:
+        """What a failure teaches, so that the next plan does not repeat it: a pick that no
+        grasp could reach makes the object out of this robot's reach; a place that failed to
+        reach its spot makes the next place on that surface take another spot, and after
+        ``PLACE_TRIES`` such failures the surface out of this robot's reach; a drive blocked by an
+        idle robot makes that robot park. The reason to stop when the same drive failed the
+        same way twice (no alternative left), else None."""
+        if failed is None:
+            return None
+        b, world = failed.call.binding, self.ex.world
+        robot = str(b["robot"])
+        step = failed.failed_step or ",".join(c.name for c in failed.failed_conditions)
+        target = str(
+            b.get("object") if failed.call.skill == "pick" else b.get("surface") or b.get("station")
+        )
+        key = (failed.call.skill, robot, target, step)
+        self.failures[key] += 1
+        if failed.call.skill == "pick" and (
+            step == "planned motion to pregrasp" or "object within reach" in step
+        ):
+            world.out_of_reach.add((robot, target))
+        elif failed.call.skill == "place" and step in PLACE_REACH:
+            world.bad_spots.add((robot, target, float(b["x"]), float(b["y"])))  # another spot
+            if self.failures[key] >= PLACE_TRIES:
+                world.cannot_place.add((robot, target))  # another robot
+        elif failed.call.skill == "drive_to_station":
+            moved = self.make_way(failed)
+            if not moved and self.failures[key] >= 2:
+                return f"the same drive failed twice the same way, nothing left to change: {failed.describe()}"
+        return None
+
+    def make_way(self, failed: SkillResult) -> bool:
+        """Park every idle robot in the way of the failed drive: named by its failure, or
+        standing near the station it drives to (near the driver, when it could not leave its
+        start pose). True if one moved."""
+        driver, world = str(failed.call.binding["robot"]), self.ex.world
+        named = set(re.findall(r"'([^']+)'", failed.reason))
+        station = world.stations.get(str(failed.call.binding["station"]))
+        moved = False
+        for other in sorted(world.robots):
+            if other == driver or world.held_by(other) is not None:
+                continue
+            pose = world.robot(other).pose
+            near = station is not None and pose.distance(station.pose) < IN_THE_WAY
+            if "start pose" in failed.reason:  # boxed in where it stands
+                near = pose.distance(world.robot(driver).pose) < IN_THE_WAY
+            if near or any(n == other or n.startswith(f"{other}/") for n in named):
+                log.info("%s is in the way of %s: parking it", other, driver)
+                aside = get_skill("move_aside").bind(self.ex.context(other))
+                moved |= self.ex.run_call(aside, attempt=-1).ok
+        return moved
 
     def _robots(self) -> list[str]:
         return list(self.ex.robots) if self.ex.robots is not None else sorted(self.ex.world.robots)
@@ -66,6 +127,8 @@ class Recovery:
         if not missing:
             return False
         world = self.ex.world
+        if self._look_at_robots(missing):
+            return True
         robot = next((r for r in self._robots() if world.held_by(r) is None), None)
         if robot is None:
             return False
@@ -84,6 +147,15 @@ class Recovery:
                     continue
             self._scan(robot)
             if not any(isinstance(world.object(m).location, Missing) for m in missing):
+                return True
+        return False
+
+    def _look_at_robots(self, missing: list[str]) -> bool:
+        """Every robot senses its gripper and looks at its platform and around it (a scan where
+        it stands): a missing object may be held or carried. True when all were found."""
+        for robot in sorted(self.ex.world.robots):
+            self._scan(robot)
+            if not any(isinstance(self.ex.world.object(m).location, Missing) for m in missing):
                 return True
         return False
 

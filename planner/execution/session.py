@@ -17,6 +17,7 @@ place and start pose of a single-robot scenario's robot (``rotor_press`` with ``
 from __future__ import annotations
 
 import json
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -32,7 +33,7 @@ from planner.errors import PlannerError
 from planner.execution.backends import DEFAULT_BACKEND, BackendOptions, make_backend
 from planner.execution.dispatch import CONCURRENCY, Concurrency, in_flight
 from planner.execution.executor import Executor, Progress, RunResult
-from planner.execution.resume import open_run_folder, open_store, resumed_faults
+from planner.execution.resume import open_run_folder, open_store, restore_physics, resumed_faults
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.trace import Trace
 from planner.planning import PLANNERS, PlanResult, plan
@@ -43,6 +44,7 @@ from skills.faults import parse_faults
 from skills.library import planning_schemas
 from skills.profile import RobotProfile
 
+log = logging.getLogger(__name__)
 SKILL_PROFILES: dict[str, RobotProfile] = {name: p.skill for name, p in PROFILES.items()}
 MODELS = {name: p.model for name, p in SKILL_PROFILES.items()}
 
@@ -207,6 +209,8 @@ def resume_run(
     video_path = Path(video) if video is not None else None
     opts = BackendOptions(resumed_faults(folder), seed + first, folder.path, video_path)
     truth = make_backend(meta["backend"], session.world.copy(), session.profiles, opts)
+    if restore_physics(truth, folder, first):
+        log.info("resuming %s after step %d: physics restored", folder.path, first)
     settings = RunSettings(
         str(meta.get("planner", "auto")),
         int(meta.get("max_replans", 3)),

@@ -7,6 +7,7 @@ import argparse
 from planner.cli.bench import (
     export,
     lab,
+    layouts,
     makespan,
     planning,
     primitives,
@@ -16,7 +17,9 @@ from planner.cli.bench import (
     trials,
 )
 
-BENCHES = (planning, trials, reliability, primitives, render, export, run, lab, makespan)
+BENCHES = (
+    planning, trials, reliability, layouts, primitives, render, export, run, lab, makespan,
+)  # fmt: skip
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
