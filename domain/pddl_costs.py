@@ -4,7 +4,7 @@ Each skill schema's cost is a static integer fluent over the parameters it depen
 drive's robot, origin and destination; a pick's robot), set in the initial state for every
 combination of objects, and the problem minimises the sum (unified-planning's
 ``MinimizeActionCosts``; its PDDL writer emits ``:action-costs`` and ``total-cost``). The goal
-bookkeeping actions (``achieve_goal_K_J``) cost nothing.
+bookkeeping actions (``finish``, ``achieve_goal_K_J``) cost nothing.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import unified_planning.model as upm
 from unified_planning.shortcuts import Fluent, Int, IntType, MinimizeActionCosts
 
 from domain.actions import ActionSchema
-from domain.pddl import Export
+from domain.pddl import Export, param_name
 
 CostParams = Callable[[ActionSchema], tuple[str, ...]]
 """The entity parameters a schema's cost depends on."""
@@ -37,13 +37,15 @@ def add_action_costs(export: Export, params: CostParams, cost: CostFn) -> None:
         names = params(schema)
         types = {n: schema.param(n).type for n in names}
         fluent = Fluent(
-            f"cost_{action.name}", IntType(0), **{n: _utype(problem, types[n]) for n in names}
+            f"cost_{action.name}",
+            IntType(0),
+            **{param_name(n): _utype(problem, types[n]) for n in names},
         )
         problem.add_fluent(fluent, default_initial_value=0)
         for objs in itertools.product(*(by_type.get(types[n], []) for n in names)):
             binding = {n: export.names.ident(o.name) for n, o in zip(names, objs, strict=True)}
             problem.set_initial_value(fluent(*objs), Int(max(0, int(cost(schema, binding)))))
-        costs[action] = fluent(*(action.parameter(n) for n in names))
+        costs[action] = fluent(*(action.parameter(param_name(n)) for n in names))
     problem.add_quality_metric(MinimizeActionCosts(costs))
 
 

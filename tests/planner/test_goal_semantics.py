@@ -32,7 +32,7 @@ from planner.planning.engines import _solve
 from planner.planning.grounding import ground
 from scenarios.generators import logistics
 from skills.effects import apply_effects
-from skills.library import planning_schemas, schema_named
+from skills.library import planning_schemas
 
 FLEETS = (("little_helper",), ("pr2",), ("little_helper", "pr2"))
 SETTINGS = settings(
@@ -41,6 +41,8 @@ SETTINGS = settings(
     derandomize=True,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
 )
+
+SCHEMAS = {s.name: s for s in planning_schemas()}  # every action schema by name
 
 
 @st.composite
@@ -112,7 +114,7 @@ def replay(world: World, result: PlanResult) -> World:
     hold before it, then its declared effects are applied."""
     end = world.copy()
     for call in result.calls:
-        schema = schema_named(call.schema)
+        schema = SCHEMAS[call.schema]
         unmet = [a for a in schema.preconditions(call.binding) if not a.holds(end)]
         assert not unmet, f"{call}: preconditions unmet: {unmet}"
         apply_effects(end, schema, call, SKILL_PROFILES)

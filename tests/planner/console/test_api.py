@@ -135,7 +135,7 @@ def test_plan_is_the_cli_plan_json(client: TestClient, capsys: pytest.CaptureFix
 
 
 def test_unsolvable_goal_is_a_plan_status_not_an_error(client: TestClient) -> None:
-    body = {"scenario": "rotor_press", "goal": "box1 on platform and box2 on platform"}
+    body = {"scenario": "factory_small", "goal": "box1 on platform", "robot": "pr2"}  # no platform
     r = client.post("/api/plan", json=body)
     assert r.status_code == 200
     assert r.json()["status"] == "unsolvable" and "no sequence of skills" in r.json()["message"]
