@@ -44,8 +44,12 @@ def duration_s(world: World, skill: str, binding: Mapping[str, object]) -> float
     prof = get_profile(robot.model)
     if skill == "drive_to_station":
         origin, station = str(binding["origin"]), str(binding["station"])
-        if origin == station or station not in world.stations:
-            return 0.0  # no drive, or one the planner never takes (to the off-station)
+        if origin == station:
+            return 0.0
+        if station == OFF_STATION:  # a park: back out of the station to a spot just off it
+            return prof.durations.leave_s + prof.durations.drive_extra_s
+        if station not in world.stations:
+            return 0.0
         goal = prof.skill.model.base_at(world.stations[station].pose)
         start = _start(world, robot.id, origin)
         return routes.estimate(world, prof, start, goal).time_s + prof.durations.drive_extra_s
@@ -85,7 +89,28 @@ def add_costs(export: Export, world: World) -> None:
         names = {p.name for p in schema.entity_params}
         return tuple(n for n in COST_PARAMS.get(schema.skill, ("robot",)) if n in names)
 
+    longest: dict[str, float] = {}
+
     def cost(schema: ActionSchema, binding: Mapping[str, str]) -> int:
-        return round(duration_s(world, schema.skill, binding) / COST_UNIT)
+        seconds = duration_s(world, schema.skill, binding)
+        if schema.skill == "drive_to_station" and binding.get("station") == OFF_STATION:
+            robot = str(binding["robot"])
+            if robot not in longest:
+                longest[robot] = _longest_drive_s(world, robot)
+            seconds += longest[robot]
+        return round(seconds / COST_UNIT)
 
     add_action_costs(export, params, cost)
+
+
+def _longest_drive_s(world: World, robot: str) -> float:
+    """The longest station-to-station drive of ``robot`` [s]: what a park costs on top of its
+    duration in the cost-optimal search, so that a plan parks only to make way (the static costs
+    cannot place the parking spot, so the drive on from it is estimated from the start pose)."""
+    stations = sorted(world.stations)
+    drives = [
+        duration_s(world, "drive_to_station", {"robot": robot, "origin": a, "station": b})
+        for a in stations
+        for b in stations
+    ]
+    return max(drives, default=0.0)
