@@ -63,6 +63,7 @@ class Dispatcher:
         self.last = 0.0
         self.contacts = 0
         self._wall0 = time.perf_counter()
+        self._halt: BaseException | None = None  # raised by the progress callback (a stop)
 
     @property
     def makespan_s(self) -> float:
@@ -76,8 +77,11 @@ class Dispatcher:
         """Run the plan's steps; the first failed SkillResult, or None when all succeeded."""
         sched = result.schedule or schedule(self.ex.world, result.calls)
         if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
-            return self._run_lockstep(sched, attempt, alternative)  # one robot: no threads
-        return self._run_events(sched, attempt, alternative)
+            failed = self._run_lockstep(sched, attempt, alternative)
+        else:  # symbolic, sequential or one robot: no threads
+            failed = self._run_events(sched, attempt, alternative)
+        self._halted()
+        return failed
 
     # readiness ------------------------------------------------------------------------------
     def _ready(
@@ -132,11 +136,27 @@ class Dispatcher:
         return [t for t in out if t > self.now() + 1e-9]
 
     # bookkeeping ----------------------------------------------------------------------------
+    def _announce(self, s: Scheduled, n: int) -> bool:
+        """Tell the progress callback that ``s`` is about to start. An exception from it (a
+        stop request) keeps ``s`` and every later step from starting; the running steps
+        finish and commit, then it is raised (see :meth:`_halted`)."""
+        if self.ex.progress is None:
+            return True
+        try:
+            self.ex.progress(s.index + 1, n, s.call, time.perf_counter() - self._wall0)
+        except Exception as e:  # re-raised once nothing runs
+            self._halt = e
+            return False
+        return True
+
+    def _halted(self) -> None:
+        if self._halt is not None:
+            halt, self._halt = self._halt, None
+            raise halt
+
     def _begin(self, s: Scheduled, n: int, start: float) -> None:
         if self.first is None:
             self.first = start
-        if self.ex.progress is not None:
-            self.ex.progress(s.index + 1, n, s.call, time.perf_counter() - self._wall0)
         self.ex.trace.write("step_start", robot=s.robot, plan_step=s.index + 1, t=round(start, 4))
 
     def _end(self, run: _Running, attempt: int) -> SkillResult:
@@ -162,14 +182,17 @@ class Dispatcher:
         running: dict[str, _Running] = {}
         failed: SkillResult | None = None
         while pending or running:
-            if failed is None:
+            if failed is None and self._halt is None:
                 for s in list(pending):
                     if self._ready(s, sched, started, done, set(running)):
+                        if not self._announce(s, len(sched.steps)):
+                            break
                         pending.remove(s)
                         started[s.index] = self.now()
                         running[s.robot] = self._run_now(s, len(sched.steps), alternative)
             if not running:
-                waits = self._release_times(pending, sched, started) if failed is None else []
+                go_on = failed is None and self._halt is None
+                waits = self._release_times(pending, sched, started) if go_on else []
                 if not waits:
                     break  # nothing can start: the goal check finds what is missing
                 self.t = min(waits)
@@ -207,14 +230,18 @@ class Dispatcher:
         failed: SkillResult | None = None
         try:
             while pending or running:
-                if failed is None:
+                if failed is None and self._halt is None:
                     for s in list(pending):
                         if self._ready(s, sched, started, done, set(running)):
+                            if not self._announce(s, len(sched.steps)):
+                                break
                             pending.remove(s)
                             started[s.index] = self.now()
                             running[s.robot] = self._spawn(clock, s, len(sched.steps), alternative)
                 if not running and (
-                    failed is not None or not self._release_times(pending, sched, started)
+                    failed is not None
+                    or self._halt is not None
+                    or not self._release_times(pending, sched, started)
                 ):
                     break
                 for robot, value, error in clock.advance():

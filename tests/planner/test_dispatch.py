@@ -121,3 +121,30 @@ def test_kill_9_with_two_steps_in_flight_then_resume(tmp_path: Path) -> None:
     assert world.object("box1").location.surface == "assembly_table"  # type: ignore[union-attr]
     text = (run_dir / "trace.jsonl").read_text()
     assert '"in_flight"' in text  # the resume names the steps that were in flight
+
+
+class _Stop(Exception):
+    """A stop request, raised by the progress callback as the console's is."""
+
+
+def test_a_stop_request_lets_the_running_steps_finish_and_commit() -> None:
+    session = open_session("factory_small")
+    goal = parse_goal(GOAL, session.world)
+    backend = SymbolicBackend(session.world.copy(), SKILL_PROFILES, parse_faults(None, 0), 0)
+    announced: list[str] = []
+
+    def progress(k: int, n: int, call: object, elapsed: float) -> None:
+        if len(announced) == 3:
+            raise _Stop
+        announced.append(str(call))
+
+    ex = Executor(session.world, backend, SKILL_PROFILES, progress=progress, concurrency="parallel")
+    try:
+        ex.run(goal)
+    except _Stop:
+        pass
+    else:
+        raise AssertionError("the stop request did not reach the caller")
+    # every step that started finished and committed (in the order they ended); none after
+    assert sorted(str(s.result.call) for s in ex.steps) == sorted(announced)
+    assert len({s.result.call.binding["robot"] for s in ex.steps}) == 2  # both were busy
