@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 from collections.abc import Sequence
 
 from domain.errors import SkillplanError
 from planner.cli import bench, export, plan, render, run, scenarios, schema, serve, task
-from planner.cli.common import EPILOG, EXIT_BAD_INPUT
+from planner.cli.common import EPILOG, EXIT_BAD_INPUT, EXIT_OK
 
 COMMANDS = (scenarios, plan, export, run, task, render, serve, bench, schema)
 
@@ -36,10 +37,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         format="%(levelname)s %(name)s: %(message)s",
     )
     try:
-        return int(args.run(args))
+        code = int(args.run(args))
+        sys.stdout.flush()  # a reader that went away shows here, not at exit
+        return code
     except SkillplanError as e:
         sys.stderr.write(f"skillplan {args.command}: error: {e}\n")
         return e.exit_code
+    except BrokenPipeError:  # the reader of stdout went away (`| head`): not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no error at exit
+        return EXIT_OK
     except OSError as e:
         sys.stderr.write(
             f"skillplan {args.command}: error: {e.strerror or e}: {e.filename or ''}\n"

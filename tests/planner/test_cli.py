@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -177,3 +179,13 @@ def test_every_command_has_help(capsys):
             main([command, "--help"])
         assert done.value.code == 0
     assert "grasp_slip@2" in capsys.readouterr().out
+
+
+def test_output_cut_short_by_its_reader_is_not_an_error() -> None:
+    """stdout is a pipe whose reader has gone (as after `| head`): exit 0, no error message."""
+    code = (
+        "import os, sys; r, w = os.pipe(); os.close(r); os.dup2(w, 1); "
+        "from planner.cli import main; sys.exit(main(['scenarios']))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert done.returncode == 0 and done.stderr == ""
