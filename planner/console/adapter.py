@@ -1,8 +1,9 @@
 """The one place where the console calls skillplan's planning and execution.
 
-Today's functions (``open_session``, ``parse_goal``, ``plan``, the PDDL export, the executor over
-a backend) behind a small surface, so that the console switches to the Session API
-(``session.plan / run / export_pddl``) by changing this module only.
+Plans and PDDL come from the Session API (``session.plan``, ``session.export_pddl``), the same
+calls as `skillplan plan` and `export-pddl`. A run builds its backend, world store and executor
+here (in the run's worker thread, with the console's live trace), with the options `skillplan
+run` uses by default (parallel dispatch, the scenario recorded by reference).
 """
 
 from __future__ import annotations
@@ -14,7 +15,6 @@ from pathlib import Path
 from domain.goal import Goal
 from domain.goal_explain import GoalExplanation, explain_goal
 from domain.goal_parse import parse_goal
-from domain.pddl import build_problem, write_pddl
 from domain.store import WorldStore
 from domain.world import World
 from planner.execution.backends import BackendOptions, make_backend
@@ -22,9 +22,9 @@ from planner.execution.executor import Executor, Progress, RunResult, RunStatus
 from planner.execution.run_dir import run_meta, write_json
 from planner.execution.session import Session, open_session
 from planner.execution.trace import Trace
-from planner.planning import PlanResult, plan
+from planner.planning import PlanResult
+from scenarios.loader import scenario_ref
 from skills.faults import FaultPlan
-from skills.library import planning_schemas
 
 
 def open_scenario(source: str | Path, robot: str | None = None) -> Session:
@@ -46,22 +46,14 @@ def explain(session: Session, text: str) -> GoalExplanation:
 
 
 def plan_goal(session: Session, text: str, planner: str, timeout_s: float) -> PlanResult:
-    goal = parse(session, text)
-    return plan(
-        session.world,
-        goal,
-        session.profiles,
-        planner=planner,
-        robots=session.robots,
-        timeout_s=timeout_s,
-    )
+    """What `skillplan plan --json` prints for the goal (:meth:`Session.plan`)."""
+    return session.plan(text, planner=planner, timeout_s=timeout_s)
 
 
 def export_pddl(session: Session, text: str) -> tuple[str, str]:
     """(domain.pddl, problem.pddl) texts for the goal, as `skillplan export-pddl` writes them."""
-    export = build_problem(session.world, parse(session, text), planning_schemas(), session.robots)
     with tempfile.TemporaryDirectory(prefix="skillplan-pddl-") as tmp:
-        domain, problem = write_pddl(export, Path(tmp))
+        domain, problem = session.export_pddl(tmp, text)
         return domain.read_text(encoding="utf-8"), problem.read_text(encoding="utf-8")
 
 
@@ -94,7 +86,7 @@ class RunJob:
         opts = BackendOptions(spec.fault_plan, spec.seed, run_dir, video)
         self.backend = make_backend(spec.backend, session.world.copy(), session.profiles, opts)
         meta = run_meta(
-            scenario=spec.source,
+            scenario=scenario_ref(spec.source),
             robot=spec.robot,
             goal=spec.goal,
             backend=spec.backend,
@@ -102,6 +94,7 @@ class RunJob:
             faults=spec.faults,
             planner=spec.planner,
             max_replans=spec.max_replans,
+            concurrency="parallel",
         )
         write_json(run_dir / "run.json", meta)
         self.store = WorldStore.create(run_dir / "world.sqlite", session.world, meta)
@@ -116,6 +109,7 @@ class RunJob:
             trace,
             progress,
             spec.seed,
+            concurrency="parallel",  # as `skillplan run` by default
         )
 
     @property
