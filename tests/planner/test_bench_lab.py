@@ -41,3 +41,12 @@ def test_local_lab_run_gives_the_same_rows_as_bench_run(
 
 def test_lab_refuses_a_folder_that_is_not_a_suite(tmp_path: Path) -> None:
     assert main(["bench", "lab", str(tmp_path), "--out", str(tmp_path / "lab")]) == 2
+
+
+@pytest.mark.parametrize("limit", [["--timeout", "0"], ["--memory", "-1"], ["--jobs", "0"]])
+def test_lab_refuses_limits_that_are_not_positive(
+    tmp_path: Path, limit: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "lab"
+    assert main(["bench", "lab", str(tmp_path), "--out", str(out), *limit]) == 2
+    assert "each must be positive" in capsys.readouterr().err and not out.exists()

@@ -14,10 +14,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from domain.errors import BadInputError
-from planner.bench.planning.jobs import BENCH_PLANNERS, DEFAULT_PLANNERS, parse_planners
+from planner.bench.planning.jobs import parse_planners
 from planner.bench.planning.lab import STEPS, run_steps, write_script
 from planner.bench.planning.suite import load_suite
+from planner.cli.bench.jobs import add_job_options, check_job_args
 from planner.cli.common import EXIT_FAILED, EXIT_OK, say
 
 
@@ -29,23 +29,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("suite", type=Path, metavar="SUITE_DIR", help="a folder from `bench export`")
-    p.add_argument(
-        "--planners",
-        default=DEFAULT_PLANNERS,
-        help=f"comma-separated, from {', '.join(BENCH_PLANNERS)} (default {DEFAULT_PLANNERS})",
-    )
-    p.add_argument("--timeout", type=float, default=60.0, metavar="S", help="per job [s] (60)")
-    p.add_argument("--memory", type=int, default=2048, metavar="MB", help="per job [MB] (2048)")
-    p.add_argument("--jobs", type=int, default=2, metavar="N", help="lab processes (default 2)")
-    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="a new or empty folder")
+    add_job_options(p, timeout_s=60.0, jobs_help="lab processes")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     planners = parse_planners(args.planners)
+    check_job_args(args)
     load_suite(args.suite)  # a clear error before lab starts
-    if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
-        raise BadInputError(f"--out {args.out} is not an empty folder; give a new or empty one")
     args.out.mkdir(parents=True, exist_ok=True)
     script = write_script(args.out, args.suite, planners, args.jobs, args.timeout, args.memory)
     say(f"wrote {script}; running steps {' '.join(STEPS)}")

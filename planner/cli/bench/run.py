@@ -17,13 +17,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from domain.errors import BadInputError
 from planner.bench.planning.harness import Bar, run_suite
-from planner.bench.planning.jobs import BENCH_PLANNERS, DEFAULT_PLANNERS, parse_planners
+from planner.bench.planning.jobs import parse_planners
 from planner.bench.planning.plots import write_plots
 from planner.bench.planning.report import auto_vs_best, summary, write_results
 from planner.bench.planning.suite import MANIFEST, Suite, load_suite
 from planner.cli.bench.export import add_suite_options, suite_from_args
+from planner.cli.bench.jobs import add_job_options, check_job_args
 from planner.cli.common import EXIT_OK, say
 
 DEFAULT_TARGET = "logistics,multi-robot"
@@ -43,27 +43,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=DEFAULT_TARGET,
         help=f"a suite folder or family names, comma-separated (default {DEFAULT_TARGET})",
     )
-    p.add_argument(
-        "--planners",
-        default=DEFAULT_PLANNERS,
-        help=f"comma-separated, from {', '.join(BENCH_PLANNERS)} (default {DEFAULT_PLANNERS})",
-    )
-    p.add_argument("--timeout", type=float, default=30.0, metavar="S", help="per job [s] (30)")
-    p.add_argument("--memory", type=int, default=2048, metavar="MB", help="per job [MB] (2048)")
-    p.add_argument("--jobs", type=int, default=2, metavar="N", help="parallel jobs (default 2)")
-    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="a new or empty folder")
+    add_job_options(p, timeout_s=30.0, jobs_help="parallel jobs")
     add_suite_options(p, positional=False)
     p.set_defaults(run=run)
-
-
-def _check_args(args: argparse.Namespace) -> None:
-    if args.timeout <= 0 or args.memory <= 0 or args.jobs <= 0:
-        raise BadInputError(
-            f"--timeout {args.timeout:g}, --memory {args.memory}, --jobs {args.jobs}: "
-            "each must be positive"
-        )
-    if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
-        raise BadInputError(f"--out {args.out} is not an empty folder; give a new or empty one")
 
 
 def _suite(args: argparse.Namespace) -> Suite:
@@ -77,7 +59,7 @@ def _suite(args: argparse.Namespace) -> Suite:
 
 def run(args: argparse.Namespace) -> int:
     planners = parse_planners(args.planners)
-    _check_args(args)
+    check_job_args(args)
     suite = _suite(args)
     args.out.mkdir(parents=True, exist_ok=True)
     say(
