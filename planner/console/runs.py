@@ -25,13 +25,13 @@ from pathlib import Path
 from typing import Any
 
 from domain.errors import SkillplanError
-from planner.console.adapter import RunJob, RunSpec
+from planner.console.adapter import RunSpec, prepare_run, stopped
 from planner.console.errors import ConsoleError
 from planner.console.models import RunStateName
 from planner.console.world_view import world_view
 from planner.execution.run_dir import write_json
 from planner.execution.run_json import result_json
-from planner.execution.session import Session
+from planner.execution.session import PreparedRun, Session
 from planner.execution.trace import Trace
 from skills.results import SkillCall
 
@@ -67,7 +67,7 @@ class LiveRun:
     result: dict[str, Any] | None = None
     items: list[Item] = field(default_factory=list)
     stop_requested: threading.Event = field(default_factory=threading.Event)
-    job: RunJob | None = None
+    job: PreparedRun | None = None
     last_seen: dict[str, float] = field(default_factory=dict)
     view: dict[str, Any] | None = None  # the latest world view, made in the worker thread
     keyframes: int = 0
@@ -150,20 +150,22 @@ class RunManager:
     def _work(self, run: LiveRun, session: Session) -> None:
         run.state = "running"
         run.push("state", {"state": "running", "status": None})
-        trace = LiveTrace(run.run_dir / "trace.jsonl", run)
         began = time.perf_counter()
         try:
-            run.job = RunJob(session, run.spec, run.run_dir, trace, self._progress(run))
+            run.job = prepare_run(
+                session, run.spec, run.run_dir, lambda p: LiveTrace(p, run), self._progress(run)
+            )
             out = result_json(run.job.execute(), run.run_dir)
         except RunStopped:
-            out = self._stopped(run, trace, time.perf_counter() - began)
+            out = self._stopped(run, time.perf_counter() - began)
         except SkillplanError as e:
             out = _error(run, str(e))
         except Exception as e:  # a bug: reported in the run, logged with its traceback
             log.exception("run %s failed", run.id)
             out = _error(run, f"internal error ({type(e).__name__}: {e}); see the server log")
         finally:
-            trace.close()
+            if run.job is not None:
+                run.job.trace.close()
         write_json(run.run_dir / "result.json", out)
         run.result = out
         run.push("state", {"state": "done", "status": out["status"]})
@@ -180,11 +182,12 @@ class RunManager:
 
         return progress
 
-    def _stopped(self, run: LiveRun, trace: Trace, elapsed: float) -> dict[str, Any]:
+    def _stopped(self, run: LiveRun, elapsed: float) -> dict[str, Any]:
         assert run.job is not None  # RunStopped comes from the executor's progress callback
-        done = len(run.job.executor.steps)
+        trace = run.job.trace
+        done = len(run.job.steps)
         message = f"stopped by the operator after step {done}; every committed step is kept"
-        result = run.job.stopped(message, elapsed)
+        result = stopped(run.job, message, elapsed)
         trace.write(
             "end",
             status="stopped",

@@ -49,3 +49,19 @@ def make_backend(
     if name not in BACKENDS:
         raise BadInputError(f"unknown backend {name!r}; choose one of {', '.join(BACKENDS)}")
     return BACKENDS[name](truth, profiles, opts)
+
+
+def check_video(name: str, video: Path | None) -> None:
+    """Refuse a video that could not be recorded (the sim backend with offscreen rendering
+    turned off) before anything is written; other backends record no video."""
+    if video is None or name != "sim":
+        return
+    try:
+        from robots.sim.world import offscreen
+    except ModuleNotFoundError:
+        return  # make_backend says the sim backend is missing
+    if not offscreen.current().enabled:
+        raise BadInputError(
+            f"--video needs offscreen rendering, which {offscreen.ENV}=off turns off;"
+            f" unset {offscreen.ENV} or drop --video"
+        )

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import json
 import logging
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -30,9 +30,9 @@ from domain.pddl import build_problem, write_pddl
 from domain.store import WorldStore
 from domain.world import World
 from planner.errors import PlannerError
-from planner.execution.backends import DEFAULT_BACKEND, BackendOptions, make_backend
+from planner.execution.backends import DEFAULT_BACKEND, BackendOptions, check_video, make_backend
 from planner.execution.dispatch import CONCURRENCY, Concurrency, in_flight
-from planner.execution.executor import Executor, Progress, RunResult
+from planner.execution.executor import Executor, Progress, RunResult, StepRecord
 from planner.execution.resume import open_run_folder, open_store, restore_physics, resumed_faults
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.trace import Trace
@@ -145,6 +145,39 @@ class Session:
         is updated in place; the run folder holds run.json, world.sqlite, trace.jsonl and
         result.json (``RunResult.to_json()``).
         """
+        return self.prepare_run(
+            goal_text,
+            backend=backend,
+            planner=planner,
+            faults=faults,
+            seed=seed,
+            max_replans=max_replans,
+            run_dir=run_dir,
+            video=video,
+            progress=progress,
+            concurrency=concurrency,
+        ).execute()
+
+    def prepare_run(
+        self,
+        goal_text: str,
+        *,
+        backend: str = DEFAULT_BACKEND,
+        planner: str = "auto",
+        faults: str | None = None,
+        seed: int = 0,
+        max_replans: int = 3,
+        run_dir: str | Path | None = None,
+        video: str | Path | None = None,
+        progress: Progress | None = None,
+        concurrency: Concurrency = "parallel",
+        trace: Callable[[Path], Trace] | None = None,
+    ) -> PreparedRun:
+        """:meth:`run` in two halves: check the options, make the run folder (run.json,
+        world.sqlite) and the backend now; ``.execute()`` runs it. trace: makes the trace
+        from the path of trace.jsonl, for a caller that watches it live (the console), which
+        then closes it; default a plain :class:`Trace`. Bad options raise before any file is
+        written."""
         if max_replans < 0:
             raise BadInputError(f"--max-replans must be >= 0, found {max_replans}")
         if planner not in PLANNERS:
@@ -156,8 +189,9 @@ class Session:
         goal = self.goal(goal_text)
         self.last_goal = goal_text
         fault_plan = parse_faults(faults, seed)
-        folder = new_run_dir(Path(run_dir) if run_dir is not None else None, self.source)
         video_path = Path(video) if video is not None else None
+        check_video(backend, video_path)
+        folder = new_run_dir(Path(run_dir) if run_dir is not None else None, self.source)
         opts = BackendOptions(fault_plan, seed, folder, video_path)
         truth = make_backend(backend, self.world.copy(), self.profiles, opts)
         meta = run_meta(
@@ -173,15 +207,8 @@ class Session:
         )
         write_json(folder / "run.json", meta)
         store = WorldStore.create(folder / "world.sqlite", self.world, meta)
-        return _execute(
-            self,
-            goal,
-            truth,
-            store,
-            folder,
-            RunSettings(planner, max_replans, seed, concurrency=concurrency),
-            progress,
-        )
+        settings = RunSettings(planner, max_replans, seed, concurrency=concurrency)
+        return PreparedRun(self, goal, truth, store, folder, settings, progress, trace)
 
 
 @dataclass(frozen=True)
@@ -201,12 +228,13 @@ def resume_run(
     folder = open_run_folder(Path(run_dir))
     meta = folder.meta
     session = open_session(meta["scenario"], meta.get("robot"))
+    video_path = Path(video) if video is not None else None
+    check_video(meta["backend"], video_path)
     store = open_store(folder)
     session.world = store.world()
     goal = session.goal(meta["goal"])
     seed = int(meta.get("seed", 0))
     first = store.last_step()
-    video_path = Path(video) if video is not None else None
     opts = BackendOptions(resumed_faults(folder), seed + first, folder.path, video_path)
     truth = make_backend(meta["backend"], session.world.copy(), session.profiles, opts)
     if restore_physics(truth, folder, first):
@@ -218,45 +246,73 @@ def resume_run(
         first,
         meta.get("concurrency", "sequential"),  # runs from before concurrency ran sequentially
     )
-    return _execute(session, goal, truth, store, folder.path, settings, progress)
+    return PreparedRun(session, goal, truth, store, folder.path, settings, progress).execute()
 
 
-def _execute(
-    session: Session,
-    goal: Goal,
-    backend: Backend,
-    store: WorldStore,
-    run_dir: Path,
-    settings: RunSettings,
-    progress: Progress | None,
-) -> RunResult:
-    path = run_dir / "trace.jsonl"
-    before = [json.loads(x) for x in path.read_text().splitlines() if x] if path.exists() else []
-    trace = Trace(path)
-    if settings.first_step:  # the steps in flight at the crash are re-verified: replanned
-        trace.write("resume", after_step=settings.first_step, in_flight=in_flight(before))
-    try:
-        with store:
-            executor = Executor(
-                session.world,
-                backend,
-                session.profiles,
-                session.robots,
-                settings.planner,
-                settings.max_replans,
-                store,
-                trace,
-                progress,
-                settings.seed,
-                first_step=settings.first_step,
-                concurrency=settings.concurrency,
-            )
-            result = replace(executor.run(goal), run_dir=run_dir)
-    finally:
-        backend.close()
-        trace.close()
-    write_json(run_dir / "result.json", result.to_json())
-    return result
+class PreparedRun:
+    """A run ready in its folder: the backend (the truth), the world store and the executor
+    over the session's world model. :meth:`execute` runs it once; :attr:`world` and
+    :attr:`steps` can be read while it runs (from another thread)."""
+
+    def __init__(
+        self,
+        session: Session,
+        goal: Goal,
+        backend: Backend,
+        store: WorldStore,
+        run_dir: Path,
+        settings: RunSettings,
+        progress: Progress | None,
+        trace: Callable[[Path], Trace] | None = None,
+    ) -> None:
+        self.session, self.goal, self.backend, self.store = session, goal, backend, store
+        self.run_dir, self.settings = run_dir, settings
+        path = run_dir / "trace.jsonl"
+        before = (
+            [json.loads(x) for x in path.read_text().splitlines() if x] if path.exists() else []
+        )
+        self.trace = trace(path) if trace is not None else Trace(path)
+        self._own_trace = trace is None
+        if settings.first_step:  # the steps in flight at the crash are re-verified: replanned
+            self.trace.write("resume", after_step=settings.first_step, in_flight=in_flight(before))
+        self.executor = Executor(
+            session.world,
+            backend,
+            session.profiles,
+            session.robots,
+            settings.planner,
+            settings.max_replans,
+            store,
+            self.trace,
+            progress,
+            settings.seed,
+            first_step=settings.first_step,
+            concurrency=settings.concurrency,
+        )
+
+    @property
+    def world(self) -> World:
+        """The robots' world model (belief), updated in place as steps commit."""
+        return self.executor.world
+
+    @property
+    def steps(self) -> list[StepRecord]:
+        """The steps executed so far."""
+        return self.executor.steps
+
+    def execute(self) -> RunResult:
+        """Run to the end and write result.json. An exception raised by the progress callback
+        (a stop) passes through after the last committed step, with the store and backend
+        closed (and no result.json: the caller writes what a stop means to it)."""
+        try:
+            with self.store:
+                result = replace(self.executor.run(self.goal), run_dir=self.run_dir)
+        finally:
+            self.backend.close()
+            if self._own_trace:
+                self.trace.close()
+        write_json(self.run_dir / "result.json", result.to_json())
+        return result
 
 
 def open_session(source: str | Path, robot: str | None = None) -> Session:

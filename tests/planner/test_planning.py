@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
+import sys
+
 import pytest
 
 from domain.goal_parse import parse_goal
@@ -88,3 +93,16 @@ def test_unknown_planner_lists_the_known_ones(rotor):
             rotor.profiles,
             planner="magic",
         )
+
+
+def test_auto_gives_the_same_plan_in_every_process() -> None:
+    """Python's string hashing differs between processes; auto's plan must not."""
+    goal = "finished pump on packing table and full rotor box on assembly table"
+    cli = "from planner.cli import main; raise SystemExit(main())"
+    argv = [sys.executable, "-c", cli, "plan", "factory_trio", "--goal", goal, "--json"]
+    plans = []
+    for hash_seed in ("1", "2"):
+        env = {**os.environ, "PYTHONHASHSEED": hash_seed}
+        out = subprocess.run(argv, env=env, capture_output=True, text=True, check=True).stdout
+        plans.append(json.loads(out)["plan"])
+    assert plans[0] == plans[1]

@@ -74,3 +74,22 @@ def test_export_pddl_uses_the_last_goal(tmp_path: Path) -> None:
     s.plan("box1 on press table")
     domain, problem = s.export_pddl(tmp_path / "out")
     assert domain.is_file() and "rotor_press_table" in problem.read_text()
+
+
+def test_a_prepared_run_has_its_folder_before_it_executes(tmp_path: Path) -> None:
+    s = open_session("rotor_press")
+    job = s.prepare_run("box1 on press table", backend="symbolic", run_dir=tmp_path / "run")
+    assert {p.name for p in (tmp_path / "run").iterdir()} >= {"run.json", "world.sqlite"}
+    assert job.steps == [] and not (tmp_path / "run" / "result.json").exists()
+    r = job.execute()
+    assert r.ok and (tmp_path / "run" / "result.json").is_file() and len(job.steps) == len(r.steps)
+
+
+def test_a_video_that_cannot_be_recorded_is_refused_before_the_run_folder_is_made(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("SKILLPLAN_RENDER", "off")
+    s = open_session("rotor_press")
+    with pytest.raises(BadInputError, match="SKILLPLAN_RENDER=off"):
+        s.run("box1 on press table", run_dir=tmp_path / "run", video=tmp_path / "v.mp4")
+    assert not (tmp_path / "run").exists()

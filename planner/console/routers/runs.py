@@ -29,13 +29,13 @@ def start_run(body: RunRequest, c: Dep) -> RunCreated:
     Its folder is runs_root/ID, the same as `skillplan run --run-dir` writes."""
     session = c.catalogue.session(body.scenario, body.robot)
     adapter.parse(session, body.goal)  # a bad goal is a 4xx now, not a failed run later
+    parse_faults(body.faults, body.seed)  # and so are bad faults
     spec = adapter.RunSpec(
         source=c.catalogue.entry(body.scenario).source,
         robot=body.robot,
         goal=body.goal,
         backend=body.backend,
         faults=body.faults,
-        fault_plan=parse_faults(body.faults, body.seed),
         seed=body.seed,
         planner=body.planner,
         max_replans=body.max_replans,
