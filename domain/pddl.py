@@ -103,11 +103,13 @@ def build_problem(
     """The unified-planning problem for ``goal`` in ``world``, acted on by ``robots`` (all robots
     when None)."""
     acting = tuple(sorted(robots if robots is not None else world.robots))
-    names = NameMap()
+    schemas = tuple(schemas)
+    own = {*PREDICATES, *(s.name for s in schemas), "total-cost", sanitize(name)}
+    names = NameMap(taken=frozenset(own))  # an object called "pick" or "on" becomes "pick_"
     types: dict[str, UserType] = {t: UserType(t) for t in ENTITY_TYPES}
     entities, facts = problem_facts(world, acting)
     chosen = usable_schemas(schemas, facts)
-    problem = upm.Problem(names.add(name))
+    problem = upm.Problem(sanitize(name))
     fluents = {}
     for pred in PREDICATES.values():
         params = {f"a{i}": types[t] for i, t in enumerate(pred.params)}
@@ -123,22 +125,20 @@ def build_problem(
     export = Export(problem, names, {}, robots=acting, init=frozenset(facts))
     phase = _final_phase(problem) if any(isinstance(c, AnyOf) for c in goal.clauses) else None
     for schema in chosen:
-        act = _action(schema, types, fluents, names)
+        act = _action(schema, types, fluents)
         if phase is not None:
             act.add_precondition(phase.acting())
         problem.add_action(act)
-        export.schemas[names.pddl(schema.name)] = schema
+        export.schemas[act.name] = schema
     _add_goal(export, goal, fluents, objects, phase)
     return export
 
 
-def _action(
-    schema: ActionSchema, types: dict[str, UserType], fluents: dict, names: NameMap
-) -> InstantaneousAction:
+def _action(schema: ActionSchema, types: dict[str, UserType], fluents: dict) -> InstantaneousAction:
     """A schema as a PDDL action; parameters get PDDL names (``?object`` is a keyword)."""
     pname = {p.name: param_name(p.name) for p in schema.entity_params}
     params = {pname[p.name]: types[p.type] for p in schema.entity_params}
-    act = InstantaneousAction(names.add(schema.name), **params)
+    act = InstantaneousAction(schema.name, **params)
     for lit in schema.pre:
         expr = fluents[lit.predicate](*(act.parameter(pname[a]) for a in lit.args))
         act.add_precondition(expr if lit.positive else ~expr)

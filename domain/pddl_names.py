@@ -25,11 +25,14 @@ class NameMap:
 
     to_pddl: dict[str, str] = field(default_factory=dict)
     from_pddl: dict[str, str] = field(default_factory=dict)
+    taken: frozenset[str] = frozenset()  # the domain's own names (predicates, actions): avoided
 
     def add(self, ident: str) -> str:
         if ident in self.to_pddl:
             return self.to_pddl[ident]
         base = sanitize(ident)
+        if base in self.taken:
+            base += "_"
         name, n = base, 1
         while name in self.from_pddl:
             n += 1

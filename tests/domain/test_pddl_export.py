@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import up_fast_downward
@@ -129,3 +130,24 @@ def test_name_map_is_a_bijection(idents: list[str]) -> None:
     assert len(set(pddl)) == len(pddl)
     assert all(names.ident(p) == i for p, i in zip(pddl, idents, strict=True))
     assert all(p[0].isalpha() and p == p.lower() for p in pddl)
+
+
+def test_objects_named_like_predicates_or_actions_keep_their_own_pddl_names(
+    tmp_path: Path,
+) -> None:
+    session = open_session("rotor_press")
+    world = session.world
+    for old, new in (("box1", "pick"), ("box2", "on")):
+        world.objects[new] = replace(world.objects.pop(old), id=new)
+    export = build_problem(world, parse_goal("full rotor box on press table", world), planning_schemas())
+    assert export.names.pddl("pick") == "pick_" and export.names.pddl("on") == "on_"
+    write_pddl(export, tmp_path)
+    subprocess.run(
+        [sys.executable, str(FD), "--alias", "lama-first", "domain.pddl", "problem.pddl"],
+        cwd=tmp_path,
+        check=True,
+        capture_output=True,
+        timeout=120,
+    )
+    actions, _ = read_plan_text(export, (tmp_path / "sas_plan").read_text())
+    assert actions[-1].schema.name == "place" and actions[-1].binding["object"] == "pick"
