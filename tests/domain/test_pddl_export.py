@@ -43,15 +43,20 @@ def _export(
     return export
 
 
-def test_fast_downward_driver_solves_the_exported_files(tmp_path: Path) -> None:
-    export = _export(tmp_path)
+def _fast_downward(folder: Path) -> None:
+    """The FD driver (lama-first) on folder/domain.pddl and problem.pddl: writes sas_plan."""
     subprocess.run(
         [sys.executable, str(FD), "--alias", "lama-first", "domain.pddl", "problem.pddl"],
-        cwd=tmp_path,
+        cwd=folder,
         check=True,
         capture_output=True,
         timeout=120,
     )
+
+
+def test_fast_downward_driver_solves_the_exported_files(tmp_path: Path) -> None:
+    export = _export(tmp_path)
+    _fast_downward(tmp_path)
     actions, _ = read_plan_text(export, (tmp_path / "sas_plan").read_text())
     assert [a.schema.name for a in actions][-5:] == PAPER[1:]
     assert actions[-1].binding == {
@@ -139,15 +144,11 @@ def test_objects_named_like_predicates_or_actions_keep_their_own_pddl_names(
     world = session.world
     for old, new in (("box1", "pick"), ("box2", "on")):
         world.objects[new] = replace(world.objects.pop(old), id=new)
-    export = build_problem(world, parse_goal("full rotor box on press table", world), planning_schemas())
+    export = build_problem(
+        world, parse_goal("full rotor box on press table", world), planning_schemas()
+    )
     assert export.names.pddl("pick") == "pick_" and export.names.pddl("on") == "on_"
     write_pddl(export, tmp_path)
-    subprocess.run(
-        [sys.executable, str(FD), "--alias", "lama-first", "domain.pddl", "problem.pddl"],
-        cwd=tmp_path,
-        check=True,
-        capture_output=True,
-        timeout=120,
-    )
+    _fast_downward(tmp_path)
     actions, _ = read_plan_text(export, (tmp_path / "sas_plan").read_text())
     assert actions[-1].schema.name == "place" and actions[-1].binding["object"] == "pick"
