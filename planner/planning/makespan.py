@@ -25,7 +25,7 @@ from domain.goal import Goal
 from domain.pddl import PlannedAction, build_problem
 from domain.predicates import OFF_STATION, Atom
 from domain.world import World
-from planner.planning import engines
+from planner.planning import engines, optimum
 from planner.planning.compose import actions_of, merge, subgoal, unbound
 from planner.planning.costs import duration_s
 from planner.planning.engines import PlanResult, PlanStatus
@@ -60,6 +60,11 @@ def plan(
         return best
     acting = sorted(robots if robots is not None else world.robots)
     t0 = time.perf_counter()
+    exact = _optimal(world, goal, profiles, acting, seed)
+    if exact is not None:
+        assert exact.schedule is not None and best.schedule is not None
+        if exact.schedule.makespan_s < best.schedule.makespan_s - 1e-6:
+            best = exact
     solo: dict[tuple[str, tuple[int, ...]], PlanResult] = {}  # per robot and clauses
     for who in assignments(world, goal, acting)[:TRIED]:
         trial = world.copy()
@@ -124,6 +129,53 @@ def _composed(
     calls = engines.bind_plan(world, best[1], profiles, seed)
     sched = schedule(world, calls)
     return PlanResult(PlanStatus.SOLVED, goal, f"{engine}+composed", calls, schedule=sched)
+
+
+def _optimal(
+    world: World,
+    goal: Goal,
+    profiles: Mapping[str, RobotProfile],
+    robots: Sequence[str],
+    seed: int,
+) -> PlanResult | None:
+    """The plan of least estimated makespan among those :mod:`planner.planning.optimum`
+    searches (goals of up to ``optimum.MAX_TASKS`` "object on table" clauses); None if the goal
+    has other clauses, is larger, or the plan found does not reach it."""
+    index = task_clauses(world, goal)
+    if not index or len(index) != len(goal.clauses):
+        return None
+    t0 = time.perf_counter()
+    todo = tasks(world, goal)
+    init = build_problem(world, goal, planning_schemas(), robots).init
+    sol = optimum.solve(world, robots, todo, init)
+    if sol is None:
+        return None
+    tables = []
+    for k in index:
+        obj, dst = goal.clauses[k].args  # type: ignore[union-attr]
+        loc = world.objects[obj].location
+        assert isinstance(loc, OnSurface)
+        tables.append((loc.surface, dst))
+    acts = optimum.actions(world, tables, todo, sol)
+    if not reaches(init, acts, goal):
+        log.warning("the optimal plan for %s does not reach the goal", goal)
+        return None
+    calls = engines.bind_plan(world, acts, profiles, seed)
+    sched = schedule(world, calls)
+    log.info(
+        "optimum: makespan %.1f s (searched %.1f s, %d orders)",
+        sched.makespan_s,
+        sol.makespan_s,
+        sol.evaluations,
+    )
+    return PlanResult(
+        PlanStatus.SOLVED,
+        goal,
+        "optimum",
+        calls,
+        time_s=time.perf_counter() - t0,
+        schedule=sched,
+    )
 
 
 def _scheduled(world: World, result: PlanResult) -> PlanResult:

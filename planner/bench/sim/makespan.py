@@ -12,7 +12,6 @@ the least such largest over every assignment. Station conflicts and waiting are 
 
 from __future__ import annotations
 
-import itertools
 import os
 import random
 import statistics
@@ -24,13 +23,15 @@ from pathlib import Path
 
 from domain.entities import OnSurface
 from domain.goal_parse import parse_goal
-from domain.predicates import OFF_STATION
+from domain.pddl import build_problem
 from domain.world import World
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session
-from planner.planning.makespan import Task, task_s, tasks
+from planner.planning import optimum
+from planner.planning.makespan import tasks
 from skills.faults import FaultPlan
+from skills.library import planning_schemas
 
 BUNDLED = (
     ("factory_small", "finished pump on packing table and full rotor box on assembly table"),
@@ -101,38 +102,18 @@ def random_goal(world: World, goals: int, seed: int) -> str:
 
 
 def lower_bound(world: World, goal_text: str) -> float:
-    """The makespan lower bound of the module docstring [s]."""
+    """The makespan lower bound of the module docstring [s] (nan when the search does not
+    cover the goal)."""
     goal = parse_goal(goal_text, world)
     robots = sorted(world.robots)
     todo = tasks(world, goal)
     if not todo:
         return 0.0
-    best = float("inf")
-    for who in itertools.product(range(len(robots)), repeat=len(todo)):
-        per_robot = []
-        for k, r in enumerate(robots):
-            mine = [t for t, w in zip(todo, who, strict=True) if w == k]
-            per_robot.append(_alone_s(world, r, mine))
-        best = min(best, max(per_robot))
-    return best
-
-
-def _alone_s(world: World, robot: str, mine: list[Task]) -> float:
-    """The least time [s] ``robot`` alone needs for ``mine``, one object at a time: the best
-    order (up to 6 tasks; beyond, the handling and carrying alone)."""
-    if not mine:
-        return 0.0
-    orders = itertools.permutations(mine) if len(mine) <= 6 else None
-    if orders is None:
-        return sum(task_s(world, robot, t[1], t) for t in mine)
-    best = float("inf")
-    for order in orders:
-        here, t = world.robot(robot).station or OFF_STATION, 0.0
-        for task in order:
-            t += task_s(world, robot, here, task)
-            here = task[2]
-        best = min(best, t)
-    return best
+    init = build_problem(world, goal, planning_schemas(), robots).init
+    sol = optimum.solve(world, robots, todo, init, relaxed=True)
+    if sol is None or not sol.complete or len(todo) != len(goal.clauses):
+        return float("nan")
+    return sol.makespan_s
 
 
 def execute(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:

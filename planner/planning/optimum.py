@@ -1,0 +1,388 @@
+"""The least makespan of "carry each object" goals, by exhaustive search over small instances.
+
+A task is one goal object to carry from the station it rests at to the station of its goal
+table (:func:`planner.planning.makespan.tasks`). The search covers every plan of this class:
+
+- each task is done by one robot, directly: drive to the object's station, pick it (the Little
+  Helper, which may not drive holding, then puts it on its platform), drive to the goal station,
+  place it (the Little Helper first takes it off its platform); a robot does its tasks one after
+  another, in any order, and drives only between the stations of its tasks (two stays in a row
+  at one station are one stay);
+- a station holds one robot: the robots' visits of a station come in some order, and a robot
+  drives to a station only once the robot there before it has started to drive away and is
+  clear of it (the schedule's release, :func:`planner.planning.schedule.release_lag`); a robot
+  that stands at a station another one visits later, and has nothing more to do, parks;
+- durations are the estimates of :mod:`planner.planning.costs`, and every step starts as early
+  as these rules allow (for fixed orders the earliest start is the least one: the rules are
+  difference constraints, solved as longest paths).
+
+:func:`solve` enumerates assignments of tasks to robots, each robot's order of its tasks and
+every station's order of visitors (from the interleavings of the robots' visits), and returns the
+least makespan with its plan. With ``relaxed=True`` the release is only "clear of it"
+(``leave_s`` after the other robot started to leave, whatever its drive) and the parks take no
+time: the lower bound of ``skillplan bench makespan``, valid for every plan of the class (the
+schedule's release lag is at least ``leave_s``; a park takes time).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+
+from domain.pddl import PlannedAction
+from domain.predicates import OFF_STATION, Atom
+from domain.world import World
+from planner.planning.costs import duration_s, leave_s
+from skills.library import planning_schemas
+
+Task = tuple[str, str, str]  # (object, from station, to station)
+
+MAX_TASKS = 4  # larger goals are not searched exhaustively
+MAX_EVALUATIONS = 200_000  # orders evaluated at most (a guard on planning time)
+
+
+@dataclass(frozen=True)
+class Stay:
+    """A robot's stay at a station: the tasks it picks up and puts down there, in order."""
+
+    station: str
+    hold_s: float
+    acts: tuple[tuple[str, int], ...]  # ("pick" | "place", task index)
+
+
+@dataclass
+class Solution:
+    makespan_s: float
+    who: tuple[int, ...]  # robot index per task
+    stays: dict[str, list[Stay]]
+    parks: dict[str, bool]  # robot -> parks after its last stay
+    starts: dict[tuple[str, int], float]  # (robot, k) -> start of the drive into stay k [s]
+    evaluations: int = 0
+    complete: bool = True  # False when MAX_EVALUATIONS cut the search short
+    order: list[tuple[str, int]] = field(default_factory=list)
+
+
+class _Durations:
+    """Cached estimates for one world."""
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+        self._drive: dict[tuple[str, str, str], float] = {}
+        self._least: dict[str, dict[tuple[str, str], float]] = {}
+
+    def drive(self, robot: str, origin: str, station: str) -> float:
+        key = (robot, origin, station)
+        if key not in self._drive:
+            b = {"robot": robot, "origin": origin, "station": station}
+            self._drive[key] = duration_s(self.world, "drive_to_station", b)
+        return self._drive[key]
+
+    def _places(self) -> list[str]:
+        return [*sorted(self.world.stations), OFF_STATION]
+
+    def least(self, robot: str, origin: str, station: str) -> float:
+        """The least time [s] from ``origin`` to ``station`` by any chain of drives (parks
+        included): shortest paths over the estimates, so that a detour never beats it."""
+        if robot not in self._least:
+            places = self._places()
+            dist = {
+                (a, b): 0.0 if a == b else self.drive(robot, a, b) for a in places for b in places
+            }
+            for c in places:
+                for a in places:
+                    for b in places:
+                        dist[(a, b)] = min(dist[(a, b)], dist[(a, c)] + dist[(c, b)])
+            self._least[robot] = dist
+        return self._least[robot][(origin, station)]
+
+    def least_into(self, robot: str, station: str) -> float:
+        """The least drive [s] into ``station`` from anywhere else."""
+        return min(self.least(robot, o, station) for o in self._places() if o != station)
+
+    def handling(self, robot: str, act: str) -> float:
+        """Seconds of a pick ("pick": off the table, and onto the platform if the robot may not
+        drive holding) or a place ("place": off the platform first, then onto the table)."""
+        n = 1 if self.world.robot(robot).capabilities.may_drive_holding else 2
+        pick = duration_s(self.world, "pick", {"robot": robot})
+        place = duration_s(self.world, "place", {"robot": robot})
+        return n * (pick + place) / 2 if n == 2 else (pick if act == "pick" else place)
+
+
+def able(init: frozenset[Atom], robot: str, task: Task, world: World) -> bool:
+    """Whether ``robot`` may pick the task's object where it rests and place it on the goal
+    table (the geometry atoms of the initial state)."""
+    obj, _a, _b = task
+    return Atom("may_reach", (robot, obj)) in init
+
+
+def _stays(d: _Durations, robot: str, tasks: Sequence[tuple[int, Task]]) -> list[Stay]:
+    out: list[Stay] = []
+    start = d.world.robot(robot).station
+    if start is not None:
+        out.append(Stay(start, 0.0, ()))
+    for i, (_obj, a, b) in tasks:
+        for station, act in ((a, "pick"), (b, "place")):
+            h = d.handling(robot, act)
+            if out and out[-1].station == station:
+                last = out[-1]
+                out[-1] = Stay(station, last.hold_s + h, (*last.acts, (act, i)))
+            else:
+                out.append(Stay(station, h, ((act, i),)))
+    return out
+
+
+def _interleavings(lengths: Sequence[int]) -> Iterator[list[int]]:
+    """Every sequence of robot indices with ``lengths[r]`` times r (multiset permutations)."""
+    total = sum(lengths)
+    left = list(lengths)
+    seq: list[int] = []
+
+    def rec() -> Iterator[list[int]]:
+        if len(seq) == total:
+            yield list(seq)
+            return
+        for r in range(len(left)):
+            if left[r]:
+                left[r] -= 1
+                seq.append(r)
+                yield from rec()
+                seq.pop()
+                left[r] += 1
+
+    yield from rec()
+
+
+Node = tuple[str, int, int]  # ("arrive" | "leave", robot index, stay); leave -1: the start pose
+
+
+def _evaluate(
+    d: _Durations,
+    robots: Sequence[str],
+    stays: Sequence[list[Stay]],
+    order: Sequence[tuple[int, int]],
+    relaxed: bool,
+) -> tuple[float, dict[tuple[int, int], float], list[bool]] | None:
+    """Earliest times, given the global order of visits (which fixes each station's order of
+    visitors); None if the orders deadlock. Returns the makespan, the start of the drive into
+    each stay (robot, stay) (into stay ``len``: the park) and which robots park."""
+    n = len(robots)
+    home = [d.world.robot(r).station for r in robots]
+    parks = [False] * n
+    prev_at: dict[str, tuple[int, int]] = {}  # station -> its last visit (robot, stay)
+    release: dict[tuple[int, int], tuple[int, int]] = {}  # visit -> visit it waits to leave
+    for r in range(n):
+        if stays[r] and stays[r][0].station == home[r]:
+            prev_at[stays[r][0].station] = (r, 0)  # there from the start
+    for r, k in order:
+        st = stays[r][k].station
+        if k == 0 and st == home[r]:
+            continue
+        if st in prev_at and prev_at[st][0] != r:
+            release[(r, k)] = prev_at[st]
+        prev_at[st] = (r, k)
+    for a, ka in release.values():
+        if ka == len(stays[a]) - 1:
+            parks[a] = True
+
+    def at(r: int, k: int) -> str:
+        return stays[r][k].station if k >= 0 else OFF_STATION
+
+    def drive_s(r: int, k: int) -> float:
+        """The drive into stay k (k == len: the park) of robot r."""
+        if k == 0 and home[r] == stays[r][0].station:
+            return 0.0
+        dest = OFF_STATION if k == len(stays[r]) else stays[r][k].station
+        if relaxed:
+            return d.least(robots[r], at(r, k - 1), dest)
+        return d.drive(robots[r], at(r, k - 1), dest)
+
+    preds: dict[Node, list[tuple[Node, float]]] = {}
+    for r in range(n):
+        m = len(stays[r])
+        first = 0 if m and home[r] == stays[r][0].station else -1
+        if first == -1 and m:
+            preds[("leave", r, -1)] = []
+        if first == 0:
+            preds[("arrive", r, 0)] = []
+        for k in range(max(first, 0), m):
+            if k > first and k >= 0 and not (k == 0 and first == 0):
+                preds[("arrive", r, k)] = [(("leave", r, k - 1), drive_s(r, k))]
+            if k < m - 1 or parks[r]:
+                preds[("leave", r, k)] = [(("arrive", r, k), stays[r][k].hold_s)]
+    for (r, k), (a, ka) in release.items():
+        gone = ("leave", a, ka)
+        lag = leave_s(d.world, robots[a])
+        if relaxed:  # whatever way r came: at least its least drive into the station
+            preds[("arrive", r, k)].append((gone, lag + d.least_into(robots[r], at(r, k))))
+        else:
+            out = drive_s(a, ka + 1)
+            preds[("leave", r, k - 1)].append((gone, max(lag, out - drive_s(r, k))))
+    t: dict[Node, float] = {}
+    pending = dict(preds)
+    while pending:
+        ready = [v for v, ps in pending.items() if all(p in t for p, _ in ps)]
+        if not ready:
+            return None  # a cycle: the orders deadlock
+        for v in ready:
+            t[v] = max((t[p] + c for p, c in pending[v]), default=0.0)
+            del pending[v]
+    end = 0.0
+    starts: dict[tuple[int, int], float] = {}
+    for r in range(n):
+        m = len(stays[r])
+        if not m:
+            continue
+        for k in range(m + 1):
+            if ("leave", r, k - 1) in t and (k < m or parks[r]):
+                starts[(r, k)] = t[("leave", r, k - 1)]
+        end = max(end, t[("arrive", r, m - 1)] + stays[r][m - 1].hold_s)
+        if parks[r]:
+            end = max(end, t[("leave", r, m - 1)] + drive_s(r, m))
+    return end, starts, parks
+
+
+def _alone_s(d: _Durations, robot: str, stays: Sequence[Stay], relaxed: bool) -> float:
+    """The robot's time for its stays with nobody in its way: no evaluation of them is less."""
+    t, here = 0.0, d.world.robot(robot).station or OFF_STATION
+    drive = d.least if relaxed else d.drive
+    for s in stays:
+        t += (0.0 if s.station == here else drive(robot, here, s.station)) + s.hold_s
+        here = s.station
+    return t
+
+
+def solve(
+    world: World,
+    robots: Sequence[str],
+    todo: Sequence[Task],
+    init: frozenset[Atom] | None = None,
+    *,
+    relaxed: bool = False,
+) -> Solution | None:
+    """The least makespan over the plans of the module docstring, or None if no robot may do
+    some task (or there are too many tasks)."""
+    if not todo or len(todo) > MAX_TASKS or not robots:
+        return None
+    d = _Durations(world)
+    n = len(robots)
+    options = [
+        [k for k, r in enumerate(robots) if init is None or able(init, r, t, world)] for t in todo
+    ]
+    if any(not o for o in options):
+        return None
+    best: Solution | None = None
+    evaluations = 0
+    candidates = []
+    for who in itertools.product(*options):
+        per: list[list[tuple[int, Task]]] = [[] for _ in robots]
+        for i, w in enumerate(who):
+            per[w].append((i, todo[i]))
+        orders_per_robot = [list(itertools.permutations(p)) for p in per]
+        for orders in itertools.product(*orders_per_robot):
+            stays = [_stays(d, robots[r], orders[r]) for r in range(n)]
+            alone = max(_alone_s(d, robots[r], stays[r], relaxed) for r in range(n))
+            candidates.append((alone, who, stays))
+    candidates.sort(key=lambda c: (c[0], c[1]))
+    complete = True
+    for alone, who, stays in candidates:
+        if best is not None and alone >= best.makespan_s - 1e-9:
+            break  # the rest cannot beat it: every robot needs at least its time alone
+        seen: set[tuple[tuple[tuple[int, int], ...], ...]] = set()
+        for seq in _interleavings([len(s) for s in stays]):
+            if evaluations >= MAX_EVALUATIONS:
+                complete = False
+                break
+            counts = [0] * n
+            order = []
+            for r in seq:
+                order.append((r, counts[r]))
+                counts[r] += 1
+            key = _station_orders(stays, order)
+            if key in seen:
+                continue
+            seen.add(key)
+            evaluations += 1
+            res = _evaluate(d, robots, stays, order, relaxed)
+            if res is None:
+                continue
+            span, start, parks = res
+            if best is None or span < best.makespan_s - 1e-9:
+                best = Solution(
+                    span,
+                    tuple(who),
+                    {robots[r]: stays[r] for r in range(n)},
+                    {robots[r]: parks[r] for r in range(n)},
+                    {(robots[r], k): t for (r, k), t in start.items()},
+                    order=[(robots[r], k) for r, k in order],
+                )
+    if best is not None:
+        best.evaluations, best.complete = evaluations, complete
+    return best
+
+
+def _station_orders(
+    stays: Sequence[list[Stay]], order: Sequence[tuple[int, int]]
+) -> tuple[tuple[tuple[int, int], ...], ...]:
+    by: dict[str, list[tuple[int, int]]] = {}
+    for r, k in order:
+        by.setdefault(stays[r][k].station, []).append((r, k))
+    return tuple(tuple(v) for _, v in sorted(by.items()))
+
+
+def actions(
+    world: World, tables: Sequence[tuple[str, str]], todo: Sequence[Task], sol: Solution
+) -> list[PlannedAction]:
+    """The solution as a plan: every robot's drives, picks and places (and parks), in the
+    order of their estimated start times. ``tables``: per task, the surface the object rests on
+    and its goal surface."""
+    timed: list[tuple[float, str, int, PlannedAction]] = []
+    for robot in sol.stays:
+        timed += _robot_actions(world, tables, todo, sol, robot)
+    timed.sort(key=lambda x: (round(x[0], 6), x[1], x[2]))
+    return [a for *_, a in timed]
+
+
+def _robot_actions(
+    world: World, tables: Sequence[tuple[str, str]], todo: Sequence[Task], sol: Solution, robot: str
+) -> list[tuple[float, str, int, PlannedAction]]:
+    schemas = {s.name: s for s in planning_schemas()}
+    out: list[tuple[float, str, int, PlannedAction]] = []
+    r = world.robot(robot)
+    holds = r.capabilities.may_drive_holding
+
+    def add(t: float, name: str, **binding: str) -> float:
+        b = {"robot": robot, **binding}
+        out.append((t, robot, len(out), PlannedAction(schemas[name], b)))
+        return t + duration_s(world, schemas[name].skill, b)
+
+    here = r.station or OFF_STATION
+    t = 0.0
+    stays = sol.stays[robot]
+    for k, stay in enumerate(stays):
+        t = sol.starts.get((robot, k), t)  # none into a stay where it starts
+        if stay.station != here:
+            name = "drive_to_station_holding" if holds else "drive_to_station"
+            t = add(t, name, station=stay.station, origin=here)
+        here = stay.station
+        for act, i in stay.acts:
+            obj = todo[i][0]
+            src, dst = tables[i]
+            if act == "pick":
+                t = add(t, "pick", object=obj, surface=src, station=here)
+                if not holds:
+                    t = add(t, "place_on_platform", object=obj, surface=_platform(world, robot))
+            else:
+                if not holds:
+                    t = add(t, "pick_from_platform", object=obj, surface=_platform(world, robot))
+                t = add(t, "place", object=obj, surface=dst, station=here)
+    if sol.parks.get(robot):
+        add(sol.starts[(robot, len(stays))], "park", station=OFF_STATION, origin=here)
+    return out
+
+
+def _platform(world: World, robot: str) -> str:
+    platform = world.platform_of(robot)
+    if platform is None:
+        raise ValueError(f"{robot} may not drive holding and has no platform")
+    return platform.id
