@@ -280,9 +280,10 @@ def solve(
             per[w].append((i, todo[i]))
         orders_per_robot = [list(itertools.permutations(p)) for p in per]
         for orders in itertools.product(*orders_per_robot):
-            stays = [_stays(d, robots[r], orders[r]) for r in range(n)]
-            alone = max(_alone_s(d, robots[r], stays[r], relaxed) for r in range(n))
-            candidates.append((alone, who, stays))
+            base = [_stays(d, robots[r], orders[r]) for r in range(n)]
+            for stays in [base] if relaxed else _with_detour(world, base):
+                alone = max(_alone_s(d, robots[r], stays[r], relaxed) for r in range(n))
+                candidates.append((alone, who, stays))
     candidates.sort(key=lambda c: (c[0], c[1]))
     complete = True
     for alone, who, stays in candidates:
@@ -319,6 +320,23 @@ def solve(
     if best is not None:
         best.evaluations, best.complete = evaluations, complete
     return best
+
+
+def _with_detour(world: World, stays: list[list[Stay]]) -> Iterator[list[list[Stay]]]:
+    """``stays`` as they are, and with one detour: a robot, between two of its stays, drives
+    to a third station first (out of the way of a robot that needs the one it stands at). The
+    relaxed search needs none: its drives are the shortest chains already."""
+    yield stays
+    shared = {s.station for r in stays for s in r}
+    for r, mine in enumerate(stays):
+        for g in range(1, len(mine)):
+            for c in sorted(world.stations):
+                if c in (mine[g - 1].station, mine[g].station) or mine[g - 1].station not in shared:
+                    continue
+                yield [
+                    [*mine[:g], Stay(c, 0.0, ()), *mine[g:]] if j == r else other
+                    for j, other in enumerate(stays)
+                ]
 
 
 def _station_orders(
