@@ -77,9 +77,29 @@ def call_duration_s(world: World, call: SkillCall) -> float:
     return duration_s(world, call.skill, call.binding)
 
 
+def plan_durations_s(world: World, calls: Iterable[SkillCall]) -> list[float]:
+    """The calls' estimated durations [s] as steps of one plan from ``world``: a drive from a
+    parking spot the robot parked at earlier in the plan (just off a station) is estimated from
+    that station's dock, not from where the robot stood when the plan began."""
+    parked: dict[str, str] = {}  # robot -> station it parked off
+    out = []
+    for c in calls:
+        binding = dict(c.binding)
+        robot = str(binding["robot"])
+        if c.skill == "drive_to_station":
+            origin, station = str(binding.get("origin")), str(binding.get("station"))
+            if origin == OFF_STATION and robot in parked:
+                binding["origin"] = parked[robot]
+            parked.pop(robot, None)
+            if station == OFF_STATION and origin in world.stations:
+                parked[robot] = origin
+        out.append(duration_s(world, c.skill, binding))
+    return out
+
+
 def total_s(world: World, calls: Iterable[SkillCall]) -> float:
     """The sum of the calls' estimated durations [s] (the plan's cost)."""
-    return sum(call_duration_s(world, c) for c in calls)
+    return sum(plan_durations_s(world, calls))
 
 
 def add_costs(export: Export, world: World) -> None:

@@ -27,7 +27,7 @@ schedule's release lag is at least ``leave_s``; a park takes time).
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from domain.pddl import PlannedAction
@@ -78,27 +78,24 @@ class _Durations:
             self._drive[key] = duration_s(self.world, "drive_to_station", b)
         return self._drive[key]
 
-    def _places(self) -> list[str]:
+    def places(self) -> list[str]:
         return [*sorted(self.world.stations), OFF_STATION]
 
     def least(self, robot: str, origin: str, station: str) -> float:
-        """The least time [s] from ``origin`` to ``station`` by any chain of drives (parks
-        included): shortest paths over the estimates, so that a detour never beats it."""
+        """The least time [s] from ``origin`` to ``station`` by any chain of drives by way of
+        stations: shortest paths over the estimates, so that a detour never beats it
+        (OFF_STATION: from the start pose, or into a parking spot)."""
         if robot not in self._least:
-            places = self._places()
+            places = self.places()
             dist = {
                 (a, b): 0.0 if a == b else self.drive(robot, a, b) for a in places for b in places
             }
-            for c in places:
+            for c in sorted(self.world.stations):
                 for a in places:
                     for b in places:
                         dist[(a, b)] = min(dist[(a, b)], dist[(a, c)] + dist[(c, b)])
             self._least[robot] = dist
         return self._least[robot][(origin, station)]
-
-    def least_into(self, robot: str, station: str) -> float:
-        """The least drive [s] into ``station`` from anywhere else."""
-        return min(self.least(robot, o, station) for o in self._places() if o != station)
 
     def handling(self, robot: str, act: str) -> float:
         """Seconds of a pick ("pick": off the table, and onto the platform if the robot may not
@@ -185,6 +182,54 @@ def _evaluate(
         if ka == len(stays[a]) - 1:
             parks[a] = True
 
+    def park_s(r: int) -> float:
+        here = stays[r][-1].station
+        if relaxed:  # it drives somewhere: at least its least drive out
+            return min(d.least(robots[r], here, p) for p in d.places() if p != here)
+        return d.drive(robots[r], here, OFF_STATION)
+
+    keys = sorted(release)
+    best: tuple[float, dict[tuple[int, int], float], list[bool]] | None = None
+    # relaxed: each robot entering a station another one leaves waits where it is (False) or
+    # makes a detour (True); exact: it waits where it is
+    choices = [(False,) * len(keys)]
+    if relaxed:
+        choices = list(itertools.product((False, True), repeat=len(keys)))
+    for ways in choices:
+        res = _times(d, robots, stays, release, dict(zip(keys, ways, strict=True)), parks, relaxed)
+        if res is None:
+            continue
+        t = res
+        end = 0.0
+        starts: dict[tuple[int, int], float] = {}
+        for r in range(n):
+            m = len(stays[r])
+            if not m:
+                continue
+            for k in range(m + 1):
+                if ("leave", r, k - 1) in t and (k < m or parks[r]):
+                    starts[(r, k)] = t[("leave", r, k - 1)]
+            end = max(end, t[("arrive", r, m - 1)] + stays[r][m - 1].hold_s)
+            if parks[r]:
+                end = max(end, t[("leave", r, m - 1)] + park_s(r))
+        if best is None or end < best[0]:
+            best = (end, starts, parks)
+    return best
+
+
+def _times(
+    d: _Durations,
+    robots: Sequence[str],
+    stays: Sequence[list[Stay]],
+    release: Mapping[tuple[int, int], tuple[int, int]],
+    detour: Mapping[tuple[int, int], bool],
+    parks: Sequence[bool],
+    relaxed: bool,
+) -> dict[Node, float] | None:
+    """Earliest arrivals at and departures from the stays (longest paths); None on a cycle."""
+    n = len(robots)
+    home = [d.world.robot(r).station for r in robots]
+
     def at(r: int, k: int) -> str:
         return stays[r][k].station if k >= 0 else OFF_STATION
 
@@ -198,6 +243,7 @@ def _evaluate(
         return d.drive(robots[r], at(r, k - 1), dest)
 
     preds: dict[Node, list[tuple[Node, float]]] = {}
+    entries: dict[Node, tuple[Node, Node, float, str, str, bool]] = {}  # relaxed releases
     for r in range(n):
         m = len(stays[r])
         first = 0 if m and home[r] == stays[r][0].station else -1
@@ -206,40 +252,78 @@ def _evaluate(
         if first == 0:
             preds[("arrive", r, 0)] = []
         for k in range(max(first, 0), m):
-            if k > first and k >= 0 and not (k == 0 and first == 0):
+            if not (k == 0 and first == 0):
                 preds[("arrive", r, k)] = [(("leave", r, k - 1), drive_s(r, k))]
             if k < m - 1 or parks[r]:
                 preds[("leave", r, k)] = [(("arrive", r, k), stays[r][k].hold_s)]
     for (r, k), (a, ka) in release.items():
         gone = ("leave", a, ka)
         lag = leave_s(d.world, robots[a])
-        if relaxed:  # whatever way r came: at least its least drive into the station
-            preds[("arrive", r, k)].append((gone, lag + d.least_into(robots[r], at(r, k))))
+        if relaxed:  # see _entry_s
+            own = ("leave", r, k - 1)
+            if not detour[(r, k)]:
+                preds[own].append((gone, lag))
+            preds[("arrive", r, k)].append((gone, 0.0))
+            entries[("arrive", r, k)] = (own, gone, lag, robots[r], robots[a], detour[(r, k)])
         else:
             out = drive_s(a, ka + 1)
             preds[("leave", r, k - 1)].append((gone, max(lag, out - drive_s(r, k))))
     t: dict[Node, float] = {}
     pending = dict(preds)
+
+    def value(v: Node) -> float:
+        out = max((t[p] + c for p, c in pending[v]), default=0.0)
+        if v in entries:
+            own, gone, lag, robot, other, via = entries[v]
+            _, r, k = v
+            here, there = at(r, k - 1), at(r, k)
+            out = max(out, _entry_s(d, robot, other, here, there, t[own], t[gone], lag, via))
+        return out
+
     while pending:
         ready = [v for v, ps in pending.items() if all(p in t for p, _ in ps)]
         if not ready:
             return None  # a cycle: the orders deadlock
         for v in ready:
-            t[v] = max((t[p] + c for p, c in pending[v]), default=0.0)
+            t[v] = value(v)
             del pending[v]
-    end = 0.0
-    starts: dict[tuple[int, int], float] = {}
-    for r in range(n):
-        m = len(stays[r])
-        if not m:
-            continue
-        for k in range(m + 1):
-            if ("leave", r, k - 1) in t and (k < m or parks[r]):
-                starts[(r, k)] = t[("leave", r, k - 1)]
-        end = max(end, t[("arrive", r, m - 1)] + stays[r][m - 1].hold_s)
-        if parks[r]:
-            end = max(end, t[("leave", r, m - 1)] + drive_s(r, m))
-    return end, starts, parks
+    return t
+
+
+def _entry_s(
+    d: _Durations,
+    robot: str,
+    other: str,
+    here: str,
+    station: str,
+    ready: float,
+    gone: float,
+    lag: float,
+    detour: bool,
+) -> float:
+    """The earliest arrival [s] of ``robot`` at ``station`` after ``other`` started to leave it
+    at ``gone``, ``robot`` leaving ``here`` at ``ready``: with a ``detour``, its last drive comes
+    from another station c (or the parking spot off ``here``), which it reaches no earlier than ``ready`` plus its least drive
+    there, and starts no earlier than the release (``lag``: ``other``'s time to clear the
+    station); without, it waited at ``here`` for the release (``ready`` includes that). Either
+    way ``other`` left by a drive no shorter than its least one."""
+    places = [p for p in d.places() if p != station]
+    if not detour:
+        return gone + min(d.least(other, station, p) for p in places)
+    via = (
+        min(
+            max(ready + d.least(robot, here, c), gone + lag) + d.least(robot, c, station)
+            for c in d.world.stations
+            if c not in (here, station)
+        )
+        if len(d.world.stations) > 2
+        else float("inf")
+    )
+    if here != OFF_STATION:  # or it parked off the station it leaves, then drove on from there
+        park = ready + d.drive(robot, here, OFF_STATION)
+        via = min(via, max(park, gone + lag) + d.least(robot, here, station))
+    out = min(d.least(other, station, p) for p in places)
+    return max(via, gone + out)
 
 
 def _alone_s(d: _Durations, robot: str, stays: Sequence[Stay], relaxed: bool) -> float:

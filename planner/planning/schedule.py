@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 from domain.predicates import Atom
 from domain.world import World
-from planner.planning.costs import call_duration_s, leave_s
+from planner.planning.costs import leave_s, plan_durations_s
 from skills.library import get_skill
 from skills.results import SkillCall
 
@@ -165,7 +165,7 @@ def schedule(
     """Start every step as early as its orderings allow; durations [s] default to the
     estimates of :mod:`planner.planning.costs` from ``world`` (the plan's initial world)."""
     if durations is None:
-        durations = [call_duration_s(world, c) for c in calls]
+        durations = plan_durations_s(world, calls)
     before = orderings(calls)
     eff = [effects(c) for c in calls]
     robots = [str(c.binding["robot"]) for c in calls]
