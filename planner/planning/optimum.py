@@ -173,8 +173,8 @@ def _evaluate(
             prev_at[stays[r][0].station] = (r, 0)  # there from the start
     for r, k in order:
         st = stays[r][k].station
-        if k == 0 and st == home[r]:
-            continue
+        if (k == 0 and st == home[r]) or st == OFF_STATION:
+            continue  # there from the start, or parked: no station held
         if st in prev_at and prev_at[st][0] != r:
             release[(r, k)] = prev_at[st]
         prev_at[st] = (r, k)
@@ -238,12 +238,15 @@ def _times(
         if k == 0 and home[r] == stays[r][0].station:
             return 0.0
         dest = OFF_STATION if k == len(stays[r]) else stays[r][k].station
+        origin = at(r, k - 1)
+        if origin == OFF_STATION and k >= 2:  # parked off the station before: from there
+            origin = at(r, k - 2)
         if relaxed:
-            return d.least(robots[r], at(r, k - 1), dest)
-        return d.drive(robots[r], at(r, k - 1), dest)
+            return d.least(robots[r], origin, dest)
+        return d.drive(robots[r], origin, dest)
 
     preds: dict[Node, list[tuple[Node, float]]] = {}
-    entries: dict[Node, tuple[Node, Node, float, str, str, bool]] = {}  # relaxed releases
+    entries: dict[Node, tuple[Node, Node, float, str, str, bool, bool]] = {}  # relaxed releases
     for r in range(n):
         m = len(stays[r])
         first = 0 if m and home[r] == stays[r][0].station else -1
@@ -264,7 +267,8 @@ def _times(
             if not detour[(r, k)]:
                 preds[own].append((gone, lag))
             preds[("arrive", r, k)].append((gone, 0.0))
-            entries[("arrive", r, k)] = (own, gone, lag, robots[r], robots[a], detour[(r, k)])
+            park = _empty_handed(d.world, robots[r], stays[r][k])
+            entries[("arrive", r, k)] = (own, gone, lag, robots[r], robots[a], detour[(r, k)], park)
         else:
             out = drive_s(a, ka + 1)
             preds[("leave", r, k - 1)].append((gone, max(lag, out - drive_s(r, k))))
@@ -274,10 +278,11 @@ def _times(
     def value(v: Node) -> float:
         out = max((t[p] + c for p, c in pending[v]), default=0.0)
         if v in entries:
-            own, gone, lag, robot, other, via = entries[v]
+            own, gone, lag, robot, other, via, park = entries[v]
             _, r, k = v
             here, there = at(r, k - 1), at(r, k)
-            out = max(out, _entry_s(d, robot, other, here, there, t[own], t[gone], lag, via))
+            times = (t[own], t[gone], lag)
+            out = max(out, _entry_s(d, robot, other, here, there, *times, via, park))
         return out
 
     while pending:
@@ -300,10 +305,11 @@ def _entry_s(
     gone: float,
     lag: float,
     detour: bool,
+    may_park: bool,
 ) -> float:
     """The earliest arrival [s] of ``robot`` at ``station`` after ``other`` started to leave it
     at ``gone``, ``robot`` leaving ``here`` at ``ready``: with a ``detour``, its last drive comes
-    from another station c (or the parking spot off ``here``), which it reaches no earlier than ``ready`` plus its least drive
+    from another station c (or, ``may_park``, the parking spot off ``here``), which it reaches no earlier than ``ready`` plus its least drive
     there, and starts no earlier than the release (``lag``: ``other``'s time to clear the
     station); without, it waited at ``here`` for the release (``ready`` includes that). Either
     way ``other`` left by a drive no shorter than its least one."""
@@ -319,7 +325,9 @@ def _entry_s(
         if len(d.world.stations) > 2
         else float("inf")
     )
-    if here != OFF_STATION:  # or it parked off the station it leaves, then drove on from there
+    if (
+        here != OFF_STATION and may_park
+    ):  # or it parked off the station it leaves, then drove on from there
         park = ready + d.drive(robot, here, OFF_STATION)
         via = min(via, max(park, gone + lag) + d.least(robot, here, station))
     out = min(d.least(other, station, p) for p in places)
@@ -330,8 +338,11 @@ def _alone_s(d: _Durations, robot: str, stays: Sequence[Stay], relaxed: bool) ->
     """The robot's time for its stays with nobody in its way: no evaluation of them is less."""
     t, here = 0.0, d.world.robot(robot).station or OFF_STATION
     drive = d.least if relaxed else d.drive
+    parked_off = None
     for s in stays:
-        t += (0.0 if s.station == here else drive(robot, here, s.station)) + s.hold_s
+        origin = parked_off if here == OFF_STATION and parked_off else here
+        t += (0.0 if s.station == here else drive(robot, origin, s.station)) + s.hold_s
+        parked_off = here if s.station == OFF_STATION else None
         here = s.station
     return t
 
@@ -365,7 +376,7 @@ def solve(
         orders_per_robot = [list(itertools.permutations(p)) for p in per]
         for orders in itertools.product(*orders_per_robot):
             base = [_stays(d, robots[r], orders[r]) for r in range(n)]
-            for stays in [base] if relaxed else _with_detour(world, base):
+            for stays in [base] if relaxed else _with_detour(world, robots, base):
                 alone = max(_alone_s(d, robots[r], stays[r], relaxed) for r in range(n))
                 candidates.append((alone, who, stays))
     candidates.sort(key=lambda c: (c[0], c[1]))
@@ -406,21 +417,34 @@ def solve(
     return best
 
 
-def _with_detour(world: World, stays: list[list[Stay]]) -> Iterator[list[list[Stay]]]:
+def _with_detour(
+    world: World, robots: Sequence[str], stays: list[list[Stay]]
+) -> Iterator[list[list[Stay]]]:
     """``stays`` as they are, and with one detour: a robot, between two of its stays, drives
-    to a third station first (out of the way of a robot that needs the one it stands at). The
-    relaxed search needs none: its drives are the shortest chains already."""
+    to a third station first, or parks off the one it leaves (out of the way of a robot that
+    needs it). The relaxed search has its own (:func:`_entry_s`)."""
+    empty_handed = [
+        [_empty_handed(world, robots[r], st) for st in mine] for r, mine in enumerate(stays)
+    ]
     yield stays
     shared = {s.station for r in stays for s in r}
     for r, mine in enumerate(stays):
         for g in range(1, len(mine)):
-            for c in sorted(world.stations):
+            for c in [*sorted(world.stations), OFF_STATION]:
                 if c in (mine[g - 1].station, mine[g].station) or mine[g - 1].station not in shared:
                     continue
+                if c == OFF_STATION and not empty_handed[r][g]:
+                    continue  # a robot parks with its gripper empty
                 yield [
                     [*mine[:g], Stay(c, 0.0, ()), *mine[g:]] if j == r else other
                     for j, other in enumerate(stays)
                 ]
+
+
+def _empty_handed(world: World, robot: str, stay: Stay) -> bool:
+    """Whether ``robot`` drives into ``stay`` with its gripper empty."""
+    holds = world.robot(robot).capabilities.may_drive_holding
+    return not (holds and stay.acts and stay.acts[0][0] == "place")
 
 
 def _station_orders(
@@ -463,7 +487,9 @@ def _robot_actions(
     stays = sol.stays[robot]
     for k, stay in enumerate(stays):
         t = sol.starts.get((robot, k), t)  # none into a stay where it starts
-        if stay.station != here:
+        if stay.station == OFF_STATION:  # a detour: park off the station it leaves
+            t = add(t, "park", station=OFF_STATION, origin=here)
+        elif stay.station != here:
             name = "drive_to_station_holding" if holds else "drive_to_station"
             t = add(t, name, station=stay.station, origin=here)
         here = stay.station
