@@ -421,20 +421,16 @@ def _with_detour(
     world: World, robots: Sequence[str], stays: list[list[Stay]]
 ) -> Iterator[list[list[Stay]]]:
     """``stays`` as they are, and with one detour: a robot, between two of its stays, drives
-    to a third station first, or parks off the one it leaves (out of the way of a robot that
-    needs it). The relaxed search has its own (:func:`_entry_s`)."""
-    empty_handed = [
-        [_empty_handed(world, robots[r], st) for st in mine] for r, mine in enumerate(stays)
-    ]
+    to a third station first (out of the way of a robot that needs the one it stands at). Not
+    to a parking spot: in the physics a park off a busy station may find no free spot (seen on
+    factory_trio's warehouse). The relaxed search has its own (:func:`_entry_s`)."""
     yield stays
     shared = {s.station for r in stays for s in r}
     for r, mine in enumerate(stays):
         for g in range(1, len(mine)):
-            for c in [*sorted(world.stations), OFF_STATION]:
+            for c in sorted(world.stations):
                 if c in (mine[g - 1].station, mine[g].station) or mine[g - 1].station not in shared:
                     continue
-                if c == OFF_STATION and not empty_handed[r][g]:
-                    continue  # a robot parks with its gripper empty
                 yield [
                     [*mine[:g], Stay(c, 0.0, ()), *mine[g:]] if j == r else other
                     for j, other in enumerate(stays)

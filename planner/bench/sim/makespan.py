@@ -1,13 +1,18 @@
 """`skillplan bench makespan`: planned and executed makespan, parallel against sequential, and
 a lower bound, on the bundled multi-robot goals and on generated 2- and 3-robot problems.
 
-Lower bound (:func:`lower_bound`): the least makespan of a relaxation, exact for these sizes.
-With the estimated durations, an object carried by one robot (no hand-overs) and every robot
-carrying one object at a time (the PR2 holds one; the Little Helper's platform takes one and it
-may not drive holding), each robot needs at least the time to do its objects alone in the best
-order (drive to the object, pick, carry, place; the Little Helper via its platform); a plan's
-makespan is at least the largest of these for its assignment of objects to robots, so at least
-the least such largest over every assignment. Station conflicts and waiting are relaxed away.
+Lower bound (:func:`lower_bound`): the least makespan of a relaxation, searched exhaustively
+(:func:`planner.planning.optimum.solve` with ``relaxed=True``), over every plan in which each
+goal object is carried by one robot from where it rests to its goal table (no hand-overs), each
+robot carrying one object at a time (the PR2 holds one; the Little Helper's platform takes one
+and it may not drive holding), with the estimated durations and the schedule's station rule: a
+robot arrives at a station another one held before only after that one started to leave, was
+clear of it (``leave_s``) and it drove there. The relaxation: drives are the shortest chains of
+estimated drives between stations; a robot entering a station either waits where it is or makes
+a detour of any length (to any other station, or, with its gripper empty, to the parking spot
+off the one it leaves; who holds the detour's station is ignored); the final parks take the
+robot's shortest drive out. Every plan of that kind has a schedule at least this long, so a
+planned/bound below 1 would be a plan of another kind (a hand-over).
 """
 
 from __future__ import annotations
@@ -61,7 +66,7 @@ class Row:
     parallel_s: float
     sequential_s: float
     ok: bool
-    contacts: int
+    contacts: int  # robot-robot contacts, parallel and sequential runs together
 
     @property
     def ratio(self) -> float:
@@ -161,7 +166,7 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
         par.makespan_s,
         seq.makespan_s,
         par.ok and seq.ok,
-        par.robot_contacts,
+        par.robot_contacts + seq.robot_contacts,
     )
     return row, par
 
