@@ -6,7 +6,9 @@ result (:mod:`planner.planning.schedule`). With ``auto`` it also tries task allo
 makespan (every robot doing its objects alone in the best order; exhaustively up to
 :data:`MAX_ASSIGNMENTS`, else greedily), and the best :data:`TRIED` planned two ways: the whole
 problem with the other robots barred from each object, and each robot's clauses planned alone
-and merged (:mod:`planner.planning.compose`). The plan with the lowest scheduled makespan wins.
+and merged (:mod:`planner.planning.compose`); for goals of up to ``optimum.MAX_TASKS`` such
+clauses also the least-makespan plan of an exhaustive search (:mod:`planner.planning.optimum`).
+The plan with the lowest scheduled makespan wins.
 Measured with ``skillplan bench makespan``: satisficing engines put the goals on whichever robot
 they reach first, and cost-optimal search (``fast-downward-opt`` with the action costs) minimises
 the sum of durations and leaves robots idle; allocation balances the robots.

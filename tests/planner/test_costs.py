@@ -61,3 +61,36 @@ def test_cost_optimal_plan_minimises_the_sum_and_auto_the_makespan() -> None:
     assert opt.schedule is not None and auto.schedule is not None
     assert total_s(session.world, opt.calls) <= total_s(session.world, auto.calls) + 1e-6
     assert auto.schedule.makespan_s < opt.schedule.makespan_s
+
+
+def test_a_drive_after_a_park_is_estimated_from_where_the_robot_parked() -> None:
+    """The parking spot is just off the station the robot backed out of, not where it stood
+    when the plan began: the drive on from it takes about the drive from that station."""
+    from planner.planning.costs import plan_durations_s
+    from skills.results import SkillCall
+
+    world = open_session("factory_small").world
+    lh = "little_helper"
+    calls = [
+        SkillCall.make(
+            "drive_to_station",
+            "drive_to_station",
+            {"robot": lh, "station": "packing", "origin": "off_station"},
+        ),
+        SkillCall.make(
+            "drive_to_station", "park", {"robot": lh, "station": "off_station", "origin": "packing"}
+        ),
+        SkillCall.make(
+            "drive_to_station",
+            "drive_to_station",
+            {"robot": lh, "station": "warehouse", "origin": "off_station"},
+        ),
+    ]
+    first, _park, on = plan_durations_s(world, calls)
+    from_start = duration_s(world, "drive_to_station", dict(calls[2].binding))
+    from_packing = duration_s(
+        world, "drive_to_station", {"robot": lh, "station": "warehouse", "origin": "packing"}
+    )
+    assert first == pytest.approx(duration_s(world, "drive_to_station", dict(calls[0].binding)))
+    assert on == pytest.approx(from_packing)
+    assert on != pytest.approx(from_start)
