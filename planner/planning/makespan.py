@@ -141,10 +141,12 @@ def _optimal(
     seed: int,
 ) -> PlanResult | None:
     """The plan of least estimated makespan among those :mod:`planner.planning.optimum`
-    searches (goals of up to ``optimum.MAX_TASKS`` "object on table" clauses); None if the goal
-    has other clauses, is larger, or the plan found does not reach it."""
+    searches (goals of up to ``optimum.MAX_TASKS`` "object on table" clauses not yet true, the
+    other clauses true already, as after some steps of a run); None if the goal has other
+    clauses, is larger, or the plan found does not reach it."""
     index = task_clauses(world, goal)
-    if not index or len(index) != len(goal.clauses):
+    rest = [c for k, c in enumerate(goal.clauses) if k not in index]
+    if not index or not all(isinstance(c, Atom) and c.holds(world) for c in rest):
         return None
     t0 = time.perf_counter()
     todo = tasks(world, goal)

@@ -64,3 +64,17 @@ def test_robots_that_swap_stations_need_a_detour() -> None:
     detours = [s for stays in sol.stays.values() for s in stays if not s.acts]
     assert detours or any(sol.parks.values())
     assert lower_bound(world, SWAP) <= sol.makespan_s + 1e-6
+
+
+def test_a_clause_true_already_does_not_keep_the_search_out() -> None:
+    """As after some steps of a run: the pump is on the assembly table already; the search
+    plans the two other clauses and the plan keeps the first one true."""
+    world = open_session("factory_small").world
+    text = "box5 on assembly_table and box2 on packing_table and box1 on assembly_table"
+    goal = parse_goal(text, world)
+    robots = sorted(world.robots)
+    result = _optimal(world, goal, SKILL_PROFILES, robots, 0)
+    assert result is not None and result.schedule is not None
+    init = build_problem(world, goal, planning_schemas(), robots).init
+    assert reaches(init, actions_of(result.calls), goal)
+    assert {c.binding.get("object") for c in result.calls if c.skill == "pick"} == {"box1", "box2"}
