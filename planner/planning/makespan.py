@@ -151,15 +151,15 @@ def _optimal(
     t0 = time.perf_counter()
     todo = tasks(world, goal)
     init = build_problem(world, goal, planning_schemas(), robots).init
-    sol = optimum.solve(world, robots, todo, init)
-    if sol is None:
-        return None
     tables = []
     for k in index:
         obj, dst = goal.clauses[k].args  # type: ignore[union-attr]
         loc = world.objects[obj].location
         assert isinstance(loc, OnSurface)
         tables.append((loc.surface, dst))
+    sol = optimum.solve(world, robots, todo, init, tables=[dst for _, dst in tables])
+    if sol is None:
+        return None
     acts = optimum.actions(world, tables, todo, sol)
     if not reaches(init, acts, goal):
         log.warning("the optimal plan for %s does not reach the goal", goal)

@@ -1,34 +1,40 @@
 """The least makespan of "carry each object" goals, by exhaustive search over small instances.
 
 A task is one goal object to carry from the station it rests at to the station of its goal
-table (:func:`planner.planning.makespan.tasks`). The search covers every plan of this class:
+table (:func:`planner.planning.makespan.tasks`). :func:`solve` searches every plan of this kind:
 
 - each task is done by one robot, directly: drive to the object's station, pick it (the Little
   Helper, which may not drive holding, then puts it on its platform), drive to the goal station,
   place it (the Little Helper first takes it off its platform); a robot does its tasks one after
-  another, in any order, and drives only between the stations of its tasks (two stays in a row
-  at one station are one stay);
+  another, in any order (two stays in a row at one station are one stay), and at most one robot
+  makes one detour to a third station between two stays, out of the way;
 - a station holds one robot: the robots' visits of a station come in some order, and a robot
-  drives to a station only once the robot there before it has started to drive away and is
-  clear of it (the schedule's release, :func:`planner.planning.schedule.release_lag`); a robot
-  that stands at a station another one visits later, and has nothing more to do, parks;
+  starts its drive to a station only once the robot there before it has started to drive away,
+  by the schedule's release lag (:func:`planner.planning.schedule.release_lag`); a robot that
+  stands at a station another one visits later, and has nothing more to do, parks;
 - durations are the estimates of :mod:`planner.planning.costs`, and every step starts as early
   as these rules allow (for fixed orders the earliest start is the least one: the rules are
-  difference constraints, solved as longest paths).
+  difference constraints, solved as longest paths). The plan (:func:`actions`) is scheduled by
+  :func:`planner.planning.schedule.schedule` exactly as the search timed it.
 
-:func:`solve` enumerates assignments of tasks to robots, each robot's order of its tasks and
-every station's order of visitors (from the interleavings of the robots' visits), and returns the
-least makespan with its plan. With ``relaxed=True`` the release is only "clear of it"
-(``leave_s`` after the other robot started to leave, whatever its drive) and the parks take no
-time: the lower bound of ``skillplan bench makespan``, valid for every plan of the class (the
-schedule's release lag is at least ``leave_s``; a park takes time).
+It enumerates assignments of tasks to robots, each robot's order of its tasks, the detours and
+every station's order of visitors (from the interleavings of the robots' visits), cutting off
+candidates whose robots alone need longer than the best so far.
+
+With ``relaxed=True`` it computes a lower bound on the makespan of every plan with the first
+two rules and any number of detours (``skillplan bench makespan``): drives are the shortest
+chains of estimated drives between stations; a robot entering a station after another one
+either waits where it is until that one is clear (``leave_s`` after it started to leave) or
+makes a detour of any length, to any other station (whoever holds it) or, with its gripper
+empty, to the parking spot off the station it leaves, and drives in from there after the
+release (:func:`_entry_s`); the robot that leaves drives at least its shortest drive out.
 """
 
 from __future__ import annotations
 
 import itertools
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from domain.pddl import PlannedAction
 from domain.predicates import OFF_STATION, Atom
@@ -60,7 +66,6 @@ class Solution:
     starts: dict[tuple[str, int], float]  # (robot, k) -> start of the drive into stay k [s]
     evaluations: int = 0
     complete: bool = True  # False when MAX_EVALUATIONS cut the search short
-    order: list[tuple[str, int]] = field(default_factory=list)
 
 
 class _Durations:
@@ -100,17 +105,18 @@ class _Durations:
     def handling(self, robot: str, act: str) -> float:
         """Seconds of a pick ("pick": off the table, and onto the platform if the robot may not
         drive holding) or a place ("place": off the platform first, then onto the table)."""
-        n = 1 if self.world.robot(robot).capabilities.may_drive_holding else 2
         pick = duration_s(self.world, "pick", {"robot": robot})
         place = duration_s(self.world, "place", {"robot": robot})
-        return n * (pick + place) / 2 if n == 2 else (pick if act == "pick" else place)
+        if not self.world.robot(robot).capabilities.may_drive_holding:
+            return pick + place
+        return pick if act == "pick" else place
 
 
-def able(init: frozenset[Atom], robot: str, task: Task, world: World) -> bool:
-    """Whether ``robot`` may pick the task's object where it rests and place it on the goal
-    table (the geometry atoms of the initial state)."""
-    obj, _a, _b = task
-    return Atom("may_reach", (robot, obj)) in init
+def able(init: frozenset[Atom], robot: str, obj: str, table: str | None) -> bool:
+    """Whether ``robot`` may pick ``obj`` where it rests and place it on ``table`` (the
+    geometry atoms of the initial state; no table: not checked)."""
+    reach = Atom("may_reach", (robot, obj)) in init
+    return reach and (table is None or Atom("may_place", (robot, table)) in init)
 
 
 def _stays(d: _Durations, robot: str, tasks: Sequence[tuple[int, Task]]) -> list[Stay]:
@@ -173,8 +179,8 @@ def _evaluate(
             prev_at[stays[r][0].station] = (r, 0)  # there from the start
     for r, k in order:
         st = stays[r][k].station
-        if (k == 0 and st == home[r]) or st == OFF_STATION:
-            continue  # there from the start, or parked: no station held
+        if k == 0 and st == home[r]:
+            continue  # there from the start
         if st in prev_at and prev_at[st][0] != r:
             release[(r, k)] = prev_at[st]
         prev_at[st] = (r, k)
@@ -238,12 +244,9 @@ def _times(
         if k == 0 and home[r] == stays[r][0].station:
             return 0.0
         dest = OFF_STATION if k == len(stays[r]) else stays[r][k].station
-        origin = at(r, k - 1)
-        if origin == OFF_STATION and k >= 2:  # parked off the station before: from there
-            origin = at(r, k - 2)
         if relaxed:
-            return d.least(robots[r], origin, dest)
-        return d.drive(robots[r], origin, dest)
+            return d.least(robots[r], at(r, k - 1), dest)
+        return d.drive(robots[r], at(r, k - 1), dest)
 
     preds: dict[Node, list[tuple[Node, float]]] = {}
     entries: dict[Node, tuple[Node, Node, float, str, str, bool, bool]] = {}  # relaxed releases
@@ -308,11 +311,12 @@ def _entry_s(
     may_park: bool,
 ) -> float:
     """The earliest arrival [s] of ``robot`` at ``station`` after ``other`` started to leave it
-    at ``gone``, ``robot`` leaving ``here`` at ``ready``: with a ``detour``, its last drive comes
-    from another station c (or, ``may_park``, the parking spot off ``here``), which it reaches no earlier than ``ready`` plus its least drive
-    there, and starts no earlier than the release (``lag``: ``other``'s time to clear the
-    station); without, it waited at ``here`` for the release (``ready`` includes that). Either
-    way ``other`` left by a drive no shorter than its least one."""
+    at ``gone``, ``robot`` leaving ``here`` at ``ready``: with a ``detour``, its last drive
+    comes from another station c (or, ``may_park``, the parking spot off ``here``), which it
+    reaches no earlier than ``ready`` plus its least drive there, and starts no earlier than
+    the release (``lag``: ``other``'s time to clear the station); without, it waited at
+    ``here`` for the release (``ready`` includes that). Either way ``other`` left by a drive no
+    shorter than its least one."""
     places = [p for p in d.places() if p != station]
     if not detour:
         return gone + min(d.least(other, station, p) for p in places)
@@ -325,9 +329,7 @@ def _entry_s(
         if len(d.world.stations) > 2
         else float("inf")
     )
-    if (
-        here != OFF_STATION and may_park
-    ):  # or it parked off the station it leaves, then drove on from there
+    if here != OFF_STATION and may_park:  # parked off the station it leaves, drove on from there
         park = ready + d.drive(robot, here, OFF_STATION)
         via = min(via, max(park, gone + lag) + d.least(robot, here, station))
     out = min(d.least(other, station, p) for p in places)
@@ -338,11 +340,8 @@ def _alone_s(d: _Durations, robot: str, stays: Sequence[Stay], relaxed: bool) ->
     """The robot's time for its stays with nobody in its way: no evaluation of them is less."""
     t, here = 0.0, d.world.robot(robot).station or OFF_STATION
     drive = d.least if relaxed else d.drive
-    parked_off = None
     for s in stays:
-        origin = parked_off if here == OFF_STATION and parked_off else here
-        t += (0.0 if s.station == here else drive(robot, origin, s.station)) + s.hold_s
-        parked_off = here if s.station == OFF_STATION else None
+        t += (0.0 if s.station == here else drive(robot, here, s.station)) + s.hold_s
         here = s.station
     return t
 
@@ -353,16 +352,20 @@ def solve(
     todo: Sequence[Task],
     init: frozenset[Atom] | None = None,
     *,
+    tables: Sequence[str] | None = None,
     relaxed: bool = False,
 ) -> Solution | None:
     """The least makespan over the plans of the module docstring, or None if no robot may do
-    some task (or there are too many tasks)."""
+    some task (or there are too many tasks). ``init``: the initial facts, to leave out robots
+    that may not reach an object or place it on its goal table (``tables``: per task)."""
     if not todo or len(todo) > MAX_TASKS or not robots:
         return None
     d = _Durations(world)
     n = len(robots)
+    goal_tables = list(tables) if tables is not None else [None] * len(todo)
     options = [
-        [k for k, r in enumerate(robots) if init is None or able(init, r, t, world)] for t in todo
+        [k for k, r in enumerate(robots) if init is None or able(init, r, t[0], table)]
+        for t, table in zip(todo, goal_tables, strict=True)
     ]
     if any(not o for o in options):
         return None
@@ -410,7 +413,6 @@ def solve(
                     {robots[r]: stays[r] for r in range(n)},
                     {robots[r]: parks[r] for r in range(n)},
                     {(robots[r], k): t for (r, k), t in start.items()},
-                    order=[(robots[r], k) for r, k in order],
                 )
     if best is not None:
         best.evaluations, best.complete = evaluations, complete
@@ -483,9 +485,7 @@ def _robot_actions(
     stays = sol.stays[robot]
     for k, stay in enumerate(stays):
         t = sol.starts.get((robot, k), t)  # none into a stay where it starts
-        if stay.station == OFF_STATION:  # a detour: park off the station it leaves
-            t = add(t, "park", station=OFF_STATION, origin=here)
-        elif stay.station != here:
+        if stay.station != here:
             name = "drive_to_station_holding" if holds else "drive_to_station"
             t = add(t, name, station=stay.station, origin=here)
         here = stay.station

@@ -34,7 +34,7 @@ from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import optimum
-from planner.planning.makespan import tasks
+from planner.planning.makespan import task_clauses, tasks
 from skills.faults import FaultPlan
 from skills.library import planning_schemas
 
@@ -115,7 +115,8 @@ def lower_bound(world: World, goal_text: str) -> float:
     if not todo:
         return 0.0
     init = build_problem(world, goal, planning_schemas(), robots).init
-    sol = optimum.solve(world, robots, todo, init, relaxed=True)
+    tables = [goal.clauses[k].args[1] for k in task_clauses(world, goal)]  # type: ignore[union-attr]
+    sol = optimum.solve(world, robots, todo, init, tables=tables, relaxed=True)
     if sol is None or not sol.complete or len(todo) != len(goal.clauses):
         return float("nan")
     return sol.makespan_s
