@@ -4,10 +4,12 @@ its relaxation (the bench's lower bound) is below the makespan of every plan the
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from domain.goal_parse import parse_goal
 from domain.pddl import build_problem
-from planner.bench.sim.makespan import lower_bound, problems
+from planner.bench.sim.makespan import LAYOUTS, lower_bound, problems, random_goal
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import optimum, plan
 from planner.planning.compose import actions_of
@@ -27,7 +29,8 @@ def test_the_optimal_plan_is_scheduled_as_searched_and_reaches_the_goal(k: int) 
     goal = parse_goal(p.goal, p.world)
     robots = sorted(p.world.robots)
     init = build_problem(p.world, goal, planning_schemas(), robots).init
-    sol = optimum.solve(p.world, robots, tasks(p.world, goal), init)
+    tables = [c.args[1] for c in goal.clauses]  # type: ignore[union-attr]
+    sol = optimum.solve(p.world, robots, tasks(p.world, goal), init, tables=tables)
     assert sol is not None and sol.complete
     result = _optimal(p.world, goal, SKILL_PROFILES, robots, 0)
     assert result is not None and result.schedule is not None
@@ -78,3 +81,20 @@ def test_a_clause_true_already_does_not_keep_the_search_out() -> None:
     init = build_problem(world, goal, planning_schemas(), robots).init
     assert reaches(init, actions_of(result.calls), goal)
     assert {c.binding.get("object") for c in result.calls if c.skill == "pick"} == {"box1", "box2"}
+
+
+@settings(max_examples=8, deadline=None)
+@given(
+    seed=st.integers(0, 100_000), robots=st.sampled_from(sorted(LAYOUTS)), goals=st.integers(1, 3)
+)
+def test_the_searched_plan_is_never_below_the_bound(seed: int, robots: int, goals: int) -> None:
+    """Random goals on both layouts: the plan the search makes reaches the goal, and the
+    relaxation stays below its scheduled makespan."""
+    world = open_session(LAYOUTS[robots]).world
+    text = random_goal(world, goals, seed)
+    goal = parse_goal(text, world)
+    result = _optimal(world, goal, SKILL_PROFILES, sorted(world.robots), seed)
+    assert result is not None and result.schedule is not None
+    init = build_problem(world, goal, planning_schemas(), sorted(world.robots)).init
+    assert reaches(init, actions_of(result.calls), goal)
+    assert result.schedule.makespan_s >= lower_bound(world, text) - 1e-6
