@@ -7,7 +7,7 @@ table (:func:`planner.planning.makespan.tasks`). :func:`solve` searches every pl
   Helper, which may not drive holding, then puts it on its platform), drive to the goal station,
   place it (the Little Helper first takes it off its platform); a robot does its tasks one after
   another, in any order (two stays in a row at one station are one stay), and at most one robot
-  makes one detour to a third station between two stays, out of the way;
+  makes one detour to a third station between two stays or after its last, out of the way;
 - a station holds one robot: the robots' visits of a station come in some order, and a robot
   starts its drive to a station only once the robot there before it has started to drive away,
   by the schedule's release lag (:func:`planner.planning.schedule.release_lag`); a robot that
@@ -423,12 +423,18 @@ def _with_detour(
     world: World, robots: Sequence[str], stays: list[list[Stay]]
 ) -> Iterator[list[list[Stay]]]:
     """``stays`` as they are, and with one detour: a robot, between two of its stays, drives
-    to a third station first (out of the way of a robot that needs the one it stands at). Not
+    to a third station first, or after its last stay drives to another station (instead of
+    parking; out of the way of a robot that needs the one it stands at). Not
     to a parking spot: in the physics a park off a busy station may find no free spot (seen on
     factory_trio's warehouse). The relaxed search has its own (:func:`_entry_s`)."""
     yield stays
     shared = {s.station for r in stays for s in r}
     for r, mine in enumerate(stays):
+        others = {s.station for j, o in enumerate(stays) if j != r for s in o}
+        if mine and mine[-1].station in others:  # at the end, out of the way of another
+            for c in sorted(world.stations):
+                if c != mine[-1].station:
+                    yield [[*mine, Stay(c, 0.0, ())] if j == r else o for j, o in enumerate(stays)]
         for g in range(1, len(mine)):
             for c in sorted(world.stations):
                 if c in (mine[g - 1].station, mine[g].station) or mine[g - 1].station not in shared:
