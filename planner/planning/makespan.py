@@ -6,7 +6,9 @@ result (:mod:`planner.planning.schedule`). With ``auto`` it also tries task allo
 makespan (every robot doing its objects alone in the best order; exhaustively up to
 :data:`MAX_ASSIGNMENTS`, else greedily), and the best :data:`TRIED` planned two ways: the whole
 problem with the other robots barred from each object, and each robot's clauses planned alone
-and merged (:mod:`planner.planning.compose`). The plan with the lowest scheduled makespan wins.
+and merged (:mod:`planner.planning.compose`); for goals of up to ``optimum.MAX_TASKS`` such
+clauses also the least-makespan plan of an exhaustive search (:mod:`planner.planning.optimum`).
+The plan with the lowest scheduled makespan wins.
 Measured with ``skillplan bench makespan``: satisficing engines put the goals on whichever robot
 they reach first, and cost-optimal search (``fast-downward-opt`` with the action costs) minimises
 the sum of durations and leaves robots idle; allocation balances the robots.
@@ -25,7 +27,7 @@ from domain.goal import Goal
 from domain.pddl import PlannedAction, build_problem
 from domain.predicates import OFF_STATION, Atom
 from domain.world import World
-from planner.planning import engines
+from planner.planning import engines, optimum
 from planner.planning.compose import actions_of, merge, subgoal, unbound
 from planner.planning.costs import duration_s
 from planner.planning.engines import PlanResult, PlanStatus
@@ -60,6 +62,11 @@ def plan(
         return best
     acting = sorted(robots if robots is not None else world.robots)
     t0 = time.perf_counter()
+    exact = _optimal(world, goal, profiles, acting, seed)
+    if exact is not None:
+        assert exact.schedule is not None and best.schedule is not None
+        if exact.schedule.makespan_s < best.schedule.makespan_s - 1e-6:
+            best = exact
     solo: dict[tuple[str, tuple[int, ...]], PlanResult] = {}  # per robot and clauses
     for who in assignments(world, goal, acting)[:TRIED]:
         trial = world.copy()
@@ -124,6 +131,55 @@ def _composed(
     calls = engines.bind_plan(world, best[1], profiles, seed)
     sched = schedule(world, calls)
     return PlanResult(PlanStatus.SOLVED, goal, f"{engine}+composed", calls, schedule=sched)
+
+
+def _optimal(
+    world: World,
+    goal: Goal,
+    profiles: Mapping[str, RobotProfile],
+    robots: Sequence[str],
+    seed: int,
+) -> PlanResult | None:
+    """The plan of least estimated makespan among those :mod:`planner.planning.optimum`
+    searches (goals of up to ``optimum.MAX_TASKS`` "object on table" clauses not yet true, the
+    other clauses true already, as after some steps of a run); None if the goal has other
+    clauses, is larger, or the plan found does not reach it."""
+    index = task_clauses(world, goal)
+    rest = [c for k, c in enumerate(goal.clauses) if k not in index]
+    if not index or not all(isinstance(c, Atom) and c.holds(world) for c in rest):
+        return None
+    t0 = time.perf_counter()
+    todo = tasks(world, goal)
+    init = build_problem(world, goal, planning_schemas(), robots).init
+    tables = []
+    for k in index:
+        obj, dst = goal.clauses[k].args  # type: ignore[union-attr]
+        loc = world.objects[obj].location
+        assert isinstance(loc, OnSurface)
+        tables.append((loc.surface, dst))
+    sol = optimum.solve(world, robots, todo, init, tables=[dst for _, dst in tables])
+    if sol is None:
+        return None
+    acts = optimum.actions(world, tables, todo, sol)
+    if not reaches(init, acts, goal):
+        log.warning("the optimal plan for %s does not reach the goal", goal)
+        return None
+    calls = engines.bind_plan(world, acts, profiles, seed)
+    sched = schedule(world, calls)
+    log.info(
+        "optimum: makespan %.1f s (searched %.1f s, %d orders)",
+        sched.makespan_s,
+        sol.makespan_s,
+        sol.evaluations,
+    )
+    return PlanResult(
+        PlanStatus.SOLVED,
+        goal,
+        "optimum",
+        calls,
+        time_s=time.perf_counter() - t0,
+        schedule=sched,
+    )
 
 
 def _scheduled(world: World, result: PlanResult) -> PlanResult:

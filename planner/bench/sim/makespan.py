@@ -1,18 +1,22 @@
 """`skillplan bench makespan`: planned and executed makespan, parallel against sequential, and
 a lower bound, on the bundled multi-robot goals and on generated 2- and 3-robot problems.
 
-Lower bound (:func:`lower_bound`): the least makespan of a relaxation, exact for these sizes.
-With the estimated durations, an object carried by one robot (no hand-overs) and every robot
-carrying one object at a time (the PR2 holds one; the Little Helper's platform takes one and it
-may not drive holding), each robot needs at least the time to do its objects alone in the best
-order (drive to the object, pick, carry, place; the Little Helper via its platform); a plan's
-makespan is at least the largest of these for its assignment of objects to robots, so at least
-the least such largest over every assignment. Station conflicts and waiting are relaxed away.
+Lower bound (:func:`lower_bound`): the least makespan of a relaxation, searched exhaustively
+(:func:`planner.planning.optimum.solve` with ``relaxed=True``), over every plan in which each
+goal object is carried by one robot from where it rests to its goal table (no hand-overs), each
+robot carrying one object at a time (the PR2 holds one; the Little Helper's platform takes one
+and it may not drive holding), with the estimated durations and the schedule's station rule: a
+robot arrives at a station another one held before only after that one started to leave, was
+clear of it (``leave_s``) and it drove there. The relaxation: drives are the shortest chains of
+estimated drives between stations; a robot entering a station either waits where it is or makes
+a detour of any length (to any other station, or, with its gripper empty, to the parking spot
+off the one it leaves; who holds the detour's station is ignored); the final parks take the
+robot's shortest drive out. Every plan of that kind has a schedule at least this long, so a
+planned/bound below 1 would be a plan of another kind (a hand-over).
 """
 
 from __future__ import annotations
 
-import itertools
 import os
 import random
 import statistics
@@ -24,13 +28,15 @@ from pathlib import Path
 
 from domain.entities import OnSurface
 from domain.goal_parse import parse_goal
-from domain.predicates import OFF_STATION
+from domain.pddl import build_problem
 from domain.world import World
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session
-from planner.planning.makespan import Task, task_s, tasks
+from planner.planning import optimum
+from planner.planning.makespan import task_clauses, tasks
 from skills.faults import FaultPlan
+from skills.library import planning_schemas
 
 BUNDLED = (
     ("factory_small", "finished pump on packing table and full rotor box on assembly table"),
@@ -60,7 +66,7 @@ class Row:
     parallel_s: float
     sequential_s: float
     ok: bool
-    contacts: int
+    contacts: int  # robot-robot contacts, parallel and sequential runs together
 
     @property
     def ratio(self) -> float:
@@ -101,38 +107,19 @@ def random_goal(world: World, goals: int, seed: int) -> str:
 
 
 def lower_bound(world: World, goal_text: str) -> float:
-    """The makespan lower bound of the module docstring [s]."""
+    """The makespan lower bound of the module docstring [s] (nan when the search does not
+    cover the goal)."""
     goal = parse_goal(goal_text, world)
     robots = sorted(world.robots)
     todo = tasks(world, goal)
     if not todo:
         return 0.0
-    best = float("inf")
-    for who in itertools.product(range(len(robots)), repeat=len(todo)):
-        per_robot = []
-        for k, r in enumerate(robots):
-            mine = [t for t, w in zip(todo, who, strict=True) if w == k]
-            per_robot.append(_alone_s(world, r, mine))
-        best = min(best, max(per_robot))
-    return best
-
-
-def _alone_s(world: World, robot: str, mine: list[Task]) -> float:
-    """The least time [s] ``robot`` alone needs for ``mine``, one object at a time: the best
-    order (up to 6 tasks; beyond, the handling and carrying alone)."""
-    if not mine:
-        return 0.0
-    orders = itertools.permutations(mine) if len(mine) <= 6 else None
-    if orders is None:
-        return sum(task_s(world, robot, t[1], t) for t in mine)
-    best = float("inf")
-    for order in orders:
-        here, t = world.robot(robot).station or OFF_STATION, 0.0
-        for task in order:
-            t += task_s(world, robot, here, task)
-            here = task[2]
-        best = min(best, t)
-    return best
+    init = build_problem(world, goal, planning_schemas(), robots).init
+    tables = [goal.clauses[k].args[1] for k in task_clauses(world, goal)]  # type: ignore[union-attr]
+    sol = optimum.solve(world, robots, todo, init, tables=tables, relaxed=True)
+    if sol is None or not sol.complete or len(todo) != len(goal.clauses):
+        return float("nan")
+    return sol.makespan_s
 
 
 def execute(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:
@@ -180,7 +167,7 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
         par.makespan_s,
         seq.makespan_s,
         par.ok and seq.ok,
-        par.robot_contacts,
+        par.robot_contacts + seq.robot_contacts,
     )
     return row, par
 
