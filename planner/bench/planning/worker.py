@@ -29,7 +29,7 @@ def pddl_lines(export: Export, result: PlanResult) -> list[str]:
     """The plan's skill calls as PDDL action lines, "(pick little_helper box_1 table_0 ...)"."""
     lines = []
     for call in result.calls:
-        name = export.names.pddl(call.schema)
+        name = call.schema  # actions keep their schema names (objects get other names)
         schema = export.schemas[name]
         args = [export.names.pddl(str(call.binding[p.name])) for p in schema.entity_params]
         lines.append(f"({' '.join([name, *args])})")
