@@ -84,20 +84,33 @@ def test_a_crashing_planner_is_a_crash(suite: Suite, tmp_path: Path) -> None:
 
 
 def test_the_timeout_kills_the_whole_process_group(tmp_path: Path) -> None:
-    started, marker = tmp_path / "grandchild-started", tmp_path / "grandchild-ran"
+    started = tmp_path / "grandchild-pid"
     (tmp_path / "late.py").write_text(
-        f"import time\nopen({str(started)!r}, 'w')\ntime.sleep(1.5)\nopen({str(marker)!r}, 'w')\n"
+        f"import os, time\nopen({str(started)!r}, 'w').write(str(os.getpid()))\ntime.sleep(60)\n"
     )
     code = (
         "import os, subprocess, sys, time; subprocess.Popen([sys.executable, 'late.py'])\n"
         f"while not os.path.exists({str(started)!r}): time.sleep(0.01)\n"
-        "time.sleep(30)"
+        "time.sleep(60)"
     )
-    outcome = run_limited([sys.executable, "-c", code], tmp_path, 1.0, 2048)
+    outcome = run_limited([sys.executable, "-c", code], tmp_path, 5.0, 2048)
     assert outcome.timed_out and math.isnan(outcome.peak_mb)
     assert started.exists(), "the grandchild should have started before the timeout"
-    time.sleep(2.0)  # it would have written the marker by now, had it survived
-    assert not marker.exists()
+    pid = int(started.read_text())
+    for _ in range(100):  # the kill is sent to the group; the grandchild goes with it
+        if not _alive(pid):
+            break
+        time.sleep(0.1)
+    assert not _alive(pid), "the grandchild outlived the timeout"
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` runs (a zombie, killed but not reaped, does not)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except FileNotFoundError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] != "Z"
 
 
 def test_peak_memory_is_measured(tmp_path: Path) -> None:
