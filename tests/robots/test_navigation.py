@@ -139,3 +139,33 @@ def test_a_robot_that_stays_in_the_way_is_waited_for_then_driven_round(
     assert waits == ["pr2"]
     assert result.status is NavStatus.ARRIVED, result.detail
     assert scene.base_pose("pr2").distance(Pose.from_xyz_yaw(4.0, 5.0, 0.0, 0.0)) < 0.05
+
+
+@pytest.mark.sim
+def test_a_robot_leaving_the_goal_is_waited_for_then_the_way_is_planned() -> None:
+    scene = build_scene(two_robot_world())
+    goal = _goal(scene, "lh", "table_c_station")
+    x, y = float(goal.t[0]), float(goal.t[1])
+    _move_base(scene, "pr2", x, y)  # standing where the Little Helper docks
+    scene.data.qvel[scene.robot("pr2").base_dof[0]] = 0.5
+    left: list[float] = []
+
+    def leave(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if not left:  # the PR2 leaves at 0.5 m/s along +x (moved by hand: a leaving robot)
+            px = x + 0.5 * data.time
+            _move_base(scene, "pr2", min(px, 9.4), y)
+            scene.data.qvel[scene.robot("pr2").base_dof[0]] = 0.5
+            if px >= 9.4:
+                left.append(data.time)
+
+    result = navigate(scene, "lh", goal, on_step=leave)
+    assert result.status is NavStatus.ARRIVED, result.detail
+
+
+def test_a_robot_that_stands_on_the_goal_is_no_path_at_once() -> None:
+    scene = build_scene(two_robot_world())
+    goal = _goal(scene, "lh", "table_c_station")
+    _move_base(scene, "pr2", float(goal.t[0]), float(goal.t[1]))
+    result = navigate(scene, "lh", goal)
+    assert result.status is NavStatus.NO_PATH and "near 'pr2'" in result.detail
+    assert scene.time == 0.0  # it does not move: no waiting

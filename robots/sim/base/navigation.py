@@ -146,6 +146,44 @@ def _wait_for(drv: Driver, other: str, wait_s: float) -> None:
             return
 
 
+def _wait_for_a_way(
+    drv: Driver, goal: Pose, cfg: NavConfig, no_way: NavigationResult
+) -> list[Leg] | NavigationResult:
+    """When no route is free and another robot is on the move (leaving the station this one
+    drives to, say), stand still and plan again each second while it moves, at most
+    ``cfg.wait_s`` [s]; the legs once a way opens, else the last NO_PATH result (at once when
+    no other robot moves: waiting would not help)."""
+    scene, me = drv.scene, drv.h.robot_id
+    t_end = scene.time + cfg.wait_s
+    try:
+        while scene.time < t_end and _others_moving(scene, me):
+            t_next = scene.time + 1.0
+            log.info("navigate %s: no way yet (%s); waiting", me, no_way.detail)
+            while scene.time < t_next:
+                drv.drive(0.0, 0.0, 0.0)
+            again = plan_legs(scene, me, goal, cfg)
+            if not isinstance(again, NavigationResult):
+                return again
+            no_way = again
+    except (Blocked, TimedOut) as exc:  # touched while standing, or the budget ran out
+        return NavigationResult(NavStatus.NO_PATH, detail=f"{no_way.detail}; {exc}")
+    finally:
+        drv.stop()
+    return no_way
+
+
+def _others_moving(scene: Scene, me: str, speed: float = 0.05, turn: float = 0.1) -> bool:
+    """Whether a robot other than ``me`` drives (base faster than ``speed`` [m/s]) or turns
+    (faster than ``turn`` [rad/s])."""
+    for r in scene.robots:
+        if r == me:
+            continue
+        vx, vy, wz = (float(v) for v in scene.data.qvel[scene.robot(r).base_dof])
+        if math.hypot(vx, vy) > speed or abs(wz) > turn:
+            return True
+    return False
+
+
 def navigate(
     scene: Scene,
     robot_id: str,
@@ -164,11 +202,13 @@ def navigate(
     pos_err, yaw_err = _errors(scene, robot_id, goal)
     if pos_err <= cfg.pos_tol and yaw_err <= cfg.yaw_tol:
         return NavigationResult(NavStatus.ARRIVED, pos_err, yaw_err, "already there")
+    drv = Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step)
     plan = plan_legs(scene, robot_id, goal, cfg)
+    if isinstance(plan, NavigationResult):
+        plan = _wait_for_a_way(drv, goal, cfg, plan)
     if isinstance(plan, NavigationResult):
         log.info("navigate %s: %s (%s)", robot_id, plan.status.value, plan.detail)
         return plan
-    drv = Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step)
     status, detail = NavStatus.ARRIVED, ""
     try:
         for turn in range(cfg.reroutes + 1):
