@@ -11,7 +11,7 @@ import pytest
 
 from planner.cli.app import main
 
-ROOT = Path(__file__).parents[2]
+ROOT = Path(__file__).parents[3]
 EXAMPLE = ROOT / "examples" / "get_box_of_rotor_caps.py"
 
 

@@ -13,7 +13,7 @@ from planner.execution.executor import Executor
 from planner.execution.session import SKILL_PROFILES, open_session
 from skills.faults import FaultPlan
 
-FACTORY = Path(__file__).parents[2] / "scenarios" / "bundled" / "factory_small.toml"
+FACTORY = Path(__file__).parents[3] / "scenarios" / "bundled" / "factory_small.toml"
 
 
 @pytest.mark.sim

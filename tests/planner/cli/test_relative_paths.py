@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 SKILLPLAN = [sys.executable, "-c", "import sys; from planner.cli.app import main; sys.exit(main())"]
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 
 
 def _skillplan(cwd: Path, *argv: str) -> subprocess.CompletedProcess[str]:
