@@ -2,7 +2,8 @@
 
 A grasp is the tool frame relative to the object's centre frame (tool-in-object). The chosen
 grasp trades the distance from the current gripper pose against a success weight per grasp
-(paper, IV-A.1); the pregrasp is the grasp backed off along the approach direction (tool -z).
+(paper, IV-A.1); the pregrasp is the grasp backed off along the approach direction (tool -z),
+far enough that the fingertips clear the object (:func:`approach`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,10 @@ from domain.entities import WorldObject
 from domain.pose import Pose
 
 CLEARANCE = 0.015  # [m] opening beyond the object's width
+APPROACH = 0.08  # [m] shortest pregrasp offset along the approach
+TIP_CLEAR = 0.06  # [m] pregrasp offset beyond the grasp depth: the finger pads reach up to
+# 0.025 m past the tool frame, the arm's collision clearance is 0.015 m, and 0.02 m is left for
+# detection noise and the docking tolerance (modelling choice)
 ANGLE_WEIGHT = 0.15  # [m/rad]: how much a radian of wrist turn costs against a metre of travel
 DISTANCE_WEIGHT = 1.0  # score per metre of distance from the current tool pose
 
@@ -25,6 +30,13 @@ class Grasp:
     tool_in_object: Pose
     width: float  # the object's extent between the fingers [m]
     weight: float  # success weight in [0, 1]
+    depth: float = 0.0  # how far the tool frame is inside the object's face it enters by [m]
+
+
+def approach(grasp: Grasp) -> float:
+    """The pregrasp offset [m] of a grasp: ``APPROACH``, or more for a deep grasp, so that the
+    fingertips stay ``TIP_CLEAR`` - ``depth`` clear of the face the gripper enters by."""
+    return max(APPROACH, grasp.depth + TIP_CLEAR)
 
 
 def _frame(approach: np.ndarray, closing: np.ndarray, at: np.ndarray) -> Pose:
@@ -48,14 +60,15 @@ def candidates(obj: WorldObject, max_width: float, finger_length: float) -> list
         for sign in (1.0, -1.0):
             at = np.array([0.0, 0.0, sz / 2 - depth])
             name = f"top_{'y' if closing is ey else 'x'}{'+' if sign > 0 else '-'}"
-            out.append(Grasp(name, _frame(-ez, sign * closing, at), width, 1.0))
-    for approach, half, width in ((ex, sx / 2, sy), (ey, sy / 2, sx)):
+            out.append(Grasp(name, _frame(-ez, sign * closing, at), width, 1.0, depth))
+    for axis, half, width in ((ex, sx / 2, sy), (ey, sy / 2, sx)):
         if width + CLEARANCE > max_width:
             continue
         for sign in (1.0, -1.0):
-            at = -sign * approach * max(half - min(half, finger_length * 0.7), 0.0)
-            name = f"side_{'x' if approach is ex else 'y'}{'+' if sign > 0 else '-'}"
-            out.append(Grasp(name, _frame(sign * approach, ez, at), width, 0.7))
+            inside = min(half, finger_length * 0.7)
+            at = -sign * axis * (half - inside)
+            name = f"side_{'x' if axis is ex else 'y'}{'+' if sign > 0 else '-'}"
+            out.append(Grasp(name, _frame(sign * axis, ez, at), width, 0.7, inside))
     return out
 
 

@@ -22,7 +22,6 @@ from skills.motion import planned, retreat, tff
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
-APPROACH = 0.08  # pregrasp offset along the approach [m]
 LIFT = 0.10  # lift height [m]
 ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
 CONTACT_FORCE = 15.0  # stop the approach on this contact force [N]
@@ -121,18 +120,18 @@ class Pick(Skill):
         ranked = grasps.ranked(seen[obj.id].pose, options, prims.tool_pose())
         k = ctx.attempt % len(ranked)  # after the same failure, start from the next grasp
         for grasp, pose in ranked[k:] + ranked[:k]:
-            target = grasps.pregrasp(pose, APPROACH)
+            target = grasps.pregrasp(pose, grasps.approach(grasp))
             motion = planned(prims, partial(prims.move_arm, target, timeout_s=ARM_TIMEOUT))
             if motion.ok:
                 return self._grasp(ctx, call, grasp, pose)
-            failures.append(f"{grasp.name}: {motion.status.value}")
+            failures.append(f"{grasp.name}: {motion.status.value} ({motion.detail})")
         return StepOutcome("planned motion to pregrasp", "; ".join(failures))
 
     def _grasp(
         self, ctx: SkillContext, call: SkillCall, grasp: grasps.Grasp, pose: Any
     ) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
-        tff(prims, (0.0, 0.0, 1.0), "tool", 0.04, APPROACH, CONTACT_FORCE)
+        tff(prims, (0.0, 0.0, 1.0), "tool", 0.04, grasps.approach(grasp), CONTACT_FORCE)
         state = prims.close_gripper(ctx.profile.grip_force)
         if not state.holding:
             prims.open_gripper()

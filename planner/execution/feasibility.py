@@ -4,8 +4,11 @@ Before each plan, every pick (an object on a station's table) and every place (a
 table) is checked for every acting robot, from the pose the robot docks to at that station:
 first the reach shell of the robot profile (shoulder distance within ``reach_min .. reach_max``),
 then, when the backend can solve IK (the sim backend's ``reach_ik``), the arm's IK for the grasp
-poses of the object (any top or side grasp, with its pregrasp) or for a few free spots of the
-surface. Infeasible pairs become planner facts: ``may_reach(robot, object)`` and
+poses of the object (any top or side grasp, with the pick's own pregrasp, collision-free with the
+object itself as the pick's motion must be) or for a few free spots of the surface. The base is
+taken ``DOCK_SLACK`` behind its docking pose: the pick runs from where the base really stopped
+and on the object's detected pose, and the check must not accept what only the ideal pose
+reaches. Infeasible pairs become planner facts: ``may_reach(robot, object)`` and
 ``may_place(robot, surface)`` are false for them, so the plan gives the work to a robot that can
 do it. An object or a goal surface that no acting robot can serve is reported before anything
 moves, e.g. "part 3: out of reach of pr2_1 (0.93 m high, 0.43 m deep) and little_helper_2 (no
@@ -26,7 +29,6 @@ from domain.goal import AnyOf, Goal
 from domain.pose import Pose
 from domain.world import World
 from skills import grasps
-from skills.pick import APPROACH
 from skills.profile import RobotProfile
 
 log = logging.getLogger(__name__)
@@ -38,6 +40,8 @@ reaches every target from that base, the first one without other collisions."""
 SPOTS = 3  # free spots of a surface tried with IK
 ABOVE = 0.1  # tool target over a spot: the grasp of a mid-sized object resting there [m]
 PREPLACE = 0.2  # the pre-place tool target over a spot: a tall object, plus the approach [m]
+DOCK_SLACK = 0.01  # [m] a docked base stops within ~5 mm (navigation settles to a quarter of
+# its 2 cm tolerance) and detections err by ~3 mm: reach is checked from this far further back
 
 
 @dataclass(frozen=True)
@@ -106,15 +110,16 @@ class Feasibility:
             return Verdict(robot, obj.id, False, "wider than its gripper opens")
         for g in options:
             grasp = pose @ g.tool_in_object
-            if self.ik(robot, base, (grasps.pregrasp(grasp, APPROACH), grasp), (obj.id,)):
+            if self.ik(robot, base, (grasps.pregrasp(grasp, grasps.approach(g)), grasp), ()):
                 return Verdict(robot, obj.id, True)
         return Verdict(robot, obj.id, False, "no IK")
 
     def _docked(self, world: World, robot: str, surface_id: str) -> tuple[RobotProfile, Pose, Pose]:
-        """The robot's profile, the surface's station pose and the base docked there."""
+        """The robot's profile, the surface's station pose and the base docked there (less the
+        docking slack)."""
         profile = self.profiles[world.robot(robot).model]
         station = world.station(str(world.surface(surface_id).station)).pose
-        return profile, station, profile.model.base_at(station)
+        return profile, station, profile.model.base_at(station) @ Pose((-DOCK_SLACK, 0.0, 0.0))
 
     # places ------------------------------------------------------------------------------------
     def place(self, world: World, robot: str, surface_id: str) -> Verdict:

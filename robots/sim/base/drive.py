@@ -31,6 +31,7 @@ WATCH_EVERY = 10  # control periods between checks of the way ahead
 WATCH_AHEAD = 1.5  # [m] of path watched for unmapped things
 WATCH_MARGIN = 0.05  # [m]
 STALL_S = 4.0  # no progress for this long [s] means blocked
+STOP_TOL = 0.02  # [m] how near the end of a leg that ends at a sharp bend the base stops
 
 
 class Blocked(SkillplanError):
@@ -48,11 +49,17 @@ class TimedOut(SkillplanError):
 
 @dataclass(frozen=True)
 class Leg:
-    """A polyline ``points`` (k, 2) [m] driven forwards (sign +1) or in reverse (-1)."""
+    """A polyline ``points`` (k, 2) [m] driven forwards (sign +1) or in reverse (-1).
+
+    final: the precise last leg onto the goal; stop: it ends at a sharp bend, where the base
+    stops (within ``STOP_TOL``) to turn in place; depart: the leg out of a start pose, which may
+    begin in contact with what the base stopped against (it drives away from it)."""
 
     points: NDArray[np.float64]
     sign: float
     final: bool
+    stop: bool = False
+    depart: bool = False
 
     @cached_property
     def lengths(self) -> NDArray[np.float64]:
@@ -103,6 +110,7 @@ class Driver:
         self.ticks = 0
         self._base_geoms = self._collision_geoms()
         self._own = frozenset(int(g) for g in handle.geom_ids)
+        self._touching: frozenset[int] = frozenset()  # contacts tolerated on a departure leg
         self._progress = (scene.time, scene.base_pose(handle.robot_id))
 
     def pose(self) -> Pose:
@@ -162,16 +170,24 @@ class Driver:
                 continue
         self.scene.data.ctrl[self.h.base_ctrl] = 0.0
 
-    def _check_contacts(self) -> None:
-        d = self.scene.data
+    def _contacts(self) -> list[tuple[int, int]]:
+        """(own geom, other geom) of every contact of the base with something else now."""
+        d, out = self.scene.data, []
         for i in range(d.ncon):
             g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
             for mine, other in ((g1, g2), (g2, g1)):
                 if mine in self._base_geoms and other not in self._own:
-                    m = self.scene.model
-                    name = m.geom(other).name or m.body(int(m.geom_bodyid[other])).name
-                    part = m.body(int(m.geom_bodyid[mine])).name.removeprefix(self.h.prefix)
-                    raise Blocked(f"the robot ({part}) touches {name!r}")
+                    out.append((mine, other))
+        return out
+
+    def _check_contacts(self) -> None:
+        for mine, other in self._contacts():
+            if other in self._touching:
+                continue
+            m = self.scene.model
+            name = m.geom(other).name or m.body(int(m.geom_bodyid[other])).name
+            part = m.body(int(m.geom_bodyid[mine])).name.removeprefix(self.h.prefix)
+            raise Blocked(f"the robot ({part}) touches {name!r}")
 
     # watching ------------------------------------------------------------------------------
     def _watch(self, leg: Leg, s: float) -> None:
@@ -197,12 +213,20 @@ class Driver:
 
     # behaviours ----------------------------------------------------------------------------
     def follow(self, leg: Leg) -> None:
-        """Pure pursuit along ``leg`` until its end (within 3 mm on a final leg, else 5 cm)."""
+        """Pure pursuit along ``leg`` until its end (within 3 mm on a final leg, ``STOP_TOL``
+        before a sharp bend, else 5 cm)."""
+        self._progress = (self.scene.time, self.pose())
+        self._touching = frozenset(o for _, o in self._contacts()) if leg.depart else frozenset()
+        try:
+            self._pursue(leg)
+        finally:
+            self._touching = frozenset()
+
+    def _pursue(self, leg: Leg) -> None:
         total = float(leg.lengths[-1])
         lookahead = LOOKAHEAD_FINAL if leg.final else LOOKAHEAD
-        end_tol = 0.003 if leg.final else 0.05
+        end_tol = 0.003 if leg.final else STOP_TOL if leg.stop else 0.05
         turning = False
-        self._progress = (self.scene.time, self.pose())
         if leg.final and not self.holonomic:
             self._align(leg)
         while True:

@@ -80,16 +80,32 @@ def footprint_points(pose: Pose, footprint: tuple[float, float], step: float = 0
     return np.stack([x.ravel(), y.ravel()], axis=1)
 
 
+def footprint_clearance(fmap: FloorMap, pose: Pose, footprint: tuple[float, float]) -> float:
+    """Distance [m] from a base's footprint at ``pose`` to the nearest obstacle (0 touching)."""
+    return float(np.min(fmap.clearance(footprint_points(pose, footprint))))
+
+
 def leg_is_free(
-    fmap: FloorMap, start: Pose, end: Pose, footprint: tuple[float, float], margin: float
+    fmap: FloorMap,
+    start: Pose,
+    end: Pose,
+    footprint: tuple[float, float],
+    margin: float,
+    *,
+    from_contact: bool = False,
 ) -> bool:
-    """Whether the footprint swept from ``start`` to ``end`` (same heading) keeps ``margin``."""
+    """Whether the footprint swept from ``start`` to ``end`` (same heading) keeps ``margin``;
+    ``from_contact``: a start closer than that (a base that stopped touching something) is
+    allowed, as long as the leg never gets closer than it starts."""
     n = max(2, math.ceil(start.distance(end) / 0.05) + 1)
+    need = margin
+    if from_contact:
+        need = min(margin, footprint_clearance(fmap, start, footprint) - 1e-4)
     for k in range(n):
         a = k / (n - 1)
         x, y = start.t[:2] * (1 - a) + end.t[:2] * a
         p = Pose.from_xyz_yaw(float(x), float(y), 0.0, start.yaw)
-        if np.min(fmap.clearance(footprint_points(p, footprint))) < margin:
+        if footprint_clearance(fmap, p, footprint) < need:
             return False
     return True
 
@@ -108,16 +124,41 @@ def leg_point(
     footprint: tuple[float, float],
     d_min: float,
     d_max: float = 2.0,
+    *,
+    from_contact: bool = False,
 ) -> Pose | None:
     """The nearest pose at least ``d_min`` [m] along ``sign`` * heading from ``pose`` whose
-    clearance is ``radius`` and whose straight leg from ``pose`` is free; None if none."""
+    clearance is ``radius`` and whose straight leg from ``pose`` is free (see
+    :func:`leg_is_free` for ``from_contact``); None if none."""
     d = d_min
     while d <= d_max + 1e-9:
         p = along(pose, sign * d)
         clear = fmap.clearance(p.t[None, :2])[0] >= radius
-        if clear and leg_is_free(fmap, pose, p, footprint, margin=0.005):
+        if clear and leg_is_free(fmap, pose, p, footprint, 0.005, from_contact=from_contact):
             return p
         d += 0.05
+    return None
+
+
+@dataclass(frozen=True)
+class Departure:
+    """Where a departure leg ends (``pose``, same heading as the start) and its direction:
+    ``sign`` -1 backwards, +1 forwards."""
+
+    pose: Pose
+    sign: float
+
+
+def departure(
+    fmap: FloorMap, start: Pose, radius: float, footprint: tuple[float, float]
+) -> Departure | None:
+    """Out of a start pose without room to turn, to the nearest pose that has it: backwards
+    along the heading (out of a docking pose), else forwards; the leg may begin touching
+    something, as long as it moves away from it. None when neither way is free."""
+    for sign in (-1.0, 1.0):
+        p = leg_point(fmap, start, sign, radius, footprint, 0.05, from_contact=True)
+        if p is not None:
+            return Departure(p, sign)
     return None
 
 

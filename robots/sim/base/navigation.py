@@ -24,8 +24,8 @@ import numpy as np
 
 from domain.pose import Pose
 from robots.sim.base import map as nav_map
-from robots.sim.base.drive import Blocked, Driver, Leg, TimedOut
-from robots.sim.base.obstacles import floor_map
+from robots.sim.base.drive import TURN_START, Blocked, Driver, Leg, TimedOut
+from robots.sim.base.obstacles import floor_map, heading_to
 from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus
 
@@ -67,11 +67,26 @@ def sweep_radius(scene: Scene, robot_id: str) -> float:
     return out
 
 
+def route_legs(route: list[np.ndarray]) -> list[Leg]:
+    """A route as forward legs, split at every bend sharper than the driver's turn-in-place
+    threshold: the base stops on such a vertex (a grid cell with room to turn) and turns there,
+    instead of cutting the corner towards what the route bends round."""
+    legs, first = [], 0
+    for k in range(1, len(route) - 1):
+        h0 = heading_to(route[k - 1], route[k])
+        h1 = heading_to(route[k], route[k + 1])
+        if abs(math.remainder(h1 - h0, 2 * math.pi)) > TURN_START:
+            legs.append(Leg(np.array(route[first : k + 1]), 1.0, final=False, stop=True))
+            first = k
+    legs.append(Leg(np.array(route[first:]), 1.0, final=False))
+    return legs
+
+
 def _final_legs(route: list[np.ndarray]) -> list[Leg]:
     """A route ending at the goal: its last segment is the precise final leg."""
     if len(route) == 2:
         return [Leg(np.array(route), 1.0, final=True)]
-    return [Leg(np.array(route[:-1]), 1.0, final=False), Leg(np.array(route[-2:]), 1.0, final=True)]
+    return [*route_legs(route[:-1]), Leg(np.array(route[-2:]), 1.0, final=True)]
 
 
 def plan_legs(
@@ -86,9 +101,14 @@ def plan_legs(
     radius = sweep_radius(scene, robot_id) + cfg.margin
     fp = scene.robot(robot_id).profile.footprint
     here = fmap.clearance(start.t[None, :2])[0] >= radius
-    depart = start if here else nav_map.leg_point(fmap, start, -1.0, radius, fp, 0.05)
-    if depart is None:
-        return NavigationResult(NavStatus.NO_PATH, detail="cannot back out of the start pose")
+    out = None if here else nav_map.departure(fmap, start, radius, fp)
+    if not here and out is None:
+        near = fmap.nearest(start.t[None, :2])[0]
+        return NavigationResult(
+            NavStatus.NO_PATH,
+            detail=f"no room to turn, back out or drive out of the start pose (near {near!r})",
+        )
+    depart = start if out is None else out.pose
     pre = nav_map.leg_point(fmap, goal, -1.0, radius, fp, cfg.approach)
     if pre is None and fmap.clearance(goal.t[None, :2])[0] < radius:
         near = fmap.nearest(goal.t[None, :2])[0]
@@ -99,11 +119,12 @@ def plan_legs(
     if route is None:
         return NavigationResult(NavStatus.NO_PATH, detail="no free route on the floor map")
     legs = []
-    if depart is not start:
-        legs.append(Leg(np.array([start.t[:2], depart.t[:2]]), -1.0, final=False))
+    if out is not None:
+        points = np.array([start.t[:2], depart.t[:2]])
+        legs.append(Leg(points, out.sign, final=False, depart=True))
     if pre is None:
         return [*legs, *_final_legs(route)]
-    legs.append(Leg(np.array(route), 1.0, final=False))
+    legs += route_legs(route)
     legs.append(Leg(np.array([pre.t[:2], goal.t[:2]]), 1.0, final=True))
     return legs
 

@@ -85,8 +85,8 @@ def _pieces(fmap: nav_map.FloorMap, profile: SimProfile, start: Pose, goal: Pose
     radius = profile.footprint_radius + MARGIN
     fp = profile.footprint
     here = fmap.clearance(start.t[None, :2])[0] >= radius
-    depart = start if here else nav_map.leg_point(fmap, start, -1.0, radius, fp, 0.05)
-    depart = depart or start
+    out = None if here else nav_map.departure(fmap, start, radius, fp)
+    depart = start if out is None else out.pose
     pre = nav_map.leg_point(fmap, goal, -1.0, radius, fp, APPROACH)
     route = nav_map.plan_route(fmap, depart, pre or goal, radius) or [
         depart.t[:2],
@@ -97,7 +97,7 @@ def _pieces(fmap: nav_map.FloorMap, profile: SimProfile, start: Pose, goal: Pose
         pts.append(goal.t[:2])
     poses = [start]
     for k in range(1, len(pts)):
-        reverse = k == 1 and depart is not start
+        reverse = k == 1 and out is not None and out.sign < 0
         h = _heading(pts[k - 1], pts[k]) + (math.pi if reverse else 0.0)
         poses.append(Pose.from_xyz_yaw(float(pts[k][0]), float(pts[k][1]), 0.0, h))
     poses.append(goal)  # the final heading
