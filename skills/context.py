@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import random
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal, Protocol
 
@@ -22,6 +23,7 @@ class Backend(Protocol):
     declared effects, no physics). Both inject faults by seed and by name."""
 
     name: str
+    profiles: Mapping[str, RobotProfile]  # by robot model name
 
     def primitives(self, robot_id: str) -> Primitives:
         """The robot's primitives (raises for backends without hardware)."""

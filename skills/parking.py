@@ -1,14 +1,18 @@
 """Parking: where a robot can stand out of everyone's way (off every station).
 
-Candidates lie behind and beside where the robot stands now (0.8-2.4 m back, up to 2 m aside,
-same heading); a candidate is free when the robot's footprint (grown by ``CLEARANCE``) stays on
-the floor and off every table, obstacle and station approach (the docking area behind a station
-point and the way into it), and far enough from every other robot. Best first: nearest.
+Candidates lie behind and beside where the robot stands now (0.8-2.4 m back, up to 2 m aside),
+then anywhere on a 0.5 m grid of the floor, same heading, nearest first. A candidate is free when
+the robot's footprint (grown by ``CLEARANCE``) stays on the floor and off every table, obstacle
+and station approach (the docking area behind a station point and the way into it), far enough
+from every other robot, with room to turn in place there, and when standing there cuts no way
+on the floor (:mod:`skills.floor`): every station's way in, every other robot's way out and the
+spot itself stay connected for the largest robot as they were before.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -16,6 +20,7 @@ import numpy as np
 from domain.actions import ActionSchema, Param
 from domain.pose import Pose
 from domain.world import World
+from skills import floor
 from skills.context import SkillContext
 from skills.geometry import rectangles_overlap
 from skills.profile import RobotProfile
@@ -23,10 +28,15 @@ from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
 CLEARANCE = 0.15  # [m] around the footprint
+PASS = 0.06  # [m] over a footprint's circumscribed radius: the disc a robot turns in (its arm
+# folded) and drives through with navigation's margin
 APPROACH = (2.6, 1.0)  # the docking area and the way into it behind a station point [m]
 BACK = (0.8, 1.6, 2.4)  # [m]
 ASIDE = (0.0, 1.2, -1.2, 2.0, -2.0)  # [m]
+DOCKED = 0.6  # [m] behind a station point: about where a docked base's centre stands
+GRID_STEP = 0.5  # [m] the floor-wide candidates
 PARK_TRIES = 3  # parking spots tried, nearest first
+Profiles = Mapping[str, RobotProfile]  # by robot model name
 
 
 def _rect(center: Pose, size: tuple[float, float]) -> np.ndarray:
@@ -45,37 +55,129 @@ def _blocked(world: World) -> list[np.ndarray]:
     return out
 
 
-def parking_poses(world: World, robot_id: str, profile: RobotProfile) -> list[Pose]:
-    """Free parking poses for the robot, nearest first (empty when there is none)."""
-    robot = world.robot(robot_id)
+def footprint(profile: RobotProfile) -> tuple[float, float]:
     reach = profile.model.reach
-    size = reach.footprint if reach is not None else (1.0, 1.0)
+    return reach.footprint if reach is not None else (1.0, 1.0)
+
+
+def _candidates(world: World, here: Pose) -> Iterator[Pose]:
+    near = [here @ Pose((-back, aside, 0.0)) for back in BACK for aside in ASIDE]
+    yield from sorted(near, key=lambda p: p.distance(here))
+    xs = np.arange(GRID_STEP, world.floor[0], GRID_STEP)
+    ys = np.arange(GRID_STEP, world.floor[1], GRID_STEP)
+    grid = [Pose.from_xyz_yaw(float(x), float(y), 0.0, here.yaw) for x in xs for y in ys]
+    yield from sorted(grid, key=lambda p: p.distance(here))
+
+
+def parking_poses(world: World, robot_id: str, profiles: Profiles) -> list[Pose]:
+    """Up to ``PARK_TRIES`` free parking poses for the robot, nearest first (empty when there
+    is none)."""
+    robot = world.robot(robot_id)
+    size = footprint(profiles[robot.model])
     grown = (size[0] + 2 * CLEARANCE, size[1] + 2 * CLEARANCE)
     radius = math.hypot(*grown) / 2
     blocked = _blocked(world)
-    others = [r.pose for r in world.robots.values() if r.id != robot_id]
-    out = []
-    for back in BACK:
-        for aside in ASIDE:
-            pose = robot.pose @ Pose((-back, aside, 0.0))
-            x, y = pose.position[:2]
-            if not (
-                radius <= x <= world.floor[0] - radius and radius <= y <= world.floor[1] - radius
-            ):
-                continue
-            quad = _rect(pose, grown)
-            if any(rectangles_overlap(quad, b) for b in blocked):
-                continue
-            if any(pose.distance(o) < radius + 0.8 for o in others):
-                continue
+    others = {r.id: footprint(profiles[r.model]) for r in world.robots.values() if r.id != robot_id}
+    wide = max(math.hypot(*f) / 2 + PASS for f in [size, *others.values()])
+    ways = _views(world, others, wide)
+    out: list[Pose] = []
+    for pose in _candidates(world, robot.pose):
+        x, y = pose.position[:2]
+        if not (radius <= x <= world.floor[0] - radius and radius <= y <= world.floor[1] - radius):
+            continue
+        quad = _rect(pose, grown)
+        if any(rectangles_overlap(quad, b) for b in blocked):
+            continue
+        if any(pose.distance(world.robot(o).pose) < radius + 0.8 for o in others):
+            continue
+        rect = floor.Rect.of_base(robot_id, pose, size)
+        if ways[0].room_at(pose) and all(w.kept(rect) for w in ways):
             out.append(pose)
-    return sorted(out, key=lambda p: p.distance(robot.pose))
+            if len(out) == PARK_TRIES:
+                break
+    return out
+
+
+def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float) -> list[_Ways]:
+    """The ways to keep, seen with the static layout only (the other robots will move), and, for
+    each other robot, with the others standing where they are: the way into every station (the
+    first point of a region behind the station point) and that robot's way out (the first such
+    point behind or ahead of it), found along a straight way that a body passes."""
+    static = floor.world_map(world)
+    half = max([f[1] for f in others.values()], default=0.0) / 2
+    views = [_Ways(static, wide)]
+    for rid in others:
+        views.append(
+            _Ways(floor.world_map(world, {o: f for o, f in others.items() if o != rid}), wide)
+        )
+    for view in views:
+        for st in world.stations.values():
+            view.anchors += _walk(static, view.before, st.pose, -1.0, half, start=DOCKED)
+    for rid, view in zip(others, views[1:], strict=True):
+        pose, side = world.robot(rid).pose, others[rid][1] / 2
+        view.anchors += _walk(static, view.before, pose, -1.0, side) or _walk(
+            static, view.before, pose, 1.0, side
+        )
+    return views
+
+
+def _walk(
+    fmap: floor.FloorMap,
+    regions: floor.Regions,
+    pose: Pose,
+    sign: float,
+    half: float,
+    start: float = 0.0,
+) -> list[tuple[float, float]]:
+    """The first point along ``sign`` * heading from ``pose``, ``start`` [m] on, in a region,
+    before the way gets narrower than ``half`` [m] (a body of that half width passes); [] when
+    there is none."""
+    for d in np.arange(start, 3.0, 0.1):
+        p = (pose @ Pose((sign * float(d), 0.0, 0.0))).t[:2]
+        if fmap.clearance(p[None, :])[0] < half:
+            return []
+        if regions.at(p):
+            return [(float(p[0]), float(p[1]))]
+    return []
+
+
+class _Ways:
+    """The ways on a floor map for a disc of radius ``wide`` [m]: regions, anchors (the points
+    that must stay connected) and whether a robot standing somewhere keeps them."""
+
+    def __init__(self, fmap: floor.FloorMap, wide: float) -> None:
+        self.fmap, self.wide = fmap, wide
+        self.before = floor.regions(fmap, wide)
+        self.anchors: list[tuple[float, float]] = []
+
+    def room_at(self, pose: Pose) -> bool:
+        """Room to turn at ``pose``, in a region with an anchor (a way back to work)."""
+        here = self.before.at(pose.t[:2])
+        return bool(here) and any(self.before.at(a) == here for a in self.anchors)
+
+    def kept(self, rect: floor.Rect) -> bool:
+        """Whether every two anchors connected now stay connected with ``rect`` on the floor."""
+        after = floor.regions(self.fmap.with_rects([rect]), self.wide)
+        return _same_ways(
+            [self.before.at(a) for a in self.anchors], [after.at(a) for a in self.anchors]
+        )
+
+
+def _same_ways(before: Sequence[int], after: Sequence[int]) -> bool:
+    """Whether every pair of anchors connected before is connected after."""
+    for i, a in enumerate(before):
+        if a and not after[i]:
+            return False
+        for j in range(i):
+            if a and a == before[j] and after[i] != after[j]:
+                return False
+    return True
 
 
 def park(ctx: SkillContext) -> StepOutcome:
     """Drive the robot to the nearest free parking pose (trying a few)."""
     why = []
-    for k, pose in enumerate(parking_poses(ctx.world, ctx.robot, ctx.profile)[:PARK_TRIES]):
+    for k, pose in enumerate(parking_poses(ctx.world, ctx.robot, ctx.backend.profiles)):
         nav = ctx.primitives.navigate(pose)
         if nav.ok:
             return StepOutcome()

@@ -1,7 +1,7 @@
 """The floor map and path planning for navigation: a networkx grid over the free floor.
 
-Obstacles are oriented rectangles on the floor (tables, obstacles, other robots' footprints,
-objects lying on the floor). A grid cell is free when its clearance (distance to the nearest
+Obstacles are oriented rectangles on the floor (:class:`skills.floor.FloorMap`, shared with the
+choice of parking spots): tables, obstacles, other robots' footprints, objects lying on the floor. A grid cell is free when its clearance (distance to the nearest
 obstacle or floor edge) is at least the robot's circumscribed radius plus a margin, so that the
 robot may turn in place anywhere on the graph. Start and goal poses near tables (a docked robot)
 are joined to the graph by straight legs along their headings: a departure leg driven in
@@ -18,66 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.pose import Pose
-
-Points = NDArray[np.float64]  # (n, 2)
-
-
-@dataclass(frozen=True)
-class Rect:
-    """An obstacle on the floor: centre (x, y) [m], heading ``yaw`` [rad], half sizes [m]."""
-
-    name: str
-    x: float
-    y: float
-    yaw: float
-    hx: float
-    hy: float
-
-    def distance(self, pts: Points) -> NDArray[np.float64]:
-        """Distance [m] from each point (n, 2) to the rectangle (0 inside)."""
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        dx, dy = pts[:, 0] - self.x, pts[:, 1] - self.y
-        lx, ly = c * dx + s * dy, -s * dx + c * dy
-        qx = np.maximum(np.abs(lx) - self.hx, 0.0)
-        qy = np.maximum(np.abs(ly) - self.hy, 0.0)
-        return np.hypot(qx, qy)
-
-
-@dataclass(frozen=True)
-class FloorMap:
-    """The floor ``size`` (x, y) [m] with its origin at a corner, and its obstacles."""
-
-    size: tuple[float, float]
-    rects: tuple[Rect, ...]
-
-    def clearance(self, pts: Points) -> NDArray[np.float64]:
-        """Distance [m] from each point (n, 2) to the nearest obstacle or floor edge."""
-        edge = np.minimum.reduce(
-            [pts[:, 0], pts[:, 1], self.size[0] - pts[:, 0], self.size[1] - pts[:, 1]]
-        )
-        out = np.asarray(edge, dtype=float)
-        for r in self.rects:
-            out = np.minimum(out, r.distance(pts))
-        return out
-
-    def nearest(self, pts: Points) -> list[str]:
-        """Name of the obstacle nearest to each point."""
-        if not self.rects:
-            return ["floor edge"] * len(pts)
-        d = np.stack([r.distance(pts) for r in self.rects])
-        return [self.rects[int(i)].name for i in np.argmin(d, axis=0)]
-
-
-def footprint_points(pose: Pose, footprint: tuple[float, float], step: float = 0.05) -> Points:
-    """Points (n, 2) covering the footprint rectangle of a base at ``pose`` (world)."""
-    hx, hy = footprint[0] / 2, footprint[1] / 2
-    xs = np.linspace(-hx, hx, max(2, math.ceil(2 * hx / step) + 1))
-    ys = np.linspace(-hy, hy, max(2, math.ceil(2 * hy / step) + 1))
-    gx, gy = np.meshgrid(xs, ys)
-    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-    x = pose.position[0] + c * gx - s * gy
-    y = pose.position[1] + s * gx + c * gy
-    return np.stack([x.ravel(), y.ravel()], axis=1)
+from skills.floor import FloorMap, Points, footprint_points
 
 
 def footprint_clearance(fmap: FloorMap, pose: Pose, footprint: tuple[float, float]) -> float:

@@ -13,26 +13,10 @@ import math
 import numpy as np
 
 from domain.pose import Pose
-from robots.sim.base.map import FloorMap, Rect, footprint_points
 from robots.sim.world.scene import Scene
+from skills.floor import FloorMap, Rect, footprint_points, static_rects
 
 FLOOR_OBJECT_Z = 0.4  # an object whose centre is lower than this [m] lies on the floor
-
-
-def static_rects(scene: Scene) -> list[Rect]:
-    """Tables (surfaces not carried by a robot) and obstacles of the scene's world."""
-    w = scene.world
-    out = []
-    for s in w.surfaces.values():
-        if s.carried_by is not None:
-            continue
-        top = w.surface_pose(s.id)
-        c = top.apply((s.size[0] / 2, s.size[1] / 2, 0.0))
-        out.append(Rect(s.id, c[0], c[1], top.yaw, s.size[0] / 2, s.size[1] / 2))
-    for ob in w.obstacles.values():
-        p = ob.pose
-        out.append(Rect(ob.id, p.position[0], p.position[1], p.yaw, ob.size[0] / 2, ob.size[1] / 2))
-    return out
 
 
 def _robot_rect(scene: Scene, robot_id: str) -> Rect:
@@ -62,7 +46,8 @@ def floor_map(scene: Scene, robot_id: str) -> FloorMap:
     """The map for planning ``robot_id``'s route: static map plus what is unmapped now."""
     size = scene.world.floor
     return FloorMap(
-        (float(size[0]), float(size[1])), (*static_rects(scene), *unmapped_rects(scene, robot_id))
+        (float(size[0]), float(size[1])),
+        (*static_rects(scene.world), *unmapped_rects(scene, robot_id)),
     )
 
 

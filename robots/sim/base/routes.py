@@ -21,6 +21,7 @@ from domain.pose import Pose
 from domain.world import World
 from robots.profiles import BaseLimits, SimProfile
 from robots.sim.base import map as nav_map
+from skills.floor import world_map
 
 APPROACH = 0.4  # [m] minimum final approach leg (robots.sim.base.navigation.NavConfig.approach)
 MARGIN = 0.05  # [m] clearance over the footprint radius (NavConfig.margin)
@@ -34,23 +35,6 @@ class RouteEstimate:
     length: float
     turn: float
     time_s: float
-
-
-def world_map(world: World) -> nav_map.FloorMap:
-    """The static floor map of a world: tables not carried by a robot, and obstacles."""
-    rects = []
-    for s in world.surfaces.values():
-        if s.carried_by is not None:
-            continue
-        top = world.surface_pose(s.id)
-        c = top.apply((s.size[0] / 2, s.size[1] / 2, 0.0))
-        rects.append(nav_map.Rect(s.id, c[0], c[1], top.yaw, s.size[0] / 2, s.size[1] / 2))
-    for ob in world.obstacles.values():
-        p = ob.pose
-        rects.append(
-            nav_map.Rect(ob.id, p.position[0], p.position[1], p.yaw, ob.size[0] / 2, ob.size[1] / 2)
-        )
-    return nav_map.FloorMap((float(world.floor[0]), float(world.floor[1])), tuple(rects))
 
 
 def straight_time(length: float, lim: BaseLimits) -> float:

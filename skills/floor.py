@@ -1,0 +1,155 @@
+"""The floor as the world model knows it: what stands on it, how much room is left, and where.
+
+Obstacles are oriented rectangles: tables (surfaces not carried by a robot), obstacles and, when
+asked for, the robots' footprints at their believed poses. The same map underlies navigation
+(robots.sim.base.map adds what the physics shows) and the choice of parking spots
+(:mod:`skills.parking`): :func:`regions` tells which points of the floor a robot of a given
+radius can drive between, so that a robot is never parked where it cuts the floor in two.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from domain.pose import Pose
+from domain.world import World
+
+Points = NDArray[np.float64]  # (n, 2)
+GRID = 0.1  # [m] cell side of the floor grid used by :func:`regions`
+
+
+@dataclass(frozen=True)
+class Rect:
+    """An obstacle on the floor: centre (x, y) [m], heading ``yaw`` [rad], half sizes [m]."""
+
+    name: str
+    x: float
+    y: float
+    yaw: float
+    hx: float
+    hy: float
+
+    def distance(self, pts: Points) -> NDArray[np.float64]:
+        """Distance [m] from each point (n, 2) to the rectangle (0 inside)."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        dx, dy = pts[:, 0] - self.x, pts[:, 1] - self.y
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        qx = np.maximum(np.abs(lx) - self.hx, 0.0)
+        qy = np.maximum(np.abs(ly) - self.hy, 0.0)
+        return np.hypot(qx, qy)
+
+    @staticmethod
+    def of_base(name: str, pose: Pose, footprint: tuple[float, float]) -> Rect:
+        """The footprint rectangle (length, width) [m] of a base centred at ``pose``."""
+        x, y = float(pose.position[0]), float(pose.position[1])
+        return Rect(name, x, y, pose.yaw, footprint[0] / 2, footprint[1] / 2)
+
+
+@dataclass(frozen=True)
+class FloorMap:
+    """The floor ``size`` (x, y) [m] with its origin at a corner, and its obstacles."""
+
+    size: tuple[float, float]
+    rects: tuple[Rect, ...]
+
+    def clearance(self, pts: Points) -> NDArray[np.float64]:
+        """Distance [m] from each point (n, 2) to the nearest obstacle or floor edge."""
+        edge = np.minimum.reduce(
+            [pts[:, 0], pts[:, 1], self.size[0] - pts[:, 0], self.size[1] - pts[:, 1]]
+        )
+        out = np.asarray(edge, dtype=float)
+        for r in self.rects:
+            out = np.minimum(out, r.distance(pts))
+        return out
+
+    def nearest(self, pts: Points) -> list[str]:
+        """Name of the obstacle nearest to each point."""
+        if not self.rects:
+            return ["floor edge"] * len(pts)
+        d = np.stack([r.distance(pts) for r in self.rects])
+        return [self.rects[int(i)].name for i in np.argmin(d, axis=0)]
+
+    def with_rects(self, extra: Sequence[Rect]) -> FloorMap:
+        return FloorMap(self.size, (*self.rects, *extra))
+
+
+def footprint_points(pose: Pose, footprint: tuple[float, float], step: float = 0.05) -> Points:
+    """Points (n, 2) covering the footprint rectangle of a base at ``pose`` (world)."""
+    hx, hy = footprint[0] / 2, footprint[1] / 2
+    xs = np.linspace(-hx, hx, max(2, math.ceil(2 * hx / step) + 1))
+    ys = np.linspace(-hy, hy, max(2, math.ceil(2 * hy / step) + 1))
+    gx, gy = np.meshgrid(xs, ys)
+    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+    x = pose.position[0] + c * gx - s * gy
+    y = pose.position[1] + s * gx + c * gy
+    return np.stack([x.ravel(), y.ravel()], axis=1)
+
+
+def static_rects(world: World) -> list[Rect]:
+    """Tables (surfaces not carried by a robot) and obstacles."""
+    out = []
+    for s in world.surfaces.values():
+        if s.carried_by is not None:
+            continue
+        top = world.surface_pose(s.id)
+        c = top.apply((s.size[0] / 2, s.size[1] / 2, 0.0))
+        out.append(Rect(s.id, c[0], c[1], top.yaw, s.size[0] / 2, s.size[1] / 2))
+    for ob in world.obstacles.values():
+        p = ob.pose
+        out.append(Rect(ob.id, p.position[0], p.position[1], p.yaw, ob.size[0] / 2, ob.size[1] / 2))
+    return out
+
+
+def world_map(world: World, robots: Mapping[str, tuple[float, float]] | None = None) -> FloorMap:
+    """The floor map of a world: its static layout, plus the footprints (length, width) [m] of
+    ``robots`` (by robot id) at their believed poses."""
+    rects = static_rects(world)
+    for rid, size in sorted((robots or {}).items()):
+        rects.append(Rect.of_base(rid, world.robot(rid).pose, size))
+    return FloorMap((float(world.floor[0]), float(world.floor[1])), tuple(rects))
+
+
+@dataclass(frozen=True)
+class Regions:
+    """Connected regions of the floor where the centre of a disc of ``radius`` [m] can go:
+    ``labels`` (nx, ny) of the grid cells, 0 where the disc does not fit."""
+
+    labels: NDArray[np.int32]
+    radius: float
+
+    def at(self, xy: Sequence[float] | Points) -> int:
+        """The region of a point (0: none; the disc does not fit there or it is off the floor)."""
+        i, j = int(xy[0] // GRID), int(xy[1] // GRID)
+        if 0 <= i < self.labels.shape[0] and 0 <= j < self.labels.shape[1]:
+            return int(self.labels[i, j])
+        return 0
+
+
+def regions(fmap: FloorMap, radius: float) -> Regions:
+    """The connected regions (4-connected grid cells of side ``GRID``) of a disc of ``radius``."""
+    nx_, ny_ = int(fmap.size[0] / GRID), int(fmap.size[1] / GRID)
+    gx, gy = np.meshgrid(
+        (np.arange(nx_) + 0.5) * GRID, (np.arange(ny_) + 0.5) * GRID, indexing="ij"
+    )
+    free = (fmap.clearance(np.stack([gx.ravel(), gy.ravel()], axis=1)) >= radius).reshape(nx_, ny_)
+    labels = np.zeros((nx_, ny_), dtype=np.int32)
+    count = 0
+    for i, j in zip(*np.nonzero(free), strict=True):
+        if labels[i, j]:
+            continue
+        count += 1
+        labels[i, j] = count
+        todo = deque([(int(i), int(j))])
+        while todo:
+            a, b = todo.popleft()
+            for c, d in ((a + 1, b), (a - 1, b), (a, b + 1), (a, b - 1)):
+                if 0 <= c < nx_ and 0 <= d < ny_ and free[c, d] and not labels[c, d]:
+                    labels[c, d] = count
+                    todo.append((c, d))
+    return Regions(labels, radius)
