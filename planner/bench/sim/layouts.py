@@ -58,19 +58,22 @@ class LayoutJob:
     message: str
 
 
-def run_job(seed: int, out_dir: str | None = None) -> LayoutJob:
-    """One layout; a crash is this job's result (cause ``crash: ...``), not the run's end."""
+def run_job(seed: int, out_dir: str | None = None, concurrency: str = "parallel") -> LayoutJob:
+    """One layout, its robots dispatched with ``concurrency`` ("parallel", as `skillplan run`
+    does by default, or "sequential"); a crash is this job's result (cause ``crash: ...``), not
+    the run's end."""
     try:
-        return _job(seed, out_dir)
+        return _job(seed, out_dir, concurrency)
     except Exception as e:  # a crash is a result of this benchmark
         msg = f"{type(e).__name__}: {e}"
         return LayoutJob(seed, True, "", "", False, "crashed", f"crash: {type(e).__name__}",
                          0, 0, 0, 0, 0.0, 0.0, msg)  # fmt: skip
 
 
-def _job(seed: int, out_dir: str | None) -> LayoutJob:
+def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
     from domain.goal_parse import parse_goal
     from planner.execution.backends import BackendOptions, make_backend
+    from planner.execution.dispatch import CONCURRENCY
     from planner.execution.executor import Executor
     from planner.execution.session import MODELS, SKILL_PROFILES
     from scenarios.layouts import Rejected, goals, random_layout, to_toml
@@ -92,7 +95,9 @@ def _job(seed: int, out_dir: str | None) -> LayoutJob:
         return LayoutJob(seed, False, f"{layout.summary}: {why}", "", False, "rejected",
                          "rejected layout", 0, 0, 0, 0, 0.0, 0.0, why)  # fmt: skip
     start = time.perf_counter()
-    result = Executor(world, backend, SKILL_PROFILES, seed=seed).run(parse_goal(text, world))
+    mode = next(c for c in CONCURRENCY if c == concurrency)
+    executor = Executor(world, backend, SKILL_PROFILES, seed=seed, concurrency=mode)
+    result = executor.run(parse_goal(text, world))
     wall = time.perf_counter() - start
     lost, dup = audit(world, backend)
     cause = "" if result.ok else failure_cause(result)

@@ -1,7 +1,7 @@
 """`skillplan bench layouts --lab`: the same layout jobs as a Downward Lab experiment.
 
 ``DIR/experiment.py`` has one lab run per layout seed; each run executes ``python -m
-planner.bench.sim.layouts_lab job SEED``, i.e. :func:`planner.bench.sim.layouts.run_job` (the same
+planner.bench.sim.layouts_lab job SEED CONCURRENCY``, i.e. :func:`planner.bench.sim.layouts.run_job` (the same
 layout, goal, physics and audit as the local `bench layouts`), and writes ``row.json``, which a lab
 parser turns into the run's properties. ``summarize`` writes layouts.csv and summary.txt into DIR
 from the fetched properties. Locally the steps run with ``LocalEnvironment``; on a Slurm cluster
@@ -38,13 +38,17 @@ from planner.bench.sim.layouts_lab import build_experiment
 ENVIRONMENT = LocalEnvironment(processes={jobs!r})
 
 HERE = Path(__file__).resolve().parent
-exp = build_experiment({seeds!r}, HERE / "exp", HERE, ENVIRONMENT)
+exp = build_experiment({seeds!r}, HERE / "exp", HERE, ENVIRONMENT, {concurrency!r})
 exp.run_steps()
 '''
 
 
 def build_experiment(
-    seeds: Sequence[int], path: Path, results: Path, environment: Environment
+    seeds: Sequence[int],
+    path: Path,
+    results: Path,
+    environment: Environment,
+    concurrency: str = "parallel",
 ) -> Experiment:
     """A lab experiment at ``path``, one run per layout seed; ``summarize`` writes into
     ``results``."""
@@ -52,7 +56,7 @@ def build_experiment(
     exp.add_parser(row_parser())
     for seed in seeds:
         run = exp.add_run()
-        cmd = [sys.executable, "-m", "planner.bench.sim.layouts_lab", "job", str(seed)]
+        cmd = [sys.executable, "-m", "planner.bench.sim.layouts_lab", "job", str(seed), concurrency]
         run.add_command("job", cmd, wall_time_limit=JOB_LIMIT_S)
         run.set_property("id", ["layouts", f"layout-{seed}"])
         run.set_property("algorithm", "layouts")
@@ -82,15 +86,16 @@ def summarize(eval_dir: Path, results: Path) -> None:
 
 
 def job(argv: Sequence[str]) -> int:
-    """``SEED``: one layout job in the current folder -> row.json."""
-    row = run_job(int(argv[0]), str(Path.cwd()))
+    """``SEED [CONCURRENCY]``: one layout job in the current folder -> row.json."""
+    row = run_job(int(argv[0]), str(Path.cwd()), *argv[1:2])
     Path(ROW).write_text(json.dumps(asdict(row)) + "\n", encoding="utf-8")
     return 0
 
 
-def write_script(out: Path, seeds: Sequence[int], jobs: int) -> Path:
+def write_script(out: Path, seeds: Sequence[int], jobs: int, concurrency: str = "parallel") -> Path:
     script = out.resolve() / "experiment.py"
-    script.write_text(SCRIPT.format(jobs=jobs, seeds=list(seeds)), encoding="utf-8")
+    text = SCRIPT.format(jobs=jobs, seeds=list(seeds), concurrency=concurrency)
+    script.write_text(text, encoding="utf-8")
     return script
 
 

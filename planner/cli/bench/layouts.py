@@ -1,9 +1,10 @@
-"""`skillplan bench layouts [--layouts N] [--seed S] [--jobs N] [--out DIR]`
+"""`skillplan bench layouts [--layouts N] [--seed S] [--jobs N] [--concurrency C] [--out DIR]`
 
 Random goals on random layouts in the physics: each layout (2-6 stations facing any direction,
 tables 0.6-0.9 m high, pillars, 1-3 robots of both models, 2-8 parts) passes the load-time checks
 or is counted as rejected; its goal (one or two "part on table" clauses) runs on the sim backend
-with monitoring and replanning. Prints the success rate on accepted layouts, failures by cause,
+with monitoring and replanning, its robots dispatched as `skillplan run` does (parallel by
+default). Prints the success rate on accepted layouts, failures by cause,
 and the objects lost or duplicated counted in the physics (the truth). Writes DIR/layouts.csv
 (one row per layout) and DIR/layout-SEED.toml (each layout as a scenario file: `skillplan run
 DIR/layout-SEED.toml --goal ...` reproduces a job). The same jobs run as a Downward Lab
@@ -19,6 +20,7 @@ from domain.errors import BadInputError
 from planner.bench.sim.layouts import LayoutJob, format_table, passed, run_job, write_csv
 from planner.bench.sim.pool import in_processes
 from planner.cli.common import EXIT_FAILED, EXIT_OK, say
+from planner.execution.dispatch import CONCURRENCY
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -31,6 +33,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--layouts", type=int, default=40, metavar="N", help="layouts (default 40)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="first seed (default 0)")
     p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes (default 2)")
+    p.add_argument(
+        "--concurrency",
+        default="parallel",
+        choices=CONCURRENCY,
+        help="how each goal's robots are dispatched, as in `skillplan run` (default parallel)",
+    )
     p.add_argument(
         "--out",
         type=Path,
@@ -56,7 +64,8 @@ def run(args: argparse.Namespace) -> int:
     if args.lab:
         return _lab(args, seeds)
     jobs: list[LayoutJob] = []
-    for job in in_processes(run_job, [(s, str(args.out)) for s in seeds], args.jobs):
+    work = [(s, str(args.out), args.concurrency) for s in seeds]
+    for job in in_processes(run_job, work, args.jobs):
         jobs.append(job)
         mark = "ok" if job.ok else f"FAILED ({job.cause}): {job.message}"
         say(f"[{len(jobs)}/{len(seeds)}] layout {job.seed} '{job.goal}': {job.status}; {mark}")
@@ -71,7 +80,7 @@ def _lab(args: argparse.Namespace, seeds: list[int]) -> int:
     from planner.bench.planning.lab import STEPS, run_steps
     from planner.bench.sim.layouts_lab import write_script
 
-    script = write_script(args.out, seeds, args.jobs)
+    script = write_script(args.out, seeds, args.jobs, args.concurrency)
     say(f"wrote {script}; running steps {' '.join(STEPS)}")
     code = run_steps(script)
     summary = args.out / "summary.txt"
