@@ -11,7 +11,9 @@ from planner.execution.executor import Executor, RunStatus
 from planner.execution.feasibility import Feasibility
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.execution.trace import Trace
+from skills.context import SkillContext
 from skills.faults import FaultPlan
+from skills.library import get_skill
 
 
 def _deep_box_world():  # type: ignore[no-untyped-def]
@@ -50,3 +52,28 @@ def test_an_unreachable_object_is_reported_before_any_motion() -> None:
     assert said[0] in result.message
     for r, pose in start.items():
         assert backend.primitives(r).base_pose().distance(pose) < 1e-3
+
+
+@pytest.mark.sim
+def test_the_deepest_pick_the_check_accepts_succeeds_in_the_physics() -> None:
+    """At the reach limit the check before planning and the pick agree: the deepest spot the IK
+    probe accepts (same grasps and pregrasps, from behind the dock) is picked in the physics,
+    from where the robot stands and on what its camera sees."""
+    session = open_session("pr2_tabletop")
+    world = session.world
+    for other in ("blue_box", "green_box", "small_box"):
+        world.remove_object(other)
+    backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 0))
+    check = Feasibility(SKILL_PROFILES, backend.reach_ik)  # type: ignore[attr-defined]
+    depths = [round(0.30 + 0.02 * k, 2) for k in range(20)]  # along the table's width [m]
+    accepted = []
+    for y in depths:
+        world.put_on_at("red_box", "table_1", 0.6, y, 0.0)
+        accepted.append(check.pick(world, "pr2", "red_box").ok)
+    assert accepted[0] and not accepted[-1]  # the limit lies on the table
+    deepest = depths[max(k for k, ok in enumerate(accepted) if ok)]
+    world.put_on_at("red_box", "table_1", 0.6, deepest, 0.0)
+    backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 0))
+    ctx = SkillContext(world, "pr2", SKILL_PROFILES["pr2"], backend)
+    result = get_skill("pick").run(ctx, get_skill("pick").bind(ctx, object="red_box"))
+    assert result.ok, result.describe()

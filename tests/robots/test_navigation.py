@@ -1,19 +1,23 @@
-"""Navigation: both robots reach a station 5 m away; the Little Helper never moves sideways."""
+"""Navigation: both robots reach a station 5 m away; the Little Helper never moves sideways; a
+base leaves a pose where it touches something; routes stop to turn at sharp bends."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import mujoco
+import numpy as np
 import pytest
 from scene_probes import base_velocity, set_posture
 from worlds import two_robot_world
 
+from domain.entities import Obstacle
 from domain.pose import Pose
 from robots.profiles import get_profile
-from robots.sim.base.navigation import navigate
+from robots.sim.base.navigation import NavConfig, navigate, plan_legs, route_legs
 from robots.sim.world.scene import Scene, build_scene
-from skills.primitives import NavStatus
+from skills.primitives import NavigationResult, NavStatus
 
 
 def _goal(scene: Scene, robot_id: str, station: str) -> Pose:
@@ -139,3 +143,28 @@ def test_a_robot_that_stays_in_the_way_is_waited_for_then_driven_round(
     assert waits == ["pr2"]
     assert result.status is NavStatus.ARRIVED, result.detail
     assert scene.base_pose("pr2").distance(Pose.from_xyz_yaw(4.0, 5.0, 0.0, 0.0)) < 0.05
+
+
+@pytest.mark.sim
+def test_a_little_helper_stopped_against_a_pillar_backs_out_of_the_contact_and_arrives() -> None:
+    world = two_robot_world()
+    pillar = Pose.from_xyz_yaw(2.249, 5.0, 0.0, 0.0)  # 1 mm into the Little Helper's front edge
+    world.add_obstacle(Obstacle("pillar", "pillar", (0.3, 0.3, 2.0), pillar))
+    scene = build_scene(world)
+    scene.step(50)
+    assert any(
+        "pillar" in (scene.model.geom(int(g)).name for g in c.geom) for c in scene.data.contact
+    )
+    legs = plan_legs(scene, "lh", _goal(scene, "lh", "table_c_station"), NavConfig())
+    assert not isinstance(legs, NavigationResult), legs.detail
+    assert legs[0].sign < 0 and legs[0].depart  # backwards, out of the contact
+    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"))
+    assert result.status is NavStatus.ARRIVED, result.detail
+
+
+def test_a_route_stops_to_turn_at_every_sharp_bend() -> None:
+    route = [np.array(p, dtype=float) for p in ((0, 0), (2, 0), (2.5, 0.2), (2.5, 2), (4, 2))]
+    legs = route_legs(route)
+    assert [len(leg.points) for leg in legs] == [3, 2, 2]  # the gentle bend is driven through
+    assert [leg.stop for leg in legs] == [True, True, False]
+    assert all(np.allclose(a.points[-1], b.points[0]) for a, b in itertools.pairwise(legs))
