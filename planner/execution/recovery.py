@@ -1,6 +1,7 @@
 """Recovery after a failed step: perceive, and search for goal objects the world model no longer
-knows where to find: in every robot's gripper and on every platform first, then at the stations
-not searched yet."""
+knows where to find: in every robot's gripper and on every platform first, then from a step back
+at the station where each was last known (what lies under a docked robot's camera), then at the
+stations not searched yet."""
 
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ log = logging.getLogger(__name__)
 PLACE_REACH = ("planned motion to pre-place pose", "motion down to contact")
 IN_THE_WAY = 2.6  # [m] an idle robot this close to a station a drive failed to reach is moved
 PLACE_TRIES = 3  # spots of one surface a robot tries before the surface counts out of its reach
+LOOK_BACK = 0.5  # [m] a robot steps back this far to look again at the table it stands at
 
 
 class StepRunner(Protocol):
@@ -127,7 +129,7 @@ class Recovery:
         if not missing:
             return False
         world = self.ex.world
-        if self._look_at_robots(missing):
+        if self._look_at_robots(missing) or self._look_again(missing):
             return True
         robot = next((r for r in self._robots() if world.held_by(r) is None), None)
         if robot is None:
@@ -148,6 +150,23 @@ class Recovery:
             self._scan(robot)
             if not any(isinstance(world.object(m).location, Missing) for m in missing):
                 return True
+        return False
+
+    def _look_again(self, missing: list[str]) -> bool:
+        """A robot docked at the station where a missing object was last known scans from a
+        step back. True when all were found."""
+        world = self.ex.world
+        stations = set()
+        for m in missing:
+            loc = world.object(m).location
+            if isinstance(loc, Missing) and loc.surface in world.surfaces:
+                stations.add(world.surface(loc.surface).station)
+        for robot in self._robots():
+            if world.robot(robot).station in stations - {None}:
+                ctx = self.ex.context(robot)
+                self.ex.run_call(get_skill("scan").bind(ctx, back=LOOK_BACK), attempt=-1)
+                if not any(isinstance(world.object(m).location, Missing) for m in missing):
+                    return True
         return False
 
     def _look_at_robots(self, missing: list[str]) -> bool:

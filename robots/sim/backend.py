@@ -69,7 +69,7 @@ class SimBackend:
         self.step = 0
         self.events: list[str] = []
         self.keyframes_due: list[str] = []
-        self._origin: dict[str, OnSurface] = {}  # where held objects were picked from (belief)
+        self._origin: dict[str, OnSurface] = {}  # where held objects were last known to rest
         self._reach_solvers: dict[str, IKSolver] = {}
         self._handled: dict[str, str] = {}  # robot -> the object of its last pick or place
 
@@ -227,6 +227,8 @@ class SimBackend:
         if "object" in call.binding:
             self._handled[ctx.robot] = str(call.binding["object"])
         outcome = skill.execute(ctx, call)
+        if call.skill == "place" and not self.prims[ctx.robot].gripper_state().holding:
+            self._origin[call.binding["object"]] = _released_at(ctx.world, call)
         if outcome.ok:
             for fault in self.faults.due(self.step, call.skill):
                 self._inject(fault, ctx, call, AFTER)
@@ -251,3 +253,12 @@ class SimBackend:
             fault.fired = True
             self.events.append(f"{fault.kind}: {what}")
             log.info("fault %s", what)
+
+
+def _released_at(world: World, call: SkillCall) -> OnSurface:
+    """Where a place let go of its object: the place spot (the object was last known there)."""
+    b = call.binding
+    size = world.object(b["object"]).size
+    return OnSurface(
+        b["surface"], Pose.from_xyz_yaw(float(b["x"]), float(b["y"]), size[2] / 2, 0.0)
+    )

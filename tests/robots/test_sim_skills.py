@@ -96,3 +96,22 @@ def test_seeded_trial_with_randomised_poses_and_masses(task: str, seed: int) -> 
     trial = run_trial(task, seed)
     assert trial.ok, trial.failure
     assert trial.error_m <= TOLERANCE
+
+
+@pytest.mark.sim
+def test_a_scan_from_a_step_back_finds_what_lies_under_the_camera_and_returns():
+    session = open_session("pr2_tabletop")
+    world = session.world
+    world.put_on_at("red_box", "table_1", 0.6, 0.05, 0.0)  # at the near edge, below the view
+    backend = make_backend("sim", world.copy(), session.profiles, BackendOptions(FaultPlan(), 0))
+    prims = backend.primitives("pr2")
+    dock = prims.base_pose()
+    assert "red_box" not in {d.object_id for d in prims.detect(None)}
+    world.mark_missing("red_box")
+    ctx = SkillContext(world, "pr2", session.profiles["pr2"], backend)
+    result = get_skill("scan").run(ctx, get_skill("scan").bind(ctx, back=0.5))
+    assert result.ok, result.describe()
+    loc = world.object("red_box").location
+    assert isinstance(loc, OnSurface) and loc.surface == "table_1"
+    assert math.hypot(*world.local_xy("red_box")) == pytest.approx(math.hypot(0.6, 0.05), abs=0.02)
+    assert prims.base_pose().distance(dock) < 0.02  # back where it stood
