@@ -78,8 +78,9 @@ class SimBackend:
     ) -> bool:
         """Whether the robot's arm reaches every tool target (world) by IK with its base at
         ``base``, arm from its home posture, the first target (a pregrasp or a place pose)
-        collision-free except with the objects ``touching`` (the one to grasp, or those beside
-        a place spot; at the later targets the fingers touch them). A kinematic check:
+        collision-free except with the objects ``touching`` (those beside a place spot; a
+        pick's pregrasp must clear the object to grasp as the pick's own motion does, so a pick
+        passes none; at the later targets the fingers touch them). A kinematic check:
         the simulation is not touched. The cheap check before planning
         (planner.execution.feasibility)."""
         prims = self.prims[robot_id]
