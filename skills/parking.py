@@ -36,6 +36,7 @@ ASIDE = (0.0, 1.2, -1.2, 2.0, -2.0)  # [m]
 DOCKED = 0.6  # [m] behind a station point: about where a docked base's centre stands
 GRID_STEP = 0.5  # [m] the floor-wide candidates
 PARK_TRIES = 3  # parking spots tried, nearest first
+MAX_CHECKED = 40  # candidates whose ways on the floor are checked, at most (about 30 ms each)
 Profiles = Mapping[str, RobotProfile]  # by robot model name
 
 
@@ -81,6 +82,7 @@ def parking_poses(world: World, robot_id: str, profiles: Profiles) -> list[Pose]
     wide = max(math.hypot(*f) / 2 + PASS for f in [size, *others.values()])
     ways = _views(world, others, wide)
     out: list[Pose] = []
+    checked = 0  # candidates whose ways were checked (a few floor fills each)
     for pose in _candidates(world, robot.pose):
         x, y = pose.position[:2]
         if not (radius <= x <= world.floor[0] - radius and radius <= y <= world.floor[1] - radius):
@@ -90,11 +92,13 @@ def parking_poses(world: World, robot_id: str, profiles: Profiles) -> list[Pose]
             continue
         if any(pose.distance(world.robot(o).pose) < radius + 0.8 for o in others):
             continue
-        rect = floor.Rect.of_base(robot_id, pose, size)
-        if ways[0].room_at(pose) and all(w.kept(rect) for w in ways):
+        if not ways[0].room_at(pose):
+            continue
+        checked += 1
+        if all(w.kept(floor.Rect.of_base(robot_id, pose, size)) for w in ways):
             out.append(pose)
-            if len(out) == PARK_TRIES:
-                break
+        if len(out) == PARK_TRIES or checked == MAX_CHECKED:
+            break
     return out
 
 
