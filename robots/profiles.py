@@ -208,6 +208,7 @@ PR2 = SimProfile(
         gripper_max_width=0.09,
         finger_length=0.08,
         grip_force=25.0,
+        turn_radius=0.56,  # the elbow, 0.1 m beyond the footprint's corners (tests/robots)
     ),
     mjcf="pr2.xml",
     footprint=_PR2_REACH.footprint,
@@ -289,6 +290,7 @@ LITTLE_HELPER = SimProfile(
         gripper_max_width=0.11,
         finger_length=0.078,
         grip_force=40.0,
+        turn_radius=0.70,  # the footprint's corners: the folded arm stays inside (tests/robots)
     ),
     mjcf="little_helper.xml",
     footprint=_LH_REACH.footprint,

@@ -153,3 +153,42 @@ def regions(fmap: FloorMap, radius: float) -> Regions:
                     labels[c, d] = count
                     todo.append((c, d))
     return Regions(labels, radius)
+
+
+def first_in_region(
+    fmap: FloorMap,
+    regions: Regions,
+    pose: Pose,
+    sign: float,
+    half: float,
+    start: float = 0.0,
+) -> list[tuple[float, float]]:
+    """The first point along ``sign`` * heading from ``pose``, ``start`` [m] on, that lies in a
+    region, before the way gets narrower than ``half`` [m] on ``fmap`` (a body of that half width
+    passes): e.g. where a docked robot can turn after backing out; [] when there is none."""
+    for d in np.arange(start, 3.0, 0.1):
+        p = (pose @ Pose((sign * float(d), 0.0, 0.0))).t[:2]
+        if fmap.clearance(p[None, :])[0] < half:
+            return []
+        if regions.at(p):
+            return [(float(p[0]), float(p[1]))]
+    return []
+
+
+DOCKED = 0.6  # [m] behind a station point: about where a docked base's centre stands
+
+
+def way_in(
+    fmap: FloorMap, regions: Regions, station: Pose, half: float
+) -> list[tuple[float, float]]:
+    """Where a robot comes from to dock at a station: the first point of a region behind the
+    docked base (see :func:`first_in_region`)."""
+    return first_in_region(fmap, regions, station, -1.0, half, start=DOCKED)
+
+
+def way_out(fmap: FloorMap, regions: Regions, base: Pose, half: float) -> list[tuple[float, float]]:
+    """Where a robot standing at ``base`` can turn: there, or after backing out, or after
+    driving forward out (see :func:`first_in_region`)."""
+    return first_in_region(fmap, regions, base, -1.0, half) or first_in_region(
+        fmap, regions, base, 1.0, half
+    )

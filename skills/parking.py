@@ -28,12 +28,9 @@ from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
 CLEARANCE = 0.15  # [m] around the footprint
-PASS = 0.06  # [m] over a footprint's circumscribed radius: the disc a robot turns in (its arm
-# folded) and drives through with navigation's margin
 APPROACH = (2.6, 1.0)  # the docking area and the way into it behind a station point [m]
 BACK = (0.8, 1.6, 2.4)  # [m]
 ASIDE = (0.0, 1.2, -1.2, 2.0, -2.0)  # [m]
-DOCKED = 0.6  # [m] behind a station point: about where a docked base's centre stands
 GRID_STEP = 0.5  # [m] the floor-wide candidates
 PARK_TRIES = 3  # parking spots tried, nearest first
 MAX_CHECKED = 40  # candidates whose ways on the floor are checked, at most (about 30 ms each)
@@ -79,7 +76,7 @@ def parking_poses(world: World, robot_id: str, profiles: Profiles) -> list[Pose]
     radius = math.hypot(*grown) / 2
     blocked = _blocked(world)
     others = {r.id: footprint(profiles[r.model]) for r in world.robots.values() if r.id != robot_id}
-    wide = max(math.hypot(*f) / 2 + PASS for f in [size, *others.values()])
+    wide = max(profiles[r.model].drive_radius for r in world.robots.values())
     ways = _views(world, others, wide)
     out: list[Pose] = []
     checked = 0  # candidates whose ways were checked (a few floor fills each)
@@ -116,33 +113,12 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
         )
     for view in views:
         for st in world.stations.values():
-            view.anchors += _walk(static, view.before, st.pose, -1.0, half, start=DOCKED)
+            view.anchors += floor.way_in(static, view.before, st.pose, half)
     for rid, view in zip(others, views[1:], strict=True):
-        pose, side = world.robot(rid).pose, others[rid][1] / 2
-        view.anchors += _walk(static, view.before, pose, -1.0, side) or _walk(
-            static, view.before, pose, 1.0, side
+        view.anchors += floor.way_out(
+            static, view.before, world.robot(rid).pose, others[rid][1] / 2
         )
     return views
-
-
-def _walk(
-    fmap: floor.FloorMap,
-    regions: floor.Regions,
-    pose: Pose,
-    sign: float,
-    half: float,
-    start: float = 0.0,
-) -> list[tuple[float, float]]:
-    """The first point along ``sign`` * heading from ``pose``, ``start`` [m] on, in a region,
-    before the way gets narrower than ``half`` [m] (a body of that half width passes); [] when
-    there is none."""
-    for d in np.arange(start, 3.0, 0.1):
-        p = (pose @ Pose((sign * float(d), 0.0, 0.0))).t[:2]
-        if fmap.clearance(p[None, :])[0] < half:
-            return []
-        if regions.at(p):
-            return [(float(p[0]), float(p[1]))]
-    return []
 
 
 class _Ways:

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 from domain.entities import RobotModel
 from domain.pose import Pose
 
+DRIVE_MARGIN = 0.06  # [m] navigation's margin (robots.sim.base.navigation.NavConfig) + 1 cm
+
 
 @dataclass(frozen=True)
 class RobotProfile:
@@ -21,6 +23,8 @@ class RobotProfile:
     shoulder_height: height of the shoulder point above the floor [m] (with any torso lowered).
     reach_min / reach_max: usable distance [m] from the shoulder point to a tool target.
     gripper_max_width: fully open fingertip gap [m]; finger_length [m]; grip_force [N].
+    turn_radius: radius [m] of the circle the robot sweeps turning in place with its arm in the
+    ``transport`` posture (0: its footprint's circumscribed radius).
     """
 
     model: RobotModel
@@ -31,6 +35,16 @@ class RobotProfile:
     gripper_max_width: float
     finger_length: float
     grip_force: float
+    turn_radius: float = 0.0
+
+    @property
+    def drive_radius(self) -> float:
+        """Clearance [m] the robot's centre keeps from everything while it drives and turns:
+        what it sweeps turning in place (arm in transport) and navigation's 5 cm margin, plus
+        1 cm for the map's grid."""
+        reach = self.model.reach
+        circle = math.hypot(*reach.footprint) / 2 if reach is not None else 0.71
+        return max(self.turn_radius, circle) + DRIVE_MARGIN
 
     def shoulder(self, base: Pose) -> tuple[float, float, float]:
         """World position of the shoulder point for a base pose."""

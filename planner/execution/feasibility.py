@@ -10,7 +10,9 @@ taken ``DOCK_SLACK`` behind its docking pose: the pick runs from where the base 
 and on the object's detected pose, and the check must not accept what only the ideal pose
 reaches. Infeasible pairs become planner facts: ``may_reach(robot, object)`` and
 ``may_place(robot, surface)`` are false for them, so the plan gives the work to a robot that can
-do it. An object or a goal surface that no acting robot can serve is reported before anything
+do it. With the physics (``ik`` given) a robot must also be able to drive to the station on the
+floor (skills.floor: a way for a robot of its size from where it stands into the station's
+approach). An object or a goal surface that no acting robot can serve is reported before anything
 moves, e.g. "part 3: out of reach of pr2_1 (0.93 m high, 0.43 m deep) and little_helper_2 (no
 IK)". Verdicts are cached by (robot, target, pose), so a replan pays only for what moved.
 """
@@ -28,7 +30,8 @@ from domain.entities import OnSurface, Surface, WorldObject
 from domain.goal import AnyOf, Goal
 from domain.pose import Pose
 from domain.world import World
-from skills import grasps
+from skills import floor, grasps
+from skills.parking import footprint
 from skills.profile import RobotProfile
 
 log = logging.getLogger(__name__)
@@ -62,6 +65,7 @@ class Feasibility:
     seconds: float = 0.0  # time spent in them [s]
     _cache: dict[tuple[str, str, tuple[float, ...]], Verdict] = field(default_factory=dict)
     _marks: dict[str, set[tuple[str, str]]] = field(default_factory=dict)
+    _floor: dict[float, floor.Regions] = field(default_factory=dict)  # by drive radius
 
     def apply(self, world: World, robots: Sequence[str], goal: Goal | None = None) -> list[str]:
         """Set ``world.out_of_reach`` / ``world.cannot_place`` from the checks; the messages
@@ -100,6 +104,9 @@ class Feasibility:
 
     def _pick(self, world: World, robot: str, obj: WorldObject, pose: Pose) -> Verdict:
         profile, station, base = self._docked(world, robot, obj.location.surface)  # type: ignore[union-attr]
+        no_way = self._no_way(world, robot, obj.location.surface)  # type: ignore[union-attr]
+        if no_way:
+            return Verdict(robot, obj.id, False, no_way)
         point = (float(pose.t[0]), float(pose.t[1]), float(pose.t[2]))
         if not profile.within_reach(base, point):  # the pick's own precondition
             return Verdict(robot, obj.id, False, _where(station, pose))
@@ -121,6 +128,27 @@ class Feasibility:
         station = world.station(str(world.surface(surface_id).station)).pose
         return profile, station, profile.model.base_at(station) @ Pose((-DOCK_SLACK, 0.0, 0.0))
 
+    def _no_way(self, world: World, robot: str, surface_id: str) -> str:
+        """Why the robot cannot drive to the surface's station on the floor ("" when it can, or
+        stands there): no way in to the station from where it can turn, for a robot of its size
+        (skills.floor). Checked with the physics backends only (``ik`` given): there the floor
+        is a real one."""
+        station = str(world.surface(surface_id).station)
+        r = world.robot(robot)
+        if self.ik is None or r.station == station:
+            return ""
+        profile = self.profiles[r.model]
+        radius = profile.drive_radius
+        if radius not in self._floor:
+            self._floor[radius] = floor.regions(floor.world_map(world), radius)
+        regions, static = self._floor[radius], floor.world_map(world)
+        half = footprint(profile)[1] / 2
+        here = floor.way_out(static, regions, r.pose, half)
+        there = floor.way_in(static, regions, world.station(station).pose, half)
+        if here and there and regions.at(here[0]) == regions.at(there[0]):
+            return ""
+        return f"no way to drive to {world.station(station).label}"
+
     # places ------------------------------------------------------------------------------------
     def place(self, world: World, robot: str, surface_id: str) -> Verdict:
         key = (robot, surface_id, ())
@@ -131,6 +159,9 @@ class Feasibility:
     def _place(self, world: World, robot: str, surface_id: str) -> Verdict:
         s = world.surface(surface_id)
         profile, station, base = self._docked(world, robot, surface_id)
+        no_way = self._no_way(world, robot, surface_id)
+        if no_way:
+            return Verdict(robot, surface_id, False, no_way)
         points = _spots(s)
         shoulder = np.array(profile.shoulder(base))
         dist = np.linalg.norm(points - shoulder, axis=1)

@@ -3,9 +3,14 @@ robot can do is reported before anything moves."""
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
+from domain.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldObject
 from domain.goal_parse import parse_goal
+from domain.pose import Pose
+from domain.world import World
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunStatus
 from planner.execution.feasibility import Feasibility
@@ -77,3 +82,40 @@ def test_the_deepest_pick_the_check_accepts_succeeds_in_the_physics() -> None:
     ctx = SkillContext(world, "pr2", SKILL_PROFILES["pr2"], backend)
     result = get_skill("pick").run(ctx, get_skill("pick").bind(ctx, object="red_box"))
     assert result.ok, result.describe()
+
+
+def _halls(gap: float) -> World:
+    """Two halves of a 10 x 5 m floor joined by a way ``gap`` [m] wide at the top; a table and
+    station in each half; a Little Helper docked at the right one, a PR2 at the left one; a part
+    on each table."""
+    w = World("halls")
+    w.floor = (10.0, 5.0)
+    wall = (0.3, 5.0 - gap, 2.0)
+    w.add_obstacle(Obstacle("wall", "wall", wall, Pose.from_xyz_yaw(5.0, wall[1] / 2, 0.0, 0.0)))
+    for k, (x, yaw, rid, model) in enumerate(
+        ((1.6, math.pi, "pr2", "pr2"), (8.4, 0.0, "lh", "little_helper")), start=1
+    ):
+        station = Pose.from_xyz_yaw(x, 2.0, 0.0, yaw)
+        w.add_station(Station(f"s{k}", f"s{k}", station))
+        corner = station @ Pose.from_xyz_yaw(0.05, 0.6, 0.75, -math.pi / 2)
+        w.add_surface(Surface(f"t{k}", f"t{k}", "table", (1.2, 0.6), 0.75, corner, station=f"s{k}"))
+        m = SKILL_PROFILES[model].model
+        w.add_robot(Robot(rid, rid, model, m.capabilities, m.base_at(station), f"s{k}"))
+        local = Pose.from_xyz_yaw(0.6, 0.2, 0.05, 0.0)
+        w.add_object(
+            WorldObject(f"p{k}", f"p{k}", "part", (0.06, 0.06, 0.1), 0.3, OnSurface(f"t{k}", local))
+        )
+    return w
+
+
+@pytest.mark.parametrize(("gap", "lh_crosses"), [(1.3, False), (2.0, True)])
+def test_a_station_a_robot_cannot_drive_to_is_out_of_its_reach(
+    gap: float, lh_crosses: bool
+) -> None:
+    world = _halls(gap)  # the PR2 (0.62 m drive radius) passes 1.3 m, the Little Helper does not
+    backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 0))
+    check = Feasibility(SKILL_PROFILES, backend.reach_ik)  # type: ignore[attr-defined]
+    no_way = "no way to drive to s1"
+    assert (check.pick(world, "lh", "p1").why == no_way) is not lh_crosses
+    assert (check.place(world, "lh", "t1").why == no_way) is not lh_crosses
+    assert check.pick(world, "pr2", "p2").why != "no way to drive to s2"  # the PR2 passes

@@ -80,3 +80,18 @@ def test_postures_name_every_arm_joint(profile) -> None:
 def test_footprint_radii() -> None:
     assert LITTLE_HELPER.footprint_radius == pytest.approx(math.hypot(1.2, 0.72) / 2)
     assert min(PR2.footprint) / 2 == pytest.approx(0.325)  # inscribed radius
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("profile", [PR2, LITTLE_HELPER], ids=["pr2", "little_helper"])
+def test_turn_radius_is_what_the_base_sweeps_with_the_arm_in_transport(world, profile) -> None:
+    from scene_probes import set_posture
+
+    from robots.sim.base.navigation import sweep_radius
+    from robots.sim.world.scene import build_scene
+
+    scene = build_scene(world)
+    rid = next(r for r in world.robots.values() if r.model == profile.name).id
+    set_posture(scene, rid, "transport")
+    assert sweep_radius(scene, rid) == pytest.approx(profile.skill.turn_radius, abs=0.01)
+    assert profile.skill.turn_radius >= profile.footprint_radius - 0.01

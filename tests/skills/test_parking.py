@@ -10,7 +10,7 @@ from domain.pose import Pose
 from domain.world import World
 from planner.execution.session import SKILL_PROFILES
 from skills import floor
-from skills.parking import PASS, footprint, parking_poses
+from skills.parking import footprint, parking_poses
 
 GAP = (4.55, 5.45, 3.3)  # x from, x to, y from: the only way between the two halves of the hall
 
@@ -55,11 +55,11 @@ def test_a_robot_in_the_only_way_is_parked_out_of_it_with_room_to_turn() -> None
     spots = parking_poses(world, "pr2", SKILL_PROFILES)
     assert spots
     static = floor.world_map(world)
-    turn = math.hypot(*size) / 2 + PASS
+    turn = SKILL_PROFILES["pr2"].drive_radius
     for pose in spots:
         assert not _in_gap(pose, size), pose
         assert static.clearance(pose.t[None, :2])[0] >= turn  # it can turn in place to leave
-    wide = math.hypot(*footprint(SKILL_PROFILES["little_helper"])) / 2 + PASS
+    wide = SKILL_PROFILES["little_helper"].drive_radius
     for pose in spots:  # a Little Helper still gets from one half of the hall to the other
         labels = floor.regions(static.with_rects([floor.Rect.of_base("pr2", pose, size)]), wide)
         cells = labels.labels
