@@ -2,7 +2,8 @@
 
 Candidates are a grid over the surface (vectorised); a spot must hold the whole footprint (object
 aligned with the surface frame), be within the arm's reach from where the robot will stand, and
-keep ``GAP`` from the bounding boxes of the objects already there. Among the valid spots it prefers
+keep ``GAP`` from the bounding boxes of the objects already there (so that neither blocks the
+other's grasp). Among the valid spots it prefers
 those straight ahead of the robot (in its cameras' view, so the place can be verified) and near the
 median reach distance (away from the reach limits), with seeded jitter. Spots near one where this
 robot's place already failed to reach (``World.bad_spots``) are left out.
@@ -18,7 +19,9 @@ from skills.context import SkillContext
 from skills.geometry import footprint, placed_size
 
 STEP = 0.025  # grid step [m]
-GAP = 0.03  # clearance to other objects [m]
+GAP = 0.065  # clearance to other objects [m]: room for the open fingers of a later top grasp of
+# either object (up to 3 cm beside a 5 cm wide box for an 11 cm gripper, 1 cm pads, the 1.5 cm arm
+# collision clearance, and detection noise)
 EDGE = 0.04  # clearance to the surface's edges [m]
 BAD_RADIUS = 0.08  # keep this far from spots where a place failed to reach [m]
 
