@@ -80,8 +80,9 @@ class SimBackend:
         ``base``, arm from its home posture, the first target (a pregrasp or a place pose)
         collision-free except with the objects ``touching`` (those beside a place spot; a
         pick's pregrasp must clear the object to grasp as the pick's own motion does, so a pick
-        passes none; at the later targets the fingers touch them). A kinematic check:
-        the simulation is not touched. The cheap check before planning
+        passes none; at the later targets the fingers touch them), with the gripper empty
+        (what it holds now it will have put down). A kinematic check: the simulation is not
+        touched. The cheap check before planning
         (planner.execution.feasibility)."""
         prims = self.prims[robot_id]
         if robot_id not in self._reach_solvers:
@@ -92,6 +93,8 @@ class SimBackend:
         q0[h.base_qpos] = (base.position[0], base.position[1], base.yaw)
         q0[h.arm_qpos] = h.profile.arm_posture("home")
         rng = np.random.default_rng(0)
+        held = prims.checker.attached  # what it holds now it will have put down by then
+        prims.checker.detach()
         prims.checker.sync(q0)  # the scene as it is, this robot docked at ``base``
         try:
             for k, target in enumerate(targets):
@@ -107,6 +110,8 @@ class SimBackend:
             return True
         finally:
             prims.checker.sync(self.scene.data.qpos)
+            if held is not None:
+                prims.checker.attach(held.object_id, held.object_id, held.grasp)
 
     # truth -------------------------------------------------------------------------------------
     def checkpoint(self, path: Path) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from domain.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldObject
@@ -119,3 +120,19 @@ def test_a_station_a_robot_cannot_drive_to_is_out_of_its_reach(
     assert (check.pick(world, "lh", "p1").why == no_way) is not lh_crosses
     assert (check.place(world, "lh", "t1").why == no_way) is not lh_crosses
     assert check.pick(world, "pr2", "p2").why != "no way to drive to s2"  # the PR2 passes
+
+
+def test_what_a_robot_holds_now_does_not_count_against_its_next_pick() -> None:
+    verdicts = []
+    for holding in (False, True):
+        world = open_session("pr2_tabletop").world
+        if holding:
+            grasp = Pose.from_rotation(np.diag([1.0, -1.0, -1.0]), (0.0, 0.0, 0.02))
+            world.grasp("small_box", "pr2", grasp)  # held from the start, in the physics too
+        backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 0))
+        assert backend.primitives("pr2").attached is not None or not holding  # type: ignore[attr-defined]
+        check = Feasibility(SKILL_PROFILES, backend.reach_ik)  # type: ignore[attr-defined]
+        verdicts.append(
+            [check.pick(world, "pr2", o).ok for o in ("red_box", "blue_box", "green_box")]
+        )
+    assert verdicts[0] == verdicts[1] and any(verdicts[0])

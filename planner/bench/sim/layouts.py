@@ -2,8 +2,8 @@
 
 One job per layout seed: draw a layout (:mod:`scenarios.layouts`; a layout its checks reject is
 counted as rejected, not run), draw a goal of one or two "part on table" clauses among the parts
-and tables that the geometric check before planning (reach and IK, planner.execution.feasibility)
-gives to some robot (a layout with none is rejected too), run it on the
+and tables that the geometric check before planning (reach, IK and a way to drive there,
+planner.execution.feasibility) gives to one robot (a layout with none is rejected too), run it on the
 sim backend with the executor (monitoring, recovery, replanning), and audit the *truth*: every
 object must, in the physics, rest on a surface or be held by a gripper (else it is lost), and the
 belief must have it where the physics has it (else it is duplicated: believed in one place while
@@ -122,8 +122,10 @@ def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
 
 
 def _feasible(world: Any, backend: Any) -> Any:
-    """(object, table) -> whether some robot may pick the object and some robot may place on
-    the table, by the geometric check the executor runs before planning."""
+    """(object, table) -> whether some robot may both pick the object and place it on the
+    table, by the geometric check the executor runs before planning (reach, IK and a way to
+    drive there). One robot: a goal that needs a hand-over between two robots (through a table
+    both reach) is not drawn."""
     from planner.execution.feasibility import Feasibility
     from planner.execution.session import SKILL_PROFILES
 
@@ -132,8 +134,10 @@ def _feasible(world: Any, backend: Any) -> Any:
     Feasibility(SKILL_PROFILES, backend.reach_ik).apply(probe, robots)
 
     def ok(obj: str, table: str) -> bool:
-        pick = any((r, obj) not in probe.out_of_reach for r in robots)
-        return pick and any((r, table) not in probe.cannot_place for r in robots)
+        return any(
+            (r, obj) not in probe.out_of_reach and (r, table) not in probe.cannot_place
+            for r in robots
+        )
 
     return ok
 
