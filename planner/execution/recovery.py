@@ -80,7 +80,8 @@ class Recovery:
     def make_way(self, failed: SkillResult) -> bool:
         """Park every idle robot in the way of the failed drive: named by its failure, or
         standing near the station it drives to (near the driver, when it could not leave its
-        start pose). True if one moved."""
+        start pose); one that cannot get out gets room first: the driver parks, then it does.
+        True if one moved."""
         driver, world = str(failed.call.binding["robot"]), self.ex.world
         named = set(re.findall(r"'([^']+)'", failed.reason))
         station = world.stations.get(str(failed.call.binding["station"]))
@@ -94,9 +95,13 @@ class Recovery:
                 near = pose.distance(world.robot(driver).pose) < IN_THE_WAY
             if near or any(n == other or n.startswith(f"{other}/") for n in named):
                 log.info("%s is in the way of %s: parking it", other, driver)
-                aside = get_skill("move_aside").bind(self.ex.context(other))
-                moved |= self.ex.run_call(aside, attempt=-1).ok
+                moved |= self._aside(other) or (self._aside(driver) and self._aside(other))
         return moved
+
+    def _aside(self, robot: str) -> bool:
+        """Park the robot (move_aside); True when it got to a spot."""
+        call = get_skill("move_aside").bind(self.ex.context(robot))
+        return self.ex.run_call(call, attempt=-1).ok
 
     def _robots(self) -> list[str]:
         return list(self.ex.robots) if self.ex.robots is not None else sorted(self.ex.world.robots)
