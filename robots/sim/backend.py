@@ -69,7 +69,7 @@ class SimBackend:
         self.step = 0
         self.events: list[str] = []
         self.keyframes_due: list[str] = []
-        self._origin: dict[str, OnSurface] = {}  # where held objects were picked from (belief)
+        self._origin: dict[str, OnSurface] = {}  # where held objects were last known to rest
         self._reach_solvers: dict[str, IKSolver] = {}
         self._handled: dict[str, str] = {}  # robot -> the object of its last pick or place
 
@@ -78,9 +78,11 @@ class SimBackend:
     ) -> bool:
         """Whether the robot's arm reaches every tool target (world) by IK with its base at
         ``base``, arm from its home posture, the first target (a pregrasp or a place pose)
-        collision-free except with the objects ``touching`` (the one to grasp, or those beside
-        a place spot; at the later targets the fingers touch them). A kinematic check:
-        the simulation is not touched. The cheap check before planning
+        collision-free except with the objects ``touching`` (those beside a place spot; a
+        pick's pregrasp must clear the object to grasp as the pick's own motion does, so a pick
+        passes none; at the later targets the fingers touch them), with the gripper empty
+        (what it holds now it will have put down). A kinematic check: the simulation is not
+        touched. The cheap check before planning
         (planner.execution.feasibility)."""
         prims = self.prims[robot_id]
         if robot_id not in self._reach_solvers:
@@ -91,6 +93,8 @@ class SimBackend:
         q0[h.base_qpos] = (base.position[0], base.position[1], base.yaw)
         q0[h.arm_qpos] = h.profile.arm_posture("home")
         rng = np.random.default_rng(0)
+        held = prims.checker.attached  # what it holds now it will have put down by then
+        prims.checker.detach()
         prims.checker.sync(q0)  # the scene as it is, this robot docked at ``base``
         try:
             for k, target in enumerate(targets):
@@ -106,6 +110,8 @@ class SimBackend:
             return True
         finally:
             prims.checker.sync(self.scene.data.qpos)
+            if held is not None:
+                prims.checker.attach(held.object_id, held.object_id, held.grasp)
 
     # truth -------------------------------------------------------------------------------------
     def checkpoint(self, path: Path) -> None:
@@ -227,6 +233,8 @@ class SimBackend:
         if "object" in call.binding:
             self._handled[ctx.robot] = str(call.binding["object"])
         outcome = skill.execute(ctx, call)
+        if call.skill == "place" and not self.prims[ctx.robot].gripper_state().holding:
+            self._origin[call.binding["object"]] = _released_at(ctx.world, call)
         if outcome.ok:
             for fault in self.faults.due(self.step, call.skill):
                 self._inject(fault, ctx, call, AFTER)
@@ -251,3 +259,12 @@ class SimBackend:
             fault.fired = True
             self.events.append(f"{fault.kind}: {what}")
             log.info("fault %s", what)
+
+
+def _released_at(world: World, call: SkillCall) -> OnSurface:
+    """Where a place let go of its object: the place spot (the object was last known there)."""
+    b = call.binding
+    size = world.object(b["object"]).size
+    return OnSurface(
+        b["surface"], Pose.from_xyz_yaw(float(b["x"]), float(b["y"]), size[2] / 2, 0.0)
+    )

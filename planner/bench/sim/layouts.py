@@ -2,8 +2,8 @@
 
 One job per layout seed: draw a layout (:mod:`scenarios.layouts`; a layout its checks reject is
 counted as rejected, not run), draw a goal of one or two "part on table" clauses among the parts
-and tables that the geometric check before planning (reach and IK, planner.execution.feasibility)
-gives to some robot (a layout with none is rejected too), run it on the
+and tables that the geometric check before planning (reach, IK and a way to drive there,
+planner.execution.feasibility) gives to one robot (a layout with none is rejected too), run it on the
 sim backend with the executor (monitoring, recovery, replanning), and audit the *truth*: every
 object must, in the physics, rest on a surface or be held by a gripper (else it is lost), and the
 belief must have it where the physics has it (else it is duplicated: believed in one place while
@@ -58,19 +58,22 @@ class LayoutJob:
     message: str
 
 
-def run_job(seed: int, out_dir: str | None = None) -> LayoutJob:
-    """One layout; a crash is this job's result (cause ``crash: ...``), not the run's end."""
+def run_job(seed: int, out_dir: str | None = None, concurrency: str = "parallel") -> LayoutJob:
+    """One layout, its robots dispatched with ``concurrency`` ("parallel", as `skillplan run`
+    does by default, or "sequential"); a crash is this job's result (cause ``crash: ...``), not
+    the run's end."""
     try:
-        return _job(seed, out_dir)
+        return _job(seed, out_dir, concurrency)
     except Exception as e:  # a crash is a result of this benchmark
         msg = f"{type(e).__name__}: {e}"
         return LayoutJob(seed, True, "", "", False, "crashed", f"crash: {type(e).__name__}",
                          0, 0, 0, 0, 0.0, 0.0, msg)  # fmt: skip
 
 
-def _job(seed: int, out_dir: str | None) -> LayoutJob:
+def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
     from domain.goal_parse import parse_goal
     from planner.execution.backends import BackendOptions, make_backend
+    from planner.execution.dispatch import CONCURRENCY
     from planner.execution.executor import Executor
     from planner.execution.session import MODELS, SKILL_PROFILES
     from scenarios.layouts import Rejected, goals, random_layout, to_toml
@@ -92,7 +95,9 @@ def _job(seed: int, out_dir: str | None) -> LayoutJob:
         return LayoutJob(seed, False, f"{layout.summary}: {why}", "", False, "rejected",
                          "rejected layout", 0, 0, 0, 0, 0.0, 0.0, why)  # fmt: skip
     start = time.perf_counter()
-    result = Executor(world, backend, SKILL_PROFILES, seed=seed).run(parse_goal(text, world))
+    mode = next(c for c in CONCURRENCY if c == concurrency)
+    executor = Executor(world, backend, SKILL_PROFILES, seed=seed, concurrency=mode)
+    result = executor.run(parse_goal(text, world))
     wall = time.perf_counter() - start
     lost, dup = audit(world, backend)
     cause = "" if result.ok else failure_cause(result)
@@ -117,8 +122,10 @@ def _job(seed: int, out_dir: str | None) -> LayoutJob:
 
 
 def _feasible(world: Any, backend: Any) -> Any:
-    """(object, table) -> whether some robot may pick the object and some robot may place on
-    the table, by the geometric check the executor runs before planning."""
+    """(object, table) -> whether some robot may both pick the object and place it on the
+    table, by the geometric check the executor runs before planning (reach, IK and a way to
+    drive there). One robot: a goal that needs a hand-over between two robots (through a table
+    both reach) is not drawn."""
     from planner.execution.feasibility import Feasibility
     from planner.execution.session import SKILL_PROFILES
 
@@ -127,8 +134,10 @@ def _feasible(world: Any, backend: Any) -> Any:
     Feasibility(SKILL_PROFILES, backend.reach_ik).apply(probe, robots)
 
     def ok(obj: str, table: str) -> bool:
-        pick = any((r, obj) not in probe.out_of_reach for r in robots)
-        return pick and any((r, table) not in probe.cannot_place for r in robots)
+        return any(
+            (r, obj) not in probe.out_of_reach and (r, table) not in probe.cannot_place
+            for r in robots
+        )
 
     return ok
 

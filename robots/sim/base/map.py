@@ -1,7 +1,7 @@
 """The floor map and path planning for navigation: a networkx grid over the free floor.
 
-Obstacles are oriented rectangles on the floor (tables, obstacles, other robots' footprints,
-objects lying on the floor). A grid cell is free when its clearance (distance to the nearest
+Obstacles are oriented rectangles on the floor (:class:`skills.floor.FloorMap`, shared with the
+choice of parking spots): tables, obstacles, other robots' footprints, objects lying on the floor. A grid cell is free when its clearance (distance to the nearest
 obstacle or floor edge) is at least the robot's circumscribed radius plus a margin, so that the
 robot may turn in place anywhere on the graph. Start and goal poses near tables (a docked robot)
 are joined to the graph by straight legs along their headings: a departure leg driven in
@@ -18,78 +18,35 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.pose import Pose
-
-Points = NDArray[np.float64]  # (n, 2)
-
-
-@dataclass(frozen=True)
-class Rect:
-    """An obstacle on the floor: centre (x, y) [m], heading ``yaw`` [rad], half sizes [m]."""
-
-    name: str
-    x: float
-    y: float
-    yaw: float
-    hx: float
-    hy: float
-
-    def distance(self, pts: Points) -> NDArray[np.float64]:
-        """Distance [m] from each point (n, 2) to the rectangle (0 inside)."""
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        dx, dy = pts[:, 0] - self.x, pts[:, 1] - self.y
-        lx, ly = c * dx + s * dy, -s * dx + c * dy
-        qx = np.maximum(np.abs(lx) - self.hx, 0.0)
-        qy = np.maximum(np.abs(ly) - self.hy, 0.0)
-        return np.hypot(qx, qy)
+from skills.floor import FloorMap, Points, footprint_points
 
 
-@dataclass(frozen=True)
-class FloorMap:
-    """The floor ``size`` (x, y) [m] with its origin at a corner, and its obstacles."""
-
-    size: tuple[float, float]
-    rects: tuple[Rect, ...]
-
-    def clearance(self, pts: Points) -> NDArray[np.float64]:
-        """Distance [m] from each point (n, 2) to the nearest obstacle or floor edge."""
-        edge = np.minimum.reduce(
-            [pts[:, 0], pts[:, 1], self.size[0] - pts[:, 0], self.size[1] - pts[:, 1]]
-        )
-        out = np.asarray(edge, dtype=float)
-        for r in self.rects:
-            out = np.minimum(out, r.distance(pts))
-        return out
-
-    def nearest(self, pts: Points) -> list[str]:
-        """Name of the obstacle nearest to each point."""
-        if not self.rects:
-            return ["floor edge"] * len(pts)
-        d = np.stack([r.distance(pts) for r in self.rects])
-        return [self.rects[int(i)].name for i in np.argmin(d, axis=0)]
-
-
-def footprint_points(pose: Pose, footprint: tuple[float, float], step: float = 0.05) -> Points:
-    """Points (n, 2) covering the footprint rectangle of a base at ``pose`` (world)."""
-    hx, hy = footprint[0] / 2, footprint[1] / 2
-    xs = np.linspace(-hx, hx, max(2, math.ceil(2 * hx / step) + 1))
-    ys = np.linspace(-hy, hy, max(2, math.ceil(2 * hy / step) + 1))
-    gx, gy = np.meshgrid(xs, ys)
-    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-    x = pose.position[0] + c * gx - s * gy
-    y = pose.position[1] + s * gx + c * gy
-    return np.stack([x.ravel(), y.ravel()], axis=1)
+def footprint_clearance(fmap: FloorMap, pose: Pose, footprint: tuple[float, float]) -> float:
+    """Distance [m] from a base's footprint at ``pose`` to the nearest obstacle (0 touching)."""
+    return float(np.min(fmap.clearance(footprint_points(pose, footprint))))
 
 
 def leg_is_free(
-    fmap: FloorMap, start: Pose, end: Pose, footprint: tuple[float, float], margin: float
+    fmap: FloorMap,
+    start: Pose,
+    end: Pose,
+    footprint: tuple[float, float],
+    margin: float,
+    *,
+    from_contact: bool = False,
 ) -> bool:
-    """Whether the footprint swept from ``start`` to ``end`` (same heading) keeps ``margin``."""
+    """Whether the footprint swept from ``start`` to ``end`` (same heading) keeps ``margin``;
+    ``from_contact``: a start closer than that (a base that stopped touching something) is
+    allowed, as long as the leg never gets closer than it starts."""
     n = max(2, math.ceil(start.distance(end) / 0.05) + 1)
+    need = margin
+    if from_contact:
+        need = min(margin, footprint_clearance(fmap, start, footprint) - 1e-4)
     for k in range(n):
         a = k / (n - 1)
         x, y = start.t[:2] * (1 - a) + end.t[:2] * a
         p = Pose.from_xyz_yaw(float(x), float(y), 0.0, start.yaw)
-        if np.min(fmap.clearance(footprint_points(p, footprint))) < margin:
+        if footprint_clearance(fmap, p, footprint) < need:
             return False
     return True
 
@@ -108,16 +65,41 @@ def leg_point(
     footprint: tuple[float, float],
     d_min: float,
     d_max: float = 2.0,
+    *,
+    from_contact: bool = False,
 ) -> Pose | None:
     """The nearest pose at least ``d_min`` [m] along ``sign`` * heading from ``pose`` whose
-    clearance is ``radius`` and whose straight leg from ``pose`` is free; None if none."""
+    clearance is ``radius`` and whose straight leg from ``pose`` is free (see
+    :func:`leg_is_free` for ``from_contact``); None if none."""
     d = d_min
     while d <= d_max + 1e-9:
         p = along(pose, sign * d)
         clear = fmap.clearance(p.t[None, :2])[0] >= radius
-        if clear and leg_is_free(fmap, pose, p, footprint, margin=0.005):
+        if clear and leg_is_free(fmap, pose, p, footprint, 0.005, from_contact=from_contact):
             return p
         d += 0.05
+    return None
+
+
+@dataclass(frozen=True)
+class Departure:
+    """Where a departure leg ends (``pose``, same heading as the start) and its direction:
+    ``sign`` -1 backwards, +1 forwards."""
+
+    pose: Pose
+    sign: float
+
+
+def departure(
+    fmap: FloorMap, start: Pose, radius: float, footprint: tuple[float, float]
+) -> Departure | None:
+    """Out of a start pose without room to turn, to the nearest pose that has it: backwards
+    along the heading (out of a docking pose), else forwards; the leg may begin touching
+    something, as long as it moves away from it. None when neither way is free."""
+    for sign in (-1.0, 1.0):
+        p = leg_point(fmap, start, sign, radius, footprint, 0.05, from_contact=True)
+        if p is not None:
+            return Departure(p, sign)
     return None
 
 

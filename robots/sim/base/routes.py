@@ -21,6 +21,7 @@ from domain.pose import Pose
 from domain.world import World
 from robots.profiles import BaseLimits, SimProfile
 from robots.sim.base import map as nav_map
+from skills.floor import world_map
 
 APPROACH = 0.4  # [m] minimum final approach leg (robots.sim.base.navigation.NavConfig.approach)
 MARGIN = 0.05  # [m] clearance over the footprint radius (NavConfig.margin)
@@ -34,23 +35,6 @@ class RouteEstimate:
     length: float
     turn: float
     time_s: float
-
-
-def world_map(world: World) -> nav_map.FloorMap:
-    """The static floor map of a world: tables not carried by a robot, and obstacles."""
-    rects = []
-    for s in world.surfaces.values():
-        if s.carried_by is not None:
-            continue
-        top = world.surface_pose(s.id)
-        c = top.apply((s.size[0] / 2, s.size[1] / 2, 0.0))
-        rects.append(nav_map.Rect(s.id, c[0], c[1], top.yaw, s.size[0] / 2, s.size[1] / 2))
-    for ob in world.obstacles.values():
-        p = ob.pose
-        rects.append(
-            nav_map.Rect(ob.id, p.position[0], p.position[1], p.yaw, ob.size[0] / 2, ob.size[1] / 2)
-        )
-    return nav_map.FloorMap((float(world.floor[0]), float(world.floor[1])), tuple(rects))
 
 
 def straight_time(length: float, lim: BaseLimits) -> float:
@@ -85,8 +69,8 @@ def _pieces(fmap: nav_map.FloorMap, profile: SimProfile, start: Pose, goal: Pose
     radius = profile.footprint_radius + MARGIN
     fp = profile.footprint
     here = fmap.clearance(start.t[None, :2])[0] >= radius
-    depart = start if here else nav_map.leg_point(fmap, start, -1.0, radius, fp, 0.05)
-    depart = depart or start
+    out = None if here else nav_map.departure(fmap, start, radius, fp)
+    depart = start if out is None else out.pose
     pre = nav_map.leg_point(fmap, goal, -1.0, radius, fp, APPROACH)
     route = nav_map.plan_route(fmap, depart, pre or goal, radius) or [
         depart.t[:2],
@@ -97,7 +81,7 @@ def _pieces(fmap: nav_map.FloorMap, profile: SimProfile, start: Pose, goal: Pose
         pts.append(goal.t[:2])
     poses = [start]
     for k in range(1, len(pts)):
-        reverse = k == 1 and depart is not start
+        reverse = k == 1 and out is not None and out.sign < 0
         h = _heading(pts[k - 1], pts[k]) + (math.pi if reverse else 0.0)
         poses.append(Pose.from_xyz_yaw(float(pts[k][0]), float(pts[k][1]), 0.0, h))
     poses.append(goal)  # the final heading
