@@ -14,7 +14,8 @@ do it. With the physics (``ik`` given) a robot must also be able to drive to the
 floor (skills.floor: a way for a robot of its size from where it stands into the station's
 approach). An object or a goal surface that no acting robot can serve is reported before anything
 moves, e.g. "part 3: out of reach of pr2_1 (0.93 m high, 0.43 m deep) and little_helper_2 (no
-IK)". Verdicts are cached by (robot, target, pose), so a replan pays only for what moved.
+IK)". Verdicts are cached by robot and target (a pick's by the object's pose, kept for a
+re-detection within detection noise of it), so a replan pays only for what moved.
 """
 
 from __future__ import annotations
@@ -43,6 +44,8 @@ reaches every target from that base, the first one without other collisions."""
 SPOTS = 3  # free spots of a surface tried with IK
 ABOVE = 0.1  # tool target over a spot: the grasp of a mid-sized object resting there [m]
 PREPLACE = 0.2  # the pre-place tool target over a spot: a tall object, plus the approach [m]
+SAME_POSE_M, SAME_POSE_RAD = 0.005, 0.035  # an object re-detected within these of a checked
+# pose (5 mm, 2 deg: detection noise) keeps that pose's verdict
 DOCK_SLACK = 0.01  # [m] a docked base stops within ~5 mm (navigation settles to a quarter of
 # its 2 cm tolerance) and detections err by ~3 mm: reach is checked from this far further back
 
@@ -63,7 +66,8 @@ class Feasibility:
     ik: IKProbe | None = None
     calls: int = 0  # checks done (cache misses)
     seconds: float = 0.0  # time spent in them [s]
-    _cache: dict[tuple[str, str, tuple[float, ...]], Verdict] = field(default_factory=dict)
+    _picks: dict[tuple[str, str], list[tuple[Pose, Verdict]]] = field(default_factory=dict)
+    _places: dict[tuple[str, str], Verdict] = field(default_factory=dict)
     _marks: dict[str, set[tuple[str, str]]] = field(default_factory=dict)
     _floor: dict[float, floor.Regions] = field(default_factory=dict)  # by drive radius
 
@@ -97,10 +101,13 @@ class Feasibility:
     def pick(self, world: World, robot: str, object_id: str) -> Verdict:
         obj = world.object(object_id)
         pose = world.object_pose(object_id)
-        key = (robot, object_id, tuple(np.round(pose.t, 3)))
-        if key not in self._cache:
-            self._cache[key] = self._timed(lambda: self._pick(world, robot, obj, pose))
-        return self._cache[key]
+        seen = self._picks.setdefault((robot, object_id), [])
+        for checked, verdict in seen:
+            if checked.distance(pose) <= SAME_POSE_M and checked.angle_to(pose) <= SAME_POSE_RAD:
+                return verdict
+        verdict = self._timed(lambda: self._pick(world, robot, obj, pose))
+        seen.append((pose, verdict))
+        return verdict
 
     def _pick(self, world: World, robot: str, obj: WorldObject, pose: Pose) -> Verdict:
         profile, station, base = self._docked(world, robot, obj.location.surface)  # type: ignore[union-attr]
@@ -151,10 +158,10 @@ class Feasibility:
 
     # places ------------------------------------------------------------------------------------
     def place(self, world: World, robot: str, surface_id: str) -> Verdict:
-        key = (robot, surface_id, ())
-        if key not in self._cache:
-            self._cache[key] = self._timed(lambda: self._place(world, robot, surface_id))
-        return self._cache[key]
+        key = (robot, surface_id)
+        if key not in self._places:
+            self._places[key] = self._timed(lambda: self._place(world, robot, surface_id))
+        return self._places[key]
 
     def _place(self, world: World, robot: str, surface_id: str) -> Verdict:
         s = world.surface(surface_id)

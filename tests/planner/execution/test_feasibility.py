@@ -136,3 +136,30 @@ def test_what_a_robot_holds_now_does_not_count_against_its_next_pick() -> None:
             [check.pick(world, "pr2", o).ok for o in ("red_box", "blue_box", "green_box")]
         )
     assert verdicts[0] == verdicts[1] and any(verdicts[0])
+
+
+def test_a_redetection_within_noise_keeps_its_verdict_a_moved_or_turned_object_is_checked_again() -> (
+    None
+):
+    world = open_session("factory_small").world
+    probes: list[str] = []
+
+    def ik(robot, base, targets, touching):  # type: ignore[no-untyped-def]
+        probes.append(robot)
+        return True
+
+    check = Feasibility(SKILL_PROFILES, ik)
+    loc = world.object("box1").location
+    assert isinstance(loc, OnSurface)
+    x, y, yaw = loc.local.position[0], loc.local.position[1], loc.local.yaw
+    assert check.pick(world, "pr2", "box1").ok
+    calls = check.calls
+    world.put_on_at("box1", loc.surface, x + 0.003, y - 0.002, yaw)  # detection noise
+    check.pick(world, "pr2", "box1")
+    assert check.calls == calls
+    world.put_on_at("box1", loc.surface, x + 0.03, y, yaw)  # pushed 3 cm
+    check.pick(world, "pr2", "box1")
+    assert check.calls == calls + 1
+    world.put_on_at("box1", loc.surface, x + 0.03, y, yaw + math.pi / 4)  # turned
+    check.pick(world, "pr2", "box1")
+    assert check.calls == calls + 2
