@@ -10,12 +10,12 @@ radius can drive between, so that a robot is never parked where it cuts the floo
 from __future__ import annotations
 
 import math
-from collections import deque
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import ndimage
 
 from domain.pose import Pose
 from domain.world import World
@@ -138,21 +138,8 @@ def regions(fmap: FloorMap, radius: float) -> Regions:
         (np.arange(nx_) + 0.5) * GRID, (np.arange(ny_) + 0.5) * GRID, indexing="ij"
     )
     free = (fmap.clearance(np.stack([gx.ravel(), gy.ravel()], axis=1)) >= radius).reshape(nx_, ny_)
-    labels = np.zeros((nx_, ny_), dtype=np.int32)
-    count = 0
-    for i, j in zip(*np.nonzero(free), strict=True):
-        if labels[i, j]:
-            continue
-        count += 1
-        labels[i, j] = count
-        todo = deque([(int(i), int(j))])
-        while todo:
-            a, b = todo.popleft()
-            for c, d in ((a + 1, b), (a - 1, b), (a, b + 1), (a, b - 1)):
-                if 0 <= c < nx_ and 0 <= d < ny_ and free[c, d] and not labels[c, d]:
-                    labels[c, d] = count
-                    todo.append((c, d))
-    return Regions(labels, radius)
+    labels, _ = ndimage.label(free)  # the default structure: 4-connected
+    return Regions(labels.astype(np.int32), radius)
 
 
 def first_in_region(
