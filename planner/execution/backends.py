@@ -60,8 +60,4 @@ def check_video(name: str, video: Path | None) -> None:
         from robots.sim.world import offscreen
     except ModuleNotFoundError:
         return  # make_backend says the sim backend is missing
-    if not offscreen.current().enabled:
-        raise BadInputError(
-            f"--video needs offscreen rendering, which {offscreen.ENV}=off turns off;"
-            f" unset {offscreen.ENV} or drop --video"
-        )
+    offscreen.check_video()

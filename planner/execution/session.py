@@ -265,8 +265,7 @@ class PreparedRun:
         progress: Progress | None,
         trace: Callable[[Path], Trace] | None = None,
     ) -> None:
-        self.session, self.goal, self.backend, self.store = session, goal, backend, store
-        self.run_dir, self.settings = run_dir, settings
+        self.goal, self.backend, self.store, self.run_dir = goal, backend, store, run_dir
         path = run_dir / "trace.jsonl"
         before = (
             [json.loads(x) for x in path.read_text().splitlines() if x] if path.exists() else []

@@ -12,7 +12,6 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.errors import BadInputError
 from robots.sim.sensing.render import RenderError, Renderers, overview_camera
 from robots.sim.sensing.worker import RenderWorker, Sink
 from robots.sim.world import offscreen
@@ -45,10 +44,7 @@ class Recorder:
         self.settings = settings or offscreen.current()
         if not self.settings.enabled:
             if video is not None:
-                raise BadInputError(
-                    f"--video needs offscreen rendering, which {offscreen.ENV}=off turns off;"
-                    f" unset {offscreen.ENV} or drop --video"
-                )
+                offscreen.check_video(self.settings)
             keyframes = None
         self.scene, self.video, self.keyframes = scene, video, keyframes
         self.focus: str | None = None  # the robot the camera follows

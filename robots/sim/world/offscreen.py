@@ -91,3 +91,12 @@ def current() -> RenderSettings:
             f"{ENV}={name!r} is not a render setting; use one of {', '.join(SETTINGS)}"
         )
     return SETTINGS[name]
+
+
+def check_video(settings: RenderSettings | None = None) -> None:
+    """Refuse ``--video`` when the settings (default: the process's) draw nothing."""
+    if not (settings or current()).enabled:
+        raise BadInputError(
+            f"--video needs offscreen rendering, which {ENV}=off turns off;"
+            f" unset {ENV} or drop --video"
+        )
