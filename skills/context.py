@@ -50,6 +50,17 @@ class Backend(Protocol):
         ...
 
 
+class Guard(Protocol):
+    """A precondition the executor lets a skill wait for (``Skill.guards``): another robot is
+    about to make it true (a drive into a station the robot there is about to leave)."""
+
+    timeout_s: float  # how long the skill waits at most [s]
+
+    def released(self) -> bool | None:
+        """True: it holds now, go on; False: not yet; None: it will not (stop waiting)."""
+        ...
+
+
 @dataclass
 class SkillContext:
     world: World  # the robot's world model (belief), updated from sensing
@@ -58,6 +69,7 @@ class SkillContext:
     backend: Backend
     rng: random.Random = field(default_factory=lambda: random.Random(0))
     attempt: int = 0  # > 0: an earlier attempt failed the same way; take the next alternative
+    guard: Guard | None = None  # the executor releases the skill's guards (see Guard)
 
     @property
     def primitives(self) -> Primitives:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
@@ -9,10 +10,11 @@ from domain.pose import Pose
 from domain.predicates import OFF_STATION
 from skills.context import SkillContext
 from skills.motion import planned
-from skills.parking import park
+from skills.parking import park, parking_poses
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
+WAIT_TICK_S = 0.1  # [s] a staged drive checks its guard this often
 BACK_OFF = 0.25  # [m] backwards before folding the arm when the fold would touch the table
 
 _PARAMS = (
@@ -31,9 +33,14 @@ _FREES = Lit("station_free", ("origin",), name="origin free again")
 
 class DriveToStation(Skill):
     """Drive to a station; or, with ``station = off_station``, park: leave the station for a free
-    spot of the floor (out of the way of the other robots' approaches)."""
+    spot of the floor (out of the way of the other robots' approaches).
+
+    Staged (the executor gives it a guard: another robot still holds the station and is about
+    to leave it): drive to a free spot near the station first (a parking spot that keeps the
+    other robot's way out), wait there until the station is free, then drive in."""
 
     name = "drive_to_station"
+    guards = (_FREE.label,)
     schemas = (
         ActionSchema(
             "drive_to_station",
@@ -101,7 +108,41 @@ class DriveToStation(Skill):
         if call.binding["station"] == OFF_STATION:
             return park(ctx)
         goal = ctx.profile.model.base_at(ctx.world.station(call.binding["station"]).pose)
+        if ctx.guard is not None:
+            waited = _stage(ctx, goal)
+            if not waited.ok:
+                return waited
+            if not _FREE.ground(call.binding).holds(ctx.world):
+                return StepOutcome("wait for the station", "another robot is there")
         nav = prims.navigate(goal)
         if not nav.ok:
             return StepOutcome("navigate to station", f"{nav.status.value}: {nav.detail}")
         return StepOutcome()
+
+    def undone_by_others(
+        self, ctx: SkillContext, lit: Lit | None, binding: Mapping[str, Any]
+    ) -> bool:
+        """The origin is no longer free because another robot drove in after this one left."""
+        if lit is None or lit != _FREES:
+            return False
+        return ctx.world.robot(ctx.robot).station != binding["origin"]
+
+
+def _stage(ctx: SkillContext, dock: Pose) -> StepOutcome:
+    """Wait for the guard near the station (see :class:`DriveToStation`)."""
+    guard, prims = ctx.guard, ctx.primitives
+    assert guard is not None
+    state, waited = guard.released(), 0.0
+    if state is False:
+        for spot in parking_poses(ctx.world, ctx.robot, ctx.backend.profiles, near=dock):
+            if prims.navigate(spot).ok:
+                break  # else the next spot; none: it waits where it is
+        while (state := guard.released()) is False and waited < guard.timeout_s:
+            prims.idle(WAIT_TICK_S)
+            waited += WAIT_TICK_S
+    if state is not True:
+        why = (
+            "the robot there did not leave" if state is None else f"still held after {waited:.0f} s"
+        )
+        return StepOutcome("wait for the station", why)
+    return StepOutcome()

@@ -67,9 +67,11 @@ def _candidates(world: World, here: Pose) -> Iterator[Pose]:
     yield from sorted(grid, key=lambda p: p.distance(here))
 
 
-def parking_poses(world: World, robot_id: str, profiles: Profiles) -> list[Pose]:
-    """Up to ``PARK_TRIES`` free parking poses for the robot, nearest first (empty when there
-    is none)."""
+def parking_poses(
+    world: World, robot_id: str, profiles: Profiles, near: Pose | None = None
+) -> list[Pose]:
+    """Up to ``PARK_TRIES`` free parking poses for the robot, nearest first to where it stands,
+    or to ``near`` (empty when there is none)."""
     robot = world.robot(robot_id)
     size = footprint(profiles[robot.model])
     grown = (size[0] + 2 * CLEARANCE, size[1] + 2 * CLEARANCE)
@@ -80,7 +82,7 @@ def parking_poses(world: World, robot_id: str, profiles: Profiles) -> list[Pose]
     ways = _views(world, others, wide)
     out: list[Pose] = []
     checked = 0  # candidates whose ways were checked (a few floor fills each)
-    for pose in _candidates(world, robot.pose):
+    for pose in _candidates(world, robot.pose if near is None else near):
         x, y = pose.position[:2]
         if not (radius <= x <= world.floor[0] - radius and radius <= y <= world.floor[1] - radius):
             continue

@@ -144,6 +144,10 @@ class Primitives(Protocol):
         """Drive the base to ``goal`` (a floor pose) along a collision-free path."""
         ...
 
+    def idle(self, duration_s: float) -> None:
+        """Stand still for ``duration_s`` [s]: the base and the arm hold where they are."""
+        ...
+
     def attach(self, object_id: str, grasp: Pose, size: tuple[float, float, float]) -> None:
         """Add the held object (object-in-tool ``grasp``, box ``size``) to the arm's collision
         model for motion planning."""

@@ -7,10 +7,11 @@ perceive, check postconditions. Conditions are data: symbolic literals (the sche
 
 from __future__ import annotations
 
+import itertools
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar, final
 
 from domain.actions import ActionSchema, Lit
@@ -41,6 +42,9 @@ class Skill(ABC):
     schemas: ClassVar[tuple[ActionSchema, ...]]
     pre_checks: ClassVar[tuple[Check, ...]] = ()
     post_checks: ClassVar[tuple[Check, ...]] = ()
+    # labels of preconditions the skill may wait for during its execution when the executor
+    # gives it a guard (ctx.guard); checked at the start otherwise
+    guards: ClassVar[tuple[str, ...]] = ()
 
     def schema(self, name: str) -> ActionSchema:
         for s in self.schemas:
@@ -64,6 +68,13 @@ class Skill(ABC):
 
         ctx.backend.perceive(ctx, call, "pre")
         pre = self._conditions(ctx, schema.pre, self.pre_checks, binding)
+        if ctx.guard is not None:  # waited for in the execution (see SkillContext.guard)
+            pre = tuple(
+                replace(c, ok=True, detail="not yet: the skill waits for it")
+                if not c.ok and c.name in self.guards
+                else c
+                for c in pre
+            )
         if not all(c.ok for c in pre):
             return done(Outcome.PRECONDITION_FAILED, preconditions=pre)
         step = ctx.backend.execute(self, ctx, call)
@@ -76,8 +87,21 @@ class Skill(ABC):
             )
         ctx.backend.perceive(ctx, call, "post")
         post = self._conditions(ctx, schema.effects, self.post_checks, binding)
+        post = tuple(
+            replace(c, ok=True, detail="undone by another robot since")
+            if not c.ok and self.undone_by_others(ctx, lit, binding)
+            else c
+            for c, lit in itertools.zip_longest(post, schema.effects)
+        )
         outcome = Outcome.SUCCEEDED if all(c.ok for c in post) else Outcome.POSTCONDITION_FAILED
         return done(outcome, preconditions=pre, postconditions=post)
+
+    def undone_by_others(
+        self, ctx: SkillContext, lit: Lit | None, binding: Mapping[str, Any]
+    ) -> bool:
+        """Whether an effect ``lit`` observed false was made so by another robot after this
+        skill made it true (robots act at once); never, unless a skill says so."""
+        return False
 
     @staticmethod
     def _conditions(

@@ -2,14 +2,17 @@
 
 A step is dispatched when its robot is free and the steps it waits for are done (a drive
 released by another robot leaving its destination: once that one has started, timed as the
-schedule says; see :mod:`planner.planning.schedule`), in plan order. ``sequential`` runs one step
+schedule says; see :mod:`planner.planning.schedule`), in plan order. A staged drive starts
+without waiting for its release: the skill waits near the station for its guard
+(:class:`_Release`), which the dispatcher releases as it would have started an unstaged one. ``sequential`` runs one step
 at a time in plan order. Time is one clock:
 
 - ``sim``: the physics. In parallel every running skill has a thread in lockstep with the
   stepping loop (:mod:`robots.sim.concurrent`): deterministic for a seed. Robot-robot contact
   fails the steps of the robots that touched. Sequential runs skills in this thread, as before.
 - ``symbolic``: a simulated clock. A step's skill runs (conditions, declared effects) when it is
-  dispatched and ends its estimated duration later.
+  dispatched and ends its estimated duration later (a staged drive: no earlier than its last
+  leg after its release).
 
 Each step commits (world + journal + trace) when it ends, in the order steps end. When one
 fails, no new step starts; the running ones finish and commit; then the executor observes and
@@ -19,13 +22,14 @@ replans for all robots.
 from __future__ import annotations
 
 import logging
+import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, Literal
 
 from planner.planning import PlanResult
-from planner.planning.schedule import Schedule, Scheduled, schedule
+from planner.planning.schedule import Schedule, Scheduled, schedule, stage_s
 from skills.library import get_skill
 from skills.results import Outcome, SkillResult
 
@@ -37,6 +41,7 @@ log = logging.getLogger(__name__)
 Concurrency = Literal["parallel", "sequential"]
 CONCURRENCY: tuple[Concurrency, ...] = ("parallel", "sequential")
 CONTACT_STEP = "no contact with another robot"
+RELEASE_SLACK_S = 60.0  # [s] a staged drive waits this much longer than twice the planned wait
 LEAVE_M = 1.0  # [m] from its dock: a robot driving away has left the station
 
 
@@ -48,6 +53,44 @@ class _Running:
     end_s: float = 0.0
     outcome: SkillResult | None = None
     touched: bool = False
+    guard: _Release | None = None  # a staged drive's
+
+
+class _Release:
+    """The guard of a staged drive (:class:`skills.context.Guard`): released once every drive it
+    waits for has started, the release lag has passed and that robot has left the station;
+    never once the run stops (a step failed or a stop was asked) before one of them started,
+    or when one of them ended with its robot still there."""
+
+    def __init__(
+        self,
+        d: Dispatcher,
+        s: Scheduled,
+        sched: Schedule,
+        started: dict[int, float],
+        done: set[int],
+    ) -> None:
+        self.d, self.s, self.sched, self.started, self.done = d, s, sched, started, done
+        wait = (s.entry_s or s.start_s) - s.start_s
+        self.timeout_s = 2 * wait + RELEASE_SLACK_S
+        self.at: float | None = None  # when it was released [s]
+
+    def released(self) -> bool | None:
+        if self.at is not None:
+            return True
+        for i in self.s.released_by:
+            if i not in self.started:
+                return None if self.d.stopping else False
+            if self.d.now() < self.started[i] + self.s.lag_s(i) - 1e-9:
+                return False
+            if not self.d._has_left(self.sched.steps[i]):
+                return None if i in self.done else False
+        self.at = self.d.now()
+        return True
+
+    def times(self) -> list[float]:
+        """When it may be released next, as far as the clock goes [s]."""
+        return [self.started[i] + self.s.lag_s(i) for i in self.s.released_by if i in self.started]
 
 
 class Dispatcher:
@@ -64,6 +107,7 @@ class Dispatcher:
         self.contacts = 0
         self._wall0 = time.perf_counter()
         self._halt: BaseException | None = None  # raised by the progress callback (a stop)
+        self.failed = False  # a step of this plan failed: no new step starts
 
     @property
     def makespan_s(self) -> float:
@@ -73,8 +117,14 @@ class Dispatcher:
     def now(self) -> float:
         return self.ex.backend.sim_time() if self.sim else self.t
 
+    @property
+    def stopping(self) -> bool:
+        """No new step starts: one failed, or a stop was asked."""
+        return self.failed or self._halt is not None
+
     def run_plan(self, result: PlanResult, attempt: int, alternative: int) -> SkillResult | None:
         """Run the plan's steps; the first failed SkillResult, or None when all succeeded."""
+        self.failed = False
         sched = result.schedule or schedule(self.ex.world, result.calls)
         if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
             failed = self._run_lockstep(sched, attempt, alternative)
@@ -99,6 +149,8 @@ class Dispatcher:
         for i in s.after:
             if i in done:
                 continue
+            if i in s.released_by and s.staged:
+                continue  # its skill waits for the release (_Release)
             if i not in s.released_by or i not in started:
                 return False
             lag = s.lag_s(i)
@@ -108,13 +160,14 @@ class Dispatcher:
 
     def _has_left(self, s: Scheduled) -> bool:
         """Whether a drive's robot is away from the station it leaves (localisation; the
-        robot's belief then has it at no station). The symbolic backend moved it already."""
-        if not self.sim:
-            return True
+        robot's belief then has it at no station). The symbolic backend moved it already,
+        unless the drive failed."""
         origin = str(s.call.binding.get("origin"))
         world = self.ex.world
         if origin not in world.stations:
             return True
+        if not self.sim:
+            return world.robot(s.robot).station != origin
         robot = world.robot(s.robot)
         here = self.ex.backend.primitives(s.robot).base_pose()
         dock = self.ex.profiles[robot.model].model.base_at(world.stations[origin].pose)
@@ -124,7 +177,11 @@ class Dispatcher:
         return True
 
     def _release_times(
-        self, pending: list[Scheduled], sched: Schedule, started: dict[int, float]
+        self,
+        pending: list[Scheduled],
+        sched: Schedule,
+        started: dict[int, float],
+        running: Iterable[_Running] = (),
     ) -> list[float]:
         out: list[float] = []
         if self.mode == "sequential":
@@ -133,6 +190,9 @@ class Dispatcher:
             for i in s.released_by:
                 if i in started:
                     out.append(started[i] + s.lag_s(i))
+        for r in running:
+            if r.guard is not None and r.outcome is None:
+                out += r.guard.times()
         return [t for t in out if t > self.now() + 1e-9]
 
     # bookkeeping ----------------------------------------------------------------------------
@@ -182,24 +242,32 @@ class Dispatcher:
         running: dict[str, _Running] = {}
         failed: SkillResult | None = None
         while pending or running:
-            if failed is None and self._halt is None:
+            if not self.stopping:
                 for s in list(pending):
                     if self._ready(s, sched, started, done, set(running)):
                         if not self._announce(s, len(sched.steps)):
                             break
                         pending.remove(s)
                         started[s.index] = self.now()
-                        running[s.robot] = self._run_now(s, len(sched.steps), alternative)
+                        guard = None
+                        if s.staged and self.mode == "parallel":
+                            guard = _Release(self, s, sched, started, done)
+                        running[s.robot] = self._run_now(s, len(sched.steps), alternative, guard)
             if not running:
-                go_on = failed is None and self._halt is None
-                waits = self._release_times(pending, sched, started) if go_on else []
+                waits = [] if self.stopping else self._release_times(pending, sched, started)
                 if not waits:
                     break  # nothing can start: the goal check finds what is missing
                 self.t = min(waits)
                 continue
+            for r in running.values():
+                self._released(r, alternative)
             t_next = min(r.end_s for r in running.values())
             if not self.sim:
-                waits = self._release_times(pending, sched, started)
+                waits = self._release_times(pending, sched, started, running.values())
+                if t_next == math.inf and not waits:  # a guard nothing can release any more
+                    for r in running.values():
+                        self._released(r, alternative, never=True)
+                    t_next = self.now()
                 self.t = min([t_next, *waits])
             for robot, r in sorted(running.items(), key=lambda kv: (kv[1].end_s, kv[0])):
                 if r.end_s <= self.now() + 1e-9:
@@ -207,12 +275,39 @@ class Dispatcher:
                     done.add(r.step.index)
                     outcome = self._end(r, attempt)
                     if not outcome.ok and failed is None:
-                        failed = outcome
+                        failed, self.failed = outcome, True
         return failed
 
-    def _run_now(self, s: Scheduled, n: int, alternative: int) -> _Running:
+    def _released(self, r: _Running, alternative: int, never: bool = False) -> None:
+        """On the symbolic clock, a staged drive: at its release its skill runs (its robot has
+        waited near the station) and ends its last leg later; when nothing will release it, it
+        fails now and the robot stays where it was."""
+        if r.guard is None or r.outcome is not None:
+            return
+        state = None if never else r.guard.released()
+        if state is True:
+            ctx = self.ex.context(r.step.robot, alternative)
+            r.outcome = get_skill(r.step.call.skill).run(ctx, r.step.call)
+            leg = stage_s(r.step.estimate_s)
+            r.end_s = max(r.start_s + r.step.estimate_s, self.now() + leg)
+            if not r.outcome.ok:
+                r.end_s = self.now()
+        elif state is None:
+            r.end_s = self.now()
+            r.outcome = SkillResult(
+                r.step.call,
+                Outcome.EXECUTION_FAILED,
+                failed_step="wait for the station",
+                reason="the robot there did not leave",
+            )
+
+    def _run_now(
+        self, s: Scheduled, n: int, alternative: int, guard: _Release | None = None
+    ) -> _Running:
         start, began = self.now(), time.time()
         self._begin(s, n, start)
+        if guard is not None:  # staged: waits for its release (see _released)
+            return _Running(s, start, began, math.inf, None, guard=guard)
         ctx = self.ex.context(s.robot, alternative)
         outcome = get_skill(s.call.skill).run(ctx, s.call)
         end = self.now() if self.sim else start + s.duration_s
@@ -230,18 +325,19 @@ class Dispatcher:
         failed: SkillResult | None = None
         try:
             while pending or running:
-                if failed is None and self._halt is None:
+                if not self.stopping:
                     for s in list(pending):
                         if self._ready(s, sched, started, done, set(running)):
                             if not self._announce(s, len(sched.steps)):
                                 break
                             pending.remove(s)
                             started[s.index] = self.now()
-                            running[s.robot] = self._spawn(clock, s, len(sched.steps), alternative)
+                            guard = _Release(self, s, sched, started, done) if s.staged else None
+                            running[s.robot] = self._spawn(
+                                clock, s, len(sched.steps), alternative, guard
+                            )
                 if not running and (
-                    failed is not None
-                    or self._halt is not None
-                    or not self._release_times(pending, sched, started)
+                    self.stopping or not self._release_times(pending, sched, started)
                 ):
                     break
                 for robot, value, error in clock.advance():
@@ -252,7 +348,7 @@ class Dispatcher:
                     done.add(r.step.index)
                     outcome = self._end(r, attempt)
                     if not outcome.ok and failed is None:
-                        failed = outcome
+                        failed, self.failed = outcome, True
                 for robot in clock.touching & set(running):
                     running[robot].touched = True
         finally:
@@ -260,14 +356,16 @@ class Dispatcher:
             clock.close()
         return failed
 
-    def _spawn(self, clock: Any, s: Scheduled, n: int, alternative: int) -> _Running:
+    def _spawn(
+        self, clock: Any, s: Scheduled, n: int, alternative: int, guard: _Release | None = None
+    ) -> _Running:
         start, began = self.now(), time.time()
         self._begin(s, n, start)
-        ctx = self.ex.context(s.robot, alternative)
+        ctx = self.ex.context(s.robot, alternative, guard)
         skill = get_skill(s.call.skill)
         body: Callable[[], SkillResult] = lambda: skill.run(ctx, s.call)  # noqa: E731
         clock.start(s.robot, body)
-        return _Running(s, start, began)
+        return _Running(s, start, began, guard=guard)
 
 
 def in_flight(trace: list[dict[str, Any]]) -> list[dict[str, Any]]:

@@ -29,7 +29,8 @@ from planner.execution.recovery import Recovery
 from planner.execution.resume import save_physics
 from planner.execution.trace import Trace
 from planner.planning import PlanResult, plan
-from skills.context import Backend, SkillContext
+from planner.planning.makespan import Objective
+from skills.context import Backend, Guard, SkillContext
 from skills.library import get_skill
 from skills.profile import RobotProfile
 from skills.results import SkillCall, SkillResult
@@ -117,6 +118,8 @@ class Executor:
     steps: list[StepRecord] = field(default_factory=list)
     first_step: int = 0  # steps committed before this executor started (resume)
     concurrency: Concurrency = "sequential"  # "parallel": several robots at once
+    # what auto's plans minimise: None: the makespan in parallel, the sum of durations in sequence
+    objective: Objective | None = None
 
     def __post_init__(self) -> None:
         self.dispatcher = Dispatcher(self, self.concurrency)
@@ -124,10 +127,10 @@ class Executor:
     geometry: Feasibility | None = None  # reach and IK of every pick and place, before planning
     _told: set[str] = field(default_factory=set)
 
-    def context(self, robot: str, attempt: int = 0) -> SkillContext:
+    def context(self, robot: str, attempt: int = 0, guard: Guard | None = None) -> SkillContext:
         profile = self.profiles[self.world.robot(robot).model]
         rng = random.Random(self.seed * 1000 + len(self.steps) + attempt)
-        return SkillContext(self.world, robot, profile, self.backend, rng, attempt)
+        return SkillContext(self.world, robot, profile, self.backend, rng, attempt, guard)
 
     def run_call(self, call: SkillCall, attempt: int, alternative: int = 0) -> SkillResult:
         """Run one call and commit its outcome (world + journal + trace)."""
@@ -244,8 +247,15 @@ class Executor:
         )
 
     def _plan(self, goal: Goal, seed: int) -> PlanResult:
+        objective = self.objective or ("makespan" if self.concurrency == "parallel" else "cost")
         return plan(
-            self.world, goal, self.profiles, planner=self.planner, robots=self.robots, seed=seed
+            self.world,
+            goal,
+            self.profiles,
+            planner=self.planner,
+            robots=self.robots,
+            seed=seed,
+            objective=objective,
         )
 
     def _run_plan(

@@ -21,6 +21,7 @@ import logging
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
+from typing import Literal
 
 from domain.entities import OnSurface
 from domain.goal import Goal
@@ -43,6 +44,8 @@ TRIED = 4  # the best estimated assignments that are planned
 MAX_CLAUSES = 8  # no allocation for larger goals (planning time)
 
 Task = tuple[str, str, str]  # (object, from station, to station)
+Objective = Literal["makespan", "cost"]
+OBJECTIVES: tuple[Objective, ...] = ("makespan", "cost")
 
 
 def plan(
@@ -54,19 +57,27 @@ def plan(
     robots: Sequence[str] | None = None,
     timeout_s: float = 60.0,
     seed: int = 0,
+    objective: Objective = "makespan",
 ) -> PlanResult:
-    """Plan ``goal`` (see :func:`planner.planning.engines.plan`) with a schedule."""
+    """Plan ``goal`` (see :func:`planner.planning.engines.plan`) with a schedule. ``auto``
+    keeps, of the plans it finds, the one of least estimated ``objective``: the makespan with
+    the robots working at once, or the sum of the durations ("cost", steps one at a time)."""
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {OBJECTIVES}, not {objective!r}")
     kw = {"planner": planner, "robots": robots, "timeout_s": timeout_s, "seed": seed}
     best = _scheduled(world, engines.plan(world, goal, profiles, **kw))  # type: ignore[arg-type]
     if not best.solved or planner != "auto":
         return best
+
+    def value(r: PlanResult) -> float:
+        assert r.schedule is not None
+        return r.schedule.makespan_s if objective == "makespan" else r.schedule.cost_s
+
     acting = sorted(robots if robots is not None else world.robots)
     t0 = time.perf_counter()
     exact = _optimal(world, goal, profiles, acting, seed)
-    if exact is not None:
-        assert exact.schedule is not None and best.schedule is not None
-        if exact.schedule.makespan_s < best.schedule.makespan_s - 1e-6:
-            best = exact
+    if exact is not None and value(exact) < value(best) - 1e-6:
+        best = exact
     solo: dict[tuple[str, tuple[int, ...]], PlanResult] = {}  # per robot and clauses
     for who in assignments(world, goal, acting)[:TRIED]:
         trial = world.copy()
@@ -78,8 +89,7 @@ def plan(
         for result in candidates:
             if result is None or not result.solved:
                 continue
-            assert result.schedule is not None and best.schedule is not None
-            if result.schedule.makespan_s < best.schedule.makespan_s - 1e-6:
+            if value(result) < value(best) - 1e-6:
                 best = replace(result, planner=f"{result.planner}+allocation")
     return replace(best, time_s=best.time_s + time.perf_counter() - t0)
 

@@ -34,12 +34,13 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from domain.pddl import PlannedAction
 from domain.predicates import OFF_STATION, Atom
 from domain.world import World
 from planner.planning.costs import duration_s, leave_s
+from planner.planning.schedule import release_lag, stage_s
 from skills.library import planning_schemas
 
 Task = tuple[str, str, str]  # (object, from station, to station)
@@ -64,6 +65,10 @@ class Solution:
     stays: dict[str, list[Stay]]
     parks: dict[str, bool]  # robot -> parks after its last stay
     starts: dict[tuple[str, int], float]  # (robot, k) -> start of the drive into stay k [s]
+    arrives: dict[tuple[str, int], float] = field(default_factory=dict)  # (robot, k) -> its end
+    # (robot, k) -> (other, j): the drive into stay k enters once other's drive into stay j
+    # (its drive out of the station, j == len: its park) has started
+    released_by: dict[tuple[str, int], tuple[str, int]] = field(default_factory=dict)
     evaluations: int = 0
     complete: bool = True  # False when MAX_EVALUATIONS cut the search short
 
@@ -156,6 +161,9 @@ def _interleavings(lengths: Sequence[int]) -> Iterator[list[int]]:
     yield from rec()
 
 
+_Visit = tuple[int, int]  # (robot index, stay)
+# makespan, drive starts, parks, drive ends, release (visit -> the other's drive out)
+_Timed = tuple[float, dict[_Visit, float], list[bool], dict[_Visit, float], dict[_Visit, _Visit]]
 Node = tuple[str, int, int]  # ("arrive" | "leave", robot index, stay); leave -1: the start pose
 
 
@@ -165,7 +173,7 @@ def _evaluate(
     stays: Sequence[list[Stay]],
     order: Sequence[tuple[int, int]],
     relaxed: bool,
-) -> tuple[float, dict[tuple[int, int], float], list[bool]] | None:
+) -> _Timed | None:
     """Earliest times, given the global order of visits (which fixes each station's order of
     visitors); None if the orders deadlock. Returns the makespan, the start of the drive into
     each stay (robot, stay) (into stay ``len``: the park) and which robots park."""
@@ -187,6 +195,8 @@ def _evaluate(
     for a, ka in release.values():
         if ka == len(stays[a]) - 1:
             parks[a] = True
+    if not relaxed and _cyclic(n, release):
+        return None  # robots that wait for each other to leave: no plan has these orders
 
     def park_s(r: int) -> float:
         here = stays[r][-1].station
@@ -195,7 +205,7 @@ def _evaluate(
         return d.drive(robots[r], here, OFF_STATION)
 
     keys = sorted(release)
-    best: tuple[float, dict[tuple[int, int], float], list[bool]] | None = None
+    best: _Timed | None = None
     # relaxed: each robot entering a station another one leaves waits where it is (False) or
     # makes a detour (True); exact: it waits where it is
     choices = [(False,) * len(keys)]
@@ -208,6 +218,7 @@ def _evaluate(
         t = res
         end = 0.0
         starts: dict[tuple[int, int], float] = {}
+        arrives: dict[tuple[int, int], float] = {}
         for r in range(n):
             m = len(stays[r])
             if not m:
@@ -215,12 +226,38 @@ def _evaluate(
             for k in range(m + 1):
                 if ("leave", r, k - 1) in t and (k < m or parks[r]):
                     starts[(r, k)] = t[("leave", r, k - 1)]
+                if k < m:
+                    arrives[(r, k)] = t[("arrive", r, k)]
             end = max(end, t[("arrive", r, m - 1)] + stays[r][m - 1].hold_s)
             if parks[r]:
                 end = max(end, t[("leave", r, m - 1)] + park_s(r))
         if best is None or end < best[0]:
-            best = (end, starts, parks)
+            best = (end, starts, parks, arrives, {v: (a, ka + 1) for v, (a, ka) in release.items()})
     return best
+
+
+def _cyclic(n: int, release: Mapping[_Visit, _Visit]) -> bool:
+    """Whether the drives cannot come in one sequence: the drive into a visit comes after the
+    drive out of the visit it is released by (a staged drive leaves before that one, so the
+    times allow a swap; a plan, one action after another, does not)."""
+    after: dict[_Visit, set[_Visit]] = {}
+    for (r, k), (a, ka) in release.items():
+        after.setdefault((r, k), set()).add((a, ka + 1))
+    state: dict[_Visit, int] = {}  # 1: on the path, 2: done
+
+    def visit(v: _Visit) -> bool:
+        if state.get(v) == 1:
+            return True
+        if state.get(v) == 2:
+            return False
+        state[v] = 1
+        r, k = v
+        earlier = [(r, j) for j in range(k)] + sorted(after.get(v, ()))
+        found = any(visit(u) for u in earlier)
+        state[v] = 2
+        return found
+
+    return any(visit(v) for v in sorted(release))
 
 
 def _times(
@@ -267,14 +304,19 @@ def _times(
         lag = leave_s(d.world, robots[a])
         if relaxed:  # see _entry_s
             own = ("leave", r, k - 1)
-            if not detour[(r, k)]:
-                preds[own].append((gone, lag))
+            if not detour[(r, k)]:  # in after the release, at least the last leg of a staged drive
+                leg = stage_s(d.least(robots[r], at(r, k - 1), at(r, k)))
+                preds[("arrive", r, k)].append((gone, lag + leg))
             preds[("arrive", r, k)].append((gone, 0.0))
             park = _empty_handed(d.world, robots[r], stays[r][k])
             entries[("arrive", r, k)] = (own, gone, lag, robots[r], robots[a], detour[(r, k)], park)
-        else:
-            out = drive_s(a, ka + 1)
-            preds[("leave", r, k - 1)].append((gone, max(lag, out - drive_s(r, k))))
+        else:  # the schedule's release: staged when the last leg is shorter than the drive
+            out, own_s = drive_s(a, ka + 1), drive_s(r, k)
+            leg = stage_s(own_s)
+            if leg < own_s:
+                preds[("arrive", r, k)].append((gone, release_lag(out, leg, lag) + leg))
+            else:
+                preds[("leave", r, k - 1)].append((gone, release_lag(out, own_s, lag)))
     t: dict[Node, float] = {}
     pending = dict(preds)
 
@@ -405,7 +447,7 @@ def solve(
             res = _evaluate(d, robots, stays, order, relaxed)
             if res is None:
                 continue
-            span, start, parks = res
+            span, start, parks, ends, rel = res
             if best is None or span < best.makespan_s - 1e-9:
                 best = Solution(
                     span,
@@ -413,6 +455,8 @@ def solve(
                     {robots[r]: stays[r] for r in range(n)},
                     {robots[r]: parks[r] for r in range(n)},
                     {(robots[r], k): t for (r, k), t in start.items()},
+                    {(robots[r], k): t for (r, k), t in ends.items()},
+                    {(robots[r], k): (robots[a], j) for (r, k), (a, j) in rel.items()},
                 )
     if best is not None:
         best.evaluations, best.complete = evaluations, complete
@@ -464,26 +508,56 @@ def actions(
     world: World, tables: Sequence[tuple[str, str]], todo: Sequence[Task], sol: Solution
 ) -> list[PlannedAction]:
     """The solution as a plan: every robot's drives, picks and places (and parks), in the
-    order of their estimated start times. ``tables``: per task, the surface the object rests on
-    and its goal surface."""
-    timed: list[tuple[float, str, int, PlannedAction]] = []
+    order of their estimated start times, except that a drive into a station comes after the
+    drive of the robot there before it out of it (a staged drive starts before that one).
+    ``tables``: per task, the surface the object rests on and its goal surface."""
+    timed: list[_Step] = []
     for robot in sol.stays:
         timed += _robot_actions(world, tables, todo, sol, robot)
-    timed.sort(key=lambda x: (round(x[0], 6), x[1], x[2]))
-    return [a for *_, a in timed]
+    drive_of = {a.visit: a for a in timed if a.visit is not None}
+    waits: dict[int, set[int]] = {id(a): set() for a in timed}
+    for a in timed:
+        if a.visit is not None and a.visit in sol.released_by:
+            other = drive_of.get(sol.released_by[a.visit])
+            if other is not None:
+                waits[id(a)].add(id(other))
+    by_robot: dict[str, list[_Step]] = {}
+    for a in sorted(timed, key=lambda a: a.index):
+        by_robot.setdefault(a.robot, []).append(a)
+    for mine in by_robot.values():
+        for prev, nxt in itertools.pairwise(mine):
+            waits[id(nxt)].add(id(prev))
+    out: list[PlannedAction] = []
+    left = sorted(timed, key=lambda a: (round(a.t, 6), a.robot, a.index))
+    placed: set[int] = set()
+    while left:  # the earliest action whose predecessors are placed (a cycle: plan order)
+        pick = next((a for a in left if waits[id(a)] <= placed), left[0])
+        left.remove(pick)
+        placed.add(id(pick))
+        out.append(pick.action)
+    return out
+
+
+@dataclass(frozen=True)
+class _Step:
+    t: float  # estimated start [s]
+    robot: str
+    index: int  # in the robot's own order
+    action: PlannedAction
+    visit: tuple[str, int] | None = None  # a drive: (robot, the stay it drives into)
 
 
 def _robot_actions(
     world: World, tables: Sequence[tuple[str, str]], todo: Sequence[Task], sol: Solution, robot: str
-) -> list[tuple[float, str, int, PlannedAction]]:
+) -> list[_Step]:
     schemas = {s.name: s for s in planning_schemas()}
-    out: list[tuple[float, str, int, PlannedAction]] = []
+    out: list[_Step] = []
     r = world.robot(robot)
     holds = r.capabilities.may_drive_holding
 
-    def add(t: float, name: str, **binding: str) -> float:
+    def add(t: float, name: str, visit: tuple[str, int] | None = None, **binding: str) -> float:
         b = {"robot": robot, **binding}
-        out.append((t, robot, len(out), PlannedAction(schemas[name], b)))
+        out.append(_Step(t, robot, len(out), PlannedAction(schemas[name], b), visit))
         return t + duration_s(world, schemas[name].skill, b)
 
     here = r.station or OFF_STATION
@@ -493,7 +567,8 @@ def _robot_actions(
         t = sol.starts.get((robot, k), t)  # none into a stay where it starts
         if stay.station != here:
             name = "drive_to_station_holding" if holds else "drive_to_station"
-            t = add(t, name, station=stay.station, origin=here)
+            t = add(t, name, (robot, k), station=stay.station, origin=here)
+            t = max(t, sol.arrives.get((robot, k), t))  # staged: it waited near the station
         here = stay.station
         for act, i in stay.acts:
             obj = todo[i][0]
@@ -507,7 +582,8 @@ def _robot_actions(
                     t = add(t, "pick_from_platform", object=obj, surface=_platform(world, robot))
                 t = add(t, "place", object=obj, surface=dst, station=here)
     if sol.parks.get(robot):
-        add(sol.starts[(robot, len(stays))], "park", station=OFF_STATION, origin=here)
+        park = (robot, len(stays))
+        add(sol.starts[park], "park", park, station=OFF_STATION, origin=here)
     return out
 
 

@@ -15,8 +15,12 @@ the plan reaches (each precondition keeps its producer and no step in between un
 steps may run concurrently wherever it leaves them unordered. The schedule starts every step as
 early as its predecessors allow (they end before it starts), in plan order, with one exception:
 a drive that waits only for another robot to leave its destination (the link is ``station_free``)
-may start once that robot has started leaving, timed to arrive no earlier than it arrives where
-it goes (:func:`release_lag`); the navigation sees a robot still in the way and waits for it.
+may enter it once that robot has started leaving, timed to arrive no earlier than it arrives where
+it goes (:func:`release_lag`). Such a drive is *staged* when that ends it sooner: it starts as
+soon as its robot is free, drives to a spot near the destination and waits there (the drive's
+guard, ``station_free``), then takes the last leg in (``STAGE_S``); otherwise it starts once
+the other robot has started leaving, and the navigation sees a robot still in the way and waits
+for it.
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ from domain.world import World
 from planner.planning.costs import leave_s, plan_durations_s
 from skills.library import get_skill
 from skills.results import SkillCall
+
+STAGE_S = 6.0  # [s] a staged drive's last leg in, from where it waited near the station
 
 
 @dataclass(frozen=True)
@@ -43,7 +49,13 @@ class Scheduled:
     end_s: float
     after: tuple[int, ...]
     released_by: tuple[int, ...] = ()  # of ``after``: drives it only waits to see leave
-    lags_s: tuple[float, ...] = ()  # per ``released_by``: its start after theirs [s]
+    lags_s: tuple[float, ...] = ()  # per ``released_by``: its start (staged: entry) after theirs
+    entry_s: float | None = None  # staged: when it may take its last leg in [s]
+    estimate_s: float = 0.0  # its estimated duration [s] (staged: without the wait)
+
+    @property
+    def staged(self) -> bool:
+        return self.entry_s is not None
 
     def lag_s(self, i: int) -> float:
         """The release lag [s] after step ``i`` (one of ``released_by``)."""
@@ -54,12 +66,15 @@ class Scheduled:
         return self.end_s - self.start_s
 
     def to_json(self) -> dict[str, object]:
-        return {
+        out: dict[str, object] = {
             "robot": self.robot,
             "start_s": round(self.start_s, 3),
             "end_s": round(self.end_s, 3),
             "after": list(self.after),
         }
+        if self.entry_s is not None:
+            out["entry_s"] = round(self.entry_s, 3)
+        return out
 
 
 @dataclass(frozen=True)
@@ -68,8 +83,9 @@ class Schedule:
 
     @property
     def cost_s(self) -> float:
-        """The sum of the estimated durations [s]."""
-        return sum(s.duration_s for s in self.steps)
+        """The sum of the estimated durations [s] (without the waits of staged drives): the
+        makespan of running the steps one at a time."""
+        return sum(s.estimate_s for s in self.steps)
 
     @property
     def makespan_s(self) -> float:
@@ -130,6 +146,11 @@ def release_lag(d_a: float, d_b: float, leave_a: float) -> float:
     return max(leave_a, d_a - d_b)
 
 
+def stage_s(drive_s: float) -> float:
+    """The last leg of a staged drive [s]: from the spot near the station where it waited."""
+    return min(STAGE_S, drive_s)
+
+
 def orderings(calls: Sequence[SkillCall]) -> dict[int, set[int]]:
     """For each step (0-based), every earlier step it must follow (not transitively reduced)."""
     eff = [effects(c) for c in calls]
@@ -146,12 +167,12 @@ def _reduce(
     before: Mapping[int, set[int]], released: Mapping[int, set[int]]
 ) -> dict[int, tuple[int, ...]]:
     """Direct predecessors: drop i from j's set when another predecessor k waits for i to end
-    (through a chain of orderings; a released drive does not wait for the end of the drive
-    that releases it, only for what that one waits for)."""
+    (through a chain of orderings; a released drive waits neither for the end of the drive
+    that releases it nor, staged, for what that one waits for)."""
     ended: dict[int, set[int]] = {}  # steps that end before j starts
     for j in sorted(before):
         full = before[j] - released[j]
-        ended[j] = set(full).union(*(ended[i] for i in before[j]))
+        ended[j] = set(full).union(*(ended[i] for i in full))
     out = {}
     for j, preds in before.items():
         implied = set().union(*(ended[k] for k in preds))
@@ -160,10 +181,15 @@ def _reduce(
 
 
 def schedule(
-    world: World, calls: Sequence[SkillCall], durations: Sequence[float] | None = None
+    world: World,
+    calls: Sequence[SkillCall],
+    durations: Sequence[float] | None = None,
+    *,
+    staging: bool = True,
 ) -> Schedule:
     """Start every step as early as its orderings allow; durations [s] default to the
-    estimates of :mod:`planner.planning.costs` from ``world`` (the plan's initial world)."""
+    estimates of :mod:`planner.planning.costs` from ``world`` (the plan's initial world).
+    ``staging``: released drives may be staged (see the module docstring)."""
     if durations is None:
         durations = plan_durations_s(world, calls)
     before = orderings(calls)
@@ -175,21 +201,32 @@ def schedule(
     }
     after = _reduce(before, released)
     starts: list[float] = []
+    ends: list[float] = []
     steps = []
     for j, call in enumerate(calls):
         rel = tuple(i for i in after[j] if i in released[j])
-        lags = tuple(
-            release_lag(durations[i], durations[j], leave_s(world, robots[i])) for i in rel
-        )
-        start = 0.0
-        for i in after[j]:
-            if i in rel:
-                start = max(start, starts[i] + lags[rel.index(i)])
-            else:
-                start = max(start, starts[i] + durations[i])
+        out = [(starts[i], durations[i], leave_s(world, robots[i])) for i in rel]
+        lags = tuple(release_lag(d, durations[j], lv) for _, d, lv in out)
+        ready = max((ends[i] for i in after[j] if i not in rel), default=0.0)
+        start = max([ready, *(t + lag for (t, _, _), lag in zip(out, lags, strict=True))])
+        end, entry = start + durations[j], None
+        leg = stage_s(durations[j])
+        if staging and rel and leg < durations[j]:
+            late = tuple(release_lag(d, leg, lv) for _, d, lv in out)
+            at = max(
+                [
+                    ready + durations[j] - leg,
+                    *(t + g for (t, _, _), g in zip(out, late, strict=True)),
+                ]
+            )
+            if at + leg < end - 1e-9:
+                start, end, entry, lags = ready, at + leg, at, late
         starts.append(start)
+        ends.append(end)
         robot = str(call.binding["robot"])
-        steps.append(Scheduled(j, call, robot, start, start + durations[j], after[j], rel, lags))
+        steps.append(
+            Scheduled(j, call, robot, start, end, after[j], rel, lags, entry, durations[j])
+        )
     return Schedule(tuple(steps))
 
 
@@ -200,5 +237,7 @@ def describe(sched: Schedule) -> list[str]:
         lines.append(f"  {robot}:")
         for s in steps:
             waits = f"  after {', '.join(str(i + 1) for i in s.after)}" if s.after else ""
+            if s.entry_s is not None:
+                waits += f"  (waits near it, in at {s.entry_s:.1f} s)"
             lines.append(f"    {s.start_s:6.1f}-{s.end_s:6.1f} s  {s.index + 1}. {s.call}{waits}")
     return lines

@@ -312,6 +312,10 @@ class SimPrimitives:
         self.park()
         return result
 
+    def idle(self, duration_s: float) -> None:
+        for _ in range(max(1, round(duration_s / self.model.opt.timestep))):
+            self.step()
+
     # attached object -----------------------------------------------------------------------
     def attach(self, object_id: str, grasp: Pose, size: tuple[float, float, float]) -> None:
         self.attached = (object_id, grasp, size)

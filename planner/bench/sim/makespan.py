@@ -64,13 +64,18 @@ class Row:
     planned_s: float
     bound_s: float
     parallel_s: float
-    sequential_s: float
+    sequential_s: float  # the parallel run's plan, one step at a time
+    own_s: float  # one step at a time, on a plan of least sum of durations
     ok: bool
     contacts: int  # robot-robot contacts, parallel and sequential runs together
 
     @property
     def ratio(self) -> float:
         return self.parallel_s / self.sequential_s if self.sequential_s else float("nan")
+
+    @property
+    def own_ratio(self) -> float:
+        return self.parallel_s / self.own_s if self.own_s else float("nan")
 
 
 LAYOUTS = {2: "factory_small", 3: "factory_trio"}
@@ -122,17 +127,38 @@ def lower_bound(world: World, goal_text: str) -> float:
     return sol.makespan_s
 
 
-def execute(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:
+def execute(
+    world: World,
+    goal_text: str,
+    backend: str,
+    concurrency: str,
+    seed: int,
+    objective: str | None = None,
+) -> RunResult:
     goal = parse_goal(goal_text, world)
     be = make_backend(backend, world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), seed))
     try:
-        ex = Executor(world.copy(), be, SKILL_PROFILES, concurrency=concurrency, seed=seed)  # type: ignore[arg-type]
+        ex = Executor(
+            world.copy(),
+            be,
+            SKILL_PROFILES,
+            concurrency=concurrency,  # type: ignore[arg-type]
+            objective=objective,  # type: ignore[arg-type]
+            seed=seed,
+        )
         return ex.run(goal)
     finally:
         be.close()
 
 
-def _fresh(world: World, goal_text: str, backend: str, concurrency: str, seed: int) -> RunResult:
+def _fresh(
+    world: World,
+    goal_text: str,
+    backend: str,
+    concurrency: str,
+    seed: int,
+    objective: str | None = None,
+) -> RunResult:
     """:func:`execute` in a new process of its own: MuJoCo and OMPL (whose random generator
     takes its seed once per process) start from the seed as in a ``skillplan run``, and string
     hashing (the planners' set orders) from the seed too."""
@@ -141,7 +167,8 @@ def _fresh(world: World, goal_text: str, backend: str, concurrency: str, seed: i
     os.environ["PYTHONHASHSEED"] = str(seed)  # the same plan in the parallel and sequential run
     try:
         with ProcessPoolExecutor(max_workers=1, mp_context=ctx, max_tasks_per_child=1) as pool:
-            return pool.submit(execute, world, goal_text, backend, concurrency, seed).result()
+            job = pool.submit(execute, world, goal_text, backend, concurrency, seed, objective)
+            return job.result()
     finally:
         if before is None:
             os.environ.pop("PYTHONHASHSEED", None)
@@ -156,7 +183,8 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
     goal = parse_goal(p.goal, p.world)
     run = execute if backend == "symbolic" else _fresh
     par = run(p.world, p.goal, backend, "parallel", seed)
-    seq = run(p.world, p.goal, backend, "sequential", seed)
+    seq = run(p.world, p.goal, backend, "sequential", seed, "makespan")  # the same plan
+    own = run(p.world, p.goal, backend, "sequential", seed)  # planned for one step at a time
     first = par.plans[0].schedule if par.plans else None
     row = Row(
         p.name,
@@ -166,8 +194,9 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
         lower_bound(p.world, p.goal),
         par.makespan_s,
         seq.makespan_s,
-        par.ok and seq.ok,
-        par.robot_contacts + seq.robot_contacts,
+        own.makespan_s,
+        par.ok and seq.ok and own.ok,
+        par.robot_contacts + seq.robot_contacts + own.robot_contacts,
     )
     return row, par
 
@@ -201,25 +230,32 @@ def timeline(run: RunResult) -> list[dict[str, object]]:
 def format_table(rows: Sequence[Row]) -> str:
     head = (
         f"{'problem':<44} {'rob':>3} {'goals':>5} {'planned':>8} {'bound':>7} {'pl/bd':>6} "
-        f"{'parallel':>9} {'sequent.':>9} {'par/seq':>8} {'exec/pl':>8} {'ok':>3} {'contacts':>8}"
+        f"{'parallel':>9} {'sequent.':>9} {'par/seq':>8} {'seq-own':>8} {'par/own':>8} "
+        f"{'bd/own':>7} {'exec/pl':>8} {'ok':>3} {'contacts':>8}"
     )
     lines = [head]
     for r in rows:
         lines.append(
             f"{r.problem[:44]:<44} {r.robots:>3} {r.goals:>5} {r.planned_s:>8.1f} {r.bound_s:>7.1f} "
             f"{r.planned_s / r.bound_s:>6.2f} {r.parallel_s:>9.1f} {r.sequential_s:>9.1f} "
-            f"{r.ratio:>8.2f} {r.parallel_s / r.planned_s:>8.2f} {'yes' if r.ok else 'NO':>3} "
+            f"{r.ratio:>8.2f} {r.own_s:>8.1f} {r.own_ratio:>8.2f} {r.bound_s / r.own_s:>7.2f} "
+            f"{r.parallel_s / r.planned_s:>8.2f} {'yes' if r.ok else 'NO':>3} "
             f"{r.contacts:>8}"
         )
     gen = [r for r in rows if r.problem.startswith("gen-")]
     if gen:
         fast = sum(r.ratio <= 0.7 for r in gen)
+        own = sum(r.own_ratio <= 0.7 for r in gen)
+        cannot = sum(r.bound_s > 0.7 * r.own_s for r in gen)
         near = sum(r.planned_s <= 1.2 * r.bound_s for r in gen)
         lines += [
             "",
-            f"generated: parallel <= 0.7x sequential on {fast}/{len(gen)}; "
+            f"generated: parallel <= 0.7x sequential (the same plan) on {fast}/{len(gen)}; "
             f"planned <= 1.2x bound on {near}/{len(gen)}; "
             f"median par/seq {statistics.median(r.ratio for r in gen):.2f}",
+            f"against the sequential run's own plan: parallel <= 0.7x on {own}/{len(gen)}, "
+            f"median {statistics.median(r.own_ratio for r in gen):.2f}; on {cannot} the bound "
+            "is above 0.7x it already (no parallel plan can be)",
         ]
     return "\n".join(lines)
 

@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from domain.goal_parse import parse_goal
 from domain.store import WorldStore
 from planner.execution.executor import Executor, RunResult
@@ -148,3 +150,30 @@ def test_a_stop_request_lets_the_running_steps_finish_and_commit() -> None:
     # every step that started finished and committed (in the order they ended); none after
     assert sorted(str(s.result.call) for s in ex.steps) == sorted(announced)
     assert len({s.result.call.binding["robot"] for s in ex.steps}) == 2  # both were busy
+
+
+def test_a_staged_drive_leaves_early_and_enters_after_the_other_robot_left() -> None:
+    run = _run("parallel")
+    plan = run.plans[0]
+    assert plan.schedule is not None
+    staged = [s for s in plan.schedule.steps if s.staged]
+    assert staged, "the goal has a drive into a station the other robot holds"
+    for s in staged:
+        step = run.steps[[x.result.call for x in run.steps].index(s.call)]
+        for i in s.released_by:
+            other = run.steps[[x.result.call for x in run.steps].index(plan.calls[i])]
+            assert step.start_s < other.start_s  # it set off before the other one left
+            assert step.end_s >= other.start_s + s.lag_s(i)  # and entered after
+        assert all(c.ok for c in step.result.preconditions)  # checked when it entered
+    assert run.makespan_s == pytest.approx(plan.schedule.makespan_s)
+
+
+def test_a_staged_drive_whose_releaser_never_leaves_fails_and_is_replanned() -> None:
+    run = _run("parallel", "drive_blocked@6")  # the Little Helper's drive out of assembly
+    assert run.ok, run.message
+    blocked, waited = (s for s in run.steps if not s.result.ok)
+    assert blocked.result.call.binding["robot"] == "little_helper"
+    assert waited.result.call.binding["robot"] == "pr2"
+    assert waited.result.failed_step == "wait for the station"
+    assert not waited.result.preconditions  # its skill never ran: the PR2 stayed off the station
+    assert run.replans == 1

@@ -25,12 +25,13 @@ def _instance(seed: int, goals: int):  # type: ignore[no-untyped-def]
 
 
 def _valid_in_start_order(world, result) -> bool:  # type: ignore[no-untyped-def]
-    """Apply the steps in schedule start order (ties: plan order) to the initial facts."""
+    """Apply the steps in schedule start order (a staged drive: when it enters; ties: plan
+    order) to the initial facts."""
     from domain.pddl import build_problem
     from skills.library import planning_schemas
 
     state = set(build_problem(world, result.goal, planning_schemas()).init)
-    steps = sorted(result.schedule.steps, key=lambda s: (s.start_s, s.index))
+    steps = sorted(result.schedule.steps, key=lambda s: (s.entry_s or s.start_s, s.index))
     for s in steps:
         pos, neg, add, delete = effects(s.call)
         if not pos <= state or neg & state:
@@ -55,10 +56,11 @@ def test_schedules_respect_every_ordering(seed: int, goals: int) -> None:
         s = sched.steps[j]
         for i in preds:
             p = sched.steps[i]
-            if i in s.released_by:
-                assert s.start_s >= p.start_s + s.lag_s(i) - 1e-9
+            if i in s.released_by:  # it enters once the other one has left
+                enters = s.start_s if s.entry_s is None else s.entry_s
+                assert enters >= p.start_s + s.lag_s(i) - 1e-9
                 assert s.lag_s(i) >= 0.0
-                assert s.end_s >= p.end_s - 1e-9  # it arrives after the other one left
+                assert s.end_s >= p.end_s - 1e-9  # it arrives after the other one arrived
             else:
                 assert s.start_s >= p.end_s - 1e-9
     for robot, steps in sched.by_robot().items():  # one robot does one thing at a time
