@@ -55,6 +55,8 @@ class Guard(Protocol):
     about to make it true (a drive into a station the robot there is about to leave)."""
 
     timeout_s: float  # how long the skill waits at most [s]
+    # the ways the robots it waits for leave by: (from, to) floor points [m], to keep off
+    ways_out: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
 
     def released(self) -> bool | None:
         """True: it holds now, go on; False: not yet; None: it will not (stop waiting)."""

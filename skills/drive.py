@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import logging
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -14,6 +16,9 @@ from skills.parking import park, parking_poses
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
+log = logging.getLogger(__name__)
+SPOTS = 8  # parking spots near the station looked at for waiting
+OFF_WAY = 1.5  # [m] from another robot's way out, at least, where one can
 WAIT_TICK_S = 0.1  # [s] a staged drive checks its guard this often
 BACK_OFF = 0.25  # [m] backwards before folding the arm when the fold would touch the table
 
@@ -128,18 +133,44 @@ class DriveToStation(Skill):
         return ctx.world.robot(ctx.robot).station != binding["origin"]
 
 
+def _waiting_spots(
+    ctx: SkillContext, dock: Pose, ways: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
+) -> list[Pose]:
+    """Free parking spots near the dock, those off the other robots' ways out first (a
+    straight line from where each leaves to where it goes, ``OFF_WAY`` wide on each side)."""
+    spots = parking_poses(ctx.world, ctx.robot, ctx.backend.profiles, near=dock, tries=SPOTS)
+    gap = [min((_to_segment(p.t[:2], a, b) for a, b in ways), default=math.inf) for p in spots]
+    ranked = sorted(range(len(spots)), key=lambda k: (gap[k] < OFF_WAY, k))
+    return [spots[k] for k in ranked][:3]
+
+
+def _to_segment(p: Any, a: tuple[float, float], b: tuple[float, float]) -> float:
+    ax, ay = a
+    dx, dy = b[0] - ax, b[1] - ay
+    t = ((p[0] - ax) * dx + (p[1] - ay) * dy) / max(dx * dx + dy * dy, 1e-9)
+    t = min(1.0, max(0.0, t))
+    return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
+
+
 def _stage(ctx: SkillContext, dock: Pose) -> StepOutcome:
     """Wait for the guard near the station (see :class:`DriveToStation`)."""
     guard, prims = ctx.guard, ctx.primitives
     assert guard is not None
     state, waited = guard.released(), 0.0
     if state is False:
-        for spot in parking_poses(ctx.world, ctx.robot, ctx.backend.profiles, near=dock):
+        for spot in _waiting_spots(ctx, dock, guard.ways_out):
+            log.debug("%s waits at (%.2f, %.2f) for the station", ctx.robot, *spot.t[:2])
             if prims.navigate(spot).ok:
                 break  # else the next spot; none: it waits where it is
         while (state := guard.released()) is False and waited < guard.timeout_s:
             prims.idle(WAIT_TICK_S)
             waited += WAIT_TICK_S
+    log.debug(
+        "%s released after %.1f s of waiting (t = %.1f s)",
+        ctx.robot,
+        waited,
+        ctx.backend.sim_time(),
+    )
     if state is not True:
         why = (
             "the robot there did not leave" if state is None else f"still held after {waited:.0f} s"

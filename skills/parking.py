@@ -68,10 +68,14 @@ def _candidates(world: World, here: Pose) -> Iterator[Pose]:
 
 
 def parking_poses(
-    world: World, robot_id: str, profiles: Profiles, near: Pose | None = None
+    world: World,
+    robot_id: str,
+    profiles: Profiles,
+    near: Pose | None = None,
+    tries: int = PARK_TRIES,
 ) -> list[Pose]:
-    """Up to ``PARK_TRIES`` free parking poses for the robot, nearest first to where it stands,
-    or to ``near`` (empty when there is none)."""
+    """Up to ``tries`` free parking poses for the robot, nearest first to where it stands, or
+    to ``near`` (empty when there is none)."""
     robot = world.robot(robot_id)
     size = footprint(profiles[robot.model])
     grown = (size[0] + 2 * CLEARANCE, size[1] + 2 * CLEARANCE)
@@ -96,7 +100,7 @@ def parking_poses(
         checked += 1
         if all(w.kept(floor.Rect.of_base(robot_id, pose, size)) for w in ways):
             out.append(pose)
-        if len(out) == PARK_TRIES or checked == MAX_CHECKED:
+        if len(out) == tries or checked == MAX_CHECKED:
             break
     return out
 

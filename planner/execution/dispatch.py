@@ -74,6 +74,17 @@ class _Release:
         wait = (s.entry_s or s.start_s) - s.start_s
         self.timeout_s = 2 * wait + RELEASE_SLACK_S
         self.at: float | None = None  # when it was released [s]
+        self.ways_out = tuple(self._way(sched.steps[i]) for i in s.released_by)
+
+    def _way(self, other: Scheduled) -> tuple[tuple[float, float], tuple[float, float]]:
+        world, b = self.d.ex.world, other.call.binding
+        model = self.d.ex.profiles[world.robot(other.robot).model].model
+        ends = []
+        for key in ("origin", "station"):
+            st = world.stations.get(str(b.get(key)))
+            pose = model.base_at(st.pose) if st is not None else world.robot(other.robot).pose
+            ends.append((float(pose.t[0]), float(pose.t[1])))
+        return ends[0], ends[1]
 
     def released(self) -> bool | None:
         if self.at is not None:
