@@ -212,6 +212,9 @@ def _evaluate(
     if relaxed:
         choices = list(itertools.product((False, True), repeat=len(keys)))
     for ways in choices:
+        direct = {v: release[v] for v, way in zip(keys, ways, strict=True) if not way}
+        if relaxed and _cyclic(n, direct):
+            continue  # (a detour breaks a cycle: its robot leaves by way of another place)
         res = _times(d, robots, stays, release, dict(zip(keys, ways, strict=True)), parks, relaxed)
         if res is None:
             continue
