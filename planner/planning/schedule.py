@@ -175,7 +175,7 @@ def _reduce(
         ended[j] = set(full).union(*(ended[i] for i in full))
     out = {}
     for j, preds in before.items():
-        implied = set().union(*(ended[k] for k in preds))
+        implied = set().union(*(ended[k] for k in preds - released[j]))
         out[j] = tuple(sorted(preds - implied))
     return out
 
