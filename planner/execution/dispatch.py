@@ -97,6 +97,9 @@ class _Release:
             if not self.d._has_left(self.sched.steps[i]):
                 return None if i in self.done else False
         self.at = self.d.now()
+        self.d.ex.trace.write(
+            "released", robot=self.s.robot, plan_step=self.s.index + 1, t=round(self.at, 4)
+        )
         return True
 
     def times(self) -> list[float]:
@@ -321,7 +324,7 @@ class Dispatcher:
             return _Running(s, start, began, math.inf, None, guard=guard)
         ctx = self.ex.context(s.robot, alternative)
         outcome = get_skill(s.call.skill).run(ctx, s.call)
-        end = self.now() if self.sim else start + s.duration_s
+        end = self.now() if self.sim else start + s.estimate_s
         return _Running(s, start, began, end, outcome)
 
     # sim in parallel: lockstep threads ------------------------------------------------------
