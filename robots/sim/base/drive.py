@@ -20,18 +20,27 @@ from numpy.typing import NDArray
 from domain.errors import SkillplanError
 from domain.pose import Pose
 from robots.sim.base.obstacles import first_in_way, heading_to
+from robots.sim.base.speed import (
+    ALIGN_TOL,
+    END_TOL,
+    END_TOL_FINAL,
+    END_TOL_STOP,
+    SETTLE_YAW_TOL,
+    SUBSTEPS,
+    TURN_START,
+    TURN_STOP,
+    forward_speed,
+    turn_rate,
+)
 from robots.sim.world.handles import RobotHandle
 from robots.sim.world.scene import Scene
 
-SUBSTEPS = 10  # physics steps per control period
 LOOKAHEAD = 0.45  # pure pursuit lookahead [m] while travelling
 LOOKAHEAD_FINAL = 0.25  # on the final approach leg [m]
-TURN_START, TURN_STOP = 0.6, 0.12  # |bearing| [rad] at which to start / stop turning in place
 WATCH_EVERY = 10  # control periods between checks of the way ahead
 WATCH_AHEAD = 1.5  # [m] of path watched for unmapped things
 WATCH_MARGIN = 0.05  # [m]
 STALL_S = 4.0  # no progress for this long [s] means blocked
-STOP_TOL = 0.02  # [m] how near the end of a leg that ends at a sharp bend the base stops
 
 
 class Blocked(SkillplanError):
@@ -41,6 +50,7 @@ class Blocked(SkillplanError):
     def __init__(self, message: str, thing: str = "") -> None:
         super().__init__(message)
         self.thing = thing
+        self.remaining: list[Leg] = []  # set by navigation: the legs still to drive
 
 
 class TimedOut(SkillplanError):
@@ -52,7 +62,7 @@ class Leg:
     """A polyline ``points`` (k, 2) [m] driven forwards (sign +1) or in reverse (-1).
 
     final: the precise last leg onto the goal; stop: it ends at a sharp bend, where the base
-    stops (within ``STOP_TOL``) to turn in place; depart: the leg out of a start pose, which may
+    stops (within ``END_TOL_STOP``) to turn in place; depart: the leg out of a start pose, which may
     begin in contact with what the base stopped against (it drives away from it)."""
 
     points: NDArray[np.float64]
@@ -213,7 +223,7 @@ class Driver:
 
     # behaviours ----------------------------------------------------------------------------
     def follow(self, leg: Leg) -> None:
-        """Pure pursuit along ``leg`` until its end (within 3 mm on a final leg, ``STOP_TOL``
+        """Pure pursuit along ``leg`` until its end (within 3 mm on a final leg, ``END_TOL_STOP``
         before a sharp bend, else 5 cm)."""
         self._progress = (self.scene.time, self.pose())
         self._touching = frozenset(o for _, o in self._contacts()) if leg.depart else frozenset()
@@ -225,7 +235,7 @@ class Driver:
     def _pursue(self, leg: Leg) -> None:
         total = float(leg.lengths[-1])
         lookahead = LOOKAHEAD_FINAL if leg.final else LOOKAHEAD
-        end_tol = 0.003 if leg.final else STOP_TOL if leg.stop else 0.05
+        end_tol = END_TOL_FINAL if leg.final else END_TOL_STOP if leg.stop else END_TOL
         turning = False
         if leg.final and not self.holonomic:
             self._align(leg)
@@ -249,7 +259,7 @@ class Driver:
             vs = -1.5 * cross if self.holonomic and leg.final else 0.0
             self.drive(leg.sign * v, vs, w)
 
-    def _align(self, leg: Leg, tol: float = 0.03) -> None:
+    def _align(self, leg: Leg, tol: float = ALIGN_TOL) -> None:
         """Turn in place to face along a straight final leg before driving it (a differential
         base that enters a docking leg at an angle would sweep its corners into the table)."""
         end = leg.points[-1]
@@ -265,14 +275,10 @@ class Driver:
             self.drive(0.0, 0.0, self._turn_rate(bearing))
 
     def _speed(self, remaining: float, bearing: float, final: bool) -> float:
-        lim = self.limits
-        v = min(lim.forward, math.sqrt(2.0 * 0.8 * lim.accel * remaining), 2.0 * remaining + 0.01)
-        v *= max(0.3, math.cos(bearing))
-        return max(v, 0.01 if final else 0.03)
+        return forward_speed(remaining, bearing, final, self.limits)
 
     def _turn_rate(self, err: float) -> float:
-        w = float(np.clip(2.0 * err, -self.limits.yaw_rate, self.limits.yaw_rate))
-        return math.copysign(max(abs(w), 0.02), err)
+        return turn_rate(err, self.limits)
 
     def settle(self, goal: Pose, pos_tol: float, max_s: float = 10.0) -> None:
         """Fine alignment on ``goal``: turn in place (differential) or planar P control."""
@@ -282,7 +288,7 @@ class Driver:
             local = pose.inverse().apply(goal.t)
             eyaw = math.remainder(goal.yaw - pose.yaw, 2 * math.pi)
             close = math.hypot(local[0], local[1]) < pos_tol or not self.holonomic
-            if close and abs(eyaw) < 0.003:
+            if close and abs(eyaw) < SETTLE_YAW_TOL:
                 return
             if self.holonomic:
                 self.drive(1.5 * local[0], 1.5 * local[1], 2.0 * eyaw)

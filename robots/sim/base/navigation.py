@@ -8,6 +8,11 @@ holonomic base (PR2) also corrects its cross-track error sideways within its sid
 settles on the goal with a full planar P controller. The world-frame base velocity servos are
 re-commanded from the current heading at every physics step.
 
+Another robot seen in the way ahead: the base stops and waits (at most ``wait_s``). When the
+way ahead is free again (the other robot crossed it, or drove on) it drives on along the same
+route; when the other robot stands still in the way (``still_s``), a new route is planned round
+it where it stands. Routes are planned around other robots where they stand at planning time.
+
 Ends with ARRIVED (within ``pos_tol`` and ``yaw_tol``), NO_PATH, BLOCKED (something not on the
 map is in the way, the base touches something, or it stops making progress) or TIMEOUT.
 """
@@ -24,8 +29,9 @@ import numpy as np
 
 from domain.pose import Pose
 from robots.sim.base import map as nav_map
-from robots.sim.base.drive import TURN_START, Blocked, Driver, Leg, TimedOut
-from robots.sim.base.obstacles import floor_map, heading_to
+from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Blocked, Driver, Leg, TimedOut
+from robots.sim.base.obstacles import first_in_way, floor_map, goal_rects, heading_for, heading_to
+from robots.sim.base.speed import TURN_START
 from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus
 
@@ -45,6 +51,9 @@ class NavConfig:
     grid: float = 0.1  # grid resolution
     retries: int = 2  # re-approaches of a differential base that arrived off the line
     wait_s: float = 10.0  # longest wait for another robot in the way, per encounter
+    still_s: float = 1.0  # a robot in the way that stands this long is driven round
+    clear_ahead: float = 2.5  # [m] of the way ahead that must be free to drive on
+    waits: int = 4  # encounters after which the way ahead cleared and the route goes on
     reroutes: int = 2  # new routes around robots that stay in the way
 
 
@@ -92,11 +101,22 @@ def _final_legs(route: list[np.ndarray]) -> list[Leg]:
 def plan_legs(
     scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig
 ) -> list[Leg] | NavigationResult:
-    """The legs to drive from the robot's current pose to ``goal``, or a NO_PATH result.
+    """The legs to drive from the robot's current pose to ``goal``, or a NO_PATH result: round
+    the other robots where they stand and where they are driving to, else (no such way) round
+    them where they stand only."""
+    if goal_rects(scene, robot_id):
+        legs = _plan_legs(scene, robot_id, goal, cfg, goals=True)
+        if not isinstance(legs, NavigationResult):
+            return legs
+    return _plan_legs(scene, robot_id, goal, cfg, goals=False)
 
-    The goal is approached straight along its heading when there is room for it (docking);
+
+def _plan_legs(
+    scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig, *, goals: bool
+) -> list[Leg] | NavigationResult:
+    """The goal is approached straight along its heading when there is room for it (docking);
     a goal in the open may also be reached along the route and then turned to."""
-    fmap = floor_map(scene, robot_id)
+    fmap = floor_map(scene, robot_id, goals=goals)
     start = scene.base_pose(robot_id)
     radius = sweep_radius(scene, robot_id) + cfg.margin
     fp = scene.robot(robot_id).profile.footprint
@@ -137,9 +157,14 @@ def _errors(scene: Scene, robot_id: str, goal: Pose) -> tuple[float, float]:
 
 def _drive(drv: Driver, legs: list[Leg], goal: Pose, cfg: NavConfig) -> None:
     """Drive the legs and settle; a differential base that stopped beside the goal backs up
-    along the goal heading (where that is free) and approaches again."""
-    for leg in legs:
-        drv.follow(leg)
+    along the goal heading (where that is free) and approaches again. A Blocked exception
+    carries the legs still to drive (``remaining``), the interrupted one first."""
+    for k, leg in enumerate(legs):
+        try:
+            drv.follow(leg)
+        except Blocked as exc:
+            exc.remaining = legs[k:]
+            raise
     drv.settle(goal, cfg.pos_tol * 0.25)
     for _ in range(cfg.retries if not drv.holonomic else 0):
         pos_err = math.dist(drv.pose().position[:2], goal.position[:2])
@@ -154,17 +179,46 @@ def _drive(drv: Driver, legs: list[Leg], goal: Pose, cfg: NavConfig) -> None:
         drv.settle(goal, cfg.pos_tol * 0.25)
 
 
-def _wait_for(drv: Driver, other: str, wait_s: float) -> None:
-    """Stand still until robot ``other`` has moved 0.3 m (and 1 s more), at most ``wait_s`` [s]."""
+def _way_ahead(drv: Driver, legs: list[Leg], ahead: float, step: float = 0.15) -> list[Pose]:
+    """Base poses along ``legs`` from where the robot is, over ``ahead`` [m] of them."""
+    here = drv.pose()
+    poses, left = [here], ahead
+    for k, leg in enumerate(legs):
+        a = leg.project(here.t[:2])[0] if k == 0 else 0.0
+        total = float(leg.lengths[-1])
+        while left > 0.0 and a < total:
+            a, left = min(a + step, total), left - step
+            q, p = leg.at(a - 0.05), leg.at(a)
+            heading = heading_to(q, p) if leg.sign > 0 else heading_to(p, q)
+            poses.append(Pose.from_xyz_yaw(float(p[0]), float(p[1]), 0.0, heading))
+        if left <= 0.0:
+            break
+    return poses
+
+
+def _wait_for(drv: Driver, other: str, legs: list[Leg], cfg: NavConfig) -> bool:
+    """Stand still while robot ``other`` is in the way ahead on ``legs``, at most
+    ``cfg.wait_s`` [s]. True once the way ahead (``cfg.clear_ahead``) is free (a robot that
+    crossed it or drove on): the route goes on; False when ``other`` stood still for
+    ``cfg.still_s`` (it stays: a route round it is needed) or the wait ran out."""
     scene = drv.scene
-    t_end, there, moved = scene.time + wait_s, scene.base_pose(other), None
+    t_end = scene.time + cfg.wait_s
+    still_since, there = scene.time, scene.base_pose(other)
     log.info("navigate %s: waiting for %s", drv.h.robot_id, other)
     while scene.time < t_end:
         drv.drive(0.0, 0.0, 0.0)
-        if moved is None and scene.base_pose(other).distance(there) > 0.3:
-            moved = scene.time
-        if moved is not None and scene.time - moved > 1.0:
-            return
+        if drv.ticks % WATCH_EVERY:
+            continue
+        now = scene.base_pose(other)
+        turned = abs(math.remainder(now.yaw - there.yaw, 2 * math.pi))
+        if now.distance(there) > 0.02 or turned > 0.02:
+            still_since, there = scene.time, now
+        way = _way_ahead(drv, legs, cfg.clear_ahead)
+        if first_in_way(scene, drv.h.robot_id, way, WATCH_MARGIN) is None:
+            return True
+        if scene.time - still_since >= cfg.still_s:
+            return False
+    return False
 
 
 def _wait_for_a_way(
@@ -223,7 +277,19 @@ def navigate(
     pos_err, yaw_err = _errors(scene, robot_id, goal)
     if pos_err <= cfg.pos_tol and yaw_err <= cfg.yaw_tol:
         return NavigationResult(NavStatus.ARRIVED, pos_err, yaw_err, "already there")
-    drv = Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step)
+    with heading_for(scene, robot_id, goal):  # the others plan round where it is going
+        return _navigate(
+            scene,
+            robot_id,
+            goal,
+            Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step),
+            cfg,
+        )
+
+
+def _navigate(
+    scene: Scene, robot_id: str, goal: Pose, drv: Driver, cfg: NavConfig
+) -> NavigationResult:
     plan = plan_legs(scene, robot_id, goal, cfg)
     if isinstance(plan, NavigationResult):
         plan = _wait_for_a_way(drv, goal, cfg, plan)
@@ -231,19 +297,26 @@ def navigate(
         log.info("navigate %s: %s (%s)", robot_id, plan.status.value, plan.detail)
         return plan
     status, detail = NavStatus.ARRIVED, ""
+    waits, reroutes = 0, 0
     try:
-        for turn in range(cfg.reroutes + 1):
+        while True:
             try:
                 _drive(drv, plan, goal, cfg)
                 status = NavStatus.ARRIVED
                 break
             except Blocked as exc:
                 status, detail = NavStatus.BLOCKED, str(exc)
-                if exc.thing not in scene.robots or turn == cfg.reroutes:
+                if exc.thing not in scene.robots:
                     break
                 drv.stop()
-                _wait_for(drv, exc.thing, cfg.wait_s)
-                again = plan_legs(scene, robot_id, goal, cfg)  # around it, wherever it is now
+                if waits < cfg.waits and _wait_for(drv, exc.thing, exc.remaining, cfg):
+                    waits += 1  # the way ahead is free again: on along the same route
+                    plan = exc.remaining
+                    continue
+                if reroutes == cfg.reroutes:
+                    break
+                reroutes += 1
+                again = plan_legs(scene, robot_id, goal, cfg)  # around it, where it stands
                 if isinstance(again, NavigationResult):
                     status, detail = again.status, f"{detail}; {again.detail}"
                     break

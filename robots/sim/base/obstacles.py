@@ -3,12 +3,16 @@
 The static map is the world's tables and obstacles. Other robots (their footprints, at their
 simulated poses) and objects lying on the floor (simulated poses) are *unmapped*: they are added
 to the map when a route is planned, and watched while driving (a robot or object that moves into
-the way makes navigation report BLOCKED).
+the way makes navigation report BLOCKED). A robot that is navigating announces its goal
+(:func:`heading_for`); routes of the others are planned around that goal's footprint too, where it
+will stand (not watched while driving: it is not there yet).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -42,12 +46,40 @@ def unmapped_rects(scene: Scene, robot_id: str) -> list[Rect]:
     return out
 
 
-def floor_map(scene: Scene, robot_id: str) -> FloorMap:
-    """The map for planning ``robot_id``'s route: static map plus what is unmapped now."""
+_GOALS: dict[int, dict[str, Pose]] = {}  # per scene (its id): robot -> goal, while it drives
+
+
+@contextmanager
+def heading_for(scene: Scene, robot_id: str, goal: Pose) -> Iterator[None]:
+    """While the block runs, ``robot_id`` drives to the floor pose ``goal`` (its base pose)."""
+    goals = _GOALS.setdefault(id(scene), {})
+    goals[robot_id] = goal
+    try:
+        yield
+    finally:
+        goals.pop(robot_id, None)
+        if not goals:
+            _GOALS.pop(id(scene), None)
+
+
+def goal_rects(scene: Scene, robot_id: str) -> list[Rect]:
+    """The footprints of the other robots at the goals they are driving to."""
+    out = []
+    for rid, goal in sorted(_GOALS.get(id(scene), {}).items()):
+        if rid != robot_id:
+            fx, fy = scene.robot(rid).profile.footprint
+            out.append(Rect(rid, goal.position[0], goal.position[1], goal.yaw, fx / 2, fy / 2))
+    return out
+
+
+def floor_map(scene: Scene, robot_id: str, *, goals: bool = False) -> FloorMap:
+    """The map for planning ``robot_id``'s route: static map plus what is unmapped now, and with
+    ``goals`` the other robots' footprints where they are driving to."""
     size = scene.world.floor
+    extra = goal_rects(scene, robot_id) if goals else []
     return FloorMap(
         (float(size[0]), float(size[1])),
-        (*static_rects(scene.world), *unmapped_rects(scene, robot_id)),
+        (*static_rects(scene.world), *unmapped_rects(scene, robot_id), *extra),
     )
 
 

@@ -1,12 +1,15 @@
 """Route estimates for planning: how long a base takes to drive between two floor poses.
 
 The same map and route planner as navigation (:mod:`robots.sim.base.map`), on the world's static
-layout only (tables and obstacles; no physics, no other robots), and the same leg structure: a
-departure leg backed out of a docked pose, the route, and a straight final approach along the
-goal heading. The time follows the driver: each straight piece at the forward cap with the
-acceleration limit (a trapezoid), an in-place turn at every bend sharper than the pure-pursuit
-turn-in-place threshold (both bases turn in place there; a differential base also turns onto
-the final approach leg), and a fixed settling overhead. No MuJoCo here.
+layout only (tables and obstacles; no physics, no other robots), with the robot's turning radius
+(the arm in transport may reach beyond the footprint), and the same legs as
+:func:`robots.sim.base.navigation.plan_legs`: a departure leg backed out of a docked pose, the
+route split at every bend sharper than the turn-in-place threshold, and a straight final
+approach along the goal heading. The time follows the driver's own laws
+(:mod:`robots.sim.base.speed`): before a leg the base turns in place where the leg bends away
+from its heading (a differential base also faces along the final leg first), each leg is driven
+with the forward law until its end tolerance (braking and the slow proportional tail of the
+docking leg included), and a differential base settles its heading on the goal. No MuJoCo here.
 """
 
 from __future__ import annotations
@@ -16,46 +19,35 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from domain.pose import Pose
 from domain.world import World
-from robots.profiles import BaseLimits, SimProfile
+from robots.profiles import SimProfile
 from robots.sim.base import map as nav_map
+from robots.sim.base import speed
 from skills.floor import world_map
 
 APPROACH = 0.4  # [m] minimum final approach leg (robots.sim.base.navigation.NavConfig.approach)
 MARGIN = 0.05  # [m] clearance over the footprint radius (NavConfig.margin)
-TURN_IN_PLACE = 0.6  # [rad] bend at which the driver stops and turns (drive.TURN_START)
+
+
+AWAY = 1.0  # [m] from the start: a robot driving away has left its station (the dispatcher's)
 
 
 @dataclass(frozen=True)
 class RouteEstimate:
-    """length: metres driven; turn: radians turned in place; time_s: estimated seconds."""
+    """length: metres driven; turn: radians turned in place; time_s: estimated seconds;
+    away_s: estimated seconds until the base is :data:`AWAY` from the start (``time_s`` for a
+    shorter drive)."""
 
     length: float
     turn: float
     time_s: float
+    away_s: float = math.nan
 
 
-def straight_time(length: float, lim: BaseLimits) -> float:
-    """Seconds [s] to drive ``length`` [m] from rest to rest: a trapezoid with the forward cap
-    and the acceleration limit (a triangle when it never reaches the cap)."""
-    v, a = lim.forward, lim.accel
-    if length <= v * v / a:
-        return 2.0 * math.sqrt(max(length, 0.0) / a)
-    return length / v + v / a
-
-
-def turn_time(angle: float, lim: BaseLimits) -> float:
-    """Seconds [s] to turn ``angle`` [rad] in place at the yaw cap with its acceleration."""
-    w, a = lim.yaw_rate, lim.yaw_accel
-    angle = abs(angle)
-    if angle <= w * w / a:
-        return 2.0 * math.sqrt(angle / a)
-    return angle / w + w / a
-
-
-def _heading(a: np.ndarray, b: np.ndarray) -> float:
+def _heading(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
     return math.atan2(float(b[1] - a[1]), float(b[0] - a[0]))
 
 
@@ -63,29 +55,63 @@ def _bend(h0: float, h1: float) -> float:
     return abs(math.remainder(h1 - h0, 2 * math.pi))
 
 
-def _pieces(fmap: nav_map.FloorMap, profile: SimProfile, start: Pose, goal: Pose) -> list[Pose]:
-    """Floor poses the driver passes through: start, departure, route vertices, pre-approach,
-    goal (the heading of each is the one it arrives with)."""
-    radius = profile.footprint_radius + MARGIN
+@dataclass(frozen=True)
+class _Leg:
+    """A polyline ``points`` (k, 2) [m] driven forwards (sign +1) or in reverse (-1)."""
+
+    points: NDArray[np.float64]
+    sign: float
+    final: bool = False
+    stop: bool = False
+
+    @property
+    def length(self) -> float:
+        return float(np.sum(np.linalg.norm(np.diff(self.points, axis=0), axis=1)))
+
+    def heading(self, end: bool) -> float:
+        """The base's heading [rad] along the first (``end`` False) or last segment."""
+        a, b = (self.points[-2], self.points[-1]) if end else (self.points[0], self.points[1])
+        return _heading(a, b) + (math.pi if self.sign < 0 else 0.0)
+
+
+def _route_legs(route: list[NDArray[np.float64]]) -> list[_Leg]:
+    """Forward legs split at every bend sharper than the turn-in-place threshold (as
+    navigation.route_legs)."""
+    legs, first = [], 0
+    for k in range(1, len(route) - 1):
+        if (
+            _bend(_heading(route[k - 1], route[k]), _heading(route[k], route[k + 1]))
+            > speed.TURN_START
+        ):
+            legs.append(_Leg(np.array(route[first : k + 1]), 1.0, stop=True))
+            first = k
+    legs.append(_Leg(np.array(route[first:]), 1.0))
+    return legs
+
+
+def _legs(fmap: nav_map.FloorMap, profile: SimProfile, start: Pose, goal: Pose) -> list[_Leg]:
+    """The legs the driver follows from ``start`` to ``goal`` (as navigation.plan_legs)."""
+    radius = max(profile.footprint_radius, profile.skill.turn_radius) + MARGIN
     fp = profile.footprint
     here = fmap.clearance(start.t[None, :2])[0] >= radius
     out = None if here else nav_map.departure(fmap, start, radius, fp)
     depart = start if out is None else out.pose
     pre = nav_map.leg_point(fmap, goal, -1.0, radius, fp, APPROACH)
-    route = nav_map.plan_route(fmap, depart, pre or goal, radius) or [
-        depart.t[:2],
-        (pre or goal).t[:2],
-    ]
-    pts = [start.t[:2], *([depart.t[:2]] if depart is not start else []), *route[1:]]
-    if pre is not None:
-        pts.append(goal.t[:2])
-    poses = [start]
-    for k in range(1, len(pts)):
-        reverse = k == 1 and out is not None and out.sign < 0
-        h = _heading(pts[k - 1], pts[k]) + (math.pi if reverse else 0.0)
-        poses.append(Pose.from_xyz_yaw(float(pts[k][0]), float(pts[k][1]), 0.0, h))
-    poses.append(goal)  # the final heading
-    return poses
+    end = goal if pre is None else pre
+    route = nav_map.plan_route(fmap, depart, end, radius) or [depart.t[:2], end.t[:2]]
+    legs = [] if out is None else [_Leg(np.array([start.t[:2], depart.t[:2]]), out.sign)]
+    route = [p for k, p in enumerate(route) if k == 0 or np.linalg.norm(p - route[k - 1]) > 1e-6]
+    if len(route) < 2:
+        pass
+    elif pre is not None:
+        legs += _route_legs(route)
+    elif len(route) == 2:
+        return [*legs, _Leg(np.array(route), 1.0, final=True)]
+    else:
+        return [*legs, *_route_legs(route[:-1]), _Leg(np.array(route[-2:]), 1.0, final=True)]
+    if pre is not None and goal.distance(pre) > 1e-6:
+        legs.append(_Leg(np.array([pre.t[:2], goal.t[:2]]), 1.0, final=True))
+    return legs
 
 
 _CACHE: dict[tuple[object, ...], RouteEstimate] = {}
@@ -113,15 +139,43 @@ def _layout_key(world: World) -> tuple[object, ...]:
 
 
 def _estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> RouteEstimate:
-    poses = _pieces(world_map(world), profile, start, goal)
-    lim, length, turn, t = profile.base_limits, 0.0, 0.0, 0.0
-    for a, b in itertools.pairwise(poses):
-        seg = float(np.linalg.norm(b.t[:2] - a.t[:2]))
-        bend = _bend(a.yaw, b.yaw)
-        if seg >= 1e-6:
-            length += seg
-            t += straight_time(seg, lim)
-        if bend > TURN_IN_PLACE or (seg < 1e-6 and bend > 0.01):
+    lim, holonomic = profile.base_limits, profile.holonomic
+    length, turn, t, heading, away = 0.0, 0.0, 0.0, start.yaw, math.nan
+    for leg in _legs(world_map(world), profile, start, goal):
+        bend = _bend(heading, leg.heading(end=False))
+        if leg.final and not holonomic:  # faces along the docking leg first
+            tol = speed.ALIGN_TOL
+        else:
+            tol = speed.TURN_STOP if bend > speed.TURN_START else math.inf
+        if bend >= tol:
             turn += bend
-            t += turn_time(bend, lim)
-    return RouteEstimate(length, turn, t)
+            t += speed.turn_time(bend, tol, lim)
+        end_tol = (
+            speed.END_TOL_FINAL if leg.final else speed.END_TOL_STOP if leg.stop else speed.END_TOL
+        )
+        out = _arc_away(leg, start)
+        if math.isnan(away) and out is not None:
+            away = t + speed.leg_time(leg.length, end_tol, leg.final, lim, until=out)
+        length += leg.length
+        t += speed.leg_time(leg.length, end_tol, leg.final, lim)
+        heading = leg.heading(end=True)
+    if not holonomic:  # settles its heading on the goal, from within the alignment at least
+        bend = max(_bend(heading, goal.yaw), speed.ALIGN_TOL)
+        turn += bend
+        t += speed.turn_time(bend, speed.SETTLE_YAW_TOL, lim)
+    return RouteEstimate(length, turn, t, t if math.isnan(away) else away)
+
+
+def _arc_away(leg: _Leg, start: Pose, step: float = 0.02) -> float | None:
+    """The arc length [m] along ``leg`` at which it is first :data:`AWAY` from ``start``."""
+    if np.linalg.norm(leg.points - start.t[:2], axis=1).max() < AWAY:
+        return None
+    seg = np.linalg.norm(np.diff(leg.points, axis=0), axis=1)
+    s0 = 0.0
+    for (a, b), n in zip(itertools.pairwise(leg.points), seg, strict=True):
+        for u in np.arange(0.0, n + step, step):
+            p = a + (b - a) * min(u / max(n, 1e-9), 1.0)
+            if np.linalg.norm(p - start.t[:2]) >= AWAY:
+                return s0 + min(float(u), float(n))
+        s0 += float(n)
+    return None

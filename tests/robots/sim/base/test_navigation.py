@@ -1,5 +1,6 @@
-"""Navigation: both robots reach a station 5 m away; the Little Helper never moves sideways; a
-base leaves a pose where it touches something; routes stop to turn at sharp bends."""
+"""Navigation: both robots reach a station 5 m away, in about the time the route estimate gives;
+the Little Helper never moves sideways; a base leaves a pose where it touches something; routes
+stop to turn at sharp bends; a robot in the way is waited for, then driven past or round."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from worlds import two_robot_world
 from domain.entities import Obstacle
 from domain.pose import Pose
 from robots.profiles import get_profile
+from robots.sim.base import routes
 from robots.sim.base.navigation import NavConfig, navigate, plan_legs, route_legs
 from robots.sim.world.scene import Scene, build_scene
 from skills.primitives import NavigationResult, NavStatus
@@ -25,11 +27,17 @@ def _goal(scene: Scene, robot_id: str, station: str) -> Pose:
     return model.base_at(scene.world.station(station).pose)
 
 
+def _estimate_s(scene: Scene, robot_id: str, goal: Pose) -> float:
+    profile = get_profile(scene.world.robots[robot_id].model)
+    return routes.estimate(scene.world, profile, scene.base_pose(robot_id), goal).time_s
+
+
 @pytest.mark.sim
 def test_little_helper_arrives_without_moving_sideways() -> None:
     scene = build_scene(two_robot_world())
     goal = _goal(scene, "lh", "table_c_station")
     assert goal.distance(scene.base_pose("lh")) == pytest.approx(5.0)
+    estimate = _estimate_s(scene, "lh", goal)
     sideways: list[float] = []
 
     def measure(model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -41,6 +49,7 @@ def test_little_helper_arrives_without_moving_sideways() -> None:
     assert result.heading_error < math.radians(2.0)
     assert len(sideways) > 1000
     assert max(sideways) < 0.01  # [m/s], measured at every physics step in the base frame
+    assert scene.time == pytest.approx(estimate, rel=0.1)  # the estimate follows the driver
 
 
 @pytest.mark.sim
@@ -49,7 +58,9 @@ def test_pr2_backs_out_and_goes_round_the_table() -> None:
     set_posture(scene, "pr2", "transport")
     goal = _goal(scene, "pr2", "table_b_station")
     assert goal.distance(scene.base_pose("pr2")) == pytest.approx(5.0)
+    estimate = _estimate_s(scene, "pr2", goal)
     result = navigate(scene, "pr2", goal, timeout_s=60.0)
+    assert scene.time == pytest.approx(estimate, rel=0.1)  # backing out and turns included
     assert result.status is NavStatus.ARRIVED, result.detail
     assert result.position_error < 0.02
     assert result.heading_error < math.radians(2.0)
@@ -115,23 +126,44 @@ def _move_base(scene: Scene, robot_id: str, x: float, y: float) -> None:
     scene.data.ctrl[h.base_ctrl] = 0.0
 
 
-@pytest.mark.sim
-def test_a_robot_that_stays_in_the_way_is_waited_for_then_driven_round(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
+def _count_waits(monkeypatch: pytest.MonkeyPatch, scene: Scene) -> list[tuple[str, bool, float]]:
+    """(robot waited for, whether the way cleared, seconds waited) of every wait in the way."""
     from robots.sim.base import navigation
 
-    scene = build_scene(two_robot_world())
-    waits: list[str] = []
+    waits: list[tuple[str, bool, float]] = []
     real_wait = navigation._wait_for
 
-    def wait(drv, other, wait_s):  # type: ignore[no-untyped-def]
-        waits.append(other)
+    def wait(drv, other, legs, cfg):  # type: ignore[no-untyped-def]
         t0 = scene.time
-        real_wait(drv, other, wait_s)
-        assert scene.time - t0 == pytest.approx(wait_s, abs=0.2)  # it never moved: bounded
+        cleared = real_wait(drv, other, legs, cfg)
+        waits.append((other, cleared, scene.time - t0))
+        return cleared
 
     monkeypatch.setattr(navigation, "_wait_for", wait)
+    return waits
+
+
+def _count_plans(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    from robots.sim.base import navigation
+
+    plans: list[int] = []
+    real_plan = navigation.plan_legs
+
+    def counted(*args, **kwargs):  # type: ignore[no-untyped-def]
+        plans.append(1)
+        return real_plan(*args, **kwargs)
+
+    monkeypatch.setattr(navigation, "plan_legs", counted)
+    return plans
+
+
+@pytest.mark.sim
+def test_a_robot_that_stays_in_the_way_is_waited_for_briefly_then_driven_round(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    scene = build_scene(two_robot_world())
+    waits = _count_waits(monkeypatch, scene)
+    plans = _count_plans(monkeypatch)
     moved: list[bool] = []
 
     def step_in(model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -140,9 +172,34 @@ def test_a_robot_that_stays_in_the_way_is_waited_for_then_driven_round(
             moved.append(True)
 
     result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=step_in)
-    assert waits == ["pr2"]
+    assert [(w[0], w[1]) for w in waits] == [("pr2", False)]  # it stood still: no way past
+    assert waits[0][2] == pytest.approx(NavConfig().still_s, abs=0.3)  # not the whole wait_s
+    assert len(plans) == 2  # the first route, then one round the PR2
     assert result.status is NavStatus.ARRIVED, result.detail
     assert scene.base_pose("pr2").distance(Pose.from_xyz_yaw(4.0, 5.0, 0.0, 0.0)) < 0.05
+
+
+@pytest.mark.sim
+def test_a_robot_crossing_the_way_is_waited_for_and_the_route_goes_on(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    scene = build_scene(two_robot_world())
+    waits = _count_waits(monkeypatch, scene)
+    plans = _count_plans(monkeypatch)
+    crossing: list[float] = []
+
+    def cross(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if data.time > 1.0 and not crossing:
+            crossing.append(data.time)
+        if crossing:  # across the line at 0.5 m/s along +y (moved by hand: a passing robot)
+            y = min(5.0 + 0.5 * (data.time - crossing[0]), 7.0)
+            _move_base(scene, "pr2", 4.0, y)
+            scene.data.qvel[scene.robot("pr2").base_dof[1]] = 0.5 if y < 7.0 else 0.0
+
+    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=cross)
+    assert [(w[0], w[1]) for w in waits] == [("pr2", True)]  # the way ahead cleared
+    assert len(plans) == 1  # on along the first route: no new one round the PR2
+    assert result.status is NavStatus.ARRIVED, result.detail
 
 
 @pytest.mark.sim
