@@ -14,7 +14,6 @@ docking leg included), and a differential base settles its heading on the goal. 
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 
@@ -32,19 +31,13 @@ APPROACH = 0.4  # [m] minimum final approach leg (robots.sim.base.navigation.Nav
 MARGIN = 0.05  # [m] clearance over the footprint radius (NavConfig.margin)
 
 
-AWAY = 1.0  # [m] from the start: a robot driving away has left its station (the dispatcher's)
-
-
 @dataclass(frozen=True)
 class RouteEstimate:
-    """length: metres driven; turn: radians turned in place; time_s: estimated seconds;
-    away_s: estimated seconds until the base is :data:`AWAY` from the start (``time_s`` for a
-    shorter drive)."""
+    """length: metres driven; turn: radians turned in place; time_s: estimated seconds."""
 
     length: float
     turn: float
     time_s: float
-    away_s: float = math.nan
 
 
 def _heading(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
@@ -140,7 +133,7 @@ def _layout_key(world: World) -> tuple[object, ...]:
 
 def _estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> RouteEstimate:
     lim, holonomic = profile.base_limits, profile.holonomic
-    length, turn, t, heading, away = 0.0, 0.0, 0.0, start.yaw, math.nan
+    length, turn, t, heading = 0.0, 0.0, 0.0, start.yaw
     for leg in _legs(world_map(world), profile, start, goal):
         bend = _bend(heading, leg.heading(end=False))
         if leg.final and not holonomic:  # faces along the docking leg first
@@ -153,9 +146,6 @@ def _estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> Rou
         end_tol = (
             speed.END_TOL_FINAL if leg.final else speed.END_TOL_STOP if leg.stop else speed.END_TOL
         )
-        out = _arc_away(leg, start)
-        if math.isnan(away) and out is not None:
-            away = t + speed.leg_time(leg.length, end_tol, leg.final, lim, until=out)
         length += leg.length
         t += speed.leg_time(leg.length, end_tol, leg.final, lim)
         heading = leg.heading(end=True)
@@ -163,19 +153,4 @@ def _estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> Rou
         bend = max(_bend(heading, goal.yaw), speed.ALIGN_TOL)
         turn += bend
         t += speed.turn_time(bend, speed.SETTLE_YAW_TOL, lim)
-    return RouteEstimate(length, turn, t, t if math.isnan(away) else away)
-
-
-def _arc_away(leg: _Leg, start: Pose, step: float = 0.02) -> float | None:
-    """The arc length [m] along ``leg`` at which it is first :data:`AWAY` from ``start``."""
-    if np.linalg.norm(leg.points - start.t[:2], axis=1).max() < AWAY:
-        return None
-    seg = np.linalg.norm(np.diff(leg.points, axis=0), axis=1)
-    s0 = 0.0
-    for (a, b), n in zip(itertools.pairwise(leg.points), seg, strict=True):
-        for u in np.arange(0.0, n + step, step):
-            p = a + (b - a) * min(u / max(n, 1e-9), 1.0)
-            if np.linalg.norm(p - start.t[:2]) >= AWAY:
-                return s0 + min(float(u), float(n))
-        s0 += float(n)
-    return None
+    return RouteEstimate(length, turn, t)

@@ -45,16 +45,13 @@ def turn_rate(err: float, lim: BaseLimits) -> float:
     return math.copysign(max(abs(w), MIN_TURN_RATE), err)
 
 
-def leg_time(
-    length: float, end_tol: float, final: bool, lim: BaseLimits, until: float | None = None
-) -> float:
+def leg_time(length: float, end_tol: float, final: bool, lim: BaseLimits) -> float:
     """Seconds [s] the driver takes along a straight leg of ``length`` [m] from rest until
-    ``end_tol`` [m] before its end (the forward law, rate-limited each control period), or
-    until it has come ``until`` [m] along it."""
+    ``end_tol`` [m] before its end (the forward law, rate-limited each control period)."""
     s, v, t, dv = 0.0, 0.0, 0.0, lim.accel * CONTROL_DT
     for _ in range(MAX_STEPS):
         remaining = length - s
-        if remaining < end_tol or (until is not None and s >= until):
+        if remaining < end_tol:
             break
         target = forward_speed(remaining, 0.0, final, lim)
         v += min(max(target - v, -dv), dv)
