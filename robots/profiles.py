@@ -72,19 +72,29 @@ class BaseLimits:
 @dataclass(frozen=True)
 class SkillDurations:
     """Measured simulated seconds of a robot's skills, the data behind plan durations (action
-    costs): median ``pick_s`` / ``place_s`` [s] per call, ``drive_extra_s`` [s] that a drive
-    takes beyond the route estimate (docking, settling), and ``leave_s`` [s] from the start of a
-    drive until the robot is 1 m from the dock it leaves (backing out, turning; measured on
-    factory_small with ``skillplan run``). ``measured_by``: the command."""
+    costs): median ``pick_s`` / ``place_s`` [s] per call (tables and the robot's own platform
+    together); ``drive_extra_s`` [s] that a drive from a station takes beyond its route estimate
+    (mostly the arm's move from where it worked into the transport posture before the base
+    moves), ``start_extra_s`` [s] the same for a drive from off any station (the arm from its
+    home or transport posture); ``leave_s`` [s] from the start of a drive until the robot is 1 m
+    from the dock it leaves (the arm to transport, backing out, turning). ``measured_by``: the
+    command."""
 
     pick_s: float
     place_s: float
     drive_extra_s: float
     measured_by: str
     leave_s: float = 5.0
+    start_extra_s: float | None = None  # None: as ``drive_extra_s``
+
+    def extra_s(self, from_station: bool) -> float:
+        """The drive extra [s] of a drive from a station or from off any station."""
+        if from_station or self.start_extra_s is None:
+            return self.drive_extra_s
+        return self.start_extra_s
 
 
-MEASURED_BY = "skillplan bench trials --trials 4 --jobs 1"
+MEASURED_BY = "skillplan bench trials --trials 6 --jobs 1"
 
 
 @dataclass(frozen=True)
@@ -242,10 +252,12 @@ PR2 = SimProfile(
             "transport": {**dict(zip(_PR2_ARM, _PR2_TRANSPORT, strict=True)), **_PR2_HEAD},
         }
     ),
-    # pick 6.81 s (pr2-tabletop) and 5.71 s (pr2-rotor-cap), place 7.87 / 7.68 s, sim medians
-    durations=SkillDurations(
-        6.3, 7.8, 1.5, MEASURED_BY, leave_s=4.0
-    ),  # extra, leave: factory_small
+    # sim medians over pr2-tabletop and pr2-rotor-cap (10 calls each; the "robot model" table of
+    # MEASURED_BY): pick 6.95 s, place 7.80 s; drive extra over the route estimate 2.52 s from a
+    # station (10 drives), 1.74 s from the start (4). leave_s: 9.4 s from assembly on
+    # factory_trio's bundled goal, 9.7 s on factory_small's (bench makespan --backend sim
+    # --bundled-only), 1 m from the dock
+    durations=SkillDurations(6.95, 7.8, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
 )
 
 # Little Helper -------------------------------------------------------------------------------------
@@ -324,10 +336,12 @@ LITTLE_HELPER = SimProfile(
             "transport": dict(zip(_LH_ARM, _LH_TRANSPORT, strict=True)),
         }
     ),
-    # lh-rotor-cap: pick 6.83 s, place 9.64 s (sim medians over 8 calls each)
-    durations=SkillDurations(
-        6.8, 9.6, 3.0, MEASURED_BY, leave_s=10.4
-    ),  # extra, leave: factory_small
+    # sim medians over lh-rotor-cap and lh-factory (the "robot model" table of MEASURED_BY): pick
+    # 7.22 s, place 10.01 s (24 calls each, from or onto a table or the platform); drive extra
+    # over the route estimate 2.50 s from a station, 1.92 s from the start (12 drives each).
+    # leave_s: 9.2 / 9.4 s from warehouse and press on factory_trio's bundled goal (bench
+    # makespan --backend sim --bundled-only), 1 m from the dock
+    durations=SkillDurations(7.2, 10.0, 2.5, MEASURED_BY, leave_s=9.3, start_extra_s=1.9),
 )
 
 PROFILES: dict[str, SimProfile] = {"pr2": PR2, "little_helper": LITTLE_HELPER}

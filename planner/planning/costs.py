@@ -1,9 +1,10 @@
 """Estimated durations of skill calls: the action costs plans are made and scheduled with.
 
-A drive takes the route estimate of :mod:`robots.sim.base.routes` (route length on the navigation
-map, the robot's speed and acceleration caps, in-place turns at bends and onto the approach leg)
-plus the robot's measured docking extra; a pick or place takes the robot's measured median
-(``SkillDurations`` in robots/profiles.py, with the command that measured them). Costs in the
+A drive takes the route estimate of :mod:`robots.sim.base.routes` (the legs navigation drives on
+the map, timed with the driver's own speed and turning laws) plus the robot's measured extra
+(mostly the arm's move into its transport posture: from where it worked when the drive leaves a
+station, from its home or transport posture otherwise); a pick or place takes the robot's
+measured median (``SkillDurations`` in robots/profiles.py, with the command that measured them). Costs in the
 PDDL are integers in units of :data:`COST_UNIT`.
 """
 
@@ -52,7 +53,8 @@ def duration_s(world: World, skill: str, binding: Mapping[str, object]) -> float
             return 0.0
         goal = prof.skill.model.base_at(world.stations[station].pose)
         start = _start(world, robot.id, origin)
-        return routes.estimate(world, prof, start, goal).time_s + prof.durations.drive_extra_s
+        extra = prof.durations.extra_s(from_station=origin in world.stations)
+        return routes.estimate(world, prof, start, goal).time_s + extra
     if skill == "pick":
         return prof.durations.pick_s
     if skill == "place":

@@ -4,7 +4,11 @@ every skill and of the whole task.
 
 Trials: the Little Helper runs the paper's rotor-cap script on rotor_press; the PR2 runs
 examples/pr2_tabletop_task.py on pr2_tabletop and the rotor-cap goal on rotor_press (planned: no
-platform). A trial succeeds when the object *in the simulation* rests on the target surface
+platform); on factory_small (the PR2 stands by) the Little Helper carries the empty rotor box
+from the warehouse to the packing table on its platform, planned. The per-robot medians
+of the skills (picks and places over both surface kinds, and the drives' time beyond their
+route estimate) are the figures of the robot profiles' ``SkillDurations``; the medians by
+surface kind (table or the robot's platform) are listed too. A trial succeeds when the object *in the simulation* rests on the target surface
 within 3 cm of the target point.
 """
 
@@ -21,7 +25,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from domain.pose import Pose
     from domain.world import World
-    from skills.results import SkillResult
+    from skills.results import SkillCall, SkillResult
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 TOLERANCE = 0.03  # [m]
@@ -70,6 +74,16 @@ SPECS = {
         "rotor_press_table",
         None,
     ),
+    "lh-factory": Spec(
+        "lh-factory",
+        "factory_small",
+        "little_helper",
+        None,
+        "empty rotor box on packing table",
+        "box2",
+        "packing_table",
+        None,
+    ),
 }
 
 
@@ -82,7 +96,9 @@ class Trial:
     failure: str
     sim_s: float
     wall_s: float
-    skills: tuple[tuple[str, float, float], ...]  # (skill, sim s, wall s)
+    skills: tuple[tuple[str, float, float], ...]  # (skill label, sim s, wall s); "drive extra":
+    # "drive extra (station | start)": a drive's sim s beyond its route estimate
+    model: str = ""  # the robot model that acted
 
 
 def run_trial(spec_name: str, seed: int) -> Trial:
@@ -99,6 +115,7 @@ def run_trial(spec_name: str, seed: int) -> Trial:
     spec = SPECS[spec_name]
     session = open_session(spec.scenario, spec.robot)
     world = perturb(session.world, seed)
+    initial = world.copy()  # drives are estimated from where the robots started
     backend = SimBackend(world.copy(), session.profiles, BackendOptions(FaultPlan(), seed))
     start = time.perf_counter()
     if spec.script is not None:
@@ -115,8 +132,40 @@ def run_trial(spec_name: str, seed: int) -> Trial:
     ok = not failure and err <= TOLERANCE
     if not failure and not ok:
         failure = f"the object is {err * 100:.1f} cm from the target in the simulation"
-    skills = tuple((r.call.skill, r.sim_time_s, r.duration_s) for r in results)
-    return Trial(spec_name, seed, ok, err, failure, scene.time, wall, skills)
+    skills = tuple((label(world, r.call), r.sim_time_s, r.duration_s) for r in results)
+    extras = tuple(
+        (extra_label(initial, r.call), r.sim_time_s - route_s(initial, r.call), math.nan)
+        for r in results
+        if r.call.skill == "drive_to_station"
+        and r.ok
+        and r.call.binding["station"] in world.stations
+    )
+    model = world.robot(spec.robot or next(iter(world.robots))).model
+    return Trial(spec_name, seed, ok, err, failure, scene.time, wall, skills + extras, model)
+
+
+def label(world: World, call: SkillCall) -> str:
+    """The skill's name, for a pick or place with the kind of surface: "pick (platform)" when
+    the surface is carried by a robot, "pick (table)" otherwise (their arm motions differ)."""
+    if call.skill not in ("pick", "place"):
+        return call.skill
+    surface = world.surfaces.get(str(call.binding.get("surface")))
+    return f"{call.skill} ({'platform' if surface and surface.carried_by else 'table'})"
+
+
+def extra_label(world: World, call: SkillCall) -> str:
+    """ "drive extra (station)" for a drive from a station, "drive extra (start)" otherwise."""
+    return f"drive extra ({'station' if call.binding['origin'] in world.stations else 'start'})"
+
+
+def route_s(world: World, call: SkillCall) -> float:
+    """The route estimate [s] of a drive (what the drive extras are measured against)."""
+    from planner.planning.costs import duration_s
+    from robots.profiles import get_profile
+
+    durations = get_profile(world.robot(str(call.binding["robot"])).model).durations
+    extra = durations.extra_s(from_station=call.binding["origin"] in world.stations)
+    return duration_s(world, call.skill, call.binding) - extra
 
 
 def _placement_error(world: World, pose: Pose, spec: Spec, results: Sequence[SkillResult]) -> float:
@@ -133,6 +182,22 @@ def _placement_error(world: World, pose: Pose, spec: Spec, results: Sequence[Ski
     return math.hypot(x - target[0], y - target[1])
 
 
+def format_profiles(trials: list[Trial]) -> list[str]:
+    """Per robot model, the median sim seconds of each skill label over all its trials' calls
+    (the figures of ``SkillDurations`` in robots/profiles.py)."""
+    per: dict[tuple[str, str], list[float]] = {}
+    for t in trials:
+        for skill, sim_s, _ in t.skills:
+            if skill != "drive_to_station":
+                per.setdefault((t.model, skill), []).append(sim_s)
+            if skill.startswith(("pick (", "place (")):  # both kinds: the profile's figure
+                per.setdefault((t.model, skill.split(" ")[0]), []).append(sim_s)
+    lines = [f"{'robot model':<14} {'skill':<22} {'calls':>5} {'median sim [s]':>15}"]
+    for (model, skill), xs in sorted(per.items()):
+        lines.append(f"{model:<14} {skill:<22} {len(xs):>5} {statistics.median(xs):>15.2f}")
+    return lines
+
+
 def format_tables(trials: list[Trial], names: list[str]) -> str:
     lines = [
         f"{'task':<14} {'success':>8} {'median err [cm]':>16} {'sim [s]':>8} {'wall [s]':>9} {'RTF':>6}"
@@ -147,7 +212,7 @@ def format_tables(trials: list[Trial], names: list[str]) -> str:
         )
     lines += [
         "",
-        f"{'task':<14} {'skill':<18} {'calls':>5} {'sim [s]':>8} {'wall [s]':>9} {'RTF':>6}",
+        f"{'task':<14} {'skill':<22} {'calls':>5} {'sim [s]':>8} {'wall [s]':>9} {'RTF':>6}",
     ]
     for n in names:
         per: dict[str, list[tuple[float, float]]] = {}
@@ -157,9 +222,11 @@ def format_tables(trials: list[Trial], names: list[str]) -> str:
                     per.setdefault(skill, []).append((sim_s, wall_s))
         for skill, xs in per.items():
             sim, wall = statistics.median(x[0] for x in xs), statistics.median(x[1] for x in xs)
-            lines.append(
-                f"{n:<14} {skill:<18} {len(xs):>5} {sim:>8.2f} {wall:>9.3f} {sim / max(wall, 1e-9):>6.1f}"
-            )
+            timed = not math.isnan(wall)  # a drive extra has no wall time of its own
+            w = f"{wall:>9.3f}" if timed else f"{'-':>9}"
+            rtf = f"{sim / max(wall, 1e-9):>6.1f}" if timed else f"{'-':>6}"
+            lines.append(f"{n:<14} {skill:<22} {len(xs):>5} {sim:>8.2f} {w} {rtf}")
+    lines += ["", *format_profiles(trials)]
     failures = [t for t in trials if not t.ok]
     if failures:
         lines += ["", "failures:"] + [f"  {t.spec} seed {t.seed}: {t.failure}" for t in failures]

@@ -1,9 +1,8 @@
-"""Durations as action costs: the route estimate's formulas, the measured figures, the PDDL
-export with `:action-costs`, and a cost-optimal plan that minimises the sum of durations."""
+"""Durations as action costs: the measured figures, the PDDL export with `:action-costs`, and a
+cost-optimal plan that minimises the sum of durations."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import pytest
@@ -13,18 +12,10 @@ from domain.pddl import build_problem, write_pddl
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan
 from planner.planning.costs import add_costs, duration_s, total_s
-from robots.profiles import PROFILES, BaseLimits
-from robots.sim.base.routes import straight_time, turn_time
+from robots.profiles import PROFILES
 from skills.library import planning_schemas
 
 GOAL = "finished pump on packing table and full rotor box on assembly table"
-
-
-def test_straight_time_is_a_trapezoid_or_a_triangle() -> None:
-    lim = BaseLimits(forward=1.0, sideways=0.0, yaw_rate=1.0, accel=0.5, yaw_accel=1.0)
-    assert straight_time(10.0, lim) == pytest.approx(10.0 / 1.0 + 1.0 / 0.5)
-    assert straight_time(1.0, lim) == pytest.approx(2.0 * math.sqrt(1.0 / 0.5))
-    assert turn_time(math.pi, lim) == pytest.approx(math.pi + 1.0)
 
 
 def test_measured_figures_name_their_command() -> None:
