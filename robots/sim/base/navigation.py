@@ -11,7 +11,9 @@ re-commanded from the current heading at every physics step.
 Another robot seen in the way ahead: the base stops and waits (at most ``wait_s``). When the
 way ahead is free again (the other robot crossed it, or drove on) it drives on along the same
 route; when the other robot stands still in the way (``still_s``), a new route is planned round
-it where it stands. Routes are planned around other robots where they stand at planning time.
+it where it stands. Routes are planned round the other robots where they stand and where those
+that are driving are going (their goals' footprints; without such a way, round where they
+stand only).
 
 Ends with ARRIVED (within ``pos_tol`` and ``yaw_tol``), NO_PATH, BLOCKED (something not on the
 map is in the way, the base touches something, or it stops making progress) or TIMEOUT.
@@ -53,7 +55,7 @@ class NavConfig:
     wait_s: float = 10.0  # longest wait for another robot in the way, per encounter
     still_s: float = 1.0  # a robot in the way that stands this long is driven round
     clear_ahead: float = 2.5  # [m] of the way ahead that must be free to drive on
-    waits: int = 4  # encounters after which the way ahead cleared and the route goes on
+    waits: int = 4  # encounters where the way ahead cleared and the route went on, at most
     reroutes: int = 2  # new routes around robots that stay in the way
 
 

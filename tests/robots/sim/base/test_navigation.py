@@ -223,6 +223,25 @@ def test_a_robot_leaving_the_goal_is_waited_for_then_the_way_is_planned() -> Non
     assert result.status is NavStatus.ARRIVED, result.detail
 
 
+def test_routes_go_round_where_a_driving_robot_is_going() -> None:
+    from robots.sim.base.obstacles import heading_for
+
+    scene = build_scene(two_robot_world())
+    goal = _goal(scene, "lh", "table_c_station")
+    straight = plan_legs(scene, "lh", goal, NavConfig())
+    assert not isinstance(straight, NavigationResult), straight.detail
+    ahead = Pose.from_xyz_yaw(4.0, 5.0, 0.0, 0.0)  # on the Little Helper's straight line
+    with heading_for(scene, "pr2", ahead):
+        round_it = plan_legs(scene, "lh", goal, NavConfig())
+    assert not isinstance(round_it, NavigationResult), round_it.detail
+    along = [leg.at(a) for leg in round_it for a in np.linspace(0.0, leg.lengths[-1], 100)]
+    # the route keeps the Little Helper's side (0.36 m) clear of the PR2's there (0.325 m)
+    assert min(float(np.hypot(p[0] - 4.0, p[1] - 5.0)) for p in along) > 0.36 + 0.325
+    again = plan_legs(scene, "lh", goal, NavConfig())  # it arrived or gave up: as before
+    assert not isinstance(again, NavigationResult)
+    assert [len(leg.points) for leg in again] == [len(leg.points) for leg in straight]
+
+
 def test_a_robot_that_stands_on_the_goal_is_no_path_at_once() -> None:
     scene = build_scene(two_robot_world())
     goal = _goal(scene, "lh", "table_c_station")
