@@ -1,7 +1,9 @@
 """pick (paper Table I).
 
 Preconditions: object known in world model, object within reach, gripper empty.
-Execution: redetect and update the object's pose; open gripper; choose grasp and pregrasp; planned
+Execution: look at the object where it is believed to be and redetect it (not seen there: it is
+missing; the camera cannot be turned to it: the pick fails before anything moves) and update its
+pose; open gripper; choose grasp and pregrasp; planned
 collision-free motion to the pregrasp; Cartesian motion into the grasp (distance or contact); close
 gripper; Cartesian lift normal to the surface.
 Postconditions: object in gripper, object not at its previous location.
@@ -19,13 +21,16 @@ from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
 from skills.motion import planned, retreat, tff
+from skills.primitives import ViewStatus
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
 LIFT = 0.10  # lift height [m]
 ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
 CONTACT_FORCE = 15.0  # stop the approach on this contact force [N]
-NOTHING_MOVED = ("redetect object", "choose grasp")  # failed steps before any arm motion
+LOOK = "look at object"  # the camera cannot be turned towards the object from here
+REDETECT = "redetect object"  # looked at where it was believed: not there
+NOTHING_MOVED = (LOOK, REDETECT, "choose grasp")  # failed steps before any arm motion
 
 _KNOWN = Lit("on", ("object", "surface"), name="object known in world model")
 _REACH = Lit("may_reach", ("robot", "object"), name="object not found out of this robot's reach")
@@ -105,9 +110,12 @@ class Pick(Skill):
 
     def _pick(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
+        if prims.look_at(ctx.world.object_pose(b["object"])) is ViewStatus.OUT_OF_VIEW:
+            return StepOutcome(LOOK, f"{b['object']} cannot be brought into the camera's view here")
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
         if b["object"] not in seen:
-            return StepOutcome("redetect object", f"{b['object']} not seen on {b['surface']}")
+            ctx.world.mark_missing(b["object"])  # the camera looked where it should be
+            return StepOutcome(REDETECT, f"{b['object']} not seen on {b['surface']}")
         obj = ctx.world.object(b["object"])
         ctx.world.put_on(
             obj.id, b["surface"], ctx.world.surface_pose(b["surface"]).inverse() @ seen[obj.id].pose

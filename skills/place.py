@@ -6,7 +6,7 @@ Preconditions: surface known in world model, place location within reach, object
 place location empty.
 Execution: calculate the pre-place and place poses; planned collision-free motion to the
 pre-place pose; Cartesian motion down to contact; open gripper; Cartesian motion away from the
-object (further than the finger length); detach.
+object (further than the finger length); detach; look at the place spot.
 Postconditions: gripper empty, object at the location (within 2 cm), gripper away from object.
 """
 
@@ -99,6 +99,8 @@ class Place(Skill):
         outcome = self._place(ctx, call)
         if not outcome.ok:
             self._safe(ctx, outcome)
+        b = call.binding  # the camera turns to the spot: the object is observed where it lies
+        ctx.primitives.look_at(ctx.world.surface_pose(b["surface"]) @ Pose((b["x"], b["y"], 0.0)))
         return outcome
 
     @staticmethod

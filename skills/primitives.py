@@ -82,6 +82,11 @@ class NavigationResult:
         return self.status is NavStatus.ARRIVED
 
 
+class ViewStatus(Enum):
+    IN_VIEW = "in_view"  # the point lies in the field of view of one of the robot's cameras
+    OUT_OF_VIEW = "out_of_view"  # no camera can be turned to it from where the robot stands
+
+
 @dataclass(frozen=True)
 class Detection:
     """An object seen by the robot's camera: ``pose`` of its centre in the world frame."""
@@ -96,6 +101,11 @@ class Primitives(Protocol):
 
     def detect(self, surface: str | None = None) -> tuple[Detection, ...]:
         """Objects visible now (field of view, occlusion), optionally only those on ``surface``."""
+        ...
+
+    def look_at(self, target: Pose, *, timeout_s: float = 2.0) -> ViewStatus:
+        """Turn the robot's camera (a pan/tilt head; a fixed camera stays) towards the position
+        of ``target`` (world); whether that point is in view now."""
         ...
 
     def move_arm(self, target: Pose, *, timeout_s: float = 5.0) -> MotionResult:

@@ -1,9 +1,15 @@
 """scan: the scene scan that fills the world model from what the robot sees; ``scan_from_back``
 looks again from a step back (what lies right under a docked robot's camera, e.g. at a table's
-near edge, comes into view), then returns to where it stood."""
+near edge, comes into view), then returns to where it stood.
+
+At a station the scan looks over every surface worked from there: the camera is turned
+(``look_at``) to the points of a grid over each top, ``LOOK_SPACING`` apart, and what it sees at
+each is detected. A robot with a fixed camera sees the same at every point.
+"""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from domain.actions import ActionSchema, Param
@@ -12,6 +18,10 @@ from domain.pose import Pose
 from skills.context import SkillContext
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
+
+LOOK_SPACING = 0.4  # [m] between the points a scan looks at on a surface (modelling choice, with
+# margin: from its dock the PR2's head sees every 10 cm cell of pr2_tabletop's 1.2 x 0.7 m table
+# with 0.6 m, 62 % of them without turning)
 
 
 class Scan(Skill):
@@ -51,7 +61,11 @@ class Scan(Skill):
 
     @staticmethod
     def _update(ctx: SkillContext) -> None:
-        for d in ctx.primitives.detect(None):
+        seen = list(ctx.primitives.detect(None))
+        for point in look_points(ctx):
+            ctx.primitives.look_at(point)
+            seen += ctx.primitives.detect(None)
+        for d in seen:
             known = ctx.world.objects.get(d.object_id)
             # a held object is not on a surface: the backend reconciles grippers and detections
             if (
@@ -61,3 +75,20 @@ class Scan(Skill):
             ):
                 local = ctx.world.surface_pose(d.surface).inverse() @ d.pose
                 ctx.world.put_on(d.object_id, d.surface, local)
+
+
+def look_points(ctx: SkillContext) -> list[Pose]:
+    """The points (world) of a grid over each surface worked from the robot's station, at most
+    ``LOOK_SPACING`` apart, in the middle of their cells; none away from a station."""
+    station = ctx.world.robot(ctx.robot).station
+    if station is None:
+        return []
+    out = []
+    for s in ctx.world.surfaces_at(station):
+        corner = ctx.world.surface_pose(s.id)
+        nx, ny = (max(1, math.ceil(length / LOOK_SPACING)) for length in s.size)
+        for i in range(nx):
+            for j in range(ny) if i % 2 == 0 else reversed(range(ny)):  # a serpentine sweep
+                x, y = s.size[0] * (i + 0.5) / nx, s.size[1] * (j + 0.5) / ny
+                out.append(corner @ Pose((x, y, 0.0)))
+    return out

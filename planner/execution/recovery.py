@@ -17,6 +17,7 @@ from domain.predicates import Atom
 from domain.world import World
 from skills.context import SkillContext
 from skills.library import get_skill
+from skills.pick import LOOK as OUT_OF_SIGHT  # the camera cannot be turned to the object there
 from skills.results import SkillCall, SkillResult
 
 log = logging.getLogger(__name__)
@@ -24,6 +25,8 @@ log = logging.getLogger(__name__)
 PLACE_REACH = ("planned motion to pre-place pose", "motion down to contact")
 IN_THE_WAY = 2.6  # [m] an idle robot this close to a station a drive failed to reach is moved
 PLACE_TRIES = 3  # spots of one surface a robot tries before the surface counts out of its reach
+PICK_TRIES = 3  # the same pick failing the same way this often counts out of the robot's reach
+# (the executor repeats a call once, then takes the next alternative: the next grasp)
 LOOK_BACK = 0.5  # [m] a robot steps back this far to look again at the table it stands at
 
 
@@ -48,11 +51,12 @@ class Recovery:
     # never the same failed call again ----------------------------------------------------------
     def learn(self, failed: SkillResult | None) -> str | None:
         """What a failure teaches, so that the next plan does not repeat it: a pick that no
-        grasp could reach makes the object out of this robot's reach; a place that failed to
-        reach its spot makes the next place on that surface take another spot, and after
-        ``PLACE_TRIES`` such failures the surface out of this robot's reach; a drive blocked by an
-        idle robot makes that robot park. The reason to stop when the same drive failed the
-        same way twice (no alternative left), else None."""
+        grasp could reach, or whose object the robot cannot bring into its camera's view, or
+        that failed the same way ``PICK_TRIES`` times, makes the object out of this robot's
+        reach; a place that failed to reach its spot makes the next place on that surface take
+        another spot, and after ``PLACE_TRIES`` such failures the surface out of this robot's
+        reach; a drive blocked by an idle robot makes that robot park. The reason to stop when
+        the same drive failed the same way twice (no alternative left), else None."""
         if failed is None:
             return None
         b, world = failed.call.binding, self.ex.world
@@ -64,8 +68,11 @@ class Recovery:
         key = (failed.call.skill, robot, target, step)
         self.failures[key] += 1
         if failed.call.skill == "pick" and (
-            step == "planned motion to pregrasp" or "object within reach" in step
+            step in ("planned motion to pregrasp", OUT_OF_SIGHT)
+            or "object within reach" in step
+            or self.failures[key] >= PICK_TRIES
         ):
+            log.info("%s counts out of %s's reach: %s", target, robot, failed.describe())
             world.out_of_reach.add((robot, target))
         elif failed.call.skill == "place" and step in PLACE_REACH:
             world.bad_spots.add((robot, target, float(b["x"]), float(b["y"])))  # another spot

@@ -31,7 +31,7 @@ from robots.sim.arm.ik import IKResult, IKSolver, QPSolver
 from robots.sim.arm.planner import ArmPlanner, PlannerName, time_parameterize
 from robots.sim.arm.tracking import track
 from robots.sim.base import navigation
-from robots.sim.sensing import perception
+from robots.sim.sensing import gaze, perception
 from robots.sim.world.scene import Scene
 from skills.primitives import (
     ArmPosture,
@@ -42,6 +42,7 @@ from skills.primitives import (
     MotionResult,
     MotionStatus,
     NavigationResult,
+    ViewStatus,
 )
 
 log = logging.getLogger(__name__)
@@ -49,6 +50,7 @@ log = logging.getLogger(__name__)
 StepHook = Callable[[mujoco.MjModel, mujoco.MjData], None]
 BASE_HOLD_GAIN = 5.0  # [1/s]: velocity command per unit of base pose error
 BASE_HOLD_CAP = np.array([0.05, 0.05, 0.1])  # [m/s, m/s, rad/s]
+LOOK_SAMPLES = 8  # head configurations checked against the arm on the way of a look
 
 
 class SimPrimitives:
@@ -90,6 +92,7 @@ class SimPrimitives:
         self.attached: tuple[str, Pose, tuple[float, float, float]] | None = None
         self._kin = mujoco.MjData(self.model)
         self._solvers: dict[FreeJoints, IKSolver] = {"arm": self.ik}
+        self.gaze = gaze.camera_gaze(self.model, self.handle)
         self.park()
 
     # stepping ------------------------------------------------------------------------------
@@ -153,6 +156,36 @@ class SimPrimitives:
         return any(
             perception.in_view(self.model, d, perception.Camera(c), point) for c in self._cameras()
         )
+
+    def look_at(self, target: Pose, *, timeout_s: float = 2.0) -> ViewStatus:
+        """Servo the joints that carry the main camera (the PR2's head pan and tilt; none on a
+        fixed camera) to point it at ``target``'s position (:mod:`robots.sim.sensing.gaze`),
+        wait until they settle (at most ``timeout_s`` of simulated time), then whether the point
+        is in view of one of the robot's cameras."""
+        point = np.asarray(target.position, dtype=float)
+        if not self.gaze.fixed:
+            q0 = self.data.qpos[self.gaze.qadr].copy()
+            q1 = gaze.aim(self.model, self._kinematics(), self.gaze, point)
+            self.data.ctrl[self.gaze.ctrl] = self._clear_turn(q0, q1)
+            self._settle_extras(timeout_s)
+        return ViewStatus.IN_VIEW if self.in_view(point) else ViewStatus.OUT_OF_VIEW
+
+    def _clear_turn(self, q0: NDArray[np.float64], q1: NDArray[np.float64]) -> NDArray[np.float64]:
+        """How far (k,) the camera joints may turn on the way from ``q0`` towards ``q1`` before
+        the head would touch the arm or what it holds (a contact the arm's collision model
+        does not have at ``q0``), checked at ``LOOK_SAMPLES`` points of the way."""
+        qpos, arm = self.data.qpos.copy(), self.arm.q(self.data)
+        self.checker.sync(qpos)
+        before = set(self.checker.colliding_pairs(arm))
+        reached = q0
+        for s in np.linspace(0.0, 1.0, LOOK_SAMPLES + 1)[1:]:
+            qpos[self.gaze.qadr] = q0 + s * (q1 - q0)
+            self.checker.sync(qpos)
+            if set(self.checker.colliding_pairs(arm)) - before:
+                break
+            reached = qpos[self.gaze.qadr].copy()
+        self.checker.sync(self.data.qpos)
+        return reached
 
     def _cameras(self) -> list[int]:
         """The robot's perception cameras, main camera first: every camera on the robot except
