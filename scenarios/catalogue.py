@@ -32,6 +32,7 @@ CATALOGUE: tuple[Case, ...] = (
     ),
     Case("pr2_tabletop", "put the red box on table 2", steps=3),
     Case("pr2_tabletop", "all boxes on table 2"),
+    Case("edge_of_view", "near part on shelf and right part on shelf", steps=7),
     Case("factory_small", "finished pump on packing table and full rotor box on assembly table"),
     Case("factory_small", "bring the screw box to the packing station"),
     Case("factory_small", "box1 on platform", robot="pr2", solvable=False),

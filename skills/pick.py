@@ -17,6 +17,7 @@ from typing import Any
 from domain.actions import ActionSchema, Lit, Param
 from domain.entities import OnSurface
 from domain.errors import WorldError
+from domain.pose import Pose
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
@@ -108,9 +109,19 @@ class Pick(Skill):
         retreat(prims, holding=False, lift=lift)
         ctx.world.set_tool(ctx.robot, prims.tool_pose())
 
+    @staticmethod
+    def _look(ctx: SkillContext, target: Pose) -> bool:
+        """Turn the camera to the object; where the arm is in its way (e.g. carried in front of
+        the head), move the arm home (out of the camera's view) and look again."""
+        prims = ctx.primitives
+        view = prims.look_at(target)
+        if view is ViewStatus.BLOCKED and prims.move_arm_posture("home").ok:
+            view = prims.look_at(target)
+        return view is ViewStatus.IN_VIEW
+
     def _pick(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
-        if prims.look_at(ctx.world.object_pose(b["object"])) is ViewStatus.OUT_OF_VIEW:
+        if not self._look(ctx, ctx.world.object_pose(b["object"])):
             return StepOutcome(LOOK, f"{b['object']} cannot be brought into the camera's view here")
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
         if b["object"] not in seen:

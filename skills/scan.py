@@ -3,8 +3,8 @@ looks again from a step back (what lies right under a docked robot's camera, e.g
 near edge, comes into view), then returns to where it stood.
 
 At a station the scan looks over every surface worked from there: the camera is turned
-(``look_at``) to the points of a grid over each top, ``LOOK_SPACING`` apart, and what it sees at
-each is detected. A robot with a fixed camera sees the same at every point.
+(``look_at``) to each point of a grid over each top, ``LOOK_SPACING`` apart, that is not in view
+yet, and what it sees there is detected. A fixed camera cannot turn: it sees what it sees.
 """
 
 from __future__ import annotations
@@ -16,12 +16,13 @@ from domain.actions import ActionSchema, Param
 from domain.entities import InGripper
 from domain.pose import Pose
 from skills.context import SkillContext
+from skills.primitives import ViewStatus
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
-LOOK_SPACING = 0.4  # [m] between the points a scan looks at on a surface (modelling choice, with
-# margin: from its dock the PR2's head sees every 10 cm cell of pr2_tabletop's 1.2 x 0.7 m table
-# with 0.6 m, 62 % of them without turning)
+LOOK_SPACING = 0.2  # [m] between the points a scan looks at on a surface (modelling choice: with
+# the points already in view skipped, a fine grid costs few turns; on the bundled 1.2 x 0.7 m
+# table a pan/tilt camera then sees every 10 cm cell, also with the arm in the transport posture)
 
 
 class Scan(Skill):
@@ -61,10 +62,17 @@ class Scan(Skill):
 
     @staticmethod
     def _update(ctx: SkillContext) -> None:
-        seen = list(ctx.primitives.detect(None))
+        prims = ctx.primitives
+        seen, homed = list(prims.detect(None)), prims.gripper_state().holding
         for point in look_points(ctx):
-            ctx.primitives.look_at(point)
-            seen += ctx.primitives.detect(None)
+            if prims.in_view(point):
+                continue
+            view = prims.look_at(point)
+            if view is ViewStatus.BLOCKED and not homed:  # the arm in the camera's way: home
+                homed = True  # once, and only with an empty gripper
+                view = prims.look_at(point) if prims.move_arm_posture("home").ok else view
+            if view is ViewStatus.IN_VIEW:
+                seen += prims.detect(None)
         for d in seen:
             known = ctx.world.objects.get(d.object_id)
             # a held object is not on a surface: the backend reconciles grippers and detections

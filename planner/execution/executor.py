@@ -199,7 +199,10 @@ class Executor:
         """Reach and IK of every pick and place for every acting robot, as planner facts; what
         no robot can do for the goal is said before anything moves."""
         if self.geometry is None:
-            self.geometry = Feasibility(self.profiles, getattr(self.backend, "reach_ik", None))
+            sight = getattr(self.backend, "sight", None)
+            self.geometry = Feasibility(
+                self.profiles, getattr(self.backend, "reach_ik", None), sight
+            )
         robots = list(self.robots) if self.robots is not None else sorted(self.world.robots)
         for message in self.geometry.apply(self.world, robots, goal):
             if message not in self._told:

@@ -3,7 +3,9 @@
 Before each plan, every pick (an object on a station's table) and every place (a station's
 table) is checked for every acting robot, from the pose the robot docks to at that station:
 first the reach shell of the robot profile (shoulder distance within ``reach_min .. reach_max``),
-then, when the backend can solve IK (the sim backend's ``reach_ik``), the arm's IK for the grasp
+then, when the backend can tell (the sim backend's ``sight``), whether the robot's camera can be
+turned to see the object from there (the pick redetects it before it moves), then, when the
+backend can solve IK (the sim backend's ``reach_ik``), the arm's IK for the grasp
 poses of the object (any top or side grasp, with the pick's own pregrasp, collision-free with the
 object itself as the pick's motion must be) or for a few free spots of the surface. The base is
 taken ``DOCK_SLACK`` behind its docking pose: the pick runs from where the base really stopped
@@ -40,6 +42,9 @@ log = logging.getLogger(__name__)
 IKProbe = Callable[[str, Pose, Sequence[Pose], Collection[str]], bool]
 """(robot id, base pose, tool targets, objects the fingers may touch) -> whether the arm
 reaches every target from that base, the first one without other collisions."""
+SightProbe = Callable[[str, Pose, Pose], bool]
+"""(robot id, base pose, object pose) -> whether the robot, its base there, can turn a camera
+to have the object in view (the pick redetects it from its dock)."""
 
 SPOTS = 3  # free spots of a surface tried with IK
 ABOVE = 0.1  # tool target over a spot: the grasp of a mid-sized object resting there [m]
@@ -64,6 +69,7 @@ class Feasibility:
 
     profiles: Mapping[str, RobotProfile]  # by model name
     ik: IKProbe | None = None
+    sight: SightProbe | None = None
     calls: int = 0  # checks done (cache misses)
     seconds: float = 0.0  # time spent in them [s]
     _picks: dict[tuple[str, str], list[tuple[Pose, Verdict]]] = field(default_factory=dict)
@@ -117,6 +123,8 @@ class Feasibility:
         point = (float(pose.t[0]), float(pose.t[1]), float(pose.t[2]))
         if not profile.within_reach(base, point):  # the pick's own precondition
             return Verdict(robot, obj.id, False, _where(station, pose))
+        if self.sight is not None and not self.sight(robot, base, pose):
+            return Verdict(robot, obj.id, False, "out of its camera's view")
         if self.ik is None:
             return Verdict(robot, obj.id, True)
         options = grasps.candidates(obj, profile.gripper_max_width, profile.finger_length)

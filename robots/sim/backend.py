@@ -113,6 +113,12 @@ class SimBackend:
             if held is not None:
                 prims.checker.attach(held.object_id, held.object_id, held.grasp)
 
+    def sight(self, robot_id: str, base: Pose, target: Pose) -> bool:
+        """Whether the robot, its base at ``base``, can turn its camera to see ``target``'s
+        position (frustum only: what occludes it now may have moved by then). The check before
+        planning (planner.execution.feasibility); see SimPrimitives.could_see."""
+        return self.prims[robot_id].could_see(base, target)
+
     # truth -------------------------------------------------------------------------------------
     def checkpoint(self, path: Path) -> None:
         """Save the physics (the truth) to ``path``."""
@@ -177,7 +183,7 @@ class SimBackend:
             lost_hold = isinstance(loc, InGripper) and loc.robot == ctx.robot and not holding
             if obj.id in seen or not (lost_hold or isinstance(loc, OnSurface)):
                 continue
-            if lost_hold or prims.in_view(world.object_pose(obj.id).t):
+            if lost_hold or prims.in_view(world.object_pose(obj.id)):
                 self._lose(world, obj.id)
 
     def _held_by_someone(self, world: World, obj_id: str, pose: Pose) -> bool:

@@ -91,8 +91,11 @@ class SimPrimitives:
         self.on_step = on_step
         self.attached: tuple[str, Pose, tuple[float, float, float]] | None = None
         self._kin = mujoco.MjData(self.model)
+        self._kin_valid = False
+        self._aim = mujoco.MjData(self.model)  # scratch of the camera's aim
         self._solvers: dict[FreeJoints, IKSolver] = {"arm": self.ik}
         self.gaze = gaze.camera_gaze(self.model, self.handle)
+        self.cameras = self._find_cameras()  # perception's camera ids, main camera first
         self.park()
 
     # stepping ------------------------------------------------------------------------------
@@ -121,10 +124,19 @@ class SimPrimitives:
 
     # sensing -------------------------------------------------------------------------------
     def _kinematics(self) -> mujoco.MjData:
-        """A private MjData with the current joints and forward kinematics done."""
-        self._kin.qpos[:] = self.data.qpos
-        mujoco.mj_kinematics(self.model, self._kin)
+        """A private MjData with the current joints and forward kinematics (and cameras) done,
+        computed again only when the joints moved (read it, never write it)."""
+        if not self._kin_valid or not np.array_equal(self._kin.qpos, self.data.qpos):
+            self._kin.qpos[:] = self.data.qpos
+            mujoco.mj_kinematics(self.model, self._kin)
+            mujoco.mj_camlight(self.model, self._kin)
+            self._kin_valid = True
         return self._kin
+
+    def _scratch(self) -> mujoco.MjData:
+        """A private MjData with the current joints, for kinematic what-ifs."""
+        self._aim.qpos[:] = self.data.qpos
+        return self._aim
 
     def tool_pose(self) -> Pose:
         d = self._kinematics()
@@ -138,37 +150,58 @@ class SimPrimitives:
     def detect(self, surface: str | None = None) -> tuple[Detection, ...]:
         """Objects seen by any of the robot's cameras (see :mod:`robots.sim.sensing.perception`)."""
         d = self._kinematics()
-        mujoco.mj_camlight(self.model, d)
         targets = []
         for oid, body in self.scene.object_bodies.items():
             sx, sy, sz = self.scene.world.objects[oid].size
             targets.append(perception.Target(oid, body, (sx / 2, sy / 2, sz / 2)))
         robot = frozenset(int(b) for b in self.handle.body_ids)
-        cams = [perception.Camera(c) for c in self._cameras()]
+        cams = [perception.Camera(c) for c in self.cameras]
         return perception.detect(
             self.model, d, cams, targets, robot, self._surface_geoms(), self.rng, surface=surface
         )
 
-    def in_view(self, point: NDArray[np.float64]) -> bool:
-        """Whether a world point (3,) lies in the field of view of one of the robot's cameras."""
-        d = self._kinematics()
-        mujoco.mj_camlight(self.model, d)
+    def in_view(self, target: Pose) -> bool:
+        """Whether ``target``'s position lies in the field of view of one of the robot's
+        cameras."""
+        d, point = self._kinematics(), target.t
         return any(
-            perception.in_view(self.model, d, perception.Camera(c), point) for c in self._cameras()
+            perception.in_view(self.model, d, perception.Camera(c), point) for c in self.cameras
         )
 
     def look_at(self, target: Pose, *, timeout_s: float = 2.0) -> ViewStatus:
         """Servo the joints that carry the main camera (the PR2's head pan and tilt; none on a
         fixed camera) to point it at ``target``'s position (:mod:`robots.sim.sensing.gaze`),
         wait until they settle (at most ``timeout_s`` of simulated time), then whether the point
-        is in view of one of the robot's cameras."""
-        point = np.asarray(target.position, dtype=float)
+        is in view of one of the robot's cameras (BLOCKED: not, and the head stopped short of
+        its aim not to touch the arm)."""
+        blocked = False
         if not self.gaze.fixed:
             q0 = self.data.qpos[self.gaze.qadr].copy()
-            q1 = gaze.aim(self.model, self._kinematics(), self.gaze, point)
-            self.data.ctrl[self.gaze.ctrl] = self._clear_turn(q0, q1)
+            q1 = gaze.aim(self.model, self._scratch(), self.gaze, target.t)
+            q = self._clear_turn(q0, q1)
+            blocked = not np.allclose(q, q1)
+            self.data.ctrl[self.gaze.ctrl] = q
             self._settle_extras(timeout_s)
-        return ViewStatus.IN_VIEW if self.in_view(point) else ViewStatus.OUT_OF_VIEW
+        if self.in_view(target):
+            return ViewStatus.IN_VIEW
+        return ViewStatus.BLOCKED if blocked else ViewStatus.OUT_OF_VIEW
+
+    def could_see(self, base: Pose, target: Pose) -> bool:
+        """Whether ``target``'s position would be in view with the base at ``base`` (a floor
+        pose), torso and arm in the home posture and the camera turned to it (the pick's look
+        from its dock). A kinematic check: the simulation is not touched, the head's contacts
+        with the arm are not checked (at home the arm is out of the camera's way)."""
+        point = np.asarray(target.position, dtype=float)
+        d, h = self._scratch(), self.handle
+        d.qpos[h.base_qpos] = (base.position[0], base.position[1], base.yaw)
+        d.qpos[h.arm_qpos] = h.profile.arm_posture("home")
+        home = h.profile.posture("home")
+        for j, adr in zip(h.profile.extra_joints, h.extra_qpos, strict=True):
+            d.qpos[adr] = home.get(j, d.qpos[adr])
+        gaze.aim(self.model, d, self.gaze, point)  # leaves d at the aimed configuration
+        return any(
+            perception.in_view(self.model, d, perception.Camera(c), point) for c in self.cameras
+        )
 
     def _clear_turn(self, q0: NDArray[np.float64], q1: NDArray[np.float64]) -> NDArray[np.float64]:
         """How far (k,) the camera joints may turn on the way from ``q0`` towards ``q1`` before
@@ -187,7 +220,7 @@ class SimPrimitives:
         self.checker.sync(self.data.qpos)
         return reached
 
-    def _cameras(self) -> list[int]:
+    def _find_cameras(self) -> list[int]:
         """The robot's perception cameras, main camera first: every camera on the robot except
         those on the arm (the wrist camera's view depends on the arm), e.g. a platform camera."""
         fixed = np.isin(self.model.cam_bodyid, self.handle.body_ids) & ~np.isin(

@@ -123,15 +123,15 @@ def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
 
 def _feasible(world: Any, backend: Any) -> Any:
     """(object, table) -> whether some robot may both pick the object and place it on the
-    table, by the geometric check the executor runs before planning (reach, IK and a way to
-    drive there). One robot: a goal that needs a hand-over between two robots (through a table
+    table, by the geometric check the executor runs before planning (reach, sight, IK and a way
+    to drive there). One robot: a goal that needs a hand-over between two robots (through a table
     both reach) is not drawn."""
     from planner.execution.feasibility import Feasibility
     from planner.execution.session import SKILL_PROFILES
 
     probe = world.copy()
     robots = sorted(probe.robots)
-    Feasibility(SKILL_PROFILES, backend.reach_ik).apply(probe, robots)
+    Feasibility(SKILL_PROFILES, backend.reach_ik, backend.sight).apply(probe, robots)
 
     def ok(obj: str, table: str) -> bool:
         return any(

@@ -81,9 +81,11 @@ def aim(
 ) -> NDArray[np.float64]:
     """Joint values (k,) [rad] within their ranges that point the camera at ``point`` (3,)
     (world), as close as the ranges allow. ``data`` is a scratch copy: its qpos holds the
-    robot's pose (base, torso) and the start of the search, and is left at the solution."""
+    robot's pose (base, torso) and the start of the search, and is left at the solution with
+    its kinematics (and cameras) computed."""
     q = data.qpos[gaze.qadr].copy()
     if gaze.fixed:
+        _error(model, data, gaze, q, point)  # the kinematics of data, current
         return q
     lo, hi = gaze.ranges[:, 0], gaze.ranges[:, 1]
     for _ in range(iters):
