@@ -163,3 +163,26 @@ def test_a_redetection_within_noise_keeps_its_verdict_a_moved_or_turned_object_i
     world.put_on_at("box1", loc.surface, x + 0.03, y, yaw + math.pi / 4)  # turned
     check.pick(world, "pr2", "box1")
     assert check.calls == calls + 2
+
+
+def test_an_object_the_robot_cannot_turn_a_camera_to_is_out_of_its_reach() -> None:
+    """The Little Helper's mast camera is fixed: the near left corner of the table lies within its
+    arm's reach but out of its view from the dock, where the pick must redetect it. Said before
+    anything moves; the PR2 turns its head to what lies beyond its straight view."""
+    world = open_session("pr2_tabletop", "little_helper").world
+    world.put_on_at("small_box", "table_1", 0.08, 0.08, 0.0)
+    backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 0))
+    blind = Feasibility(SKILL_PROFILES, backend.reach_ik)  # type: ignore[attr-defined]
+    assert blind.pick(world, "little_helper", "small_box").ok  # reach and IK alone accept it
+    trace = Trace(None)
+    result = Executor(world, backend, SKILL_PROFILES, trace=trace).run(
+        parse_goal("small box on table 2", world)
+    )
+    assert result.status is RunStatus.UNREACHABLE and not result.steps
+    said = [e["what"] for e in trace.events if e["event"] == "infeasible"]
+    assert said == ["small box: out of reach of little_helper (out of its camera's view)"]
+    pr2 = open_session("pr2_tabletop").world  # green box: beyond the head's straight view
+    sim = make_backend("sim", pr2.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 0))
+    check = Feasibility(SKILL_PROFILES, sim.reach_ik, sim.sight)  # type: ignore[attr-defined]
+    assert not sim.primitives("pr2").in_view(pr2.object_pose("green_box"))  # type: ignore[attr-defined]
+    assert check.pick(pr2, "pr2", "green_box").ok

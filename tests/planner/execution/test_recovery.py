@@ -7,9 +7,12 @@ import pytest
 
 from domain.goal_parse import parse_goal
 from planner.execution.executor import Executor, RunStatus
+from planner.execution.recovery import PICK_TRIES, Recovery
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.execution.trace import Trace
-from skills.faults import parse_faults
+from planner.planning import plan
+from skills.faults import FaultPlan, parse_faults
+from skills.results import Outcome, SkillCall, SkillResult
 from skills.symbolic import SymbolicBackend
 
 
@@ -83,8 +86,34 @@ def test_a_robot_that_cannot_reach_is_replaced_by_one_that_can() -> None:
     session = open_session("factory_small")
     world = session.world
     world.out_of_reach.add(("pr2", "box5"))
-    from planner.planning import plan
-
     result = plan(world, parse_goal("finished pump on packing table", world), SKILL_PROFILES)
     picks = [c for c in result.calls if c.skill == "pick"]
     assert picks and all(c.binding["robot"] == "little_helper" for c in picks)
+
+
+def _recovery(scenario: str) -> Recovery:
+    session = open_session(scenario)
+    backend = SymbolicBackend(session.world.copy(), SKILL_PROFILES, FaultPlan())
+    return Recovery(Executor(session.world, backend, SKILL_PROFILES, session.robots))
+
+
+def _failed_pick(step: str) -> SkillResult:
+    args = {"robot": "pr2", "object": "red_box", "surface": "table_1", "station": "table_1_station"}
+    call = SkillCall.make("pick", "pick", args)
+    return SkillResult(call, Outcome.EXECUTION_FAILED, failed_step=step, reason="as observed")
+
+
+def test_a_pick_whose_object_no_camera_can_be_turned_to_is_not_planned_again() -> None:
+    recovery = _recovery("pr2_tabletop")
+    assert recovery.learn(_failed_pick("look at object")) is None
+    world = recovery.ex.world
+    assert ("pr2", "red_box") in world.out_of_reach
+    result = plan(world, parse_goal("red box on table 2", world), SKILL_PROFILES)
+    assert not result.solved  # the only robot: said plainly instead of trying again
+
+
+def test_the_same_pick_failing_the_same_way_counts_out_of_reach_at_the_third_time() -> None:
+    recovery = _recovery("pr2_tabletop")
+    for k in range(1, PICK_TRIES + 1):
+        recovery.learn(_failed_pick("close gripper"))
+        assert (("pr2", "red_box") in recovery.ex.world.out_of_reach) is (k == PICK_TRIES)

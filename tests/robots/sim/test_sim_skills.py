@@ -8,9 +8,12 @@ import math
 
 import pytest
 
-from domain.entities import InGripper, OnSurface
+from domain.entities import InGripper, Missing, OnSurface
+from domain.goal_parse import parse_goal
+from domain.pose import Pose
 from planner.bench.sim.trials import TOLERANCE, run_trial
 from planner.execution.backends import BackendOptions, make_backend
+from planner.execution.executor import Executor
 from planner.execution.session import open_session
 from skills.context import SkillContext
 from skills.faults import FaultPlan
@@ -115,3 +118,47 @@ def test_a_scan_from_a_step_back_finds_what_lies_under_the_camera_and_returns():
     assert isinstance(loc, OnSurface) and loc.surface == "table_1"
     assert math.hypot(*world.local_xy("red_box")) == pytest.approx(math.hypot(0.6, 0.05), abs=0.02)
     assert prims.base_pose().distance(dock) < 0.02  # back where it stood
+
+
+def _edge_of_view():  # type: ignore[no-untyped-def]
+    """edge_of_view (parts under and beside the PR2's straight view), its backend and a context."""
+    session = open_session("edge_of_view")
+    world = session.world
+    backend = make_backend("sim", world.copy(), session.profiles, BackendOptions(FaultPlan(), 0))
+    return world, backend, SkillContext(world, "pr2", session.profiles["pr2"], backend)
+
+
+@pytest.mark.sim
+def test_a_scan_turns_the_camera_over_the_table_and_finds_what_lies_beyond_its_straight_view():
+    world, backend, ctx = _edge_of_view()
+    assert not backend.primitives("pr2").detect(None)  # neither part in the straight view
+    for part in ("near_part", "right_part"):
+        world.mark_missing(part)
+    result = get_skill("scan").run(ctx, get_skill("scan").bind(ctx))
+    assert result.ok, result.describe()
+    for part in ("near_part", "right_part"):
+        assert world.object(part).location.surface == "bench"  # type: ignore[union-attr]
+        assert world.object_pose(part).distance(backend.scene.object_pose(part)) < 0.01
+
+
+@pytest.mark.sim
+def test_a_pick_that_looks_where_its_object_should_be_and_does_not_see_it_marks_it_missing():
+    from robots.sim.disturbances import OUTSIDE, set_object_pose
+
+    world, backend, ctx = _edge_of_view()
+    set_object_pose(backend.scene, "right_part", Pose.from_xyz_yaw(*OUTSIDE, 0.04))  # unseen
+    pick = get_skill("pick")
+    result = pick.run(ctx, pick.bind(ctx, object="right_part"))
+    assert result.failed_step == "redetect object", result.describe()
+    assert isinstance(world.object("right_part").location, Missing)
+
+
+@pytest.mark.sim
+def test_parts_at_the_edges_of_the_view_are_picked_and_placed_without_a_replan():
+    world, backend, _ = _edge_of_view()
+    goal = parse_goal("near part on shelf and right part on shelf", world)
+    result = Executor(world, backend, backend.profiles, seed=0).run(goal)
+    assert result.ok and result.replans == 0, result.message
+    for part in ("near_part", "right_part"):  # the physics agrees
+        local = world.surface_pose("shelf").inverse() @ backend.scene.object_pose(part)
+        assert world.surface("shelf").contains(*local.position[:2])
