@@ -18,7 +18,7 @@ from domain.world import World
 from skills.context import SkillContext
 from skills.library import get_skill
 from skills.pick import LOOK as OUT_OF_SIGHT  # the camera cannot be turned to the object there
-from skills.results import SkillCall, SkillResult
+from skills.results import Outcome, SkillCall, SkillResult
 
 log = logging.getLogger(__name__)
 
@@ -52,10 +52,10 @@ class Recovery:
     def learn(self, failed: SkillResult | None) -> str | None:
         """What a failure teaches, so that the next plan does not repeat it: a pick that no
         grasp could reach, or whose object the robot cannot bring into its camera's view, or
-        that failed the same way ``PICK_TRIES`` times, makes the object out of this robot's
-        reach; a place that failed to reach its spot makes the next place on that surface take
-        another spot, and after ``PLACE_TRIES`` such failures the surface out of this robot's
-        reach; a drive blocked by an idle robot makes that robot park. The reason to stop when
+        that failed the same way in its execution or postconditions ``PICK_TRIES`` times, makes
+        the object out of this robot's reach; a place that failed to reach its spot makes the
+        next place on that surface take another spot, and after ``PLACE_TRIES`` such failures
+        the surface out of this robot's reach; a drive blocked by an idle robot makes that robot park. The reason to stop when
         the same drive failed the same way twice (no alternative left), else None."""
         if failed is None:
             return None
@@ -67,10 +67,11 @@ class Recovery:
         )
         key = (failed.call.skill, robot, target, step)
         self.failures[key] += 1
+        tried = 0 if failed.outcome is Outcome.PRECONDITION_FAILED else self.failures[key]
         if failed.call.skill == "pick" and (
             step in ("planned motion to pregrasp", OUT_OF_SIGHT)
             or "object within reach" in step
-            or self.failures[key] >= PICK_TRIES
+            or tried >= PICK_TRIES
         ):
             log.info("%s counts out of %s's reach: %s", target, robot, failed.describe())
             world.out_of_reach.add((robot, target))
