@@ -121,9 +121,10 @@ class Pick(Skill):
 
     def _pick(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
-        if not self._look(ctx, ctx.world.object_pose(b["object"])):
-            return StepOutcome(LOOK, f"{b['object']} cannot be brought into the camera's view here")
+        looked = self._look(ctx, ctx.world.object_pose(b["object"]))
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
+        if b["object"] not in seen and not looked:
+            return StepOutcome(LOOK, f"{b['object']} cannot be brought into the camera's view here")
         if b["object"] not in seen:
             ctx.world.mark_missing(b["object"])  # the camera looked where it should be
             return StepOutcome(REDETECT, f"{b['object']} not seen on {b['surface']}")
