@@ -91,7 +91,7 @@ def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
     backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), seed))
     text = " and ".join(goals(layout, rng, rng.choice((1, 2)), _feasible(world, backend)))
     if not text:
-        why = "no part that one robot can both pick and place on another table (the reach, IK and drive check)"
+        why = "no part that one robot can both pick and place on another table (the reach, sight, IK and drive check)"
         return LayoutJob(seed, False, f"{layout.summary}: {why}", "", False, "rejected",
                          "rejected layout", 0, 0, 0, 0, 0.0, 0.0, why)  # fmt: skip
     start = time.perf_counter()

@@ -176,8 +176,8 @@ def test_an_object_the_robot_cannot_turn_a_camera_to_is_out_of_its_reach() -> No
     assert blind.pick(world, "little_helper", "small_box").ok  # reach and IK alone accept it
     trace = Trace(None)
     result = Executor(world, backend, SKILL_PROFILES, trace=trace).run(
-        parse_goal("small box on table 2", world)
-    )
+        parse_goal("holding small box", world, "little_helper")
+    )  # before, the pick was tried in the physics and failed its redetection until the budget ended
     assert result.status is RunStatus.UNREACHABLE and not result.steps
     said = [e["what"] for e in trace.events if e["event"] == "infeasible"]
     assert said == ["small box: out of reach of little_helper (out of its camera's view)"]
