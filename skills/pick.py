@@ -1,9 +1,11 @@
 """pick (paper Table I).
 
 Preconditions: object known in world model, object within reach, gripper empty.
-Execution: redetect and update the object's pose; open gripper; choose grasp and pregrasp; planned
-collision-free motion to the pregrasp; Cartesian motion into the grasp (distance or contact); close
-gripper; Cartesian lift normal to the surface.
+Execution: look at the object where it is believed to be, redetect it and update its pose (not
+seen there: it is missing; no camera can be turned to it: the pick fails before the arm moves
+towards it); open gripper; choose grasp and pregrasp; planned collision-free motion to the
+pregrasp; Cartesian motion into the grasp (distance or contact); close gripper; Cartesian lift
+normal to the surface.
 Postconditions: object in gripper, object not at its previous location.
 """
 
@@ -15,17 +17,21 @@ from typing import Any
 from domain.actions import ActionSchema, Lit, Param
 from domain.entities import OnSurface
 from domain.errors import WorldError
+from domain.pose import Pose
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
 from skills.motion import planned, retreat, tff
+from skills.primitives import ViewStatus
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
 LIFT = 0.10  # lift height [m]
 ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
 CONTACT_FORCE = 15.0  # stop the approach on this contact force [N]
-NOTHING_MOVED = ("redetect object", "choose grasp")  # failed steps before any arm motion
+LOOK = "look at object"  # the camera cannot be turned towards the object from here
+REDETECT = "redetect object"  # looked at where it was believed: not there
+NOTHING_MOVED = (LOOK, REDETECT, "choose grasp")  # failed steps before any arm motion
 
 _KNOWN = Lit("on", ("object", "surface"), name="object known in world model")
 _REACH = Lit("may_reach", ("robot", "object"), name="object not found out of this robot's reach")
@@ -103,11 +109,25 @@ class Pick(Skill):
         retreat(prims, holding=False, lift=lift)
         ctx.world.set_tool(ctx.robot, prims.tool_pose())
 
+    @staticmethod
+    def _look(ctx: SkillContext, target: Pose) -> bool:
+        """Turn the camera to the object; where the arm is in its way (e.g. carried in front of
+        the head), move the arm home (out of the camera's view) and look again."""
+        prims = ctx.primitives
+        view = prims.look_at(target)
+        if view is ViewStatus.BLOCKED and prims.move_arm_posture("home").ok:
+            view = prims.look_at(target)
+        return view is ViewStatus.IN_VIEW
+
     def _pick(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
+        looked = self._look(ctx, ctx.world.object_pose(b["object"]))
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
+        if b["object"] not in seen and not looked:
+            return StepOutcome(LOOK, f"{b['object']} cannot be brought into the camera's view here")
         if b["object"] not in seen:
-            return StepOutcome("redetect object", f"{b['object']} not seen on {b['surface']}")
+            ctx.world.mark_missing(b["object"])  # the camera looked where it should be
+            return StepOutcome(REDETECT, f"{b['object']} not seen on {b['surface']}")
         obj = ctx.world.object(b["object"])
         ctx.world.put_on(
             obj.id, b["surface"], ctx.world.surface_pose(b["surface"]).inverse() @ seen[obj.id].pose

@@ -91,7 +91,7 @@ def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
     backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), seed))
     text = " and ".join(goals(layout, rng, rng.choice((1, 2)), _feasible(world, backend)))
     if not text:
-        why = "no part that one robot can both pick and place on another table (the reach, IK and drive check)"
+        why = "no part that one robot can both pick and place on another table (the reach, sight, IK and drive check)"
         return LayoutJob(seed, False, f"{layout.summary}: {why}", "", False, "rejected",
                          "rejected layout", 0, 0, 0, 0, 0.0, 0.0, why)  # fmt: skip
     start = time.perf_counter()
@@ -123,15 +123,15 @@ def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
 
 def _feasible(world: Any, backend: Any) -> Any:
     """(object, table) -> whether some robot may both pick the object and place it on the
-    table, by the geometric check the executor runs before planning (reach, IK and a way to
-    drive there). One robot: a goal that needs a hand-over between two robots (through a table
+    table, by the geometric check the executor runs before planning (reach, sight, IK and a way
+    to drive there). One robot: a goal that needs a hand-over between two robots (through a table
     both reach) is not drawn."""
     from planner.execution.feasibility import Feasibility
     from planner.execution.session import SKILL_PROFILES
 
     probe = world.copy()
     robots = sorted(probe.robots)
-    Feasibility(SKILL_PROFILES, backend.reach_ik).apply(probe, robots)
+    Feasibility(SKILL_PROFILES, backend.reach_ik, backend.sight).apply(probe, robots)
 
     def ok(obj: str, table: str) -> bool:
         return any(
