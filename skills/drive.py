@@ -13,6 +13,7 @@ from domain.predicates import OFF_STATION
 from skills.context import SkillContext
 from skills.motion import planned
 from skills.parking import park, parking_poses
+from skills.primitives import NavStatus
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -160,8 +161,9 @@ def _stage(ctx: SkillContext, dock: Pose) -> StepOutcome:
     if state is False:
         for spot in _waiting_spots(ctx, dock, guard.ways_out):
             log.debug("%s waits at (%.2f, %.2f) for the station", ctx.robot, *spot.t[:2])
-            if prims.navigate(spot).ok:
-                break  # else the next spot; none: it waits where it is
+            nav = prims.navigate(spot, until=lambda: guard.released() is not False)
+            if nav.ok or nav.status is NavStatus.STOPPED:
+                break  # there, or released on the way; else the next spot (none: stay)
         while (state := guard.released()) is False and waited < guard.timeout_s:
             prims.idle(WAIT_TICK_S)
             waited += WAIT_TICK_S

@@ -11,6 +11,7 @@ says how it ended; none raises for a physical failure.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
 from typing import Literal, Protocol
@@ -68,6 +69,7 @@ class NavStatus(Enum):
     NO_PATH = "no_path"
     BLOCKED = "blocked"
     TIMEOUT = "timeout"
+    STOPPED = "stopped"  # the caller's ``until`` came true on the way
 
 
 @dataclass(frozen=True)
@@ -156,8 +158,11 @@ class Primitives(Protocol):
         """The base frame on the floor (z = 0) in the world, from localisation."""
         ...
 
-    def navigate(self, goal: Pose, *, timeout_s: float = 60.0) -> NavigationResult:
-        """Drive the base to ``goal`` (a floor pose) along a collision-free path."""
+    def navigate(
+        self, goal: Pose, *, timeout_s: float = 60.0, until: Callable[[], bool] | None = None
+    ) -> NavigationResult:
+        """Drive the base to ``goal`` (a floor pose) along a collision-free path; with
+        ``until``, stop on the way once it is true (STOPPED)."""
         ...
 
     def idle(self, duration_s: float) -> None:

@@ -371,9 +371,11 @@ class SimPrimitives:
         return gripper.close_gripper(self.model, self.data, self.grip, self.step, f, timeout_s)
 
     # base ----------------------------------------------------------------------------------
-    def navigate(self, goal: Pose, *, timeout_s: float = 60.0) -> NavigationResult:
+    def navigate(
+        self, goal: Pose, *, timeout_s: float = 60.0, until: Callable[[], bool] | None = None
+    ) -> NavigationResult:
         result = navigation.navigate(
-            self.scene, self.robot_id, goal, timeout_s=timeout_s, on_step=self.on_step
+            self.scene, self.robot_id, goal, timeout_s=timeout_s, on_step=self.on_step, until=until
         )
         self.park()
         return result

@@ -57,6 +57,10 @@ class TimedOut(SkillplanError):
     """The navigation time budget ran out (internal to navigation)."""
 
 
+class Interrupted(TimedOut):
+    """The caller's ``until`` came true: stop here (internal to navigation)."""
+
+
 @dataclass(frozen=True)
 class Leg:
     """A polyline ``points`` (k, 2) [m] driven forwards (sign +1) or in reverse (-1).
@@ -111,8 +115,10 @@ class Driver:
         handle: RobotHandle,
         deadline: float,
         on_step: Callable[[mujoco.MjModel, mujoco.MjData], None] | None,
+        until: Callable[[], bool] | None = None,
     ) -> None:
         self.scene, self.h, self.deadline, self.on_step = scene, handle, deadline, on_step
+        self.until = until
         self.limits = handle.profile.base_limits
         self.holonomic = handle.profile.holonomic
         self.cmd = np.zeros(3)
@@ -167,6 +173,8 @@ class Driver:
         self.ticks += 1
         if self.scene.time > self.deadline:
             raise TimedOut("navigation time budget used up")
+        if self.until is not None and self.until():
+            raise Interrupted("stopped on the way: the caller's condition came true")
         self._check_contacts()
 
     def stop(self) -> None:

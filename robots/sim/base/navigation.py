@@ -31,7 +31,15 @@ import numpy as np
 
 from domain.pose import Pose
 from robots.sim.base import map as nav_map
-from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Blocked, Driver, Leg, TimedOut
+from robots.sim.base.drive import (
+    WATCH_EVERY,
+    WATCH_MARGIN,
+    Blocked,
+    Driver,
+    Interrupted,
+    Leg,
+    TimedOut,
+)
 from robots.sim.base.obstacles import first_in_way, floor_map, goal_rects, heading_for, heading_to
 from robots.sim.base.speed import TURN_START
 from robots.sim.world.scene import Scene
@@ -242,6 +250,8 @@ def _wait_for_a_way(
             if not isinstance(again, NavigationResult):
                 return again
             no_way = again
+    except Interrupted as exc:
+        return NavigationResult(NavStatus.STOPPED, detail=str(exc))
     except (Blocked, TimedOut) as exc:  # touched while standing, or the budget ran out
         return NavigationResult(NavStatus.NO_PATH, detail=f"{no_way.detail}; {exc}")
     finally:
@@ -269,10 +279,12 @@ def navigate(
     timeout_s: float = 60.0,
     on_step: StepHook | None = None,
     config: NavConfig | None = None,
+    until: Callable[[], bool] | None = None,
 ) -> NavigationResult:
     """Drive ``robot_id``'s base to the floor pose ``goal`` (world), stepping the physics.
 
-    timeout_s: simulated time budget [s]; on_step: called after every physics step (video).
+    timeout_s: simulated time budget [s]; on_step: called after every physics step (video);
+    until: checked every control period, the base brakes and stops (STOPPED) once it is true.
     """
     cfg = config or NavConfig()
     goal = _floor(goal)
@@ -284,7 +296,7 @@ def navigate(
             scene,
             robot_id,
             goal,
-            Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step),
+            Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step, until),
             cfg,
         )
 
@@ -325,6 +337,8 @@ def _navigate(
                 plan = again
     except Blocked as exc:  # touched something while waiting
         status, detail = NavStatus.BLOCKED, str(exc)
+    except Interrupted as exc:
+        status, detail = NavStatus.STOPPED, str(exc)
     except TimedOut as exc:
         status, detail = NavStatus.TIMEOUT, str(exc)
     finally:
