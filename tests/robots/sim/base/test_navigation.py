@@ -110,6 +110,19 @@ def test_times_out_with_a_tiny_budget() -> None:
     assert scene.time < 2.5
 
 
+@pytest.mark.sim
+def test_stops_on_the_way_once_the_callers_condition_holds() -> None:
+    scene = build_scene(two_robot_world())
+    start = scene.base_pose("lh")
+    result = navigate(
+        scene, "lh", _goal(scene, "lh", "table_c_station"), until=lambda: scene.time > 3.0
+    )
+    assert result.status is NavStatus.STOPPED
+    assert 3.0 < scene.time < 6.0  # braked and stood still soon after
+    assert scene.base_pose("lh").distance(start) > 0.2  # it had set off
+    assert np.allclose(base_velocity(scene, "lh"), 0.0, atol=0.02)
+
+
 def test_already_at_the_goal_does_not_move() -> None:
     scene = build_scene(two_robot_world())
     here = scene.base_pose("pr2")
