@@ -73,8 +73,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--concurrency",
         default="parallel",
         choices=CONCURRENCY,
-        help="parallel: robots run their steps at the same time, by the plan's partial order; "
-        "sequential: one step at a time (default parallel)",
+        help="parallel: robots run their steps at the same time, by the plan's partial order, "
+        "on a plan of least makespan; sequential: one step at a time, on a plan of least sum of "
+        "durations (default parallel)",
     )
     add_video(p)
     add_json(p)

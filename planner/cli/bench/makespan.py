@@ -1,5 +1,7 @@
 """`skillplan bench makespan`: planned and executed makespan of multi-robot goals, parallel
-against sequential execution of the same goal, and against a lower bound (see
+against sequential execution of the same goal (the parallel run's plan one step at a time, and
+a plan of least sum of durations, as `run --concurrency sequential` plans), and against a lower
+bound (see
 planner/bench/sim/makespan.py), on the bundled goals and on generated 2- and 3-robot problems;
 a table and a Gantt chart (PNG) of the first run."""
 
@@ -49,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
 
     def progress(k: int, n: int, row: Row) -> None:
         say(
-            f"[{k}/{n}] {row.problem}: parallel {row.parallel_s:.1f} s, sequential {row.sequential_s:.1f} s"
+            f"[{k}/{n}] {row.problem}: parallel {row.parallel_s:.1f} s, sequential "
+            f"{row.sequential_s:.1f} s (own plan {row.own_s:.1f} s)"
         )
 
     rows, runs = run_all(items, args.backend, args.seed, progress)
