@@ -21,6 +21,7 @@ replans for all robots.
 
 from __future__ import annotations
 
+import itertools
 import logging
 import math
 import time
@@ -30,6 +31,8 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from planner.planning import PlanResult
 from planner.planning.schedule import Schedule, Scheduled, schedule, stage_s
+from robots.profiles import get_profile
+from robots.sim.base.routes import route_points
 from skills.library import get_skill
 from skills.results import Outcome, SkillResult
 
@@ -74,17 +77,21 @@ class _Release:
         wait = (s.entry_s or s.start_s) - s.start_s
         self.timeout_s = 2 * wait + RELEASE_SLACK_S
         self.at: float | None = None  # when it was released [s]
-        self.ways_out = tuple(self._way(sched.steps[i]) for i in s.released_by)
+        self.ways_out: tuple[tuple[tuple[float, float], tuple[float, float]], ...] = ()
+        if d.sim:  # where the skill waits is the physics' business
+            self.ways_out = tuple(w for i in s.released_by for w in self._ways(sched.steps[i]))
 
-    def _way(self, other: Scheduled) -> tuple[tuple[float, float], tuple[float, float]]:
+    def _ways(self, other: Scheduled) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The segments of the route the other robot's drive takes (on the layout alone)."""
         world, b = self.d.ex.world, other.call.binding
-        model = self.d.ex.profiles[world.robot(other.robot).model].model
+        robot = world.robot(other.robot)
+        model = self.d.ex.profiles[robot.model].model
         ends = []
         for key in ("origin", "station"):
             st = world.stations.get(str(b.get(key)))
-            pose = model.base_at(st.pose) if st is not None else world.robot(other.robot).pose
-            ends.append((float(pose.t[0]), float(pose.t[1])))
-        return ends[0], ends[1]
+            ends.append(model.base_at(st.pose) if st is not None else robot.pose)
+        points = route_points(world, get_profile(robot.model), ends[0], ends[1])
+        return list(itertools.pairwise(points)) or [((ends[0].t[0], ends[0].t[1]),) * 2]
 
     def released(self) -> bool | None:
         if self.at is not None:

@@ -107,6 +107,19 @@ def _legs(fmap: nav_map.FloorMap, profile: SimProfile, start: Pose, goal: Pose) 
     return legs
 
 
+def route_points(
+    world: World, profile: SimProfile, start: Pose, goal: Pose
+) -> list[tuple[float, float]]:
+    """The floor points [m] the base passes from ``start`` to ``goal`` (the legs' corners), on
+    the layout alone (no other robots)."""
+    out: list[tuple[float, float]] = []
+    for leg in _legs(world_map(world), profile, start, goal):
+        for x, y in leg.points:
+            if not out or math.hypot(x - out[-1][0], y - out[-1][1]) > 1e-6:
+                out.append((float(x), float(y)))
+    return out
+
+
 _CACHE: dict[tuple[object, ...], RouteEstimate] = {}
 
 
