@@ -55,8 +55,11 @@ class Guard(Protocol):
     about to make it true (a drive into a station the robot there is about to leave)."""
 
     timeout_s: float  # how long the skill waits at most [s]
-    # the ways the robots it waits for leave by: (from, to) floor points [m], to keep off
-    ways_out: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
+
+    @property
+    def ways_out(self) -> tuple[tuple[tuple[float, float], tuple[float, float]], ...]:
+        """The ways the robots it waits for leave by, to keep off: segments of floor points [m]."""
+        ...
 
     def released(self) -> bool | None:
         """True: it holds now, go on; False: not yet; None: it will not (stop waiting)."""

@@ -125,20 +125,16 @@ class DriveToStation(Skill):
             return StepOutcome("navigate to station", f"{nav.status.value}: {nav.detail}")
         return StepOutcome()
 
-    def undone_by_others(
-        self, ctx: SkillContext, lit: Lit | None, binding: Mapping[str, Any]
-    ) -> bool:
+    def undone_by_others(self, ctx: SkillContext, lit: Lit, binding: Mapping[str, Any]) -> bool:
         """The origin is no longer free because another robot drove in after this one left."""
-        if lit is None or lit != _FREES:
-            return False
-        return ctx.world.robot(ctx.robot).station != binding["origin"]
+        return lit == _FREES and ctx.world.robot(ctx.robot).station != binding["origin"]
 
 
 def _waiting_spots(
     ctx: SkillContext, dock: Pose, ways: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
 ) -> list[Pose]:
-    """Free parking spots near the dock, those off the other robots' ways out first (a
-    straight line from where each leaves to where it goes, ``OFF_WAY`` wide on each side)."""
+    """Free parking spots near the dock, those off the other robots' ways out first (``ways``:
+    the segments of their routes, ``OFF_WAY`` wide on each side)."""
     spots = parking_poses(ctx.world, ctx.robot, ctx.backend.profiles, near=dock, tries=SPOTS)
     gap = [min((_to_segment(p.t[:2], a, b) for a, b in ways), default=math.inf) for p in spots]
     ranked = sorted(range(len(spots)), key=lambda k: (gap[k] < OFF_WAY, k))

@@ -7,7 +7,6 @@ perceive, check postconditions. Conditions are data: symbolic literals (the sche
 
 from __future__ import annotations
 
-import itertools
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
@@ -87,18 +86,17 @@ class Skill(ABC):
             )
         ctx.backend.perceive(ctx, call, "post")
         post = self._conditions(ctx, schema.effects, self.post_checks, binding)
+        lits = schema.effects  # the first results, then the named checks
         post = tuple(
             replace(c, ok=True, detail="undone by another robot since")
-            if not c.ok and self.undone_by_others(ctx, lit, binding)
+            if k < len(lits) and not c.ok and self.undone_by_others(ctx, lits[k], binding)
             else c
-            for c, lit in itertools.zip_longest(post, schema.effects)
+            for k, c in enumerate(post)
         )
         outcome = Outcome.SUCCEEDED if all(c.ok for c in post) else Outcome.POSTCONDITION_FAILED
         return done(outcome, preconditions=pre, postconditions=post)
 
-    def undone_by_others(
-        self, ctx: SkillContext, lit: Lit | None, binding: Mapping[str, Any]
-    ) -> bool:
+    def undone_by_others(self, ctx: SkillContext, lit: Lit, binding: Mapping[str, Any]) -> bool:
         """Whether an effect ``lit`` observed false was made so by another robot after this
         skill made it true (robots act at once); never, unless a skill says so."""
         return False

@@ -109,9 +109,7 @@ class SymbolicBackend:
                 "navigate to station", f"blocked: the way to {call.binding['station']} is blocked"
             )
         schema = skill.schema(call.schema)
-        waits = skill.guards if ctx.guard is not None else ()  # released by another robot
-        atoms = [(lit.label, lit.ground(call.binding)) for lit in schema.pre]
-        unmet = [str(a) for k, a in atoms if not a.holds(self.truth) and k not in waits]
+        unmet = [str(a) for a in schema.preconditions(call.binding) if not a.holds(self.truth)]
         if unmet:
             return StepOutcome(f"{call.skill} (symbolic)", "reality disagrees: " + ", ".join(unmet))
         obj_id = call.binding.get("object")

@@ -4,8 +4,8 @@ A step is dispatched when its robot is free and the steps it waits for are done 
 released by another robot leaving its destination: once that one has started, timed as the
 schedule says; see :mod:`planner.planning.schedule`), in plan order. A staged drive starts
 without waiting for its release: the skill waits near the station for its guard
-(:class:`_Release`), which the dispatcher releases as it would have started an unstaged one. ``sequential`` runs one step
-at a time in plan order. Time is one clock:
+(:class:`_Release`), which the dispatcher releases as it would have started an unstaged one.
+``sequential`` runs one step at a time in plan order. Time is one clock:
 
 - ``sim``: the physics. In parallel every running skill has a thread in lockstep with the
   stepping loop (:mod:`robots.sim.concurrent`): deterministic for a seed. Robot-robot contact
@@ -21,6 +21,7 @@ replans for all robots.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import logging
 import math
@@ -74,15 +75,16 @@ class _Release:
         done: set[int],
     ) -> None:
         self.d, self.s, self.sched, self.started, self.done = d, s, sched, started, done
-        wait = (s.entry_s or s.start_s) - s.start_s
-        self.timeout_s = 2 * wait + RELEASE_SLACK_S
+        self.timeout_s = 2 * ((s.entry_s or s.start_s) - s.start_s) + RELEASE_SLACK_S
         self.at: float | None = None  # when it was released [s]
-        self.ways_out: tuple[tuple[tuple[float, float], tuple[float, float]], ...] = ()
-        if d.sim:  # where the skill waits is the physics' business
-            self.ways_out = tuple(w for i in s.released_by for w in self._ways(sched.steps[i]))
+
+    @functools.cached_property
+    def ways_out(self) -> tuple[tuple[tuple[float, float], tuple[float, float]], ...]:
+        """The routes (layout alone) the drives it waits for take, as segments; asked by a
+        skill that goes to wait somewhere."""
+        return tuple(w for i in self.s.released_by for w in self._ways(self.sched.steps[i]))
 
     def _ways(self, other: Scheduled) -> list[tuple[tuple[float, float], tuple[float, float]]]:
-        """The segments of the route the other robot's drive takes (on the layout alone)."""
         world, b = self.d.ex.world, other.call.binding
         robot = world.robot(other.robot)
         model = self.d.ex.profiles[robot.model].model

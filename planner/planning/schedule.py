@@ -34,7 +34,7 @@ from planner.planning.costs import leave_s, plan_durations_s
 from skills.library import get_skill
 from skills.results import SkillCall
 
-STAGE_S = 10.0  # [s] a staged drive's last leg in, from where it waited near the station (measured: 10.6 s)
+STAGE_S = 10.0  # [s] a staged drive's last leg, from where it waited (10.6 s measured)
 
 
 @dataclass(frozen=True)
