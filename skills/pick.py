@@ -22,7 +22,7 @@ from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
 from skills.motion import planned, retreat, tff
-from skills.primitives import ViewStatus
+from skills.primitives import Approach, ViewStatus
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -140,8 +140,10 @@ class Pick(Skill):
         ranked = grasps.ranked(seen[obj.id].pose, options, prims.tool_pose())
         k = ctx.attempt % len(ranked)  # after the same failure, start from the next grasp
         for grasp, pose in ranked[k:] + ranked[:k]:
-            target = grasps.pregrasp(pose, grasps.approach(grasp))
-            motion = planned(prims, partial(prims.move_arm, target, timeout_s=ARM_TIMEOUT))
+            way_in = Approach((0.0, 0.0, 1.0), grasps.approach(grasp), "tool")
+            target = grasps.pregrasp(pose, way_in.distance)
+            move = partial(prims.move_arm, target, timeout_s=ARM_TIMEOUT, then=way_in)
+            motion = planned(prims, move)
             if motion.ok:
                 return self._grasp(ctx, call, grasp, pose)
             failures.append(f"{grasp.name}: {motion.status.value} ({motion.detail})")

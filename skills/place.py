@@ -23,6 +23,7 @@ from skills.context import SkillContext
 from skills.geometry import place_target
 from skills.motion import RETREAT_LIFT, planned, retreat, tff
 from skills.placement import sample_spot
+from skills.primitives import Approach
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -127,7 +128,10 @@ class Place(Skill):
         preplace = Pose(
             (*tool_target.position[:2], tool_target.position[2] + PREPLACE), tool_target.quat
         )
-        motion = planned(prims, lambda: prims.move_arm(preplace, timeout_s=ARM_TIMEOUT))
+        down_to = Approach((0.0, 0.0, -1.0), PREPLACE)  # the descent, the links clear of all
+        motion = planned(
+            prims, lambda: prims.move_arm(preplace, timeout_s=ARM_TIMEOUT, then=down_to)
+        )
         if not motion.ok:
             return StepOutcome(
                 "planned motion to pre-place pose", f"{motion.status.value}: {motion.detail}"

@@ -22,6 +22,17 @@ Frame = Literal["world", "tool", "base"]
 ArmPosture = Literal["home", "transport"]
 
 
+@dataclass(frozen=True)
+class Approach:
+    """A straight tool motion that follows an arm motion (a pick's way in to the grasp, a place's
+    descent): ``distance`` [m] along ``direction`` (unit, in ``frame``; "tool" is the tool frame
+    at the arm motion's target)."""
+
+    direction: tuple[float, float, float]
+    distance: float
+    frame: Frame = "world"
+
+
 class MotionStatus(Enum):
     SUCCEEDED = "succeeded"
     NO_IK = "no_ik"  # no joint configuration reaches the target
@@ -116,8 +127,13 @@ class Primitives(Protocol):
         of ``target`` (world); whether that point is in view now."""
         ...
 
-    def move_arm(self, target: Pose, *, timeout_s: float = 5.0) -> MotionResult:
-        """Planned, collision-free arm motion bringing the tool frame to ``target`` (world)."""
+    def move_arm(
+        self, target: Pose, *, timeout_s: float = 5.0, then: Approach | None = None
+    ) -> MotionResult:
+        """Planned, collision-free arm motion bringing the tool frame to ``target`` (world).
+        With ``then``, the arm takes a configuration from which the tool can make that straight
+        motion next with the arm's links clear of everything (what the gripper or a held object
+        meets, the wrist's force sensor feels; the links it cannot): NO_IK if there is none."""
         ...
 
     def move_arm_posture(self, posture: ArmPosture, *, timeout_s: float = 5.0) -> MotionResult:

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.pose import Pose
-from robots.sim.arm import gripper
+from robots.sim.arm import approach, gripper
 from robots.sim.arm.binding import FreeJoints, arm_io, free_joints, gripper_io, wrist_sensor
 from robots.sim.arm.cartesian import CartesianLimits, cartesian_move
 from robots.sim.arm.collision import CollisionChecker
@@ -34,6 +34,7 @@ from robots.sim.base import navigation
 from robots.sim.sensing import gaze, perception
 from robots.sim.world.scene import Scene
 from skills.primitives import (
+    Approach,
     ArmPosture,
     CartesianResult,
     Detection,
@@ -243,9 +244,12 @@ class SimPrimitives:
         return gripper.state(self.model, self.data, self.grip)
 
     # arm -----------------------------------------------------------------------------------
-    def move_arm(self, target: Pose, *, timeout_s: float = 5.0) -> MotionResult:
-        """IK (arm joints only, base fixed), OMPL plan, then tracking by the servos."""
-        goal = self._ik_goal(target)
+    def move_arm(
+        self, target: Pose, *, timeout_s: float = 5.0, then: Approach | None = None
+    ) -> MotionResult:
+        """IK (arm joints only, base fixed; with ``then``, a solution the approach can start
+        from: :mod:`robots.sim.arm.approach`), OMPL plan, then tracking by the servos."""
+        goal = self._ik_goal(target, then)
         if isinstance(goal, str):
             return MotionResult(MotionStatus.NO_IK, goal)
         return self.move_joints(goal, timeout_s=timeout_s)
@@ -258,9 +262,11 @@ class SimPrimitives:
             self._solvers[free] = IKSolver(self.model, self.ik.site, joints, solver=self.ik.solver)
         return self._solvers[free].solve(target, self.data.qpos.copy(), rng=self.rng)
 
-    def _ik_goal(self, target: Pose, attempts: int = 6) -> NDArray[np.float64] | str:
-        """A collision-free IK solution (k,) for ``target``, or why there is none: first from
-        the current joints, then from random arm configurations."""
+    def _ik_goal(
+        self, target: Pose, then: Approach | None = None, attempts: int = 6
+    ) -> NDArray[np.float64] | str:
+        """A collision-free IK solution (k,) for ``target`` (from which ``then`` is clear), or
+        why there is none: first from the current joints, then from random arm configurations."""
         self.checker.sync(self.data.qpos)
         why = "no IK solution"
         for k in range(attempts):
@@ -276,12 +282,28 @@ class SimPrimitives:
                 )
                 continue
             if self.checker.is_valid(res.q):
-                return res.q
+                line = None if then is None else self._approach_blocked(res.qpos, target, then)
+                if line is None:
+                    return res.q
+                why = f"from every IK solution found, the approach is blocked: {line}"
+                continue
             pairs = self.checker.colliding_pairs(res.q)
             why = "every IK solution found is in collision: " + ", ".join(
                 f"{a} vs {b}" for a, b in pairs[:3]
             )
         return why
+
+    def _approach_blocked(
+        self, qpos: NDArray[np.float64], target: Pose, then: Approach
+    ) -> str | None:
+        d = np.asarray(then.direction, dtype=float)
+        if then.frame == "tool":
+            d = target.rotation @ d
+        elif then.frame == "base":
+            d = self.base_pose().rotation @ d
+        return approach.blocked(
+            self.ik_cart, self.checker, qpos, target, d / np.linalg.norm(d), then.distance
+        )
 
     def move_joints(self, goal: NDArray[np.float64], *, timeout_s: float = 5.0) -> MotionResult:
         """Planned, collision-free motion of the arm joints to ``goal`` (k,) [rad]."""

@@ -96,6 +96,7 @@ class CollisionChecker:
         self.gripper_bodies = subtree(model, model.body(gripper_body).id)
         self.collidable = (model.geom_contype != 0) | (model.geom_conaffinity != 0)
         self.moving = self.collidable & np.isin(model.geom_bodyid, list(self.arm_bodies))
+        self.links = self.moving & ~np.isin(model.geom_bodyid, list(self.gripper_bodies))
         self.attached: Attached | None = None
         self._synced = self.model.qpos0.copy()
         self._apply_classes()
@@ -263,6 +264,14 @@ class CollisionChecker:
     def is_valid(self, q: NDArray[np.float64], slack: float = 0.0) -> bool:
         """Whether arm configuration ``q`` (k,) is collision free (see :meth:`colliding_pairs`)."""
         return len(self._bad_contacts(q, slack)) == 0
+
+    def link_collisions(self, q: NDArray[np.float64]) -> list[tuple[str, str]]:
+        """The collisions at ``q`` (k,) (clearance checked) of the arm's links, the gripper and
+        a held object aside: what a straight tool motion must keep clear of, as the wrist's force
+        sensor cannot feel it."""
+        g = self._bad_contacts(q, 0.0)
+        g = g[self.links[g[:, 0]] | self.links[g[:, 1]]]
+        return [(_geom_name(self.model, a), _geom_name(self.model, b)) for a, b in g]
 
     def _bad_contacts(self, q: NDArray[np.float64], slack: float) -> NDArray[np.int32]:
         """Geom pairs (c, 2) of the contacts that count as collisions at ``q``."""
