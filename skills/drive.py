@@ -19,6 +19,7 @@ from skills.skill import Skill
 
 log = logging.getLogger(__name__)
 SPOTS = 8  # parking spots near the station looked at for waiting
+ENTRY = 1.0  # [m] behind the dock: where the spots to wait at are looked for nearest first
 OFF_WAY = 1.5  # [m] from another robot's way out, at least, where one can
 WAIT_TICK_S = 0.1  # [s] a staged drive checks its guard this often
 BACK_OFF = 0.25  # [m] backwards before folding the arm when the fold would touch the table
@@ -133,9 +134,11 @@ class DriveToStation(Skill):
 def _waiting_spots(
     ctx: SkillContext, dock: Pose, ways: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
 ) -> list[Pose]:
-    """Free parking spots near the dock, those off the other robots' ways out first (``ways``:
-    the segments of their routes, ``OFF_WAY`` wide on each side)."""
-    spots = parking_poses(ctx.world, ctx.robot, ctx.backend.profiles, near=dock, tries=SPOTS)
+    """Free parking spots near the way in (``ENTRY`` behind the dock: on the side the robot
+    drives in from, not across the table from it), those off the other robots' ways out first
+    (``ways``: the segments of their routes, ``OFF_WAY`` wide on each side)."""
+    entry = dock @ Pose((-ENTRY, 0.0, 0.0))
+    spots = parking_poses(ctx.world, ctx.robot, ctx.backend.profiles, near=entry, tries=SPOTS)
     gap = [min((_to_segment(p.t[:2], a, b) for a, b in ways), default=math.inf) for p in spots]
     ranked = sorted(range(len(spots)), key=lambda k: (gap[k] < OFF_WAY, k))
     return [spots[k] for k in ranked][:3]

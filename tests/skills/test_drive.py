@@ -6,6 +6,9 @@ import pytest
 from skill_helpers import symbolic_ctx
 
 from domain.errors import WorldError
+from domain.pose import Pose
+from planner.execution.session import open_session
+from skills.drive import _waiting_spots
 from skills.results import Outcome
 from skills.task_api import SkillFailed, drive_to_station, pick_up, task_session
 
@@ -44,3 +47,19 @@ def test_pr2_drives_holding(rotor_pr2):
         pick_up("box1")
         assert drive_to_station("rotor press station").ok
     assert ctx.world.held_by("pr2").id == "box1"
+
+
+def test_a_staged_drive_waits_on_the_side_it_drives_in_from_not_across_the_table():
+    # factory_trio's warehouse: the table stands east of the dock, which is entered from the
+    # west. The spots next to the station point lie east of the table, a long way round.
+    session = open_session("factory_trio")
+    ctx = symbolic_ctx(session, "pr2")
+    world, profiles = ctx.world, ctx.backend.profiles
+    station = world.station("warehouse").pose
+    world.move_robot("helper_a", profiles["little_helper"].model.base_at(station), "warehouse")
+    world.move_robot("pr2", Pose.from_xyz_yaw(9.0, 3.0, 0.0, 0.0), None)
+    dock = ctx.profile.model.base_at(station)
+    way_in = dock @ Pose((-1.0, 0.0, 0.0))  # where the straight approach starts
+    spots = _waiting_spots(ctx, dock, ())
+    assert spots
+    assert all(p.distance(way_in) < 2.5 for p in spots), [p.position[:2] for p in spots]
