@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from domain.errors import SkillplanError
 from domain.pose import Pose
-from robots.sim.base.obstacles import first_in_way, heading_to
+from robots.sim.base.obstacles import crossing, first_in_way, heading_to
 from robots.sim.base.speed import (
     ALIGN_TOL,
     END_TOL,
@@ -40,6 +40,10 @@ LOOKAHEAD_FINAL = 0.25  # on the final approach leg [m]
 WATCH_EVERY = 10  # control periods between checks of the way ahead
 WATCH_AHEAD = 1.5  # [m] of path watched for unmapped things
 WATCH_MARGIN = 0.05  # [m]
+CROSS_HORIZON_S = 2.5  # [s] ahead in time watched for another robot driving across the way
+CROSS_STEP_S = 0.25  # [s]
+CROSS_MARGIN = 0.15  # [m]: the prediction is rough (the other's velocity held)
+CROSS_SPEED = 0.5  # of the forward cap: the speed assumed for itself when slower (turning, waiting)
 STALL_S = 4.0  # no progress for this long [s] means blocked
 
 
@@ -104,6 +108,25 @@ class Leg:
                 cross = float(d[0] * (p - a)[1] - d[1] * (p - a)[0]) / math.sqrt(n2)
                 best = (dist, float(cum[i] + t * math.sqrt(n2)), cross)
         return best[1], best[2]
+
+
+def timed_way(legs: list[Leg], s: float, speed: float) -> list[tuple[float, Pose]]:
+    """(seconds from now, base pose) along ``legs`` from ``s`` [m] into the first one, at
+    ``speed`` [m/s], every ``CROSS_STEP_S`` up to ``CROSS_HORIZON_S`` (standing at the end of
+    the last leg once there)."""
+    out = []
+    for k in range(1, round(CROSS_HORIZON_S / CROSS_STEP_S) + 1):
+        t = k * CROSS_STEP_S
+        a, i = s + speed * t, 0
+        while i < len(legs) - 1 and a > float(legs[i].lengths[-1]):
+            a -= float(legs[i].lengths[-1])
+            i += 1
+        leg = legs[i]
+        a = min(a, float(leg.lengths[-1]))
+        q, p = leg.at(max(a - 0.05, 0.0)), leg.at(max(a, 0.05))
+        heading = heading_to(q, p) if leg.sign > 0 else heading_to(p, q)
+        out.append((t, Pose.from_xyz_yaw(float(p[0]), float(p[1]), 0.0, heading)))
+    return out
 
 
 class Driver:
@@ -223,11 +246,21 @@ class Driver:
         if hit is not None:
             where = f"({hit[1][0]:.2f}, {hit[1][1]:.2f})"
             raise Blocked(f"{hit[0]!r} is in the way at {where}", thing=hit[0])
+        if not leg.depart:
+            timed = timed_way([leg], s, self.speed_ahead())
+            other = crossing(self.scene, self.h.robot_id, timed, CROSS_MARGIN)
+            if other is not None:
+                raise Blocked(f"{other!r} is about to cross the way", thing=other)
         t0, p0 = self._progress
         if now.distance(p0) > 0.05 or abs(math.remainder(now.yaw - p0.yaw, 2 * math.pi)) > 0.1:
             self._progress = (self.scene.time, now)
         elif self.scene.time - t0 > STALL_S:
             raise Blocked(f"no progress for {STALL_S:.0f} s")
+
+    def speed_ahead(self) -> float:
+        """The forward speed [m/s] its way ahead is timed with: the present one, at least
+        ``CROSS_SPEED`` of the cap (it is about to drive on)."""
+        return max(abs(float(self.cmd[0])), CROSS_SPEED * self.limits.forward)
 
     # behaviours ----------------------------------------------------------------------------
     def follow(self, leg: Leg) -> None:

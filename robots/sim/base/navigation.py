@@ -8,7 +8,9 @@ holonomic base (PR2) also corrects its cross-track error sideways within its sid
 settles on the goal with a full planar P controller. The world-frame base velocity servos are
 re-commanded from the current heading at every physics step.
 
-Another robot seen in the way ahead: the base stops and waits (at most ``wait_s``). When the
+Another robot seen in the way ahead, or driving so that it will be there when this one is (its
+velocity held over the next seconds; robots give way by id, :func:`obstacles.crossing`): the base
+stops and waits (at most ``wait_s``). When the
 way ahead is free again (the other robot crossed it, or drove on) it drives on along the same
 route; when the other robot stands still in the way (``still_s``), a new route is planned round
 it where it stands. Routes are planned round the other robots where they stand and where those
@@ -32,6 +34,7 @@ import numpy as np
 from domain.pose import Pose
 from robots.sim.base import map as nav_map
 from robots.sim.base.drive import (
+    CROSS_MARGIN,
     WATCH_EVERY,
     WATCH_MARGIN,
     Blocked,
@@ -39,8 +42,16 @@ from robots.sim.base.drive import (
     Interrupted,
     Leg,
     TimedOut,
+    timed_way,
 )
-from robots.sim.base.obstacles import first_in_way, floor_map, goal_rects, heading_for, heading_to
+from robots.sim.base.obstacles import (
+    crossing,
+    first_in_way,
+    floor_map,
+    goal_rects,
+    heading_for,
+    heading_to,
+)
 from robots.sim.base.speed import TURN_START
 from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus
@@ -224,11 +235,22 @@ def _wait_for(drv: Driver, other: str, legs: list[Leg], cfg: NavConfig) -> bool:
         if now.distance(there) > 0.02 or turned > 0.02:
             still_since, there = scene.time, now
         way = _way_ahead(drv, legs, cfg.clear_ahead)
-        if first_in_way(scene, drv.h.robot_id, way, WATCH_MARGIN) is None:
+        if first_in_way(scene, drv.h.robot_id, way, WATCH_MARGIN) is None and not _crossed(
+            drv, legs
+        ):
             return True
         if scene.time - still_since >= cfg.still_s:
             return False
     return False
+
+
+def _crossed(drv: Driver, legs: list[Leg]) -> bool:
+    """Whether another robot is about to cross the way ahead if it drove on now."""
+    if not legs or legs[0].depart:
+        return False
+    s = legs[0].project(drv.pose().t[:2])[0]
+    timed = timed_way(legs, s, drv.speed_ahead())
+    return crossing(drv.scene, drv.h.robot_id, timed, CROSS_MARGIN) is not None
 
 
 def _wait_for_a_way(

@@ -21,6 +21,7 @@ from robots.sim.world.scene import Scene
 from skills.floor import FloorMap, Rect, footprint_points, static_rects
 
 FLOOR_OBJECT_Z = 0.4  # an object whose centre is lower than this [m] lies on the floor
+MOVING = 0.05  # [m/s] a robot slower than this is standing (its footprint is watched as is)
 
 
 def _robot_rect(scene: Scene, robot_id: str) -> Rect:
@@ -100,6 +101,37 @@ def first_in_way(
         for r, pts in things:
             if float(np.min(me.distance(pts))) < margin:
                 return r.name, (r.x, r.y)
+    return None
+
+
+def crossing(
+    scene: Scene, robot_id: str, ahead: list[tuple[float, Pose]], margin: float
+) -> str | None:
+    """The first other robot, driving, that this one gives way to: on at its present velocity,
+    its footprint comes within ``margin`` [m] of this robot's at the same time on the way ahead
+    (``ahead``: (seconds from now, base pose)). Robots give way by id (the greater to the
+    lesser), so that of two robots about to cross one drives on and the other waits: both
+    waiting would each see the other standing and drive on again, together."""
+    fx, fy = scene.robot(robot_id).profile.footprint
+    for rid in sorted(scene.robots):
+        if rid >= robot_id:
+            break  # those it has the way before
+        h = scene.robot(rid)
+        vx, vy, w = (float(v) for v in scene.data.qvel[h.base_dof])
+        if math.hypot(vx, vy) < MOVING:
+            continue
+        p = scene.base_pose(rid)
+        ox, oy = h.profile.footprint
+        for t, pose in ahead:
+            there = Pose.from_xyz_yaw(
+                p.position[0] + vx * t, p.position[1] + vy * t, 0.0, p.yaw + w * t
+            )
+            other = _rect_points(
+                Rect(rid, there.position[0], there.position[1], there.yaw, ox / 2, oy / 2)
+            )
+            me = Rect(robot_id, pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
+            if float(np.min(me.distance(other))) < margin:
+                return rid
     return None
 
 

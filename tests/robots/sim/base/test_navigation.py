@@ -287,3 +287,45 @@ def test_a_route_stops_to_turn_at_every_sharp_bend() -> None:
     assert [len(leg.points) for leg in legs] == [3, 2, 2]  # the gentle bend is driven through
     assert [leg.stop for leg in legs] == [True, True, False]
     assert all(np.allclose(a.points[-1], b.points[0]) for a, b in itertools.pairwise(legs))
+
+
+@pytest.mark.sim
+def test_a_robot_about_to_drive_across_the_way_is_given_way_before_it_is_in_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # The PR2 drives along y = 4; the Little Helper ("lh", the lesser id: it has the way)
+    # crosses that line at x = 5 at 1 m/s (moved by hand), timed to meet it. The PR2 waits
+    # while the Little Helper is still beside the way (not yet in the strip it drives along).
+    scene = build_scene(two_robot_world())
+    _move_base(scene, "lh", 5.0, 0.8)
+    scene.data.qpos[scene.robot("pr2").base_qpos] = [2.0, 4.0, 0.0]
+    mujoco.mj_forward(scene.model, scene.data)
+    where: list[float] = []  # the Little Helper's y when the PR2 began to wait
+    from robots.sim.base import navigation
+
+    real_wait = navigation._wait_for
+
+    def wait(drv, other, legs, cfg):  # type: ignore[no-untyped-def]
+        where.append(float(scene.base_pose("lh").position[1]))
+        return real_wait(drv, other, legs, cfg)
+
+    monkeypatch.setattr(navigation, "_wait_for", wait)
+    start: list[float] = []
+    gaps: list[float] = []
+
+    def cross(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        pr2 = scene.base_pose("pr2")
+        if not start and pr2.position[0] > 3.0:
+            start.append(data.time)
+        if start:
+            y = min(0.8 + 1.0 * (data.time - start[0]), 7.5)
+            _move_base(scene, "lh", 5.0, y)
+            scene.data.qvel[scene.robot("lh").base_dof[1]] = 1.0 if y < 7.5 else 0.0
+        gaps.append(pr2.distance(scene.base_pose("lh")))
+
+    goal = Pose.from_xyz_yaw(8.0, 4.0, 0.0, 0.0)
+    result = navigate(scene, "pr2", goal, on_step=cross)
+    assert result.status is NavStatus.ARRIVED, result.detail
+    assert where, "the PR2 never waited"
+    assert where[0] < 4.0 - 1.0  # beside the way still: seen coming, not found in the way
+    assert min(gaps) > 0.9  # the two bases' centres; they touch below about 0.7 m
