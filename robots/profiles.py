@@ -253,11 +253,14 @@ PR2 = SimProfile(
         }
     ),
     # sim medians over pr2-tabletop and pr2-rotor-cap (10 calls each; the "robot model" table of
-    # MEASURED_BY): pick 6.95 s, place 7.80 s; drive extra over the route estimate 2.52 s from a
-    # station (10 drives), 1.74 s from the start (4). leave_s: 9.4 s from assembly on
+    # MEASURED_BY, re-run in session 5 with --jobs 2, sim seconds being the same: 7.33 s and
+    # 8.22 s; 6.95 s and 7.80 s as measured in session 4, 7.36 s and 8.15 s on b0b1d6c before
+    # session 5's clear way in): pick 7.33 s, place 8.22 s; drive
+    # extra over the route estimate 2.52 s from a station (10 drives; 2.80 s in session 5), 1.74 s
+    # from the start (4). leave_s: 9.4 s from assembly on
     # factory_trio's bundled goal, 9.7 s on factory_small's (bench makespan --backend sim
     # --bundled-only), 1 m from the dock
-    durations=SkillDurations(6.95, 7.8, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
+    durations=SkillDurations(7.33, 8.22, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
 )
 
 # Little Helper -------------------------------------------------------------------------------------
