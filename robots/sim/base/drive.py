@@ -45,6 +45,7 @@ CROSS_STEP_S = 0.25  # [s]
 CROSS_MARGIN = 0.15  # [m]: the prediction is rough (the other's velocity held)
 CROSS_SPEED = 0.5  # of the forward cap: the speed assumed for itself when slower (turning, waiting)
 STALL_S = 4.0  # no progress for this long [s] means blocked
+SHORTCUT_EVERY = 5  # way-ahead checks between looks for a shorter way (see Driver.shortcut)
 
 
 class Blocked(SkillplanError):
@@ -63,6 +64,14 @@ class TimedOut(SkillplanError):
 
 class Interrupted(TimedOut):
     """The caller's ``until`` came true: stop here (internal to navigation)."""
+
+
+class Shortcut(SkillplanError):
+    """A shorter way to the goal is free now (internal to navigation): its ``legs``."""
+
+    def __init__(self, legs: list[Leg]) -> None:
+        super().__init__("a shorter way is free now")
+        self.legs = legs
 
 
 @dataclass(frozen=True)
@@ -142,6 +151,10 @@ class Driver:
     ) -> None:
         self.scene, self.h, self.deadline, self.on_step = scene, handle, deadline, on_step
         self.until = until
+        # asked on the way (not on a departure or final leg): the legs of a shorter way, if any
+        self.shortcut: Callable[[Driver], list[Leg] | None] | None = None
+        self.route: list[Leg] = []  # the legs being driven (set by the navigation)
+        self.leg_s = (0, 0.0)  # the leg followed now (index in ``route``) and how far along [m]
         self.limits = handle.profile.base_limits
         self.holonomic = handle.profile.holonomic
         self.cmd = np.zeros(3)
@@ -256,6 +269,13 @@ class Driver:
             self._progress = (self.scene.time, now)
         elif self.scene.time - t0 > STALL_S:
             raise Blocked(f"no progress for {STALL_S:.0f} s")
+        if leg.final or leg.depart or self.shortcut is None:
+            return
+        if self.ticks % (WATCH_EVERY * SHORTCUT_EVERY) == 0:
+            self.leg_s = (self.leg_s[0], s)
+            legs = self.shortcut(self)
+            if legs is not None:
+                raise Shortcut(legs)
 
     def speed_ahead(self) -> float:
         """The forward speed [m/s] its way ahead is timed with: the present one, at least

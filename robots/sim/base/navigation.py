@@ -41,6 +41,7 @@ from robots.sim.base.drive import (
     Driver,
     Interrupted,
     Leg,
+    Shortcut,
     TimedOut,
     timed_way,
 )
@@ -57,6 +58,9 @@ from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus
 
 log = logging.getLogger(__name__)
+MOVED_M = 0.5  # [m] the others moved this much since the last look for a shorter way
+SHORTER_M = 1.5  # [m] a shorter way is taken on the way when it saves this much ...
+SHORTER = 0.8  # ... and is at most this fraction of what is left of the route
 
 StepHook = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
@@ -76,6 +80,7 @@ class NavConfig:
     clear_ahead: float = 2.5  # [m] of the way ahead that must be free to drive on
     waits: int = 4  # encounters where the way ahead cleared and the route went on, at most
     reroutes: int = 2  # new routes around robots that stay in the way
+    shortcuts: int = 4  # shorter ways taken on the way (others moved off the direct one), at most
 
 
 def _floor(p: Pose) -> Pose:
@@ -170,6 +175,43 @@ def _plan_legs(
     return legs
 
 
+def _shortcuts(
+    scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig
+) -> Callable[[Driver], list[Leg] | None]:
+    """The driver's look for a shorter way (:attr:`Driver.shortcut`): once the other robots
+    moved ``MOVED_M`` since the last look, plan again from here; the new legs when they are
+    shorter than what is left of the route by ``SHORTER_M`` and by the factor ``SHORTER``. A
+    route planned round a robot that stood in the way and has left since is a detour."""
+    seen = _others_at(scene, robot_id)
+
+    def look(drv: Driver) -> list[Leg] | None:
+        nonlocal seen
+        now = _others_at(scene, robot_id)
+        if all(now[r].distance(seen[r]) < MOVED_M for r in now):
+            return None
+        seen = now
+        legs = plan_legs(scene, robot_id, goal, cfg)
+        if isinstance(legs, NavigationResult):
+            return None
+        k, s = drv.leg_s
+        left = _length(drv.route[k:]) - s
+        new = _length(legs)
+        if new >= min(left - SHORTER_M, SHORTER * left):
+            return None
+        log.info("navigate %s: a shorter way is free (%.1f m, not %.1f m)", robot_id, new, left)
+        return legs
+
+    return look
+
+
+def _others_at(scene: Scene, me: str) -> dict[str, Pose]:
+    return {r: scene.base_pose(r) for r in scene.robots if r != me}
+
+
+def _length(legs: list[Leg]) -> float:
+    return sum(float(leg.lengths[-1]) for leg in legs)
+
+
 def _errors(scene: Scene, robot_id: str, goal: Pose) -> tuple[float, float]:
     here = scene.base_pose(robot_id)
     dyaw = math.remainder(here.yaw - goal.yaw, 2 * math.pi)
@@ -180,7 +222,9 @@ def _drive(drv: Driver, legs: list[Leg], goal: Pose, cfg: NavConfig) -> None:
     """Drive the legs and settle; a differential base that stopped beside the goal backs up
     along the goal heading (where that is free) and approaches again. A Blocked exception
     carries the legs still to drive (``remaining``), the interrupted one first."""
+    drv.route = legs
     for k, leg in enumerate(legs):
+        drv.leg_s = (k, 0.0)
         try:
             drv.follow(leg)
         except Blocked as exc:
@@ -333,13 +377,18 @@ def _navigate(
         log.info("navigate %s: %s (%s)", robot_id, plan.status.value, plan.detail)
         return plan
     status, detail = NavStatus.ARRIVED, ""
-    waits, reroutes = 0, 0
+    waits, reroutes, shortcuts = 0, 0, 0
+    drv.shortcut = _shortcuts(scene, robot_id, goal, cfg)
     try:
         while True:
             try:
                 _drive(drv, plan, goal, cfg)
                 status = NavStatus.ARRIVED
                 break
+            except Shortcut as exc:
+                plan, shortcuts = exc.legs, shortcuts + 1
+                if shortcuts == cfg.shortcuts:
+                    drv.shortcut = None
             except Blocked as exc:
                 status, detail = NavStatus.BLOCKED, str(exc)
                 if exc.thing not in scene.robots:
