@@ -329,3 +329,34 @@ def test_a_robot_about_to_drive_across_the_way_is_given_way_before_it_is_in_it(
     assert where, "the PR2 never waited"
     assert where[0] < 4.0 - 1.0  # beside the way still: seen coming, not found in the way
     assert min(gaps) > 0.9  # the two bases' centres; they touch below about 0.7 m
+
+
+@pytest.mark.sim
+def test_a_route_round_a_robot_that_has_left_is_shortened_on_the_way(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # A wall across the hall at x = 3.5 with a door on the Little Helper's line (y 4.2-5.8) and
+    # a way round at the top. The PR2 stands in the door, so the route goes round the top (8 m,
+    # not 5.4 m); once the PR2 has driven off, the Little Helper takes the door after all.
+    world = two_robot_world()
+    wall = (0.2, 4.2, 1.0), Pose.from_xyz_yaw(3.5, 2.1, 0.0, 0.0)
+    world.add_obstacle(Obstacle("wall_low", "wall", *wall))
+    world.add_obstacle(
+        Obstacle("wall_high", "wall", (0.2, 0.6, 1.0), Pose.from_xyz_yaw(3.5, 6.1, 0.0, 0.0))
+    )
+    scene = build_scene(world)
+    _move_base(scene, "pr2", 3.5, 5.0)
+    plans = _count_plans(monkeypatch)
+    at_wall: list[float] = []  # the Little Helper's y where it crosses x = 3.5
+
+    def leave(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if 1.5 < data.time < 1.6:
+            _move_base(scene, "pr2", 9.5, 0.6)  # it drove off (moved by hand)
+        p = scene.base_pose("lh").position
+        if abs(p[0] - 3.5) < 0.05 and not at_wall:
+            at_wall.append(float(p[1]))
+
+    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=leave)
+    assert result.status is NavStatus.ARRIVED, result.detail
+    assert len(plans) == 2  # round the top, then through the door
+    assert at_wall and 4.2 < at_wall[0] < 5.8
