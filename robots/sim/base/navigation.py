@@ -10,12 +10,14 @@ re-commanded from the current heading at every physics step.
 
 Another robot seen in the way ahead, or driving so that it will be there when this one is (its
 velocity held over the next seconds; robots give way by id, :func:`obstacles.crossing`): the base
-stops and waits (at most ``wait_s``). When the
-way ahead is free again (the other robot crossed it, or drove on) it drives on along the same
-route; when the other robot stands still in the way (``still_s``), a new route is planned round
-it where it stands. Routes are planned round the other robots where they stand and where those
-that are driving are going (their goals' footprints; without such a way, round where they
-stand only).
+stops and waits (at most ``wait_s``). When the way ahead is free again (the other robot crossed
+it, or drove on) it drives on along the same route; when the other robot stands still in the way
+(``still_s``), a new route is planned round it where it stands. Routes are planned round the
+other robots where they stand and where those that are driving are going (their goals'
+footprints; without such a way, round where they stand only). On the way, once the others have
+moved, it plans again and takes a way much shorter than what is left (``SHORTER_M``,
+``SHORTER``; at most ``shortcuts`` times): a route round a robot that stood in the way and has
+left since is a detour.
 
 Ends with ARRIVED (within ``pos_tol`` and ``yaw_tol``), NO_PATH, BLOCKED (something not on the
 map is in the way, the base touches something, or it stops making progress) or TIMEOUT.
