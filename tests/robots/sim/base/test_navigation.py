@@ -157,16 +157,36 @@ def _count_waits(monkeypatch: pytest.MonkeyPatch, scene: Scene) -> list[tuple[st
 
 
 def _count_plans(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """One entry per route the robot set out on: the plans navigation drives, and the shorter
+    ways taken on the way (the look for one plans as well, and is counted only when taken)."""
     from robots.sim.base import navigation
 
     plans: list[int] = []
-    real_plan = navigation.plan_legs
+    real_plan, real_shortcuts = navigation.plan_legs, navigation._shortcuts
+    looking: list[bool] = []
 
     def counted(*args, **kwargs):  # type: ignore[no-untyped-def]
-        plans.append(1)
+        if not looking:
+            plans.append(1)
         return real_plan(*args, **kwargs)
 
+    def shortcuts(*args, **kwargs):  # type: ignore[no-untyped-def]
+        look = real_shortcuts(*args, **kwargs)
+
+        def counted_look(drv):  # type: ignore[no-untyped-def]
+            looking.append(True)
+            try:
+                legs = look(drv)
+            finally:
+                looking.pop()
+            if legs is not None:
+                plans.append(1)
+            return legs
+
+        return counted_look
+
     monkeypatch.setattr(navigation, "plan_legs", counted)
+    monkeypatch.setattr(navigation, "_shortcuts", shortcuts)
     return plans
 
 
