@@ -102,6 +102,13 @@ class Leg:
         seg = max(float(cum[i + 1] - cum[i]), 1e-9)
         return a + (b - a) * (s - cum[i]) / seg
 
+    def pose(self, s: float) -> Pose:
+        """The base pose at arc length ``s`` [m]: there, heading the way the base faces while
+        it drives the leg (along it, or against it in reverse), from the 5 cm before ``s``."""
+        q, p = self.at(s - 0.05), self.at(s)
+        heading = heading_to(q, p) if self.sign > 0 else heading_to(p, q)
+        return Pose.from_xyz_yaw(float(p[0]), float(p[1]), 0.0, heading)
+
     def project(self, p: NDArray[np.float64]) -> tuple[float, float]:
         """(arc length [m], signed cross-track error [m], left positive) of point p."""
         cum = self.lengths
@@ -131,10 +138,7 @@ def timed_way(legs: list[Leg], s: float, speed: float) -> list[tuple[float, Pose
             a -= float(legs[i].lengths[-1])
             i += 1
         leg = legs[i]
-        a = min(a, float(leg.lengths[-1]))
-        q, p = leg.at(max(a - 0.05, 0.0)), leg.at(max(a, 0.05))
-        heading = heading_to(q, p) if leg.sign > 0 else heading_to(p, q)
-        out.append((t, Pose.from_xyz_yaw(float(p[0]), float(p[1]), 0.0, heading)))
+        out.append((t, leg.pose(max(min(a, float(leg.lengths[-1])), 0.05))))
     return out
 
 
@@ -251,10 +255,7 @@ class Driver:
         poses = [now]
         total = float(leg.lengths[-1])
         for k in range(1, int(WATCH_AHEAD / 0.15) + 1):
-            a = min(s + 0.15 * k, total)
-            q, ahead = leg.at(a - 0.05), leg.at(a)
-            heading = heading_to(q, ahead) if leg.sign > 0 else heading_to(ahead, q)
-            poses.append(Pose.from_xyz_yaw(float(ahead[0]), float(ahead[1]), 0.0, heading))
+            poses.append(leg.pose(min(s + 0.15 * k, total)))
         hit = first_in_way(self.scene, self.h.robot_id, poses, WATCH_MARGIN)
         if hit is not None:
             where = f"({hit[1][0]:.2f}, {hit[1][1]:.2f})"

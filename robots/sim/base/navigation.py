@@ -255,9 +255,7 @@ def _way_ahead(drv: Driver, legs: list[Leg], ahead: float, step: float = 0.15) -
         total = float(leg.lengths[-1])
         while left > 0.0 and a < total:
             a, left = min(a + step, total), left - step
-            q, p = leg.at(a - 0.05), leg.at(a)
-            heading = heading_to(q, p) if leg.sign > 0 else heading_to(p, q)
-            poses.append(Pose.from_xyz_yaw(float(p[0]), float(p[1]), 0.0, heading))
+            poses.append(leg.pose(a))
         if left <= 0.0:
             break
     return poses
