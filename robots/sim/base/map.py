@@ -10,6 +10,7 @@ reverse and a final approach leg driven forward.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -110,9 +111,12 @@ def _grid(fmap: FloorMap, res: float) -> tuple[Points, NDArray[np.float64], tupl
     return pts, fmap.clearance(pts).reshape(nx_, ny_), (nx_, ny_)
 
 
+@functools.lru_cache(maxsize=8)
 def grid_graph(fmap: FloorMap, radius: float, res: float) -> tuple[nx.Graph, float]:
     """8-connected graph of free cells (clearance >= ``radius``); edge weight = length [m]
-    times a penalty up to 2x for cells within 0.3 m of the clearance limit."""
+    times a penalty up to 2x for cells within 0.3 m of the clearance limit. Cached (the last
+    8 maps: the layout's, reused by every route estimate on it): the graph is shared, not to be
+    changed."""
     _, clear, (nx_, ny_) = _grid(fmap, res)
     free = clear >= radius
     g: nx.Graph[tuple[int, int]] = nx.Graph()

@@ -111,9 +111,9 @@ def route_points(
     world: World, profile: SimProfile, start: Pose, goal: Pose
 ) -> list[tuple[float, float]]:
     """The floor points [m] the base passes from ``start`` to ``goal`` (the legs' corners), on
-    the layout alone (no other robots)."""
+    the layout alone (no other robots); cached per layout, model and pose pair."""
     out: list[tuple[float, float]] = []
-    for leg in _legs(world_map(world), profile, start, goal):
+    for leg in _cached_legs(world, profile, start, goal):
         for x, y in leg.points:
             if not out or math.hypot(x - out[-1][0], y - out[-1][1]) > 1e-6:
                 out.append((float(x), float(y)))
@@ -121,6 +121,14 @@ def route_points(
 
 
 _CACHE: dict[tuple[object, ...], RouteEstimate] = {}
+_LEGS: dict[tuple[object, ...], tuple[_Leg, ...]] = {}
+
+
+def _cached_legs(world: World, profile: SimProfile, start: Pose, goal: Pose) -> tuple[_Leg, ...]:
+    key = (_layout_key(world), profile.name, _key(start), _key(goal))
+    if key not in _LEGS:
+        _LEGS[key] = tuple(_legs(world_map(world), profile, start, goal))
+    return _LEGS[key]
 
 
 def estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> RouteEstimate:
@@ -147,7 +155,7 @@ def _layout_key(world: World) -> tuple[object, ...]:
 def _estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> RouteEstimate:
     lim, holonomic = profile.base_limits, profile.holonomic
     length, turn, t, heading = 0.0, 0.0, 0.0, start.yaw
-    for leg in _legs(world_map(world), profile, start, goal):
+    for leg in _cached_legs(world, profile, start, goal):
         bend = _bend(heading, leg.heading(end=False))
         if leg.final and not holonomic:  # faces along the docking leg first
             tol = speed.ALIGN_TOL
