@@ -11,9 +11,10 @@ PDDL are integers in units of :data:`COST_UNIT`.
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 
 from domain.actions import ActionSchema
+from domain.entities import Obstacle
 from domain.pddl import Export
 from domain.pddl_costs import add_action_costs
 from domain.pose import Pose
@@ -21,6 +22,7 @@ from domain.predicates import OFF_STATION
 from domain.world import World
 from robots.profiles import get_profile
 from robots.sim.base import routes
+from skills.floor import Rect
 from skills.results import SkillCall
 
 log = logging.getLogger(__name__)
@@ -79,10 +81,10 @@ def call_duration_s(world: World, call: SkillCall) -> float:
     return duration_s(world, call.skill, call.binding)
 
 
-def plan_durations_s(world: World, calls: Iterable[SkillCall]) -> list[float]:
-    """The calls' estimated durations [s] as steps of one plan from ``world``: a drive from a
-    parking spot the robot parked at earlier in the plan (just off a station) is estimated from
-    that station's dock, not from where the robot stood when the plan began."""
+def plan_bindings(world: World, calls: Iterable[SkillCall]) -> list[dict[str, object]]:
+    """The calls' bindings as steps of one plan from ``world``: a drive from a parking spot the
+    robot parked at earlier in the plan (just off a station) has that station as its origin,
+    not where the robot stood when the plan began."""
     parked: dict[str, str] = {}  # robot -> station it parked off
     out = []
     for c in calls:
@@ -95,8 +97,48 @@ def plan_durations_s(world: World, calls: Iterable[SkillCall]) -> list[float]:
             parked.pop(robot, None)
             if station == OFF_STATION and origin in world.stations:
                 parked[robot] = origin
-        out.append(duration_s(world, c.skill, binding))
+        out.append(binding)
     return out
+
+
+def plan_durations_s(world: World, calls: Iterable[SkillCall]) -> list[float]:
+    """The calls' estimated durations [s] as steps of one plan from ``world``
+    (:func:`plan_bindings`: a drive from a parking spot is estimated from that station's
+    dock)."""
+    calls = list(calls)
+    return [
+        duration_s(world, c.skill, b)
+        for c, b in zip(calls, plan_bindings(world, calls), strict=True)
+    ]
+
+
+def drive_route(
+    world: World, binding: Mapping[str, object], around: Sequence[Rect] = ()
+) -> tuple[list[tuple[float, float]], float] | None:
+    """A station-to-station drive's route on the layout (its corners [m]) and the time [s] the
+    base moves on it (the drive's duration less the arm's extra), round the footprints
+    ``around`` too (robots standing in the way, as navigation routes round them); None for other
+    drives."""
+    robot = world.robot(str(binding["robot"]))
+    prof = get_profile(robot.model)
+    origin, station = str(binding["origin"]), str(binding["station"])
+    if origin == station or station not in world.stations:
+        return None
+    goal = prof.skill.model.base_at(world.stations[station].pose)
+    start = _start(world, robot.id, origin)
+    if around:
+        world = world.copy()
+        for k, r in enumerate(around):
+            pose = Pose.from_xyz_yaw(r.x, r.y, 0.0, r.yaw)
+            size = (2 * r.hx, 2 * r.hy, 1.0)
+            world.add_obstacle(Obstacle(f"~{r.name}~{k}", r.name, size, pose))
+    points = routes.route_points(world, prof, start, goal)
+    return points, routes.estimate(world, prof, start, goal).time_s
+
+
+def dock_pose(world: World, robot_id: str, station: str) -> Pose:
+    """Where ``robot_id``'s base stands docked at ``station`` (its pose at no station)."""
+    return _start(world, robot_id, station)
 
 
 def total_s(world: World, calls: Iterable[SkillCall]) -> float:

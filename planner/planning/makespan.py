@@ -8,7 +8,10 @@ makespan (every robot doing its objects alone in the best order; exhaustively up
 problem with the other robots barred from each object, and each robot's clauses planned alone
 and merged (:mod:`planner.planning.compose`); for goals of up to ``optimum.MAX_TASKS`` such
 clauses also the least-makespan plan of an exhaustive search (:mod:`planner.planning.optimum`).
-The plan with the lowest scheduled makespan wins.
+The plan with the lowest scheduled makespan wins; its schedule then predicts the traffic on
+the floor (drives that meet give way, robots standing in a route are driven round:
+:mod:`planner.planning.traffic`), which is the estimate it is given (choosing by it chose worse
+plans, measured).
 Measured with ``skillplan bench makespan``: satisficing engines put the goals on whichever robot
 they reach first, and cost-optimal search (``fast-downward-opt`` with the action costs) minimises
 the sum of durations and leaves robots idle; allocation balances the robots.
@@ -67,7 +70,7 @@ def plan(
     kw = {"planner": planner, "robots": robots, "timeout_s": timeout_s, "seed": seed}
     best = _scheduled(world, engines.plan(world, goal, profiles, **kw))  # type: ignore[arg-type]
     if not best.solved or planner != "auto":
-        return best
+        return _traffic(world, best)
 
     def value(r: PlanResult) -> float:
         assert r.schedule is not None
@@ -91,7 +94,14 @@ def plan(
                 continue
             if value(result) < value(best) - 1e-6:
                 best = replace(result, planner=f"{result.planner}+allocation")
-    return replace(best, time_s=best.time_s + time.perf_counter() - t0)
+    return _traffic(world, replace(best, time_s=best.time_s + time.perf_counter() - t0))
+
+
+def _traffic(world: World, result: PlanResult) -> PlanResult:
+    """The chosen plan's schedule with the waits of the traffic on the floor predicted."""
+    if not result.solved:
+        return result
+    return replace(result, schedule=schedule(world, result.calls, give_way=True))
 
 
 def _composed(

@@ -20,7 +20,8 @@ it goes (:func:`release_lag`). Such a drive is *staged* when that ends it sooner
 soon as its robot is free, drives to a spot near the destination and waits there (the drive's
 guard, ``station_free``), then takes the last leg in (``STAGE_S``); otherwise it starts once
 the other robot has started leaving, and the navigation sees a robot still in the way and waits
-for it.
+for it. With ``give_way`` the waits and detours of drives that meet on the floor are predicted
+(:mod:`planner.planning.traffic`): a drive that gives way to another starts its lag after it.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from dataclasses import dataclass
 from domain.predicates import Atom
 from domain.world import World
 from planner.planning.costs import leave_s, plan_durations_s
+from planner.planning.give_way import resolve
 from skills.library import get_skill
 from skills.results import SkillCall
 
@@ -52,6 +54,7 @@ class Scheduled:
     lags_s: tuple[float, ...] = ()  # per ``released_by``: its start (staged: entry) after theirs
     entry_s: float | None = None  # staged: when it may take its last leg in [s]
     estimate_s: float = 0.0  # its estimated duration [s] (staged: without the wait)
+    yields: tuple[tuple[int, float], ...] = ()  # (step, least lag after its start [s]): gives way
 
     @property
     def staged(self) -> bool:
@@ -74,6 +77,8 @@ class Scheduled:
         }
         if self.entry_s is not None:
             out["entry_s"] = round(self.entry_s, 3)
+        if self.yields:
+            out["gives_way"] = [{"step": i, "lag_s": round(lag, 3)} for i, lag in self.yields]
         return out
 
 
@@ -186,10 +191,12 @@ def schedule(
     durations: Sequence[float] | None = None,
     *,
     staging: bool = True,
+    give_way: bool = False,
 ) -> Schedule:
     """Start every step as early as its orderings allow; durations [s] default to the
     estimates of :mod:`planner.planning.costs` from ``world`` (the plan's initial world).
-    ``staging``: released drives may be staged (see the module docstring)."""
+    ``staging``: released drives may be staged (see the module docstring). ``give_way``: drives
+    that would meet on the floor give way (:mod:`planner.planning.traffic`)."""
     if durations is None:
         durations = plan_durations_s(world, calls)
     before = orderings(calls)
@@ -199,35 +206,97 @@ def schedule(
         j: {i for i in preds if robots[i] != robots[j] and releases(eff[i], eff[j])}
         for j, preds in before.items()
     }
-    after = _reduce(before, released)
-    starts: list[float] = []
-    ends: list[float] = []
-    steps = []
-    for j, call in enumerate(calls):
-        rel = tuple(i for i in after[j] if i in released[j])
-        out = [(starts[i], durations[i], leave_s(world, robots[i])) for i in rel]
-        lags = tuple(release_lag(d, durations[j], lv) for _, d, lv in out)
-        ready = max((ends[i] for i in after[j] if i not in rel), default=0.0)
-        start = max([ready, *(t + lag for (t, _, _), lag in zip(out, lags, strict=True))])
-        end, entry = start + durations[j], None
-        leg = stage_s(durations[j])
-        if staging and rel and leg < durations[j]:
-            late = tuple(release_lag(d, leg, lv) for _, d, lv in out)
-            at = max(
+    plan = _Plan(world, tuple(calls), robots, _reduce(before, released), released, staging)
+    sched = plan.timed({}, durations)
+    assert sched is not None  # no yields: plan order is an order
+    if not give_way or len(world.robots) < 2:
+        return sched
+
+    def timed(yields: Mapping[int, Mapping[int, float]], ds: Sequence[float]) -> Schedule | None:
+        return plan.timed(yields, ds, like=sched)  # staging and release lags as without traffic
+
+    return resolve(world, calls, durations, released, timed, stage_s) or sched
+
+
+@dataclass(frozen=True)
+class _Plan:
+    world: World
+    calls: tuple[SkillCall, ...]
+    robots: list[str]
+    after: dict[int, tuple[int, ...]]
+    released: dict[int, set[int]]
+    staging: bool
+
+    def _order(self, yields: Mapping[int, Mapping[int, float]]) -> list[int] | None:
+        """The steps in an order every step's predecessors come first in (plan order where
+        free); None if the yields make a cycle."""
+        preds = {j: set(self.after[j]) | set(yields.get(j, {})) for j in range(len(self.calls))}
+        out: list[int] = []
+        left = set(preds)
+        while left:
+            free = [j for j in sorted(left) if not preds[j] & left]
+            if not free:
+                return None
+            out.append(free[0])
+            left.remove(free[0])
+        return out
+
+    def timed(
+        self,
+        yields: Mapping[int, Mapping[int, float]],
+        durations: Sequence[float],
+        like: Schedule | None = None,
+    ) -> Schedule | None:
+        """The schedule with ``yields`` (step -> {step it gives way to: least lag after that
+        one's start [s]}) and ``durations`` [s]; None if the yields make a cycle. ``like``: a
+        schedule whose staged drives are kept, and its release lags at least (what the dispatcher
+        acts on)."""
+        order = self._order(yields)
+        if order is None:
+            return None
+        world, robots = self.world, self.robots
+        starts: dict[int, float] = {}
+        ends: dict[int, float] = {}
+        steps: dict[int, Scheduled] = {}
+        for j in order:
+            call, after = self.calls[j], self.after[j]
+            rel = tuple(i for i in after if i in self.released[j])
+            out = [(starts[i], durations[i], leave_s(world, robots[i])) for i in rel]
+            lags = tuple(release_lag(d, durations[j], lv) for _, d, lv in out)
+            gives = tuple(sorted(yields.get(j, {}).items()))
+            ready = max(
                 [
-                    ready + durations[j] - leg,
-                    *(t + g for (t, _, _), g in zip(out, late, strict=True)),
+                    *(ends[i] for i in after if i not in rel),
+                    *(starts[i] + lag for i, lag in gives),
+                    0.0,
                 ]
             )
-            if at + leg < end - 1e-9:
-                start, end, entry, lags = ready, at + leg, at, late
-        starts.append(start)
-        ends.append(end)
-        robot = str(call.binding["robot"])
-        steps.append(
-            Scheduled(j, call, robot, start, end, after[j], rel, lags, entry, durations[j])
-        )
-    return Schedule(tuple(steps))
+            kept = like.steps[j] if like is not None else None
+            if kept is not None and not kept.staged:
+                lags = tuple(max(a, b) for a, b in zip(lags, kept.lags_s, strict=True))
+            start = max([ready, *(t + lag for (t, _, _), lag in zip(out, lags, strict=True))])
+            end, entry = start + durations[j], None
+            leg = stage_s(durations[j])
+            staged = (
+                kept.staged if kept is not None else self.staging and rel and leg < durations[j]
+            )
+            if staged:
+                late = tuple(release_lag(d, leg, lv) for _, d, lv in out)
+                if kept is not None:
+                    late = tuple(max(a, b) for a, b in zip(late, kept.lags_s, strict=True))
+                at = max(
+                    [
+                        ready + durations[j] - leg,
+                        *(t + g for (t, _, _), g in zip(out, late, strict=True)),
+                    ]
+                )
+                if kept is not None or at + leg < end - 1e-9:
+                    start, end, entry, lags = ready, at + leg, at, late
+            starts[j], ends[j] = start, end
+            steps[j] = Scheduled(
+                j, call, robots[j], start, end, after, rel, lags, entry, durations[j], gives
+            )
+        return Schedule(tuple(steps[j] for j in range(len(self.calls))))
 
 
 def describe(sched: Schedule) -> list[str]:
@@ -239,5 +308,8 @@ def describe(sched: Schedule) -> list[str]:
             waits = f"  after {', '.join(str(i + 1) for i in s.after)}" if s.after else ""
             if s.entry_s is not None:
                 waits += f"  (waits near it, in at {s.entry_s:.1f} s)"
+            if s.yields:
+                way = ", ".join(f"{i + 1} (+{lag:.1f} s)" for i, lag in s.yields)
+                waits += f"  gives way to {way}"
             lines.append(f"    {s.start_s:6.1f}-{s.end_s:6.1f} s  {s.index + 1}. {s.call}{waits}")
     return lines

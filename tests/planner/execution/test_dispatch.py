@@ -162,7 +162,8 @@ def test_a_staged_drive_leaves_early_and_enters_after_the_other_robot_left() -> 
         step = run.steps[[x.result.call for x in run.steps].index(s.call)]
         for i in s.released_by:
             other = run.steps[[x.result.call for x in run.steps].index(plan.calls[i])]
-            assert step.start_s < other.start_s  # it set off before the other one left
+            assert s.entry_s is not None and step.start_s < s.entry_s  # it set off early
+            assert step.start_s < other.start_s + s.lag_s(i)  # before the other one had left
             assert step.end_s >= other.start_s + s.lag_s(i)  # and entered after
         assert all(c.ok for c in step.result.preconditions)  # checked when it entered
     assert run.makespan_s == pytest.approx(plan.schedule.makespan_s)
