@@ -12,7 +12,10 @@ estimated drives between stations; a robot entering a station either waits where
 a detour of any length (to any other station, or, with its gripper empty, to the parking spot
 off the one it leaves; who holds the detour's station is ignored); the final parks take the
 robot's shortest drive out. Every plan of that kind has a schedule at least this long, so a
-planned/bound below 1 would be a plan of another kind (a hand-over).
+planned/bound below 1 would be a plan of another kind (a hand-over). The bound knows no traffic:
+``planned`` is the plan's estimate with the traffic on the floor predicted
+(:mod:`planner.planning.traffic`), ``blind`` the same plan's schedule without it (the model the
+bound relaxes); ``exec/pl`` is over ``planned``.
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import optimum
 from planner.planning.makespan import task_clauses, tasks
+from planner.planning.schedule import schedule
 from skills.faults import FaultPlan
 from skills.library import planning_schemas
 
@@ -68,6 +72,7 @@ class Row:
     own_s: float  # one step at a time, on a plan of least sum of durations
     ok: bool
     contacts: int  # robot-robot contacts, parallel and sequential runs together
+    blind_s: float = float("nan")  # planned, without the traffic predicted (the bound's model)
 
     @property
     def ratio(self) -> float:
@@ -197,6 +202,7 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
         own.makespan_s,
         par.ok and seq.ok and own.ok,
         par.robot_contacts + seq.robot_contacts + own.robot_contacts,
+        schedule(p.world, par.plans[0].calls).makespan_s if par.plans else float("nan"),
     )
     return row, par
 
@@ -229,14 +235,16 @@ def timeline(run: RunResult) -> list[dict[str, object]]:
 
 def format_table(rows: Sequence[Row]) -> str:
     head = (
-        f"{'problem':<44} {'rob':>3} {'goals':>5} {'planned':>8} {'bound':>7} {'pl/bd':>6} "
+        f"{'problem':<44} {'rob':>3} {'goals':>5} {'planned':>8} {'blind':>6} {'bound':>7} "
+        f"{'pl/bd':>6} "
         f"{'parallel':>9} {'sequent.':>9} {'par/seq':>8} {'seq-own':>8} {'par/own':>8} "
         f"{'bd/own':>7} {'exec/pl':>8} {'ok':>3} {'contacts':>8}"
     )
     lines = [head]
     for r in rows:
         lines.append(
-            f"{r.problem[:44]:<44} {r.robots:>3} {r.goals:>5} {r.planned_s:>8.1f} {r.bound_s:>7.1f} "
+            f"{r.problem[:44]:<44} {r.robots:>3} {r.goals:>5} {r.planned_s:>8.1f} "
+            f"{r.blind_s:>6.1f} {r.bound_s:>7.1f} "
             f"{r.planned_s / r.bound_s:>6.2f} {r.parallel_s:>9.1f} {r.sequential_s:>9.1f} "
             f"{r.ratio:>8.2f} {r.own_s:>8.1f} {r.own_ratio:>8.2f} {r.bound_s / r.own_s:>7.2f} "
             f"{r.parallel_s / r.planned_s:>8.2f} {'yes' if r.ok else 'NO':>3} "
@@ -248,10 +256,11 @@ def format_table(rows: Sequence[Row]) -> str:
         own = sum(r.own_ratio <= 0.7 for r in gen)
         cannot = sum(r.bound_s > 0.7 * r.own_s for r in gen)
         near = sum(r.planned_s <= 1.2 * r.bound_s for r in gen)
+        blind = sum(r.blind_s <= 1.2 * r.bound_s for r in gen)
         lines += [
             "",
             f"generated: parallel <= 0.7x sequential (the same plan) on {fast}/{len(gen)}; "
-            f"planned <= 1.2x bound on {near}/{len(gen)}; "
+            f"planned <= 1.2x bound on {near}/{len(gen)} (blind to traffic: {blind}); "
             f"median par/seq {statistics.median(r.ratio for r in gen):.2f}",
             f"against the sequential run's own plan: parallel <= 0.7x on {own}/{len(gen)}, "
             f"median {statistics.median(r.own_ratio for r in gen):.2f}; on {cannot} the bound "
