@@ -26,9 +26,10 @@ most :data:`MAX_ROUNDS` meetings are resolved.
 This is a prediction of what navigation will do, not an order: the sim starts a drive that gives
 way as soon as it may and navigation does the waiting (or drives round); the symbolic clock
 waits the lag. Enforced in the sim (the dispatcher holding the drive back) it made runs slower,
-and choosing plans by it chose worse ones (factory_trio: 108.3 s and 101.9 s executed against
-92.0 s): the timing of where a robot is, second by second, is too rough for that. So the plan is
-chosen on the blind schedule and the prediction is the estimate the chosen plan is given.
+and choosing plans by it chose a worse one (factory_trio: 101.9 s and 108.3 s executed on the
+same plan, 109.5 s on the plan it chose, against 92.0 s): the timing of where a robot is,
+second by second, is too rough for that. So the plan is chosen on the blind schedule and the
+prediction is the estimate the chosen plan is given.
 """
 
 from __future__ import annotations
