@@ -18,7 +18,6 @@ from domain.world import World
 from planner.planning.costs import dock_pose, plan_bindings
 from planner.planning.traffic import (
     DRIVE,
-    LAG_STEP,
     MAX_ROUNDS,
     RELEASE_ZONE,
     Motion,
@@ -26,8 +25,10 @@ from planner.planning.traffic import (
     Stand,
     Zone,
     blocks,
+    least_shift,
     meets,
     motion,
+    route_of,
     routes_of,
     shift_s,
 )
@@ -70,7 +71,7 @@ class _Way(Generic[T]):
 @dataclass(frozen=True)
 class _Setting(Generic[T]):
     world: World
-    calls: Sequence[SkillCall]
+    bindings: Sequence[Mapping[str, object]]  # the drives' bindings as steps of the plan
     timed: Callable[[Yields, Sequence[float]], T | None]
     stage: Callable[[float], float]
     zones: Mapping[frozenset[int], Zone]
@@ -99,7 +100,7 @@ def resolve(
         if j in base
         for i in rel
     }
-    setting = _Setting(world, calls, timed, stage, zones)
+    setting = _Setting(world, bindings, timed, stage, zones)
     first = timed({}, list(durations))
     assert first is not None
     now = _Way(_Trial({}, {}), first, dict(base), list(durations), False)
@@ -124,9 +125,17 @@ def resolve(
     return None if now.sched is first else now.sched
 
 
-def _try(s: _Setting[T], trial: _Trial, now: _Way[T], tie: bool, **changed: Any) -> list[_Way[T]]:
-    routes = changed.get("routes", now.routes)
-    durations = changed.get("durations", now.durations)
+def _try(
+    s: _Setting[T],
+    trial: _Trial,
+    now: _Way[T],
+    tie: bool,
+    routes: dict[int, Route] | None = None,
+    durations: list[float] | None = None,
+) -> list[_Way[T]]:
+    """The way ``trial`` gives (with changed ``routes`` and ``durations``), if it has no cycle."""
+    routes = now.routes if routes is None else routes
+    durations = now.durations if durations is None else durations
     got = s.timed(trial.yields, durations)
     return [] if got is None else [_Way(trial, got, routes, durations, tie)]
 
@@ -154,15 +163,17 @@ def _round_a_stand(
     near = s.zones.get(frozenset((a.index, st.until))) if st.until is not None else None
     leaves = motions.get(st.until) if st.until is not None else None
     if leaves is not None:
-        shift = 0.0
-        while (
-            blocks(a, st, shift, near) is not None or meets(leaves, a, shift, near) is not None
-        ) and a.t0 + shift < leaves.t1:
-            shift += LAG_STEP
+
+        def in_way(shift: float) -> bool:
+            return (
+                blocks(a, st, shift, near) is not None or meets(leaves, a, shift, near) is not None
+            )
+
+        shift = least_shift(in_way, a.t0, leaves.t1)
         lag = steps[a.index].start_s + shift - steps[leaves.index].start_s
         out += _try(s, _yield(now.trial, a.index, leaves.index, lag), now, False)
     rects = (*now.trial.around.get(a.index, ()), st.rect)
-    detour = routes_of(s.world, s.calls, {a.index: rects}).get(a.index)
+    detour = route_of(s.world, s.bindings[a.index], rects)
     if detour is None or blocks(_motion(steps[a.index], detour, s.stage), st) is not None:
         return out  # no way round it
     trial = _Trial(now.trial.yields, {**now.trial.around, a.index: rects})

@@ -34,7 +34,8 @@ prediction is the estimate the chosen plan is given.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import functools
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -86,8 +87,8 @@ class Route:
 
 @dataclass(frozen=True)
 class Motion:
-    """When a drive's robot moves: arc length [m] against time [s] as knots (moving between
-    consecutive knots of ``moving`` True)."""
+    """When a drive's robot moves: arc length [m] along its route against time [s], as knots
+    (it moves between two knots whose arc lengths differ, stands between two that do not)."""
 
     index: int
     robot: str
@@ -106,14 +107,17 @@ class Motion:
     def sample(
         self, shift: float = 0.0
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Instants (on the :data:`DT` grid) the robot moves at, shifted by ``shift`` [s], and
-        its positions and headings then: (n,), (n, 2), (n,)."""
-        kt = np.asarray(self.knots_t) + shift
-        ks = np.asarray(self.knots_s)
+        """Instants (on the :data:`DT` grid) the robot moves at, shifted by ``shift`` [s] (a
+        multiple of :data:`DT`), and its positions and headings then: (n,), (n, 2), (n,)."""
+        t, p, h = self._samples
+        return t + shift, p, h
+
+    @functools.cached_property
+    def _samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        kt, ks = np.asarray(self.knots_t), np.asarray(self.knots_s)
         grid = np.arange(np.ceil(kt[0] / DT) * DT, kt[-1] + 1e-9, DT)
         s = np.interp(grid, kt, ks)
-        seg = np.searchsorted(kt, grid, side="right") - 1
-        seg = np.clip(seg, 0, len(kt) - 2)
+        seg = np.clip(np.searchsorted(kt, grid, side="right") - 1, 0, len(kt) - 2)
         moving = ks[seg + 1] - ks[seg] > 1e-9
         return grid[moving], self.route.at(s[moving]), self.route.heading(s[moving])
 
@@ -126,20 +130,28 @@ def routes_of(
     """The station-to-station drives' routes, by step index (round ``around`` [step])."""
     out = {}
     for k, (c, b) in enumerate(zip(calls, plan_bindings(world, calls), strict=True)):
-        if c.skill != DRIVE:
-            continue
-        found = drive_route(world, b, (around or {}).get(k, ()))
-        if found is None or len(found[0]) < 2:
-            continue
-        pts = np.asarray(found[0], dtype=float)
-        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-        if arc[-1] < 1e-6:
-            continue
-        prof = get_profile(world.robot(str(b["robot"])).model)
-        sweep = max(prof.footprint_radius, prof.skill.turn_radius) + MARGIN
-        half = (prof.footprint[0] / 2, prof.footprint[1] / 2)
-        out[k] = Route(pts, arc, found[1], half, sweep)
+        route = route_of(world, b, (around or {}).get(k, ())) if c.skill == DRIVE else None
+        if route is not None:
+            out[k] = route
     return out
+
+
+def route_of(
+    world: World, binding: Mapping[str, object], around: Sequence[Rect] = ()
+) -> Route | None:
+    """A station-to-station drive's route (its binding as a step of the plan:
+    :func:`planner.planning.costs.plan_bindings`), round ``around``; None for other drives."""
+    found = drive_route(world, binding, around)
+    if found is None or len(found[0]) < 2:
+        return None
+    pts = np.asarray(found[0], dtype=float)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    if arc[-1] < 1e-6:
+        return None
+    prof = get_profile(world.robot(str(binding["robot"])).model)
+    sweep = max(prof.footprint_radius, prof.skill.turn_radius) + MARGIN
+    half = (prof.footprint[0] / 2, prof.footprint[1] / 2)
+    return Route(pts, arc, found[1], half, sweep)
 
 
 @dataclass(frozen=True)
@@ -239,10 +251,20 @@ def _gap(
     return out
 
 
-def shift_s(first: Motion, second: Motion, near: Zone | None = None) -> float:
-    """The least delay [s] of ``second`` (its motion shifted as a whole, in :data:`LAG_STEP`
-    steps) that lets ``first`` pass: at worst until ``first`` stops."""
+def least_shift(in_way: Callable[[float], bool], start: float, until: float) -> float:
+    """The least delay [s] (in :data:`LAG_STEP` steps) of a motion that starts at ``start``
+    [s] for which ``in_way(delay)`` is false; at worst the one that starts it at ``until``."""
     shift = 0.0
-    while meets(first, second, shift, near) is not None and second.t0 + shift < first.t1:
+    while in_way(shift) and start + shift < until:
         shift += LAG_STEP
     return shift
+
+
+def shift_s(first: Motion, second: Motion, near: Zone | None = None) -> float:
+    """The least delay [s] of ``second`` (its motion shifted as a whole) that lets ``first``
+    pass: at worst until ``first`` stops."""
+
+    def in_way(shift: float) -> bool:
+        return meets(first, second, shift, near) is not None
+
+    return least_shift(in_way, second.t0, first.t1)
