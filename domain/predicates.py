@@ -1,7 +1,7 @@
 """The symbols skills and goals speak in: predicates over world entities.
 
 One declaration, two uses: each :class:`Predicate` becomes a unified-planning fluent (PDDL export)
-and is evaluated on a :class:`~domain.world.World` at run time.
+and is evaluated on a :class:`~domain.world.model.World` at run time.
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
-from domain.entities import InGripper, OnSurface
-from domain.world import World
+from domain.world.entities import InGripper, OnSurface
+from domain.world.model import World
 
 EntityType = Literal["robot", "station", "surface", "item"]
 ENTITY_TYPES: tuple[EntityType, ...] = ("robot", "station", "surface", "item")

@@ -22,9 +22,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 
-from domain.entities import ArmReach, Capabilities, Platform, RobotModel
 from domain.errors import BadInputError
-from domain.pose import Pose
+from domain.world.entities import ArmReach, Capabilities, Platform, RobotModel
+from domain.world.pose import Pose
 from skills.profile import RobotProfile
 
 MODELS_DIR = Path(__file__).parent / "models"

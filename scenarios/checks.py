@@ -1,7 +1,7 @@
 """Sanity checks of a loaded scenario: layouts that cannot work are refused at load.
 
-The checks read the loaded :class:`~domain.world.World` (not the TOML), with the robot models'
-reach (:class:`~domain.entities.ArmReach`, given by the caller with the models):
+The checks read the loaded :class:`~domain.world.model.World` (not the TOML), with the robot models'
+reach (:class:`~domain.world.entities.ArmReach`, given by the caller with the models):
 
 - every station's surface has a point within the arm's reach of some robot of the scenario
   docked at that station;
@@ -19,9 +19,9 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from domain.entities import ArmReach, OnSurface, RobotModel, Surface
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import ArmReach, OnSurface, RobotModel, Surface
+from domain.world.model import World
+from domain.world.pose import Pose
 from scenarios.errors import ScenarioError
 
 GRID = 0.05  # spacing of the points tried on a surface [m]

@@ -12,9 +12,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from domain.entities import Robot, RobotModel
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import Robot, RobotModel
+from domain.world.model import World
+from domain.world.pose import Pose
 from scenarios.errors import ScenarioError
 from scenarios.generators import Generated, logistics
 from scenarios.loader import add_platform

@@ -12,9 +12,9 @@ import random
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from domain.entities import OnSurface, Robot, RobotModel, Station, Surface, WorldObject
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import OnSurface, Robot, RobotModel, Station, Surface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 from scenarios.loader import add_platform
 
 TABLE = (1.6, 0.8)  # table size [m]

@@ -21,9 +21,17 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from domain.entities import Obstacle, OnSurface, Robot, RobotModel, Station, Surface, WorldObject
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import (
+    Obstacle,
+    OnSurface,
+    Robot,
+    RobotModel,
+    Station,
+    Surface,
+    WorldObject,
+)
+from domain.world.model import World
+from domain.world.pose import Pose
 from scenarios.checks import check_world, reach_gap
 from scenarios.errors import ScenarioError
 from scenarios.loader import add_platform

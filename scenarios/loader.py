@@ -1,7 +1,7 @@
 """Scenario files (TOML) -> World.
 
 A scenario is a bundled name (``rotor_press``) or a path to a TOML file. Robot models are given by
-the caller (hardware-free :class:`~domain.entities.RobotModel` data, keyed by model name), since
+the caller (hardware-free :class:`~domain.world.entities.RobotModel` data, keyed by model name), since
 scenarios know nothing of robots/.
 """
 
@@ -14,10 +14,18 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from domain.entities import Obstacle, OnSurface, Robot, RobotModel, Station, Surface, WorldObject
 from domain.errors import WorldError
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import (
+    Obstacle,
+    OnSurface,
+    Robot,
+    RobotModel,
+    Station,
+    Surface,
+    WorldObject,
+)
+from domain.world.model import World
+from domain.world.pose import Pose
 from scenarios.checks import check_world
 from scenarios.errors import ScenarioError
 from scenarios.schema import ObjectSpec, RobotSpec, ScenarioFile, parse_scenario_file

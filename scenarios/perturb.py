@@ -6,9 +6,9 @@ import math
 import random
 from dataclasses import replace
 
-from domain.entities import OnSurface
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import OnSurface
+from domain.world.model import World
+from domain.world.pose import Pose
 
 
 def _overlaps(world: World, obj_id: str, x: float, y: float, clearance: float) -> bool:

@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from domain.entities import OnSurface
+from domain.world.entities import OnSurface
 from skills.context import SkillContext
 from skills.geometry import fits_on, occupants, place_target
 from skills.skill import Check

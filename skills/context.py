@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal, Protocol
 
-from domain.world import World
+from domain.world.model import World
 from skills.primitives import Primitives
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome

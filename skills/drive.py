@@ -8,8 +8,8 @@ from collections.abc import Mapping
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
-from domain.pose import Pose
 from domain.predicates import OFF_STATION
+from domain.world.pose import Pose
 from skills.context import SkillContext
 from skills.motion import planned
 from skills.parking import park, parking_poses

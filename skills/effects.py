@@ -11,9 +11,9 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from domain.actions import ActionSchema
-from domain.pose import Pose
 from domain.predicates import OFF_STATION
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 from skills.parking import parking_poses
 from skills.profile import RobotProfile
 from skills.results import SkillCall

@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 
 Points = NDArray[np.float64]  # (n, 2)
 GRID = 0.1  # [m] cell side of the floor grid used by :func:`regions`

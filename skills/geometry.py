@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from domain.entities import InGripper, OnSurface, WorldObject
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import InGripper, OnSurface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 
 
 def place_yaw(world: World, surface_id: str, obj: WorldObject) -> float:

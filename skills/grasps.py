@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from domain.entities import WorldObject
-from domain.pose import Pose
+from domain.world.entities import WorldObject
+from domain.world.pose import Pose
 
 CLEARANCE = 0.015  # [m] opening beyond the object's width
 APPROACH = 0.08  # [m] shortest pregrasp offset along the approach

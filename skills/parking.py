@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 
 from domain.actions import ActionSchema, Param
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 from skills import floor
 from skills.context import SkillContext
 from skills.geometry import rectangles_overlap

@@ -15,9 +15,9 @@ from functools import partial
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
-from domain.entities import OnSurface
 from domain.errors import WorldError
-from domain.pose import Pose
+from domain.world.entities import OnSurface
+from domain.world.pose import Pose
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext

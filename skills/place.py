@@ -15,9 +15,9 @@ from __future__ import annotations
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
-from domain.entities import InGripper
 from domain.errors import WorldError
-from domain.pose import Pose
+from domain.world.entities import InGripper
+from domain.world.pose import Pose
 from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
 from skills.context import SkillContext
 from skills.geometry import place_target

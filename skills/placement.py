@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from domain.entities import OnSurface, WorldObject
-from domain.pose import Pose
+from domain.world.entities import OnSurface, WorldObject
+from domain.world.pose import Pose
 from skills.context import SkillContext
 from skills.geometry import footprint, placed_size
 

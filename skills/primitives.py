@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Literal, Protocol
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 
 Frame = Literal["world", "tool", "base"]
 ArmPosture = Literal["home", "transport"]

@@ -8,8 +8,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from domain.entities import RobotModel
-from domain.pose import Pose
+from domain.world.entities import RobotModel
+from domain.world.pose import Pose
 
 DRIVE_MARGIN = 0.06  # [m] navigation's margin (robots.sim.base.navigation.NavConfig) + 1 cm
 

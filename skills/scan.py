@@ -13,8 +13,8 @@ import math
 from typing import Any
 
 from domain.actions import ActionSchema, Param
-from domain.entities import InGripper
-from domain.pose import Pose
+from domain.world.entities import InGripper
+from domain.world.pose import Pose
 from skills.context import SkillContext
 from skills.primitives import ViewStatus
 from skills.results import SkillCall, StepOutcome

@@ -10,9 +10,9 @@ import random
 from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
-from domain.entities import InGripper, OnSurface
 from domain.errors import SkillplanError
-from domain.world import World
+from domain.world.entities import InGripper, OnSurface
+from domain.world.model import World
 from skills.context import Phase, SkillContext
 from skills.effects import apply_effects
 from skills.faults import Fault, FaultPlan

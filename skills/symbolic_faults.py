@@ -9,8 +9,8 @@ import random
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from domain.entities import OnSurface
-from domain.world import World
+from domain.world.entities import OnSurface
+from domain.world.model import World
 from skills.geometry import occupants
 
 DISPLACEMENT = (0.05, 0.12)  # how far object_displaced moves an object [m]

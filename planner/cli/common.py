@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from domain.goal_limits import MAX_GOAL_CHARS
+from domain.goals.limits import MAX_GOAL_CHARS
 from planner.execution.session import Session, open_session
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED = 0, 2, 3

@@ -10,7 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from domain.atomic_file import write_atomic
+from domain.store.atomic_file import write_atomic
 from planner.cli.common import EXIT_OK, say
 from scenarios.schema import scenario_json_schema
 

@@ -7,11 +7,11 @@ import time
 from pathlib import Path
 from typing import Any
 
-from domain.entities import Missing, OnSurface
 from domain.errors import BadInputError
-from domain.journal import JournalEntry
-from domain.store import WorldStore
-from domain.world import World
+from domain.store.journal import JournalEntry
+from domain.store.world_store import WorldStore
+from domain.world.entities import Missing, OnSurface
+from domain.world.model import World
 from planner.cli.common import (
     EPILOG,
     EXIT_FAILED,

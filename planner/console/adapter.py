@@ -12,9 +12,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from domain.goal import Goal
-from domain.goal_explain import GoalExplanation, explain_goal
-from domain.goal_parse import parse_goal
+from domain.goals.explain import GoalExplanation, explain_goal
+from domain.goals.goal import Goal
+from domain.goals.parse import parse_goal
 from planner.execution.executor import Progress, RunResult, RunStatus
 from planner.execution.session import PreparedRun, Session, open_session
 from planner.execution.trace import Trace

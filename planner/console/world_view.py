@@ -7,9 +7,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from domain.entities import InGripper, Missing, OnSurface, WorldObject
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import InGripper, Missing, OnSurface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 
 Json = dict[str, Any]
 

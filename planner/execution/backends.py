@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from domain.errors import BadInputError
-from domain.world import World
+from domain.world.model import World
 from skills.context import Backend
 from skills.faults import FaultPlan
 from skills.profile import RobotProfile

@@ -19,10 +19,10 @@ from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 
-from domain.goal import Goal
-from domain.journal import JournalEntry
-from domain.store import WorldStore
-from domain.world import World
+from domain.goals.goal import Goal
+from domain.store.journal import JournalEntry
+from domain.store.world_store import WorldStore
+from domain.world.model import World
 from planner.execution.dispatch import Concurrency, Dispatcher
 from planner.execution.feasibility import Feasibility
 from planner.execution.recovery import Recovery

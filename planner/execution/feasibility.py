@@ -29,10 +29,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from domain.entities import OnSurface, Surface, WorldObject
-from domain.goal import AnyOf, Goal
-from domain.pose import Pose
-from domain.world import World
+from domain.goals.goal import AnyOf, Goal
+from domain.world.entities import OnSurface, Surface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 from skills import floor, grasps
 from skills.parking import footprint
 from skills.profile import RobotProfile

@@ -11,10 +11,10 @@ from collections import Counter
 from collections.abc import Sequence
 from typing import Protocol
 
-from domain.entities import Missing
-from domain.goal import AnyOf, Goal
+from domain.goals.goal import AnyOf, Goal
 from domain.predicates import Atom
-from domain.world import World
+from domain.world.entities import Missing
+from domain.world.model import World
 from skills.context import SkillContext
 from skills.library import get_skill
 from skills.pick import LOOK as OUT_OF_SIGHT  # the camera cannot be turned to the object there

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from domain.errors import BadInputError, StoreError
-from domain.store import WorldStore
+from domain.store.world_store import WorldStore
 from planner.execution.run_dir import RUN_FORMAT, RUN_VERSION
 from skills.faults import FaultPlan, parse_faults
 

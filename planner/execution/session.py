@@ -22,13 +22,13 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from domain.entities import Robot
 from domain.errors import BadInputError
-from domain.goal import Goal
-from domain.goal_parse import parse_goal
-from domain.pddl import build_problem, write_pddl
-from domain.store import WorldStore
-from domain.world import World
+from domain.goals.goal import Goal
+from domain.goals.parse import parse_goal
+from domain.pddl.export import build_problem, write_pddl
+from domain.store.world_store import WorldStore
+from domain.world.entities import Robot
+from domain.world.model import World
 from planner.errors import PlannerError
 from planner.execution.backends import DEFAULT_BACKEND, BackendOptions, check_video, make_backend
 from planner.execution.dispatch import CONCURRENCY, Concurrency, in_flight

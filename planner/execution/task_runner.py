@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from domain.errors import BadInputError
-from domain.world import World
+from domain.world.model import World
 from skills.context import Backend, SkillContext
 from skills.profile import RobotProfile
 from skills.results import SkillResult

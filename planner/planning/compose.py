@@ -17,10 +17,10 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from domain.actions import ActionSchema
-from domain.goal import Goal
-from domain.pddl import PlannedAction
+from domain.goals.goal import Goal
+from domain.pddl.export import PlannedAction
 from domain.predicates import OFF_STATION
-from domain.world import World
+from domain.world.model import World
 from planner.planning.costs import duration_s
 from skills.library import get_skill, planning_schemas
 from skills.results import SkillCall

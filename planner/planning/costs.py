@@ -14,12 +14,12 @@ import logging
 from collections.abc import Iterable, Mapping, Sequence
 
 from domain.actions import ActionSchema
-from domain.entities import Obstacle
-from domain.pddl import Export
-from domain.pddl_costs import add_action_costs
-from domain.pose import Pose
+from domain.pddl.costs import add_action_costs
+from domain.pddl.export import Export
 from domain.predicates import OFF_STATION
-from domain.world import World
+from domain.world.entities import Obstacle
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.profiles import get_profile
 from robots.sim.base import routes
 from skills.floor import Rect

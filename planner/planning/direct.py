@@ -14,7 +14,7 @@ from pyperplan.heuristics.relaxation import hFFHeuristic
 from pyperplan.search import greedy_best_first_search
 from pyperplan.task import Operator, Task
 
-from domain.pddl import PlannedAction
+from domain.pddl.export import PlannedAction
 from domain.predicates import Atom
 from planner.planning.grounding import GroundOp, GroundTask
 from planner.planning.sas import DOWNWARD, search

@@ -20,12 +20,12 @@ from enum import Enum
 import unified_planning.engines as upe
 from unified_planning.shortcuts import OneshotPlanner, get_environment
 
-from domain.goal import AnyOf, Goal
-from domain.goal_check import joint_choice
-from domain.pddl import Export, PlannedAction, build_problem, read_up_plan
-from domain.pddl_plans import chosen_options, eliminate_redundant
+from domain.goals.check import joint_choice
+from domain.goals.goal import AnyOf, Goal
+from domain.pddl.export import Export, PlannedAction, build_problem, read_up_plan
+from domain.pddl.plans import chosen_options, eliminate_redundant
 from domain.predicates import Atom
-from domain.world import World
+from domain.world.model import World
 from planner.errors import PlannerError
 from planner.planning import direct
 from planner.planning.costs import COSTED_ENGINES, add_costs

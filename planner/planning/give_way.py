@@ -13,8 +13,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Generic, Protocol, TypeVar
 
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 from planner.planning.costs import dock_pose, plan_bindings
 from planner.planning.traffic import (
     DRIVE,

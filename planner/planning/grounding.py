@@ -16,11 +16,11 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 from domain.actions import ActionSchema, Lit
-from domain.goal import AnyOf, Goal
-from domain.pddl import PlannedAction, problem_facts, usable_schemas
-from domain.pddl_names import ACTING, FINISHED, GOAL_FLAG
+from domain.goals.goal import AnyOf, Goal
+from domain.pddl.export import PlannedAction, problem_facts, usable_schemas
+from domain.pddl.names import ACTING, FINISHED, GOAL_FLAG
 from domain.predicates import PREDICATES, Atom
-from domain.world import World
+from domain.world.model import World
 
 ACTING_FACT, FINISHED_FACT = Atom(ACTING, ()), Atom(FINISHED, ())
 

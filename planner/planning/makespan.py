@@ -26,11 +26,11 @@ from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from typing import Literal
 
-from domain.entities import OnSurface
-from domain.goal import Goal
-from domain.pddl import PlannedAction, build_problem
+from domain.goals.goal import Goal
+from domain.pddl.export import PlannedAction, build_problem
 from domain.predicates import OFF_STATION, Atom
-from domain.world import World
+from domain.world.entities import OnSurface
+from domain.world.model import World
 from planner.planning import engines, optimum
 from planner.planning.compose import actions_of, merge, subgoal, unbound
 from planner.planning.costs import duration_s

@@ -36,9 +36,9 @@ import itertools
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from domain.pddl import PlannedAction
+from domain.pddl.export import PlannedAction
 from domain.predicates import OFF_STATION, Atom
-from domain.world import World
+from domain.world.model import World
 from planner.planning.costs import duration_s, leave_s
 from planner.planning.schedule import release_lag, stage_s
 from skills.library import planning_schemas

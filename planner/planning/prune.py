@@ -1,6 +1,6 @@
 """Moves that serve no goal, dropped from a plan.
 
-:func:`domain.pddl.eliminate_redundant` drops single steps and merges adjacent drives. A robot
+:func:`domain.pddl.export.eliminate_redundant` drops single steps and merges adjacent drives. A robot
 that drives out of another's way and on again leaves a chain of drives none of which can go
 alone (the next one starts where it ended, and a station holds one robot): here each robot's own
 runs of drives (consecutive in its own sequence, other robots' steps between) are dropped as a
@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from domain.goal import AnyOf, Goal
-from domain.pddl import PlannedAction
+from domain.goals.goal import AnyOf, Goal
+from domain.pddl.export import PlannedAction
 from domain.predicates import Atom
 
 Ground = tuple[frozenset[Atom], frozenset[Atom], frozenset[Atom], frozenset[Atom]]

@@ -30,7 +30,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from domain.predicates import Atom
-from domain.world import World
+from domain.world.model import World
 from planner.planning.costs import leave_s, plan_durations_s
 from planner.planning.give_way import resolve
 from skills.library import get_skill

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.world import World
+from domain.world.model import World
 from planner.planning.costs import drive_route, plan_bindings
 from robots.profiles import get_profile
 from robots.sim.base.routes import MARGIN

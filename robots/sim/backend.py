@@ -16,10 +16,10 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numpy as np
 
-from domain.entities import InGripper, OnSurface
 from domain.errors import BadInputError
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import InGripper, OnSurface
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.sim.arm.ik import IKSolver
 from robots.sim.disturbances import AFTER, BEFORE
 from robots.sim.primitives import SimPrimitives

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldObject
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.profiles import MODELS, PROFILES, get_profile
 from robots.sim.arm.cartesian import tool_pose
 from robots.sim.arm.ik import IKSolver, QPSolver

@@ -12,8 +12,8 @@ from typing import Any
 
 import mujoco
 
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import Scene
 

@@ -22,7 +22,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.arm import approach, gripper
 from robots.sim.arm.binding import FreeJoints, arm_io, free_joints, gripper_io, wrist_sensor
 from robots.sim.arm.cartesian import CartesianLimits, cartesian_move

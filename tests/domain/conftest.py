@@ -16,15 +16,15 @@ from __future__ import annotations
 import pytest
 
 import scenarios.loader
-from domain.entities import (
+from domain.world.entities import (
     OnSurface,
     Robot,
     Station,
     Surface,
     WorldObject,
 )
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.profiles import MODELS
 
 LH, PR2 = MODELS["little_helper"], MODELS["pr2"]  # the real robot models (robots/profiles.py)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from worlds import two_robot_world
 
-from domain.world import World
+from domain.world.model import World
 
 
 @pytest.fixture

@@ -12,9 +12,9 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldObject
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.profiles import get_profile
 
 STATION = Pose.from_xyz_yaw(1.0, 1.0, 0.0, 0.0)

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import math
 
-from domain.entities import InGripper, OnSurface, Robot, Station, Surface, WorldObject
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import InGripper, OnSurface, Robot, Station, Surface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.profiles import get_profile
 
 TABLE_HEIGHT = 0.75

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from domain.goal_parse import parse_goal
+from domain.goals.parse import parse_goal
 from planner.execution.executor import Executor
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from domain.goal_parse import parse_goal
+from domain.goals.parse import parse_goal
 from planner.execution.session import MODELS, SKILL_PROFILES
 from planner.planning import PlanStatus, plan
 from scenarios.errors import ScenarioError

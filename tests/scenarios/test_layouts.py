@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from domain.entities import OnSurface
+from domain.world.entities import OnSurface
 from planner.execution.session import MODELS
 from scenarios.layouts import HEIGHTS, goals, random_layout, to_toml
 from scenarios.loader import load_world

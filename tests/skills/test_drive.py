@@ -6,7 +6,7 @@ import pytest
 from skill_helpers import symbolic_ctx
 
 from domain.errors import WorldError
-from domain.pose import Pose
+from domain.world.pose import Pose
 from planner.execution.session import open_session
 from skills.drive import _waiting_spots
 from skills.results import Outcome

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import math
 
-from domain.entities import Obstacle, Robot, Station, Surface
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import Obstacle, Robot, Station, Surface
+from domain.world.model import World
+from domain.world.pose import Pose
 from planner.execution.session import SKILL_PROFILES
 from skills import floor
 from skills.parking import footprint, parking_poses

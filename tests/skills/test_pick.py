@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from skill_helpers import symbolic_ctx
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from skills.library import get_skill
 from skills.results import Outcome
 from skills.task_api import drive_to_station, task_session

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 from skill_helpers import symbolic_ctx
 
-from domain.entities import OnSurface
 from domain.errors import WorldError
+from domain.world.entities import OnSurface
 from skills.task_api import NoSession, SkillFailed, get_object_id, pick_up, task_session
 
 EXAMPLE = Path(__file__).parents[2] / "examples" / "get_box_of_rotor_caps.py"

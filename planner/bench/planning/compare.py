@@ -24,9 +24,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from queue import Empty
 
-from domain.goal_parse import parse_goal
-from domain.pddl import build_problem, write_pddl
-from domain.world import World
+from domain.goals.parse import parse_goal
+from domain.pddl.export import build_problem, write_pddl
+from domain.world.model import World
 from planner.bench.planning.jobs import FD_DRIVER
 from planner.execution.session import MODELS, SKILL_PROFILES, open_session
 from planner.planning import PlanResult, grounding, plan

@@ -19,9 +19,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from domain.errors import BadInputError
-from domain.goal_parse import parse_goal
-from domain.pddl import Export, build_problem, write_pddl
-from domain.world import World
+from domain.goals.parse import parse_goal
+from domain.pddl.export import Export, build_problem, write_pddl
+from domain.world.model import World
 from planner.execution.session import MODELS
 from planner.planning import ground_size
 from scenarios.families import Instance, Size, generate

@@ -16,8 +16,8 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from domain.goal_parse import parse_goal
-from domain.pddl import Export
+from domain.goals.parse import parse_goal
+from domain.pddl.export import Export
 from planner.bench.planning.suite import export_instance, load_suite
 from planner.execution.session import SKILL_PROFILES
 from planner.planning import PlanResult, PlanStatus, plan

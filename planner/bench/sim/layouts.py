@@ -71,7 +71,7 @@ def run_job(seed: int, out_dir: str | None = None, concurrency: str = "parallel"
 
 
 def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
-    from domain.goal_parse import parse_goal
+    from domain.goals.parse import parse_goal
     from planner.execution.backends import BackendOptions, make_backend
     from planner.execution.dispatch import CONCURRENCY
     from planner.execution.executor import Executor
@@ -155,7 +155,7 @@ def failure_cause(result: Any) -> str:
 
 def audit(world: Any, backend: Any) -> tuple[int, int]:
     """(lost, duplicated) objects, counted from the physics (the truth)."""
-    from domain.entities import InGripper, OnSurface
+    from domain.world.entities import InGripper, OnSurface
     from robots.sim.disturbances import resting
 
     scene, layout = backend.scene, backend.layout

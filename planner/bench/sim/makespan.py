@@ -29,10 +29,10 @@ from dataclasses import dataclass
 from multiprocessing import get_context
 from pathlib import Path
 
-from domain.entities import OnSurface
-from domain.goal_parse import parse_goal
-from domain.pddl import build_problem
-from domain.world import World
+from domain.goals.parse import parse_goal
+from domain.pddl.export import build_problem
+from domain.world.entities import OnSurface
+from domain.world.model import World
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session

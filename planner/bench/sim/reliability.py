@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from domain.world import World
+    from domain.world.model import World
     from robots.sim.backend import SimBackend
 
 GOALS = {
@@ -90,7 +90,7 @@ def run_episode(seed: int) -> Episode:
 
 
 def _episode(seed: int) -> Episode:
-    from domain.goal_parse import parse_goal
+    from domain.goals.parse import parse_goal
     from planner.execution.backends import BackendOptions
     from planner.execution.executor import Executor
     from planner.execution.session import open_session
@@ -127,7 +127,7 @@ def _episode(seed: int) -> Episode:
 
 def _audit(world: World, backend: SimBackend, removed: bool) -> tuple[int, int]:
     """Objects lost in the physics, and objects the model places where the physics does not."""
-    from domain.entities import OnSurface
+    from domain.world.entities import OnSurface
     from robots.sim.disturbances import resting
 
     scene, layout = backend.scene, backend.layout

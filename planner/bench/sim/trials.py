@@ -23,8 +23,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from domain.pose import Pose
-    from domain.world import World
+    from domain.world.model import World
+    from domain.world.pose import Pose
     from skills.results import SkillCall, SkillResult
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
@@ -103,7 +103,7 @@ class Trial:
 
 def run_trial(spec_name: str, seed: int) -> Trial:
     """One seeded trial in a fresh scene (runs in a worker process)."""
-    from domain.goal_parse import parse_goal
+    from domain.goals.parse import parse_goal
     from planner.execution.backends import BackendOptions
     from planner.execution.executor import Executor
     from planner.execution.session import open_session

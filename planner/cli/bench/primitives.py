@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from domain.world import World
+from domain.world.model import World
 from planner.cli.common import EXIT_OK
 
 

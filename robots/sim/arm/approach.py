@@ -18,7 +18,7 @@ import mink
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.arm.collision import CollisionChecker
 from robots.sim.arm.ik import IKSolver
 

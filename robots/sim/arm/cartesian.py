@@ -31,7 +31,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.arm.ik import IKSolver
 from robots.sim.arm.tracking import ArmIO, Stepper
 from skills.primitives import CartesianResult, StopReason

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.errors import BadInputError
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.arm.ik import joint_bounds, joint_dofs
 
 log = logging.getLogger(__name__)

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.errors import BadInputError
-from domain.pose import Pose
+from domain.world.pose import Pose
 
 log = logging.getLogger(__name__)
 

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.errors import SkillplanError
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.base.obstacles import crossing, first_in_way, heading_to
 from robots.sim.base.speed import (
     ALIGN_TOL,

@@ -18,7 +18,7 @@ import networkx as nx
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from skills.floor import FloorMap, Points, footprint_points
 
 

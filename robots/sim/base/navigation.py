@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.base import map as nav_map
 from robots.sim.base.drive import (
     CROSS_MARGIN,

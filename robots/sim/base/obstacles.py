@@ -16,7 +16,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.world.scene import Scene
 from skills.floor import FloorMap, Rect, footprint_points, static_rects
 

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.profiles import SimProfile
 from robots.sim.base import map as nav_map
 from robots.sim.base import speed

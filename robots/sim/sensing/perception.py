@@ -25,7 +25,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from skills.primitives import Detection
 
 SIGMA_POS = 0.003  # [m] per axis

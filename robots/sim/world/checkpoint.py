@@ -16,8 +16,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from domain.atomic_file import write_atomic
 from domain.errors import StoreError
+from domain.store.atomic_file import write_atomic
 
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 MODEL_FIELDS = ("geom_friction", "geom_solref", "geom_solimp", "actuator_forcerange")

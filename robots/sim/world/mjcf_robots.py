@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import mujoco
 
-from domain.entities import Surface
-from domain.world import World
+from domain.world.entities import Surface
+from domain.world.model import World
 from robots.profiles import SimProfile, get_profile
 from robots.sim.world.mjcf_world import WORLD_CONTYPE
 

@@ -16,8 +16,8 @@ import math
 import mujoco
 import numpy as np
 
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.sim.world import offscreen
 
 WORLD_CONTYPE = 1

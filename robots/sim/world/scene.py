@@ -15,10 +15,10 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from domain.entities import InGripper
 from domain.errors import BadInputError, closest
-from domain.pose import Pose
-from domain.world import World
+from domain.world.entities import InGripper
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.profiles import SimProfile
 from robots.sim.world import mjcf_robots, mjcf_world
 from robots.sim.world.handles import RobotHandle, make_handle

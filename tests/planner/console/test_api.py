@@ -11,7 +11,7 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from domain.store import WorldStore
+from domain.store.world_store import WorldStore
 from planner.cli.app import main
 from planner.console import Settings, create_app
 

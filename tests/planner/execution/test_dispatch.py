@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from domain.goal_parse import parse_goal
-from domain.store import WorldStore
+from domain.goals.parse import parse_goal
+from domain.store.world_store import WorldStore
 from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session
 from skills.faults import parse_faults

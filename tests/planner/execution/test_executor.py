@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from domain.goal_parse import parse_goal
+from domain.goals.parse import parse_goal
 from planner.execution.executor import Executor, RunStatus
 from planner.execution.session import SKILL_PROFILES
 from planner.execution.trace import Trace

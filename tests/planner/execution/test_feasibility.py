@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from domain.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldObject
-from domain.goal_parse import parse_goal
-from domain.pose import Pose
-from domain.world import World
+from domain.goals.parse import parse_goal
+from domain.world.entities import Obstacle, OnSurface, Robot, Station, Surface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunStatus
 from planner.execution.feasibility import Feasibility

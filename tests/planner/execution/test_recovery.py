@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from domain.goal_parse import parse_goal
+from domain.goals.parse import parse_goal
 from planner.execution.executor import Executor, RunStatus
 from planner.execution.recovery import PICK_TRIES, Recovery
 from planner.execution.session import SKILL_PROFILES, open_session

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from domain.entities import OnSurface
-from domain.store import WorldStore
+from domain.store.world_store import WorldStore
+from domain.world.entities import OnSurface
 from planner.cli.app import main
 
 SKILLPLAN = [sys.executable, "-c", "import sys; from planner.cli.app import main; sys.exit(main())"]

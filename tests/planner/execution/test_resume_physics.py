@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from domain.pose import Pose
-from domain.store import WorldStore
+from domain.store.world_store import WorldStore
+from domain.world.pose import Pose
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor
 from planner.execution.resume import RunFolder, physics_path, restore_physics

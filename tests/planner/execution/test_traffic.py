@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from domain.goal_parse import parse_goal
+from domain.goals.parse import parse_goal
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor
 from planner.execution.session import SKILL_PROFILES, open_session

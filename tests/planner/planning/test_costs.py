@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from domain.goal_parse import parse_goal
-from domain.pddl import build_problem, write_pddl
+from domain.goals.parse import parse_goal
+from domain.pddl.export import build_problem, write_pddl
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan
 from planner.planning.costs import add_costs, duration_s, total_s

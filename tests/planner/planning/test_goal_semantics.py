@@ -19,12 +19,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from domain.errors import GoalError
-from domain.goal import AnyOf, Clause, Goal
-from domain.goal_check import check_consistent
-from domain.goal_parse import parse_goal
-from domain.pddl import build_problem
+from domain.goals.check import check_consistent
+from domain.goals.goal import AnyOf, Clause, Goal
+from domain.goals.parse import parse_goal
+from domain.pddl.export import build_problem
 from domain.predicates import Atom
-from domain.world import World
+from domain.world.model import World
 from planner import open_session
 from planner.execution.session import MODELS, SKILL_PROFILES
 from planner.planning import PlanResult, PlanStatus, direct, plan, sas

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from domain.goal_parse import parse_goal
-from domain.pddl import build_problem
+from domain.goals.parse import parse_goal
+from domain.pddl.export import build_problem
 from planner.bench.sim.makespan import LAYOUTS, lower_bound, problems, random_goal
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import optimum, plan

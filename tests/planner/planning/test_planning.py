@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from domain.goal_parse import parse_goal
+from domain.goals.parse import parse_goal
 from planner.errors import PlannerError
 from planner.planning import ENGINES, PlanStatus, plan
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from domain.pddl import build_problem
+from domain.pddl.export import build_problem
 from domain.predicates import Atom
 from planner.execution.session import open_session
 from planner.planning import sas

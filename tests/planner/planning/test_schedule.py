@@ -8,7 +8,7 @@ import itertools
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from domain.goal_parse import parse_goal
+from domain.goals.parse import parse_goal
 from domain.predicates import Atom
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan
@@ -27,7 +27,7 @@ def _instance(seed: int, goals: int):  # type: ignore[no-untyped-def]
 def _valid_in_start_order(world, result) -> bool:  # type: ignore[no-untyped-def]
     """Apply the steps in schedule start order (a staged drive: when it enters; ties: plan
     order) to the initial facts."""
-    from domain.pddl import build_problem
+    from domain.pddl.export import build_problem
     from skills.library import planning_schemas
 
     state = set(build_problem(world, result.goal, planning_schemas()).init)

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from domain.goal_parse import parse_goal
-from domain.world import World
+from domain.goals.parse import parse_goal
+from domain.world.model import World
 from planner.execution.executor import Executor
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.planning import plan, traffic

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from domain.entities import InGripper
+from domain.world.entities import InGripper
 from planner.bench.sim.layouts import audit
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor

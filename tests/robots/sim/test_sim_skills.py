@@ -8,9 +8,9 @@ import math
 
 import pytest
 
-from domain.entities import InGripper, Missing, OnSurface
-from domain.goal_parse import parse_goal
-from domain.pose import Pose
+from domain.goals.parse import parse_goal
+from domain.world.entities import InGripper, Missing, OnSurface
+from domain.world.pose import Pose
 from planner.bench.sim.trials import TOLERANCE, run_trial
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor

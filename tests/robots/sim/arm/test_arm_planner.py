@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from sim_worlds import STATION, down_pose, table_world
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.profiles import get_profile
 from robots.sim.arm.planner import SMOOTHSTEP_PEAK, ArmPlanner, PlannerSetupError, time_parameterize
 from robots.sim.primitives import SimPrimitives

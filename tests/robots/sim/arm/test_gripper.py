@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from sim_worlds import down_pose, table_world, table_xy
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import build_scene
 from skills.primitives import StopReason

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from sim_worlds import table_world
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from robots.sim.arm.ik import IKSetupError, IKSolver
 from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import Scene, build_scene

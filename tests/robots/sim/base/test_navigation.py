@@ -13,8 +13,8 @@ import pytest
 from scene_probes import base_velocity, set_posture
 from worlds import two_robot_world
 
-from domain.entities import Obstacle
-from domain.pose import Pose
+from domain.world.entities import Obstacle
+from domain.world.pose import Pose
 from robots.profiles import get_profile
 from robots.sim.base import routes
 from robots.sim.base.navigation import NavConfig, navigate, plan_legs, route_legs

@@ -7,7 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.session import open_session
 from robots.sim.primitives import SimPrimitives

@@ -8,8 +8,8 @@ import pytest
 from scene_probes import set_arm_joints
 from sim_worlds import table_world, table_xy
 
-from domain.entities import OnSurface, Surface, WorldObject
-from domain.pose import Pose
+from domain.world.entities import OnSurface, Surface, WorldObject
+from domain.world.pose import Pose
 from robots.profiles import get_profile
 from robots.sim.arm.ik import IKSolver
 from robots.sim.primitives import SimPrimitives

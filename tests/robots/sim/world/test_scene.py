@@ -8,7 +8,7 @@ import pytest
 from scene_probes import gripper_width, set_arm_joints, wrist_force
 from worlds import holding_world, two_robot_world
 
-from domain.world import World
+from domain.world.model import World
 from robots.profiles import get_profile
 from robots.sim.world.scene import build_scene
 

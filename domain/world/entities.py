@@ -1,6 +1,6 @@
 """The things a world is made of: stations, surfaces, objects and robots.
 
-Entities are frozen values; the :class:`~domain.world.World` holds them and keeps their relations
+Entities are frozen values; the :class:`~domain.world.model.World` holds them and keeps their relations
 consistent. Frames follow DESIGN.md: a surface's frame sits at one corner of its top face, x along
 its length, y along its width, z up.
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from domain.pose import Pose
+from domain.world.pose import Pose
 
 BaseKind = Literal["holonomic", "differential"]
 

@@ -1,4 +1,4 @@
-"""domain.store under kill -9: every commit that returned is kept, exactly once, and nothing of
+"""domain.store.world_store under kill -9: every commit that returned is kept, exactly once, and nothing of
 a commit that did not return is visible."""
 
 from __future__ import annotations
@@ -14,10 +14,10 @@ from pathlib import Path
 import pytest
 from store_fixtures import moved_world, rotor_world, side_files
 
-from domain.store import WorldStore
+from domain.store.world_store import WorldStore
 
 HERE = Path(__file__).parent
-ROOT = HERE.parent.parent
+ROOT = HERE.parents[2]
 CHILD = HERE / "store_crash_child.py"
 
 

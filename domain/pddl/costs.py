@@ -16,7 +16,7 @@ import unified_planning.model as upm
 from unified_planning.shortcuts import Fluent, Int, IntType, MinimizeActionCosts
 
 from domain.actions import ActionSchema
-from domain.pddl import Export, param_name
+from domain.pddl.export import Export, param_name
 
 CostParams = Callable[[ActionSchema], tuple[str, ...]]
 """The entity parameters a schema's cost depends on."""

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import pytest
 
-from domain.entities import OnSurface, WorldObject
 from domain.errors import GoalError
-from domain.goal_names import entities, find, is_plural, resolve, singular, tier_of, words
-from domain.pose import Pose
-from domain.world import World
+from domain.goals.names import entities, find, is_plural, resolve, singular, tier_of, words
+from domain.world.entities import OnSurface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 
 
 def ids(phrase: str, world: World, *types: str) -> tuple[str, ...]:

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 from typing import Literal
 
 from domain.errors import GoalError
-from domain.goal import AnyOf, Clause
-from domain.goal_names import TYPE_WORDS, Named, Resolution, is_plural, resolve, type_words
+from domain.goals.goal import AnyOf, Clause
+from domain.goals.names import TYPE_WORDS, Named, Resolution, is_plural, resolve, type_words
 from domain.predicates import Atom, EntityType
-from domain.world import World
+from domain.world.model import World
 
 Determiner = Literal["the", "a", "all", ""]
 Quantifier = Literal["one", "any", "all"]

@@ -8,14 +8,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from domain.entities import OnSurface, WorldObject
 from domain.errors import GoalError
-from domain.goal import AnyOf, Goal
-from domain.goal_limits import MAX_GOAL_CHARS
-from domain.goal_parse import parse_goal, split_clauses
-from domain.pose import Pose
+from domain.goals.goal import AnyOf, Goal
+from domain.goals.limits import MAX_GOAL_CHARS
+from domain.goals.parse import parse_goal, split_clauses
 from domain.predicates import Atom
-from domain.world import World
+from domain.world.entities import OnSurface, WorldObject
+from domain.world.model import World
+from domain.world.pose import Pose
 
 
 def on(item: str, surface: str) -> Atom:

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from domain.predicates import Atom
-from domain.world import World
+from domain.world.model import World
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""domain.serialize: World <-> human-readable, versioned, validated JSON."""
+"""domain.store.serialize: World <-> human-readable, versioned, validated JSON."""
 
 from __future__ import annotations
 
@@ -13,8 +13,7 @@ from hypothesis import given, settings
 from store_fixtures import rotor_world, sha256, worlds
 
 from domain.errors import StoreError
-from domain.pose import Pose
-from domain.serialize import (
+from domain.store.serialize import (
     dumps_world,
     load_world_json,
     loads_world,
@@ -22,7 +21,8 @@ from domain.serialize import (
     world_from_dict,
     world_to_dict,
 )
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 
 
 def _same(a: World, b: World) -> None:

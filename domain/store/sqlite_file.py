@@ -1,11 +1,11 @@
-"""The SQLite file behind a :class:`~domain.store.WorldStore`: its schema, and the checks that a
+"""The SQLite file behind a :class:`~domain.store.world_store.WorldStore`: its schema, and the checks that a
 file is one, made without ever writing to a file that is not.
 
 Schema (``PRAGMA application_id = 0x534B504C`` "SKPL", ``PRAGMA user_version = 1``)::
 
     meta(key TEXT PRIMARY KEY, value TEXT)   format, version, created (ISO 8601), user (JSON)
     worlds(step INTEGER PRIMARY KEY, world TEXT)   the whole world after each step, as the
-                                                   compact JSON of domain.serialize; step 0 is
+                                                   compact JSON of domain.store.serialize; step 0 is
                                                    the world the store was created with
     journal(step INTEGER PRIMARY KEY REFERENCES worlds, skill, args JSON, outcome, detail JSON,
             started REAL, ended REAL [Unix s], wall_s REAL [s])

@@ -26,10 +26,10 @@ from unified_planning.io import PDDLWriter
 from unified_planning.shortcuts import BoolType, Fluent, InstantaneousAction, Object, UserType
 
 from domain.actions import ActionSchema
-from domain.goal import AnyOf, Goal
-from domain.pddl_names import ACTING, FINISH, FINISHED, GOAL_FLAG, NameMap, sanitize
+from domain.goals.goal import AnyOf, Goal
+from domain.pddl.names import ACTING, FINISH, FINISHED, GOAL_FLAG, NameMap, sanitize
 from domain.predicates import ENTITY_TYPES, OFF_STATION, PREDICATES, Atom
-from domain.world import World
+from domain.world.model import World
 
 
 @dataclass

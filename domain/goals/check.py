@@ -23,9 +23,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from domain.errors import GoalError
-from domain.goal import AnyOf, Clause
+from domain.goals.goal import AnyOf, Clause
 from domain.predicates import Atom
-from domain.world import World
+from domain.world.model import World
 
 
 def check_consistent(clauses: Sequence[Clause], world: World) -> None:

@@ -1,4 +1,4 @@
-"""domain.store: the world and one journal row per skill, committed in one transaction."""
+"""domain.store.world_store: the world and one journal row per skill, committed in one transaction."""
 
 from __future__ import annotations
 
@@ -13,12 +13,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from store_fixtures import moved_world, rotor_world, sha256, side_files
 
-import domain.store
+import domain.store.world_store
 from domain.errors import StoreError
-from domain.pose import Pose
-from domain.serialize import load_world_json, save_world_json
-from domain.store import JournalEntry, JournalRow, WorldStore
-from domain.store_file import APPLICATION_ID
+from domain.store.serialize import load_world_json, save_world_json
+from domain.store.sqlite_file import APPLICATION_ID
+from domain.store.world_store import JournalEntry, JournalRow, WorldStore
+from domain.world.pose import Pose
 
 
 def entry(skill: str = "pick", **args: object) -> JournalEntry:
@@ -130,7 +130,7 @@ def test_commit_is_all_or_nothing_when_it_fails_after_writing_the_world(
         raise KeyboardInterrupt
 
     with WorldStore.open(store_path) as store:
-        monkeypatch.setattr(domain.store, "_append", fail)
+        monkeypatch.setattr(domain.store.world_store, "_append", fail)
         with pytest.raises(KeyboardInterrupt):
             store.commit(moved_world(1), entry())
         assert store.world() == moved_world(0)
@@ -140,14 +140,14 @@ def test_commit_is_all_or_nothing_when_it_fails_after_writing_the_world(
 def test_commit_is_all_or_nothing_when_the_database_refuses_the_row(
     store_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    original = domain.store._append
+    original = domain.store.world_store._append
 
     def negative_duration(conn: sqlite3.Connection, step: int, e: JournalEntry) -> None:
         object.__setattr__(e, "wall_s", -1.0)  # slips past JournalEntry's own check
         original(conn, step, e)
 
     with WorldStore.open(store_path) as store:
-        monkeypatch.setattr(domain.store, "_append", negative_duration)
+        monkeypatch.setattr(domain.store.world_store, "_append", negative_duration)
         with pytest.raises(StoreError, match=r"nothing was stored.*CHECK constraint"):
             store.commit(moved_world(1), entry())
     _unchanged(store_path, 0)

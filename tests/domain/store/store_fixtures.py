@@ -14,7 +14,7 @@ from pathlib import Path
 from hypothesis import strategies as st
 
 import scenarios.loader
-from domain.entities import (
+from domain.world.entities import (
     Capabilities,
     InGripper,
     Location,
@@ -25,8 +25,8 @@ from domain.entities import (
     Surface,
     WorldObject,
 )
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 from robots.profiles import MODELS
 
 LH = MODELS["little_helper"]  # the real robot model (robots/profiles.py)

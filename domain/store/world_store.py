@@ -5,7 +5,7 @@ After every skill the executor calls :meth:`WorldStore.commit` with the new worl
 journal), so a crash, even ``kill -9``, leaves either the state before the step or the state after
 it, never half of it, and a commit that returned is on disk. A run resumes from
 :meth:`WorldStore.world` and :meth:`WorldStore.last_step`. The file layout is in
-:mod:`domain.store_file`; :meth:`WorldStore.export_json` writes a human-readable world.
+:mod:`domain.store.sqlite_file`; :meth:`WorldStore.export_json` writes a human-readable world.
 """
 
 from __future__ import annotations
@@ -21,13 +21,13 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
-from domain import store_file
-from domain.atomic_file import fsync_dir, new_temp
 from domain.errors import StoreError
-from domain.journal import JournalEntry, JournalRow
-from domain.json_reader import parse_json
-from domain.serialize import checked_text, load_world_json, save_world_json, world_from_dict
-from domain.world import World
+from domain.store import sqlite_file
+from domain.store.atomic_file import fsync_dir, new_temp
+from domain.store.journal import JournalEntry, JournalRow
+from domain.store.json_reader import parse_json
+from domain.store.serialize import checked_text, load_world_json, save_world_json, world_from_dict
+from domain.world.model import World
 
 __all__ = ["JournalEntry", "JournalRow", "WorldStore"]
 
@@ -85,14 +85,14 @@ class WorldStore:
         if not target.is_file():
             what = "is not a file" if target.exists() else "does not exist"
             raise StoreError(f"world store {target} {what} (create one with WorldStore.create)")
-        store_file.check_header(target)
+        sqlite_file.check_header(target)
         try:
-            store_file.check_contents(target)
+            sqlite_file.check_contents(target)
         except sqlite3.OperationalError:  # only raised for a hot journal of a killed commit
-            store_file.recover(target)
-            store_file.check_contents(target)
+            sqlite_file.recover(target)
+            sqlite_file.check_contents(target)
         try:
-            conn = sqlite3.connect(store_file.uri(target, "rw"), uri=True, isolation_level=None)
+            conn = sqlite3.connect(sqlite_file.uri(target, "rw"), uri=True, isolation_level=None)
         except sqlite3.Error as e:
             raise StoreError(f"cannot open world store {target} for writing: {e}") from e
         store = cls(target, conn)
@@ -213,8 +213,8 @@ def _initialise(tmp: Path, world_text: str, meta_text: str) -> None:
     """Write schema, meta and step 0 into the empty file ``tmp``."""
     created = datetime.now(UTC).isoformat(timespec="seconds")
     rows = [
-        ("format", store_file.FORMAT),
-        ("version", str(store_file.VERSION)),
+        ("format", sqlite_file.FORMAT),
+        ("version", str(sqlite_file.VERSION)),
         ("created", created),
         ("user", meta_text),
     ]
@@ -222,10 +222,10 @@ def _initialise(tmp: Path, world_text: str, meta_text: str) -> None:
         conn = sqlite3.connect(tmp, isolation_level=None)
         try:
             conn.execute("PRAGMA synchronous=FULL")
-            conn.execute(f"PRAGMA application_id={store_file.APPLICATION_ID}")
-            conn.execute(f"PRAGMA user_version={store_file.VERSION}")
+            conn.execute(f"PRAGMA application_id={sqlite_file.APPLICATION_ID}")
+            conn.execute(f"PRAGMA user_version={sqlite_file.VERSION}")
             conn.execute("BEGIN")
-            for statement in store_file.SCHEMA.split(";"):
+            for statement in sqlite_file.SCHEMA.split(";"):
                 if statement.strip():
                     conn.execute(statement)
             conn.executemany("INSERT INTO meta (key, value) VALUES (?, ?)", rows)

@@ -1,4 +1,4 @@
-"""Operator goal text -> :class:`~domain.goal.Goal`, with names resolved against a World.
+"""Operator goal text -> :class:`~domain.goals.goal.Goal`, with names resolved against a World.
 
 Grammar (case, articles and punctuation do not matter; ``please`` is ignored)::
 
@@ -34,12 +34,12 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from domain.errors import GoalError
-from domain.goal import Clause, Goal
-from domain.goal_check import check_consistent
-from domain.goal_limits import check_goal_text
-from domain.goal_names import resolve
-from domain.goal_slots import Slot, ambiguous, expand, implied_robot, place_slot, thing_slot
-from domain.world import World
+from domain.goals.check import check_consistent
+from domain.goals.goal import Clause, Goal
+from domain.goals.limits import check_goal_text
+from domain.goals.names import resolve
+from domain.goals.slots import Slot, ambiguous, expand, implied_robot, place_slot, thing_slot
+from domain.world.model import World
 
 _TOKEN = re.compile(r"\w+(?:[.\-'’/]\w+)*")
 _SEPARATOR = re.compile(r"[,;\n]")

@@ -12,9 +12,9 @@ import up_fast_downward
 from hypothesis import given
 from hypothesis import strategies as st
 
-from domain.goal_parse import parse_goal
-from domain.pddl import build_problem, read_plan_text, write_pddl
-from domain.pddl_names import NameMap, sanitize
+from domain.goals.parse import parse_goal
+from domain.pddl.export import build_problem, read_plan_text, write_pddl
+from domain.pddl.names import NameMap, sanitize
 from planner.execution.session import open_session
 from skills.library import planning_schemas
 

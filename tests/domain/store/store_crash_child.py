@@ -16,11 +16,11 @@ from pathlib import Path
 
 from store_fixtures import moved_world
 
-import domain.store
-from domain.entities import OnSurface, WorldObject
-from domain.journal import JournalEntry
-from domain.pose import Pose
-from domain.store import WorldStore
+import domain.store.world_store
+from domain.store.journal import JournalEntry
+from domain.store.world_store import WorldStore
+from domain.world.entities import OnSurface, WorldObject
+from domain.world.pose import Pose
 
 
 def entry(step: int) -> JournalEntry:
@@ -47,7 +47,7 @@ def die_mid_commit(store: WorldStore) -> None:
         os.kill(os.getpid(), signal.SIGKILL)
 
     store._conn().execute("PRAGMA cache_size=1")
-    domain.store._append = killed
+    domain.store.world_store._append = killed
     store.commit(world, entry(store.last_step() + 1))
 
 

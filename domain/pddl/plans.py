@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from domain.goal import AnyOf, Goal
-from domain.pddl import PlannedAction
+from domain.goals.goal import AnyOf, Goal
+from domain.pddl.export import PlannedAction
 from domain.predicates import Atom
 
 Step = tuple[frozenset[Atom], frozenset[Atom], frozenset[Atom], frozenset[Atom]]

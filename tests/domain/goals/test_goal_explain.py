@@ -7,9 +7,9 @@ from __future__ import annotations
 import pytest
 
 from domain.errors import GoalError
-from domain.goal_explain import explain_goal
-from domain.goal_parse import parse_goal
-from domain.world import World
+from domain.goals.explain import explain_goal
+from domain.goals.parse import parse_goal
+from domain.world.model import World
 
 
 def test_any_of_clause_is_explained_with_its_candidates(rotor_world: World) -> None:

@@ -6,10 +6,10 @@ from __future__ import annotations
 import pytest
 
 from domain.errors import GoalError
-from domain.goal import AnyOf
-from domain.goal_check import check_consistent, conflict, joint_choice
+from domain.goals.check import check_consistent, conflict, joint_choice
+from domain.goals.goal import AnyOf
 from domain.predicates import Atom
-from domain.world import World
+from domain.world.model import World
 
 
 @pytest.mark.parametrize(

@@ -27,8 +27,11 @@ from typing import Any
 
 import numpy as np
 
-from domain.atomic_file import write_atomic
-from domain.entities import (
+from domain.errors import StoreError, WorldError
+from domain.store.atomic_file import write_atomic
+from domain.store.json_reader import Node, parse_json, shown
+from domain.store.json_text import render
+from domain.world.entities import (
     BaseKind,
     Capabilities,
     InGripper,
@@ -41,11 +44,8 @@ from domain.entities import (
     Surface,
     WorldObject,
 )
-from domain.errors import StoreError, WorldError
-from domain.json_reader import Node, parse_json, shown
-from domain.json_text import render
-from domain.pose import Pose
-from domain.world import World
+from domain.world.model import World
+from domain.world.pose import Pose
 
 FORMAT = "skillplan-world"
 VERSION = 1

@@ -10,7 +10,8 @@ import copy
 from collections.abc import Iterable
 from dataclasses import replace
 
-from domain.entities import (
+from domain.errors import WorldError, closest
+from domain.world.entities import (
     InGripper,
     Missing,
     Obstacle,
@@ -20,8 +21,7 @@ from domain.entities import (
     Surface,
     WorldObject,
 )
-from domain.errors import WorldError, closest
-from domain.pose import Pose
+from domain.world.pose import Pose
 
 
 def _unknown(kind: str, name: str, known: Iterable[str]) -> WorldError:

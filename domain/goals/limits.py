@@ -12,7 +12,7 @@ import itertools
 import re
 
 from domain.errors import GoalError
-from domain.world import World
+from domain.world.model import World
 
 MAX_GOAL_CHARS = 2000
 """The longest goal text accepted [characters]."""

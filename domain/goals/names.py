@@ -23,10 +23,10 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal, TypeVar
 
-from domain.entities import Surface
 from domain.errors import GoalError, closest
 from domain.predicates import ENTITY_TYPES, EntityType
-from domain.world import World
+from domain.world.entities import Surface
+from domain.world.model import World
 
 Tier = Literal["exact", "subset", "prefix"]
 TIERS: tuple[Tier, ...] = ("exact", "subset", "prefix")

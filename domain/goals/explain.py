@@ -1,6 +1,6 @@
 """What a goal text means, clause by clause, for an operator typing it (the console's goal box).
 
-:func:`explain_goal` reads the text the way :func:`~domain.goal_parse.parse_goal` does and
+:func:`explain_goal` reads the text the way :func:`~domain.goals.parse.parse_goal` does and
 reports, per clause: whether it reads, what it means ("box on press table -> any of box1, box2
 on rotor_press_table"), the error when it does not read, how each name in it resolves (with the
 candidates when a name is ambiguous) and the words that name nothing in the world. It never
@@ -12,11 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from domain.errors import GoalError
-from domain.goal import AnyOf, Clause
-from domain.goal_names import Tier, entities, find, singular, words
-from domain.goal_parse import parse_goal, split_clauses
+from domain.goals.goal import AnyOf, Clause
+from domain.goals.names import Tier, entities, find, singular, words
+from domain.goals.parse import parse_goal, split_clauses
 from domain.predicates import ENTITY_TYPES
-from domain.world import World
+from domain.world.model import World
 
 # words of the goal grammar (verbs, relations, determiners): they never name an entity
 _VERBS = (

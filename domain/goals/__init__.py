@@ -1,0 +1,1 @@
+"""The goal language: clauses, parsing and name resolution, checks, limits and explanations."""

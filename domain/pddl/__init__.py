@@ -1,0 +1,1 @@
+"""PDDL through unified-planning: domain and problem export, action costs, names, plans."""
