@@ -23,11 +23,14 @@ from pathlib import Path
 from types import MappingProxyType
 
 from domain.errors import BadInputError
-from domain.world.entities import ArmReach, Capabilities, Platform, RobotModel
+from domain.world.entities import ArmReach, Capabilities, Payload, Platform, RobotModel
 from domain.world.pose import Pose
 from skills.profile import RobotProfile
 
 MODELS_DIR = Path(__file__).parent / "models"
+G = 9.81  # [m/s^2]
+FINGER_PAD_FRICTION = 1.5  # sliding friction of both models' fingertip pads (models/*.xml)
+GRIP_SAFETY = 2.0  # modelling choice: hold twice the weight (accelerations, off-centre grasps)
 
 Posture = Mapping[str, float]
 
@@ -199,6 +202,17 @@ _PR2_REACH = ArmReach(
     footprint=(0.65, 0.65),
 )
 
+
+def grip_kg(force: float) -> float:
+    """The mass [kg] two fingertips pressing with ``force`` [N] hold by friction: 2 mu F / g,
+    with the fingertip pads' friction (``FINGER_PAD_FRICTION``; MuJoCo takes the larger of two
+    touching geoms' coefficients, so any object's is at least this) and a safety factor
+    ``GRIP_SAFETY`` for accelerations and off-centre grasps."""
+    return 2.0 * FINGER_PAD_FRICTION * force / G / GRIP_SAFETY
+
+
+_PR2_GRIP_N = 25.0  # the pick's grip force [N] (robot-facts: software defaults 10-25 N)
+
 PR2_MODEL = RobotModel(
     name="pr2",
     label="PR2",
@@ -206,6 +220,11 @@ PR2_MODEL = RobotModel(
     # the base frame is the centre of the 0.65 x 0.65 base: front edge at the station point
     base_in_station=Pose((-0.325, 0.0, 0.0)),
     reach=_PR2_REACH,
+    payload=Payload(
+        arm_kg=1.8,
+        grip_kg=grip_kg(_PR2_GRIP_N),
+        source="PR2 specification (Willow Garage): payload 1.8 kg per arm; robot-facts.md",
+    ),
 )
 
 PR2 = SimProfile(
@@ -217,7 +236,7 @@ PR2 = SimProfile(
         reach_max=_PR2_REACH.reach_max,
         gripper_max_width=0.09,
         finger_length=0.08,
-        grip_force=25.0,
+        grip_force=_PR2_GRIP_N,
         turn_radius=0.56,  # the elbow, 0.1 m beyond the footprint's corners (tests/robots)
     ),
     mjcf="pr2.xml",
@@ -283,6 +302,8 @@ _LH_REACH = ArmReach(
     footprint=(1.2, 0.72),
 )
 
+_LH_GRIP_N = 40.0  # the pick's grip force [N] (WSG-50: 5 .. 80 N)
+
 LITTLE_HELPER_MODEL = RobotModel(
     name="little_helper",
     label="Little Helper",
@@ -293,6 +314,12 @@ LITTLE_HELPER_MODEL = RobotModel(
     # 0.6 x 0.7 m, so that (0.30, 0.55) of its frame lies on it
     platform=Platform(size=(0.6, 0.7), origin=Pose((-0.6, -0.35, LH_DECK_HEIGHT))),
     reach=_LH_REACH,
+    payload=Payload(
+        arm_kg=7.0 - 1.2,
+        grip_kg=grip_kg(_LH_GRIP_N),
+        source="KUKA LWR 4+ datasheet: payload 7 kg, less the 1.2 kg Schunk WSG-50 gripper "
+        "(WSG-50 datasheet); robot-facts.md",
+    ),
 )
 
 LITTLE_HELPER = SimProfile(
@@ -304,7 +331,7 @@ LITTLE_HELPER = SimProfile(
         reach_max=_LH_REACH.reach_max,
         gripper_max_width=0.11,
         finger_length=0.078,
-        grip_force=40.0,
+        grip_force=_LH_GRIP_N,
         turn_radius=0.70,  # the footprint's corners: the folded arm stays inside (tests/robots)
     ),
     mjcf="little_helper.xml",

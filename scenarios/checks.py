@@ -3,12 +3,14 @@
 The checks read the loaded :class:`~domain.world.model.World` (not the TOML), with the robot models'
 reach (:class:`~domain.world.entities.ArmReach`, given by the caller with the models):
 
+- every station, fixed surface, obstacle and robot start lies on the floor (``scenario.floor``);
 - every station's surface has a point within the arm's reach of some robot of the scenario
   docked at that station;
 - no robot starts inside an obstacle, a table or another robot;
 - no two objects on one surface overlap.
 
-Each problem names the file, the key (``surfaces[2]``, ``robots[0].start``, ``objects[3].at``)
+:func:`heavy_objects` lists, as load-time warnings, the objects no robot of the scenario can
+lift (over every robot model's payload). Each problem names the file, the key (``surfaces[2]``, ``robots[0].start``, ``objects[3].at``)
 and what to change.
 """
 
@@ -31,7 +33,11 @@ PENETRATION = 0.01  # overlap [m] beyond which two footprints count as one insid
 
 
 def check_world(world: World, source: str, models: Mapping[str, RobotModel]) -> None:
-    """Raise :class:`ScenarioError` listing every problem of the layout; nothing if it is sane."""
+    """Raise :class:`ScenarioError` listing every problem of the layout; nothing if it is sane.
+    Things off the floor are told alone (the reach of a station off the floor says nothing)."""
+    off = _off_floor(world, source)
+    if off:
+        raise ScenarioError("\n".join(off))
     problems = [
         *_unreachable_surfaces(world, source, models),
         *_robots_inside(world, source, models),
@@ -168,4 +174,59 @@ def _overlapping_objects(world: World, source: str) -> list[str]:
                     "move it (its 'at') so that the two footprints do not touch"
                 )
         placed.append((obj.id, obj.location.surface, quad))
+    return out
+
+
+# the floor --------------------------------------------------------------------------------------
+def _off_floor(world: World, source: str) -> list[str]:
+    """Stations, fixed surfaces, obstacles and robot starts not inside the floor's rectangle
+    (origin at a corner, ``world.floor`` long and wide)."""
+    fx, fy = world.floor
+    out = []
+
+    def off(key: str, what: str, points: np.ndarray) -> None:
+        outside = (points[:, 0] < -1e-9) | (points[:, 0] > fx + 1e-9)
+        outside |= (points[:, 1] < -1e-9) | (points[:, 1] > fy + 1e-9)
+        if outside.any():
+            x, y = points[int(np.argmax(outside))]
+            out.append(
+                f"{source}: {key} ({what}): ({x:.2f}, {y:.2f}) is off the {fx:g} x {fy:g} m floor "
+                f"(x 0 .. {fx:g}, y 0 .. {fy:g}); move it onto the floor or make "
+                "'scenario.floor' larger"
+            )
+
+    for i, st in enumerate(world.stations.values()):
+        off(f"stations[{i}].pose", repr(st.id), np.array([st.pose.position[:2]]))
+    fixed = [t for t in world.surfaces.values() if t.carried_by is None]
+    for i, t in enumerate(fixed):
+        centre = t.origin @ Pose((t.size[0] / 2, t.size[1] / 2, 0.0))
+        off(f"surfaces[{i}]", repr(t.id), rectangle(centre, t.size))
+    for i, o in enumerate(world.obstacles.values()):
+        off(f"obstacles[{i}]", repr(o.id), rectangle(o.pose, (o.size[0], o.size[1])))
+    for i, r in enumerate(world.robots.values()):
+        if r.station is None:
+            off(f"robots[{i}].start", repr(r.id), np.array([r.pose.position[:2]]))
+    return out
+
+
+# payload ----------------------------------------------------------------------------------------
+def heavy_objects(world: World, source: str, models: Mapping[str, RobotModel]) -> list[str]:
+    """The objects heavier than what any robot of the scenario lifts (its model's payload), one
+    message each: they load (a fixture may be heavy), but no goal can move them."""
+    payloads = {
+        r.model: models[r.model].payload for r in world.robots.values() if r.model in models
+    }
+    if not payloads or any(p is None for p in payloads.values()):
+        return []  # a model without a payload: nothing to check against
+    out = []
+    for j, obj in enumerate(world.objects.values()):
+        if all(not models[m].lifts(obj.mass) for m in payloads):
+            limits = ", ".join(
+                f"{m} {p.limit_kg:.1f} kg" for m, p in sorted(payloads.items()) if p is not None
+            )
+            out.append(
+                f"{source}: objects[{j}] ({obj.id!r}): {obj.mass:g} kg is more than any robot "
+                f"of the scenario lifts ({limits}); no goal can move it: lower its 'mass' or "
+                "add a robot that lifts it"
+            )
     return out

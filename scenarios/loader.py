@@ -7,6 +7,7 @@ scenarios know nothing of robots/.
 
 from __future__ import annotations
 
+import logging
 import math
 import tomllib
 from collections.abc import Mapping
@@ -26,9 +27,11 @@ from domain.world.entities import (
 )
 from domain.world.model import World
 from domain.world.pose import Pose
-from scenarios.checks import check_world
+from scenarios.checks import check_world, heavy_objects
 from scenarios.errors import ScenarioError
 from scenarios.schema import ObjectSpec, RobotSpec, ScenarioFile, parse_scenario_file
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,7 @@ class Scenario:
     description: str
     source: str
     world: World
+    warnings: tuple[str, ...] = ()  # load-time messages (e.g. an object no robot lifts)
 
 
 def bundled() -> dict[str, str]:
@@ -96,7 +100,10 @@ def load_scenario(source: str | Path, models: Mapping[str, RobotModel]) -> Scena
     except WorldError as e:
         raise ScenarioError(f"{name}: {e}") from e
     check_world(world, name, models)
-    return Scenario(world.name, spec.scenario.description, name, world)
+    warnings = tuple(heavy_objects(world, name, models))
+    for w in warnings:
+        log.warning("%s", w)
+    return Scenario(world.name, spec.scenario.description, name, world, warnings)
 
 
 def load_world(source: str | Path, models: Mapping[str, RobotModel]) -> World:

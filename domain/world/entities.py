@@ -65,6 +65,29 @@ class ArmReach:
 
 
 @dataclass(frozen=True)
+class Payload:
+    """The most a robot model lifts [kg], and why: the arm's rated payload (what it carries
+    beyond its own gripper, from the datasheet named in ``source``) and what the grasp holds by
+    friction (two fingers pressing with the skill's grip force, ``grip_kg``).
+    """
+
+    arm_kg: float
+    grip_kg: float
+    source: str
+
+    @property
+    def limit_kg(self) -> float:
+        """The lighter of the two limits [kg]."""
+        return min(self.arm_kg, self.grip_kg)
+
+    def why(self, mass: float) -> str:
+        """Why an object of ``mass`` [kg] is too heavy, e.g. "25.0 kg, over the 1.8 kg arm
+        payload"."""
+        which = "arm payload" if self.arm_kg <= self.grip_kg else "grasp's friction limit"
+        return f"{mass:.1f} kg, over the {self.limit_kg:.1f} kg {which}"
+
+
+@dataclass(frozen=True)
 class RobotModel:
     """The hardware-free description of a robot model that worlds and plans need.
 
@@ -78,6 +101,11 @@ class RobotModel:
     base_in_station: Pose
     platform: Platform | None = None
     reach: ArmReach | None = None  # the arm's reach and the base footprint, when known
+    payload: Payload | None = None  # the most it lifts, when known
+
+    def lifts(self, mass: float) -> bool:
+        """Whether an object of ``mass`` [kg] is within the model's payload (True if unknown)."""
+        return self.payload is None or mass <= self.payload.limit_kg
 
     def base_at(self, station: Pose) -> Pose:
         """The base pose this model docks to at a station whose pose is ``station``."""

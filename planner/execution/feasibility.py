@@ -2,7 +2,8 @@
 
 Before each plan, every pick (an object on a station's table) and every place (a station's
 table) is checked for every acting robot, from the pose the robot docks to at that station:
-first the reach shell of the robot profile (shoulder distance within ``reach_min .. reach_max``),
+first what the robot model alone rules out (an object heavier than its payload, or with no
+grasp its gripper opens wide enough for), then the reach shell of the robot profile (shoulder distance within ``reach_min .. reach_max``),
 then, when the backend can tell (the sim backend's ``sight``), whether the robot's camera can be
 turned to see the object from there (the pick redetects it before it moves), then, when the
 backend can solve IK (the sim backend's ``reach_ik``), the arm's IK for the grasp
@@ -117,6 +118,9 @@ class Feasibility:
 
     def _pick(self, world: World, robot: str, obj: WorldObject, pose: Pose) -> Verdict:
         profile, station, base = self._docked(world, robot, obj.location.surface)  # type: ignore[union-attr]
+        unfit = _unfit(profile, obj)
+        if unfit:
+            return Verdict(robot, obj.id, False, unfit)
         no_way = self._no_way(world, robot, obj.location.surface)  # type: ignore[union-attr]
         if no_way:
             return Verdict(robot, obj.id, False, no_way)
@@ -127,10 +131,7 @@ class Feasibility:
             return Verdict(robot, obj.id, False, "out of its camera's view")
         if self.ik is None:
             return Verdict(robot, obj.id, True)
-        options = grasps.candidates(obj, profile.gripper_max_width, profile.finger_length)
-        if not options:
-            return Verdict(robot, obj.id, False, "wider than its gripper opens")
-        for g in options:
+        for g in grasps.candidates(obj, profile.gripper_max_width, profile.finger_length):
             grasp = pose @ g.tool_in_object
             if self.ik(robot, base, (grasps.pregrasp(grasp, grasps.approach(g)), grasp), ()):
                 return Verdict(robot, obj.id, True)
@@ -204,6 +205,18 @@ class Feasibility:
         finally:
             self.calls += 1
             self.seconds += time.perf_counter() - t0
+
+
+def _unfit(profile: RobotProfile, obj: WorldObject) -> str:
+    """Why the robot model cannot hold ``obj`` at all, from the model alone ("" if it can): too
+    heavy for its payload, or no grasp that its gripper opens wide enough for."""
+    payload = profile.model.payload
+    if payload is not None and not profile.model.lifts(obj.mass):
+        return payload.why(obj.mass)
+    if not grasps.candidates(obj, profile.gripper_max_width, profile.finger_length):
+        size = " x ".join(f"{100 * d:.0f}" for d in obj.size)
+        return f"{size} cm, wider than its gripper opens ({100 * profile.gripper_max_width:.0f} cm)"
+    return ""
 
 
 def _where(station: Pose, target: Pose) -> str:

@@ -1,5 +1,6 @@
-"""Load-time layout checks: a surface beyond every robot's reach, a robot starting inside an
-obstacle and two overlapping objects are refused with the file, the key and what to change."""
+"""Load-time layout checks: a station off the floor, a surface beyond every robot's reach, a robot
+starting inside an obstacle and two overlapping objects are refused with the file, the key and
+what to change; an object no robot lifts loads with a warning that says so."""
 
 from __future__ import annotations
 
@@ -15,6 +16,12 @@ from scenarios.loader import load_scenario
 ROTOR = Path(__file__).parents[2] / "scenarios" / "bundled" / "rotor_press.toml"
 
 BAD_LAYOUTS = [
+    (  # the rotor press station 4 m beyond the 8 m floor (told alone: not as a reach problem)
+        "pose = [5.45, 4.0, 90.0]",
+        "pose = [12.0, 4.0, 90.0]",
+        "stations[1].pose ('rotor_press_station'): (12.00, 4.00) is off the 8 x 6 m floor",
+        "move it onto the floor or make 'scenario.floor' larger",
+    ),
     (  # the press table's near edge 0.6 m in front of its station
         "origin = [4.2, 4.05, 0.0]",
         "origin = [4.2, 4.6, 0.0]",
@@ -67,3 +74,21 @@ def test_a_bad_layout_exits_2_and_leaves_the_file(capsys, tmp_path):  # type: ig
     assert main(["plan", str(path), "--goal", "box1 on press table"]) == 2
     assert problem in capsys.readouterr().err
     assert path.read_bytes() == before
+
+
+def test_a_station_off_the_floor_is_not_told_as_a_reach_problem(tmp_path: Path) -> None:
+    path = _variant(tmp_path, "pose = [5.45, 4.0, 90.0]", "pose = [12.0, 4.0, 90.0]")
+    with pytest.raises(ScenarioError) as e:
+        load_scenario(path, MODELS)
+    assert "reach" not in str(e.value)
+
+
+def test_an_object_no_robot_lifts_loads_with_a_warning(tmp_path: Path) -> None:
+    path = _variant(tmp_path, "mass = 1.0", "mass = 25.0")
+    scenario = load_scenario(path, MODELS)
+    assert scenario.warnings == (
+        f"{path}: objects[0] ('box1'): 25 kg is more than any robot of the scenario lifts "
+        "(little_helper 5.8 kg); no goal can move it: lower its 'mass' or add a robot that "
+        "lifts it",
+    )
+    assert load_scenario(_variant(tmp_path, "mass = 1.0", "mass = 5.0"), MODELS).warnings == ()

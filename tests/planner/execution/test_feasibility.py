@@ -4,6 +4,7 @@ robot can do is reported before anything moves."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -186,3 +187,37 @@ def test_an_object_the_robot_cannot_turn_a_camera_to_is_out_of_its_reach() -> No
     check = Feasibility(SKILL_PROFILES, sim.reach_ik, sim.sight)  # type: ignore[attr-defined]
     assert not sim.primitives("pr2").in_view(pr2.object_pose("green_box"))  # type: ignore[attr-defined]
     assert check.pick(pr2, "pr2", "green_box").ok
+
+
+def _symbolic_run(session, goal: str):  # type: ignore[no-untyped-def]
+    world = session.world
+    backend = make_backend("symbolic", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 0))
+    return Executor(world, backend, SKILL_PROFILES, trace=Trace(None)).run(parse_goal(goal, world))
+
+
+def test_an_object_over_every_payload_is_refused_before_motion() -> None:
+    session = open_session("factory_small")
+    session.world.objects["box1"] = replace(session.world.object("box1"), mass=25.0)
+    result = _symbolic_run(session, "full rotor box on packing table")
+    assert result.status is RunStatus.UNREACHABLE
+    assert not result.steps
+    assert "little_helper (25.0 kg, over the 5.8 kg arm payload)" in result.message
+    assert "pr2 (25.0 kg, over the 1.8 kg arm payload)" in result.message
+
+
+def test_an_object_wider_than_every_gripper_is_refused_before_motion() -> None:
+    session = open_session("factory_small")
+    box = session.world.object("box1")
+    session.world.objects["box1"] = replace(box, size=(0.3, 0.3, 0.2))
+    result = _symbolic_run(session, "full rotor box on packing table")
+    assert result.status is RunStatus.UNREACHABLE
+    assert "pr2 (30 x 30 x 20 cm, wider than its gripper opens (9 cm))" in result.message
+
+
+def test_an_object_only_one_robot_lifts_goes_to_that_robot() -> None:
+    session = open_session("factory_small")
+    world = session.world
+    world.objects["box1"] = replace(world.object("box1"), mass=3.0)  # over the PR2's 1.8 kg
+    Feasibility(SKILL_PROFILES).apply(world, sorted(world.robots))
+    assert ("pr2", "box1") in world.out_of_reach
+    assert ("little_helper", "box1") not in world.out_of_reach
