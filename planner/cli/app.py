@@ -5,12 +5,20 @@ from __future__ import annotations
 import argparse
 import logging
 import os
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 from domain.errors import SkillplanError
 from planner.cli import bench, export, plan, render, run, scenarios, schema, serve, task
-from planner.cli.common import EPILOG, EXIT_BAD_INPUT, EXIT_OK
+from planner.cli.common import (
+    EPILOG,
+    EXIT_BAD_INPUT,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_TERMINATED,
+)
 
 COMMANDS = (scenarios, plan, export, run, task, render, serve, bench, schema)
 
@@ -29,9 +37,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program is, so that it unwinds as for Ctrl-C: planner child
+    processes are ended (planner.planning.children) and the run folder keeps what committed."""
+
+
+def _terminate(signum: int, _frame: object) -> None:
+    raise Terminated(signum)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _terminate)
     logging.basicConfig(
         level=logging.INFO if args.verbose else logging.WARNING,
         format="%(levelname)s %(name)s: %(message)s",
@@ -51,9 +70,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"skillplan {args.command}: error: {e.strerror or e}: {e.filename or ''}\n"
         )
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
         sys.stderr.write("interrupted; the run folder keeps every committed step\n")
-        return 130
+        return EXIT_TERMINATED if isinstance(e, Terminated) else EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -12,8 +12,11 @@ from domain.goals.limits import MAX_GOAL_CHARS
 from planner.execution.session import Session, open_session
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED = 0, 2, 3
+EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143  # 128 + SIGINT, 128 + SIGTERM
 EPILOG = (
-    "exit codes: 0 success, 2 bad input (message on stderr), 3 goal unreachable or execution failed"
+    "exit codes: 0 success, 2 bad input (message on stderr), 3 goal unreachable or execution "
+    "failed, 130 interrupted (Ctrl-C), 143 terminated (SIGTERM); a planner child process ends "
+    "with skillplan"
 )
 
 

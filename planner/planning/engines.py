@@ -28,6 +28,7 @@ from domain.predicates import Atom
 from domain.world.model import World
 from planner.errors import PlannerError
 from planner.planning import direct
+from planner.planning.children import end_child
 from planner.planning.costs import COSTED_ENGINES, add_costs
 from planner.planning.grounding import GroundTask, ground
 from planner.planning.prune import drop_idle_moves
@@ -202,7 +203,10 @@ def _solve(
             OneshotPlanner(name=engine, params=ENGINE_PARAMS.get(engine)) as solver,
         ):
             warnings.simplefilter("ignore", UserWarning)  # "Pyperplan does not support timeout"
-            result = solver.solve(export.problem, timeout=timeout_s)
+            try:
+                result = solver.solve(export.problem, timeout=timeout_s)
+            finally:  # interrupted (SIGINT, SIGTERM): the planner's process group ends with us
+                end_child(solver)
     except Exception as e:  # an engine crash is an outcome, not a traceback
         log.exception("planner %s failed", engine)
         return PlanStatus.ERROR, f"{engine} failed: {e}", [], []
