@@ -69,6 +69,7 @@ class SimBackend:
         self.step = 0
         self.events: list[str] = []
         self.keyframes_due: list[str] = []
+        self._started: dict[str, int] = {}  # robot -> the run's number of the step it runs
         self._origin: dict[str, OnSurface] = {}  # where held objects were last known to rest
         self._reach_solvers: dict[str, IKSolver] = {}
         self._handled: dict[str, str] = {}  # robot -> the object of its last pick or place
@@ -157,6 +158,7 @@ class SimBackend:
     def perceive(self, ctx: SkillContext, call: SkillCall, phase: Phase) -> None:
         if phase == "pre":
             self.step += 1
+            self._started[ctx.robot] = self.step
             for fault in self.faults.due(self.step, call.skill):
                 self._inject(fault, ctx, call, BEFORE)
         prims, world = self.prims[ctx.robot], ctx.world
@@ -244,10 +246,11 @@ class SimBackend:
         if outcome.ok:
             for fault in self.faults.due(self.step, call.skill):
                 self._inject(fault, ctx, call, AFTER)
+        name = keyframe_name(self._started.get(ctx.robot, self.step), ctx.robot, call.skill)
         if self.recorder.active and self.scene.lockstep is None:
-            self.recorder.keyframe(f"{self.step:02d}_{call.skill}")
+            self.recorder.keyframe(name)
         elif self.recorder.active:  # rendered by the stepping thread (robots.sim.concurrent)
-            self.keyframes_due.append(f"{self.step:02d}_{call.skill}_{ctx.robot}")
+            self.keyframes_due.append(name)
         return outcome
 
     def _inject(
@@ -265,6 +268,13 @@ class SimBackend:
             fault.fired = True
             self.events.append(f"{fault.kind}: {what}")
             log.info("fault %s", what)
+
+
+def keyframe_name(step: int, robot: str, skill: str) -> str:
+    """A keyframe's file name (no suffix): the run's step number (steps numbered as they start,
+    as ``--fault`` numbers them), the robot and the skill, e.g. ``03_pr2_pick``: unique in a
+    run, robots working at once included."""
+    return f"{step:02d}_{robot}_{skill}"
 
 
 def _released_at(world: World, call: SkillCall) -> OnSurface:
