@@ -36,6 +36,7 @@ from skills.profile import RobotProfile
 from skills.results import SkillCall, SkillResult
 
 log = logging.getLogger(__name__)
+LEAVE_M = 1.0  # [m] from its dock: a robot driving away has left the station
 
 
 class RunStatus(Enum):
@@ -141,6 +142,27 @@ class Executor:
         self.commit_step(outcome, attempt, began)
         return outcome
 
+    def announce(self, k: int, n: int, call: SkillCall, elapsed_s: float) -> None:
+        """Step ``k`` of ``n`` is about to start: tell the progress callback (which may raise,
+        to stop the run)."""
+        if self.progress is not None:
+            self.progress(k, n, call, elapsed_s)
+
+    def record(self, event: str, **fields: object) -> None:
+        """Write a trace event."""
+        self.trace.write(event, **fields)
+
+    def localise(self, robot: str, station: str) -> None:
+        """Commit what ``robot``'s sensing says of where it is: in the sim, once its base is
+        ``LEAVE_M`` or more from the dock of ``station``, the belief has it at its sensed pose,
+        at no station. The symbolic backend's skills moved it already."""
+        if self.backend.name != "sim":
+            return
+        here = self.backend.primitives(robot).base_pose()
+        model = self.profiles[self.world.robot(robot).model].model
+        if here.distance(model.base_at(self.world.stations[station].pose)) >= LEAVE_M:
+            self.world.move_robot(robot, here, None)
+
     def commit_step(
         self,
         outcome: SkillResult,
@@ -175,7 +197,7 @@ class Executor:
                 status, message = RunStatus.UNREACHABLE, recovery.explain(goal, result.message)
                 message = "; ".join([*sorted(self._told), message])
                 break
-            failed = self._run_plan(result, replans, start, alternative)
+            failed = self.dispatcher.run_plan(result, replans, alternative)
             if failed is None and goal.holds(self.world):
                 status, message = RunStatus.SUCCEEDED, "goal reached"
                 break
@@ -260,12 +282,6 @@ class Executor:
             seed=seed,
             objective=objective,
         )
-
-    def _run_plan(
-        self, result: PlanResult, attempt: int, start: float, alternative: int
-    ) -> SkillResult | None:
-        """Run the plan's calls; the first failed SkillResult, or None when all succeeded."""
-        return self.dispatcher.run_plan(result, attempt, alternative)
 
     def _commit(self, outcome: SkillResult, began: float) -> None:
         for event in self.backend.drain_events():

@@ -106,3 +106,18 @@ def restore_physics(backend: object, folder: RunFolder, step: int) -> bool:
         return False
     restore(path)
     return True
+
+
+def in_flight(trace: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The steps a trace shows started and never ended (in flight at a crash), per robot."""
+    open_: dict[str, dict[str, Any]] = {}
+    for e in trace:
+        if e.get("event") == "step_start":
+            open_[str(e["robot"])] = e
+        elif e.get("event") == "step_end":
+            open_.pop(str(e["robot"]), None)
+        elif e.get("event") == "resume":
+            open_.clear()
+    return [
+        {"robot": r, "plan_step": e["plan_step"], "t": e["t"]} for r, e in sorted(open_.items())
+    ]

@@ -31,9 +31,15 @@ from domain.world.entities import Robot
 from domain.world.model import World
 from planner.errors import PlannerError
 from planner.execution.backends import DEFAULT_BACKEND, BackendOptions, check_video, make_backend
-from planner.execution.dispatch import CONCURRENCY, Concurrency, in_flight
+from planner.execution.dispatch import CONCURRENCY, Concurrency
 from planner.execution.executor import Executor, Progress, RunResult, StepRecord
-from planner.execution.resume import open_run_folder, open_store, restore_physics, resumed_faults
+from planner.execution.resume import (
+    in_flight,
+    open_run_folder,
+    open_store,
+    restore_physics,
+    resumed_faults,
+)
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.trace import Trace
 from planner.planning import PLANNERS, PlanResult, plan
