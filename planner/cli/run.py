@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import fields
 from pathlib import Path
 
 from domain.errors import BadInputError
@@ -21,6 +22,7 @@ from planner.cli.common import (
 from planner.execution.backends import BACKENDS, DEFAULT_BACKEND
 from planner.execution.dispatch import CONCURRENCY
 from planner.execution.executor import RunResult
+from planner.execution.options import RunOptions
 from planner.execution.session import resume_run
 from planner.planning import PLANNERS
 from skills.faults import FAULTS
@@ -82,27 +84,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
+def options_of(args: argparse.Namespace) -> RunOptions:
+    """The run options of the command line (each flag's dest is the option's name)."""
+    return RunOptions(**{f.name: getattr(args, f.name) for f in fields(RunOptions)})
+
+
 def run(args: argparse.Namespace) -> int:
-    if args.max_replans < 0:
-        raise BadInputError(f"--max-replans must be >= 0, found {args.max_replans}")
+    options = options_of(args)  # bad options are said before anything else
     if args.resume is not None:
         say(f"resuming {args.resume}")
         result = resume_run(args.resume, video=args.video, progress=_progress)
     elif args.scenario is None or args.goal is None:
         raise BadInputError("give SCENARIO and --goal TEXT, or --resume RUN_DIR")
     else:
-        result = session_of(args).run(
-            args.goal,
-            backend=args.backend,
-            planner=args.planner,
-            faults=args.faults,
-            seed=args.seed,
-            max_replans=args.max_replans,
-            run_dir=args.run_dir,
-            video=args.video,
-            progress=_progress,
-            concurrency=args.concurrency,
-        )
+        result = session_of(args).run(args.goal, options, progress=_progress)
     if args.json:
         emit_json(result.to_json())
     else:

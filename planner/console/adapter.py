@@ -16,6 +16,7 @@ from domain.goals.explain import GoalExplanation, explain_goal
 from domain.goals.goal import Goal
 from domain.goals.parse import parse_goal
 from planner.execution.executor import Progress, RunResult, RunStatus
+from planner.execution.options import RunOptions
 from planner.execution.session import PreparedRun, Session, open_session
 from planner.execution.trace import Trace
 from planner.planning import PlanResult
@@ -53,17 +54,14 @@ def export_pddl(session: Session, text: str) -> tuple[str, str]:
 
 @dataclass(frozen=True)
 class RunSpec:
-    """What to run: the scenario ``source`` as run.json records it, and the run options."""
+    """What to run: the scenario ``source`` as run.json records it, the goal, the run options
+    (without a folder: the console gives each run its own) and whether to record a video."""
 
     source: str
     robot: str | None
     goal: str
-    backend: str
-    faults: str | None
-    seed: int
-    planner: str
-    max_replans: int
-    video: bool
+    options: RunOptions
+    video: bool = False
 
 
 def prepare_run(
@@ -75,20 +73,10 @@ def prepare_run(
 ) -> PreparedRun:
     """The run in its folder, made by :meth:`Session.prepare_run` as `skillplan run` makes it
     (run.json, world.sqlite; keyframes and video with the sim backend), with the console's
-    live trace and parallel dispatch (the default of `skillplan run`)."""
-    return session.prepare_run(
-        spec.goal,
-        backend=spec.backend,
-        planner=spec.planner,
-        faults=spec.faults,
-        seed=spec.seed,
-        max_replans=spec.max_replans,
-        run_dir=run_dir,
-        video=run_dir / "video.mp4" if spec.video else None,
-        progress=progress,
-        concurrency="parallel",
-        trace=trace,
-    )
+    live trace."""
+    video = run_dir / "video.mp4" if spec.video else None
+    options = spec.options.changed(run_dir=run_dir, video=video)
+    return session.prepare_run(spec.goal, options, progress=progress, trace=trace)
 
 
 def stopped(job: PreparedRun, message: str, time_s: float) -> RunResult:

@@ -11,6 +11,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from planner.execution.options import RunOptions
+
 Backend = Literal["symbolic", "sim"]  # planner.execution.backends.BACKENDS (a test checks)
 Planner = Literal["auto", "pyperplan", "fast-downward", "fast-downward-opt"]  # PLANNERS
 RunStateName = Literal["queued", "running", "done"]
@@ -58,6 +60,12 @@ class RunRequest(GoalRequest):
     planner: Planner = "auto"
     max_replans: int = Field(3, ge=0, le=20)
     video: bool = Field(False, description="record video.mp4 (sim backend)")
+
+    def options(self) -> RunOptions:
+        """The run options (validated: bad faults raise BadInputError, a 422), with parallel
+        dispatch (the default of `skillplan run`)."""
+        fields = self.model_dump(include={"backend", "faults", "seed", "planner", "max_replans"})
+        return RunOptions(**fields, concurrency="parallel")
 
 
 class NameMatch(BaseModel):

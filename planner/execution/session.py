@@ -21,6 +21,7 @@ import logging
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 from domain.errors import BadInputError
 from domain.goals.goal import Goal
@@ -30,9 +31,9 @@ from domain.store.world_store import WorldStore
 from domain.world.entities import Robot
 from domain.world.model import World
 from planner.errors import PlannerError
-from planner.execution.backends import DEFAULT_BACKEND, BackendOptions, check_video, make_backend
-from planner.execution.dispatch import CONCURRENCY, Concurrency
+from planner.execution.backends import BackendOptions, check_video, make_backend
 from planner.execution.executor import Executor, Progress, RunResult, StepRecord
+from planner.execution.options import RunOptions, check_planner
 from planner.execution.resume import (
     in_flight,
     open_run_folder,
@@ -42,11 +43,10 @@ from planner.execution.resume import (
 )
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.trace import Trace
-from planner.planning import PLANNERS, PlanResult, plan
+from planner.planning import PlanResult, plan
 from robots.profiles import PROFILES
 from scenarios.loader import Scenario, add_platform, load_scenario, scenario_ref
 from skills.context import Backend
-from skills.faults import parse_faults
 from skills.library import planning_schemas
 from skills.profile import RobotProfile
 
@@ -99,8 +99,7 @@ class Session:
         only (see the module doc); timeout_s: planning time limit [s]; seed: placement sampling.
         Returns the PlanResult that ``skillplan plan --json`` prints (``.to_json()``).
         """
-        if planner not in PLANNERS:
-            raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
+        check_planner(planner)
         if timeout_s <= 0:
             raise PlannerError(f"the planning time limit must be > 0 s, found {timeout_s:g}")
         s = self.with_robot(robot)
@@ -130,100 +129,48 @@ class Session:
     def run(
         self,
         goal_text: str,
+        options: RunOptions | None = None,
         *,
-        backend: str = DEFAULT_BACKEND,
-        planner: str = "auto",
-        faults: str | None = None,
-        seed: int = 0,
-        max_replans: int = 3,
-        run_dir: str | Path | None = None,
-        video: str | Path | None = None,
         progress: Progress | None = None,
-        concurrency: Concurrency = "parallel",
+        **changes: Any,
     ) -> RunResult:
         """Plan ``goal_text`` and execute it, checking every condition and replanning on failure.
 
-        backend: ``"sim"`` (MuJoCo physics) or ``"symbolic"`` (declared effects);
-        faults: ``KIND[@WHEN],...`` (see skills.faults); seed: faults, noise and sampling;
-        max_replans: replanning budget (>= 0); run_dir: the run folder (must be empty or absent;
-        default runs/SCENARIO-TIME); video: an .mp4 to record (sim); progress: called as
+        options: the :class:`RunOptions` (default ``RunOptions()``); ``changes``: fields of it
+        by name, e.g. ``backend="symbolic", faults="grasp_slip@2"``; progress: called as
         ``progress(k, n, call, elapsed_s)`` before each step. The world model of this session
         is updated in place; the run folder holds run.json, world.sqlite, trace.jsonl and
         result.json (``RunResult.to_json()``).
         """
-        return self.prepare_run(
-            goal_text,
-            backend=backend,
-            planner=planner,
-            faults=faults,
-            seed=seed,
-            max_replans=max_replans,
-            run_dir=run_dir,
-            video=video,
-            progress=progress,
-            concurrency=concurrency,
-        ).execute()
+        return self.prepare_run(goal_text, options, progress=progress, **changes).execute()
 
     def prepare_run(
         self,
         goal_text: str,
+        options: RunOptions | None = None,
         *,
-        backend: str = DEFAULT_BACKEND,
-        planner: str = "auto",
-        faults: str | None = None,
-        seed: int = 0,
-        max_replans: int = 3,
-        run_dir: str | Path | None = None,
-        video: str | Path | None = None,
         progress: Progress | None = None,
-        concurrency: Concurrency = "parallel",
         trace: Callable[[Path], Trace] | None = None,
+        **changes: Any,
     ) -> PreparedRun:
         """:meth:`run` in two halves: check the options, make the run folder (run.json,
         world.sqlite) and the backend now; ``.execute()`` runs it. trace: makes the trace
         from the path of trace.jsonl, for a caller that watches it live (the console), which
         then closes it; default a plain :class:`Trace`. Bad options raise before any file is
         written."""
-        if max_replans < 0:
-            raise BadInputError(f"--max-replans must be >= 0, found {max_replans}")
-        if planner not in PLANNERS:
-            raise PlannerError(f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}")
-        if concurrency not in CONCURRENCY:
-            raise BadInputError(
-                f"concurrency {concurrency!r}: choose one of {', '.join(CONCURRENCY)}"
-            )
+        opts = (options or RunOptions()).changed(**changes)
         goal = self.goal(goal_text)
         self.last_goal = goal_text
-        fault_plan = parse_faults(faults, seed)
-        video_path = Path(video) if video is not None else None
-        check_video(backend, video_path)
-        folder = new_run_dir(Path(run_dir) if run_dir is not None else None, self.source)
-        opts = BackendOptions(fault_plan, seed, folder, video_path)
-        truth = make_backend(backend, self.world.copy(), self.profiles, opts)
+        check_video(opts.backend, opts.video)
+        folder = new_run_dir(opts.run_dir, self.source)
+        backend_opts = BackendOptions(opts.fault_plan(), opts.seed, folder, opts.video)
+        truth = make_backend(opts.backend, self.world.copy(), self.profiles, backend_opts)
         meta = run_meta(
-            scenario=scenario_ref(self.source),
-            robot=self.robot,
-            goal=goal_text,
-            backend=backend,
-            seed=seed,
-            faults=faults,
-            planner=planner,
-            max_replans=max_replans,
-            concurrency=concurrency,
+            scenario=scenario_ref(self.source), robot=self.robot, goal=goal_text, **opts.to_json()
         )
         write_json(folder / "run.json", meta)
         store = WorldStore.create(folder / "world.sqlite", self.world, meta)
-        settings = RunSettings(planner, max_replans, seed, concurrency=concurrency)
-        return PreparedRun(self, goal, truth, store, folder, settings, progress, trace)
-
-
-@dataclass(frozen=True)
-class RunSettings:
-    planner: str = "auto"
-    max_replans: int = 3
-    seed: int = 0
-    first_step: int = 0  # steps committed before (resume)
-    concurrency: Concurrency = "parallel"
+        return PreparedRun(self, goal, truth, store, folder, opts, progress=progress, trace=trace)
 
 
 def resume_run(
@@ -234,25 +181,20 @@ def resume_run(
     folder = open_run_folder(Path(run_dir))
     meta = folder.meta
     session = open_session(meta["scenario"], meta.get("robot"))
-    video_path = Path(video) if video is not None else None
-    check_video(meta["backend"], video_path)
+    opts = replace(RunOptions.from_json(meta), video=Path(video) if video is not None else None)
+    check_video(opts.backend, opts.video)
     store = open_store(folder)
     session.world = store.world()
     goal = session.goal(meta["goal"])
-    seed = int(meta.get("seed", 0))
     first = store.last_step()
-    opts = BackendOptions(resumed_faults(folder), seed + first, folder.path, video_path)
-    truth = make_backend(meta["backend"], session.world.copy(), session.profiles, opts)
+    backend_opts = BackendOptions(
+        resumed_faults(folder), opts.seed + first, folder.path, opts.video
+    )
+    truth = make_backend(opts.backend, session.world.copy(), session.profiles, backend_opts)
     if restore_physics(truth, folder, first):
         log.info("resuming %s after step %d: physics restored", folder.path, first)
-    settings = RunSettings(
-        str(meta.get("planner", "auto")),
-        int(meta.get("max_replans", 3)),
-        seed,
-        first,
-        meta.get("concurrency", "sequential"),  # runs from before concurrency ran sequentially
-    )
-    return PreparedRun(session, goal, truth, store, folder.path, settings, progress).execute()
+    job = PreparedRun(session, goal, truth, store, folder.path, opts, first, progress)
+    return job.execute()
 
 
 class PreparedRun:
@@ -267,10 +209,12 @@ class PreparedRun:
         backend: Backend,
         store: WorldStore,
         run_dir: Path,
-        settings: RunSettings,
-        progress: Progress | None,
+        options: RunOptions,
+        first_step: int = 0,
+        progress: Progress | None = None,
         trace: Callable[[Path], Trace] | None = None,
     ) -> None:
+        """first_step: the steps committed before (a resume)."""
         self.goal, self.backend, self.store, self.run_dir = goal, backend, store, run_dir
         path = run_dir / "trace.jsonl"
         before = (
@@ -278,21 +222,21 @@ class PreparedRun:
         )
         self.trace = trace(path) if trace is not None else Trace(path)
         self._own_trace = trace is None
-        if settings.first_step:  # the steps in flight at the crash are re-verified: replanned
-            self.trace.write("resume", after_step=settings.first_step, in_flight=in_flight(before))
+        if first_step:  # the steps in flight at the crash are re-verified: replanned
+            self.trace.write("resume", after_step=first_step, in_flight=in_flight(before))
         self.executor = Executor(
             session.world,
             backend,
             session.profiles,
             session.robots,
-            settings.planner,
-            settings.max_replans,
+            options.planner,
+            options.max_replans,
             store,
             self.trace,
             progress,
-            settings.seed,
-            first_step=settings.first_step,
-            concurrency=settings.concurrency,
+            options.seed,
+            first_step=first_step,
+            concurrency=options.concurrency,
         )
 
     @property

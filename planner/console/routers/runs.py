@@ -15,7 +15,6 @@ from planner.console.errors import ConsoleError
 from planner.console.models import RunCreated, RunList, RunRequest, RunState, Stopped, WorldView
 from planner.console.runs import Item, LiveRun
 from planner.console.state import Console, console
-from skills.faults import parse_faults
 
 router = APIRouter(prefix="/api/runs", tags=["runs"])
 Dep = Annotated[Console, Depends(console)]
@@ -29,18 +28,9 @@ def start_run(body: RunRequest, c: Dep) -> RunCreated:
     Its folder is runs_root/ID, the same as `skillplan run --run-dir` writes."""
     session = c.catalogue.session(body.scenario, body.robot)
     adapter.parse(session, body.goal)  # a bad goal is a 4xx now, not a failed run later
-    parse_faults(body.faults, body.seed)  # and so are bad faults
-    spec = adapter.RunSpec(
-        source=c.catalogue.entry(body.scenario).source,
-        robot=body.robot,
-        goal=body.goal,
-        backend=body.backend,
-        faults=body.faults,
-        seed=body.seed,
-        planner=body.planner,
-        max_replans=body.max_replans,
-        video=body.video,
-    )
+    options = body.options()  # and so are bad faults
+    source = c.catalogue.entry(body.scenario).source
+    spec = adapter.RunSpec(source, body.robot, body.goal, options, body.video)
     return RunCreated(id=c.runs.start(body.scenario, session, spec).id)
 
 
@@ -117,7 +107,11 @@ def _state(c: Console, run_id: str) -> RunState:
     if run is None:
         return RunState(**c.history.summary(run_id), live=False)
     data: dict[str, Any] = {"id": run.id, "state": run.state, "goal_text": run.spec.goal}
-    data |= {"scenario": run.scenario, "backend": run.spec.backend, "keyframes": run.keyframes}
+    data |= {
+        "scenario": run.scenario,
+        "backend": run.spec.options.backend,
+        "keyframes": run.keyframes,
+    }
     if run.result is not None:
         data |= run.result
         data["video"] = (run.run_dir / "video.mp4").is_file()
