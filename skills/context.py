@@ -5,17 +5,24 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal, Protocol
+from typing import Literal, Protocol
 
+from domain.actions import ActionSchema
 from domain.world.model import World
 from skills.primitives import Primitives
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
 
-if TYPE_CHECKING:
-    from skills.skill import Skill
-
 Phase = Literal["pre", "post"]
+
+
+class Executable(Protocol):
+    """What a backend needs of a skill (:class:`skills.skill.Skill`): a declared schema by name
+    (its effects) and its execution."""
+
+    def schema(self, name: str) -> ActionSchema: ...
+
+    def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome: ...
 
 
 class Backend(Protocol):
@@ -33,7 +40,7 @@ class Backend(Protocol):
         """Update ``ctx.world`` from the robot's sensing before checking conditions."""
         ...
 
-    def execute(self, skill: Skill, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+    def execute(self, skill: Executable, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         """Carry the call out (sim: ``skill.execute``; symbolic: the declared effects)."""
         ...
 

@@ -8,21 +8,17 @@ from __future__ import annotations
 import logging
 import random
 from collections.abc import Mapping
-from typing import TYPE_CHECKING
 
 from domain.errors import SkillplanError
 from domain.world.entities import InGripper, OnSurface
 from domain.world.model import World
-from skills.context import Phase, SkillContext
+from skills.context import Executable, Phase, SkillContext
 from skills.effects import apply_effects
 from skills.faults import Fault, FaultPlan
 from skills.primitives import Primitives
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
 from skills.symbolic_faults import BEFORE
-
-if TYPE_CHECKING:
-    from skills.skill import Skill
 
 log = logging.getLogger(__name__)
 
@@ -102,7 +98,7 @@ class SymbolicBackend:
         return seen
 
     # execution --------------------------------------------------------------------------------
-    def execute(self, skill: Skill, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+    def execute(self, skill: Executable, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         if call.skill == "drive_to_station" and self._blocked:
             self._blocked = False
             return StepOutcome(

@@ -11,7 +11,7 @@ import logging
 import random
 from collections.abc import Collection, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -26,13 +26,10 @@ from robots.sim.primitives import SimPrimitives
 from robots.sim.sensing.video import Recorder
 from robots.sim.world import checkpoint
 from robots.sim.world.scene import build_scene
-from skills.context import Phase, SkillContext
+from skills.context import Executable, Phase, SkillContext
 from skills.faults import SIM_FAULTS, Fault, FaultPlan
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
-
-if TYPE_CHECKING:
-    from skills.skill import Skill
 
 log = logging.getLogger(__name__)
 
@@ -228,7 +225,7 @@ class SimBackend:
         return None
 
     # execution --------------------------------------------------------------------------------
-    def execute(self, skill: Skill, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+    def execute(self, skill: Executable, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         self.recorder.focus = ctx.robot if self.scene.lockstep is None else None  # all: the floor
         self.prims[ctx.robot].park()
         loc = (
