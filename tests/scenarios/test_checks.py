@@ -9,8 +9,9 @@ import pytest
 
 from planner.cli.app import main
 from planner.execution.session import MODELS
+from scenarios.checks import check_world
 from scenarios.errors import ScenarioError
-from scenarios.loader import load_scenario
+from scenarios.loader import bundled, load_scenario
 
 ROTOR = Path(__file__).parents[2] / "scenarios" / "bundled" / "rotor_press.toml"
 
@@ -55,9 +56,12 @@ def test_bad_layouts_are_refused_at_load(
     assert way_out in str(e.value)
 
 
-def test_the_bundled_layouts_pass() -> None:
-    for name in ("rotor_press", "pr2_tabletop", "factory_small"):
-        load_scenario(name, MODELS)
+@pytest.mark.parametrize("name", sorted(bundled()))
+def test_every_bundled_layout_loads_and_passes_the_checks(name: str) -> None:
+    world = load_scenario(name, MODELS).world
+    assert world.robots and world.stations and world.objects, f"{name} is empty"
+    check_world(world, name, MODELS)  # raises ScenarioError naming every problem
+    assert all(world.robot(r).model in MODELS for r in world.robots)
 
 
 def test_a_bad_layout_exits_2_and_leaves_the_file(capsys, tmp_path):  # type: ignore[no-untyped-def]
