@@ -21,7 +21,7 @@ Each step commits (world + journal + trace) when it ends, in the order steps end
 fails, no new step starts; the running ones finish and commit; then the executor observes and
 replans for all robots.
 
-The dispatcher works through a port, :class:`StepHost` (the executor): it makes the skills'
+The dispatcher works through a port, :class:`~planner.execution.port.StepHost` (the executor): it makes the skills'
 contexts, commits the steps that end, writes the trace and localises the robots whose departure
 a step waits for (the belief updated from sensing); the dispatcher reads the belief only.
 """
@@ -33,58 +33,20 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any, Literal, Protocol
+from typing import Any, Literal
 
-from domain.world.model import World
+from planner.execution.port import StepHost
 from planner.execution.release import Release
 from planner.planning import PlanResult
 from planner.planning.schedule import Schedule, Scheduled, schedule, stage_s
-from skills.context import Backend, Guard, SkillContext
 from skills.library import get_skill
-from skills.results import Outcome, SkillCall, SkillResult
+from skills.results import Outcome, SkillResult
 
 log = logging.getLogger(__name__)
 
 Concurrency = Literal["parallel", "sequential"]
 CONCURRENCY: tuple[Concurrency, ...] = ("parallel", "sequential")
 CONTACT_STEP = "no contact with another robot"
-
-
-class StepHost(Protocol):
-    """What the dispatcher needs of the executor (as recovery's ``StepRunner``): the belief to
-    read, the backend's clock, skill contexts, the progress callback, the trace, the commit of
-    a finished step and the localisation of a robot."""
-
-    world: World  # the robots' belief: read here, never written
-    backend: Backend
-
-    def context(self, robot: str, attempt: int = 0, guard: Guard | None = None) -> SkillContext:
-        """The context a skill of ``robot`` runs in (``attempt``: which alternative)."""
-        ...
-
-    def announce(self, k: int, n: int, call: SkillCall, elapsed_s: float) -> None:
-        """Step ``k`` of ``n`` is about to start; an exception (a stop) keeps it from it."""
-        ...
-
-    def record(self, event: str, **fields: object) -> None:
-        """Write a trace event."""
-        ...
-
-    def commit_step(
-        self,
-        outcome: SkillResult,
-        attempt: int,
-        began: float,
-        start_s: float | None = None,
-        end_s: float | None = None,
-    ) -> None:
-        """Record a finished step and commit it (world + journal + trace)."""
-        ...
-
-    def localise(self, robot: str, station: str) -> None:
-        """Commit to the belief what ``robot``'s sensing says of where it is, once it has
-        driven away from ``station`` (sim)."""
-        ...
 
 
 @dataclass
@@ -116,7 +78,7 @@ Launch = Callable[[Scheduled, Release | None], _Running]
 
 
 class Dispatcher:
-    """Runs plans for a :class:`StepHost` (the executor) on one clock."""
+    """Runs plans for a :class:`~planner.execution.port.StepHost` (the executor) on one clock."""
 
     def __init__(self, port: StepHost, mode: Concurrency) -> None:
         if mode not in CONCURRENCY:
@@ -146,6 +108,7 @@ class Dispatcher:
         return self.failed or self._halt is not None
 
     def record(self, event: str, **fields: object) -> None:
+        """Write a trace event through the port."""
         self.port.record(event, **fields)
 
     def run_plan(self, result: PlanResult, attempt: int, alternative: int) -> SkillResult | None:
