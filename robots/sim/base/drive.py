@@ -1,4 +1,5 @@
-"""The base controller: pure pursuit along legs, turning in place, settling on a goal.
+"""The base controller: pure pursuit along legs, turning in place, settling on a goal, one
+control period per call; what stops the base is a value (:class:`Halt`), never an exception.
 
 Commands are body-frame (forward v [m/s], sideways vs [m/s], yaw rate w [rad/s]), rate-limited by
 the profile's accelerations and capped by its speeds; a differential base always gets vs = 0.
@@ -11,15 +12,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cached_property
+from enum import Enum
 
 import mujoco
 import numpy as np
-from numpy.typing import NDArray
 
-from domain.errors import SkillplanError
 from domain.world.pose import Pose
-from robots.sim.base.obstacles import crossing, first_in_way, heading_to
+from robots.sim.base.legs import Leg
+from robots.sim.base.obstacles import crossing, first_in_way
 from robots.sim.base.speed import (
     ALIGN_TOL,
     END_TOL,
@@ -45,85 +45,29 @@ CROSS_STEP_S = 0.25  # [s]
 CROSS_MARGIN = 0.15  # [m]: the prediction is rough (the other's velocity held)
 CROSS_SPEED = 0.5  # of the forward cap: the speed assumed for itself when slower (turning, waiting)
 STALL_S = 4.0  # no progress for this long [s] means blocked
-SHORTCUT_EVERY = 5  # way-ahead checks between looks for a shorter way (see Driver.shortcut)
+SHORTCUT_EVERY = 5  # way-ahead checks between looks for a shorter way (see Driver.follow)
+BRAKE_PERIODS = 200  # control periods of braking at most
 
 
-class Blocked(SkillplanError):
-    """Something not on the map is in the way (internal to navigation); ``thing``: its name
-    when it was seen ahead (a robot, an object), "" when the robot touched something."""
+class HaltKind(Enum):
+    """Why the base must stop, found in one control period."""
 
-    def __init__(self, message: str, thing: str = "") -> None:
-        super().__init__(message)
-        self.thing = thing
-        self.remaining: list[Leg] = []  # set by navigation: the legs still to drive
-
-
-class TimedOut(SkillplanError):
-    """The navigation time budget ran out (internal to navigation)."""
-
-
-class Interrupted(TimedOut):
-    """The caller's ``until`` came true: stop here (internal to navigation)."""
-
-
-class Shortcut(SkillplanError):
-    """A shorter way to the goal is free now (internal to navigation): its ``legs``."""
-
-    def __init__(self, legs: list[Leg]) -> None:
-        super().__init__("a shorter way is free now")
-        self.legs = legs
+    TOUCH = "touch"  # the base touches something
+    IN_WAY = "in_way"  # something not on the map is in the way ahead (a robot, an object)
+    CROSSING = "crossing"  # another robot is about to drive across the way ahead
+    STALLED = "stalled"  # no progress for STALL_S
+    TIMEOUT = "timeout"  # the navigation time budget ran out
+    INTERRUPTED = "interrupted"  # the caller's ``until`` came true
 
 
 @dataclass(frozen=True)
-class Leg:
-    """A polyline ``points`` (k, 2) [m] driven forwards (sign +1) or in reverse (-1).
+class Halt:
+    """A reason to stop: its ``kind``, the message, and ``thing``, the name of what is in the
+    way (IN_WAY, CROSSING), "" otherwise."""
 
-    final: the precise last leg onto the goal; stop: it ends at a sharp bend, where the base
-    stops (within ``END_TOL_STOP``) to turn in place; depart: the leg out of a start pose, which may
-    begin in contact with what the base stopped against (it drives away from it)."""
-
-    points: NDArray[np.float64]
-    sign: float
-    final: bool
-    stop: bool = False
-    depart: bool = False
-
-    @cached_property
-    def lengths(self) -> NDArray[np.float64]:
-        """Cumulative arc length [m] at each vertex, (k,)."""
-        seg = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
-        return np.concatenate([[0.0], np.cumsum(seg)])
-
-    def at(self, s: float) -> NDArray[np.float64]:
-        """The point at arc length ``s`` [m]; beyond the end, along the last segment."""
-        cum = self.lengths
-        i = int(np.clip(np.searchsorted(cum, s) - 1, 0, len(cum) - 2))
-        a, b = self.points[i], self.points[i + 1]
-        seg = max(float(cum[i + 1] - cum[i]), 1e-9)
-        return a + (b - a) * (s - cum[i]) / seg
-
-    def pose(self, s: float) -> Pose:
-        """The base pose at arc length ``s`` [m]: there, heading the way the base faces while
-        it drives the leg (along it, or against it in reverse), from the 5 cm before ``s``."""
-        q, p = self.at(s - 0.05), self.at(s)
-        heading = heading_to(q, p) if self.sign > 0 else heading_to(p, q)
-        return Pose.from_xyz_yaw(float(p[0]), float(p[1]), 0.0, heading)
-
-    def project(self, p: NDArray[np.float64]) -> tuple[float, float]:
-        """(arc length [m], signed cross-track error [m], left positive) of point p."""
-        cum = self.lengths
-        best = (math.inf, 0.0, 0.0)
-        for i in range(len(self.points) - 1):
-            a, b = self.points[i], self.points[i + 1]
-            d = b - a
-            n2 = max(float(d @ d), 1e-12)
-            t = float(np.clip((p - a) @ d / n2, 0.0, 1.0))
-            q = a + t * d
-            dist = float(np.linalg.norm(p - q))
-            if dist < best[0]:
-                cross = float(d[0] * (p - a)[1] - d[1] * (p - a)[0]) / math.sqrt(n2)
-                best = (dist, float(cum[i] + t * math.sqrt(n2)), cross)
-        return best[1], best[2]
+    kind: HaltKind
+    message: str
+    thing: str = ""
 
 
 def timed_way(legs: list[Leg], s: float, speed: float) -> list[tuple[float, Pose]]:
@@ -142,8 +86,36 @@ def timed_way(legs: list[Leg], s: float, speed: float) -> list[tuple[float, Pose
     return out
 
 
+class TickKind(Enum):
+    """What one step of the driver did."""
+
+    DROVE = "drove"  # drove one control period
+    DONE = "done"  # at the end of the leg, or settled on the goal (no period driven)
+    HALT = "halt"  # found a reason to stop (see ``halt``)
+    LOOK = "look"  # a look for a shorter way is due before this period (no period driven)
+
+
+@dataclass(frozen=True)
+class Tick:
+    """One step of the driver: its ``kind``, the ``halt`` (HALT) and the arc length ``s`` [m]
+    reached along the leg."""
+
+    kind: TickKind
+    halt: Halt | None = None
+    s: float = 0.0
+
+
+DROVE = Tick(TickKind.DROVE)
+DONE = Tick(TickKind.DONE)
+
+
+def _tick(halt: Halt | None) -> Tick:
+    return DROVE if halt is None else Tick(TickKind.HALT, halt)
+
+
 class Driver:
-    """Drives one robot's base, stepping the scene, until a deadline [s of sim time]."""
+    """Drives one robot's base, stepping the scene, until a deadline [s of sim time], one
+    control period per call (:meth:`follow`, :meth:`settle`, :meth:`brake`, :meth:`drive`)."""
 
     def __init__(
         self,
@@ -155,10 +127,6 @@ class Driver:
     ) -> None:
         self.scene, self.h, self.deadline, self.on_step = scene, handle, deadline, on_step
         self.until = until
-        # asked on the way (not on a departure or final leg): the legs of a shorter way, if any
-        self.shortcut: Callable[[Driver], list[Leg] | None] | None = None
-        self.route: list[Leg] = []  # the legs being driven (set by the navigation)
-        self.leg_s = (0, 0.0)  # the leg followed now (index in ``route``) and how far along [m]
         self.limits = handle.profile.base_limits
         self.holonomic = handle.profile.holonomic
         self.cmd = np.zeros(3)
@@ -168,6 +136,10 @@ class Driver:
         self._own = frozenset(int(g) for g in handle.geom_ids)
         self._touching: frozenset[int] = frozenset()  # contacts tolerated on a departure leg
         self._progress = (scene.time, scene.base_pose(handle.robot_id))
+        self._turning = False  # turning in place towards the lookahead point
+        self._aligning = False  # turning to face along a final leg before driving it
+        self._settle_end = math.inf  # [s] sim time the settling gives up
+        self._braked = 0  # control periods braked so far
 
     def pose(self) -> Pose:
         return self.scene.base_pose(self.h.robot_id)
@@ -186,8 +158,9 @@ class Driver:
                 out.add(g)
         return frozenset(out)
 
-    def drive(self, v: float, vs: float, w: float) -> None:
-        """One control period with target command (v, vs, w), rate-limited and capped."""
+    def drive(self, v: float, vs: float, w: float) -> Halt | None:
+        """One control period with target command (v, vs, w), rate-limited and capped; what
+        stops the base after it (time up, the caller's condition, a touch), if anything."""
         lim = self.limits
         target = np.array(
             [
@@ -212,21 +185,24 @@ class Driver:
                 self.on_step(m, d)
         self.ticks += 1
         if self.scene.time > self.deadline:
-            raise TimedOut("navigation time budget used up")
+            return Halt(HaltKind.TIMEOUT, "navigation time budget used up")
         if self.until is not None and self.until():
-            raise Interrupted("stopped on the way: the caller's condition came true")
-        self._check_contacts()
+            return Halt(
+                HaltKind.INTERRUPTED, "stopped on the way: the caller's condition came true"
+            )
+        return self._touch()
 
-    def stop(self) -> None:
-        """Brake to standstill within the acceleration limits, then hold zero velocity."""
-        for _ in range(200):
-            if not np.any(self.cmd):
-                break
-            try:
-                self.drive(0.0, 0.0, 0.0)
-            except (TimedOut, Blocked):
-                continue
+    def brake(self) -> bool:
+        """One control period of braking to standstill within the acceleration limits (what
+        the period finds is ignored: the base stops anyway); True, with zero velocity held,
+        once it stands (or braked for ``BRAKE_PERIODS``), without driving."""
+        if np.any(self.cmd) and self._braked < BRAKE_PERIODS:
+            self.drive(0.0, 0.0, 0.0)
+            self._braked += 1
+            return False
         self.scene.data.ctrl[self.h.base_ctrl] = 0.0
+        self._braked = 0
+        return True
 
     def _contacts(self) -> list[tuple[int, int]]:
         """(own geom, other geom) of every contact of the base with something else now."""
@@ -238,45 +214,48 @@ class Driver:
                     out.append((mine, other))
         return out
 
-    def _check_contacts(self) -> None:
+    def _touch(self) -> Halt | None:
         for mine, other in self._contacts():
             if other in self._touching:
                 continue
             m = self.scene.model
             name = m.geom(other).name or m.body(int(m.geom_bodyid[other])).name
             part = m.body(int(m.geom_bodyid[mine])).name.removeprefix(self.h.prefix)
-            raise Blocked(f"the robot ({part}) touches {name!r}")
+            return Halt(HaltKind.TOUCH, f"the robot ({part}) touches {name!r}")
+        return None
 
     # watching ------------------------------------------------------------------------------
-    def _watch(self, leg: Leg, s: float) -> None:
+    def _watch(self, leg: Leg, s: float) -> Halt | None:
+        """Every ``WATCH_EVERY`` control periods: something in the way ahead, a robot about to
+        cross it, or no progress."""
         if self.ticks % WATCH_EVERY:
-            return
+            return None
         now = self.pose()
         poses = [now]
-        total = float(leg.lengths[-1])
+        total = leg.length
         for k in range(1, int(WATCH_AHEAD / 0.15) + 1):
             poses.append(leg.pose(min(s + 0.15 * k, total)))
         hit = first_in_way(self.scene, self.h.robot_id, poses, WATCH_MARGIN)
         if hit is not None:
             where = f"({hit[1][0]:.2f}, {hit[1][1]:.2f})"
-            raise Blocked(f"{hit[0]!r} is in the way at {where}", thing=hit[0])
+            return Halt(HaltKind.IN_WAY, f"{hit[0]!r} is in the way at {where}", thing=hit[0])
         if not leg.depart:
             timed = timed_way([leg], s, self.speed_ahead())
             other = crossing(self.scene, self.h.robot_id, timed, CROSS_MARGIN)
             if other is not None:
-                raise Blocked(f"{other!r} is about to cross the way", thing=other)
+                return Halt(HaltKind.CROSSING, f"{other!r} is about to cross the way", other)
         t0, p0 = self._progress
         if now.distance(p0) > 0.05 or abs(math.remainder(now.yaw - p0.yaw, 2 * math.pi)) > 0.1:
             self._progress = (self.scene.time, now)
         elif self.scene.time - t0 > STALL_S:
-            raise Blocked(f"no progress for {STALL_S:.0f} s")
-        if leg.final or leg.depart or self.shortcut is None:
-            return
-        if self.ticks % (WATCH_EVERY * SHORTCUT_EVERY) == 0:
-            self.leg_s = (self.leg_s[0], s)
-            legs = self.shortcut(self)
-            if legs is not None:
-                raise Shortcut(legs)
+            return Halt(HaltKind.STALLED, f"no progress for {STALL_S:.0f} s")
+        return None
+
+    def _look_due(self, leg: Leg) -> bool:
+        """Whether a look for a shorter way is due now (every ``SHORTCUT_EVERY`` watches, on
+        the way: not on a departure or final leg)."""
+        due = self.ticks % (WATCH_EVERY * SHORTCUT_EVERY) == 0
+        return due and not (leg.final or leg.depart)
 
     def speed_ahead(self) -> float:
         """The forward speed [m/s] its way ahead is timed with: the present one, at least
@@ -284,75 +263,84 @@ class Driver:
         return max(abs(float(self.cmd[0])), CROSS_SPEED * self.limits.forward)
 
     # behaviours ----------------------------------------------------------------------------
-    def follow(self, leg: Leg) -> None:
-        """Pure pursuit along ``leg`` until its end (within 3 mm on a final leg, ``END_TOL_STOP``
-        before a sharp bend, else 5 cm)."""
+    def begin(self, leg: Leg) -> None:
+        """Set out along ``leg``: the progress watch starts here; on a departure leg the
+        contacts of now are tolerated; a differential base faces along a final leg first."""
         self._progress = (self.scene.time, self.pose())
         self._touching = frozenset(o for _, o in self._contacts()) if leg.depart else frozenset()
-        try:
-            self._pursue(leg)
-        finally:
-            self._touching = frozenset()
+        self._turning = False
+        self._aligning = leg.final and not self.holonomic
 
-    def _pursue(self, leg: Leg) -> None:
-        total = float(leg.lengths[-1])
-        lookahead = LOOKAHEAD_FINAL if leg.final else LOOKAHEAD
+    def end_leg(self) -> None:
+        """Done with the leg (at its end or not): contacts are no longer tolerated."""
+        self._touching = frozenset()
+
+    def follow(self, leg: Leg, *, look: bool = False) -> Tick:
+        """One step of pure pursuit along ``leg`` (after :meth:`begin`) until its end (within
+        3 mm on a final leg, ``END_TOL_STOP`` before a sharp bend, else 5 cm). ``look``: stop
+        short of the period with LOOK when a look for a shorter way is due (then call again
+        without ``look`` to drive it)."""
+        if self._aligning:
+            tick = self._align(leg)
+            if tick is not DONE:
+                return tick
+            self._aligning = False
+        pose = self.pose()
+        s, cross = leg.project(pose.t[:2])
         end_tol = END_TOL_FINAL if leg.final else END_TOL_STOP if leg.stop else END_TOL
-        turning = False
-        if leg.final and not self.holonomic:
-            self._align(leg)
-        while True:
-            pose = self.pose()
-            s, cross = leg.project(pose.t[:2])
-            remaining = total - s
-            if remaining < end_tol:
-                return
-            self._watch(leg, s)
-            target = leg.at(s + lookahead)
-            local = pose.inverse().apply((float(target[0]), float(target[1]), 0.0))
-            lx, ly = leg.sign * local[0], leg.sign * local[1]
-            bearing = math.atan2(ly, lx)
-            turning = abs(bearing) > (TURN_STOP if turning else TURN_START)
-            if turning:
-                self.drive(0.0, 0.0, self._turn_rate(bearing))
-                continue
-            v = self._speed(remaining, bearing, leg.final)
-            w = v * 2.0 * math.sin(bearing) / max(math.hypot(lx, ly), 1e-3)
-            vs = -1.5 * cross if self.holonomic and leg.final else 0.0
-            self.drive(leg.sign * v, vs, w)
+        remaining = leg.length - s
+        if remaining < end_tol:
+            return DONE
+        halt = self._watch(leg, s)
+        if halt is not None:
+            return Tick(TickKind.HALT, halt, s)
+        if look and self._look_due(leg):
+            return Tick(TickKind.LOOK, s=s)
+        lookahead = LOOKAHEAD_FINAL if leg.final else LOOKAHEAD
+        target = leg.at(s + lookahead)
+        local = pose.inverse().apply((float(target[0]), float(target[1]), 0.0))
+        lx, ly = leg.sign * local[0], leg.sign * local[1]
+        bearing = math.atan2(ly, lx)
+        self._turning = abs(bearing) > (TURN_STOP if self._turning else TURN_START)
+        if self._turning:
+            return _tick(self.drive(0.0, 0.0, turn_rate(bearing, self.limits)))
+        v = forward_speed(remaining, bearing, leg.final, self.limits)
+        w = v * 2.0 * math.sin(bearing) / max(math.hypot(lx, ly), 1e-3)
+        vs = -1.5 * cross if self.holonomic and leg.final else 0.0
+        return _tick(self.drive(leg.sign * v, vs, w))
 
-    def _align(self, leg: Leg, tol: float = ALIGN_TOL) -> None:
-        """Turn in place to face along a straight final leg before driving it (a differential
-        base that enters a docking leg at an angle would sweep its corners into the table)."""
+    def _align(self, leg: Leg, tol: float = ALIGN_TOL) -> Tick:
+        """One period of turning in place to face along a straight final leg before driving it
+        (a differential base that enters a docking leg at an angle would sweep its corners into
+        the table); DONE once it faces along it."""
         end = leg.points[-1]
-        while True:
-            pose = self.pose()
-            local = pose.inverse().apply((float(end[0]), float(end[1]), 0.0))
-            if math.hypot(local[0], local[1]) < 0.02:
-                return
-            bearing = math.atan2(leg.sign * local[1], leg.sign * local[0])
-            if abs(bearing) < tol:
-                return
-            self._watch(leg, 0.0)
-            self.drive(0.0, 0.0, self._turn_rate(bearing))
+        local = self.pose().inverse().apply((float(end[0]), float(end[1]), 0.0))
+        if math.hypot(local[0], local[1]) < 0.02:
+            return DONE
+        bearing = math.atan2(leg.sign * local[1], leg.sign * local[0])
+        if abs(bearing) < tol:
+            return DONE
+        halt = self._watch(leg, 0.0)
+        if halt is not None:
+            return Tick(TickKind.HALT, halt)
+        return _tick(self.drive(0.0, 0.0, turn_rate(bearing, self.limits)))
 
-    def _speed(self, remaining: float, bearing: float, final: bool) -> float:
-        return forward_speed(remaining, bearing, final, self.limits)
+    def begin_settle(self, max_s: float = 10.0) -> None:
+        """Start the fine alignment on the goal, giving up after ``max_s`` [s]."""
+        self._settle_end = self.scene.time + max_s
 
-    def _turn_rate(self, err: float) -> float:
-        return turn_rate(err, self.limits)
-
-    def settle(self, goal: Pose, pos_tol: float, max_s: float = 10.0) -> None:
-        """Fine alignment on ``goal``: turn in place (differential) or planar P control."""
-        t_end = self.scene.time + max_s
-        while self.scene.time < t_end:
-            pose = self.pose()
-            local = pose.inverse().apply(goal.t)
-            eyaw = math.remainder(goal.yaw - pose.yaw, 2 * math.pi)
-            close = math.hypot(local[0], local[1]) < pos_tol or not self.holonomic
-            if close and abs(eyaw) < SETTLE_YAW_TOL:
-                return
-            if self.holonomic:
-                self.drive(1.5 * local[0], 1.5 * local[1], 2.0 * eyaw)
-            else:
-                self.drive(0.0, 0.0, self._turn_rate(eyaw))
+    def settle(self, goal: Pose, pos_tol: float) -> Tick:
+        """One period of fine alignment on ``goal`` (after :meth:`begin_settle`): turn in place
+        (differential) or planar P control (holonomic, within ``pos_tol`` [m]); DONE once on it
+        or out of time."""
+        if self.scene.time >= self._settle_end:
+            return DONE
+        pose = self.pose()
+        local = pose.inverse().apply(goal.t)
+        eyaw = math.remainder(goal.yaw - pose.yaw, 2 * math.pi)
+        close = math.hypot(local[0], local[1]) < pos_tol or not self.holonomic
+        if close and abs(eyaw) < SETTLE_YAW_TOL:
+            return DONE
+        if self.holonomic:
+            return _tick(self.drive(1.5 * local[0], 1.5 * local[1], 2.0 * eyaw))
+        return _tick(self.drive(0.0, 0.0, turn_rate(eyaw, self.limits)))

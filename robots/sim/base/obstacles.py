@@ -133,8 +133,3 @@ def crossing(
             if float(np.min(me.distance(other))) < margin:
                 return rid
     return None
-
-
-def heading_to(a: np.ndarray, b: np.ndarray) -> float:
-    """Heading [rad] of the direction from point a to point b."""
-    return math.atan2(float(b[1] - a[1]), float(b[0] - a[0]))

@@ -2,8 +2,8 @@
 
 The same map and route planner as navigation (:mod:`robots.sim.base.map`), on the world's static
 layout only (tables and obstacles; no physics, no other robots), with the robot's turning radius
-(the arm in transport may reach beyond the footprint), and the same legs as
-:func:`robots.sim.base.navigation.plan_legs`: a departure leg backed out of a docked pose, the
+(the arm in transport may reach beyond the footprint), and the same legs, from the same leg
+planner (:func:`robots.sim.base.legs.plan`): a departure leg backed out of a docked pose, the
 route split at every bend sharper than the turn-in-place threshold, and a straight final
 approach along the goal heading. The time follows the driver's own laws
 (:mod:`robots.sim.base.speed`): before a leg the base turns in place where the leg bends away
@@ -17,18 +17,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-from numpy.typing import NDArray
-
 from domain.world.model import World
 from domain.world.pose import Pose
 from robots.profiles import SimProfile
-from robots.sim.base import map as nav_map
-from robots.sim.base import speed
-from skills.floor import world_map
-
-APPROACH = 0.4  # [m] minimum final approach leg (robots.sim.base.navigation.NavConfig.approach)
-MARGIN = 0.05  # [m] clearance over the footprint radius (NavConfig.margin)
+from robots.sim.base import legs, speed
+from robots.sim.base.legs import MARGIN, Leg
+from skills.floor import FloorMap, world_map
 
 
 @dataclass(frozen=True)
@@ -40,71 +34,16 @@ class RouteEstimate:
     time_s: float
 
 
-def _heading(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
-    return math.atan2(float(b[1] - a[1]), float(b[0] - a[0]))
-
-
 def _bend(h0: float, h1: float) -> float:
     return abs(math.remainder(h1 - h0, 2 * math.pi))
 
 
-@dataclass(frozen=True)
-class _Leg:
-    """A polyline ``points`` (k, 2) [m] driven forwards (sign +1) or in reverse (-1)."""
-
-    points: NDArray[np.float64]
-    sign: float
-    final: bool = False
-    stop: bool = False
-
-    @property
-    def length(self) -> float:
-        return float(np.sum(np.linalg.norm(np.diff(self.points, axis=0), axis=1)))
-
-    def heading(self, end: bool) -> float:
-        """The base's heading [rad] along the first (``end`` False) or last segment."""
-        a, b = (self.points[-2], self.points[-1]) if end else (self.points[0], self.points[1])
-        return _heading(a, b) + (math.pi if self.sign < 0 else 0.0)
-
-
-def _route_legs(route: list[NDArray[np.float64]]) -> list[_Leg]:
-    """Forward legs split at every bend sharper than the turn-in-place threshold (as
-    navigation.route_legs)."""
-    legs, first = [], 0
-    for k in range(1, len(route) - 1):
-        if (
-            _bend(_heading(route[k - 1], route[k]), _heading(route[k], route[k + 1]))
-            > speed.TURN_START
-        ):
-            legs.append(_Leg(np.array(route[first : k + 1]), 1.0, stop=True))
-            first = k
-    legs.append(_Leg(np.array(route[first:]), 1.0))
-    return legs
-
-
-def _legs(fmap: nav_map.FloorMap, profile: SimProfile, start: Pose, goal: Pose) -> list[_Leg]:
-    """The legs the driver follows from ``start`` to ``goal`` (as navigation.plan_legs)."""
+def _legs(fmap: FloorMap, profile: SimProfile, start: Pose, goal: Pose) -> tuple[Leg, ...]:
+    """The legs the driver follows from ``start`` to ``goal`` (the navigation's leg planner;
+    where it finds no way, the straight one is assumed)."""
     radius = max(profile.footprint_radius, profile.skill.turn_radius) + MARGIN
-    fp = profile.footprint
-    here = fmap.clearance(start.t[None, :2])[0] >= radius
-    out = None if here else nav_map.departure(fmap, start, radius, fp)
-    depart = start if out is None else out.pose
-    pre = nav_map.leg_point(fmap, goal, -1.0, radius, fp, APPROACH)
-    end = goal if pre is None else pre
-    route = nav_map.plan_route(fmap, depart, end, radius) or [depart.t[:2], end.t[:2]]
-    legs = [] if out is None else [_Leg(np.array([start.t[:2], depart.t[:2]]), out.sign)]
-    route = [p for k, p in enumerate(route) if k == 0 or np.linalg.norm(p - route[k - 1]) > 1e-6]
-    if len(route) < 2:
-        pass
-    elif pre is not None:
-        legs += _route_legs(route)
-    elif len(route) == 2:
-        return [*legs, _Leg(np.array(route), 1.0, final=True)]
-    else:
-        return [*legs, *_route_legs(route[:-1]), _Leg(np.array(route[-2:]), 1.0, final=True)]
-    if pre is not None and goal.distance(pre) > 1e-6:
-        legs.append(_Leg(np.array([pre.t[:2], goal.t[:2]]), 1.0, final=True))
-    return legs
+    plan = legs.plan(fmap, start, goal, radius, profile.footprint, assume_straight=True)
+    return plan.legs
 
 
 def route_points(
@@ -121,13 +60,13 @@ def route_points(
 
 
 _CACHE: dict[tuple[object, ...], RouteEstimate] = {}
-_LEGS: dict[tuple[object, ...], tuple[_Leg, ...]] = {}
+_LEGS: dict[tuple[object, ...], tuple[Leg, ...]] = {}
 
 
-def _cached_legs(world: World, profile: SimProfile, start: Pose, goal: Pose) -> tuple[_Leg, ...]:
+def _cached_legs(world: World, profile: SimProfile, start: Pose, goal: Pose) -> tuple[Leg, ...]:
     key = (_layout_key(world), profile.name, _key(start), _key(goal))
     if key not in _LEGS:
-        _LEGS[key] = tuple(_legs(world_map(world), profile, start, goal))
+        _LEGS[key] = _legs(world_map(world), profile, start, goal)
     return _LEGS[key]
 
 
