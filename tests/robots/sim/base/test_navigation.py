@@ -4,8 +4,9 @@ stop to turn at sharp bends; a robot in the way is waited for, then driven past 
 
 from __future__ import annotations
 
-import itertools
 import math
+from dataclasses import dataclass, field
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -16,10 +17,14 @@ from worlds import two_robot_world
 from domain.world.entities import Obstacle
 from domain.world.pose import Pose
 from robots.profiles import get_profile
-from robots.sim.base import routes
-from robots.sim.base.navigation import NavConfig, navigate, plan_legs, route_legs
+from robots.sim.base import routes, speed
+from robots.sim.base.navigation import NavConfig, navigate, plan_legs, steps
+from robots.sim.base.phases import Phase
 from robots.sim.world.scene import Scene, build_scene
 from skills.primitives import NavigationResult, NavStatus
+
+DRIVE, WAIT, REROUTE, SHORTCUT = Phase.DRIVE, Phase.WAIT, Phase.REROUTE, Phase.SHORTCUT
+SETTLE, DONE = Phase.SETTLE, Phase.DONE
 
 
 def _goal(scene: Scene, robot_id: str, station: str) -> Pose:
@@ -139,64 +144,41 @@ def _move_base(scene: Scene, robot_id: str, x: float, y: float) -> None:
     scene.data.ctrl[h.base_ctrl] = 0.0
 
 
-def _count_waits(monkeypatch: pytest.MonkeyPatch, scene: Scene) -> list[tuple[str, bool, float]]:
-    """(robot waited for, whether the way cleared, seconds waited) of every wait in the way."""
-    from robots.sim.base import navigation
+@dataclass
+class Trace:
+    """The phases a navigation went through, each with the simulated seconds [s] it spent in
+    them (braking to rest before a phase not counted), and the result."""
 
-    waits: list[tuple[str, bool, float]] = []
-    real_wait = navigation._wait_for
+    phases: list[tuple[Phase, float]] = field(default_factory=list)
+    result: NavigationResult | None = None
 
-    def wait(drv, other, legs, cfg):  # type: ignore[no-untyped-def]
-        t0 = scene.time
-        cleared = real_wait(drv, other, legs, cfg)
-        waits.append((other, cleared, scene.time - t0))
-        return cleared
+    def of(self, phase: Phase) -> list[float]:
+        """The seconds of each time ``phase`` was gone through."""
+        return [t for p, t in self.phases if p is phase]
 
-    monkeypatch.setattr(navigation, "_wait_for", wait)
-    return waits
+    @property
+    def order(self) -> list[Phase]:
+        return [p for p, _ in self.phases]
 
 
-def _count_plans(monkeypatch: pytest.MonkeyPatch) -> list[int]:
-    """One entry per route the robot set out on: the plans navigation drives, and the shorter
-    ways taken on the way (the look for one plans as well, and is counted only when taken)."""
-    from robots.sim.base import navigation
-
-    plans: list[int] = []
-    real_plan, real_shortcuts = navigation.plan_legs, navigation._shortcuts
-    looking: list[bool] = []
-
-    def counted(*args, **kwargs):  # type: ignore[no-untyped-def]
-        if not looking:
-            plans.append(1)
-        return real_plan(*args, **kwargs)
-
-    def shortcuts(*args, **kwargs):  # type: ignore[no-untyped-def]
-        look = real_shortcuts(*args, **kwargs)
-
-        def counted_look(drv):  # type: ignore[no-untyped-def]
-            looking.append(True)
-            try:
-                legs = look(drv)
-            finally:
-                looking.pop()
-            if legs is not None:
-                plans.append(1)
-            return legs
-
-        return counted_look
-
-    monkeypatch.setattr(navigation, "plan_legs", counted)
-    monkeypatch.setattr(navigation, "_shortcuts", shortcuts)
-    return plans
+def _trace(scene: Scene, robot_id: str, goal: Pose, **kwargs: Any) -> Trace:
+    """Navigate step by step and record the phases (each step is one control period)."""
+    trace, dt = Trace(), speed.CONTROL_DT
+    for step in steps(scene, robot_id, goal, **kwargs):
+        for k, phase in enumerate(step.phases):
+            if not trace.phases or trace.phases[-1][0] is not phase:
+                trace.phases.append((phase, 0.0))
+            last = k == len(step.phases) - 1
+            if last and step.result is None and not step.braking:
+                p, t = trace.phases[-1]
+                trace.phases[-1] = (p, t + dt)
+        trace.result = step.result
+    return trace
 
 
 @pytest.mark.sim
-def test_a_robot_that_stays_in_the_way_is_waited_for_briefly_then_driven_round(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
+def test_a_robot_that_stays_in_the_way_is_waited_for_briefly_then_driven_round() -> None:
     scene = build_scene(two_robot_world())
-    waits = _count_waits(monkeypatch, scene)
-    plans = _count_plans(monkeypatch)
     moved: list[bool] = []
 
     def step_in(model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -204,21 +186,18 @@ def test_a_robot_that_stays_in_the_way_is_waited_for_briefly_then_driven_round(
             _move_base(scene, "pr2", 4.0, 5.0)  # onto the Little Helper's straight line
             moved.append(True)
 
-    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=step_in)
-    assert [(w[0], w[1]) for w in waits] == [("pr2", False)]  # it stood still: no way past
-    assert waits[0][2] == pytest.approx(NavConfig().still_s, abs=0.3)  # not the whole wait_s
-    assert len(plans) == 2  # the first route, then one round the PR2
-    assert result.status is NavStatus.ARRIVED, result.detail
+    trace = _trace(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=step_in)
+    # it stood still: no way past, a new route round the PR2
+    assert trace.order == [DRIVE, WAIT, REROUTE, DRIVE, SETTLE, DONE]
+    assert trace.of(WAIT)[0] == pytest.approx(NavConfig().still_s, abs=0.3)  # not all wait_s
+    result = trace.result
+    assert result is not None and result.status is NavStatus.ARRIVED, result
     assert scene.base_pose("pr2").distance(Pose.from_xyz_yaw(4.0, 5.0, 0.0, 0.0)) < 0.05
 
 
 @pytest.mark.sim
-def test_a_robot_crossing_the_way_is_waited_for_and_the_route_goes_on(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
+def test_a_robot_crossing_the_way_is_waited_for_and_the_route_goes_on() -> None:
     scene = build_scene(two_robot_world())
-    waits = _count_waits(monkeypatch, scene)
-    plans = _count_plans(monkeypatch)
     crossing: list[float] = []
 
     def cross(model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -229,10 +208,11 @@ def test_a_robot_crossing_the_way_is_waited_for_and_the_route_goes_on(
             _move_base(scene, "pr2", 4.0, y)
             scene.data.qvel[scene.robot("pr2").base_dof[1]] = 0.5 if y < 7.0 else 0.0
 
-    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=cross)
-    assert [(w[0], w[1]) for w in waits] == [("pr2", True)]  # the way ahead cleared
-    assert len(plans) == 1  # on along the first route: no new one round the PR2
-    assert result.status is NavStatus.ARRIVED, result.detail
+    trace = _trace(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=cross)
+    # the way ahead cleared: on along the first route, no new one round the PR2
+    assert trace.order == [DRIVE, WAIT, DRIVE, SETTLE, DONE]
+    result = trace.result
+    assert result is not None and result.status is NavStatus.ARRIVED, result
 
 
 @pytest.mark.sim
@@ -252,8 +232,23 @@ def test_a_robot_leaving_the_goal_is_waited_for_then_the_way_is_planned() -> Non
             if px >= 9.4:
                 left.append(data.time)
 
-    result = navigate(scene, "lh", goal, on_step=leave)
-    assert result.status is NavStatus.ARRIVED, result.detail
+    trace = _trace(scene, "lh", goal, on_step=leave)
+    assert trace.order == [Phase.WAIT_FOR_WAY, DRIVE, SETTLE, DONE]
+    result = trace.result
+    assert result is not None and result.status is NavStatus.ARRIVED, result
+
+
+@pytest.mark.sim
+def test_every_step_drives_one_control_period_until_the_result() -> None:
+    scene = build_scene(two_robot_world())
+    times = [scene.time]
+    for step in steps(scene, "lh", _goal(scene, "lh", "table_c_station"), timeout_s=3.0):
+        times.append(scene.time)
+        if step.result is not None:
+            assert step.phase is Phase.FAILED and step.result.status is NavStatus.TIMEOUT
+    periods = np.diff(times[:-1])  # the last step brakes to rest and makes the result
+    assert np.allclose(periods, speed.CONTROL_DT)
+    assert len(periods) > 100
 
 
 def test_routes_go_round_where_a_driving_robot_is_going() -> None:
@@ -262,17 +257,17 @@ def test_routes_go_round_where_a_driving_robot_is_going() -> None:
     scene = build_scene(two_robot_world())
     goal = _goal(scene, "lh", "table_c_station")
     straight = plan_legs(scene, "lh", goal, NavConfig())
-    assert not isinstance(straight, NavigationResult), straight.detail
+    assert straight.ok, straight.detail
     ahead = Pose.from_xyz_yaw(4.0, 5.0, 0.0, 0.0)  # on the Little Helper's straight line
     with heading_for(scene, "pr2", ahead):
         round_it = plan_legs(scene, "lh", goal, NavConfig())
-    assert not isinstance(round_it, NavigationResult), round_it.detail
-    along = [leg.at(a) for leg in round_it for a in np.linspace(0.0, leg.lengths[-1], 100)]
+    assert round_it.ok, round_it.detail
+    along = [leg.at(a) for leg in round_it.legs for a in np.linspace(0.0, leg.length, 100)]
     # the route keeps the Little Helper's side (0.36 m) clear of the PR2's there (0.325 m)
     assert min(float(np.hypot(p[0] - 4.0, p[1] - 5.0)) for p in along) > 0.36 + 0.325
     again = plan_legs(scene, "lh", goal, NavConfig())  # it arrived or gave up: as before
-    assert not isinstance(again, NavigationResult)
-    assert [len(leg.points) for leg in again] == [len(leg.points) for leg in straight]
+    assert again.ok
+    assert [len(leg.points) for leg in again.legs] == [len(leg.points) for leg in straight.legs]
 
 
 def test_a_robot_that_stands_on_the_goal_is_no_path_at_once() -> None:
@@ -294,25 +289,15 @@ def test_a_little_helper_stopped_against_a_pillar_backs_out_of_the_contact_and_a
     assert any(
         "pillar" in (scene.model.geom(int(g)).name for g in c.geom) for c in scene.data.contact
     )
-    legs = plan_legs(scene, "lh", _goal(scene, "lh", "table_c_station"), NavConfig())
-    assert not isinstance(legs, NavigationResult), legs.detail
-    assert legs[0].sign < 0 and legs[0].depart  # backwards, out of the contact
+    plan = plan_legs(scene, "lh", _goal(scene, "lh", "table_c_station"), NavConfig())
+    assert plan.ok, plan.detail
+    assert plan.legs[0].sign < 0 and plan.legs[0].depart  # backwards, out of the contact
     result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"))
     assert result.status is NavStatus.ARRIVED, result.detail
 
 
-def test_a_route_stops_to_turn_at_every_sharp_bend() -> None:
-    route = [np.array(p, dtype=float) for p in ((0, 0), (2, 0), (2.5, 0.2), (2.5, 2), (4, 2))]
-    legs = route_legs(route)
-    assert [len(leg.points) for leg in legs] == [3, 2, 2]  # the gentle bend is driven through
-    assert [leg.stop for leg in legs] == [True, True, False]
-    assert all(np.allclose(a.points[-1], b.points[0]) for a, b in itertools.pairwise(legs))
-
-
 @pytest.mark.sim
-def test_a_robot_about_to_drive_across_the_way_is_given_way_before_it_is_in_it(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
+def test_a_robot_about_to_drive_across_the_way_is_given_way_before_it_is_in_it() -> None:
     # The PR2 drives along y = 4; the Little Helper ("lh", the lesser id: it has the way)
     # crosses that line at x = 5 at 1 m/s (moved by hand), timed to meet it. The PR2 waits
     # while the Little Helper is still beside the way (not yet in the strip it drives along).
@@ -321,15 +306,6 @@ def test_a_robot_about_to_drive_across_the_way_is_given_way_before_it_is_in_it(
     scene.data.qpos[scene.robot("pr2").base_qpos] = [2.0, 4.0, 0.0]
     mujoco.mj_forward(scene.model, scene.data)
     where: list[float] = []  # the Little Helper's y when the PR2 began to wait
-    from robots.sim.base import navigation
-
-    real_wait = navigation._wait_for
-
-    def wait(drv, other, legs, cfg):  # type: ignore[no-untyped-def]
-        where.append(float(scene.base_pose("lh").position[1]))
-        return real_wait(drv, other, legs, cfg)
-
-    monkeypatch.setattr(navigation, "_wait_for", wait)
     start: list[float] = []
     gaps: list[float] = []
 
@@ -344,17 +320,18 @@ def test_a_robot_about_to_drive_across_the_way_is_given_way_before_it_is_in_it(
         gaps.append(pr2.distance(scene.base_pose("lh")))
 
     goal = Pose.from_xyz_yaw(8.0, 4.0, 0.0, 0.0)
-    result = navigate(scene, "pr2", goal, on_step=cross)
-    assert result.status is NavStatus.ARRIVED, result.detail
+    for step in steps(scene, "pr2", goal, on_step=cross):
+        if WAIT in step.phases and not where:
+            where.append(float(scene.base_pose("lh").position[1]))
+        result = step.result
+    assert result is not None and result.status is NavStatus.ARRIVED, result
     assert where, "the PR2 never waited"
     assert where[0] < 4.0 - 1.0  # beside the way still: seen coming, not found in the way
     assert min(gaps) > 0.9  # the two bases' centres; they touch below about 0.7 m
 
 
 @pytest.mark.sim
-def test_a_route_round_a_robot_that_has_left_is_shortened_on_the_way(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
+def test_a_route_round_a_robot_that_has_left_is_shortened_on_the_way() -> None:
     # A wall across the hall at x = 3.5 with a door on the Little Helper's line (y 4.2-5.8) and
     # a way round at the top. The PR2 stands in the door, so the route goes round the top (8 m,
     # not 5.4 m); once the PR2 has driven off, the Little Helper takes the door after all.
@@ -366,7 +343,6 @@ def test_a_route_round_a_robot_that_has_left_is_shortened_on_the_way(
     )
     scene = build_scene(world)
     _move_base(scene, "pr2", 3.5, 5.0)
-    plans = _count_plans(monkeypatch)
     at_wall: list[float] = []  # the Little Helper's y where it crosses x = 3.5
 
     def leave(model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -376,7 +352,8 @@ def test_a_route_round_a_robot_that_has_left_is_shortened_on_the_way(
         if abs(p[0] - 3.5) < 0.05 and not at_wall:
             at_wall.append(float(p[1]))
 
-    result = navigate(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=leave)
-    assert result.status is NavStatus.ARRIVED, result.detail
-    assert len(plans) == 2  # round the top, then through the door
+    trace = _trace(scene, "lh", _goal(scene, "lh", "table_c_station"), on_step=leave)
+    result = trace.result
+    assert result is not None and result.status is NavStatus.ARRIVED, result
+    assert trace.order == [DRIVE, SHORTCUT, DRIVE, SETTLE, DONE]  # round the top, then the door
     assert at_wall and 4.2 < at_wall[0] < 5.8
