@@ -22,7 +22,7 @@ from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Driver, Halt, HaltK
 from robots.sim.base.legs import Leg, LegPlan, LegStatus, length
 from robots.sim.base.obstacles import first_in_way
 from robots.sim.base.phases import Event, Phase, Used, transition
-from robots.sim.base.scene_legs import NavConfig, plan_legs, reapproach_legs
+from robots.sim.base.scene_legs import NavConfig, floor_pose, plan_legs, reapproach_legs
 from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus
 
@@ -69,7 +69,7 @@ class _Wait:
 
 
 class Navigation:
-    """Drives ``robot_id``'s base to the floor pose ``goal``, one control period per
+    """Drives ``robot_id``'s base to the pose ``goal`` (on the floor), one control period per
     :meth:`step` (see :mod:`robots.sim.base.navigation` for the phases). timeout_s: simulated
     time budget [s]; on_step: called after every physics step; until: checked every control
     period, the base brakes and stops (STOPPED) once it is true."""
@@ -84,7 +84,8 @@ class Navigation:
         on_step: StepHook | None = None,
         until: Callable[[], bool] | None = None,
     ) -> None:
-        self.scene, self.robot_id, self.goal, self.cfg = scene, robot_id, goal, cfg
+        self.scene, self.robot_id, self.cfg = scene, robot_id, cfg
+        self.goal = floor_pose(goal)
         self.drv = Driver(scene, scene.robot(robot_id), scene.time + timeout_s, on_step, until)
         self.limits = cfg.limits(self.drv.holonomic)
         self.used = Used()
@@ -101,8 +102,8 @@ class Navigation:
         self._no_way = LegPlan(LegStatus.FOUND)  # WAIT_FOR_WAY: the last plan without a way
         self._blocker = ""  # WAIT: the robot in the way
         self._seen = ahead.others_at(scene, robot_id)  # the others where shorter ways were looked
-        self._until_way = math.inf  # [s] WAIT_FOR_WAY: end of the wait, and of this second
-        self._next_plan = math.nan
+        self._until_way = math.inf  # [s] WAIT_FOR_WAY: the end of the wait ...
+        self._next_plan = math.nan  # ... and of this second of it (nan: not begun)
         self.phase = self._start()
 
     def _start(self) -> Phase:

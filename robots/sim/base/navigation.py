@@ -33,49 +33,17 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 
 from domain.world.pose import Pose
 from robots.sim.base.machine import Navigation, NavStep, StepHook
 from robots.sim.base.obstacles import heading_for
 from robots.sim.base.phases import Phase
-from robots.sim.base.scene_legs import NavConfig, plan_legs, sweep_radius
+from robots.sim.base.scene_legs import NavConfig, floor_pose, plan_legs, sweep_radius
 from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus
 
-__all__ = ["NavConfig", "NavStep", "Phase", "navigate", "plan_legs", "steps", "sweep_radius"]
-
-
-def _floor(p: Pose) -> Pose:
-    return Pose.from_xyz_yaw(p.position[0], p.position[1], 0.0, p.yaw)
-
-
-def steps(
-    scene: Scene,
-    robot_id: str,
-    goal: Pose,
-    *,
-    timeout_s: float = 60.0,
-    on_step: StepHook | None = None,
-    config: NavConfig | None = None,
-    until: Callable[[], bool] | None = None,
-) -> Iterator[NavStep]:
-    """The steps of driving ``robot_id``'s base to the floor pose ``goal`` (world), one control
-    period each, the last with the result (arguments as :func:`navigate`). While they run, the
-    other robots plan round where this one is going."""
-    cfg = config or NavConfig()
-    goal = _floor(goal)
-    done = _already_there(scene, robot_id, goal, cfg)
-    if done is not None:
-        yield NavStep((Phase.DONE,), done)
-        return
-    with heading_for(scene, robot_id, goal):
-        nav = Navigation(scene, robot_id, goal, cfg, timeout_s, on_step, until)
-        while True:
-            step = nav.step()
-            yield step
-            if step.result is not None:
-                return
+__all__ = ["NavConfig", "NavStep", "Navigation", "Phase", "navigate", "plan_legs", "sweep_radius"]
 
 
 def navigate(
@@ -88,13 +56,14 @@ def navigate(
     config: NavConfig | None = None,
     until: Callable[[], bool] | None = None,
 ) -> NavigationResult:
-    """Drive ``robot_id``'s base to the floor pose ``goal`` (world), stepping the physics.
+    """Drive ``robot_id``'s base to the floor pose ``goal`` (world), stepping the physics: a
+    :class:`Navigation` stepped to its result (while it runs, the others plan round its goal).
 
     timeout_s: simulated time budget [s]; on_step: called after every physics step (video);
     until: checked every control period, the base brakes and stops (STOPPED) once it is true.
     """
     cfg = config or NavConfig()
-    goal = _floor(goal)
+    goal = floor_pose(goal)
     done = _already_there(scene, robot_id, goal, cfg)
     if done is not None:
         return done

@@ -42,6 +42,11 @@ class NavConfig:
         return Limits(self.waits, self.reroutes, self.shortcuts, retries)
 
 
+def floor_pose(p: Pose) -> Pose:
+    """``p`` on the floor: its position in the plane and its heading."""
+    return Pose.from_xyz_yaw(p.position[0], p.position[1], 0.0, p.yaw)
+
+
 def sweep_radius(scene: Scene, robot_id: str) -> float:
     """Radius [m] of the circle the robot sweeps turning in place: its footprint's, or more when
     the arm (or head, or a held object's fingers) reaches further out (bounding spheres)."""

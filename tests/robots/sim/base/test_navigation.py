@@ -5,6 +5,7 @@ stop to turn at sharp bends; a robot in the way is waited for, then driven past 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -18,7 +19,8 @@ from domain.world.entities import Obstacle
 from domain.world.pose import Pose
 from robots.profiles import get_profile
 from robots.sim.base import routes, speed
-from robots.sim.base.navigation import NavConfig, navigate, plan_legs, steps
+from robots.sim.base.navigation import NavConfig, Navigation, NavStep, navigate, plan_legs
+from robots.sim.base.obstacles import heading_for
 from robots.sim.base.phases import Phase
 from robots.sim.world.scene import Scene, build_scene
 from skills.primitives import NavigationResult, NavStatus
@@ -161,6 +163,18 @@ class Trace:
         return [p for p, _ in self.phases]
 
 
+def steps(scene: Scene, robot_id: str, goal: Pose, **kwargs: Any) -> Iterator[NavStep]:
+    """The steps of a navigation to ``goal`` (as :func:`navigate` runs it), the last with the
+    result."""
+    with heading_for(scene, robot_id, goal):
+        nav = Navigation(scene, robot_id, goal, NavConfig(), **kwargs)
+        while True:
+            step = nav.step()
+            yield step
+            if step.result is not None:
+                return
+
+
 def _trace(scene: Scene, robot_id: str, goal: Pose, **kwargs: Any) -> Trace:
     """Navigate step by step and record the phases (each step is one control period)."""
     trace, dt = Trace(), speed.CONTROL_DT
@@ -252,8 +266,6 @@ def test_every_step_drives_one_control_period_until_the_result() -> None:
 
 
 def test_routes_go_round_where_a_driving_robot_is_going() -> None:
-    from robots.sim.base.obstacles import heading_for
-
     scene = build_scene(two_robot_world())
     goal = _goal(scene, "lh", "table_c_station")
     straight = plan_legs(scene, "lh", goal, NavConfig())
