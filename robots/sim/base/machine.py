@@ -21,7 +21,7 @@ from robots.sim.base import ahead
 from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Driver, Halt, HaltKind, TickKind
 from robots.sim.base.legs import Leg, LegPlan, LegStatus, length
 from robots.sim.base.obstacles import first_in_way
-from robots.sim.base.phases import Event, Phase, Used, transition
+from robots.sim.base.phases import Event, NavStep, Phase, Used, transition
 from robots.sim.base.scene_legs import NavConfig, floor_pose, plan_legs, reapproach_legs
 from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus
@@ -41,21 +41,6 @@ _STATUS = {  # what a halt makes of the navigation's result
     HaltKind.TIMEOUT: NavStatus.TIMEOUT,
     HaltKind.INTERRUPTED: NavStatus.STOPPED,
 }
-
-
-@dataclass(frozen=True)
-class NavStep:
-    """One step of a navigation: the ``phases`` it went through (the last is the one it is in
-    now); ``braking``: its control period braked the base to rest before that phase begins;
-    once the phase is DONE or FAILED, the ``result``."""
-
-    phases: tuple[Phase, ...]
-    result: NavigationResult | None = None
-    braking: bool = False
-
-    @property
-    def phase(self) -> Phase:
-        return self.phases[-1]
 
 
 @dataclass(frozen=True)

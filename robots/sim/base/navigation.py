@@ -36,9 +36,9 @@ import math
 from collections.abc import Callable
 
 from domain.world.pose import Pose
-from robots.sim.base.machine import Navigation, NavStep, StepHook
+from robots.sim.base.machine import Navigation, StepHook
 from robots.sim.base.obstacles import heading_for
-from robots.sim.base.phases import Phase
+from robots.sim.base.phases import NavStep, Phase
 from robots.sim.base.scene_legs import NavConfig, floor_pose, plan_legs, sweep_radius
 from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus

@@ -1,5 +1,6 @@
 """Navigation's state machine as data: its phases, the events a control period finds, and the
-transitions between them (:func:`transition`, a pure function of the three and the budget).
+transitions between them (:func:`transition`, a pure function of the three and the budget),
+and what one step reports (:class:`NavStep`).
 
 The navigation (:class:`robots.sim.base.navigation.Navigation`) runs the phase it is in for one
 control period, which finds an event; :func:`transition` names the next phase. The budget
@@ -13,6 +14,7 @@ from dataclasses import dataclass, replace
 from enum import Enum
 
 from domain.errors import SkillplanError
+from skills.primitives import NavigationResult
 
 
 class Phase(Enum):
@@ -79,6 +81,21 @@ class Used:
     reroutes: int = 0
     shortcuts: int = 0
     retries: int = 0
+
+
+@dataclass(frozen=True)
+class NavStep:
+    """One step of a navigation: the ``phases`` it went through (the last is the one it is in
+    now); ``braking``: its control period braked the base to rest before that phase begins;
+    once the phase is DONE or FAILED, the ``result``."""
+
+    phases: tuple[Phase, ...]
+    result: NavigationResult | None = None
+    braking: bool = False
+
+    @property
+    def phase(self) -> Phase:
+        return self.phases[-1]
 
 
 def transition(phase: Phase, event: Event, used: Used, limits: Limits) -> tuple[Phase, Used]:
