@@ -1,6 +1,7 @@
 """Navigation: both robots reach a station 5 m away, in about the time the route estimate gives;
-the Little Helper never moves sideways; a base leaves a pose where it touches something; routes
-stop to turn at sharp bends; a robot in the way is waited for, then driven past or round."""
+the Little Helper never moves sideways; a base leaves a pose where it touches something; each
+step of the state machine drives one control period; a robot in the way is waited for, then
+driven past or round (the phases gone through say which); a detour is shortened on the way."""
 
 from __future__ import annotations
 
