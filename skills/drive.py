@@ -11,6 +11,7 @@ from domain.actions import ActionSchema, Lit, Param
 from domain.predicates import OFF_STATION
 from domain.world.pose import Pose
 from skills.context import SkillContext
+from skills.failures import DriveFailed, DriveFailure
 from skills.motion import planned
 from skills.parking import park, parking_poses
 from skills.primitives import NavStatus
@@ -106,24 +107,25 @@ class DriveToStation(Skill):
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims = ctx.primitives
         posture = planned(prims, lambda: prims.move_arm_posture("transport", timeout_s=20.0))
-        if not posture.ok and "collision" in posture.detail:
+        if not posture.ok and posture.collision is not None:
             # the posture touches the table in front: back off a little, then fold the arm
             prims.navigate(prims.base_pose() @ Pose((-BACK_OFF, 0.0, 0.0)))
             posture = planned(prims, lambda: prims.move_arm_posture("transport", timeout_s=20.0))
+        robot, station = ctx.robot, str(call.binding["station"])
         if not posture.ok:
-            return StepOutcome("arm to transport pose", f"{posture.status.value}: {posture.detail}")
-        if call.binding["station"] == OFF_STATION:
+            return StepOutcome(DriveFailed(DriveFailure.ARM_NOT_STOWED, robot, station, posture))
+        if station == OFF_STATION:
             return park(ctx)
         goal = ctx.profile.model.base_at(ctx.world.station(call.binding["station"]).pose)
         if ctx.guard is not None:
-            waited = _stage(ctx, goal)
+            waited = _stage(ctx, goal, station)
             if not waited.ok:
                 return waited
             if not _FREE.ground(call.binding).holds(ctx.world):
-                return StepOutcome("wait for the station", "another robot is there")
+                return StepOutcome(DriveFailed(DriveFailure.STATION_TAKEN, robot, station))
         nav = prims.navigate(goal)
         if not nav.ok:
-            return StepOutcome("navigate to station", f"{nav.status.value}: {nav.detail}")
+            return StepOutcome(DriveFailed.of_nav(robot, station, nav))
         return StepOutcome()
 
     def undone_by_others(self, ctx: SkillContext, lit: Lit, binding: Mapping[str, Any]) -> bool:
@@ -152,7 +154,7 @@ def _to_segment(p: Any, a: tuple[float, float], b: tuple[float, float]) -> float
     return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
 
 
-def _stage(ctx: SkillContext, dock: Pose) -> StepOutcome:
+def _stage(ctx: SkillContext, dock: Pose, station: str) -> StepOutcome:
     """Wait for the guard near the station (see :class:`DriveToStation`)."""
     guard, prims = ctx.guard, ctx.primitives
     assert guard is not None
@@ -173,8 +175,6 @@ def _stage(ctx: SkillContext, dock: Pose) -> StepOutcome:
         ctx.backend.sim_time(),
     )
     if state is not True:
-        why = (
-            "the robot there did not leave" if state is None else f"still held after {waited:.0f} s"
-        )
-        return StepOutcome("wait for the station", why)
+        kind = DriveFailure.HOLDER_STAYED if state is None else DriveFailure.STILL_HELD
+        return StepOutcome(DriveFailed(kind, ctx.robot, station, waited_s=waited))
     return StepOutcome()

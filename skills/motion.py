@@ -7,6 +7,7 @@ from collections.abc import Callable
 from skills.primitives import (
     ArmPosture,
     CartesianResult,
+    Collision,
     Frame,
     MotionResult,
     MotionStatus,
@@ -44,7 +45,7 @@ def planned(prims: Primitives, move: Callable[[], MotionResult]) -> MotionResult
     """A planned arm motion; when its start is in collision (the fingers touching what they just
     released), lift the tool straight up by ``ESCAPE`` and plan once more."""
     result = move()
-    if result.status is MotionStatus.NO_PATH and "start" in result.detail.lower():
+    if result.status is MotionStatus.NO_PATH and result.collision is Collision.START:
         tff(prims, (0.0, 0.0, 1.0), "world", 0.05, ESCAPE)
         result = move()
     return result

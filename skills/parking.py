@@ -18,10 +18,12 @@ from typing import Any
 import numpy as np
 
 from domain.actions import ActionSchema, Param
+from domain.predicates import OFF_STATION
 from domain.world.model import World
 from domain.world.pose import Pose
 from skills import floor
 from skills.context import SkillContext
+from skills.failures import DriveFailed, DriveFailure
 from skills.geometry import rectangles_overlap
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
@@ -162,13 +164,14 @@ def _same_ways(before: Sequence[int], after: Sequence[int]) -> bool:
 
 def park(ctx: SkillContext) -> StepOutcome:
     """Drive the robot to the nearest free parking pose (trying a few)."""
-    why = []
-    for k, pose in enumerate(parking_poses(ctx.world, ctx.robot, ctx.backend.profiles)):
+    tried = []
+    for pose in parking_poses(ctx.world, ctx.robot, ctx.backend.profiles):
         nav = ctx.primitives.navigate(pose)
         if nav.ok:
             return StepOutcome()
-        why.append(f"spot {k + 1}: {nav.status.value}: {nav.detail}")
-    return StepOutcome("navigate to a parking spot", "; ".join(why) or "no free spot nearby")
+        tried.append(nav)
+    failure = DriveFailure.NO_PARKING_SPOT
+    return StepOutcome(DriveFailed(failure, ctx.robot, OFF_STATION, spots=tuple(tried)))
 
 
 class MoveAside(Skill):

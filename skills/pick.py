@@ -21,6 +21,7 @@ from domain.world.pose import Pose
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
+from skills.failures import NOTHING_MOVED, GraspTry, PickFailed, PickFailure
 from skills.motion import planned, retreat, tff
 from skills.primitives import Approach, ViewStatus
 from skills.results import SkillCall, StepOutcome
@@ -29,9 +30,6 @@ from skills.skill import Skill
 LIFT = 0.10  # lift height [m]
 ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
 CONTACT_FORCE = 15.0  # stop the approach on this contact force [N]
-LOOK = "look at object"  # the camera cannot be turned towards the object from here
-REDETECT = "redetect object"  # looked at where it was believed: not there
-NOTHING_MOVED = (LOOK, REDETECT, "choose grasp")  # failed steps before any arm motion
 
 _KNOWN = Lit("on", ("object", "surface"), name="object known in world model")
 _REACH = Lit("may_reach", ("robot", "object"), name="object not found out of this robot's reach")
@@ -95,8 +93,9 @@ class Pick(Skill):
 
     def execute(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         outcome = self._pick(ctx, call)
-        if not outcome.ok and outcome.failed_step not in NOTHING_MOVED:
-            self._safe(ctx, 0.0 if outcome.failed_step == "planned motion to pregrasp" else LIFT)
+        failure = outcome.failure
+        if isinstance(failure, PickFailed) and failure.kind not in NOTHING_MOVED:
+            self._safe(ctx, 0.0 if failure.kind is PickFailure.NO_PREGRASP_MOTION else LIFT)
         return outcome
 
     @staticmethod
@@ -124,10 +123,10 @@ class Pick(Skill):
         looked = self._look(ctx, ctx.world.object_pose(b["object"]))
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
         if b["object"] not in seen and not looked:
-            return StepOutcome(LOOK, f"{b['object']} cannot be brought into the camera's view here")
+            return _failed(PickFailure.OUT_OF_SIGHT, call)
         if b["object"] not in seen:
             ctx.world.mark_missing(b["object"])  # the camera looked where it should be
-            return StepOutcome(REDETECT, f"{b['object']} not seen on {b['surface']}")
+            return _failed(PickFailure.NOT_SEEN, call)
         obj = ctx.world.object(b["object"])
         ctx.world.put_on(
             obj.id, b["surface"], ctx.world.surface_pose(b["surface"]).inverse() @ seen[obj.id].pose
@@ -135,8 +134,8 @@ class Pick(Skill):
         prims.open_gripper()
         options = grasps.candidates(obj, ctx.profile.gripper_max_width, ctx.profile.finger_length)
         if not options:
-            return StepOutcome("choose grasp", f"{obj.id} is wider than the gripper opens")
-        failures = []
+            return _failed(PickFailure.TOO_WIDE, call)
+        tries = []
         ranked = grasps.ranked(seen[obj.id].pose, options, prims.tool_pose())
         k = ctx.attempt % len(ranked)  # after the same failure, start from the next grasp
         for grasp, pose in ranked[k:] + ranked[:k]:
@@ -146,8 +145,8 @@ class Pick(Skill):
             motion = planned(prims, move)
             if motion.ok:
                 return self._grasp(ctx, call, grasp, pose)
-            failures.append(f"{grasp.name}: {motion.status.value} ({motion.detail})")
-        return StepOutcome("planned motion to pregrasp", "; ".join(failures))
+            tries.append(GraspTry(grasp.name, motion))
+        return _failed(PickFailure.NO_PREGRASP_MOTION, call, tries=tuple(tries))
 
     def _grasp(
         self, ctx: SkillContext, call: SkillCall, grasp: grasps.Grasp, pose: Any
@@ -157,9 +156,7 @@ class Pick(Skill):
         state = prims.close_gripper(ctx.profile.grip_force)
         if not state.holding:
             prims.open_gripper()
-            return StepOutcome(
-                "close gripper", f"no object between the fingers (width {state.width:.3f} m)"
-            )
+            return _failed(PickFailure.EMPTY_GRASP, call, width_m=state.width)
         tool = prims.tool_pose()
         object_in_tool = tool.inverse() @ ctx.world.object_pose(b["object"])
         obj = ctx.world.object(b["object"])
@@ -168,5 +165,10 @@ class Pick(Skill):
         prims.attach(obj.id, object_in_tool, obj.size)
         lift = tff(prims, (0.0, 0.0, 1.0), "world", 0.05, LIFT)
         if lift.distance < LIFT * 0.8:
-            return StepOutcome("lift", f"lifted only {lift.distance:.3f} m ({lift.stop.value})")
+            return _failed(PickFailure.LIFT_STOPPED, call, lifted_m=lift.distance, stop=lift.stop)
         return StepOutcome()
+
+
+def _failed(kind: PickFailure, call: SkillCall, **fields: Any) -> StepOutcome:
+    b = call.binding
+    return StepOutcome(PickFailed(kind, str(b["object"]), str(b["surface"]), **fields))

@@ -20,10 +20,11 @@ from domain.world.entities import InGripper
 from domain.world.pose import Pose
 from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
 from skills.context import SkillContext
+from skills.failures import PlaceFailed, PlaceFailure
 from skills.geometry import place_target
 from skills.motion import RETREAT_LIFT, planned, retreat, tff
 from skills.placement import sample_spot
-from skills.primitives import Approach
+from skills.primitives import Approach, StopReason
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -110,12 +111,13 @@ class Place(Skill):
         (up, then the transport posture); once it let go, finish releasing (open, detach) and
         retreat empty (up, then home). The object is then observed where it lies."""
         prims = ctx.primitives
-        holding = outcome.failed_step != "motion away from object" and prims.gripper_state().holding
+        kind = outcome.failure.kind if isinstance(outcome.failure, PlaceFailed) else None
+        holding = kind is not PlaceFailure.RETREAT_STOPPED and prims.gripper_state().holding
         if not holding:
             prims.open_gripper()
             prims.detach()
-        lift = {"planned motion to pre-place pose": 0.0, "motion down to contact": PREPLACE}
-        retreat(prims, holding=holding, lift=lift.get(str(outcome.failed_step), RETREAT_LIFT))
+        lift = _LIFT.get(kind, RETREAT_LIFT) if kind is not None else RETREAT_LIFT
+        retreat(prims, holding=holding, lift=lift)
         ctx.world.set_tool(ctx.robot, prims.tool_pose())
 
     def _place(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
@@ -133,22 +135,27 @@ class Place(Skill):
             prims, lambda: prims.move_arm(preplace, timeout_s=ARM_TIMEOUT, then=down_to)
         )
         if not motion.ok:
-            return StepOutcome(
-                "planned motion to pre-place pose", f"{motion.status.value}: {motion.detail}"
-            )
+            return _failed(PlaceFailure.NO_PREPLACE_MOTION, call, motion=motion)
         down = tff(prims, (0.0, 0.0, -1.0), "world", 0.03, PREPLACE + 0.04, CONTACT_FORCE)
-        if down.stop.value not in ("contact", "stalled"):
-            return StepOutcome(
-                "motion down to contact",
-                f"stopped by {down.stop.value} after {down.distance:.3f} m",
-            )
+        if down.stop not in (StopReason.CONTACT, StopReason.STALLED):
+            return _failed(PlaceFailure.NO_CONTACT, call, moved_m=down.distance, stop=down.stop)
         prims.open_gripper()
         prims.detach()
         retreat = ctx.profile.finger_length + RETREAT_MARGIN
         away = tff(prims, (0.0, 0.0, -1.0), "tool", 0.05, retreat)
         ctx.world.set_tool(ctx.robot, prims.tool_pose())
         if away.distance < retreat * 0.9:
-            return StepOutcome(
-                "motion away from object", f"moved only {away.distance:.3f} m ({away.stop.value})"
+            return _failed(
+                PlaceFailure.RETREAT_STOPPED, call, moved_m=away.distance, stop=away.stop
             )
         return StepOutcome()
+
+
+_LIFT = {PlaceFailure.NO_PREPLACE_MOTION: 0.0, PlaceFailure.NO_CONTACT: PREPLACE}
+"""[m] straight up before the retreat after a failure of these kinds (RETREAT_LIFT otherwise)."""
+
+
+def _failed(kind: PlaceFailure, call: SkillCall, **fields: Any) -> StepOutcome:
+    b = call.binding
+    failure = PlaceFailed(kind, str(b["object"]), str(b["surface"]), b["x"], b["y"], **fields)
+    return StepOutcome(failure)

@@ -41,12 +41,23 @@ class MotionStatus(Enum):
     TIMEOUT = "timeout"
 
 
+class Collision(Enum):
+    """Which end of a planned arm motion is in collision (a NO_PATH without a search)."""
+
+    START = "start"  # where the arm stands now (the fingers touching what they just released)
+    GOAL = "goal"  # the target configuration
+
+
 @dataclass(frozen=True)
 class MotionResult:
+    """How an arm motion ended; ``detail`` says why for a person, ``collision`` which end of the
+    motion was in collision (None: neither, or not known)."""
+
     status: MotionStatus
     detail: str = ""
     planning_time_s: float = 0.0
     tracking_error: float = 0.0  # max joint tracking error along the path [rad]
+    collision: Collision | None = None
 
     @property
     def ok(self) -> bool:
@@ -85,10 +96,16 @@ class NavStatus(Enum):
 
 @dataclass(frozen=True)
 class NavigationResult:
+    """How a drive ended; ``detail`` says why for a person. ``in_way``: the robots that stood in
+    the way (seen ahead, about to cross, touched, or next to where no route was found), by id;
+    ``boxed_in``: NO_PATH because there is no room to leave the start pose."""
+
     status: NavStatus
     position_error: float = 0.0  # [m]
     heading_error: float = 0.0  # [rad]
     detail: str = ""
+    in_way: tuple[str, ...] = ()
+    boxed_in: bool = False
 
     @property
     def ok(self) -> bool:

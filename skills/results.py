@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any
 
+from skills.failures.base import Failure
+
 
 @dataclass(frozen=True)
 class SkillCall:
@@ -62,14 +64,23 @@ class ConditionResult:
 
 @dataclass(frozen=True)
 class StepOutcome:
-    """How an execution ended: ``failed_step`` names the primitive step that failed."""
+    """How an execution ended: ``failure`` says how it failed (None: it did not)."""
 
-    failed_step: str | None = None
-    reason: str = ""
+    failure: Failure | None = None
 
     @property
     def ok(self) -> bool:
-        return self.failed_step is None
+        return self.failure is None
+
+    @property
+    def failed_step(self) -> str | None:
+        """The primitive step that failed (made from the failure)."""
+        return None if self.failure is None else self.failure.step
+
+    @property
+    def reason(self) -> str:
+        """Why, for a person (made from the failure)."""
+        return "" if self.failure is None else self.failure.message
 
 
 @dataclass(frozen=True)
@@ -78,8 +89,7 @@ class SkillResult:
     outcome: Outcome
     preconditions: tuple[ConditionResult, ...] = ()
     postconditions: tuple[ConditionResult, ...] = ()
-    failed_step: str | None = None
-    reason: str = ""
+    failure: Failure | None = None  # how the execution failed (EXECUTION_FAILED)
     duration_s: float = 0.0
     sim_time_s: float = 0.0
     notes: tuple[str, ...] = field(default=())
@@ -87,6 +97,16 @@ class SkillResult:
     @property
     def ok(self) -> bool:
         return self.outcome is Outcome.SUCCEEDED
+
+    @property
+    def failed_step(self) -> str | None:
+        """The primitive step that failed (made from the failure)."""
+        return None if self.failure is None else self.failure.step
+
+    @property
+    def reason(self) -> str:
+        """Why the execution failed, for a person (made from the failure)."""
+        return "" if self.failure is None else self.failure.message
 
     @property
     def failed_conditions(self) -> tuple[ConditionResult, ...]:
@@ -115,6 +135,8 @@ class SkillResult:
             "postconditions": [c.to_json() for c in self.postconditions],
             "failed_step": self.failed_step,
             "reason": self.reason,
+            "kind": None if self.failure is None else self.failure.kind.value,
+            "failure": None if self.failure is None else self.failure.to_json(),
             "duration_s": round(self.duration_s, 6),
             "sim_time_s": round(self.sim_time_s, 4),
         }

@@ -16,6 +16,7 @@ from domain.actions import ActionSchema, Param
 from domain.world.entities import InGripper
 from domain.world.pose import Pose
 from skills.context import SkillContext
+from skills.failures import ScanFailed, ScanFailure
 from skills.primitives import ViewStatus
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
@@ -57,7 +58,7 @@ class Scan(Skill):
             self._update(ctx)
         nav = prims.navigate(here)
         if not nav.ok:
-            return StepOutcome("return to where it stood", f"{nav.status.value}: {nav.detail}")
+            return StepOutcome(ScanFailed(ScanFailure.NOT_BACK, ctx.robot, nav))
         return StepOutcome()
 
     @staticmethod

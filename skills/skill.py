@@ -81,8 +81,7 @@ class Skill(ABC):
             return done(
                 Outcome.EXECUTION_FAILED,
                 preconditions=pre,
-                failed_step=step.failed_step,
-                reason=step.reason,
+                failure=step.failure,
             )
         ctx.backend.perceive(ctx, call, "post")
         post = self._conditions(ctx, schema.effects, self.post_checks, binding)

@@ -15,8 +15,9 @@ from domain.world.entities import InGripper, OnSurface
 from domain.world.model import World
 from skills.context import Phase, SkillContext
 from skills.effects import apply_effects
+from skills.failures import DriveFailed, StepFailed, StepFailure
 from skills.faults import Fault, FaultPlan
-from skills.primitives import Primitives
+from skills.primitives import NavigationResult, NavStatus, Primitives
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
 from skills.symbolic_faults import BEFORE
@@ -103,15 +104,17 @@ class SymbolicBackend:
 
     # execution --------------------------------------------------------------------------------
     def execute(self, skill: Skill, ctx: SkillContext, call: SkillCall) -> StepOutcome:
+        b = call.binding
         if call.skill == "drive_to_station" and self._blocked:
             self._blocked = False
-            return StepOutcome(
-                "navigate to station", f"blocked: the way to {call.binding['station']} is blocked"
-            )
+            way = f"the way to {b['station']} is blocked"
+            nav = NavigationResult(NavStatus.BLOCKED, detail=way)
+            return StepOutcome(DriveFailed.of_nav(ctx.robot, str(b["station"]), nav))
         schema = skill.schema(call.schema)
-        unmet = [str(a) for a in schema.preconditions(call.binding) if not a.holds(self.truth)]
+        unmet = tuple(str(a) for a in schema.preconditions(b) if not a.holds(self.truth))
         if unmet:
-            return StepOutcome(f"{call.skill} (symbolic)", "reality disagrees: " + ", ".join(unmet))
+            kind = StepFailure.REALITY_DISAGREES
+            return StepOutcome(StepFailed(kind, call.skill, ctx.robot, unmet))
         obj_id = call.binding.get("object")
         if obj_id in self.truth.objects:
             loc = self.truth.object(obj_id).location

@@ -37,6 +37,7 @@ from planner.planning import PlanResult
 from planner.planning.schedule import Schedule, Scheduled, schedule, stage_s
 from robots.profiles import get_profile
 from robots.sim.base.routes import route_points
+from skills.failures import DriveFailed, DriveFailure, StepFailed, StepFailure
 from skills.library import get_skill
 from skills.results import Outcome, SkillResult
 
@@ -47,7 +48,6 @@ log = logging.getLogger(__name__)
 
 Concurrency = Literal["parallel", "sequential"]
 CONCURRENCY: tuple[Concurrency, ...] = ("parallel", "sequential")
-CONTACT_STEP = "no contact with another robot"
 RELEASE_SLACK_S = 60.0  # [s] a staged drive waits this much longer than twice the planned wait
 LEAVE_M = 1.0  # [m] from its dock: a robot driving away has left the station
 
@@ -254,10 +254,8 @@ class Dispatcher:
         outcome = run.outcome
         assert outcome is not None
         if run.touched and outcome.ok:
-            reason = f"{run.step.robot} touched another robot"
-            outcome = replace(
-                outcome, outcome=Outcome.EXECUTION_FAILED, failed_step=CONTACT_STEP, reason=reason
-            )
+            touched = StepFailed(StepFailure.TOUCHED_ROBOT, outcome.call.skill, run.step.robot)
+            outcome = replace(outcome, outcome=Outcome.EXECUTION_FAILED, failure=touched)
         self.last = max(self.last, run.end_s)
         self.ex.commit_step(outcome, attempt, run.began, run.start_s, run.end_s)
         self.ex.trace.write(
@@ -325,12 +323,9 @@ class Dispatcher:
                 r.end_s = self.now()
         elif state is None:
             r.end_s = self.now()
-            r.outcome = SkillResult(
-                r.step.call,
-                Outcome.EXECUTION_FAILED,
-                failed_step="wait for the station",
-                reason="the robot there did not leave",
-            )
+            station = str(r.step.call.binding["station"])
+            stayed = DriveFailed(DriveFailure.HOLDER_STAYED, r.step.robot, station)
+            r.outcome = SkillResult(r.step.call, Outcome.EXECUTION_FAILED, failure=stayed)
 
     def _run_now(
         self, s: Scheduled, n: int, alternative: int, guard: _Release | None = None

@@ -6,7 +6,6 @@ stations not searched yet."""
 from __future__ import annotations
 
 import logging
-import re
 from collections import Counter
 from collections.abc import Sequence
 from typing import Protocol
@@ -15,14 +14,15 @@ from domain.goals.goal import AnyOf, Goal
 from domain.predicates import Atom
 from domain.world.entities import Missing
 from domain.world.model import World
+from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
+from skills.failures import OUT_OF_REACH, DriveFailed, PickFailed, PickFailure, PlaceFailed
 from skills.library import get_skill
-from skills.pick import LOOK as OUT_OF_SIGHT  # the camera cannot be turned to the object there
 from skills.results import Outcome, SkillCall, SkillResult
 
 log = logging.getLogger(__name__)
 
-PLACE_REACH = ("planned motion to pre-place pose", "motion down to contact")
+UNREACHABLE_PICKS = (PickFailure.NO_PREGRASP_MOTION, PickFailure.OUT_OF_SIGHT)  # at the first time
 IN_THE_WAY = 2.6  # [m] an idle robot this close to a station a drive failed to reach is moved
 PLACE_TRIES = 3  # spots of one surface a robot tries before the surface counts out of its reach
 PICK_TRIES = 3  # the same pick failing the same way this often counts out of the robot's reach
@@ -46,7 +46,7 @@ class Recovery:
         self.ex = executor
         self.searched: set[str] = set()  # stations searched this run
         self.last_scan_s = 0.0
-        self.failures: Counter[tuple[str, ...]] = Counter()  # (skill, robot, target, step)
+        self.failures: Counter[tuple[str, ...]] = Counter()  # (skill, robot, target, how)
 
     # never the same failed call again ----------------------------------------------------------
     def learn(self, failed: SkillResult | None) -> str | None:
@@ -59,23 +59,23 @@ class Recovery:
         the same drive failed the same way twice (no alternative left), else None."""
         if failed is None:
             return None
-        b, world = failed.call.binding, self.ex.world
+        b, world, failure = failed.call.binding, self.ex.world, failed.failure
         robot = str(b["robot"])
-        step = failed.failed_step or ",".join(c.name for c in failed.failed_conditions)
         target = str(
             b.get("object") if failed.call.skill == "pick" else b.get("surface") or b.get("station")
         )
-        key = (failed.call.skill, robot, target, step)
+        key = (failed.call.skill, robot, target, *_how(failed))
         self.failures[key] += 1
         tried = 0 if failed.outcome is Outcome.PRECONDITION_FAILED else self.failures[key]
+        conditions = {c.name for c in failed.failed_conditions}
         if failed.call.skill == "pick" and (
-            step in ("planned motion to pregrasp", OUT_OF_SIGHT)
-            or "object within reach" in step
+            (isinstance(failure, PickFailed) and failure.kind in UNREACHABLE_PICKS)
+            or OBJECT_WITHIN_REACH.name in conditions
             or tried >= PICK_TRIES
         ):
             log.info("%s counts out of %s's reach: %s", target, robot, failed.describe())
             world.out_of_reach.add((robot, target))
-        elif failed.call.skill == "place" and step in PLACE_REACH:
+        elif isinstance(failure, PlaceFailed) and failure.kind in OUT_OF_REACH:
             world.bad_spots.add((robot, target, float(b["x"]), float(b["y"])))  # another spot
             if self.failures[key] >= PLACE_TRIES:
                 world.cannot_place.add((robot, target))  # another robot
@@ -90,8 +90,9 @@ class Recovery:
         standing near the station it drives to (near the driver, when it could not leave its
         start pose); one that cannot get out gets room first: the driver parks, then it does.
         True if one moved."""
-        driver, world = str(failed.call.binding["robot"]), self.ex.world
-        named = set(re.findall(r"'([^']+)'", failed.reason))
+        driver, world, failure = str(failed.call.binding["robot"]), self.ex.world, failed.failure
+        named = failure.in_way if isinstance(failure, DriveFailed) else ()
+        boxed_in = isinstance(failure, DriveFailed) and failure.boxed_in
         station = world.stations.get(str(failed.call.binding["station"]))
         moved = False
         for other in sorted(world.robots):
@@ -99,9 +100,9 @@ class Recovery:
                 continue
             pose = world.robot(other).pose
             near = station is not None and pose.distance(station.pose) < IN_THE_WAY
-            if "start pose" in failed.reason:  # boxed in where it stands
+            if boxed_in:  # no room to leave where it stands
                 near = pose.distance(world.robot(driver).pose) < IN_THE_WAY
-            if near or any(n == other or n.startswith(f"{other}/") for n in named):
+            if near or other in named:
                 log.info("%s is in the way of %s: parking it", other, driver)
                 moved |= self._aside(other) or (self._aside(driver) and self._aside(other))
         return moved
@@ -197,3 +198,11 @@ class Recovery:
             return message
         where = ", ".join(sorted(self.searched)) or "none"
         return f"{', '.join(missing)} not found anywhere (stations searched: {where}); {message}"
+
+
+def _how(failed: SkillResult) -> tuple[str, ...]:
+    """How a call failed, to count the same failure again: the step its failure happened at (the
+    kinds of one step count as one way), else the names of the conditions that failed."""
+    if failed.failure is not None:
+        return (failed.failure.step,)
+    return tuple(c.name for c in failed.failed_conditions)

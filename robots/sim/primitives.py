@@ -311,7 +311,9 @@ class SimPrimitives:
         start = self.arm.q(self.data)
         plan = self.planner.plan(start, goal, timeout_s=min(self.plan_timeout_s, timeout_s))
         if not plan.ok:
-            return MotionResult(MotionStatus.NO_PATH, plan.detail, plan.planning_time_s)
+            return MotionResult(
+                MotionStatus.NO_PATH, plan.detail, plan.planning_time_s, collision=plan.collision
+            )
         traj = time_parameterize(plan.path, self.arm.vmax, speed=self.speed)
         res = track(self.model, self.data, self.arm, traj, self.step, timeout_s=timeout_s)
         if res.ok:

@@ -24,6 +24,7 @@ from ompl import util as ou
 
 from domain.errors import BadInputError
 from robots.sim.arm.collision import CollisionChecker
+from skills.primitives import Collision
 
 log = logging.getLogger(__name__)
 ou.setLogLevel(ou.LOG_WARN)
@@ -69,12 +70,14 @@ class PlannerSetupError(BadInputError):
 @dataclass(frozen=True)
 class PlanResult:
     """path: joint-space waypoints (m, k), start first; empty (0, k) when no path.
-    ok: exact solution found and valid; planning_time_s: wall time [s]; detail: why it failed."""
+    ok: exact solution found and valid; planning_time_s: wall time [s]; detail: why it failed;
+    collision: which end is in collision (no search then)."""
 
     ok: bool
     path: NDArray[np.float64]
     planning_time_s: float
     detail: str = ""
+    collision: Collision | None = None
 
 
 class ArmPlanner:
@@ -127,24 +130,26 @@ class ArmPlanner:
         start = np.asarray(start, dtype=float)
         goal = self.unwrap_goal(start, goal)
         slack = self._slack(start, goal)
-        if isinstance(slack, str):
-            return PlanResult(False, np.zeros((0, self.k)), time.perf_counter() - t0, slack)
+        if isinstance(slack, tuple):
+            end, why = slack
+            return PlanResult(False, np.zeros((0, self.k)), time.perf_counter() - t0, why, end)
         if self._segment_valid(start, goal, slack):
             path = np.vstack([start, goal])
             return PlanResult(True, path, time.perf_counter() - t0, "direct")
         return self._ompl(start, goal, slack, timeout_s, t0)
 
-    def _slack(self, start: NDArray, goal: NDArray) -> float | str:
+    def _slack(self, start: NDArray, goal: NDArray) -> float | tuple[Collision, str]:
         """0 when start and goal keep the clearance; a relaxed penetration tolerance [m] when
-        one of them only passes the relaxed check; a message when one is in collision."""
+        one of them only passes the relaxed check; the end in collision and a message when one
+        is."""
         cc = self.checker
         if cc.is_valid(start) and cc.is_valid(goal):
             return 0.0
         relaxed = 2e-3
-        for name, q in (("start", start), ("goal", goal)):
+        for end, q in ((Collision.START, start), (Collision.GOAL, goal)):
             pairs = cc.colliding_pairs(q, relaxed)
             if pairs:
-                return f"{name} configuration in collision: " + ", ".join(
+                return end, f"{end.value} configuration in collision: " + ", ".join(
                     f"{a} vs {b}" for a, b in pairs[:3]
                 )
         log.info("start or goal within the clearance: planning with the relaxed check")

@@ -50,11 +50,13 @@ SHORTCUT_EVERY = 5  # way-ahead checks between looks for a shorter way (see Driv
 
 class Blocked(SkillplanError):
     """Something not on the map is in the way (internal to navigation); ``thing``: its name
-    when it was seen ahead (a robot, an object), "" when the robot touched something."""
+    when it was seen ahead (a robot, an object), "" when the robot touched something;
+    ``touched``: the robot it touched, by id ("" when none)."""
 
-    def __init__(self, message: str, thing: str = "") -> None:
+    def __init__(self, message: str, thing: str = "", touched: str = "") -> None:
         super().__init__(message)
         self.thing = thing
+        self.touched = touched
         self.remaining: list[Leg] = []  # set by navigation: the legs still to drive
 
 
@@ -245,7 +247,10 @@ class Driver:
             m = self.scene.model
             name = m.geom(other).name or m.body(int(m.geom_bodyid[other])).name
             part = m.body(int(m.geom_bodyid[mine])).name.removeprefix(self.h.prefix)
-            raise Blocked(f"the robot ({part}) touches {name!r}")
+            body = int(m.geom_bodyid[other])
+            robots = self.scene.robots.values()
+            robot = next((r.robot_id for r in robots if body in r.body_ids), "")
+            raise Blocked(f"the robot ({part}) touches {name!r}", touched=robot)
 
     # watching ------------------------------------------------------------------------------
     def _watch(self, leg: Leg, s: float) -> None:

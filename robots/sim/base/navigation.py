@@ -28,7 +28,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -155,13 +155,17 @@ def _plan_legs(
         return NavigationResult(
             NavStatus.NO_PATH,
             detail=f"no room to turn, back out or drive out of the start pose (near {near!r})",
+            in_way=_robots(scene, near),
+            boxed_in=True,
         )
     depart = start if out is None else out.pose
     pre = nav_map.leg_point(fmap, goal, -1.0, radius, fp, cfg.approach)
     if pre is None and fmap.clearance(goal.t[None, :2])[0] < radius:
         near = fmap.nearest(goal.t[None, :2])[0]
         return NavigationResult(
-            NavStatus.NO_PATH, detail=f"no room to reach the goal (near {near!r})"
+            NavStatus.NO_PATH,
+            detail=f"no room to reach the goal (near {near!r})",
+            in_way=_robots(scene, near),
         )
     route = nav_map.plan_route(fmap, depart, goal if pre is None else pre, radius, cfg.grid)
     if route is None:
@@ -319,7 +323,11 @@ def _wait_for_a_way(
     except Interrupted as exc:
         return NavigationResult(NavStatus.STOPPED, detail=str(exc))
     except (Blocked, TimedOut) as exc:  # touched while standing, or the budget ran out
-        return NavigationResult(NavStatus.NO_PATH, detail=f"{no_way.detail}; {exc}")
+        return replace(
+            no_way,
+            detail=f"{no_way.detail}; {exc}",
+            in_way=(*no_way.in_way, *_robots(scene, exc)),
+        )
     finally:
         drv.stop()
     return no_way
@@ -377,6 +385,8 @@ def _navigate(
         log.info("navigate %s: %s (%s)", robot_id, plan.status.value, plan.detail)
         return plan
     status, detail = NavStatus.ARRIVED, ""
+    in_way: tuple[str, ...] = ()  # the robots the detail names (see NavigationResult)
+    boxed_in = False
     waits, reroutes, shortcuts = 0, 0, 0
     drv.shortcut = _shortcuts(scene, robot_id, goal, cfg)
     try:
@@ -390,7 +400,7 @@ def _navigate(
                 if shortcuts == cfg.shortcuts:
                     drv.shortcut = None
             except Blocked as exc:
-                status, detail = NavStatus.BLOCKED, str(exc)
+                status, detail, in_way = NavStatus.BLOCKED, str(exc), _robots(scene, exc)
                 if exc.thing not in scene.robots:
                     break
                 drv.stop()
@@ -404,19 +414,20 @@ def _navigate(
                 again = plan_legs(scene, robot_id, goal, cfg)  # around it, where it stands
                 if isinstance(again, NavigationResult):
                     status, detail = again.status, f"{detail}; {again.detail}"
+                    in_way, boxed_in = (*in_way, *again.in_way), again.boxed_in
                     break
                 plan = again
     except Blocked as exc:  # touched something while waiting
-        status, detail = NavStatus.BLOCKED, str(exc)
+        status, detail, in_way = NavStatus.BLOCKED, str(exc), _robots(scene, exc)
     except Interrupted as exc:
-        status, detail = NavStatus.STOPPED, str(exc)
+        status, detail, in_way = NavStatus.STOPPED, str(exc), ()
     except TimedOut as exc:
-        status, detail = NavStatus.TIMEOUT, str(exc)
+        status, detail, in_way = NavStatus.TIMEOUT, str(exc), ()
     finally:
         drv.stop()
     pos_err, yaw_err = _errors(scene, robot_id, goal)
     if status is NavStatus.ARRIVED and (pos_err > cfg.pos_tol or yaw_err > cfg.yaw_tol):
-        status = NavStatus.TIMEOUT
+        status, in_way = NavStatus.TIMEOUT, ()
         detail = f"stopped {pos_err * 100:.1f} cm / {math.degrees(yaw_err):.1f} deg off the goal"
     log.info(
         "navigate %s: %s, %.1f mm, %.2f deg %s",
@@ -426,4 +437,14 @@ def _navigate(
         math.degrees(yaw_err),
         detail,
     )
-    return NavigationResult(status, pos_err, yaw_err, detail)
+    return NavigationResult(status, pos_err, yaw_err, detail, in_way, boxed_in)
+
+
+def _robots(scene: Scene, named: str | Blocked | TimedOut) -> tuple[str, ...]:
+    """The robots (by id) a thing's name or a stop of the drive names: what was seen in the way
+    or touched (see NavigationResult.in_way)."""
+    if isinstance(named, str):
+        return (named,) if named in scene.robots else ()
+    if isinstance(named, Blocked):
+        return tuple(n for n in dict.fromkeys((named.thing, named.touched)) if n in scene.robots)
+    return ()

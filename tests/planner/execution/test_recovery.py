@@ -11,6 +11,7 @@ from planner.execution.recovery import PICK_TRIES, Recovery
 from planner.execution.session import SKILL_PROFILES, open_session
 from planner.execution.trace import Trace
 from planner.planning import plan
+from skills.failures import PickFailed, PickFailure
 from skills.faults import FaultPlan, parse_faults
 from skills.results import Outcome, SkillCall, SkillResult
 from skills.symbolic import SymbolicBackend
@@ -97,15 +98,16 @@ def _recovery(scenario: str) -> Recovery:
     return Recovery(Executor(session.world, backend, SKILL_PROFILES, session.robots))
 
 
-def _failed_pick(step: str) -> SkillResult:
+def _failed_pick(kind: PickFailure) -> SkillResult:
     args = {"robot": "pr2", "object": "red_box", "surface": "table_1", "station": "table_1_station"}
     call = SkillCall.make("pick", "pick", args)
-    return SkillResult(call, Outcome.EXECUTION_FAILED, failed_step=step, reason="as observed")
+    failure = PickFailed(kind, "red_box", "table_1")
+    return SkillResult(call, Outcome.EXECUTION_FAILED, failure=failure)
 
 
 def test_a_pick_whose_object_no_camera_can_be_turned_to_is_not_planned_again() -> None:
     recovery = _recovery("pr2_tabletop")
-    assert recovery.learn(_failed_pick("look at object")) is None
+    assert recovery.learn(_failed_pick(PickFailure.OUT_OF_SIGHT)) is None
     world = recovery.ex.world
     assert ("pr2", "red_box") in world.out_of_reach
     result = plan(world, parse_goal("red box on table 2", world), SKILL_PROFILES)
@@ -115,5 +117,5 @@ def test_a_pick_whose_object_no_camera_can_be_turned_to_is_not_planned_again() -
 def test_the_same_pick_failing_the_same_way_counts_out_of_reach_at_the_third_time() -> None:
     recovery = _recovery("pr2_tabletop")
     for k in range(1, PICK_TRIES + 1):
-        recovery.learn(_failed_pick("close gripper"))
+        recovery.learn(_failed_pick(PickFailure.EMPTY_GRASP))
         assert (("pr2", "red_box") in recovery.ex.world.out_of_reach) is (k == PICK_TRIES)
