@@ -109,6 +109,13 @@ class SkillResult:
         return "" if self.failure is None else self.failure.message
 
     @property
+    def signature(self) -> tuple[object, ...]:
+        """What makes two failures the same failure: the call, the outcome, the failure's kind
+        and step, the names of the conditions that failed (no measurement, no message)."""
+        kind = None if self.failure is None else (self.failure.kind, self.failure.step)
+        return (self.call, self.outcome, kind, tuple(c.name for c in self.failed_conditions))
+
+    @property
     def failed_conditions(self) -> tuple[ConditionResult, ...]:
         return tuple(c for c in (*self.preconditions, *self.postconditions) if not c.ok)
 

@@ -159,7 +159,7 @@ class Executor:
         plans: list[PlanResult] = []
         latencies: list[float] = []
         recovery = Recovery(self)
-        seen: Counter[str] = Counter()
+        seen: Counter[tuple[object, ...] | None] = Counter()  # by SkillResult.signature
         replans, message, alternative = 0, "", 0
         while True:
             t0 = time.perf_counter()
@@ -189,8 +189,9 @@ class Executor:
             if stop is not None:
                 status, message = RunStatus.FAILED, stop
                 break
-            seen[why] += 1
-            alternative = seen[why] - 1  # the same failure again: take the next alternative
+            same = None if failed is None else failed.signature
+            seen[same] += 1
+            alternative = seen[same] - 1  # the same failure again: take the next alternative
             self.trace.write("replan", attempt=replans, reason=why, alternative=alternative)
             log.info("replanning (%d of %d): %s", replans, self.max_replans, why)
             t0 = time.perf_counter()

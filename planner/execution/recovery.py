@@ -130,11 +130,7 @@ class Recovery:
         return self.ex.run_call(call, attempt=-1)
 
     def missing_goal_objects(self, goal: Goal) -> list[str]:
-        atoms: list[Atom] = []
-        for clause in goal.clauses:
-            atoms += list(clause.options) if isinstance(clause, AnyOf) else [clause]
-        ids = {a for atom in atoms for a in atom.args if a in self.ex.world.objects}
-        return sorted(i for i in ids if isinstance(self.ex.world.object(i).location, Missing))
+        return missing_goal_objects(self.ex.world, goal)
 
     def search(self, goal: Goal, attempt: int) -> bool:
         """Drive to the stations not searched yet, nearest first, and scan, until every missing
@@ -198,6 +194,15 @@ class Recovery:
             return message
         where = ", ".join(sorted(self.searched)) or "none"
         return f"{', '.join(missing)} not found anywhere (stations searched: {where}); {message}"
+
+
+def missing_goal_objects(world: World, goal: Goal) -> list[str]:
+    """The objects the goal names that the world model no longer knows where to find."""
+    atoms: list[Atom] = []
+    for clause in goal.clauses:
+        atoms += list(clause.options) if isinstance(clause, AnyOf) else [clause]
+    ids = {a for atom in atoms for a in atom.args if a in world.objects}
+    return sorted(i for i in ids if isinstance(world.object(i).location, Missing))
 
 
 def _how(failed: SkillResult) -> tuple[str, ...]:

@@ -92,7 +92,8 @@ def run_episode(seed: int) -> Episode:
 def _episode(seed: int) -> Episode:
     from domain.goals.parse import parse_goal
     from planner.execution.backends import BackendOptions
-    from planner.execution.executor import Executor
+    from planner.execution.executor import Executor, RunStatus
+    from planner.execution.recovery import missing_goal_objects
     from planner.execution.session import open_session
     from robots.sim.backend import SimBackend
     from skills.faults import parse_faults
@@ -103,11 +104,13 @@ def _episode(seed: int) -> Episode:
     opts = BackendOptions(parse_faults(faults, seed), seed)
     backend = SimBackend(world.copy(), session.profiles, opts)
     start = time.perf_counter()
-    result = Executor(world, backend, session.profiles, seed=seed).run(parse_goal(goal_text, world))
+    goal = parse_goal(goal_text, world)
+    result = Executor(world, backend, session.profiles, seed=seed).run(goal)
     wall = time.perf_counter() - start
     removed = "object_removed" in faults
     lost, dup = _audit(world, backend, removed)
-    ok = result.ok if not removed else (result.ok or "not found anywhere" in result.message)
+    not_found = result.status is RunStatus.UNREACHABLE and bool(missing_goal_objects(world, goal))
+    ok = result.ok if not removed else (result.ok or not_found)  # said plainly: not found
     return Episode(
         seed,
         scenario,
