@@ -11,6 +11,7 @@ from domain.goals.parse import parse_goal
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor
 from planner.execution.session import SKILL_PROFILES, open_session
+from skills.failures import DriveFailed
 from skills.faults import FaultPlan
 
 FACTORY = Path(__file__).parents[3] / "scenarios" / "bundled" / "factory_small.toml"
@@ -34,7 +35,8 @@ def test_an_idle_robot_in_the_way_is_moved(tmp_path: Path) -> None:
         (s.result.call.skill, s.result.call.binding["robot"], s.result.ok) for s in result.steps
     ]
     first = result.steps[0].result
-    assert first.call.skill == "drive_to_station" and "'pr2'" in first.reason  # in the way
+    assert first.call.skill == "drive_to_station"
+    assert isinstance(first.failure, DriveFailed) and "pr2" in first.failure.in_way
     assert ("move_aside", "pr2", True) in calls  # the idle PR2 made way
     assert calls[-1] == ("drive_to_station", "little_helper", True)
     assert backend.primitives("pr2").base_pose().distance(world.robot("pr2").pose) < 0.05

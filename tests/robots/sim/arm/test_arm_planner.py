@@ -12,7 +12,7 @@ from robots.profiles import get_profile
 from robots.sim.arm.planner import SMOOTHSTEP_PEAK, ArmPlanner, PlannerSetupError, time_parameterize
 from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import build_scene
-from skills.primitives import MotionStatus
+from skills.primitives import Collision, MotionStatus
 
 ROBOTS = ["pr2", "little_helper"]
 
@@ -145,3 +145,21 @@ def test_self_collisions_are_detected(robot: str) -> None:
     # e.g. the gripper against the base, torso or deck: links far apart in the chain
     assert found, "no self-collision in 400 random configurations"
     assert cc.is_valid(np.asarray(prim.handle.profile.arm_posture("home")))
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_an_end_in_collision_is_said_as_a_value(robot: str) -> None:
+    prim = SimPrimitives(build_scene(table_world(robot)), "r1", ik_solver="daqp")
+    cc = prim.checker
+    cc.sync(prim.data.qpos)
+    rng = np.random.default_rng(0)
+    bad = next(
+        q
+        for q in (rng.uniform(cc.bounds[:, 0], cc.bounds[:, 1]) for _ in range(400))
+        if cc.colliding_pairs(q, 2e-3)
+    )
+    home = np.asarray(prim.handle.profile.arm_posture("home"))
+    start, goal = prim.planner.plan(bad, home), prim.planner.plan(home, bad)
+    assert not start.ok and start.collision is Collision.START
+    assert not goal.ok and goal.collision is Collision.GOAL
+    assert prim.planner.plan(home, home).collision is None

@@ -281,6 +281,7 @@ def test_a_robot_that_stands_on_the_goal_is_no_path_at_once() -> None:
     _move_base(scene, "pr2", float(goal.t[0]), float(goal.t[1]))
     result = navigate(scene, "lh", goal)
     assert result.status is NavStatus.NO_PATH and "near 'pr2'" in result.detail
+    assert result.in_way == ("pr2",) and not result.boxed_in  # the same, as values
     assert scene.time == 0.0  # it does not move: no waiting
 
 
