@@ -29,7 +29,7 @@ from robots.sim.arm.cartesian import CartesianLimits, cartesian_move
 from robots.sim.arm.collision import CollisionChecker
 from robots.sim.arm.ik import IKResult, IKSolver, QPSolver
 from robots.sim.arm.planner import ArmPlanner, PlannerName, time_parameterize
-from robots.sim.arm.tracking import track
+from robots.sim.arm.tracking import TrackEnd, track
 from robots.sim.base import navigation
 from robots.sim.sensing import gaze, perception
 from robots.sim.world.scene import Scene
@@ -318,7 +318,9 @@ class SimPrimitives:
         res = track(self.model, self.data, self.arm, traj, self.step, timeout_s=timeout_s)
         if res.ok:
             return MotionResult(MotionStatus.SUCCEEDED, "", plan.planning_time_s, res.max_error)
-        status = MotionStatus.TIMEOUT if res.detail == "timeout" else MotionStatus.TRACKING_ERROR
+        status = (
+            MotionStatus.TIMEOUT if res.end is TrackEnd.TIMEOUT else MotionStatus.TRACKING_ERROR
+        )
         return MotionResult(status, res.detail, plan.planning_time_s, res.max_error)
 
     def move_arm_posture(self, posture: ArmPosture, *, timeout_s: float = 5.0) -> MotionResult:

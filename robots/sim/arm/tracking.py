@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from enum import Enum
 
 import mujoco
 import numpy as np
@@ -76,16 +77,28 @@ def _actuator_ids(model: mujoco.MjModel, names: Sequence[str]) -> NDArray[np.int
     return np.array(out, dtype=np.int64)
 
 
+class TrackEnd(Enum):
+    """How a tracked motion ended."""
+
+    SETTLED = "settled"  # at the end (within the settle tolerance, or the accept one in time)
+    LAGGED = "lagged"  # a joint lagged its reference by more than the abort error
+    UNSETTLED = "unsettled"  # did not settle on the end in time
+    TIMEOUT = "timeout"  # the time budget ran out
+    STOPPED = "stopped"  # the monitor (on_step) stopped it
+
+
 @dataclass(frozen=True)
 class TrackResult:
     """ok: reached the end within ``settle_tol``; max_error: largest joint error along the way
-    [rad]; final_error [rad]; duration_s: simulated time used [s]; detail: why it stopped."""
+    [rad]; final_error [rad]; duration_s: simulated time used [s]; detail: why it stopped;
+    end: how it ended."""
 
     ok: bool
     max_error: float
     final_error: float
     duration_s: float
     detail: str = ""
+    end: TrackEnd = TrackEnd.SETTLED
 
 
 def track(
@@ -133,14 +146,14 @@ def track(
         tols = (settle_tol, accept_tol)
         why = _stop_reason(err, t, done_at is not None, end, timeout_s, abort_error, tols)
         if why is None and on_step is not None and not on_step():
-            why = "stopped by monitor"
+            why = TrackEnd.STOPPED, "stopped by monitor"
         if why is not None:
             break
     final = float(np.max(np.abs(arm.q(data) - traj.waypoints[-1])))
-    ok = why == "settled"
+    ok = why[0] is TrackEnd.SETTLED
     if not ok:
         arm.command(data, arm.q(data))
-    return TrackResult(ok, worst, final, data.time - t0, why)
+    return TrackResult(ok, worst, final, data.time - t0, why[1], why[0])
 
 
 def _stop_reason(
@@ -151,13 +164,16 @@ def _stop_reason(
     timeout: float,
     abort: float,
     tols: tuple[float, float],
-) -> str | None:
+) -> tuple[TrackEnd, str] | None:
+    """How tracking ends now, and why in words (None: it goes on)."""
     if err > abort:
-        return f"tracking error {err:.3f} rad over {abort} rad"
+        return TrackEnd.LAGGED, f"tracking error {err:.3f} rad over {abort} rad"
     if at_end and err <= tols[0]:
-        return "settled"
+        return TrackEnd.SETTLED, "settled"
     if t >= end:
-        return "settled" if err <= tols[1] else f"did not settle: error {err:.3f} rad"
+        if err <= tols[1]:
+            return TrackEnd.SETTLED, "settled"
+        return TrackEnd.UNSETTLED, f"did not settle: error {err:.3f} rad"
     if t >= timeout:
-        return "timeout"
+        return TrackEnd.TIMEOUT, "timeout"
     return None
