@@ -39,6 +39,7 @@ from planner.execution.port import StepHost
 from planner.execution.release import Release
 from planner.planning import PlanResult
 from planner.planning.schedule import Schedule, Scheduled, schedule, stage_s
+from skills.failures import DriveFailed, DriveFailure, StepFailed, StepFailure
 from skills.library import get_skill
 from skills.results import Outcome, SkillResult
 
@@ -46,7 +47,6 @@ log = logging.getLogger(__name__)
 
 Concurrency = Literal["parallel", "sequential"]
 CONCURRENCY: tuple[Concurrency, ...] = ("parallel", "sequential")
-CONTACT_STEP = "no contact with another robot"
 
 
 @dataclass
@@ -229,10 +229,8 @@ class Dispatcher:
         outcome = r.outcome
         assert outcome is not None
         if r.touched and outcome.ok:
-            reason = f"{r.step.robot} touched another robot"
-            outcome = replace(
-                outcome, outcome=Outcome.EXECUTION_FAILED, failed_step=CONTACT_STEP, reason=reason
-            )
+            touched = StepFailed(StepFailure.TOUCHED_ROBOT, outcome.call.skill, r.step.robot)
+            outcome = replace(outcome, outcome=Outcome.EXECUTION_FAILED, failure=touched)
         self.last = max(self.last, r.end_s)
         self.port.commit_step(outcome, run.attempt, r.began, r.start_s, r.end_s)
         self.record("step_end", robot=r.step.robot, plan_step=r.step.index + 1, t=round(r.end_s, 4))
@@ -281,12 +279,9 @@ class Dispatcher:
                 r.end_s = self.now()
         elif state is None:
             r.end_s = self.now()
-            r.outcome = SkillResult(
-                r.step.call,
-                Outcome.EXECUTION_FAILED,
-                failed_step="wait for the station",
-                reason="the robot there did not leave",
-            )
+            station = str(r.step.call.binding["station"])
+            stayed = DriveFailed(DriveFailure.HOLDER_STAYED, r.step.robot, station)
+            r.outcome = SkillResult(r.step.call, Outcome.EXECUTION_FAILED, failure=stayed)
 
     def _run_now(self, s: Scheduled, alternative: int, guard: Release | None) -> _Running:
         start, began = self.now(), time.time()

@@ -63,11 +63,13 @@ class HaltKind(Enum):
 @dataclass(frozen=True)
 class Halt:
     """A reason to stop: its ``kind``, the message, and ``thing``, the name of what is in the
-    way (IN_WAY, CROSSING), "" otherwise."""
+    way (IN_WAY, CROSSING), "" otherwise; ``touched``: the robot touched (TOUCH), by id, ""
+    when none."""
 
     kind: HaltKind
     message: str
     thing: str = ""
+    touched: str = ""
 
 
 def timed_way(legs: list[Leg], s: float, speed: float) -> list[tuple[float, Pose]]:
@@ -221,7 +223,10 @@ class Driver:
             m = self.scene.model
             name = m.geom(other).name or m.body(int(m.geom_bodyid[other])).name
             part = m.body(int(m.geom_bodyid[mine])).name.removeprefix(self.h.prefix)
-            return Halt(HaltKind.TOUCH, f"the robot ({part}) touches {name!r}")
+            body = int(m.geom_bodyid[other])
+            robots = self.scene.robots.values()
+            robot = next((r.robot_id for r in robots if body in r.body_ids), "")
+            return Halt(HaltKind.TOUCH, f"the robot ({part}) touches {name!r}", touched=robot)
         return None
 
     # watching ------------------------------------------------------------------------------

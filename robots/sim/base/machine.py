@@ -75,6 +75,8 @@ class Navigation:
         self.limits = cfg.limits(self.drv.holonomic)
         self.used = Used()
         self.status, self.detail = NavStatus.ARRIVED, ""
+        self.in_way: tuple[str, ...] = ()  # the robots the result names (NavigationResult)
+        self.boxed_in = False  # NO_PATH for want of room to leave the start pose
         self.result: NavigationResult | None = None
         self.legs: list[Leg] = []  # the legs being driven, and the one driven now
         self.k = 0
@@ -144,6 +146,7 @@ class Navigation:
         scene, me = self.scene, self.robot_id
         if math.isnan(self._next_plan):
             if scene.time >= self._until_way or not ahead.others_moving(scene, me):
+                self._name_plan(self._no_way)
                 return self._fail(NavStatus.NO_PATH, self._no_way.detail)
             self._next_plan = scene.time + 1.0
             log.info("navigate %s: no way yet (%s); waiting", me, self._no_way.detail)
@@ -153,6 +156,8 @@ class Navigation:
                 return Event.GOING_ON
             if halt.kind is HaltKind.INTERRUPTED:
                 return self._fail(NavStatus.STOPPED, halt.message)
+            self._name_plan(self._no_way)
+            self.in_way = (*self.in_way, *self._robots(halt))
             return self._fail(NavStatus.NO_PATH, f"{self._no_way.detail}; {halt.message}")
         self._next_plan = math.nan
         plan = plan_legs(scene, me, self.goal, self.cfg)
@@ -193,6 +198,7 @@ class Navigation:
         """What stops the base, as the result's status; ``in_way``: a robot in the way ahead
         is waited for or driven round rather than the end."""
         self.status, self.detail = _STATUS[halt.kind], halt.message
+        self.in_way = self._robots(halt)
         robot = (
             halt.kind in (HaltKind.IN_WAY, HaltKind.CROSSING) and halt.thing in self.scene.robots
         )
@@ -200,6 +206,17 @@ class Navigation:
             self._blocker = halt.thing
             return Event.ROBOT_IN_WAY
         return Event.HALTED
+
+    def _robots(self, halt: Halt) -> tuple[str, ...]:
+        """The robots (by id) a halt names: seen in the way, about to cross, or touched."""
+        named = dict.fromkeys((halt.thing, halt.touched))
+        return tuple(n for n in named if n and n in self.scene.robots)
+
+    def _name_plan(self, plan: LegPlan) -> None:
+        """The robots next to where a plan found no way, and whether it was boxed in."""
+        near = (plan.near,) if plan.near in self.scene.robots else ()
+        self.in_way = (*self.in_way, *near)
+        self.boxed_in = plan.status is LegStatus.NO_ROOM_AT_START
 
     def _shorter(self, s: float) -> bool:
         """Once the other robots moved ``MOVED_M`` since the last look, plan again from here:
@@ -260,6 +277,7 @@ class Navigation:
         plan = plan_legs(self.scene, self.robot_id, self.goal, self.cfg)
         if not plan.ok:
             self.status, self.detail = NavStatus.NO_PATH, f"{self.detail}; {plan.detail}"
+            self._name_plan(plan)
             return Event.NO_ROUTE
         self._next, self._retrying = list(plan.legs), False
         return Event.ROUTE_FOUND
@@ -288,12 +306,17 @@ class Navigation:
         """The result, at rest: the errors to the goal, and TIMEOUT for ARRIVED outside the
         tolerances."""
         if not self._measured:
-            self.result = NavigationResult(self.status, detail=self.detail)
+            self.result = NavigationResult(
+                self.status, detail=self.detail, in_way=self.in_way, boxed_in=self.boxed_in
+            )
             return Event.FINISHED
         here = self.drv.pose()
         pos_err = math.dist(here.position[:2], self.goal.position[:2])
         yaw_err = abs(math.remainder(here.yaw - self.goal.yaw, 2 * math.pi))
         status, detail, cfg = self.status, self.detail, self.cfg
+        in_way, boxed_in = self.in_way, self.boxed_in
+        if status is NavStatus.ARRIVED:
+            in_way, boxed_in = (), False  # met on the way, not in the way
         if status is NavStatus.ARRIVED and (pos_err > cfg.pos_tol or yaw_err > cfg.yaw_tol):
             status = NavStatus.TIMEOUT
             detail = (
@@ -307,7 +330,7 @@ class Navigation:
             math.degrees(yaw_err),
             detail,
         )
-        self.result = NavigationResult(status, pos_err, yaw_err, detail)
+        self.result = NavigationResult(status, pos_err, yaw_err, detail, in_way, boxed_in)
         return Event.FINISHED
 
     _handlers: ClassVar[dict[Phase, Callable[[Navigation], Event]]] = {

@@ -366,7 +366,7 @@ def test_sim_run_streams_its_camera_keyframes(client: TestClient) -> None:
     run_id, stream = run_to_end(client, goal="go to warehouse", backend="sim")
     assert stream[-1][1]["status"] == "succeeded"
     frames = [d for k, d in stream if k == "keyframe"]
-    assert frames == [{"index": 0, "name": "01_drive_to_station.png"}]
+    assert frames == [{"index": 0, "name": "01_little_helper_drive_to_station.png"}]
     png = client.get(f"/api/runs/{run_id}/keyframes/0")
     assert png.headers["content-type"] == "image/png" and png.content.startswith(b"\x89PNG")
     assert client.get(f"/api/runs/{run_id}").json()["keyframes"] == 1
