@@ -25,6 +25,7 @@ from types import MappingProxyType
 from domain.errors import BadInputError
 from domain.world.entities import ArmReach, Capabilities, Platform, RobotModel
 from domain.world.pose import Pose
+from skills.durations import SkillDurations
 from skills.profile import RobotProfile
 
 MODELS_DIR = Path(__file__).parent / "models"
@@ -69,31 +70,6 @@ class BaseLimits:
     yaw_accel: float
 
 
-@dataclass(frozen=True)
-class SkillDurations:
-    """Measured simulated seconds of a robot's skills, the data behind plan durations (action
-    costs): median ``pick_s`` / ``place_s`` [s] per call (tables and the robot's own platform
-    together); ``drive_extra_s`` [s] that a drive from a station takes beyond its route estimate
-    (mostly the arm's move from where it worked into the transport posture before the base
-    moves), ``start_extra_s`` [s] the same for a drive from off any station (the arm from its
-    home or transport posture); ``leave_s`` [s] from the start of a drive until the robot is 1 m
-    from the dock it leaves (the arm to transport, backing out, turning). ``measured_by``: the
-    command."""
-
-    pick_s: float
-    place_s: float
-    drive_extra_s: float
-    measured_by: str
-    leave_s: float = 5.0
-    start_extra_s: float | None = None  # None: as ``drive_extra_s``
-
-    def extra_s(self, from_station: bool) -> float:
-        """The drive extra [s] of a drive from a station or from off any station."""
-        if from_station or self.start_extra_s is None:
-            return self.drive_extra_s
-        return self.start_extra_s
-
-
 MEASURED_BY = "skillplan bench trials --trials 6 --jobs 1"
 
 
@@ -133,11 +109,15 @@ class SimProfile:
     camera: str
     wrist_camera: str
     postures: Mapping[str, Posture] = field(default_factory=dict)
-    durations: SkillDurations = SkillDurations(8.0, 8.0, 1.0, "assumed", 5.0)
 
     @property
     def name(self) -> str:
         return self.skill.model.name
+
+    @property
+    def durations(self) -> SkillDurations:
+        """The robot's measured skill durations (on its skill-facing profile)."""
+        return self.skill.durations
 
     @property
     def mjcf_path(self) -> Path:
@@ -219,6 +199,14 @@ PR2 = SimProfile(
         finger_length=0.08,
         grip_force=25.0,
         turn_radius=0.56,  # the elbow, 0.1 m beyond the footprint's corners (tests/robots)
+        # sim medians over pr2-tabletop and pr2-rotor-cap (10 calls each; the "robot model"
+        # table of MEASURED_BY, re-run in session 5 with --jobs 2, sim seconds being the same:
+        # 7.33 s and 8.22 s; 6.95 s and 7.80 s as measured in session 4, 7.36 s and 8.15 s on
+        # b0b1d6c before session 5's clear way in): pick 7.33 s, place 8.22 s; drive extra over
+        # the route estimate 2.52 s from a station (10 drives; 2.80 s in session 5), 1.74 s from
+        # the start (4). leave_s: 9.4 s from assembly on factory_trio's bundled goal, 9.7 s on
+        # factory_small's (bench makespan --backend sim --bundled-only), 1 m from the dock
+        durations=SkillDurations(7.33, 8.22, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
     ),
     mjcf="pr2.xml",
     footprint=_PR2_REACH.footprint,
@@ -252,15 +240,6 @@ PR2 = SimProfile(
             "transport": {**dict(zip(_PR2_ARM, _PR2_TRANSPORT, strict=True)), **_PR2_HEAD},
         }
     ),
-    # sim medians over pr2-tabletop and pr2-rotor-cap (10 calls each; the "robot model" table of
-    # MEASURED_BY, re-run in session 5 with --jobs 2, sim seconds being the same: 7.33 s and
-    # 8.22 s; 6.95 s and 7.80 s as measured in session 4, 7.36 s and 8.15 s on b0b1d6c before
-    # session 5's clear way in): pick 7.33 s, place 8.22 s; drive
-    # extra over the route estimate 2.52 s from a station (10 drives; 2.80 s in session 5), 1.74 s
-    # from the start (4). leave_s: 9.4 s from assembly on
-    # factory_trio's bundled goal, 9.7 s on factory_small's (bench makespan --backend sim
-    # --bundled-only), 1 m from the dock
-    durations=SkillDurations(7.33, 8.22, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
 )
 
 # Little Helper -------------------------------------------------------------------------------------
@@ -306,6 +285,13 @@ LITTLE_HELPER = SimProfile(
         finger_length=0.078,
         grip_force=40.0,
         turn_radius=0.70,  # the footprint's corners: the folded arm stays inside (tests/robots)
+        # sim medians over lh-rotor-cap and lh-factory (the "robot model" table of MEASURED_BY):
+        # pick 7.22 s, place 10.01 s (24 calls each, from or onto a table or the platform); drive
+        # extra over the route estimate 2.50 s from a station, 1.92 s from the start (12 drives
+        # each).
+        # leave_s: 9.2 / 9.4 s from warehouse and press on factory_trio's bundled goal (bench
+        # makespan --backend sim --bundled-only), 1 m from the dock
+        durations=SkillDurations(7.2, 10.0, 2.5, MEASURED_BY, leave_s=9.3, start_extra_s=1.9),
     ),
     mjcf="little_helper.xml",
     footprint=_LH_REACH.footprint,
@@ -339,12 +325,6 @@ LITTLE_HELPER = SimProfile(
             "transport": dict(zip(_LH_ARM, _LH_TRANSPORT, strict=True)),
         }
     ),
-    # sim medians over lh-rotor-cap and lh-factory (the "robot model" table of MEASURED_BY): pick
-    # 7.22 s, place 10.01 s (24 calls each, from or onto a table or the platform); drive extra
-    # over the route estimate 2.50 s from a station, 1.92 s from the start (12 drives each).
-    # leave_s: 9.2 / 9.4 s from warehouse and press on factory_trio's bundled goal (bench
-    # makespan --backend sim --bundled-only), 1 m from the dock
-    durations=SkillDurations(7.2, 10.0, 2.5, MEASURED_BY, leave_s=9.3, start_extra_s=1.9),
 )
 
 PROFILES: dict[str, SimProfile] = {"pr2": PR2, "little_helper": LITTLE_HELPER}

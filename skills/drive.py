@@ -9,11 +9,14 @@ from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
 from domain.predicates import OFF_STATION
+from domain.world.model import World
 from domain.world.pose import Pose
 from skills.context import SkillContext
+from skills.durations import RouteModel
 from skills.motion import planned
 from skills.parking import park, parking_poses
 from skills.primitives import NavStatus
+from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -48,6 +51,8 @@ class DriveToStation(Skill):
 
     name = "drive_to_station"
     guards = (_FREE.label,)
+    figures = ("drive_extra_s", "start_extra_s", "leave_s")
+    duration_params = ("robot", "origin", "station")
     schemas = (
         ActionSchema(
             "drive_to_station",
@@ -129,6 +134,83 @@ class DriveToStation(Skill):
     def undone_by_others(self, ctx: SkillContext, lit: Lit, binding: Mapping[str, Any]) -> bool:
         """The origin is no longer free because another robot drove in after this one left."""
         return lit == _FREES and ctx.world.robot(ctx.robot).station != binding["origin"]
+
+    def duration_s(
+        self,
+        binding: Mapping[str, object],
+        profile: RobotProfile,
+        world: World,
+        routes: RouteModel,
+    ) -> float:
+        """The route model's time [s] from the origin's dock (the robot's pose off any station)
+        to the station's, plus ``drive_extra_s`` from a station or ``start_extra_s`` from off
+        any (the arm into transport); a park (to ``off_station``) takes ``leave_s`` plus
+        ``drive_extra_s``; 0 to where the robot is already or to a station not in the world."""
+        figures = profile.durations
+        origin, station = str(binding["origin"]), str(binding["station"])
+        if origin != station and station == OFF_STATION:
+            return figures.leave_s + figures.drive_extra_s
+        ends = self.base_route(binding, profile, world)
+        if ends is None:
+            return 0.0
+        extra = figures.extra_s(from_station=origin in world.stations)
+        return routes.drive_s(world, str(binding["robot"]), *ends) + extra
+
+    def cost_s(
+        self,
+        binding: Mapping[str, object],
+        profile: RobotProfile,
+        world: World,
+        routes: RouteModel,
+    ) -> float:
+        """A park costs the robot's longest station-to-station drive on top of its duration,
+        so that a cost-optimal plan parks only to make way (static costs cannot place the
+        parking spot, so the drive on from it is estimated from the robot's start pose)."""
+        seconds = self.duration_s(binding, profile, world, routes)
+        if binding.get("station") != OFF_STATION or binding.get("origin") == OFF_STATION:
+            return seconds
+        robot, stations = str(binding["robot"]), sorted(world.stations)
+        drives = [
+            self.duration_s({"robot": robot, "origin": a, "station": b}, profile, world, routes)
+            for a in stations
+            for b in stations
+        ]
+        return seconds + max(drives, default=0.0)
+
+    def plan_binding(
+        self, binding: Mapping[str, object], world: World, memo: dict[str, str]
+    ) -> dict[str, object]:
+        """A drive from a parking spot the robot parked at earlier in the plan (just off a
+        station) has that station as its origin, not where the robot stood when the plan
+        began (``memo``: robot -> the station it parked off)."""
+        out = dict(binding)
+        robot = str(out["robot"])
+        origin, station = str(out.get("origin")), str(out.get("station"))
+        if origin == OFF_STATION and robot in memo:
+            out["origin"] = memo[robot]
+        memo.pop(robot, None)
+        if station == OFF_STATION and origin in world.stations:
+            memo[robot] = origin
+        return out
+
+    def base_route(
+        self, binding: Mapping[str, object], profile: RobotProfile, world: World
+    ) -> tuple[Pose, Pose] | None:
+        """From the origin's dock (the robot's pose when the origin is no station) to the
+        station's dock; None to where the robot already is or to no station (a park)."""
+        origin, station = str(binding["origin"]), str(binding["station"])
+        if origin == station or station not in world.stations:
+            return None
+        goal = profile.model.base_at(world.stations[station].pose)
+        return dock_pose(world, profile, str(binding["robot"]), origin), goal
+
+
+def dock_pose(world: World, profile: RobotProfile, robot: str, station: str) -> Pose:
+    """Where the base of ``robot`` (with ``profile``) stands docked at ``station``; its pose
+    in ``world`` when ``station`` is none (off every station)."""
+    if station == OFF_STATION or station not in world.stations:
+        return world.robot(robot).pose
+    return profile.model.base_at(world.stations[station].pose)
 
 
 def _waiting_spots(

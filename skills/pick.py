@@ -11,18 +11,22 @@ Postconditions: object in gripper, object not at its previous location.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import partial
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
 from domain.errors import WorldError
 from domain.world.entities import OnSurface
+from domain.world.model import World
 from domain.world.pose import Pose
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
+from skills.durations import RouteModel
 from skills.motion import planned, retreat, tff
 from skills.primitives import Approach, ViewStatus
+from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill
 
@@ -45,6 +49,7 @@ _EFFECTS = (
 
 class Pick(Skill):
     name = "pick"
+    figures = ("pick_s",)
     schemas = (
         ActionSchema(
             "pick",
@@ -81,6 +86,16 @@ class Pick(Skill):
         ),
     )
     pre_checks = (OBJECT_WITHIN_REACH,)
+
+    def duration_s(
+        self,
+        binding: Mapping[str, object],
+        profile: RobotProfile,
+        world: World,
+        routes: RouteModel,
+    ) -> float:
+        """The robot's measured median ``pick_s`` [s] (from a table or its platform alike)."""
+        return profile.durations.pick_s
 
     def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
         obj = ctx.world.object(str(inputs["object"]))

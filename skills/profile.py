@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from domain.world.entities import RobotModel
 from domain.world.pose import Pose
+from skills.durations import ASSUMED, SkillDurations
 
 DRIVE_MARGIN = 0.06  # [m] navigation's margin (robots.sim.base.navigation.NavConfig) + 1 cm
 
@@ -25,6 +26,8 @@ class RobotProfile:
     gripper_max_width: fully open fingertip gap [m]; finger_length [m]; grip_force [N].
     turn_radius: radius [m] of the circle the robot sweeps turning in place with its arm in the
     ``transport`` posture (0: its footprint's circumscribed radius).
+    durations: the robot's measured skill durations (the figures the skills' duration models
+    rest on).
     """
 
     model: RobotModel
@@ -36,6 +39,7 @@ class RobotProfile:
     finger_length: float
     grip_force: float
     turn_radius: float = 0.0
+    durations: SkillDurations = ASSUMED
 
     @property
     def drive_radius(self) -> float:

@@ -15,7 +15,11 @@ from typing import Any, ClassVar, final
 
 from domain.actions import ActionSchema, Lit
 from domain.errors import SkillplanError
+from domain.world.model import World
+from domain.world.pose import Pose
 from skills.context import SkillContext
+from skills.durations import RouteModel
+from skills.profile import RobotProfile
 from skills.results import ConditionResult, Outcome, SkillCall, SkillResult, StepOutcome
 
 CheckFn = Callable[[SkillContext, Mapping[str, Any]], tuple[bool, str]]
@@ -35,7 +39,10 @@ class Check:
 
 class Skill(ABC):
     """Subclasses declare ``name``, ``schemas``, ``pre_checks``, ``post_checks`` and implement
-    ``bind`` (task-script arguments -> a call) and ``execute`` (primitives)."""
+    ``bind`` (task-script arguments -> a call) and ``execute`` (primitives); a skill a planner
+    may choose also declares its duration model (``duration_s``, resting on the measured
+    ``figures`` it names, and the ``duration_params`` it depends on): the skill library refuses
+    to load a planned skill without one."""
 
     name: ClassVar[str]
     schemas: ClassVar[tuple[ActionSchema, ...]]
@@ -44,6 +51,10 @@ class Skill(ABC):
     # labels of preconditions the skill may wait for during its execution when the executor
     # gives it a guard (ctx.guard); checked at the start otherwise
     guards: ClassVar[tuple[str, ...]] = ()
+    # the measured figures (skills.durations.SkillDurations fields) the duration model rests on
+    figures: ClassVar[tuple[str, ...]] = ()
+    # the parameters the duration depends on (the others do not change it)
+    duration_params: ClassVar[tuple[str, ...]] = ("robot",)
 
     def schema(self, name: str) -> ActionSchema:
         for s in self.schemas:
@@ -100,6 +111,46 @@ class Skill(ABC):
         """Whether an effect ``lit`` observed false was made so by another robot after this
         skill made it true (robots act at once); never, unless a skill says so."""
         return False
+
+    def duration_s(
+        self,
+        binding: Mapping[str, object],
+        profile: RobotProfile,
+        world: World,
+        routes: RouteModel,
+    ) -> float:
+        """Estimated simulated seconds [s] of a call with ``binding`` (world ids) by a robot
+        with ``profile`` from ``world``, base drives timed by ``routes``."""
+        raise SkillplanError(
+            f"skill {self.name!r} has no duration model: give it a duration_s method resting on "
+            "the measured figures of its robots (skills.durations.SkillDurations)"
+        )
+
+    def cost_s(
+        self,
+        binding: Mapping[str, object],
+        profile: RobotProfile,
+        world: World,
+        routes: RouteModel,
+    ) -> float:
+        """What a call costs a cost-optimal search [s]: its duration, unless a skill says
+        otherwise."""
+        return self.duration_s(binding, profile, world, routes)
+
+    def plan_binding(
+        self, binding: Mapping[str, object], world: World, memo: dict[str, str]
+    ) -> dict[str, object]:
+        """``binding`` as a step of one plan from ``world``; ``memo`` keeps what this skill's
+        earlier steps of the same plan left behind (empty at the plan's start). As is, unless a
+        skill says otherwise."""
+        return dict(binding)
+
+    def base_route(
+        self, binding: Mapping[str, object], profile: RobotProfile, world: World
+    ) -> tuple[Pose, Pose] | None:
+        """The base poses a call drives from and to (None: its base does not drive from one
+        station to another)."""
+        return None
 
     @staticmethod
     def _conditions(

@@ -33,7 +33,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, Literal
 
-from planner.planning import PlanResult
+from planner.planning import PlanResult, costs
 from planner.planning.schedule import Schedule, Scheduled, schedule, stage_s
 from robots.profiles import get_profile
 from robots.sim.base.routes import route_points
@@ -151,7 +151,8 @@ class Dispatcher:
     def run_plan(self, result: PlanResult, attempt: int, alternative: int) -> SkillResult | None:
         """Run the plan's steps; the first failed SkillResult, or None when all succeeded."""
         self.failed = False
-        sched = result.schedule or schedule(self.ex.world, result.calls)
+        with costs.using(self.ex.routes):
+            sched = result.schedule or schedule(self.ex.world, result.calls)
         if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
             failed = self._run_lockstep(sched, attempt, alternative)
         else:  # symbolic, sequential or one robot: no threads

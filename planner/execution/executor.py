@@ -30,7 +30,9 @@ from planner.execution.resume import save_physics
 from planner.execution.trace import Trace
 from planner.planning import PlanResult, plan
 from planner.planning.makespan import Objective
+from robots.sim.base.routes import MapRoutes
 from skills.context import Backend, Guard, SkillContext
+from skills.durations import RouteModel
 from skills.library import get_skill
 from skills.profile import RobotProfile
 from skills.results import SkillCall, SkillResult
@@ -120,6 +122,7 @@ class Executor:
     concurrency: Concurrency = "sequential"  # "parallel": several robots at once
     # what auto's plans minimise: None: the makespan in parallel, the sum of durations in sequence
     objective: Objective | None = None
+    routes: RouteModel = field(default_factory=MapRoutes)  # what planning times drives with
 
     def __post_init__(self) -> None:
         self.dispatcher = Dispatcher(self, self.concurrency)
@@ -255,6 +258,7 @@ class Executor:
             self.world,
             goal,
             self.profiles,
+            routes=self.routes,
             planner=self.planner,
             robots=self.robots,
             seed=seed,

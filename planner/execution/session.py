@@ -38,6 +38,7 @@ from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.trace import Trace
 from planner.planning import PLANNERS, PlanResult, plan
 from robots.profiles import PROFILES
+from robots.sim.base.routes import MapRoutes
 from scenarios.loader import Scenario, add_platform, load_scenario, scenario_ref
 from skills.context import Backend
 from skills.faults import parse_faults
@@ -47,6 +48,8 @@ from skills.profile import RobotProfile
 log = logging.getLogger(__name__)
 SKILL_PROFILES: dict[str, RobotProfile] = {name: p.skill for name, p in PROFILES.items()}
 MODELS = {name: p.model for name, p in SKILL_PROFILES.items()}
+ROUTES = MapRoutes()
+"""The route model planning times drives with: the map navigation drives on."""
 
 
 @dataclass
@@ -104,6 +107,7 @@ class Session:
             s.world,
             goal,
             s.profiles,
+            routes=ROUTES,
             planner=planner,
             robots=s.robots,
             timeout_s=timeout_s,

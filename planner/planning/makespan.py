@@ -31,12 +31,13 @@ from domain.pddl.export import PlannedAction, build_problem
 from domain.predicates import OFF_STATION, Atom
 from domain.world.entities import OnSurface
 from domain.world.model import World
-from planner.planning import engines, optimum
+from planner.planning import costs, engines, optimum
 from planner.planning.compose import actions_of, merge, subgoal, unbound
 from planner.planning.costs import duration_s
 from planner.planning.engines import PlanResult, PlanStatus
 from planner.planning.prune import reaches
 from planner.planning.schedule import schedule
+from skills.durations import RouteModel
 from skills.library import planning_schemas
 from skills.profile import RobotProfile
 
@@ -56,15 +57,41 @@ def plan(
     goal: Goal,
     profiles: Mapping[str, RobotProfile],
     *,
+    routes: RouteModel,
     planner: str = "auto",
     robots: Sequence[str] | None = None,
     timeout_s: float = 60.0,
     seed: int = 0,
     objective: Objective = "makespan",
 ) -> PlanResult:
-    """Plan ``goal`` (see :func:`planner.planning.engines.plan`) with a schedule. ``auto``
-    keeps, of the plans it finds, the one of least estimated ``objective``: the makespan with
-    the robots working at once, or the sum of the durations ("cost", steps one at a time)."""
+    """Plan ``goal`` (see :func:`planner.planning.engines.plan`) with a schedule, drives timed
+    by ``routes``. ``auto`` keeps, of the plans it finds, the one of least estimated
+    ``objective``: the makespan with the robots working at once, or the sum of the durations
+    ("cost", steps one at a time)."""
+    with costs.using(routes):
+        return _plan(
+            world,
+            goal,
+            profiles,
+            planner=planner,
+            robots=robots,
+            timeout_s=timeout_s,
+            seed=seed,
+            objective=objective,
+        )
+
+
+def _plan(
+    world: World,
+    goal: Goal,
+    profiles: Mapping[str, RobotProfile],
+    *,
+    planner: str,
+    robots: Sequence[str] | None,
+    timeout_s: float,
+    seed: int,
+    objective: Objective,
+) -> PlanResult:
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, not {objective!r}")
     kw = {"planner": planner, "robots": robots, "timeout_s": timeout_s, "seed": seed}

@@ -32,7 +32,7 @@ SEARCH = "let(hff, ff(), eager_greedy([hff], preferred=[hff]))"
 generated logistics problems (seed 1), against lazy greedy h_FF and lama-first's search:
 8x20x5 0.053 / 0.059 / 0.049 s, 12x40x8 0.089 / 0.105 / 0.108 s, 20x100x15 0.64 / 1.29 /
 0.90 s, with the shortest plans of the three (87 / 98 / 94 steps at 20x100x15)."""
-GROUPS: dict[str, tuple[str, int]] = {"on": ("place", 0), "holding": ("place", 1), "robot_at": ("at", 0)}  # fmt: skip
+GROUPS: dict[str, tuple[str, int]] = {"on": ("where", 0), "holding": ("where", 1), "robot_at": ("at", 0)}  # fmt: skip
 """predicate -> (group kind, index of the argument that names the group's owner)."""
 SEARCH_UNSOLVABLE = {11, 12}  # proved unsolvable, incomplete search exhausted
 

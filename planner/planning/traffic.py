@@ -44,10 +44,10 @@ from numpy.typing import NDArray
 from domain.world.model import World
 from planner.planning.costs import drive_route, plan_bindings
 from robots.profiles import get_profile
-from robots.sim.base.routes import MARGIN
 from skills.floor import Rect
 from skills.results import SkillCall
 
+MARGIN = 0.05  # [m] clearance over the footprint (robots.sim.base.routes.MARGIN)
 CLEARANCE = 0.3  # [m] between two driving footprints (the timing is rough)
 DT = 0.25  # [s] between the instants two drives are compared at
 LAG_STEP = 0.5  # [s] the lags tried for a robot that gives way

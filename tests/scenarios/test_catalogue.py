@@ -6,7 +6,7 @@ import pytest
 
 from domain.goals.parse import parse_goal
 from planner.execution.executor import Executor
-from planner.execution.session import SKILL_PROFILES, open_session
+from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
 from planner.planning import plan
 from scenarios.catalogue import CATALOGUE, Case
 from skills.faults import FaultPlan
@@ -17,7 +17,7 @@ from skills.symbolic import SymbolicBackend
 def test_catalogue_case(case: Case) -> None:
     session = open_session(case.scenario, case.robot)
     goal = parse_goal(case.goal, session.world, session.robots[0] if session.robots else None)
-    result = plan(session.world, goal, SKILL_PROFILES, robots=session.robots)
+    result = plan(session.world, goal, SKILL_PROFILES, routes=ROUTES, robots=session.robots)
     assert result.solved == case.solvable, result.message
     if not case.solvable:
         return

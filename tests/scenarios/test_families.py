@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from domain.goals.parse import parse_goal
-from planner.execution.session import MODELS, SKILL_PROFILES
+from planner.execution.session import MODELS, ROUTES, SKILL_PROFILES
 from planner.planning import PlanStatus, plan
 from scenarios.errors import ScenarioError
 from scenarios.families import FAMILIES, IDLE, Size, generate, parse_spec
@@ -17,7 +17,9 @@ from scenarios.families import FAMILIES, IDLE, Size, generate, parse_spec
 def test_instances_are_solvable_unless_asked_not_to_be(name: str, unsolvable: bool) -> None:
     inst = generate(name, Size(3, 5, 2), MODELS, seed=3, unsolvable=unsolvable)
     goal = parse_goal(inst.goal, inst.world)
-    result = plan(inst.world, goal, SKILL_PROFILES, planner="pyperplan", robots=inst.acting)
+    result = plan(
+        inst.world, goal, SKILL_PROFILES, routes=ROUTES, planner="pyperplan", robots=inst.acting
+    )
     assert inst.solvable is not unsolvable
     assert result.status is (PlanStatus.UNSOLVABLE if unsolvable else PlanStatus.SOLVED)
 

@@ -28,7 +28,7 @@ from domain.goals.parse import parse_goal
 from domain.pddl.export import build_problem, write_pddl
 from domain.world.model import World
 from planner.bench.planning.jobs import FD_DRIVER
-from planner.execution.session import MODELS, SKILL_PROFILES, open_session
+from planner.execution.session import MODELS, ROUTES, SKILL_PROFILES, open_session
 from planner.planning import PlanResult, grounding, plan
 from scenarios.generators import logistics
 from skills.library import planning_schemas
@@ -82,7 +82,7 @@ def _command(args: list[str], cwd: Path, timeout: float) -> float:
 
 def _plan_time(world: World, goal_text: str, planner: str, out: multiprocessing.Queue) -> None:
     """In a child process: the time of one plan [s] (goal text -> bound plan)."""
-    out.put(_timed(lambda: plan(world, parse_goal(goal_text, world), SKILL_PROFILES, planner=planner)))  # fmt: skip
+    out.put(_timed(lambda: plan(world, parse_goal(goal_text, world), SKILL_PROFILES, routes=ROUTES, planner=planner)))  # fmt: skip
 
 
 def _in_process(world: World, goal_text: str, planner: str, timeout: float) -> float:
@@ -109,7 +109,9 @@ def measure(name: str, world: World, goal_text: str, repeat: int, timeout: float
 
     def auto() -> PlanResult:
         grounding.clear_cache()
-        result = plan(world, parse_goal(goal_text, world), SKILL_PROFILES, planner="auto")
+        result = plan(
+            world, parse_goal(goal_text, world), SKILL_PROFILES, routes=ROUTES, planner="auto"
+        )
         if not result.solved:
             raise RuntimeError(f"{name}: auto did not solve it: {result.message}")
         return result
@@ -154,7 +156,9 @@ def measure_all(
     """rotor_press, then the first ``max_size`` generated logistics sizes."""
     rotor = open_session("rotor_press")
     for p in IN_PROCESS:  # warm: the children forked later start with the engines loaded
-        plan(rotor.world, rotor.goal("box1 on press table"), SKILL_PROFILES, planner=p)
+        plan(
+            rotor.world, rotor.goal("box1 on press table"), SKILL_PROFILES, routes=ROUTES, planner=p
+        )
     progress("measuring rotor_press ...")
     rows = [measure("rotor_press", rotor.world, "box1 on press table", repeat, timeout)]
     for size in SIZES[:max_size]:

@@ -19,7 +19,7 @@ from pathlib import Path
 from domain.goals.parse import parse_goal
 from domain.pddl.export import Export
 from planner.bench.planning.suite import export_instance, load_suite
-from planner.execution.session import SKILL_PROFILES
+from planner.execution.session import ROUTES, SKILL_PROFILES
 from planner.planning import PlanResult, PlanStatus, plan
 
 EXIT_CODES = {PlanStatus.SOLVED: 0, PlanStatus.UNSOLVABLE: 11}
@@ -43,7 +43,13 @@ def work(suite_dir: Path, problem_id: str, planner: str, timeout_s: float) -> in
     t0 = time.perf_counter()
     goal = parse_goal(inst.goal, inst.world)
     result = plan(
-        inst.world, goal, SKILL_PROFILES, planner=planner, robots=inst.acting, timeout_s=timeout_s
+        inst.world,
+        goal,
+        SKILL_PROFILES,
+        routes=ROUTES,
+        planner=planner,
+        robots=inst.acting,
+        timeout_s=timeout_s,
     )
     elapsed = time.perf_counter() - t0
     if result.solved:

@@ -35,8 +35,8 @@ from domain.world.entities import OnSurface
 from domain.world.model import World
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
-from planner.execution.session import SKILL_PROFILES, open_session
-from planner.planning import optimum
+from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
+from planner.planning import costs, optimum
 from planner.planning.makespan import task_clauses, tasks
 from planner.planning.schedule import schedule
 from skills.faults import FaultPlan
@@ -126,7 +126,8 @@ def lower_bound(world: World, goal_text: str) -> float:
         return 0.0
     init = build_problem(world, goal, planning_schemas(), robots).init
     tables = [goal.clauses[k].args[1] for k in task_clauses(world, goal)]  # type: ignore[union-attr]
-    sol = optimum.solve(world, robots, todo, init, tables=tables, relaxed=True)
+    with costs.using(ROUTES):
+        sol = optimum.solve(world, robots, todo, init, tables=tables, relaxed=True)
     if sol is None or not sol.complete or len(todo) != len(goal.clauses):
         return float("nan")
     return sol.makespan_s
@@ -191,6 +192,8 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
     seq = run(p.world, p.goal, backend, "sequential", seed, "makespan")  # the same plan
     own = run(p.world, p.goal, backend, "sequential", seed)  # planned for one step at a time
     first = par.plans[0].schedule if par.plans else None
+    with costs.using(ROUTES):
+        blind = schedule(p.world, par.plans[0].calls).makespan_s if par.plans else float("nan")
     row = Row(
         p.name,
         len(p.world.robots),
@@ -202,7 +205,7 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
         own.makespan_s,
         par.ok and seq.ok and own.ok,
         par.robot_contacts + seq.robot_contacts + own.robot_contacts,
-        schedule(p.world, par.plans[0].calls).makespan_s if par.plans else float("nan"),
+        blind,
     )
     return row, par
 

@@ -160,12 +160,13 @@ def extra_label(world: World, call: SkillCall) -> str:
 
 def route_s(world: World, call: SkillCall) -> float:
     """The route estimate [s] of a drive (what the drive extras are measured against)."""
-    from planner.planning.costs import duration_s
+    from planner.execution.session import ROUTES
+    from planner.planning.costs import Durations
     from robots.profiles import get_profile
 
     durations = get_profile(world.robot(str(call.binding["robot"])).model).durations
     extra = durations.extra_s(from_station=call.binding["origin"] in world.stations)
-    return duration_s(world, call.skill, call.binding) - extra
+    return Durations(world, ROUTES).of(call.skill, call.binding) - extra
 
 
 def _placement_error(world: World, pose: Pose, spec: Spec, results: Sequence[SkillResult]) -> float:

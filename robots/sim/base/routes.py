@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from domain.world.model import World
 from domain.world.pose import Pose
-from robots.profiles import SimProfile
+from robots.profiles import SimProfile, get_profile
 from robots.sim.base import map as nav_map
 from robots.sim.base import speed
 from skills.floor import world_map
@@ -175,3 +175,18 @@ def _estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> Rou
         turn += bend
         t += speed.turn_time(bend, speed.SETTLE_YAW_TOL, lim)
     return RouteEstimate(length, turn, t)
+
+
+class MapRoutes:
+    """The route model planning is handed (:class:`skills.durations.RouteModel`): each robot's
+    drives timed by :func:`estimate` and traced by :func:`route_points`, with its profile."""
+
+    def drive_s(self, world: World, robot: str, start: Pose, goal: Pose) -> float:
+        """Seconds [s] the base of ``robot`` (a world id) drives from ``start`` to ``goal``."""
+        return estimate(world, get_profile(world.robot(robot).model), start, goal).time_s
+
+    def points(
+        self, world: World, robot: str, start: Pose, goal: Pose
+    ) -> list[tuple[float, float]]:
+        """The floor points [m] the base of ``robot`` passes from ``start`` to ``goal``."""
+        return route_points(world, get_profile(world.robot(robot).model), start, goal)

@@ -8,7 +8,7 @@ import pytest
 from domain.goals.parse import parse_goal
 from planner.execution.executor import Executor, RunStatus
 from planner.execution.recovery import PICK_TRIES, Recovery
-from planner.execution.session import SKILL_PROFILES, open_session
+from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
 from planner.execution.trace import Trace
 from planner.planning import plan
 from skills.faults import FaultPlan, parse_faults
@@ -86,7 +86,9 @@ def test_a_robot_that_cannot_reach_is_replaced_by_one_that_can() -> None:
     session = open_session("factory_small")
     world = session.world
     world.out_of_reach.add(("pr2", "box5"))
-    result = plan(world, parse_goal("finished pump on packing table", world), SKILL_PROFILES)
+    result = plan(
+        world, parse_goal("finished pump on packing table", world), SKILL_PROFILES, routes=ROUTES
+    )
     picks = [c for c in result.calls if c.skill == "pick"]
     assert picks and all(c.binding["robot"] == "little_helper" for c in picks)
 
@@ -108,7 +110,7 @@ def test_a_pick_whose_object_no_camera_can_be_turned_to_is_not_planned_again() -
     assert recovery.learn(_failed_pick("look at object")) is None
     world = recovery.ex.world
     assert ("pr2", "red_box") in world.out_of_reach
-    result = plan(world, parse_goal("red box on table 2", world), SKILL_PROFILES)
+    result = plan(world, parse_goal("red box on table 2", world), SKILL_PROFILES, routes=ROUTES)
     assert not result.solved  # the only robot: said plainly instead of trying again
 
 

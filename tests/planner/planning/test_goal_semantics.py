@@ -26,7 +26,7 @@ from domain.pddl.export import build_problem
 from domain.predicates import Atom
 from domain.world.model import World
 from planner import open_session
-from planner.execution.session import MODELS, SKILL_PROFILES
+from planner.execution.session import MODELS, ROUTES, SKILL_PROFILES
 from planner.planning import PlanResult, PlanStatus, direct, plan, sas
 from planner.planning.engines import _solve
 from planner.planning.grounding import ground
@@ -129,7 +129,7 @@ def test_every_plan_ends_with_every_clause_true(data: st.DataObject) -> None:
     if goal is None:
         return
     results = {
-        p: plan(world, goal, SKILL_PROFILES, planner=p)
+        p: plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner=p)
         for p in ("auto", "pyperplan", "fast-downward")
     }
     expected = PlanStatus.SOLVED if reachable(world, goal) else PlanStatus.UNSOLVABLE
@@ -178,7 +178,7 @@ def test_more_clauses_than_boxes_is_unreachable(data: st.DataObject) -> None:
     goal = Goal(tuple(clauses))
     assert not reachable(world, goal)
     for name in ("auto", "pyperplan", "fast-downward"):
-        result = plan(world, goal, SKILL_PROFILES, planner=name)
+        result = plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner=name)
         assert result.status is PlanStatus.UNSOLVABLE, f"{name}: {goal.literals}"
 
 

@@ -10,12 +10,20 @@ from hypothesis import strategies as st
 from domain.goals.parse import parse_goal
 from domain.pddl.export import build_problem
 from planner.bench.sim.makespan import LAYOUTS, lower_bound, problems, random_goal
-from planner.execution.session import SKILL_PROFILES, open_session
-from planner.planning import optimum, plan
+from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
+from planner.planning import costs, optimum, plan
 from planner.planning.compose import actions_of
 from planner.planning.makespan import _optimal, tasks
 from planner.planning.prune import reaches
 from skills.library import planning_schemas
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _routes():
+    """The modules under test time drives with the route model planning's entries set."""
+    with costs.using(ROUTES):
+        yield
+
 
 # generated problems of `bench makespan` (2 and 3 robots, 2 and 3 goals), seeds other than the
 # benchmark's
@@ -45,7 +53,7 @@ def test_the_bound_is_below_every_planners_makespan(k: int) -> None:
     bound = lower_bound(p.world, p.goal)
     assert bound > 0.0
     for engine in ("auto", "pyperplan", "fast-downward-opt"):
-        result = plan(p.world, goal, SKILL_PROFILES, planner=engine)
+        result = plan(p.world, goal, SKILL_PROFILES, routes=ROUTES, planner=engine)
         assert result.solved and result.schedule is not None
         assert result.schedule.makespan_s >= bound - 1e-6, engine
     robots = sorted(p.world.robots)

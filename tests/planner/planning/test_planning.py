@@ -11,6 +11,7 @@ import pytest
 
 from domain.goals.parse import parse_goal
 from planner.errors import PlannerError
+from planner.execution.session import ROUTES
 from planner.planning import ENGINES, PlanStatus, plan
 
 
@@ -19,7 +20,9 @@ def _skills(result):
 
 
 def test_little_helper_uses_its_platform_as_in_the_paper(rotor):
-    result = plan(rotor.world, parse_goal("box on press table", rotor.world), rotor.profiles)
+    result = plan(
+        rotor.world, parse_goal("box on press table", rotor.world), rotor.profiles, routes=ROUTES
+    )
     assert result.solved
     assert _skills(result) == [
         ("drive_to_station", "warehouse"),
@@ -35,7 +38,11 @@ def test_little_helper_uses_its_platform_as_in_the_paper(rotor):
 def test_pr2_plans_without_a_platform(rotor_pr2):
     w = rotor_pr2.world
     result = plan(
-        w, parse_goal("box on press table", w), rotor_pr2.profiles, robots=rotor_pr2.robots
+        w,
+        parse_goal("box on press table", w),
+        rotor_pr2.profiles,
+        routes=ROUTES,
+        robots=rotor_pr2.robots,
     )
     assert [s for s, _ in _skills(result)] == [
         "drive_to_station",
@@ -48,14 +55,23 @@ def test_pr2_plans_without_a_platform(rotor_pr2):
 @pytest.mark.parametrize("engine", sorted(ENGINES))
 def test_every_engine_gives_the_same_six_step_plan(rotor, engine):
     result = plan(
-        rotor.world, parse_goal("box1 on press table", rotor.world), rotor.profiles, planner=engine
+        rotor.world,
+        parse_goal("box1 on press table", rotor.world),
+        rotor.profiles,
+        routes=ROUTES,
+        planner=engine,
     )
     assert result.solved and len(result.calls) == 6
     assert result.planner == engine
 
 
 def test_place_spots_are_bound_free_and_on_the_surface(rotor):
-    result = plan(rotor.world, parse_goal("all boxes on press table", rotor.world), rotor.profiles)
+    result = plan(
+        rotor.world,
+        parse_goal("all boxes on press table", rotor.world),
+        rotor.profiles,
+        routes=ROUTES,
+    )
     spots = [
         (c.binding["x"], c.binding["y"])
         for c in result.calls
@@ -69,7 +85,7 @@ def test_place_spots_are_bound_free_and_on_the_surface(rotor):
 def test_unreachable_goal_says_so(rotor):
     w = rotor.world
     result = plan(
-        w, parse_goal("box1 on press table", w), rotor.profiles, robots=()
+        w, parse_goal("box1 on press table", w), rotor.profiles, routes=ROUTES, robots=()
     )  # nobody may act
     assert result.status is PlanStatus.UNSOLVABLE
     assert "no sequence of skills" in result.message
@@ -78,10 +94,10 @@ def test_unreachable_goal_says_so(rotor):
 def test_multi_robot_plans_over_all_robots_unless_one_is_named(factory):
     w = factory.world
     goal = parse_goal("finished pump on packing table and full rotor box on platform", w)
-    both = plan(w, goal, factory.profiles)
+    both = plan(w, goal, factory.profiles, routes=ROUTES)
     assert both.solved
     assert {c.binding["robot"] for c in both.calls} == {"pr2", "little_helper"}
-    only_pr2 = plan(w, goal, factory.profiles, robots=("pr2",))
+    only_pr2 = plan(w, goal, factory.profiles, routes=ROUTES, robots=("pr2",))
     assert only_pr2.status is PlanStatus.UNSOLVABLE  # the platform is the Little Helper's
 
 
@@ -91,6 +107,7 @@ def test_unknown_planner_lists_the_known_ones(rotor):
             rotor.world,
             parse_goal("box1 on press table", rotor.world),
             rotor.profiles,
+            routes=ROUTES,
             planner="magic",
         )
 

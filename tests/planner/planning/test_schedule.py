@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from domain.goals.parse import parse_goal
 from domain.predicates import Atom
-from planner.execution.session import SKILL_PROFILES, open_session
+from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
 from planner.planning import plan
 from planner.planning.schedule import effects, orderings, schedule
 from robots.profiles import MODELS
@@ -48,7 +48,7 @@ def _valid_in_start_order(world, result) -> bool:  # type: ignore[no-untyped-def
 def test_schedules_respect_every_ordering(seed: int, goals: int) -> None:
     world, goal_text = _instance(seed, goals)
     goal = parse_goal(goal_text, world)
-    result = plan(world, goal, SKILL_PROFILES)
+    result = plan(world, goal, SKILL_PROFILES, routes=ROUTES)
     assert result.solved and result.schedule is not None
     sched = result.schedule
     before = orderings(result.calls)
@@ -75,7 +75,7 @@ def test_schedules_respect_every_ordering(seed: int, goals: int) -> None:
 def test_the_two_robots_overlap_on_factory_small() -> None:
     session = open_session("factory_small")
     goal = parse_goal(GOAL, session.world)
-    result = plan(session.world, goal, SKILL_PROFILES)
+    result = plan(session.world, goal, SKILL_PROFILES, routes=ROUTES)
     assert result.schedule is not None
     by_robot = result.schedule.by_robot()
     assert set(by_robot) == {"little_helper", "pr2"}
@@ -90,7 +90,7 @@ def test_no_idle_drives_of_the_little_helper() -> None:
     session = open_session("factory_small")
     goal = parse_goal(GOAL, session.world)
     for planner in ("pyperplan", "fast-downward", "auto"):
-        result = plan(session.world, goal, SKILL_PROFILES, planner=planner)
+        result = plan(session.world, goal, SKILL_PROFILES, routes=ROUTES, planner=planner)
         robots_that_drive = {
             c.binding["robot"] for c in result.calls if c.skill == "drive_to_station"
         }

@@ -11,12 +11,20 @@ import pytest
 from domain.goals.parse import parse_goal
 from domain.world.model import World
 from planner.execution.executor import Executor
-from planner.execution.session import SKILL_PROFILES, open_session
-from planner.planning import plan, traffic
+from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
+from planner.planning import costs, plan, traffic
 from planner.planning.schedule import Schedule, schedule, stage_s
 from robots.profiles import get_profile
 from skills.faults import FaultPlan
 from skills.symbolic import SymbolicBackend
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _routes():
+    """The modules under test time drives with the route model planning's entries set."""
+    with costs.using(ROUTES):
+        yield
+
 
 # Two Little Helpers on an open floor: one drives south to north, the other west to east; at the
 # same pace they reach the middle at the same moment.
@@ -99,9 +107,10 @@ def _motions(world: World, sched: Schedule) -> list[traffic.Motion]:
 
 def test_drives_that_would_cross_at_once_give_way(tmp_path: Path) -> None:
     world = _world(tmp_path)
-    result = plan(world, parse_goal(BOTH, world), SKILL_PROFILES)
+    result = plan(world, parse_goal(BOTH, world), SKILL_PROFILES, routes=ROUTES)
     assert result.solved and result.schedule is not None
-    blind = schedule(world, result.calls, give_way=False)
+    with costs.using(ROUTES):
+        blind = schedule(world, result.calls, give_way=False)
     a, b = _motions(world, blind)
     assert traffic.meets(a, b) is not None  # both set off at once and meet in the middle
     sched = result.schedule
@@ -119,10 +128,11 @@ def test_drives_that_would_cross_at_once_give_way(tmp_path: Path) -> None:
 def test_a_robot_standing_in_a_route_is_driven_round(tmp_path: Path) -> None:
     world = _world(tmp_path, IDLE_PR2)  # the PR2 stands in the middle and has nothing to do
     goal = parse_goal("helper a at north station", world)
-    result = plan(world, goal, SKILL_PROFILES)
+    result = plan(world, goal, SKILL_PROFILES, routes=ROUTES)
     assert result.solved and result.schedule is not None
     (drive,) = result.schedule.steps
-    blind = schedule(world, result.calls, give_way=False).steps[0]
+    with costs.using(ROUTES):
+        blind = schedule(world, result.calls, give_way=False).steps[0]
     assert drive.estimate_s > blind.estimate_s + 0.5  # the way round is longer
     pr2 = world.robot("pr2")
     rect = traffic.Rect.of_base("pr2", pr2.pose, get_profile("pr2").footprint)
