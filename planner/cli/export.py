@@ -24,10 +24,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="DIR",
         help="folder for domain.pddl and problem.pddl",
     )
+    p.add_argument(
+        "--temporal",
+        action="store_true",
+        help="PDDL 2.1: durative actions with the skills' durations (what --planner temporal solves)",
+    )
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    domain, problem = session_of(args).export_pddl(args.out, args.goal)
+    domain, problem = session_of(args).export_pddl(args.out, args.goal, temporal=args.temporal)
     print(f"wrote {domain} and {problem}")
     return EXIT_OK

@@ -12,7 +12,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 Backend = Literal["symbolic", "sim"]  # planner.execution.backends.BACKENDS (a test checks)
-Planner = Literal["auto", "pyperplan", "fast-downward", "fast-downward-opt"]  # PLANNERS
+Planner = Literal["auto", "pyperplan", "fast-downward", "fast-downward-opt", "temporal"]  # PLANNERS
 RunStateName = Literal["queued", "running", "done"]
 
 MAX_GOAL_CHARS = 2000

@@ -26,6 +26,7 @@ from domain.errors import BadInputError
 from domain.goals.goal import Goal
 from domain.goals.parse import parse_goal
 from domain.pddl.export import build_problem, write_pddl
+from domain.pddl.temporal import write_temporal
 from domain.store.world_store import WorldStore
 from domain.world.entities import Robot
 from domain.world.model import World
@@ -37,6 +38,8 @@ from planner.execution.resume import open_run_folder, open_store, restore_physic
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.trace import Trace
 from planner.planning import PLANNERS, PlanResult, plan
+from planner.planning.costs import Durations
+from planner.planning.temporal import build as build_temporal
 from robots.profiles import PROFILES
 from robots.sim.base.routes import MapRoutes
 from scenarios.loader import Scenario, add_platform, load_scenario, scenario_ref
@@ -114,15 +117,21 @@ class Session:
             seed=seed,
         )
 
-    def export_pddl(self, out: str | Path, goal_text: str | None = None) -> tuple[Path, Path]:
+    def export_pddl(
+        self, out: str | Path, goal_text: str | None = None, *, temporal: bool = False
+    ) -> tuple[Path, Path]:
         """Write ``out``/domain.pddl and ``out``/problem.pddl for ``goal_text`` (default: the
-        goal last planned or run in this session); returns the two paths."""
+        goal last planned or run in this session); ``temporal``: PDDL 2.1 with durative actions
+        whose durations are the skills' (:mod:`domain.pddl.temporal`). Returns the two paths."""
         text = goal_text if goal_text is not None else self.last_goal
         if text is None:
             raise BadInputError("export_pddl needs a goal: pass goal_text or plan a goal first")
         goal = self.goal(text)
         self.last_goal = text
         export = build_problem(self.world, goal, planning_schemas(), self.robots)
+        if temporal:
+            timed = build_temporal(export, Durations(self.world, ROUTES, self.profiles))
+            return write_temporal(timed, Path(out))
         return write_pddl(export, Path(out))
 
     def run(

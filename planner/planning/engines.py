@@ -3,8 +3,10 @@
 Planners: ``auto`` (the default: the task grounded straight from the world model and searched in
 process when small, by the Fast Downward search binary on a SAS+ task otherwise; see
 planner/planning/direct.py), and the unified-planning engines ``pyperplan``, ``fast-downward``
-and ``fast-downward-opt`` (through the PDDL export, domain/pddl.py). Every planner's plan has its
-redundant steps eliminated and is then bound (place spots from the placement sampler).
+and ``fast-downward-opt`` (through the PDDL export, domain/pddl.py), and ``temporal`` (the PDDL 2.1
+export with the skills' durations, solved by TAMER: planner/planning/temporal.py). Every
+planner's plan has its redundant steps eliminated and is then bound (place spots from the
+placement sampler).
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from domain.pddl.plans import chosen_options, eliminate_redundant
 from domain.predicates import Atom
 from domain.world.model import World
 from planner.errors import PlannerError
-from planner.planning import direct
+from planner.planning import costs, direct, temporal
 from planner.planning.costs import COSTED_ENGINES, add_costs
 from planner.planning.grounding import GroundTask, ground
 from planner.planning.prune import drop_idle_moves
@@ -46,6 +48,7 @@ ENGINES = {
     "pyperplan": "pyperplan",
     "fast-downward": "fast-downward",
     "fast-downward-opt": "fast-downward-opt",
+    "temporal": temporal.ENGINE,
 }
 PLANNERS = (*ENGINES, "auto")
 ENGINE_PARAMS: dict[str, dict[str, str]] = {"pyperplan": {"search": "gbf", "heuristic": "hff"}}
@@ -141,7 +144,10 @@ def plan(
         engine = choose_engine(planner)
         if engine in COSTED_ENGINES:
             add_costs(export, world)
-        status, message, actions, _ = _solve(export, engine, timeout_s)
+        if engine == temporal.ENGINE:
+            status, message, actions = _solve_temporal(export, world, timeout_s)
+        else:
+            status, message, actions, _ = _solve(export, engine, timeout_s)
         init, acting = export.init, export.robots
     if status is PlanStatus.UNSOLVABLE:
         message += f" (robots that may act: {', '.join(acting) or 'none'})"
@@ -155,7 +161,7 @@ def plan(
         calls = bind_plan(world, actions, profiles, seed)
     t3 = time.perf_counter()
     timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}
-    name = f"auto:{engine}" if planner == "auto" else engine
+    name = f"auto:{engine}" if planner == "auto" else planner
     return PlanResult(status, goal, name, calls, tuple(chosen), t3 - t0, timings, message)
 
 
@@ -219,6 +225,23 @@ def _solve(
     if result.status is kinds.TIMEOUT:
         return PlanStatus.TIMEOUT, f"{engine} found no plan within {timeout_s:g} s", [], []
     return PlanStatus.ERROR, f"{engine} ended with {result.status.name}", [], []
+
+
+def _solve_temporal(
+    export: Export, world: World, timeout_s: float
+) -> tuple[PlanStatus, str, list[PlannedAction]]:
+    """The temporal engine's plan (its own makespan in the message)."""
+    problem = temporal.build(export, costs.of(world))
+    out = temporal.run(problem, timeout_s)
+    if out.status in temporal.SOLVED:
+        actions, _ = temporal.read(problem, out)
+        own = f"{temporal.ENGINE}'s own schedule: makespan {out.makespan_s:.2f} s"
+        return PlanStatus.SOLVED, own, actions
+    if out.status in temporal.UNSOLVABLE:
+        return PlanStatus.UNSOLVABLE, "no sequence of skills reaches the goal from this world", []
+    if out.status == "TIMEOUT":
+        return PlanStatus.TIMEOUT, f"{temporal.ENGINE} found no plan within {timeout_s:g} s", []
+    return PlanStatus.ERROR, f"{temporal.ENGINE} ended with {out.status} {out.detail}", []
 
 
 def bind_plan(
