@@ -37,7 +37,7 @@ from typing import Any, Literal
 
 from planner.execution.port import StepHost
 from planner.execution.release import Release
-from planner.planning import PlanResult
+from planner.planning import PlanResult, costs
 from planner.planning.schedule import Schedule, Scheduled, schedule, stage_s
 from skills.failures import DriveFailed, DriveFailure, StepFailed, StepFailure
 from skills.library import get_skill
@@ -114,7 +114,8 @@ class Dispatcher:
     def run_plan(self, result: PlanResult, attempt: int, alternative: int) -> SkillResult | None:
         """Run the plan's steps; the first failed SkillResult, or None when all succeeded."""
         self.failed = False
-        sched = result.schedule or schedule(self.port.world, result.calls)
+        with costs.using(self.port.routes):
+            sched = result.schedule or schedule(self.port.world, result.calls)
         run = _Run(sched, attempt, alternative, list(sched.steps))
         if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
             self._run_lockstep(run)

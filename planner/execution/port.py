@@ -7,6 +7,7 @@ from typing import Protocol
 
 from domain.world.model import World
 from skills.context import Backend, Guard, SkillContext
+from skills.durations import RouteModel
 from skills.results import SkillCall, SkillResult
 
 
@@ -17,6 +18,7 @@ class StepHost(Protocol):
 
     world: World  # the robots' belief: read here, never written
     backend: Backend
+    routes: RouteModel  # what planning times drives with
 
     def context(self, robot: str, attempt: int = 0, guard: Guard | None = None) -> SkillContext:
         """The context a skill of ``robot`` runs in (``attempt``: which alternative)."""
