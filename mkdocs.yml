@@ -25,11 +25,15 @@ theme:
     - navigation.sections
     - navigation.top
     - toc.follow
+    - toc.integrate  # the page's headings in the left column: more width for the tables
     - content.code.copy
   palette:
     - scheme: default
       primary: blue grey
       accent: indigo
+
+extra_css:
+  - stylesheets/extra.css
 
 markdown_extensions:
   - admonition
