@@ -23,7 +23,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "plan",
         help="plan a goal (no execution)",
         description="Turn an operator's goal into a plan of skill calls. Every clause of the goal"
-        " must hold when the plan ends, all at once (README, 'Goals').",
+        " must hold when the plan ends, all at once (docs/goals.md).",
         epilog=EPILOG,
     )
     add_scenario(p)

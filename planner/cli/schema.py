@@ -1,6 +1,6 @@
 """`skillplan schema scenario [--out FILE]`: the JSON Schema (draft 7) of a skillplan file format,
 generated from the models that validate it; an editor that knows it checks scenario files as they
-are typed (README, "Scenario format")."""
+are typed (docs/scenarios.md)."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"scenario": scenario_json_sc
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     about = "print the JSON Schema of the scenario file format (for editors)"
-    text = "Print the JSON Schema (draft 7) of a skillplan file format, generated from the models that validate it; an editor that knows it checks scenario files as they are typed (README, 'Scenario format')."
+    text = "Print the JSON Schema (draft 7) of a skillplan file format, generated from the models that validate it; an editor that knows it checks scenario files as they are typed (docs/scenarios.md)."
     p = sub.add_parser("schema", help=about, description=text)
     p.add_argument("format", choices=sorted(SCHEMAS), help="the file format")
     p.add_argument("--out", metavar="FILE", help="write the schema to FILE instead of stdout")

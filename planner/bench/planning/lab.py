@@ -8,7 +8,7 @@ PLANNER TIMEOUT MEMORY`` runs :func:`planner.bench.planning.harness.run_job` in 
 limits, status rules and plan validation as `bench run`) and writes ``row.json``; a lab parser
 turns that into the run's properties; ``summarize`` writes results.csv, results.json,
 summary.txt and the plots into DIR from the fetched properties. On a Slurm cluster, replace the
-ENVIRONMENT line by a ``SlurmEnvironment`` subclass (see README, "Planning benchmarks").
+ENVIRONMENT line by a ``SlurmEnvironment`` subclass (see docs/benchmarks.md, "Downward Lab").
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ LAB_SLACK_S = 120.0  # lab's own wall-clock limit is the job's limit plus this b
 SCRIPT = '''#! /usr/bin/env python
 """Downward Lab experiment written by `skillplan bench lab`. Run steps with
 `python experiment.py build start parse fetch summarize` (or --all). On a Slurm cluster, replace
-ENVIRONMENT by a SlurmEnvironment subclass and run the same steps; see README."""
+ENVIRONMENT by a SlurmEnvironment subclass and run the same steps; see skillplan's docs/benchmarks.md."""
 
 from pathlib import Path
 

@@ -5,7 +5,7 @@ planner.bench.sim.layouts_lab job SEED CONCURRENCY``, i.e. :func:`planner.bench.
 layout, goal, physics and audit as the local `bench layouts`), and writes ``row.json``, which a lab
 parser turns into the run's properties. ``summarize`` writes layouts.csv and summary.txt into DIR
 from the fetched properties. Locally the steps run with ``LocalEnvironment``; on a Slurm cluster
-change only the ``ENVIRONMENT`` line (see README, "Downward Lab").
+change only the ``ENVIRONMENT`` line (see docs/benchmarks.md, "Downward Lab").
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ JOB_LIMIT_S = 1800.0  # lab's wall-clock backstop per layout [s]
 SCRIPT = '''#! /usr/bin/env python
 """Downward Lab experiment written by `skillplan bench layouts --lab`. Run its steps with
 `python experiment.py build start parse fetch summarize`. On a Slurm cluster, replace
-ENVIRONMENT by a SlurmEnvironment subclass and run the same steps; see README."""
+ENVIRONMENT by a SlurmEnvironment subclass and run the same steps; see skillplan's docs/benchmarks.md."""
 
 from pathlib import Path
 

@@ -6,7 +6,7 @@ is ``ENVIRONMENT = LocalEnvironment(...)``, and runs its steps ``build start par
 summarize`` locally. Each lab run is one job (``python -m planner.bench.planning.lab job ...``:
 the same limits, status rules and plan validation as `bench run`); ``summarize`` writes
 results.csv, results.json, summary.txt and the plots into DIR. On a Slurm cluster, replace the
-ENVIRONMENT line by a ``SlurmEnvironment`` subclass (see README, "Planning benchmarks").
+ENVIRONMENT line by a ``SlurmEnvironment`` subclass (see docs/benchmarks.md, "Downward Lab").
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from planner.cli.common import EXIT_FAILED, EXIT_OK, say
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "lab",
-        help="run a suite as a Downward Lab experiment (locally; Slurm: see README)",
+        help="run a suite as a Downward Lab experiment (locally; Slurm: see docs/benchmarks.md)",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

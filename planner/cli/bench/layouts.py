@@ -8,7 +8,7 @@ default). Prints the success rate on accepted layouts, failures by cause,
 and the objects lost or duplicated counted in the physics (the truth). Writes DIR/layouts.csv
 (one row per layout) and DIR/layout-SEED.toml (each layout as a scenario file: `skillplan run
 DIR/layout-SEED.toml --goal ...` reproduces a job). The same jobs run as a Downward Lab
-experiment with `--lab` (see README, "Downward Lab").
+experiment with `--lab` (see docs/benchmarks.md, "Downward Lab").
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--lab",
         action="store_true",
-        help="run the same jobs as a Downward Lab experiment (DIR/experiment.py; Slurm: README)",
+        help="run the same jobs as a Downward Lab experiment (DIR/experiment.py; Slurm: docs/benchmarks.md)",
     )
     p.set_defaults(run=run)
 
