@@ -23,13 +23,15 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from domain.errors import GoalError
-from domain.goals.goal import AnyOf, Clause
+from domain.goals.goal import AnyOf, Clause, Goal, options_of
 from domain.predicates import Atom
 from domain.world.model import World
 
 
-def check_consistent(clauses: Sequence[Clause], world: World) -> None:
-    """Raise :class:`GoalError` naming the first contradiction among ``clauses``."""
+def check_consistent(goal: Goal | Sequence[Clause], world: World) -> None:
+    """Raise :class:`GoalError` naming the first contradiction among a goal's clauses (and,
+    for a :class:`Goal`, within its ``distinct`` groups)."""
+    clauses = goal.clauses if isinstance(goal, Goal) else tuple(goal)
     atoms = [c for c in clauses if isinstance(c, Atom)]
     for i, later in enumerate(atoms):
         for earlier in atoms[:i]:
@@ -39,6 +41,27 @@ def check_consistent(clauses: Sequence[Clause], world: World) -> None:
     for clause in clauses:
         if isinstance(clause, AnyOf):
             _check_any_of(clause, atoms, world)
+    if isinstance(goal, Goal):
+        for group in goal.distinct:
+            _check_distinct(goal, group, atoms, world)
+
+
+def _check_distinct(goal: Goal, group: Sequence[int], atoms: Sequence[Atom], world: World) -> None:
+    """A count or "the other" that needs more different things than the options offer."""
+    def free(o: Atom, k: int) -> bool:
+        return all(a == goal.clauses[k] or conflict(a, o, world) is None for a in atoms)
+
+    open_ = [tuple(o for o in options_of(goal.clauses[k]) if free(o, k)) for k in group]
+    probe = Goal(tuple(AnyOf(o) for o in open_ if o), distinct=(tuple(range(len(open_))),))
+    if all(open_) and probe.satisfied(lambda a: True):
+        return
+    things = sorted({o.args[0] for k in group for o in options_of(goal.clauses[k])})
+    said = [c.phrase for k in group if isinstance(c := goal.clauses[k], AnyOf) and c.phrase]
+    raise GoalError(
+        f"contradictory goal: {' / '.join(dict.fromkeys(said)) or 'the goal'!r} needs"
+        f" {len(group)} different objects among {', '.join(things)}, and the rest of the goal"
+        " leaves fewer. Ask for fewer, or free one of them"
+    )
 
 
 def _check_any_of(clause: AnyOf, atoms: Sequence[Atom], world: World) -> None:

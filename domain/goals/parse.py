@@ -35,7 +35,17 @@ from dataclasses import dataclass
 
 from domain.errors import GoalError
 from domain.goals.check import check_consistent
-from domain.goals.goal import Clause, Goal
+from domain.goals.forms import (
+    CLEAR_VERBS,
+    NOTHING,
+    Part,
+    addressed,
+    assemble,
+    clear_part,
+    part_of,
+    with_handler,
+)
+from domain.goals.goal import Goal
 from domain.goals.limits import check_goal_text
 from domain.goals.names import resolve
 from domain.goals.slots import Slot, ambiguous, expand, implied_robot, place_slot, thing_slot
@@ -49,7 +59,7 @@ _GO_VERBS = "go|drive|navigate|travel|head|move|return"
 _PICK_VERBS = "holding|hold|pick up|pick|grab|grasp"
 _PREPOSITIONS = "to|onto|into|on to|on top of|on|at|in"
 
-Builder = Callable[[str, str, World, str | None, str], list[Clause]]
+Builder = Callable[[str, str, World, str | None, str], Part]
 
 
 @dataclass(frozen=True)
@@ -71,15 +81,14 @@ def parse_goal(text: str, world: World, robot: str | None = None) -> Goal:
     """
     check_goal_text(text, world)
     robot_id = _robot_argument(world, robot)
-    clauses: list[Clause] = []
-    for part in _SEPARATOR.split(text):
-        for clause in _parse_part(_pieces(part), world, robot_id):
-            if clause not in clauses:
-                clauses.append(clause)
-    if not clauses:
+    parts = [
+        p for part in _SEPARATOR.split(text) for p in _parse_part(_pieces(part), world, robot_id)
+    ]
+    goal = assemble(parts, text, world)
+    if not goal.clauses and not goal.cleared:
         raise GoalError(f"empty goal: say what should be true. {_forms_help(world)}")
-    check_consistent(clauses, world)
-    return Goal(tuple(clauses), text)
+    check_consistent(goal, world)
+    return goal
 
 
 def split_clauses(text: str) -> list[str]:
@@ -100,10 +109,10 @@ def _pieces(part: str) -> list[str]:
     return [" ".join(p) for p in pieces if p]
 
 
-def _parse_part(pieces: list[str], world: World, robot: str | None) -> list[Clause]:
+def _parse_part(pieces: list[str], world: World, robot: str | None) -> list[Part]:
     """The clauses of pieces once joined by 'and'; a piece that does not read alone is read
     together with the pieces after it, else its own error is raised."""
-    out: list[Clause] = []
+    out: list[Part] = []
     start = 0
     while start < len(pieces):
         try:
@@ -111,13 +120,13 @@ def _parse_part(pieces: list[str], world: World, robot: str | None) -> list[Clau
             start += 1
         except GoalError as alone:
             start, clauses = _read_joined(pieces, start, world, robot, alone)
-        out += clauses
+        out.append(clauses)
     return out
 
 
 def _read_joined(
     pieces: list[str], start: int, world: World, robot: str | None, alone: GoalError
-) -> tuple[int, list[Clause]]:
+) -> tuple[int, Part]:
     for end in range(start + 2, len(pieces) + 1):
         try:
             return end, _parse_clause(" and ".join(pieces[start:end]), world, robot, False)
@@ -126,10 +135,16 @@ def _read_joined(
     raise alone
 
 
-def _parse_clause(clause: str, world: World, robot: str | None, several: bool) -> list[Clause]:
+def _parse_clause(clause: str, world: World, robot: str | None, several: bool) -> Part:
     """The clauses of the first form that fits; a two-part clause splits at the first relation
     word whose both sides resolve ("box on wheels on table 2"), else reports the first split's
-    error. ``several``: the clause is one of several joined by 'and' (for the hint)."""
+    error. ``several``: the clause is one of several joined by 'and' (for the hint). A clause
+    that begins with a robot and a verb ("pr2: put ...", "the little helper brings ...") is
+    read as said to that robot."""
+    said = addressed(clause, world)
+    if said is not None:
+        who, rest = said
+        return with_handler(_parse_clause(rest, world, who, several), who)
     for form in _FORMS:
         head = form.head.match(clause)
         rest = clause[head.end() :] if head else ""
@@ -167,29 +182,34 @@ def _splits(rest: str, relation: re.Pattern[str] | None) -> list[tuple[str, str]
     return out
 
 
-def _placed(thing: str, place: str, world: World, robot: str | None, clause: str) -> list[Clause]:
+def _placed(thing: str, place: str, world: World, robot: str | None, clause: str) -> Part:
     slot = thing_slot(thing, world, ("item", "robot"), robot)
     return _at(slot, place, world, clause)
 
 
-def _go(place: str, _: str, world: World, robot: str | None, clause: str) -> list[Clause]:
+def _go(place: str, _: str, world: World, robot: str | None, clause: str) -> Part:
     return _at(implied_robot(world, robot), place, world, clause)
 
 
-def _holds(holder: str, item: str, world: World, robot: str | None, clause: str) -> list[Clause]:
+def _holds(holder: str, item: str, world: World, robot: str | None, clause: str) -> Part:
     who = thing_slot(holder, world, ("robot",), robot)
     what = thing_slot(item, world, ("item",), robot)
-    return expand("holding", who, what, clause)
+    return part_of(what, expand("holding", who, what, clause))
 
 
-def _hold(item: str, _: str, world: World, robot: str | None, clause: str) -> list[Clause]:
+def _hold(item: str, _: str, world: World, robot: str | None, clause: str) -> Part:
     what = thing_slot(item.removesuffix(" up"), world, ("item",), robot)
-    return expand("holding", implied_robot(world, robot), what, clause)
+    return part_of(what, expand("holding", implied_robot(world, robot), what, clause))
 
 
-def _at(thing: Slot, place: str, world: World, clause: str) -> list[Clause]:
+def _at(thing: Slot, place: str, world: World, clause: str) -> Part:
     where = place_slot(place, world, thing.type)
-    return expand("on" if thing.type == "item" else "robot_at", thing, where, clause)
+    pred = "on" if thing.type == "item" else "robot_at"
+    return part_of(thing, expand(pred, thing, where, clause))
+
+
+def _clear(place: str, onto: str, world: World, robot: str | None, clause: str) -> Part:
+    return clear_part(place, onto, world, clause)
 
 
 def _head(verbs: str) -> re.Pattern[str]:
@@ -201,11 +221,15 @@ def _relation(words: str) -> re.Pattern[str]:
 
 
 _FORMS: tuple[_Form, ...] = (
+    _Form(_head(CLEAR_VERBS), _relation(_PREPOSITIONS), _clear),
+    _Form(_head(CLEAR_VERBS), None, _clear),
+    _Form(_head(NOTHING), None, _clear),
     _Form(_head(rf"(?:{_GO_VERBS}) (?:back )?to"), None, _go),
     _Form(_head(_MOVE_VERBS), _relation(_PREPOSITIONS), _placed),
     _Form(_head(_PICK_VERBS), None, _hold),
     _Form(_head(""), _relation(f"{_IS}(?:holding|holds|grasping|has)"), _holds),
     _Form(_head(""), _relation(f"{_IS}(?:on top of|onto|on|at|in|to)"), _placed),
+    _Form(re.compile(r"(?=.+ (?:is |are )?(?:clear|empty|cleared|emptied)$)"), None, _clear),
 )
 
 

@@ -6,6 +6,13 @@
                    | any of the | one of the             indefinite: any one of them
                  | all | all the | all of the | every | each | both
                                                          universal: each of them
+                 | NUMBER | NUMBER of the                a count: that many different ones
+                 | the other | another | other           indefinite, and not the one an
+                                                         earlier clause chose
+    name        := NAME | NAME "and" NAME ...            a collective subject: each of them
+                 | NAME "or" NAME ...                    (places only) any one of them
+
+NUMBER is a digit string or a number word up to twelve ("two boxes", "3 boxes").
 
 A bare name (no determiner) that matches several entities is indefinite; a bare or ``the``
 plural ("boxes", "the boxes") is universal. A place (where something goes) is never universal.
@@ -21,14 +28,33 @@ from typing import Literal
 
 from domain.errors import GoalError
 from domain.goals.goal import AnyOf, Clause
-from domain.goals.names import TYPE_WORDS, Named, Resolution, is_plural, resolve, type_words
+from domain.goals.names import (
+    TYPE_WORDS,
+    Named,
+    Resolution,
+    find,
+    is_plural,
+    resolve,
+    type_words,
+)
 from domain.predicates import Atom, EntityType
 from domain.world.model import World
 
-Determiner = Literal["the", "a", "all", ""]
-Quantifier = Literal["one", "any", "all"]
+Determiner = Literal["the", "a", "all", "other", "count", ""]
+Quantifier = Literal["one", "any", "all", "count"]
+
+NUMBERS = {
+    w: n
+    for n, w in enumerate(
+        "zero one two three four five six seven eight nine ten eleven twelve".split()
+    )
+}
+"""Number words a count may be said in (digits work too)."""
 
 _DETERMINERS: tuple[tuple[tuple[str, ...], Determiner], ...] = (
+    (("the", "other"), "other"),
+    (("another",), "other"),
+    (("other",), "other"),
     (("all", "of", "the"), "all"),
     (("all", "the"), "all"),
     (("any", "of", "the"), "a"),
@@ -50,36 +76,59 @@ _DETERMINERS: tuple[tuple[tuple[str, ...], Determiner], ...] = (
 class Slot:
     """One argument of a clause: the ``ids`` it may be and how they combine.
 
-    one: a single entity; any: any one of ``ids`` (existential); all: each of ``ids``.
+    one: a single entity; any: any one of ``ids`` (existential); all: each of ``ids``;
+    count: ``count`` different ones of ``ids``. ``other``: said "the other" (not the one an
+    earlier clause chose).
     """
 
     phrase: str
     type: EntityType
     ids: tuple[str, ...]
     quantifier: Quantifier
+    count: int = 0
+    other: bool = False
 
 
 def split_determiner(phrase: str) -> tuple[Determiner, str]:
-    """('all', 'boxes') for 'all of the boxes'; ('', 'box') for 'box'."""
+    """('all', 'boxes') for 'all of the boxes'; ('', 'box') for 'box'; ('count', 'boxes')
+    for 'two boxes' (see :func:`count_of`)."""
     said = phrase.split()
+    if len(said) > 1 and count_of(phrase) is not None:
+        skip = 3 if said[1:3] == ["of", "the"] and len(said) > 3 else 1
+        return "count", " ".join(said[skip:])
     for lead, determiner in _DETERMINERS:
         if tuple(said[: len(lead)]) == lead and len(said) > len(lead):
             return determiner, " ".join(said[len(lead) :])
     return "", phrase
 
 
+def count_of(phrase: str) -> int | None:
+    """The number a phrase begins with ("two boxes" -> 2, "3 boxes" -> 3), or None."""
+    first = phrase.split()[0] if phrase.split() else ""
+    if first.isdigit():
+        return int(first)
+    return NUMBERS.get(first) if first != "one" else None
+
+
 def thing_slot(phrase: str, world: World, types: tuple[EntityType, ...], robot: str | None) -> Slot:
     """The slot of a thing moved, held or standing somewhere (an item or a robot).
 
     ``robot`` (the robot the goal is for, if given) narrows a non-universal robot phrase that
-    includes it ("robot", "the robot") to that robot.
+    includes it ("robot", "the robot") to that robot. A phrase that names nothing as a whole
+    but whose parts joined by 'and' each do is a collective subject: each of them.
     """
     determiner, name = split_determiner(phrase)
+    if " and " in name and not find(name, world, types).matches:
+        return _collective(phrase, world, types, robot)
     found = resolve(name, world, types)
     kind = _one_type(found)
     matches = found.matches
     if robot is not None and kind == "robot" and determiner != "all" and robot in found.ids:
         matches = tuple(m for m in matches if m.id == robot)
+    if determiner == "count":
+        return _counted(phrase, kind, tuple(m.id for m in matches), world)
+    if determiner == "other":
+        return Slot(phrase, kind, tuple(m.id for m in matches), "any", other=True)
     if len(matches) == 1:
         return Slot(phrase, kind, (matches[0].id,), "one")
     plural = is_plural(name, world, types) and determiner in ("the", "")
@@ -90,13 +139,50 @@ def thing_slot(phrase: str, world: World, types: tuple[EntityType, ...], robot: 
     return Slot(phrase, kind, tuple(m.id for m in matches), "any")
 
 
+def _collective(
+    phrase: str, world: World, types: tuple[EntityType, ...], robot: str | None
+) -> Slot:
+    """'box1 and box2': each part's slot, all of them together (a part may not be 'a box')."""
+    parts = [thing_slot(p, world, types, robot) for p in phrase.split(" and ")]
+    loose = [p.phrase for p in parts if p.quantifier not in ("one", "all")]
+    if loose:
+        raise GoalError(
+            f"{phrase!r}: {loose[0]!r} names any one of several things inside a list joined by"
+            " 'and'; name each thing, or write it as a clause of its own"
+        )
+    if len({p.type for p in parts}) > 1:
+        raise GoalError(f"{phrase!r} mixes objects and robots; write a clause for each")
+    ids = tuple(dict.fromkeys(i for p in parts for i in p.ids))
+    return Slot(phrase, parts[0].type, ids, "all" if len(ids) > 1 else "one")
+
+
+def _counted(phrase: str, kind: EntityType, ids: tuple[str, ...], world: World) -> Slot:
+    n = count_of(phrase) or 0
+    if n < 1:
+        raise GoalError(f"{phrase!r}: a count must be at least one")
+    if n > len(ids):
+        listed = ", ".join(ids)
+        raise GoalError(
+            f"contradictory goal: {phrase!r} asks for {n}, but the world has {len(ids)}"
+            f" ({listed}). Ask for at most {len(ids)}, or add objects to the scenario"
+        )
+    if n == len(ids):
+        return Slot(phrase, kind, ids, "all" if n > 1 else "one")
+    return Slot(phrase, kind, ids, "count", count=n)
+
+
 def place_slot(phrase: str, world: World, thing: EntityType) -> Slot:
     """The slot of where a thing goes: surfaces for an item, stations for a robot.
 
     The phrase may name a surface or a station. For an item a station means any surface worked
-    from it; for a robot a surface means the station it is worked from.
+    from it; for a robot a surface means the station it is worked from. Places joined by 'or'
+    are a choice: any one of them.
     """
     determiner, name = split_determiner(phrase)
+    if " or " in name and not find(name, world, ("surface", "station")).matches:
+        parts = [place_slot(p, world, thing) for p in name.split(" or ")]
+        ids = tuple(sorted({i for p in parts for i in p.ids}))
+        return Slot(phrase, parts[0].type, ids, "one" if len(ids) == 1 else "any")
     if determiner == "all":
         raise GoalError(
             f"{phrase!r}: 'all', 'every', 'each' and 'both' may only quantify what is moved, held"
@@ -126,8 +212,10 @@ def implied_robot(world: World, robot: str | None) -> Slot:
 
 def expand(predicate: str, first: Slot, second: Slot, phrase: str) -> list[Clause]:
     """The clauses of ``predicate(first, second)``: one per choice of the universal slots, each
-    an Atom, or an AnyOf over the product of the existential slots' choices."""
+    an Atom, or an AnyOf over the product of the existential slots' choices; a counted first
+    slot gives ``count`` such clauses (the caller makes them a ``distinct`` group)."""
     axes = [[(i,) for i in s.ids] if s.quantifier == "all" else [s.ids] for s in (first, second)]
+    axes[0] = axes[0] * max(first.count, 1)
     out: list[Clause] = []
     for firsts, seconds in itertools.product(*axes):
         options = tuple(Atom(predicate, (a, b)) for a in firsts for b in seconds)
