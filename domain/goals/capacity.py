@@ -58,6 +58,20 @@ def has_room(world: World, surface_id: str, items: Iterable[str]) -> bool:
 
 def count_words(n: int) -> str:
     """'one object', 'two objects', '13 objects'."""
-    words = "no one two three four five six seven eight nine ten eleven twelve".split()
+    words = [
+        "no",
+        "one",
+        "two",
+        "three",
+        "four",
+        "five",
+        "six",
+        "seven",
+        "eight",
+        "nine",
+        "ten",
+        "eleven",
+        "twelve",
+    ]
     said = words[n] if 0 <= n < len(words) else str(n)
     return f"{said} object" + ("" if n == 1 else "s")

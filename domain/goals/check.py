@@ -48,6 +48,7 @@ def check_consistent(goal: Goal | Sequence[Clause], world: World) -> None:
 
 def _check_distinct(goal: Goal, group: Sequence[int], atoms: Sequence[Atom], world: World) -> None:
     """A count or "the other" that needs more different things than the options offer."""
+
     def free(o: Atom, k: int) -> bool:
         return all(a == goal.clauses[k] or conflict(a, o, world) is None for a in atoms)
 

@@ -29,10 +29,8 @@ from domain.world.model import World
 CLEAR_VERBS = "clear off|clean off|clean up|clear away|clear|empty|unload|free up"
 NOTHING = "(?:nothing|no objects?|no boxes|no things) (?:(?:is|are|left|remains|stays) )?(?:on top of|on|at|in)"
 _ADDRESS_VERBS = {
-    **{v: v for v in "put place set lay bring move take carry deliver transport fetch get send"
-       " drive go navigate travel head return pick grab grasp hold clear empty unload".split()},
-    **{v + "s": v for v in "put place set lay bring move take deliver transport get send drive"
-       " navigate travel head return pick grab grasp hold clear unload".split()},
+    **{v: v for v in ["put", "place", "set", "lay", "bring", "move", "take", "carry", "deliver", "transport", "fetch", "get", "send", "drive", "go", "navigate", "travel", "head", "return", "pick", "grab", "grasp", "hold", "clear", "empty", "unload"]},
+    **{v + "s": v for v in ["put", "place", "set", "lay", "bring", "move", "take", "deliver", "transport", "get", "send", "drive", "navigate", "travel", "head", "return", "pick", "grab", "grasp", "hold", "clear", "unload"]},
     "carries": "carry", "fetches": "fetch", "goes": "go", "empties": "empty",
 }  # fmt: skip
 _MODALS = frozenset({"should", "must", "will", "can", "please", "shall", "to"})
@@ -74,9 +72,7 @@ def addressed(clause: str, world: World) -> tuple[str, str] | None:
 
 def with_handler(part: Part, robot: str) -> Part:
     """``part`` said to ``robot``: the objects it places are moved by that robot only."""
-    items = {
-        o.args[0] for c in part.clauses for o in options_of(c) if o.predicate == "on"
-    }
+    items = {o.args[0] for c in part.clauses for o in options_of(c) if o.predicate == "on"}
     return replace(part, handlers=(*part.handlers, *((i, robot) for i in sorted(items))))
 
 

@@ -12,6 +12,17 @@ which is true initially; the action ``finish`` ends the acting phase (deletes ``
 atom. Nothing changes the world after ``finish``, so each flag certifies its option in the final
 state, and options of different clauses are true together (two clauses about one box's place
 need two boxes). A goal without existential clauses has no phase.
+
+The goal-wide constraints (domain/goals/goal.py) compile to STRIPS as well:
+
+- ``distinct`` groups: a token fluent ``goal_tG_I`` per group G and thing I, true initially;
+  each achieve action of a clause of group G needs its option's thing's token and deletes it,
+  so no thing certifies two clauses of one group (a clause of a group is phased even when it
+  is one atom);
+- ``cleared`` surfaces: the static ``may_place(r, s)`` facts of a cleared surface are left
+  out (nothing is put there), and a cleared platform adds the goal ``platform_free(p)``;
+- ``handlers``: the static ``may_reach(r, o)`` facts of an addressed object are kept for its
+  robot only (the others may not pick it).
 """
 
 from __future__ import annotations
@@ -26,8 +37,8 @@ from unified_planning.io import PDDLWriter
 from unified_planning.shortcuts import BoolType, Fluent, InstantaneousAction, Object, UserType
 
 from domain.actions import ActionSchema
-from domain.goals.goal import AnyOf, Goal
-from domain.pddl.names import ACTING, FINISH, FINISHED, GOAL_FLAG, NameMap, sanitize
+from domain.goals.goal import AnyOf, Goal, options_of
+from domain.pddl.names import ACTING, FINISH, FINISHED, GOAL_FLAG, TOKEN, NameMap, sanitize
 from domain.predicates import ENTITY_TYPES, OFF_STATION, PREDICATES, Atom
 from domain.world.model import World
 
@@ -81,10 +92,51 @@ def _applicable(schema: ActionSchema, facts: set[str]) -> bool:
     return all(not PREDICATES[lit.predicate].static or lit.predicate in facts for lit in schema.pre)
 
 
-def problem_facts(world: World, robots: Sequence[str]) -> tuple[dict[str, list[str]], list[Atom]]:
-    """The exported entities by type and the atoms true over them (``robots``: the acting ones)."""
+def problem_facts(
+    world: World, robots: Sequence[str], goal: Goal | None = None
+) -> tuple[dict[str, list[str]], list[Atom]]:
+    """The exported entities by type and the atoms true over them (``robots``: the acting ones),
+    without the static facts ``goal``'s cleared surfaces and addressed objects rule out."""
     entities = _entities(world, robots)
-    return entities, _true_facts(world, entities)
+    facts = _true_facts(world, entities)
+    return entities, facts if goal is None else [f for f in facts if allowed(f, goal)]
+
+
+def allowed(fact: Atom, goal: Goal) -> bool:
+    """False for ``may_place(r, s)`` of a cleared surface s and ``may_reach(r, o)`` of an
+    object o addressed to a robot other than r."""
+    if fact.predicate == "may_place":
+        return fact.args[1] not in goal.cleared
+    if fact.predicate == "may_reach":
+        robot, item = fact.args
+        return all(r == robot for o, r in goal.handlers if o == item)
+    return True
+
+
+def phased(goal: Goal) -> tuple[int, ...]:
+    """The clauses certified in the final phase: the existential ones and those of a group."""
+    grouped = {k for g in goal.distinct for k in g}
+    return tuple(k for k, c in enumerate(goal.clauses) if isinstance(c, AnyOf) or k in grouped)
+
+
+def extra_goals(world: World, goal: Goal) -> tuple[Atom, ...]:
+    """Goal atoms besides the clauses: ``platform_free(p)`` of each cleared platform."""
+    return tuple(
+        Atom("platform_free", (s,))
+        for s in goal.cleared
+        if world.surfaces[s].carried_by is not None
+    )
+
+
+def tokens(goal: Goal) -> dict[int, dict[str, str]]:
+    """Per phased clause of a ``distinct`` group: thing -> the name of its token fluent."""
+    out: dict[int, dict[str, str]] = {}
+    for g, group in enumerate(goal.distinct):
+        things = sorted({o.args[0] for k in group for o in options_of(goal.clauses[k])})
+        names = {t: f"{TOKEN}{g}_{i}" for i, t in enumerate(things)}
+        for k in group:
+            out.setdefault(k, {}).update(names)
+    return out
 
 
 def usable_schemas(schemas: Iterable[ActionSchema], facts: Iterable[Atom]) -> list[ActionSchema]:
@@ -107,7 +159,7 @@ def build_problem(
     own = {*PREDICATES, *(s.name for s in schemas), "total-cost", sanitize(name)}
     names = NameMap(taken=frozenset(own))  # an object called "pick" or "on" becomes "pick_"
     types: dict[str, UserType] = {t: UserType(t) for t in ENTITY_TYPES}
-    entities, facts = problem_facts(world, acting)
+    entities, facts = problem_facts(world, acting, goal)
     chosen = usable_schemas(schemas, facts)
     problem = upm.Problem(sanitize(name))
     fluents = {}
@@ -123,7 +175,7 @@ def build_problem(
     for atom in facts:
         problem.set_initial_value(fluents[atom.predicate](*(objects[a] for a in atom.args)), True)
     export = Export(problem, names, {}, robots=acting, init=frozenset(facts))
-    phase = _final_phase(problem) if any(isinstance(c, AnyOf) for c in goal.clauses) else None
+    phase = _final_phase(problem) if phased(goal) else None
     for schema in chosen:
         act = _action(schema, types, fluents)
         if phase is not None:
@@ -131,6 +183,8 @@ def build_problem(
         problem.add_action(act)
         export.schemas[act.name] = schema
     _add_goal(export, goal, fluents, objects, phase)
+    for atom in extra_goals(world, goal):
+        problem.add_goal(fluents[atom.predicate](*(objects[a] for a in atom.args)))
     return export
 
 
@@ -181,21 +235,38 @@ def _add_goal(
         e = fluents[atom.predicate](*(objects[a] for a in atom.args))
         return e if atom.positive else ~e
 
+    token = _token_fluents(export.problem, goal)
+    in_phase = phased(goal)
     for k, clause in enumerate(goal.clauses):
-        if isinstance(clause, Atom):
-            export.problem.add_goal(expr(clause))
+        if k not in in_phase:
+            export.problem.add_goal(expr(options_of(clause)[0]))
             continue
-        assert isinstance(clause, AnyOf) and phase is not None
+        assert phase is not None
         flag = Fluent(f"{GOAL_FLAG}{k}", BoolType())
         export.problem.add_fluent(flag, default_initial_value=False)
-        for j, option in enumerate(clause.options):
+        mine = tokens(goal).get(k, {})
+        for j, option in enumerate(options_of(clause)):
             act = InstantaneousAction(f"achieve_{GOAL_FLAG}{k}_{j}")
             act.add_precondition(phase.finished())
             act.add_precondition(expr(option))
+            if option.args[0] in mine:
+                act.add_precondition(token[mine[option.args[0]]]())
+                act.add_effect(token[mine[option.args[0]]](), False)
             act.add_effect(flag(), True)
             export.problem.add_action(act)
             export.goal_actions[act.name] = option
         export.problem.add_goal(flag())
+
+
+def _token_fluents(problem: upm.Problem, goal: Goal) -> dict[str, upm.Fluent]:
+    out: dict[str, upm.Fluent] = {}
+    for names in tokens(goal).values():
+        for name in names.values():
+            if name not in out:
+                out[name] = Fluent(name, BoolType())
+                problem.add_fluent(out[name], default_initial_value=False)
+                problem.set_initial_value(out[name](), True)
+    return out
 
 
 def write_pddl(export: Export, out_dir: Path) -> tuple[Path, Path]:

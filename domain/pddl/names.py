@@ -17,6 +17,8 @@ ACTING, FINISHED, FINISH = "acting", "finished", "finish"
 GOAL_FLAG = "goal_"
 """Prefix of the flag fluents of existential clauses (``goal_0``, ...); world names that start
 with it get a trailing ``_``."""
+TOKEN = "goal_t"
+"""Prefix of the token fluents of ``distinct`` goal groups (``goal_t0_1``: group 0, thing 1)."""
 
 
 @dataclass
@@ -54,6 +56,6 @@ def sanitize(text: str) -> str:
     name = re.sub(r"[^a-z0-9_-]+", "_", text.strip().lower()).strip("_") or "x"
     if not name[0].isalpha():
         name = "n_" + name
-    if name in _RESERVED or re.fullmatch(rf"(achieve_)?{GOAL_FLAG}[0-9_]+", name):
+    if name in _RESERVED or re.fullmatch(rf"(achieve_)?{GOAL_FLAG}t?[0-9_]+", name):
         name += "_"
     return name

@@ -42,20 +42,27 @@ def _replay(init: frozenset[Atom], steps: Sequence[Step]) -> set[Atom] | None:
 
 def _reaches(init: frozenset[Atom], steps: Sequence[Step], goal: Goal) -> bool:
     state = _replay(init, steps)
-    return state is not None and all(_clause_holds(c, state) for c in goal.clauses)
+    return state is not None and goal.holds_in(state)
 
 
 def chosen_options(
     init: frozenset[Atom], actions: Sequence[PlannedAction], goal: Goal
 ) -> list[Atom]:
     """For each existential clause, the first option true in the plan's final state (from the
-    true facts ``init``)."""
+    true facts ``init``); in a ``distinct`` group, options about different things."""
     state = _replay(init, [_ground(a) for a in actions]) or set()
-    return [
-        next(o for o in c.options if _clause_holds(o, state))
-        for c in goal.clauses
-        if isinstance(c, AnyOf) and _clause_holds(c, state)
-    ]
+    used: dict[int, set[str]] = {}
+    group_of = {k: g for g, group in enumerate(goal.distinct) for k in group}
+    out = []
+    for k, c in enumerate(goal.clauses):
+        if not isinstance(c, AnyOf) or not _clause_holds(c, state):
+            continue
+        taken = used.setdefault(group_of.get(k, -1 - k), set())
+        true = [o for o in c.options if _clause_holds(o, state)]
+        pick = next((o for o in true if o.args[0] not in taken), true[0])
+        taken.add(pick.args[0])
+        out.append(pick)
+    return out
 
 
 def _clause_holds(clause: Atom | AnyOf, state: set[Atom]) -> bool:

@@ -4,8 +4,10 @@ The same task the PDDL export describes (domain/pddl.py), grounded without the P
 static predicates (``surface_at``, ``carries``, ``may_reach``, ...) are joined first, so a pick is
 only grounded at the station its surface is worked from; then a relaxed reachability fixpoint
 drops every operator whose preconditions can never hold. Existential goal clauses get the same
-final phase as the export (``acting`` / ``finish`` / ``finished`` / ``achieve_goal_K_J``), so the
-two agree on what a plan means.
+final phase as the export (``acting`` / ``finish`` / ``finished`` / ``achieve_goal_K_J``), and the
+goal-wide constraints the same compilation (tokens of ``distinct`` groups, static facts left out
+for cleared surfaces and addressed objects, ``platform_free`` of a cleared platform), so the two
+agree on what a plan means.
 """
 
 from __future__ import annotations
@@ -16,8 +18,15 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 from domain.actions import ActionSchema, Lit
-from domain.goals.goal import AnyOf, Goal
-from domain.pddl.export import PlannedAction, problem_facts, usable_schemas
+from domain.goals.goal import Goal, options_of
+from domain.pddl.export import (
+    PlannedAction,
+    extra_goals,
+    phased,
+    problem_facts,
+    tokens,
+    usable_schemas,
+)
 from domain.pddl.names import ACTING, FINISHED, GOAL_FLAG
 from domain.predicates import PREDICATES, Atom
 from domain.world.model import World
@@ -65,35 +74,49 @@ def ground(
 ) -> GroundTask:
     """The ground task of ``goal`` in ``world`` for the acting ``robots`` (all when None)."""
     acting = tuple(sorted(robots if robots is not None else world.robots))
-    entities, facts = problem_facts(world, acting)
+    entities, facts = problem_facts(world, acting, goal)
     static = {f for f in facts if PREDICATES[f.predicate].static}
     init = {f for f in facts if not PREDICATES[f.predicate].static}
-    phase = any(isinstance(c, AnyOf) for c in goal.clauses)
+    in_phase = phased(goal)
     usable = tuple(usable_schemas(schemas, facts))
     pools = tuple((t, tuple(ids)) for t, ids in entities.items())
-    ops = list(_skill_ops(usable, pools, frozenset(static), phase))
-    goal_pos: set[Atom] = set()
+    ops = list(_skill_ops(usable, pools, frozenset(static), bool(in_phase)))
+    goal_pos: set[Atom] = set(extra_goals(world, goal))
     goal_neg: set[Atom] = set()
-    if phase:
+    if in_phase:
         init.add(ACTING_FACT)
         ops.append(GroundOp("finish", frozenset({ACTING_FACT}), frozenset(), frozenset({FINISHED_FACT}), frozenset({ACTING_FACT})))  # fmt: skip
+    token = tokens(goal)
+    init |= {Atom(t, ()) for names in token.values() for t in names.values()}
     for k, clause in enumerate(goal.clauses):
-        if isinstance(clause, Atom):
-            (goal_pos if clause.positive else goal_neg).add(_plain(clause))
+        if k not in in_phase:
+            atom = options_of(clause)[0]
+            (goal_pos if atom.positive else goal_neg).add(_plain(atom))
             continue
         flag = Atom(f"{GOAL_FLAG}{k}", ())
         goal_pos.add(flag)
-        for j, option in enumerate(clause.options):
-            pre: set[Atom] = {FINISHED_FACT}
-            neg: set[Atom] = set()
-            (pre if option.positive else neg).add(_plain(option))
-            name = f"achieve_{GOAL_FLAG}{k}_{j}"
-            ops.append(GroundOp(name, frozenset(pre), frozenset(neg), frozenset({flag}), frozenset(), option=option))  # fmt: skip
+        ops += _achieve_ops(k, options_of(clause), flag, token.get(k, {}))
     reachable = _reachable(init, ops)
     kept = tuple(op for op in ops if op.pre <= reachable)
     return GroundTask(
         frozenset(init), frozenset(goal_pos), frozenset(goal_neg), kept, frozenset(facts)
     )
+
+
+def _achieve_ops(
+    k: int, options: Sequence[Atom], flag: Atom, token: Mapping[str, str]
+) -> list[GroundOp]:
+    """The achieve operators of phased clause ``k``: one per option, each consuming the token
+    of its option's thing when the clause is in a ``distinct`` group."""
+    out = []
+    for j, option in enumerate(options):
+        pre: set[Atom] = {FINISHED_FACT}
+        neg: set[Atom] = set()
+        (pre if option.positive else neg).add(_plain(option))
+        used = {Atom(token[option.args[0]], ())} if option.args[0] in token else set()
+        name = f"achieve_{GOAL_FLAG}{k}_{j}"
+        out.append(GroundOp(name, frozenset(pre | used), frozenset(neg), frozenset({flag}), frozenset(used), option=option))  # fmt: skip
+    return out
 
 
 def clear_cache() -> None:

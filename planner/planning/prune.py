@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from domain.goals.goal import AnyOf, Goal
+from domain.goals.goal import Goal
 from domain.pddl.export import PlannedAction
 from domain.predicates import Atom
 
@@ -36,11 +36,7 @@ def reaches(init: frozenset[Atom], plan: Sequence[PlannedAction], goal: Goal) ->
         if not pos <= state or neg & state:
             return False
         state = (state - delete) | add
-    for clause in goal.clauses:
-        options = clause.options if isinstance(clause, AnyOf) else (clause,)
-        if not any((Atom(o.predicate, o.args) in state) == o.positive for o in options):
-            return False
-    return True
+    return goal.holds_in(state)
 
 
 def _runs(plan: Sequence[PlannedAction]) -> list[list[int]]:
