@@ -8,6 +8,7 @@ translator runs.
 from __future__ import annotations
 
 import logging
+import time
 from dataclasses import dataclass
 
 from pyperplan.heuristics.relaxation import hFFHeuristic
@@ -36,7 +37,17 @@ class DirectOutcome:
 
 
 def solve(task: GroundTask, timeout_s: float) -> DirectOutcome:
-    """Search ``task`` in process when small, else with the search binary (see the module doc)."""
+    """Search ``task`` in process when small, else with the search binary (see the module doc);
+    a task committed to a choice (``task.fallback``) that proves unsolvable is searched again
+    without the commitment."""
+    t0 = time.perf_counter()
+    out = _solve(task, timeout_s)
+    if out.status == "unsolvable" and task.fallback is not None:
+        return _solve(task.fallback, max(timeout_s - (time.perf_counter() - t0), 1.0))
+    return out
+
+
+def _solve(task: GroundTask, timeout_s: float) -> DirectOutcome:
     if (len(task.ops) <= IN_PROCESS_OPS and task.strips) or not DOWNWARD.is_file():
         if not task.strips:
             return DirectOutcome("error", "gbf-hff", message="negative conditions need the search binary")  # fmt: skip

@@ -31,6 +31,7 @@ from planner.planning import direct
 from planner.planning.costs import COSTED_ENGINES, add_costs
 from planner.planning.grounding import GroundTask, ground
 from planner.planning.prune import drop_idle_moves
+from planner.planning.reachability import refusal
 from planner.planning.schedule import Schedule
 from skills.context import SkillContext
 from skills.effects import apply_effects
@@ -130,8 +131,12 @@ def plan(
     if joint_choice(goal.clauses, world) is None:
         spent = time.perf_counter() - t0
         return PlanResult(PlanStatus.UNSOLVABLE, goal, planner, time_s=spent, message=_no_joint_choice(goal))  # fmt: skip
+    task = ground(world, goal, planning_schemas(), robots)
+    refused = refusal(world, goal, task)  # the relaxed check: milliseconds, before any search
+    if refused is not None:
+        spent = time.perf_counter() - t0
+        return PlanResult(PlanStatus.UNSOLVABLE, goal, planner, time_s=spent, message=str(refused))  # fmt: skip
     if planner == "auto":
-        task = ground(world, goal, planning_schemas(), robots)
         t1 = time.perf_counter()
         status, message, actions, engine = _solve_direct(task, timeout_s)
         init, acting = task.world_facts, _acting(world, robots)

@@ -15,9 +15,10 @@ from __future__ import annotations
 import functools
 import itertools
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from domain.actions import ActionSchema, Lit
+from domain.goals.check import conflict
 from domain.goals.goal import Goal, options_of
 from domain.pddl.export import (
     PlannedAction,
@@ -55,6 +56,7 @@ class GroundTask:
     neg_goal: frozenset[Atom]  # goal atoms that must be false
     ops: tuple[GroundOp, ...]
     world_facts: frozenset[Atom] = frozenset()  # every true atom of the world, static ones too
+    fallback: GroundTask | None = None  # the full task when this one commits to a choice
 
     @property
     def strips(self) -> bool:
@@ -72,7 +74,50 @@ class GroundTask:
 def ground(
     world: World, goal: Goal, schemas: Iterable[ActionSchema], robots: Sequence[str] | None = None
 ) -> GroundTask:
-    """The ground task of ``goal`` in ``world`` for the acting ``robots`` (all when None)."""
+    """The ground task of ``goal`` in ``world`` for the acting ``robots`` (all when None).
+
+    A goal with ``distinct`` groups (counts, "the other") is first grounded as it is, then
+    committed to one choice of things per group (:func:`commit`): the task returned is the
+    committed one, with the full task as its ``fallback`` (searched when the committed one is
+    unsolvable). The delete relaxation's heuristic cannot tell one box from two, so searching
+    the full task for "four boxes on the table" wanders; the committed one is a set of atoms.
+    """
+    schemas = tuple(schemas)
+    full = _ground(world, goal, schemas, robots)
+    if not goal.distinct:
+        return full
+    chosen = commit(goal, world, full)
+    return replace(_ground(world, chosen, schemas, robots), fallback=full)
+
+
+def commit(goal: Goal, world: World, task: GroundTask) -> Goal:
+    """``goal`` with each clause of a ``distinct`` group replaced by one option, pairwise about
+    different things, free of conflicts with the goal's atoms: options already true first, then
+    those the delete relaxation reaches, then the rest (each in the clause's order)."""
+    reached = _reachable(set(task.init), task.ops)
+    atoms = [c for c in goal.clauses if isinstance(c, Atom)]
+    clauses = list(goal.clauses)
+    for group in goal.distinct:
+        used: set[str] = set()
+        for k in sorted(group, key=lambda k: len(options_of(goal.clauses[k]))):
+            ranked = sorted(
+                options_of(goal.clauses[k]),
+                key=lambda o: (o not in task.init, o not in reached),
+            )
+            free = [o for o in ranked if o.args[0] not in used and _free(o, atoms, world, k, goal)]
+            pick = (free or ranked)[0]
+            used.add(pick.args[0])
+            clauses[k] = pick
+    return Goal(tuple(clauses), goal.text, (), goal.cleared, goal.handlers)
+
+
+def _free(option: Atom, atoms: Sequence[Atom], world: World, k: int, goal: Goal) -> bool:
+    return all(a is goal.clauses[k] or conflict(a, option, world) is None for a in atoms)
+
+
+def _ground(
+    world: World, goal: Goal, schemas: tuple[ActionSchema, ...], robots: Sequence[str] | None
+) -> GroundTask:
     acting = tuple(sorted(robots if robots is not None else world.robots))
     entities, facts = problem_facts(world, acting, goal)
     static = {f for f in facts if PREDICATES[f.predicate].static}
