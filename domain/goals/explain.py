@@ -12,9 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from domain.errors import GoalError
+from domain.goals.capacity import over_capacity
 from domain.goals.goal import AnyOf, Clause
 from domain.goals.names import Tier, entities, find, singular, words
 from domain.goals.parse import parse_goal, split_clauses
+from domain.goals.refusal import Refusal
+from domain.goals.slots import NUMBERS
 from domain.predicates import ENTITY_TYPES
 from domain.world.model import World
 
@@ -24,8 +27,16 @@ _VERBS = (
     " travel head return back pick up hold grab grasp please"
 )
 _RELATIONS = "to onto into on top of at in is are holding holds grasping has"
-_DETERMINERS = "the a an any some one either all every each both"
-GRAMMAR_WORDS = frozenset(w for group in (_VERBS, _RELATIONS, _DETERMINERS) for w in group.split())
+_DETERMINERS = "the a an any some one either all every each both other another of"
+_FORMS = (
+    "clear off clean empty unload free nothing no is are left remains stays cleared emptied or"
+    " brings puts places sets lays moves takes carries delivers transports fetches gets sends"
+    " drives goes navigates travels heads returns picks grabs grasps holds clears empties unloads"
+    " should must will can shall"
+)
+GRAMMAR_WORDS = frozenset(
+    w for group in (_VERBS, _RELATIONS, _DETERMINERS, _FORMS) for w in group.split()
+) | frozenset(NUMBERS)
 _RELATION = {"on": "on", "robot_at": "at", "holding": "holding"}
 
 
@@ -57,13 +68,15 @@ class ClauseExplanation:
 
 @dataclass(frozen=True)
 class GoalExplanation:
-    """The whole goal: ``ok`` when it parses as one goal (``error`` says why not)."""
+    """The whole goal: ``ok`` when it parses as one goal (``error`` says why not);
+    ``refusal``: why a goal that reads cannot be met, when counting alone tells (capacity)."""
 
     text: str
     ok: bool
     clauses: tuple[ClauseExplanation, ...] = field(default=())
     literals: tuple[str, ...] = ()
     error: str = ""
+    refusal: Refusal | None = None
 
 
 def explain_goal(text: str, world: World, robot: str | None = None) -> GoalExplanation:
@@ -73,7 +86,9 @@ def explain_goal(text: str, world: World, robot: str | None = None) -> GoalExpla
         goal = parse_goal(text, world, robot)
     except GoalError as e:
         return GoalExplanation(text, False, clauses, (), str(e))
-    return GoalExplanation(text, True, clauses, tuple(goal.literals))
+    return GoalExplanation(
+        text, True, clauses, tuple(goal.literals), refusal=over_capacity(world, goal)
+    )
 
 
 def _clauses(text: str, world: World, robot: str | None) -> list[str]:
@@ -111,7 +126,11 @@ def _explain_clause(clause: str, world: World, robot: str | None) -> ClauseExpla
         goal = parse_goal(clause, world, robot)
     except GoalError as e:
         return ClauseExplanation(clause, False, error=str(e), names=names, unknown=unknown)
-    meaning = "; ".join(describe(c) for c in goal.clauses)
+    meaning = "; ".join(
+        [describe(c) for c in goal.clauses]
+        + [f"nothing on {s}" for s in goal.cleared]
+        + [f"by {r} only" for r in dict.fromkeys(r for _, r in goal.handlers)]
+    )
     return ClauseExplanation(
         clause, True, f"{clause} -> {meaning}", tuple(goal.literals), "", names
     )

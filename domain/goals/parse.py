@@ -158,13 +158,7 @@ def _parse_clause(clause: str, world: World, robot: str | None, several: bool) -
             except GoalError as e:
                 errors.append(e)
         raise errors[0]
-    hint = (
-        " Each part joined by 'and' is a clause of its own: write 'box1 on table and box2 on"
-        " table', not 'box1 and box2 on table'."
-        if several
-        else ""
-    )
-    raise GoalError(f"cannot read {clause!r} as a goal.{hint} {_forms_help(world)}")
+    raise GoalError(f"cannot read {clause!r} as a goal. {_forms_help(world)}")
 
 
 def _splits(rest: str, relation: re.Pattern[str] | None) -> list[tuple[str, str]]:
@@ -258,6 +252,12 @@ def _forms_help(world: World) -> str:
         f"                                         bring the {item} to the {station}\n"
         f"  go/drive to <station>                  go to {station}\n"
         f"  drive <robot> to <station>             drive {robot} to {station}\n"
+        f"  clear <surface> [onto <surface>]       clear the {surface}   (or: nothing on ...)\n"
+        f"  <object> and <object> on <place>       {item} and ... on the {surface}\n"
+        f"  <count> <objects> on <place>           two boxes on the {surface}\n"
+        f"  <object> on <place> or <place>         {item} on the {surface} or ...\n"
+        f"  a box on ... and the other box on ...  (a different one)\n"
+        f"  <robot>: <clause>                      {robot}: put the {item} on the {surface}\n"
         "Say 'a box' for any one box, 'all boxes' for each box, 'the box' only if there is one."
     )
 

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from domain.goals.grammar import grammar_table
 from domain.goals.limits import MAX_GOAL_CHARS
 from planner.execution.session import Session, open_session
 
@@ -15,6 +16,8 @@ EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED = 0, 2, 3
 EPILOG = (
     "exit codes: 0 success, 2 bad input (message on stderr), 3 goal unreachable or execution failed"
 )
+GOAL_EPILOG = f"{grammar_table()}\n\n{EPILOG}"
+"""The epilog of commands that take --goal: the goal grammar table, then the exit codes."""
 
 
 def add_scenario(p: argparse.ArgumentParser, optional: bool = False) -> None:
@@ -37,7 +40,7 @@ def add_goal(p: argparse.ArgumentParser, optional: bool = False) -> None:
         required=not optional,
         metavar="TEXT",
         help='what the operator wants, e.g. "box on press table", "bring the full rotor box to the press table"'
-        f" (at most {MAX_GOAL_CHARS} characters)",
+        f" (at most {MAX_GOAL_CHARS} characters; the forms are listed below)",
     )
 
 

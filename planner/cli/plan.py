@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 
 from planner.cli.common import (
-    EPILOG,
     EXIT_FAILED,
     EXIT_OK,
+    GOAL_EPILOG,
     add_goal,
     add_json,
     add_scenario,
@@ -24,7 +24,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="plan a goal (no execution)",
         description="Turn an operator's goal into a plan of skill calls. Every clause of the goal"
         " must hold when the plan ends, all at once (README, 'Goals').",
-        epilog=EPILOG,
+        epilog=GOAL_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_scenario(p)
     add_goal(p)

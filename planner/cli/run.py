@@ -7,9 +7,9 @@ from pathlib import Path
 
 from domain.errors import BadInputError
 from planner.cli.common import (
-    EPILOG,
     EXIT_FAILED,
     EXIT_OK,
+    GOAL_EPILOG,
     add_goal,
     add_json,
     add_scenario,
@@ -40,7 +40,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "run",
         help="plan and execute a goal",
         description="Plan a goal and execute it, checking every condition and replanning on failure.",
-        epilog=EPILOG,
+        epilog=GOAL_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_scenario(p, optional=True)
     add_goal(p, optional=True)

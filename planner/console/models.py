@@ -77,12 +77,22 @@ class ClauseExplanation(BaseModel):
     unknown: list[str]
 
 
+class Refusal(BaseModel):
+    """Why a goal that reads cannot be met: the clause, the cause, the reason, the way out."""
+
+    clause: str
+    cause: Literal["capacity", "reach", "contradiction"]
+    reason: str
+    way_out: str
+
+
 class GoalExplanation(BaseModel):
     text: str
     ok: bool
     clauses: list[ClauseExplanation]
     literals: list[str]
     error: str
+    refusal: Refusal | None = None
 
 
 class PlanStep(Open):

@@ -24,7 +24,8 @@ from domain.goals.refusal import Cause, Refusal
 from domain.pddl.export import extra_goals
 from domain.predicates import Atom
 from domain.world.model import World
-from planner.planning.grounding import GroundTask
+from planner.planning.grounding import GroundTask, ground
+from skills.library import planning_schemas
 
 
 def refusal(world: World, goal: Goal, task: GroundTask) -> Refusal | None:
@@ -161,3 +162,10 @@ def _too_few(
         f" ({', '.join(things) or 'none'})",
         "Ask for fewer, or let a robot act that reaches more of them",
     )
+
+
+def check_goal(world: World, goal: Goal, robots: Sequence[str] | None = None) -> Refusal | None:
+    """:func:`refusal` of ``goal`` for the acting ``robots`` (all when None), grounded with the
+    skill library's planning schemas: what `plan` says before it searches (the console's live
+    resolution asks it as the goal is typed)."""
+    return refusal(world, goal, ground(world, goal, planning_schemas(), robots))

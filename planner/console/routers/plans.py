@@ -10,6 +10,7 @@ from fastapi import APIRouter, Depends
 from planner.console import adapter
 from planner.console.models import GoalExplanation, GoalRequest, Pddl, PlanRequest, PlanResponse
 from planner.console.state import Console, console
+from planner.planning.reachability import check_goal
 
 router = APIRouter(prefix="/api", tags=["plans"])
 Dep = Annotated[Console, Depends(console)]
@@ -19,11 +20,16 @@ Dep = Annotated[Console, Depends(console)]
 def explain_goal(body: GoalRequest, c: Dep) -> GoalExplanation:
     """How each clause of the goal resolves against the scenario's world, as typed: its
     meaning, the names it matched (ambiguous ones with their candidates), unknown words."""
-    found = adapter.explain(c.catalogue.session(body.scenario, body.robot), body.goal)
+    session = c.catalogue.session(body.scenario, body.robot)
+    found = adapter.explain(session, body.goal)
     data = asdict(found)
     for clause, explained in zip(data["clauses"], found.clauses, strict=True):
         for name, match in zip(clause["names"], explained.names, strict=True):
             name["ambiguous"] = match.ambiguous
+    refused = found.refusal
+    if found.ok and refused is None:  # the relaxed check, as `plan` makes it before searching
+        refused = check_goal(session.world, adapter.parse(session, body.goal), session.robots)
+    data["refusal"] = refused.to_json() if refused is not None else None
     return GoalExplanation.model_validate(data)
 
 

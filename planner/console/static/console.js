@@ -193,6 +193,12 @@ function renderResolution(ex) {
       : el("div", { class: "error-text", text: c.error });
     return el("li", { class: c.ok ? "ok" : "bad" }, head, names);
   }));
+  const r = ex.refusal;
+  if (r) {
+    $("resolution").append(el("li", { class: "refused", "data-cause": r.cause },
+      el("div", { class: "error-text", text: `'${r.clause}' cannot be met (${r.cause}): ${r.reason}.` }),
+      el("div", { class: "muted", text: r.way_out })));
+  }
 }
 
 function renderPlan(plan) {

@@ -43,10 +43,13 @@ def test_universal_and_holding_clauses(yard_world: World) -> None:
     assert held.meaning.endswith("pr2 holding bag.1")
 
 
-def test_a_name_with_and_is_read_as_parse_goal_reads_it(rotor_world: World) -> None:
+def test_a_collective_subject_is_one_clause_as_parse_goal_reads_it(rotor_world: World) -> None:
     ex = explain_goal("box1 and box2 on press table", rotor_world)
-    assert [c.text for c in ex.clauses] == ["box1", "box2 on press table"]
-    assert not ex.clauses[0].ok
+    assert [c.text for c in ex.clauses] == ["box1 and box2 on press table"]
+    assert ex.ok and ex.clauses[0].literals == (
+        "on(box1, rotor_press_table)",
+        "on(box2, rotor_press_table)",
+    )
 
 
 def test_contradiction_is_the_whole_goals_error(rotor_world: World) -> None:

@@ -356,12 +356,9 @@ def test_unsupported_phrasing_lists_the_accepted_forms_with_examples(
     assert "'a box' for any one box, 'all boxes' for each box" in message
 
 
-def test_clauses_sharing_a_relation_are_an_error_that_says_how_to_write_them(
-    yard_world: World,
-) -> None:
-    message = error("red box and blue box on table 2", yard_world)
-    assert message.startswith("cannot read 'red box' as a goal.")
-    assert "write 'box1 on table and box2 on table', not 'box1 and box2 on table'" in message
+def test_a_collective_subject_puts_each_thing_there(yard_world: World) -> None:
+    goal = parse_goal("red box and blue box on table 2", yard_world)
+    assert atoms(goal) == [on("box.1", "table.2"), on("box.2", "table.2")]
 
 
 def test_an_unknown_name_is_an_error_with_the_closest_names(yard_world: World) -> None:
