@@ -121,7 +121,7 @@ def _roomy(world: World, full: Surface, item: WorldObject) -> list[str]:
     return [
         s.label
         for s in sorted(world.surfaces.values(), key=lambda s: s.id)
-        if s.id != full.id and s.carried_by is None and holds_at_most(s, item) > 1
+        if s.id != full.id and s.carried_by is None and holds_at_most(s, item) > 0
     ]
 
 

@@ -70,6 +70,7 @@ class _Form:
     head: re.Pattern[str]
     relation: re.Pattern[str] | None
     build: Builder
+    yields: bool = False  # when it fails, the later forms are tried ("empty rotor box on ...")
 
 
 def parse_goal(text: str, world: World, robot: str | None = None) -> Goal:
@@ -145,18 +146,22 @@ def _parse_clause(clause: str, world: World, robot: str | None, several: bool) -
     if said is not None:
         who, rest = said
         return with_handler(_parse_clause(rest, world, who, several), who)
+    errors: list[GoalError] = []
     for form in _FORMS:
         head = form.head.match(clause)
         rest = clause[head.end() :] if head else ""
         splits = _splits(rest, form.relation)
         if not splits:
             continue
-        errors: list[GoalError] = []
+        mine = len(errors)
         for first, second in splits:
             try:
                 return form.build(first, second, world, robot, clause)
             except GoalError as e:
                 errors.append(e)
+        if not form.yields:
+            raise errors[mine]
+    if errors:
         raise errors[0]
     raise GoalError(f"cannot read {clause!r} as a goal. {_forms_help(world)}")
 
@@ -215,8 +220,8 @@ def _relation(words: str) -> re.Pattern[str]:
 
 
 _FORMS: tuple[_Form, ...] = (
-    _Form(_head(CLEAR_VERBS), _relation(_PREPOSITIONS), _clear),
-    _Form(_head(CLEAR_VERBS), None, _clear),
+    _Form(_head(CLEAR_VERBS), _relation(_PREPOSITIONS), _clear, yields=True),
+    _Form(_head(CLEAR_VERBS), None, _clear, yields=True),
     _Form(_head(NOTHING), None, _clear),
     _Form(_head(rf"(?:{_GO_VERBS}) (?:back )?to"), None, _go),
     _Form(_head(_MOVE_VERBS), _relation(_PREPOSITIONS), _placed),
