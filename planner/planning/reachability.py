@@ -98,6 +98,9 @@ def _why(world: World, goal: Goal, atom: Atom, acting: Sequence[str], task: Grou
     handler = dict(goal.handlers).get(item)
     if handler is not None and handler not in acting:
         return f"{item} is addressed to {handler}, which does not act in this plan"
+    carrier = _carrier_of(world, item)
+    if carrier is not None and carrier not in acting:
+        return f"{item} rests on {carrier}'s platform, and {carrier} does not act in this plan"
     if atom.predicate == "holding":
         return _cannot_pick(world, item, [atom.args[0]], facts)
     surface = world.surface(atom.args[1])
@@ -111,6 +114,13 @@ def _why(world: World, goal: Goal, atom: Atom, acting: Sequence[str], task: Grou
     if not placers:
         return _cannot_place(world, surface.id, acting, handler)
     return _cannot_pick(world, item, placers, facts)
+
+
+def _carrier_of(world: World, item: str) -> str | None:
+    """The robot whose platform ``item`` rests on (only that robot picks it from there)."""
+    location = world.objects[item].location
+    surface = world.surfaces.get(getattr(location, "surface", ""))
+    return surface.carried_by if surface is not None else None
 
 
 def _cannot_place(world: World, surface: str, acting: Sequence[str], handler: str | None) -> str:

@@ -72,7 +72,7 @@ def test_unreachable_goal_says_so(rotor):
         w, parse_goal("box1 on press table", w), rotor.profiles, robots=()
     )  # nobody may act
     assert result.status is PlanStatus.UNSOLVABLE
-    assert "no sequence of skills" in result.message
+    assert "no robot acts in this plan" in result.message  # refused by the relaxed check
 
 
 def test_multi_robot_plans_over_all_robots_unless_one_is_named(factory):
