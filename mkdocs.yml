@@ -10,6 +10,7 @@ nav:
   - Home: index.md
   - Command line and Python API: usage.md
   - Goals: goals.md
+  - Goal grammar: goals-grammar.md
   - Scenarios: scenarios.md
   - Runs: runs.md
   - Web console: console.md

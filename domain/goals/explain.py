@@ -12,9 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from domain.errors import GoalError
-from domain.goals.goal import AnyOf, Clause
+from domain.goals.capacity import over_capacity
+from domain.goals.goal import AnyOf, Clause, Goal
 from domain.goals.names import Tier, entities, find, singular, words
 from domain.goals.parse import parse_goal, split_clauses
+from domain.goals.refusal import Refusal
+from domain.goals.slots import NUMBERS
 from domain.predicates import ENTITY_TYPES
 from domain.world.model import World
 
@@ -24,8 +27,16 @@ _VERBS = (
     " travel head return back pick up hold grab grasp please"
 )
 _RELATIONS = "to onto into on top of at in is are holding holds grasping has"
-_DETERMINERS = "the a an any some one either all every each both"
-GRAMMAR_WORDS = frozenset(w for group in (_VERBS, _RELATIONS, _DETERMINERS) for w in group.split())
+_DETERMINERS = "the a an any some one either all every each both other another of"
+_FORMS = (
+    "clear off clean empty unload free nothing no is are left remains stays cleared emptied or"
+    " brings puts places sets lays moves takes carries delivers transports fetches gets sends"
+    " drives goes navigates travels heads returns picks grabs grasps holds clears empties unloads"
+    " should must will can shall"
+)
+GRAMMAR_WORDS = frozenset(
+    w for group in (_VERBS, _RELATIONS, _DETERMINERS, _FORMS) for w in group.split()
+) | frozenset(NUMBERS)
 _RELATION = {"on": "on", "robot_at": "at", "holding": "holding"}
 
 
@@ -57,23 +68,28 @@ class ClauseExplanation:
 
 @dataclass(frozen=True)
 class GoalExplanation:
-    """The whole goal: ``ok`` when it parses as one goal (``error`` says why not)."""
+    """The whole goal: ``ok`` when it parses as one goal (``error`` says why not);
+    ``refusal``: why a goal that reads cannot be met, when counting alone tells (capacity)."""
 
     text: str
     ok: bool
     clauses: tuple[ClauseExplanation, ...] = field(default=())
     literals: tuple[str, ...] = ()
     error: str = ""
+    refusal: Refusal | None = None
 
 
 def explain_goal(text: str, world: World, robot: str | None = None) -> GoalExplanation:
     """Explain goal ``text`` against ``world`` (``robot`` as for ``parse_goal``)."""
-    clauses = tuple(_explain_clause(c, world, robot) for c in _clauses(text, world, robot))
+    texts = _clauses(text, world, robot)
+    clauses = tuple(_explain_clause(texts, i, world, robot) for i in range(len(texts)))
     try:
         goal = parse_goal(text, world, robot)
     except GoalError as e:
         return GoalExplanation(text, False, clauses, (), str(e))
-    return GoalExplanation(text, True, clauses, tuple(goal.literals))
+    return GoalExplanation(
+        text, True, clauses, tuple(goal.literals), refusal=over_capacity(world, goal)
+    )
 
 
 def _clauses(text: str, world: World, robot: str | None) -> list[str]:
@@ -104,17 +120,36 @@ def _reads(clause: str, world: World, robot: str | None) -> bool:
     return True
 
 
-def _explain_clause(clause: str, world: World, robot: str | None) -> ClauseExplanation:
+def _explain_clause(texts: list[str], i: int, world: World, robot: str | None) -> ClauseExplanation:
+    """Clause ``i`` alone, or, where it reads only after the clauses before it ("the other
+    box ..."), as the part it adds to them."""
+    clause = texts[i]
     names = tuple(_names(clause, world))
     unknown = tuple(_unknown_words(clause, world))
+    prev: Goal | None = None
     try:
         goal = parse_goal(clause, world, robot)
     except GoalError as e:
-        return ClauseExplanation(clause, False, error=str(e), names=names, unknown=unknown)
-    meaning = "; ".join(describe(c) for c in goal.clauses)
-    return ClauseExplanation(
-        clause, True, f"{clause} -> {meaning}", tuple(goal.literals), "", names
+        try:  # in context: what this clause adds to the goal of the clauses before it
+            goal = parse_goal(" and ".join(texts[: i + 1]), world, robot)
+            prev = parse_goal(" and ".join(texts[:i]), world, robot) if i else None
+        except GoalError:
+            return ClauseExplanation(clause, False, error=str(e), names=names, unknown=unknown)
+    if prev is None:
+        added, cleared, handlers = goal.clauses, goal.cleared, goal.handlers
+        literals = tuple(goal.literals)
+    else:
+        added = goal.clauses[len(prev.clauses) :]
+        cleared = tuple(c for c in goal.cleared if c not in prev.cleared)
+        handlers = tuple(h for h in goal.handlers if h not in prev.handlers)
+        literals = tuple(str(c) for c in added)
+    meaning = "; ".join(
+        [describe(c) for c in added]
+        + [f"nothing on {s}" for s in cleared]
+        + [f"by {r} only" for r in dict.fromkeys(r for _, r in handlers)]
+        + (["a different one from the clauses before"] if prev is not None else [])
     )
+    return ClauseExplanation(clause, True, f"{clause} -> {meaning}", literals, "", names)
 
 
 def describe(clause: Clause) -> str:

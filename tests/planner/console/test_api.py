@@ -138,7 +138,8 @@ def test_unsolvable_goal_is_a_plan_status_not_an_error(client: TestClient) -> No
     body = {"scenario": "factory_small", "goal": "box1 on platform", "robot": "pr2"}  # no platform
     r = client.post("/api/plan", json=body)
     assert r.status_code == 200
-    assert r.json()["status"] == "unsolvable" and "no sequence of skills" in r.json()["message"]
+    assert r.json()["status"] == "unsolvable"
+    assert "cannot be met (reach)" in r.json()["message"]  # the clause and its cause
 
 
 @pytest.mark.parametrize(
