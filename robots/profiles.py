@@ -98,6 +98,29 @@ MEASURED_BY = "skillplan bench trials --trials 6 --jobs 1"
 
 
 @dataclass(frozen=True)
+class DepthSensor:
+    """A structured-light depth camera (Kinect class; both robots' perception cameras).
+
+    width x height [px] (the MJCF camera's ``fovy`` gives the focal length); near .. far: the
+    measuring range [m]; sigma_k: depth noise coefficient [1/m], the standard deviation of a depth
+    being ``sigma_k * z**2`` (Khoshelham and Elberink 2012: about 1.5 mm at 1 m, 4 cm at 5 m);
+    grazing_start .. grazing_end [deg]: angles between the viewing ray and the surface normal
+    over which a pixel's dropout probability rises from 0 to 1 (the projected pattern is lost).
+    """
+
+    width: int = 640
+    height: int = 480
+    near: float = 0.4  # modelling choice: Kinect v1 near mode
+    far: float = 5.0
+    sigma_k: float = 1.6e-3
+    grazing_start: float = 70.0
+    grazing_end: float = 85.0
+
+
+KINECT = DepthSensor()
+
+
+@dataclass(frozen=True)
 class SimProfile:
     """A robot model for the simulation: the skill-facing profile plus MJCF names and data.
 
@@ -134,6 +157,7 @@ class SimProfile:
     wrist_camera: str
     postures: Mapping[str, Posture] = field(default_factory=dict)
     durations: SkillDurations = SkillDurations(8.0, 8.0, 1.0, "assumed", 5.0)
+    depth_sensor: DepthSensor = KINECT
 
     @property
     def name(self) -> str:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
+from typing import Literal
 
 import mujoco
 import numpy as np
@@ -32,6 +33,9 @@ from robots.sim.arm.planner import ArmPlanner, PlannerName, time_parameterize
 from robots.sim.arm.tracking import track
 from robots.sim.base import navigation
 from robots.sim.sensing import gaze, perception
+from robots.sim.sensing.depth_renderer import depth_renderer
+from robots.sim.sensing.images import ImagePerception
+from robots.sim.sensing.images import Target as ImageTarget
 from robots.sim.world.scene import Scene
 from skills.primitives import (
     Approach,
@@ -49,6 +53,8 @@ from skills.primitives import (
 log = logging.getLogger(__name__)
 
 StepHook = Callable[[mujoco.MjModel, mujoco.MjData], None]
+Perception = Literal["images", "geometric"]
+PERCEPTION: tuple[Perception, ...] = ("images", "geometric")
 BASE_HOLD_GAIN = 5.0  # [1/s]: velocity command per unit of base pose error
 BASE_HOLD_CAP = np.array([0.05, 0.05, 0.1])  # [m/s, m/s, rad/s]
 LOOK_SAMPLES = 8  # head configurations checked against the arm on the way of a look
@@ -60,7 +66,9 @@ class SimPrimitives:
     seed: perception noise and IK restarts; ik_solver: QP back end of move_arm's IK (the
     Cartesian motion always uses daqp: one small QP per control period); planner: OMPL planner;
     plan_timeout_s: wall-clock planning budget [s]; speed: fraction of the joint velocity
-    limits used by planned motions.
+    limits used by planned motions; perception: ``images`` (detections from rendered depth
+    images, :mod:`robots.sim.sensing.images`) or ``geometric`` (true poses through field of view,
+    occlusion rays and noise, :mod:`robots.sim.sensing.perception`).
     """
 
     def __init__(
@@ -74,6 +82,7 @@ class SimPrimitives:
         plan_timeout_s: float = 1.0,
         speed: float = 0.5,
         on_step: StepHook | None = None,
+        perception: Perception = "geometric",
     ) -> None:
         self.scene, self.robot_id = scene, robot_id
         self.model, self.data = scene.model, scene.data
@@ -97,6 +106,12 @@ class SimPrimitives:
         self._solvers: dict[FreeJoints, IKSolver] = {"arm": self.ik}
         self.gaze = gaze.camera_gaze(self.model, self.handle)
         self.cameras = self._find_cameras()  # perception's camera ids, main camera first
+        self.perception = perception
+        self.eyes: ImagePerception | None = None
+        if perception == "images":
+            sensor = self.handle.profile.depth_sensor
+            renderer = depth_renderer(scene, self.model)
+            self.eyes = ImagePerception(self.model, renderer, sensor, np.random.default_rng(seed))
         self.park()
 
     # stepping ------------------------------------------------------------------------------
@@ -151,6 +166,8 @@ class SimPrimitives:
     def detect(self, surface: str | None = None) -> tuple[Detection, ...]:
         """Objects seen by any of the robot's cameras (see :mod:`robots.sim.sensing.perception`)."""
         d = self._kinematics()
+        if self.eyes is not None:
+            return self._detect_in_images(d, surface)
         targets = []
         for oid, body in self.scene.object_bodies.items():
             sx, sy, sz = self.scene.world.objects[oid].size
@@ -160,6 +177,17 @@ class SimPrimitives:
         return perception.detect(
             self.model, d, cams, targets, robot, self._surface_geoms(), self.rng, surface=surface
         )
+
+    def _detect_in_images(self, d: mujoco.MjData, surface: str | None) -> tuple[Detection, ...]:
+        """Detections from the depth images of the robot's cameras."""
+        assert self.eyes is not None
+        m, targets = self.model, []
+        for oid, body in self.scene.object_bodies.items():
+            first, count = int(m.body_geomadr[body]), int(m.body_geomnum[body])
+            size = self.scene.world.objects[oid].size
+            targets.append(ImageTarget(oid, tuple(range(first, first + count)), size))
+        seen = self.eyes.detect(d, self.cameras, targets, self._surface_geoms())
+        return tuple(x for x in seen if surface is None or x.surface == surface)
 
     def in_view(self, target: Pose) -> bool:
         """Whether ``target``'s position lies in the field of view of one of the robot's

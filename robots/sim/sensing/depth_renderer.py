@@ -1,0 +1,96 @@
+"""Rendering depth and segmentation images of a scene's cameras, in one thread of its own.
+
+Skills run in threads of their own (one per skill call, :mod:`robots.sim.world.lockstep`) and an
+OpenGL context belongs to the thread that made it, so the images are drawn by one long-lived
+thread per scene: it owns one ``mujoco.Renderer`` per image size, made on first use and reused,
+and an ``MjData`` of its own into which it puts the joint positions it is handed (forward
+kinematics only): rendering never touches the simulation. Images are drawn only when perception
+asks for them. Quality: no shadows, no multisampling (a blended edge pixel would carry a label
+that is neither object's).
+"""
+
+from __future__ import annotations
+
+import weakref
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from robots.sim.sensing.render import Renderers
+from robots.sim.sensing.worker import pose_state
+from robots.sim.world.offscreen import Quality
+
+RAW = Quality(shadows=False, shadowsize=1024, samples=0)
+Raw = tuple[NDArray[np.float64], NDArray[np.int32]]  # depth (h, w) [m], geom id (h, w) or -1
+
+
+class DepthRenderer:
+    """Draws true depth and geom-label images (h, w) of ``model``'s cameras for given joint
+    positions, in its own thread."""
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        self.model = model
+        self._pool: Renderers | None = Renderers(model)
+        self._data = mujoco.MjData(model)
+        self._thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix="depth")
+        self.drawn = 0  # images drawn (depth and labels of one camera count one)
+
+    def render(
+        self, qpos: NDArray[np.float64], cameras: Sequence[int], width: int, height: int
+    ) -> list[Raw]:
+        """Depth [m] (distance along the optical axis) and geom labels of each camera for joint
+        positions ``qpos`` (nq,) (copied)."""
+        job = self._thread.submit(self._draw, np.array(qpos, dtype=float), list(cameras), width, height)
+        return job.result()
+
+    def _draw(self, qpos: NDArray[np.float64], cameras: list[int], width: int, height: int) -> list[Raw]:
+        if self._pool is None:
+            raise RuntimeError("the depth renderer is closed")
+        pose_state(self.model, self._data, qpos)
+        r = self._pool.get(width, height, RAW)
+        out = []
+        for cam in cameras:
+            r.enable_depth_rendering()
+            r.update_scene(self._data, camera=cam)
+            depth = np.asarray(r.render(), dtype=np.float64)
+            r.disable_depth_rendering()
+            r.enable_segmentation_rendering()
+            r.update_scene(self._data, camera=cam)
+            seg = np.asarray(r.render())
+            r.disable_segmentation_rendering()
+            geom = mujoco.mjtObj.mjOBJ_GEOM
+            labels = np.where(seg[..., 1] == geom, seg[..., 0], -1).astype(np.int32)
+            out.append((depth, labels))
+            self.drawn += 1
+        return out
+
+    def close(self) -> None:
+        """Free the renderers (in their thread) and stop the thread."""
+        pool, self._pool = self._pool, None
+        try:
+            if pool is not None:
+                self._thread.submit(pool.close).result()
+        except RuntimeError:  # at interpreter exit the thread is gone; so is the context
+            pass
+        self._thread.shutdown(wait=True)
+
+
+_BY_SCENE: dict[int, DepthRenderer] = {}
+
+
+def depth_renderer(scene: object, model: mujoco.MjModel) -> DepthRenderer:
+    """The scene's depth renderer (one per scene, closed when the scene is freed)."""
+    key = id(scene)
+    if key not in _BY_SCENE:
+        _BY_SCENE[key] = r = DepthRenderer(model)
+        weakref.finalize(scene, _close, key)
+    return _BY_SCENE[key]
+
+
+def _close(key: int) -> None:
+    r = _BY_SCENE.pop(key, None)
+    if r is not None:
+        r.close()

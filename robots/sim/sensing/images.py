@@ -1,0 +1,240 @@
+"""Detections from rendered depth images: tabletop segmentation of a Kinect-class point cloud.
+
+For every perception camera of the robot, one depth image and one instance-label image are
+rendered (:mod:`robots.sim.sensing.depth_renderer`), the depth gets the sensor's noise
+(:mod:`robots.sim.sensing.depth`) and is back-projected to world points. Then, as the tabletop
+object detector of the system this project follows:
+
+1. the support planes: each known surface's labelled points, RANSAC and a least-squares refit
+   (:mod:`robots.sim.sensing.plane`): that measures the surface's height and tilt;
+2. the objects: each object label's points (the instance segmenter's stand-in) split into
+   clusters (8-connected pixels; the largest and those within the object's diagonal of it are
+   the object, stray flying pixels are not); fewer than ``MIN_PIXELS`` valid pixels: not seen;
+3. a box of the object's known size fitted on the plane under it (:mod:`robots.sim.sensing.boxfit`);
+   the plane under it is a surface seen within ``NEAR`` of the object whose height fits the box's
+   top; none: the object is reported with no surface and its points' centroid as position (held
+   in a gripper, lying on something unknown).
+
+Occlusion and the field of view come from the images only: what is hidden has no pixels, what
+is cut by a nearer surface or the image border is found at the mask's boundary.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage
+
+from domain.world.pose import Pose
+from robots.profiles import DepthSensor
+from robots.sim.sensing.boxfit import BoxFit, FitStatus, fit_box
+from robots.sim.sensing.depth import DepthImage, Intrinsics, add_noise
+from robots.sim.sensing.depth_renderer import DepthRenderer
+from robots.sim.sensing.plane import Plane, fit_plane
+from skills.primitives import Detection
+
+MIN_PIXELS = 40  # valid pixels for an object to count as seen
+MIN_CLUSTER = 8  # [px] smaller clusters are flying pixels
+NEAR = 0.15  # [m] beyond the object's half diagonal, where its support must have been seen
+PLANE_SAMPLES = 3000  # surface points a plane is fitted to (subsampled)
+DEPTH_STEP = 0.01  # [m] a neighbour nearer than this is in front (the mask is cut there)
+
+
+@dataclass(frozen=True)
+class Target:
+    """A detectable box: object id, its geom ids and size (x, y, z) [m]."""
+
+    object_id: str
+    geoms: tuple[int, ...]
+    size: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """What one camera made of one object: the detection's estimate (pose None when not
+    fitted), the fit's status, valid pixels, camera-to-centre distance [m] and the fraction of
+    the mask's boundary next to something nearer or the image border."""
+
+    object_id: str
+    camera: int
+    status: str
+    pose: Pose | None
+    surface: str | None
+    pixels: int
+    distance: float
+    cut: float
+
+    def to_json(self) -> dict[str, object]:
+        out: dict[str, object] = {"object": self.object_id, "camera": self.camera}
+        out |= {"status": self.status, "surface": self.surface, "pixels": self.pixels}
+        out |= {"distance_m": round(self.distance, 3), "cut": round(self.cut, 3)}
+        if self.pose is not None:
+            out["xyz"] = [round(float(v), 4) for v in self.pose.t]
+            out["yaw_deg"] = round(math.degrees(self.pose.yaw), 2)
+        return out
+
+
+class ImagePerception:
+    """Detections from the depth images of one robot's cameras (noise from ``rng``)."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        renderer: DepthRenderer,
+        sensor: DepthSensor,
+        rng: np.random.Generator,
+    ) -> None:
+        self.model, self.renderer, self.sensor, self.rng = model, renderer, sensor, rng
+        self.last: tuple[Estimate, ...] = ()  # the estimates of the last detect
+        self.images: tuple[DepthImage, ...] = ()  # the measured images of the last detect
+
+    def capture(self, data: mujoco.MjData, cameras: Sequence[int]) -> tuple[DepthImage, ...]:
+        """Measured (noisy) depth images of ``cameras`` for the state of ``data`` (kinematics
+        and cameras current)."""
+        s = self.sensor
+        raw = self.renderer.render(data.qpos, cameras, s.width, s.height)
+        out = []
+        for cam, (depth, labels) in zip(cameras, raw, strict=True):
+            k = Intrinsics.of(float(self.model.cam_fovy[cam]), s.width, s.height)
+            noisy = add_noise(depth, k, s, self.rng)
+            rot = data.cam_xmat[cam].reshape(3, 3).copy()
+            out.append(DepthImage(cam, noisy, labels, k, rot, data.cam_xpos[cam].copy()))
+        return tuple(out)
+
+    def detect(
+        self,
+        data: mujoco.MjData,
+        cameras: Sequence[int],
+        targets: Sequence[Target],
+        surface_of: Mapping[int, str],
+    ) -> tuple[Detection, ...]:
+        """Detections of the targets seen in any camera's image (per object, the estimate of
+        the camera that saw most of it, a fitted one first)."""
+        self.images = self.capture(data, cameras)
+        best: dict[str, Estimate] = {}
+        for img in self.images:
+            planes = _planes(img, surface_of, self.sensor, self.rng)
+            for t in targets:
+                e = _estimate(img, t, planes)
+                if e is not None and _better(e, best.get(t.object_id)):
+                    best[t.object_id] = e
+        self.last = tuple(best.values())
+        return tuple(
+            Detection(e.object_id, e.pose, e.surface)
+            for e in self.last
+            if e.pose is not None
+        )
+
+
+def _better(e: Estimate, other: Estimate | None) -> bool:
+    if other is None:
+        return True
+    return (e.pose is not None, e.surface is not None, e.pixels) > (
+        other.pose is not None,
+        other.surface is not None,
+        other.pixels,
+    )
+
+
+def _planes(
+    img: DepthImage, surface_of: Mapping[int, str], sensor: DepthSensor, rng: np.random.Generator
+) -> dict[str, Plane]:
+    """The support plane of every known surface with enough points in ``img``."""
+    pts = img.world_points
+    valid = np.isfinite(img.depth)
+    out: dict[str, Plane] = {}
+    for geom, sid in surface_of.items():
+        mask = valid & (img.labels == geom)
+        if mask.sum() < 50:
+            continue
+        p = pts[mask]
+        if len(p) > PLANE_SAMPLES:
+            p = p[rng.choice(len(p), PLANE_SAMPLES, replace=False)]
+        z = float(np.median(img.depth[mask]))
+        plane = fit_plane(p, max(0.004, 3 * sensor.sigma_k * z * z), rng)
+        if plane is not None:
+            out[sid] = plane
+    return out
+
+
+def _estimate(img: DepthImage, t: Target, planes: Mapping[str, Plane]) -> Estimate | None:
+    """The estimate of target ``t`` from ``img``; None when it has no pixels at all."""
+    mask = np.isin(img.labels, t.geoms)
+    if not mask.any():
+        return None
+    valid = _object_pixels(img, mask, t.size)
+    pts = img.world_points[valid]
+    hidden_px = _cut_boundary(img, mask)
+    boundary = int((mask & ~ndimage.binary_erosion(mask)).sum())
+    cut = float(hidden_px.sum()) / max(boundary, 1)
+    n = len(pts)
+    dist = float(np.linalg.norm(pts.mean(axis=0) - img.pos)) if n else math.inf
+    if n < MIN_PIXELS:
+        return Estimate(t.object_id, img.camera, "too few pixels", None, None, n, dist, cut)
+    hidden = img.world_points[hidden_px & np.isfinite(img.depth)]
+    fit, surface = _support(pts, planes, t.size, hidden)
+    if fit is None or fit.pose is None:
+        status = fit.status.value if fit is not None else "no support plane seen"
+        if fit is not None and fit.status is FitStatus.SIZE_MISMATCH:
+            return Estimate(t.object_id, img.camera, status, None, None, n, dist, cut)
+        pose = Pose.from_xyz_yaw(*(float(v) for v in pts.mean(axis=0)), 0.0)
+        return Estimate(t.object_id, img.camera, status, pose, None, n, dist, cut)
+    dist = float(np.linalg.norm(fit.pose.t - img.pos))
+    return Estimate(t.object_id, img.camera, fit.status.value, fit.pose, surface, n, dist, cut)
+
+
+def _support(
+    pts: NDArray[np.float64],
+    planes: Mapping[str, Plane],
+    size: tuple[float, float, float],
+    hidden: NDArray[np.float64],
+) -> tuple[BoxFit | None, str | None]:
+    """The best box fit over the planes seen near the points, and that plane's surface."""
+    xy = pts[:, :2].mean(axis=0)
+    radius = math.hypot(size[0], size[1]) / 2 + NEAR
+    fits = [(fit_box(pts, p, size, hidden), sid) for sid, p in planes.items() if p.near(xy, radius)]
+    if not fits:
+        return None, None
+    ok = [(f, sid) for f, sid in fits if f.ok]
+    if ok:
+        return min(ok, key=lambda fs: abs(fs[0].top - size[2]))
+    return fits[0][0], None
+
+
+def _object_pixels(img: DepthImage, mask: NDArray[np.bool_], size: tuple[float, float, float]) -> NDArray[np.bool_]:
+    """The object's valid pixels: its 8-connected clusters, the largest and those whose points
+    lie within the object's diagonal of it (the rest are flying pixels)."""
+    valid = mask & np.isfinite(img.depth)
+    labels, n = ndimage.label(valid, structure=np.ones((3, 3)))
+    if n <= 1:
+        return valid
+    counts = np.bincount(labels.ravel())[1:]
+    keep = np.zeros(n + 1, dtype=bool)
+    pts = img.world_points
+    main = int(np.argmax(counts)) + 1
+    centre = np.median(pts[labels == main], axis=0)
+    diag = float(np.linalg.norm(size))
+    for k in range(1, n + 1):
+        if counts[k - 1] >= MIN_CLUSTER:
+            c = np.median(pts[labels == k], axis=0)
+            keep[k] = bool(np.linalg.norm(c - centre) <= diag)
+    return keep[labels] & valid
+
+
+def _cut_boundary(img: DepthImage, mask: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """Pixels of ``mask`` on the image border or next to a pixel of something else nearer
+    (by ``DEPTH_STEP``): where a part of the object may be hidden."""
+    cut = np.zeros_like(mask)
+    cut[0, :], cut[-1, :], cut[:, 0], cut[:, -1] = mask[0, :], mask[-1, :], mask[:, 0], mask[:, -1]
+    d = np.nan_to_num(img.depth, nan=np.inf)
+    for axis in (0, 1):
+        for shift in (1, -1):
+            nb_mask = np.roll(mask, shift, axis=axis)
+            nb_depth = np.roll(d, shift, axis=axis)
+            cut |= mask & ~nb_mask & (nb_depth < d - DEPTH_STEP) & np.isfinite(img.depth)
+    return cut
