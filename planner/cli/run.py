@@ -18,7 +18,7 @@ from planner.cli.common import (
     say,
     session_of,
 )
-from planner.execution.backends import BACKENDS, DEFAULT_BACKEND
+from planner.execution.backends import BACKENDS, DEFAULT_BACKEND, PERCEPTION
 from planner.execution.dispatch import CONCURRENCY
 from planner.execution.executor import RunResult
 from planner.execution.session import resume_run
@@ -77,6 +77,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "on a plan of least makespan; sequential: one step at a time, on a plan of least sum of "
         "durations (default parallel)",
     )
+    p.add_argument(
+        "--perception",
+        default="images",
+        choices=PERCEPTION,
+        help="how the sim backend's robots see: images (objects fitted to rendered depth images) "
+        "or geometric (true poses through field-of-view and occlusion checks, with noise) "
+        "(default images)",
+    )
     add_video(p)
     add_json(p)
     p.set_defaults(run=run)
@@ -102,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
             video=args.video,
             progress=_progress,
             concurrency=args.concurrency,
+            perception=args.perception,
         )
     if args.json:
         emit_json(result.to_json())

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 from domain.errors import BadInputError
 from domain.world.model import World
@@ -13,13 +14,28 @@ from skills.faults import FaultPlan
 from skills.profile import RobotProfile
 from skills.symbolic import SymbolicBackend
 
+Perception = Literal["images", "geometric"]
+PERCEPTION: tuple[Perception, ...] = ("images", "geometric")  # the sim backend's; images default
+
 
 @dataclass(frozen=True)
 class BackendOptions:
+    """perception (sim): ``images``, detections from rendered depth images, or ``geometric``,
+    true poses through field-of-view and occlusion checks with noise."""
+
     faults: FaultPlan
     seed: int = 0
     run_dir: Path | None = None
     video: Path | None = None
+    perception: Perception = "images"
+
+
+def check_perception(perception: str) -> Perception:
+    """The perception named, or BadInputError naming the choices."""
+    for p in PERCEPTION:
+        if perception == p:
+            return p
+    raise BadInputError(f"perception {perception!r}: choose one of {', '.join(PERCEPTION)}")
 
 
 Factory = Callable[[World, Mapping[str, RobotProfile], BackendOptions], Backend]

@@ -270,6 +270,8 @@ class Executor:
     def _commit(self, outcome: SkillResult, began: float) -> None:
         for event in self.backend.drain_events():
             self.trace.write("fault", what=event)
+        for seen in getattr(self.backend, "drain_detections", list)():  # sim with images
+            self.trace.write("detection", **seen)
         record = outcome.to_json()
         self.trace.write("step", **record)
         if self.store is not None:

@@ -30,7 +30,13 @@ from domain.store.world_store import WorldStore
 from domain.world.entities import Robot
 from domain.world.model import World
 from planner.errors import PlannerError
-from planner.execution.backends import DEFAULT_BACKEND, BackendOptions, check_video, make_backend
+from planner.execution.backends import (
+    DEFAULT_BACKEND,
+    BackendOptions,
+    check_perception,
+    check_video,
+    make_backend,
+)
 from planner.execution.dispatch import CONCURRENCY, Concurrency, in_flight
 from planner.execution.executor import Executor, Progress, RunResult, StepRecord
 from planner.execution.resume import open_run_folder, open_store, restore_physics, resumed_faults
@@ -134,6 +140,7 @@ class Session:
         video: str | Path | None = None,
         progress: Progress | None = None,
         concurrency: Concurrency = "parallel",
+        perception: str = "images",
     ) -> RunResult:
         """Plan ``goal_text`` and execute it, checking every condition and replanning on failure.
 
@@ -141,7 +148,8 @@ class Session:
         faults: ``KIND[@WHEN],...`` (see skills.faults); seed: faults, noise and sampling;
         max_replans: replanning budget (>= 0); run_dir: the run folder (must be empty or absent;
         default runs/SCENARIO-TIME); video: an .mp4 to record (sim); progress: called as
-        ``progress(k, n, call, elapsed_s)`` before each step. The world model of this session
+        ``progress(k, n, call, elapsed_s)`` before each step; perception (sim): ``images``
+        (from rendered depth images) or ``geometric`` (true poses, checked rays). The world model of this session
         is updated in place; the run folder holds run.json, world.sqlite, trace.jsonl and
         result.json (``RunResult.to_json()``).
         """
@@ -156,6 +164,7 @@ class Session:
             video=video,
             progress=progress,
             concurrency=concurrency,
+            perception=perception,
         ).execute()
 
     def prepare_run(
@@ -172,6 +181,7 @@ class Session:
         progress: Progress | None = None,
         concurrency: Concurrency = "parallel",
         trace: Callable[[Path], Trace] | None = None,
+        perception: str = "images",
     ) -> PreparedRun:
         """:meth:`run` in two halves: check the options, make the run folder (run.json,
         world.sqlite) and the backend now; ``.execute()`` runs it. trace: makes the trace
@@ -186,13 +196,14 @@ class Session:
             raise BadInputError(
                 f"concurrency {concurrency!r}: choose one of {', '.join(CONCURRENCY)}"
             )
+        seeing = check_perception(perception)
         goal = self.goal(goal_text)
         self.last_goal = goal_text
         fault_plan = parse_faults(faults, seed)
         video_path = Path(video) if video is not None else None
         check_video(backend, video_path)
         folder = new_run_dir(Path(run_dir) if run_dir is not None else None, self.source)
-        opts = BackendOptions(fault_plan, seed, folder, video_path)
+        opts = BackendOptions(fault_plan, seed, folder, video_path, seeing)
         truth = make_backend(backend, self.world.copy(), self.profiles, opts)
         meta = run_meta(
             scenario=scenario_ref(self.source),
@@ -204,6 +215,7 @@ class Session:
             planner=planner,
             max_replans=max_replans,
             concurrency=concurrency,
+            perception=seeing,
         )
         write_json(folder / "run.json", meta)
         store = WorldStore.create(folder / "world.sqlite", self.world, meta)
@@ -235,7 +247,8 @@ def resume_run(
     goal = session.goal(meta["goal"])
     seed = int(meta.get("seed", 0))
     first = store.last_step()
-    opts = BackendOptions(resumed_faults(folder), seed + first, folder.path, video_path)
+    seeing = check_perception(str(meta.get("perception", "images")))
+    opts = BackendOptions(resumed_faults(folder), seed + first, folder.path, video_path, seeing)
     truth = make_backend(meta["backend"], session.world.copy(), session.profiles, opts)
     if restore_physics(truth, folder, first):
         log.info("resuming %s after step %d: physics restored", folder.path, first)

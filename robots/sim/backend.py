@@ -60,7 +60,13 @@ class SimBackend:
         run_dir = opts.run_dir
         self.recorder = Recorder(self.scene, opts.video, run_dir / "keyframes" if run_dir else None)
         self.prims = {
-            rid: SimPrimitives(self.scene, rid, seed=opts.seed + k, on_step=self._on_step)
+            rid: SimPrimitives(
+                self.scene,
+                rid,
+                seed=opts.seed + k,
+                on_step=self._on_step,
+                perception=opts.perception,
+            )
             for k, rid in enumerate(sorted(truth.robots))
         }
         for obj in truth.objects.values():  # a resumed run: what the belief has in a gripper
@@ -149,6 +155,14 @@ class SimBackend:
     def drain_events(self) -> list[str]:
         events, self.events = self.events, []
         return events
+
+    def drain_detections(self) -> list[dict[str, Any]]:
+        """The image detections' estimates since the last call (for the trace), by robot."""
+        out: list[dict[str, Any]] = []
+        for rid, prims in sorted(self.prims.items()):
+            if prims.eyes is not None:
+                out += [{"robot": rid, **e.to_json()} for e in prims.eyes.drain()]
+        return out
 
     def close(self) -> None:
         self.recorder.close()

@@ -69,13 +69,17 @@ def fit_box(
     axes = np.array([[math.cos(theta), math.sin(theta)], [-math.sin(theta), math.cos(theta)]])
     lo, hi = _span(q, axes)
     ext = hi - lo
-    if abs(ext[0] - size[0]) + abs(ext[1] - size[1]) > abs(ext[0] - size[1]) + abs(ext[1] - size[0]):
+    if abs(ext[0] - size[0]) + abs(ext[1] - size[1]) > abs(ext[0] - size[1]) + abs(
+        ext[1] - size[0]
+    ):
         axes = np.array([axes[1], -axes[0]])  # a quarter turn: the box's x along the other axis
         lo, hi = _span(q, axes)
         ext = hi - lo
     if ext[0] > size[0] + SIZE_TOL or ext[1] > size[1] + SIZE_TOL:
         return BoxFit(FitStatus.SIZE_MISMATCH, extent=(float(ext[0]), float(ext[1])), top=top)
-    th = (np.stack([hidden @ e1, hidden @ e2], axis=1) @ axes.T) if len(hidden) else np.empty((0, 2))
+    th = (
+        (np.stack([hidden @ e1, hidden @ e2], axis=1) @ axes.T) if len(hidden) else np.empty((0, 2))
+    )
     centre2, cut = [], []
     for k in range(2):
         c, truncated = _centre(float(lo[k]), float(hi[k]), size[k], th[:, k])
@@ -128,7 +132,9 @@ def _centre(lo: float, hi: float, length: float, hidden: NDArray[np.float64]) ->
     return (hi - length / 2, True) if lo_hidden else (lo + length / 2, True)
 
 
-def _pose(centre: NDArray[np.float64], x_axis: NDArray[np.float64], up: NDArray[np.float64], square: bool) -> Pose:
+def _pose(
+    centre: NDArray[np.float64], x_axis: NDArray[np.float64], up: NDArray[np.float64], square: bool
+) -> Pose:
     """The box pose with its x axis along ``x_axis`` (either way), heading canonical."""
     period = np.pi / 2 if square else np.pi
     yaw = math.atan2(x_axis[1], x_axis[0])

@@ -99,7 +99,9 @@ def grazing_angles(depth: FloatImage, intrinsics: Intrinsics) -> FloatImage:
     return np.nan_to_num(np.arccos(np.clip(cos, 0.0, 1.0)), nan=np.pi / 2)
 
 
-def add_noise(depth: FloatImage, intrinsics: Intrinsics, sensor: DepthSensor, rng: np.random.Generator) -> FloatImage:
+def add_noise(
+    depth: FloatImage, intrinsics: Intrinsics, sensor: DepthSensor, rng: np.random.Generator
+) -> FloatImage:
     """The measured depth (h, w) [m] of a true ``depth`` image: range limits, grazing dropouts
     and depth noise of standard deviation ``sigma_k * z**2`` (see the module docstring)."""
     angle = np.degrees(grazing_angles(depth, intrinsics))

@@ -43,10 +43,14 @@ class DepthRenderer:
     ) -> list[Raw]:
         """Depth [m] (distance along the optical axis) and geom labels of each camera for joint
         positions ``qpos`` (nq,) (copied)."""
-        job = self._thread.submit(self._draw, np.array(qpos, dtype=float), list(cameras), width, height)
+        job = self._thread.submit(
+            self._draw, np.array(qpos, dtype=float), list(cameras), width, height
+        )
         return job.result()
 
-    def _draw(self, qpos: NDArray[np.float64], cameras: list[int], width: int, height: int) -> list[Raw]:
+    def _draw(
+        self, qpos: NDArray[np.float64], cameras: list[int], width: int, height: int
+    ) -> list[Raw]:
         if self._pool is None:
             raise RuntimeError("the depth renderer is closed")
         pose_state(self.model, self._data, qpos)
@@ -85,7 +89,7 @@ def depth_renderer(scene: object, model: mujoco.MjModel) -> DepthRenderer:
     """The scene's depth renderer (one per scene, closed when the scene is freed)."""
     key = id(scene)
     if key not in _BY_SCENE:
-        _BY_SCENE[key] = r = DepthRenderer(model)
+        _BY_SCENE[key] = DepthRenderer(model)
         weakref.finalize(scene, _close, key)
     return _BY_SCENE[key]
 

@@ -92,6 +92,7 @@ class ImagePerception:
         self.model, self.renderer, self.sensor, self.rng = model, renderer, sensor, rng
         self.last: tuple[Estimate, ...] = ()  # the estimates of the last detect
         self.images: tuple[DepthImage, ...] = ()  # the measured images of the last detect
+        self._log: list[Estimate] = []  # every estimate since the last drain
 
     def capture(self, data: mujoco.MjData, cameras: Sequence[int]) -> tuple[DepthImage, ...]:
         """Measured (noisy) depth images of ``cameras`` for the state of ``data`` (kinematics
@@ -124,11 +125,15 @@ class ImagePerception:
                 if e is not None and _better(e, best.get(t.object_id)):
                     best[t.object_id] = e
         self.last = tuple(best.values())
+        self._log += self.last
         return tuple(
-            Detection(e.object_id, e.pose, e.surface)
-            for e in self.last
-            if e.pose is not None
+            Detection(e.object_id, e.pose, e.surface) for e in self.last if e.pose is not None
         )
+
+    def drain(self) -> list[Estimate]:
+        """Every estimate made since the last drain."""
+        out, self._log = self._log, []
+        return out
 
 
 def _better(e: Estimate, other: Estimate | None) -> bool:
@@ -182,7 +187,8 @@ def _estimate(img: DepthImage, t: Target, planes: Mapping[str, Plane]) -> Estima
         status = fit.status.value if fit is not None else "no support plane seen"
         if fit is not None and fit.status is FitStatus.SIZE_MISMATCH:
             return Estimate(t.object_id, img.camera, status, None, None, n, dist, cut)
-        pose = Pose.from_xyz_yaw(*(float(v) for v in pts.mean(axis=0)), 0.0)
+        c = pts.mean(axis=0)
+        pose = Pose.from_xyz_yaw(float(c[0]), float(c[1]), float(c[2]), 0.0)
         return Estimate(t.object_id, img.camera, status, pose, None, n, dist, cut)
     dist = float(np.linalg.norm(fit.pose.t - img.pos))
     return Estimate(t.object_id, img.camera, fit.status.value, fit.pose, surface, n, dist, cut)
@@ -206,7 +212,9 @@ def _support(
     return fits[0][0], None
 
 
-def _object_pixels(img: DepthImage, mask: NDArray[np.bool_], size: tuple[float, float, float]) -> NDArray[np.bool_]:
+def _object_pixels(
+    img: DepthImage, mask: NDArray[np.bool_], size: tuple[float, float, float]
+) -> NDArray[np.bool_]:
     """The object's valid pixels: its 8-connected clusters, the largest and those whose points
     lie within the object's diagonal of it (the rest are flying pixels)."""
     valid = mask & np.isfinite(img.depth)
