@@ -118,6 +118,10 @@ class DepthSensor:
 
 
 KINECT = DepthSensor()
+# the wrist cameras (modelling choice): a short-range stereo depth camera (RealSense D405 class:
+# 7 cm minimum range, sub-millimetre error at 15 cm), for the close look after a place, when the
+# arm hides the object from the head or mast camera
+CLOSE_RANGE = DepthSensor(width=320, height=240, near=0.07, far=1.0, sigma_k=4e-3)
 
 
 @dataclass(frozen=True)
@@ -158,6 +162,7 @@ class SimProfile:
     postures: Mapping[str, Posture] = field(default_factory=dict)
     durations: SkillDurations = SkillDurations(8.0, 8.0, 1.0, "assumed", 5.0)
     depth_sensor: DepthSensor = KINECT
+    wrist_sensor: DepthSensor = CLOSE_RANGE
 
     @property
     def name(self) -> str:

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.world.pose import Pose
+from robots.profiles import DepthSensor
 from robots.sim.arm import approach, gripper
 from robots.sim.arm.binding import FreeJoints, arm_io, free_joints, gripper_io, wrist_sensor
 from robots.sim.arm.cartesian import CartesianLimits, cartesian_move
@@ -109,9 +110,8 @@ class SimPrimitives:
         self.perception = perception
         self.eyes: ImagePerception | None = None
         if perception == "images":
-            sensor = self.handle.profile.depth_sensor
             renderer = depth_renderer(scene, self.model)
-            self.eyes = ImagePerception(self.model, renderer, sensor, np.random.default_rng(seed))
+            self.eyes = ImagePerception(self.model, renderer, np.random.default_rng(seed))
         self.park()
 
     # stepping ------------------------------------------------------------------------------
@@ -186,8 +186,18 @@ class SimPrimitives:
             first, count = int(m.body_geomadr[body]), int(m.body_geomnum[body])
             size = self.scene.world.objects[oid].size
             targets.append(ImageTarget(oid, tuple(range(first, first + count)), size))
-        seen = self.eyes.detect(d, self.cameras, targets, self._surface_geoms())
+        seen = self.eyes.detect(d, self._depth_cameras(), targets, self._surface_geoms())
         return tuple(x for x in seen if surface is None or x.surface == surface)
+
+    def _depth_cameras(self) -> list[tuple[int, DepthSensor]]:
+        """The cameras of image perception with their sensors: the main and other fixed
+        cameras (Kinect class), then the wrist camera (close range)."""
+        p = self.handle.profile
+        out = [(c, p.depth_sensor) for c in self.cameras]
+        wrist = mujoco.mj_name2id(
+            self.model, mujoco.mjtObj.mjOBJ_CAMERA, self.handle.name(p.wrist_camera)
+        )
+        return out + ([(int(wrist), p.wrist_sensor)] if wrist >= 0 else [])
 
     def in_view(self, target: Pose) -> bool:
         """Whether ``target``'s position lies in the field of view of one of the robot's

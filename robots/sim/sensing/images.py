@@ -68,11 +68,13 @@ class Estimate:
     pixels: int
     distance: float
     cut: float
+    truncated: bool = False
 
     def to_json(self) -> dict[str, object]:
         out: dict[str, object] = {"object": self.object_id, "camera": self.camera}
         out |= {"status": self.status, "surface": self.surface, "pixels": self.pixels}
         out |= {"distance_m": round(self.distance, 3), "cut": round(self.cut, 3)}
+        out["truncated"] = self.truncated
         if self.pose is not None:
             out["xyz"] = [round(float(v), 4) for v in self.pose.t]
             out["yaw_deg"] = round(math.degrees(self.pose.yaw), 2)
@@ -83,24 +85,21 @@ class ImagePerception:
     """Detections from the depth images of one robot's cameras (noise from ``rng``)."""
 
     def __init__(
-        self,
-        model: mujoco.MjModel,
-        renderer: DepthRenderer,
-        sensor: DepthSensor,
-        rng: np.random.Generator,
+        self, model: mujoco.MjModel, renderer: DepthRenderer, rng: np.random.Generator
     ) -> None:
-        self.model, self.renderer, self.sensor, self.rng = model, renderer, sensor, rng
+        self.model, self.renderer, self.rng = model, renderer, rng
         self.last: tuple[Estimate, ...] = ()  # the estimates of the last detect
         self.images: tuple[DepthImage, ...] = ()  # the measured images of the last detect
         self._log: list[Estimate] = []  # every estimate since the last drain
 
-    def capture(self, data: mujoco.MjData, cameras: Sequence[int]) -> tuple[DepthImage, ...]:
-        """Measured (noisy) depth images of ``cameras`` for the state of ``data`` (kinematics
-        and cameras current)."""
-        s = self.sensor
-        raw = self.renderer.render(data.qpos, cameras, s.width, s.height)
+    def capture(
+        self, data: mujoco.MjData, cameras: Sequence[tuple[int, DepthSensor]]
+    ) -> tuple[DepthImage, ...]:
+        """Measured (noisy) depth images of ``cameras`` (id, sensor) for the state of ``data``
+        (kinematics and cameras current)."""
         out = []
-        for cam, (depth, labels) in zip(cameras, raw, strict=True):
+        for cam, s in cameras:
+            depth, labels = self.renderer.render(data.qpos, [cam], s.width, s.height)[0]
             k = Intrinsics.of(float(self.model.cam_fovy[cam]), s.width, s.height)
             noisy = add_noise(depth, k, s, self.rng)
             rot = data.cam_xmat[cam].reshape(3, 3).copy()
@@ -110,7 +109,7 @@ class ImagePerception:
     def detect(
         self,
         data: mujoco.MjData,
-        cameras: Sequence[int],
+        cameras: Sequence[tuple[int, DepthSensor]],
         targets: Sequence[Target],
         surface_of: Mapping[int, str],
     ) -> tuple[Detection, ...]:
@@ -118,8 +117,8 @@ class ImagePerception:
         the camera that saw most of it, a fitted one first)."""
         self.images = self.capture(data, cameras)
         best: dict[str, Estimate] = {}
-        for img in self.images:
-            planes = _planes(img, surface_of, self.sensor, self.rng)
+        for img, (_, sensor) in zip(self.images, cameras, strict=True):
+            planes = _planes(img, surface_of, sensor, self.rng)
             for t in targets:
                 e = _estimate(img, t, planes)
                 if e is not None and _better(e, best.get(t.object_id)):
@@ -139,11 +138,11 @@ class ImagePerception:
 def _better(e: Estimate, other: Estimate | None) -> bool:
     if other is None:
         return True
-    return (e.pose is not None, e.surface is not None, e.pixels) > (
-        other.pose is not None,
-        other.surface is not None,
-        other.pixels,
-    )
+
+    def rank(x: Estimate) -> tuple[bool, bool, bool, int]:
+        return (x.pose is not None, x.surface is not None, not x.truncated, x.pixels)
+
+    return rank(e) > rank(other)
 
 
 def _planes(
@@ -191,7 +190,10 @@ def _estimate(img: DepthImage, t: Target, planes: Mapping[str, Plane]) -> Estima
         pose = Pose.from_xyz_yaw(float(c[0]), float(c[1]), float(c[2]), 0.0)
         return Estimate(t.object_id, img.camera, status, pose, None, n, dist, cut)
     dist = float(np.linalg.norm(fit.pose.t - img.pos))
-    return Estimate(t.object_id, img.camera, fit.status.value, fit.pose, surface, n, dist, cut)
+    part = any(fit.truncated)
+    return Estimate(
+        t.object_id, img.camera, fit.status.value, fit.pose, surface, n, dist, cut, part
+    )
 
 
 def _support(
