@@ -9,6 +9,7 @@ from planner.cli.bench import (
     lab,
     layouts,
     makespan,
+    perception,
     planning,
     primitives,
     reliability,
@@ -19,6 +20,7 @@ from planner.cli.bench import (
 
 BENCHES = (
     planning, trials, reliability, layouts, primitives, render, export, run, lab, makespan,
+    perception,
 )  # fmt: skip
 
 

@@ -8,7 +8,8 @@ refined); its extents (0.5th .. 99.5th percentile) are checked against the known
 width: longer than ``SIZE_TOL`` beyond the known size is a mismatch (not this object); shorter
 than ``TRUNCATED`` means a part is hidden, and the centre is put the known half size in from the
 end the camera saw whole (the other end is the one the hidden part's boundary pixels, next to a
-nearer surface or the image border, lie closest to). The heading is canonical: in (-90, 90] deg
+nearer surface or the image border, lie closest to); cut along both axes, or with no sign of
+where, it is too hidden to fit. The heading is canonical: in (-90, 90] deg
 (in (-45, 45] for a square footprint), as a box looks the same turned half a turn.
 """
 
@@ -35,6 +36,7 @@ class FitStatus(Enum):
     FITTED = "fitted"
     NOT_RESTING = "not resting on the plane"
     SIZE_MISMATCH = "larger than the known size"
+    TOO_HIDDEN = "too much of it hidden"
 
 
 @dataclass(frozen=True)
@@ -85,6 +87,8 @@ def fit_box(
         c, truncated = _centre(float(lo[k]), float(hi[k]), size[k], th[:, k])
         centre2.append(c)
         cut.append(truncated)
+    if all(cut) or any(c is None for c in centre2):
+        return BoxFit(FitStatus.TOO_HIDDEN, extent=(float(ext[0]), float(ext[1])), top=top)
     c2 = axes.T @ np.array(centre2)
     centre = e1 * c2[0] + e2 * c2[1] + plane.normal * (plane.d + size[2] / 2)
     x_axis = e1 * axes[0, 0] + e2 * axes[0, 1]
@@ -122,12 +126,15 @@ def _heading(q: NDArray[np.float64]) -> float:
     return float(fine[int(np.argmin(areas(fine)))]) % (np.pi / 2)
 
 
-def _centre(lo: float, hi: float, length: float, hidden: NDArray[np.float64]) -> tuple[float, bool]:
-    """The centre along one axis [m] and whether the seen extent was truncated."""
+def _centre(
+    lo: float, hi: float, length: float, hidden: NDArray[np.float64]
+) -> tuple[float | None, bool]:
+    """The centre along one axis [m] (None: truncated with no sign of where) and whether the
+    seen extent was truncated."""
     if hi - lo >= length - TRUNCATED:
         return (lo + hi) / 2, False
     if len(hidden) == 0:
-        return (lo + hi) / 2, True
+        return None, True
     lo_hidden = float(np.mean(np.abs(hidden - lo))) < float(np.mean(np.abs(hidden - hi)))
     return (hi - length / 2, True) if lo_hidden else (lo + length / 2, True)
 

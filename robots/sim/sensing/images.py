@@ -184,7 +184,7 @@ def _estimate(img: DepthImage, t: Target, planes: Mapping[str, Plane]) -> Estima
     fit, surface = _support(pts, planes, t.size, hidden)
     if fit is None or fit.pose is None:
         status = fit.status.value if fit is not None else "no support plane seen"
-        if fit is not None and fit.status is FitStatus.SIZE_MISMATCH:
+        if fit is not None and fit.status in (FitStatus.SIZE_MISMATCH, FitStatus.TOO_HIDDEN):
             return Estimate(t.object_id, img.camera, status, None, None, n, dist, cut)
         c = pts.mean(axis=0)
         pose = Pose.from_xyz_yaw(float(c[0]), float(c[1]), float(c[2]), 0.0)
