@@ -8,14 +8,16 @@ camera, shifted sideways at random, hiding part or all of it. The PR2 turns its 
 depth noise from the seed), and its estimate of the box is compared with the simulation's pose.
 
 Truth measured per view: the distance from the camera that made the estimate (the main camera
-when missed) to the box; the occluded fraction, 1 - the box's labelled pixels / those it has with
-the screen taken away (main camera, true depth). Errors: position (3-D distance [mm]) and heading
+when missed) to the box; the occluded fraction, 1 - the box's labelled pixels in the main
+camera's true image / the area of its whole silhouette there (the hull of its projected corners):
+hidden by the screen or outside the image. Errors: position (3-D distance [mm]) and heading
 (modulo the box's symmetry [deg]). Missed: the box at least half visible but not detected on the
 table; false: a detection more than ``FALSE_M`` from the truth, or of a box not visible at all.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Sequence
@@ -128,13 +130,12 @@ def _view(
     cam = prims.handle.camera
     if not in_view(scene.model, scene.data, Camera(cam), target):
         return None
-    free = _pixels(scene, prims, cam, oid)
-    if free < 20:
-        return None
     if occlude:
         _screen(scene, target, cam, rng)
-    seen = _pixels(scene, prims, cam, oid)
-    occluded = 1.0 - seen / free
+    free = _silhouette(scene, prims, cam, oid)
+    if free < 20:
+        return None
+    occluded = max(0.0, 1.0 - _pixels(scene, prims, cam, oid) / free)
     t0 = time.perf_counter()
     found = {d.object_id: d for d in prims.detect("table")}
     wall = time.perf_counter() - t0
@@ -164,6 +165,23 @@ def _screen(scene: Scene, target: np.ndarray, cam: int, rng: np.random.Generator
     at = target[:2] + u * rng.uniform(0.12, 0.22) + side * rng.uniform(-0.25, 0.25)
     _put(scene, "screen", float(at[0]), float(at[1]), 0.75 + SCREEN[2] / 2, math.atan2(u[1], u[0]))
     mujoco.mj_forward(scene.model, scene.data)
+
+
+def _silhouette(scene: Scene, prims: SimPrimitives, cam: int, oid: str) -> float:
+    """The area [px] the whole box would cover in the main camera's image: the convex hull of
+    its projected corners (a box projects to a convex polygon)."""
+    from scipy.spatial import ConvexHull
+
+    from robots.sim.sensing.depth import Intrinsics
+
+    s = prims.handle.profile.depth_sensor
+    pose = scene.object_pose(oid)
+    half = np.asarray(scene.world.objects[oid].size) / 2
+    signs = np.array(list(itertools.product((-1, 1), repeat=3)))
+    corners = (signs * half) @ pose.rotation.T + pose.t
+    rot, pos = scene.data.cam_xmat[cam].reshape(3, 3), scene.data.cam_xpos[cam]
+    k = Intrinsics.of(float(scene.model.cam_fovy[cam]), s.width, s.height)
+    return float(ConvexHull(k.project((corners - pos) @ rot)).volume)
 
 
 def _pixels(scene: Scene, prims: SimPrimitives, cam: int, oid: str) -> int:

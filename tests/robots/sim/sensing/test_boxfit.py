@@ -14,7 +14,10 @@ TABLE = 0.75
 
 
 def _box_points(
-    centre: tuple[float, float], yaw: float, size: tuple[float, float, float], rng: np.random.Generator
+    centre: tuple[float, float],
+    yaw: float,
+    size: tuple[float, float, float],
+    rng: np.random.Generator,
 ) -> np.ndarray:
     """Noisy points (n, 3) on the top and the two -x/-y side faces of an upright box."""
     sx, sy, sz = size
@@ -51,16 +54,21 @@ def test_fits_centre_and_heading_of_a_known_box(yaw: float) -> None:
     assert np.linalg.norm(fit.pose.t - [1.2, 0.9, TABLE + 0.04]) < 0.004
     dyaw = (fit.pose.yaw - yaw + math.pi / 2) % math.pi - math.pi / 2  # half a turn looks the same
     assert abs(math.degrees(dyaw)) < 1.5
-    assert 0.0 < np.linalg.norm(fit.pose.t - [1.2, 0.9, TABLE + 0.04])  # from the points
+    assert np.linalg.norm(fit.pose.t - [1.2, 0.9, TABLE + 0.04]) > 0.0  # from the points
 
 
 def test_a_larger_box_is_a_size_mismatch_and_a_raised_one_is_not_resting() -> None:
     rng = np.random.default_rng(2)
     plane = _table(rng)
     big = _box_points((1.2, 0.9), 0.3, (0.2, 0.15, 0.08), rng)
-    assert fit_box(big, plane, (0.12, 0.08, 0.08), np.empty((0, 3))).status is FitStatus.SIZE_MISMATCH
-    lifted = _box_points((1.2, 0.9), 0.3, (0.12, 0.08, 0.08), rng) + [0, 0, 0.1]
-    assert fit_box(lifted, plane, (0.12, 0.08, 0.08), np.empty((0, 3))).status is FitStatus.NOT_RESTING
+    assert (
+        fit_box(big, plane, (0.12, 0.08, 0.08), np.empty((0, 3))).status is FitStatus.SIZE_MISMATCH
+    )
+    lifted = _box_points((1.2, 0.9), 0.3, (0.12, 0.08, 0.08), rng)
+    lifted[:, 2] += 0.1
+    assert (
+        fit_box(lifted, plane, (0.12, 0.08, 0.08), np.empty((0, 3))).status is FitStatus.NOT_RESTING
+    )
 
 
 def test_a_box_cut_at_one_end_is_put_its_known_length_in_from_the_end_seen_whole() -> None:

@@ -1,0 +1,75 @@
+"""Perception from rendered depth images on both robots: what is seen, where, and on what."""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+import pytest
+from sim_worlds import table_world, table_xy
+
+from robots.sim.primitives import SimPrimitives
+from robots.sim.world.scene import Scene, build_scene
+
+ROBOTS = ["pr2", "little_helper"]
+BOX = (0.05, 0.05, 0.1)
+LONG = (0.12, 0.06, 0.08)
+
+
+@functools.cache
+def _scene(robot: str) -> Scene:
+    """'seen' and 'long' in front of the robot, 'hidden' behind a screen (built once)."""
+    boxes = {
+        "seen": (*table_xy(1.35, 1.0), BOX, 0.3),
+        "long": (*table_xy(1.3, 0.75), LONG, 0.3),
+        "hidden": (*table_xy(1.6, 1.2), BOX, 0.3),
+    }
+    screen = {"screen": ((0.04, 0.3, 1.2), (1.5, 1.2))}
+    return build_scene(table_world(robot, boxes, obstacles=screen))
+
+
+def _prims(robot: str, seed: int = 0) -> SimPrimitives:
+    return SimPrimitives(_scene(robot), "r1", seed=seed, perception="images")
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_boxes_in_view_are_fitted_from_pixels_within_a_centimetre(robot: str) -> None:
+    prim = _prims(robot)
+    seen = {d.object_id: d for d in prim.detect()}
+    assert set(seen) == {"seen", "long"}  # 'hidden' has no pixels behind the screen
+    for oid, d in seen.items():
+        truth = prim.scene.object_pose(oid)
+        err = d.pose.distance(truth)
+        assert d.surface == "table"
+        assert 0.0 < err < 0.01  # from noisy pixels: never exactly the truth
+        period = math.pi / 2 if oid == "seen" else math.pi  # 'seen' is square: a quarter turn
+        dyaw = (d.pose.yaw - truth.yaw + period / 2) % period - period / 2
+        assert abs(math.degrees(dyaw)) < 3.0
+
+
+def test_the_support_plane_measures_the_table() -> None:
+    prim = _prims("pr2")
+    prim.detect()
+    assert prim.eyes is not None
+    est = {e.object_id: e for e in prim.eyes.last}
+    assert est["seen"].status == "fitted"
+    assert est["seen"].pose is not None
+    assert abs(est["seen"].pose.t[2] - (0.75 + BOX[2] / 2)) < 0.005  # on the measured plane
+
+
+def test_detections_differ_with_the_noise_seed_and_repeat_with_it() -> None:
+    a, b, c = (_prims("pr2", seed=s) for s in (0, 0, 1))
+    pa, pb, pc = ({d.object_id: d.pose.t for d in p.detect()}["seen"] for p in (a, b, c))
+    assert np.array_equal(pa, pb)
+    assert not np.array_equal(pa, pc)
+
+
+def test_a_detection_filtered_by_surface_and_the_estimates_drained_for_the_trace() -> None:
+    prim = _prims("little_helper")
+    assert prim.detect("platform") == ()
+    assert prim.eyes is not None
+    rows = [e.to_json() for e in prim.eyes.drain()]
+    assert {r["object"] for r in rows} >= {"seen", "long"}
+    assert all("xyz" in r for r in rows if r["status"] == "fitted")
+    assert prim.eyes.drain() == []
