@@ -61,13 +61,7 @@ class DepthRenderer:
             r.update_scene(self._data, camera=cam)
             depth = np.asarray(r.render(), dtype=np.float64)
             r.disable_depth_rendering()
-            r.enable_segmentation_rendering()
-            r.update_scene(self._data, camera=cam)
-            seg = np.asarray(r.render())
-            r.disable_segmentation_rendering()
-            geom = mujoco.mjtObj.mjOBJ_GEOM
-            labels = np.where(seg[..., 1] == geom, seg[..., 0], -1).astype(np.int32)
-            out.append((depth, labels))
+            out.append((depth, _labels_of_last_pass(r)))
             self.drawn += 1
         return out
 
@@ -80,6 +74,24 @@ class DepthRenderer:
         except RuntimeError:  # at interpreter exit the thread is gone; so is the context
             pass
         self._thread.shutdown(wait=True)
+
+
+def _labels_of_last_pass(r: mujoco.Renderer) -> NDArray[np.int32]:
+    """The geom labels (h, w) (-1: none) of the pass just drawn: a depth pass is drawn with
+    segmentation colours (mujoco's Renderer does so for depth precision), so the colour buffer
+    holds every pixel's segment id + 1 (read here, in the render's own context: one pass
+    gives both images)."""
+    rgb = np.empty((r.height, r.width, 3), dtype=np.uint8)
+    mujoco.mjr_readPixels(rgb, None, r._rect, r._mjr_context)  # private: no public way
+    img = rgb.astype(np.int32)
+    seg = np.flipud(img[..., 0] + img[..., 1] * 256 + img[..., 2] * 65536)
+    scene = r.scene
+    lut = np.full(scene.ngeom + 1, -1, dtype=np.int32)
+    geom = int(mujoco.mjtObj.mjOBJ_GEOM)
+    for g in scene.geoms[: scene.ngeom]:
+        if int(g.segid) >= 0 and int(g.objtype) == geom:
+            lut[int(g.segid) + 1] = int(g.objid)
+    return lut[np.clip(seg, 0, scene.ngeom)]
 
 
 _BY_SCENE: dict[int, DepthRenderer] = {}
