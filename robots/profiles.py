@@ -77,6 +77,33 @@ MEASURED_BY = "skillplan bench trials --trials 6 --jobs 1"
 
 
 @dataclass(frozen=True)
+class DepthSensor:
+    """A structured-light depth camera (Kinect class; both robots' perception cameras).
+
+    width x height [px] (the MJCF camera's ``fovy`` gives the focal length); near .. far: the
+    measuring range [m]; sigma_k: depth noise coefficient [1/m], the standard deviation of a depth
+    being ``sigma_k * z**2`` (Khoshelham and Elberink 2012: about 1.5 mm at 1 m, 4 cm at 5 m);
+    grazing_start .. grazing_end [deg]: angles between the viewing ray and the surface normal
+    over which a pixel's dropout probability rises from 0 to 1 (the projected pattern is lost).
+    """
+
+    width: int = 640
+    height: int = 480
+    near: float = 0.4  # modelling choice: Kinect v1 near mode
+    far: float = 5.0
+    sigma_k: float = 1.6e-3
+    grazing_start: float = 70.0
+    grazing_end: float = 85.0
+
+
+KINECT = DepthSensor()
+# the wrist cameras (modelling choice): a short-range stereo depth camera (RealSense D405 class:
+# 7 cm minimum range, sub-millimetre error at 15 cm), for the close look after a place, when the
+# arm hides the object from the head or mast camera
+CLOSE_RANGE = DepthSensor(width=320, height=240, near=0.07, far=1.0, sigma_k=4e-3)
+
+
+@dataclass(frozen=True)
 class SimProfile:
     """A robot model for the simulation: the skill-facing profile plus MJCF names and data.
 
@@ -112,6 +139,8 @@ class SimProfile:
     camera: str
     wrist_camera: str
     postures: Mapping[str, Posture] = field(default_factory=dict)
+    depth_sensor: DepthSensor = KINECT
+    wrist_sensor: DepthSensor = CLOSE_RANGE
 
     @property
     def name(self) -> str:

@@ -60,11 +60,16 @@ class RunRequest(GoalRequest):
     planner: Planner = "auto"
     max_replans: int = Field(3, ge=0, le=20)
     video: bool = Field(False, description="record video.mp4 (sim backend)")
+    perception: Literal["images", "geometric"] = Field(
+        "images", description="how the sim backend's robots see (`skillplan run --perception`)"
+    )
 
     def options(self) -> RunOptions:
         """The run options (validated: bad faults raise BadInputError, a 422), with parallel
         dispatch (the default of `skillplan run`)."""
-        fields = self.model_dump(include={"backend", "faults", "seed", "planner", "max_replans"})
+        fields = self.model_dump(
+            include={"backend", "faults", "seed", "planner", "max_replans", "perception"}
+        )
         return RunOptions(**fields, concurrency="parallel")
 
 

@@ -10,12 +10,20 @@ from typing import Any
 
 from domain.errors import BadInputError
 from planner.errors import PlannerError
-from planner.execution.backends import BACKENDS, DEFAULT_BACKEND
+from planner.execution.backends import BACKENDS, DEFAULT_BACKEND, Perception, check_perception
 from planner.execution.dispatch import CONCURRENCY, Concurrency
 from planner.planning import PLANNERS
 from skills.faults import FaultPlan, parse_faults
 
-RUN_JSON_FIELDS = ("backend", "seed", "faults", "planner", "max_replans", "concurrency")
+RUN_JSON_FIELDS = (
+    "backend",
+    "seed",
+    "faults",
+    "planner",
+    "max_replans",
+    "concurrency",
+    "perception",
+)
 
 
 def check_planner(name: str) -> str:
@@ -33,7 +41,9 @@ class RunOptions:
     :data:`planner.planning.PLANNERS`; faults: ``KIND[@WHEN],...`` (see :mod:`skills.faults`);
     seed: faults, noise and sampling; max_replans: the replanning budget (>= 0); concurrency:
     ``"parallel"`` (robots at once, a plan of least makespan) or ``"sequential"``; run_dir: the
-    run folder (empty or absent; None: runs/SCENARIO-TIME); video: an .mp4 to record (sim).
+    run folder (empty or absent; None: runs/SCENARIO-TIME); video: an .mp4 to record (sim);
+    perception (sim): ``"images"`` (detections from rendered depth images) or ``"geometric"``
+    (true poses through field-of-view and occlusion checks, with noise).
     Bad values raise BadInputError (PlannerError for the planner) naming the valid ones."""
 
     backend: str = DEFAULT_BACKEND
@@ -44,6 +54,7 @@ class RunOptions:
     concurrency: Concurrency = "parallel"
     run_dir: Path | None = None
     video: Path | None = None
+    perception: Perception = "images"
 
     def __post_init__(self) -> None:
         if self.max_replans < 0:
@@ -58,6 +69,7 @@ class RunOptions:
                 f"unknown backend {self.backend!r}; choose one of {', '.join(BACKENDS)}"
             )
         self.fault_plan()  # bad faults raise now
+        check_perception(self.perception)
         for name in ("run_dir", "video"):  # a str from the Python API
             value = getattr(self, name)
             if value is not None and not isinstance(value, Path):
@@ -84,7 +96,7 @@ class RunOptions:
     @classmethod
     def from_json(cls, meta: Mapping[str, Any]) -> RunOptions:
         """The options run.json recorded (a resume); runs made before concurrency was an
-        option ran sequentially."""
+        option ran sequentially, and before perception was, geometrically."""
         return cls(
             backend=str(meta["backend"]),
             planner=str(meta.get("planner", "auto")),
@@ -92,4 +104,5 @@ class RunOptions:
             seed=int(meta.get("seed", 0)),
             max_replans=int(meta.get("max_replans", 3)),
             concurrency=meta.get("concurrency", "sequential"),
+            perception=meta.get("perception", "geometric"),
         )

@@ -176,7 +176,9 @@ class Session:
         self.last_goal = goal_text
         check_video(opts.backend, opts.video)
         folder = new_run_dir(opts.run_dir, self.source)
-        backend_opts = BackendOptions(opts.fault_plan(), opts.seed, folder, opts.video)
+        backend_opts = BackendOptions(
+            opts.fault_plan(), opts.seed, folder, opts.video, opts.perception
+        )
         truth = make_backend(opts.backend, self.world.copy(), self.profiles, backend_opts)
         meta = run_meta(
             scenario=scenario_ref(self.source), robot=self.robot, goal=goal_text, **opts.to_json()
@@ -201,7 +203,7 @@ def resume_run(
     goal = session.goal(meta["goal"])
     first = store.last_step()
     backend_opts = BackendOptions(
-        resumed_faults(folder), opts.seed + first, folder.path, opts.video
+        resumed_faults(folder), opts.seed + first, folder.path, opts.video, opts.perception
     )
     truth = make_backend(opts.backend, session.world.copy(), session.profiles, backend_opts)
     if restore_physics(truth, folder, first):
