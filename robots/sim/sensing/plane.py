@@ -7,6 +7,7 @@ surface (its points' footprint) tells where an object may rest on it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +16,8 @@ from numpy.typing import NDArray
 Points = NDArray[np.float64]  # (n, 3) [m]
 MIN_POINTS = 50  # fewer surface points than this: no plane is fitted
 ITERATIONS = 60  # RANSAC samples of three points
+MAX_TILT = 0.26  # [rad] (15 deg) a support plane's normal from the vertical at most: a surface an
+# object rests on is near level; a table's side faces (the same geom, so the same label) are not
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,12 +41,16 @@ class Plane:
         return bool(np.any(dist < radius))
 
 
-def fit_plane(points: Points, threshold: float, rng: np.random.Generator) -> Plane | None:
-    """The plane with most points within ``threshold`` [m] (RANSAC), refitted to its inliers by
-    least squares (the smallest principal axis); None below ``MIN_POINTS`` points or inliers."""
+def fit_plane(
+    points: Points, threshold: float, rng: np.random.Generator, max_tilt: float = MAX_TILT
+) -> Plane | None:
+    """The plane with most points within ``threshold`` [m] (RANSAC) among those tilted at most
+    ``max_tilt`` [rad] from level, refitted to its inliers by least squares (the smallest
+    principal axis); None below ``MIN_POINTS`` points or inliers."""
     if len(points) < MIN_POINTS:
         return None
     best = np.zeros(len(points), dtype=bool)
+    min_up = math.cos(max_tilt)
     for _ in range(ITERATIONS):
         a, b, c = points[rng.choice(len(points), 3, replace=False)]
         n = np.cross(b - a, c - a)
@@ -51,6 +58,8 @@ def fit_plane(points: Points, threshold: float, rng: np.random.Generator) -> Pla
         if norm < 1e-9:
             continue
         n /= norm
+        if abs(n[2]) < min_up:
+            continue  # a side face, not a support
         inl = np.abs((points - a) @ n) < threshold
         if inl.sum() > best.sum():
             best = inl

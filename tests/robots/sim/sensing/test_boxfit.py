@@ -45,6 +45,18 @@ def test_the_support_plane_measures_the_table_height() -> None:
     assert abs(plane.d - TABLE) < 1e-3 and plane.normal[2] > 0.999
 
 
+def test_the_support_plane_is_the_top_even_where_a_side_face_shows_more() -> None:
+    """A table seen from a step back: its front face (the same geom, the same label) fills more
+    of the image than its top; the support is still the top (a level plane)."""
+    rng = np.random.default_rng(1)
+    xy = rng.uniform(0.5, 1.0, (800, 2))
+    top = np.column_stack([xy, TABLE + rng.normal(0, 0.0015, 800)])
+    yz = rng.uniform((0.5, 0.0), (1.0, TABLE), (2400, 2))
+    front = np.column_stack([np.full(2400, 0.5) + rng.normal(0, 0.0015, 2400), yz])
+    plane = fit_plane(np.vstack([top, front]), 0.005, rng)
+    assert plane is not None and plane.normal[2] > 0.999 and abs(plane.d - TABLE) < 2e-3
+
+
 @pytest.mark.parametrize("yaw", [0.0, 0.4, -1.2])
 def test_fits_centre_and_heading_of_a_known_box(yaw: float) -> None:
     rng = np.random.default_rng(1)
