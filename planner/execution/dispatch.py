@@ -2,10 +2,8 @@
 
 A step is dispatched when its robot is free and the steps it waits for are done (a drive
 released by another robot leaving its destination: once that one has started, timed as the
-schedule says; see :mod:`planner.planning.schedule`), in plan order. A drive the schedule
-predicts to give way to another (:mod:`planner.planning.traffic`) waits its lag after that one's
-start on the symbolic clock; in the sim it starts as soon as it may and navigation does the
-waiting (holding it back there made runs slower, measured). A staged drive starts
+schedule says; see :mod:`planner.planning.schedule`), in plan order; in the sim, navigation
+waits for robots in the way. A staged drive starts
 without waiting for its release: the skill waits near the station for its guard
 (:class:`_Release`), which the dispatcher releases as it would have started an unstaged one.
 ``sequential`` runs one step at a time in plan order. Time is one clock:
@@ -172,9 +170,6 @@ class Dispatcher:
             return False
         if self.mode == "sequential":
             return not busy and all(i in done for i in range(s.index))
-        for i, lag in () if self.sim else s.yields:  # gives way (the sim: navigation does)
-            if i not in done and (i not in started or self.now() < started[i] + lag - 1e-9):
-                return False
         for i in s.after:
             if i in done:
                 continue
@@ -219,8 +214,6 @@ class Dispatcher:
             for i in s.released_by:
                 if i in started:
                     out.append(started[i] + s.lag_s(i))
-            if not self.sim:
-                out += [started[i] + lag for i, lag in s.yields if i in started]
         for r in running:
             if r.guard is not None and r.outcome is None:
                 out += r.guard.times()

@@ -71,6 +71,8 @@ class PlanResult:
     timings: Mapping[str, float] = field(default_factory=dict)
     message: str = ""
     schedule: Schedule | None = None  # partial order and estimated times (planning.makespan)
+    bound_s: float | None = None  # the fleet model's proven lower bound on the makespan [s]
+    gap: float | None = None  # (makespan - bound) / makespan of the model's solution
 
     @property
     def solved(self) -> bool:
@@ -82,6 +84,8 @@ class PlanResult:
         return {
             "cost_s": round(self.schedule.cost_s, 3) if self.schedule else None,
             "makespan_s": round(self.schedule.makespan_s, 3) if self.schedule else None,
+            "bound_s": None if self.bound_s is None else round(self.bound_s, 3),
+            "gap": None if self.gap is None else round(self.gap, 4),
             "status": self.status.value,
             "planner": self.planner,
             "time_s": round(self.time_s, 6),

@@ -20,8 +20,7 @@ it goes (:func:`release_lag`). Such a drive is *staged* when that ends it sooner
 soon as its robot is free, drives to a spot near the destination and waits there (the drive's
 guard, ``station_free``), then takes the last leg in (``STAGE_S``); otherwise it starts once
 the other robot has started leaving, and the navigation sees a robot still in the way and waits
-for it. With ``give_way`` the waits and detours of drives that meet on the floor are predicted
-(:mod:`planner.planning.traffic`): a drive that gives way to another starts its lag after it.
+for it.
 """
 
 from __future__ import annotations
@@ -32,7 +31,6 @@ from dataclasses import dataclass
 from domain.predicates import Atom
 from domain.world.model import World
 from planner.planning.costs import leave_s, plan_durations_s
-from planner.planning.give_way import resolve
 from skills.library import get_skill
 from skills.results import SkillCall
 
@@ -54,7 +52,6 @@ class Scheduled:
     lags_s: tuple[float, ...] = ()  # per ``released_by``: its start (staged: entry) after theirs
     entry_s: float | None = None  # staged: when it may take its last leg in [s]
     estimate_s: float = 0.0  # its estimated duration [s] (staged: without the wait)
-    yields: tuple[tuple[int, float], ...] = ()  # (step, least lag after its start [s]): gives way
 
     @property
     def staged(self) -> bool:
@@ -77,8 +74,6 @@ class Scheduled:
         }
         if self.entry_s is not None:
             out["entry_s"] = round(self.entry_s, 3)
-        if self.yields:
-            out["gives_way"] = [{"step": i, "lag_s": round(lag, 3)} for i, lag in self.yields]
         return out
 
 
@@ -186,17 +181,11 @@ def _reduce(
 
 
 def schedule(
-    world: World,
-    calls: Sequence[SkillCall],
-    durations: Sequence[float] | None = None,
-    *,
-    staging: bool = True,
-    give_way: bool = False,
+    world: World, calls: Sequence[SkillCall], durations: Sequence[float] | None = None
 ) -> Schedule:
     """Start every step as early as its orderings allow; durations [s] default to the
-    estimates of :mod:`planner.planning.costs` from ``world`` (the plan's initial world).
-    ``staging``: released drives may be staged (see the module docstring). ``give_way``: drives
-    that would meet on the floor give way (:mod:`planner.planning.traffic`)."""
+    estimates of :mod:`planner.planning.costs` from ``world`` (the plan's initial world);
+    released drives are staged where that ends them sooner (see the module docstring)."""
     if durations is None:
         durations = plan_durations_s(world, calls)
     before = orderings(calls)
@@ -206,16 +195,7 @@ def schedule(
         j: {i for i in preds if robots[i] != robots[j] and releases(eff[i], eff[j])}
         for j, preds in before.items()
     }
-    plan = _Plan(world, tuple(calls), robots, _reduce(before, released), released, staging)
-    sched = plan.timed({}, durations)
-    assert sched is not None  # no yields: plan order is an order
-    if not give_way or len(world.robots) < 2:
-        return sched
-
-    def timed(yields: Mapping[int, Mapping[int, float]], ds: Sequence[float]) -> Schedule | None:
-        return plan.timed(yields, ds, like=sched)  # staging and release lags as without traffic
-
-    return resolve(world, calls, durations, released, timed, stage_s) or sched
+    return _Plan(world, tuple(calls), robots, _reduce(before, released), released).timed(durations)
 
 
 @dataclass(frozen=True)
@@ -225,78 +205,38 @@ class _Plan:
     robots: list[str]
     after: dict[int, tuple[int, ...]]
     released: dict[int, set[int]]
-    staging: bool
 
-    def _order(self, yields: Mapping[int, Mapping[int, float]]) -> list[int] | None:
-        """The steps in an order every step's predecessors come first in (plan order where
-        free); None if the yields make a cycle."""
-        preds = {j: set(self.after[j]) | set(yields.get(j, {})) for j in range(len(self.calls))}
-        out: list[int] = []
-        left = set(preds)
-        while left:
-            free = [j for j in sorted(left) if not preds[j] & left]
-            if not free:
-                return None
-            out.append(free[0])
-            left.remove(free[0])
-        return out
-
-    def timed(
-        self,
-        yields: Mapping[int, Mapping[int, float]],
-        durations: Sequence[float],
-        like: Schedule | None = None,
-    ) -> Schedule | None:
-        """The schedule with ``yields`` (step -> {step it gives way to: least lag after that
-        one's start [s]}) and ``durations`` [s]; None if the yields make a cycle. ``like``: a
-        schedule whose staged drives are kept, and its release lags at least (what the dispatcher
-        acts on)."""
-        order = self._order(yields)
-        if order is None:
-            return None
+    def timed(self, durations: Sequence[float]) -> Schedule:
+        """The schedule with ``durations`` [s], the steps timed in plan order (every step's
+        predecessors come earlier in the plan)."""
         world, robots = self.world, self.robots
         starts: dict[int, float] = {}
         ends: dict[int, float] = {}
-        steps: dict[int, Scheduled] = {}
-        for j in order:
-            call, after = self.calls[j], self.after[j]
+        steps: list[Scheduled] = []
+        for j, call in enumerate(self.calls):
+            after = self.after[j]
             rel = tuple(i for i in after if i in self.released[j])
             out = [(starts[i], durations[i], leave_s(world, robots[i])) for i in rel]
             lags = tuple(release_lag(d, durations[j], lv) for _, d, lv in out)
-            gives = tuple(sorted(yields.get(j, {}).items()))
-            ready = max(
-                [
-                    *(ends[i] for i in after if i not in rel),
-                    *(starts[i] + lag for i, lag in gives),
-                    0.0,
-                ]
-            )
-            kept = like.steps[j] if like is not None else None
-            if kept is not None and not kept.staged:
-                lags = tuple(max(a, b) for a, b in zip(lags, kept.lags_s, strict=True))
+            ready = max([*(ends[i] for i in after if i not in rel), 0.0])
             start = max([ready, *(t + lag for (t, _, _), lag in zip(out, lags, strict=True))])
             end, entry = start + durations[j], None
             leg = stage_s(durations[j])
-            staged = (
-                kept.staged if kept is not None else self.staging and rel and leg < durations[j]
-            )
-            if staged:
+            if rel and leg < durations[j]:
                 late = tuple(release_lag(d, leg, lv) for _, d, lv in out)
-                if kept is not None:
-                    late = tuple(max(a, b) for a, b in zip(late, kept.lags_s, strict=True))
                 at = max(
                     [
                         ready + durations[j] - leg,
                         *(t + g for (t, _, _), g in zip(out, late, strict=True)),
                     ]
                 )
-                if kept is not None or at + leg < end - 1e-9:
+                if at + leg < end - 1e-9:
                     start, end, entry, lags = ready, at + leg, at, late
             starts[j], ends[j] = start, end
-            steps[j] = Scheduled(
-                j, call, robots[j], start, end, after, rel, lags, entry, durations[j], gives
+            steps.append(
+                Scheduled(j, call, robots[j], start, end, after, rel, lags, entry, durations[j])
             )
-        return Schedule(tuple(steps[j] for j in range(len(self.calls))))
+        return Schedule(tuple(steps))
 
 
 def describe(sched: Schedule) -> list[str]:
@@ -308,8 +248,5 @@ def describe(sched: Schedule) -> list[str]:
             waits = f"  after {', '.join(str(i + 1) for i in s.after)}" if s.after else ""
             if s.entry_s is not None:
                 waits += f"  (waits near it, in at {s.entry_s:.1f} s)"
-            if s.yields:
-                way = ", ".join(f"{i + 1} (+{lag:.1f} s)" for i, lag in s.yields)
-                waits += f"  gives way to {way}"
             lines.append(f"    {s.start_s:6.1f}-{s.end_s:6.1f} s  {s.index + 1}. {s.call}{waits}")
     return lines

@@ -1,21 +1,11 @@
 """`skillplan bench makespan`: planned and executed makespan, parallel against sequential, and
 a lower bound, on the bundled multi-robot goals and on generated 2- and 3-robot problems.
 
-Lower bound (:func:`lower_bound`): the least makespan of a relaxation, searched exhaustively
-(:func:`planner.planning.optimum.solve` with ``relaxed=True``), over every plan in which each
-goal object is carried by one robot from where it rests to its goal table (no hand-overs), each
-robot carrying one object at a time (the PR2 holds one; the Little Helper's platform takes one
-and it may not drive holding), with the estimated durations and the schedule's station rule: a
-robot arrives at a station another one held before only after that one started to leave, was
-clear of it (``leave_s``) and it drove there. The relaxation: drives are the shortest chains of
-estimated drives between stations; a robot entering a station either waits where it is or makes
-a detour of any length (to any other station, or, with its gripper empty, to the parking spot
-off the one it leaves; who holds the detour's station is ignored); the final parks take the
-robot's shortest drive out. Every plan of that kind has a schedule at least this long, so a
-planned/bound below 1 would be a plan of another kind (a hand-over). The bound knows no traffic:
-``planned`` is the plan's estimate with the traffic on the floor predicted
-(:mod:`planner.planning.traffic`), ``blind`` the same plan's schedule without it (the model the
-bound relaxes); ``exec/pl`` is over ``planned``.
+Lower bound (:func:`lower_bound`): the fleet model's proven lower bound on the makespan
+(:mod:`planner.planning.fleet`, OR-Tools CP-SAT: each goal object carried by one robot, one
+transport at a time per robot, one robot per station); nan for goals the model does not cover.
+``planned`` is the first plan's schedule, ``blind`` the same plan's schedule recomputed (the
+two agree since the traffic prediction is gone); ``exec/pl`` is over ``planned``.
 """
 
 from __future__ import annotations
@@ -30,17 +20,14 @@ from multiprocessing import get_context
 from pathlib import Path
 
 from domain.goals.parse import parse_goal
-from domain.pddl.export import build_problem
 from domain.world.entities import OnSurface
 from domain.world.model import World
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor, RunResult
 from planner.execution.session import SKILL_PROFILES, open_session
-from planner.planning import optimum
-from planner.planning.makespan import task_clauses, tasks
+from planner.planning.fleet import fleet_plan
 from planner.planning.schedule import schedule
 from skills.faults import FaultPlan
-from skills.library import planning_schemas
 
 BUNDLED = (
     ("factory_small", "finished pump on packing table and full rotor box on assembly table"),
@@ -117,19 +104,11 @@ def random_goal(world: World, goals: int, seed: int) -> str:
 
 
 def lower_bound(world: World, goal_text: str) -> float:
-    """The makespan lower bound of the module docstring [s] (nan when the search does not
-    cover the goal)."""
+    """The fleet model's proven lower bound on the makespan [s] (nan when it does not cover the
+    goal)."""
     goal = parse_goal(goal_text, world)
-    robots = sorted(world.robots)
-    todo = tasks(world, goal)
-    if not todo:
-        return 0.0
-    init = build_problem(world, goal, planning_schemas(), robots).init
-    tables = [goal.clauses[k].args[1] for k in task_clauses(world, goal)]  # type: ignore[union-attr]
-    sol = optimum.solve(world, robots, todo, init, tables=tables, relaxed=True)
-    if sol is None or not sol.complete or len(todo) != len(goal.clauses):
-        return float("nan")
-    return sol.makespan_s
+    found = fleet_plan(world, goal, SKILL_PROFILES, sorted(world.robots))
+    return found.bound_s if found is not None and found.bound_s is not None else float("nan")
 
 
 def execute(

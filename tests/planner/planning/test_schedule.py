@@ -63,9 +63,6 @@ def test_schedules_respect_every_ordering(seed: int, goals: int) -> None:
                 assert s.end_s >= p.end_s - 1e-9  # it arrives after the other one arrived
             else:
                 assert s.start_s >= p.end_s - 1e-9
-    for s in sched.steps:  # a drive that gives way starts its lag after the other one
-        for i, lag in s.yields:
-            assert s.start_s >= sched.steps[i].start_s + lag - 1e-9
     for robot, steps in sched.by_robot().items():  # one robot does one thing at a time
         assert all(a.end_s <= b.start_s + 1e-9 for a, b in itertools.pairwise(steps))
         assert all(st_.robot == robot for st_ in steps)

@@ -1,0 +1,166 @@
+"""World + transports -> the fleet model's input (:class:`Fleet`), and its solution -> steps."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+from domain.pddl.export import PlannedAction, problem_facts
+from domain.predicates import OFF_STATION, Atom
+from domain.world.model import World
+from planner.planning.fleet.chains import Chain, allowed, chain_for, values
+from planner.planning.fleet.durations import Durations
+from planner.planning.fleet.problem import Fleet, Option, Solution
+from planner.planning.fleet.tasks import Task
+from skills.profile import RobotProfile
+from skills.results import SkillCall
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Built:
+    """The model's input and, per option, its chain and the body's planned actions."""
+
+    fleet: Fleet
+    chains: tuple[Chain, ...]  # per option
+    bodies: tuple[tuple[PlannedAction, ...], ...]  # per option
+    durations: tuple[tuple[float, ...], ...]  # per option, per body step [s]
+
+
+def build(
+    world: World,
+    profiles: Mapping[str, RobotProfile],
+    robots: Sequence[str],
+    todo: Sequence[Task],
+    dur: Durations,
+    seed: int = 0,
+) -> Built | None:
+    """The fleet of ``robots`` for ``todo``; None when a transport has no robot to do it."""
+    _, facts = problem_facts(world, robots)
+    known = frozenset(facts)
+    start = {r: world.robot(r).station or OFF_STATION for r in robots}
+    options: list[Option] = []
+    chains: list[Chain] = []
+    bodies: list[tuple[PlannedAction, ...]] = []
+    times: list[tuple[float, ...]] = []
+    for r in robots:
+        chain = chain_for(world, profiles, r, todo, seed)
+        for k, t in enumerate(todo) if chain is not None else ():
+            assert chain is not None
+            got = _option(world, dur, chain, r, k, t, known)
+            if got is not None:
+                options.append(got[0])
+                chains.append(chain)
+                bodies.append(got[1])
+                times.append(got[2])
+    missing = sorted({k for k in range(len(todo))} - {o.task for o in options})
+    if missing:
+        log.info("no robot's chain does %s", [todo[k].obj for k in missing])
+        return None
+    travel = _travel(world, dur, robots, start, todo, options, chains)
+    held = tuple(sorted({s.station for s in world.robots.values() if s.id not in robots and s.station}))  # fmt: skip
+    park = _park_s(world, dur, robots, chains, options, todo)
+    fleet = Fleet(len(todo), tuple(robots), start, tuple(options), travel, held, park)
+    return Built(fleet, tuple(chains), tuple(bodies), tuple(times))
+
+
+def _option(
+    world: World,
+    dur: Durations,
+    chain: Chain,
+    robot: str,
+    k: int,
+    task: Task,
+    facts: frozenset[Atom],
+) -> tuple[Option, tuple[PlannedAction, ...], tuple[float, ...]] | None:
+    vals = values(world, robot, task, world.robot(robot).station or OFF_STATION)
+    body = tuple(s.bind(vals) for s in chain.body)
+    if not allowed([chain.approach.bind(vals), *body], facts):
+        return None
+    times = tuple(dur.action(a) for a in body)
+    drives = [i for i, a in enumerate(body) if a.schema.chain is not None]
+    if len(drives) != 1:
+        log.info("chain of %s drives %d times in its body; one expected", robot, len(drives))
+        return None
+    there = sum(times[: drives[0] + 1])
+    return Option(k, robot, task.src, task.dst, sum(times), there), body, times
+
+
+def _park_s(
+    world: World,
+    dur: Durations,
+    robots: Sequence[str],
+    chains: Sequence[Chain],
+    options: Sequence[Option],
+    todo: Sequence[Task],
+) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for o, chain in zip(options, chains, strict=True):
+        if chain.park is not None and o.robot not in out:
+            vals = values(world, o.robot, todo[o.task], o.dst)
+            out[o.robot] = dur.action(chain.park.bind(vals))
+    return out
+
+
+def _travel(
+    world: World,
+    dur: Durations,
+    robots: Sequence[str],
+    start: Mapping[str, str],
+    todo: Sequence[Task],
+    options: Sequence[Option],
+    chains: Sequence[Chain],
+) -> dict[tuple[str, str, str], float]:
+    out: dict[tuple[str, str, str], float] = {}
+    for o, chain in zip(options, chains, strict=True):
+        for here in {start[o.robot], *(t.dst for t in todo)}:
+            key = (o.robot, here, o.src)
+            if key not in out:
+                vals = values(world, o.robot, todo[o.task], here)
+                out[key] = 0.0 if here == o.src else dur.action(chain.approach.bind(vals))
+    return out
+
+
+def steps(world: World, built: Built, todo: Sequence[Task], sol: Solution) -> list[PlannedAction]:
+    """The solution's planned actions in the order of their arrivals (drives) and starts (the
+    other steps): a sequential plan (see :mod:`planner.planning.fleet.model`)."""
+    timed: list[tuple[float, str, int, PlannedAction]] = []
+    for r, visits in sol.order.items():
+        here, seq = built.fleet.start[r], 0
+        for v in visits:
+            o = built.fleet.options[v.option]
+            if here != o.src:
+                vals = values(world, r, todo[o.task], here)
+                timed.append((v.start_s, r, seq, built.chains[v.option].approach.bind(vals)))
+                seq += 1
+            t = v.start_s
+            for a, d in zip(built.bodies[v.option], built.durations[v.option], strict=True):
+                timed.append((t + d if a.schema.chain else t, r, seq, a))
+                t, seq = t + d, seq + 1
+            here = o.dst
+            park = built.chains[v.option].park
+            if v.park and park is not None:
+                vals = values(world, r, todo[o.task], here)
+                timed.append((t + built.fleet.park_s[r], r, seq, park.bind(vals)))
+                here, seq = OFF_STATION, seq + 1
+    timed.sort(key=lambda x: (round(x[0], 6), x[1], x[2]))
+    return [a for *_, a in timed]
+
+
+def hint_of(built: Built, todo: Sequence[Task], calls: Sequence[SkillCall]) -> dict[str, list[int]]:
+    """A plan's allocation and order as the model's options: per robot, the transports whose
+    object it handles, in plan order (the first option of each)."""
+    of_obj = {t.obj: k for k, t in enumerate(todo)}
+    option = {(o.task, o.robot): i for i, o in reversed(list(enumerate(built.fleet.options)))}
+    out: dict[str, list[int]] = {}
+    seen: set[int] = set()
+    for c in calls:
+        robot = str(c.binding.get("robot"))
+        for v in c.binding.values():
+            k = of_obj.get(str(v))
+            if k is not None and k not in seen and (k, robot) in option:
+                seen.add(k)
+                out.setdefault(robot, []).append(option[(k, robot)])
+    return out

@@ -1,0 +1,158 @@
+"""A first solution of the fleet model by list scheduling: the model's starting point.
+
+Transports longest first, each to the option that finishes it earliest after what its robot
+does already, its departure shifted until the stations it visits are free; a robot holds the
+station it stands at until its next drive arrives elsewhere, and robots that may park park after
+every transport (they hold no station while idle). Any solution is a valid hint; CP-SAT improves
+on it and proves the bound.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+from domain.predicates import OFF_STATION
+from planner.planning.fleet.problem import Fleet, Visit
+
+EPS = 0.1  # [s] a visit begins this long before the arrival (the model's UNIT)
+
+
+@dataclass
+class _Window:
+    robot: str
+    begin: float
+    end: float
+
+
+@dataclass
+class _State:
+    free: dict[str, float]  # robot -> when it is free [s]
+    at: dict[str, str]  # robot -> the station its next drive is timed from
+    hold: dict[str, _Window] = field(default_factory=dict)  # robot -> open-ended window
+    busy: dict[str, list[_Window]] = field(default_factory=dict)  # station -> windows
+    order: dict[str, list[Visit]] = field(default_factory=dict)
+
+
+PASSES = 8  # orders of the transports tried (longest first, then shuffled by a fixed seed)
+
+
+def first_solution(fleet: Fleet) -> dict[str, list[Visit]] | None:
+    """Per robot its visits in order, the least makespan of :data:`PASSES` list schedules;
+    None when some transport fits no option."""
+    order = sorted(range(fleet.tasks), key=lambda t: -_longest(fleet, t))
+    rng = random.Random(0)
+    best: tuple[float, dict[str, list[Visit]]] | None = None
+    for k in range(PASSES):
+        got = _list_schedule(fleet, order)
+        if got is not None:
+            span = max(st for st in got[0].free.values())
+            if best is None or span < best[0] - 1e-9:
+                best = (span, got[0].order)
+        order = order[:]
+        rng.shuffle(order)
+        if k == 0 and got is None:
+            break
+    return None if best is None else best[1]
+
+
+def _list_schedule(fleet: Fleet, order: Sequence[int]) -> tuple[_State] | None:
+    st = _start(fleet)
+    for t in order:
+        best: tuple[float, int, float] | None = None
+        for k, o in enumerate(fleet.options):
+            got = _fit(fleet, st, k) if o.task == t else None
+            if got is not None and (best is None or got[0] < best[0]):
+                best = (got[0], k, got[1])
+        if best is None:
+            return None
+        _commit(fleet, st, best[1], best[2])
+    return (st,)
+
+
+def replay(fleet: Fleet, order: Mapping[str, Sequence[int]]) -> dict[str, list[Visit]] | None:
+    """The list schedule of a given allocation and order (per robot, its options in order):
+    each step the robot whose next option can finish first takes it; None if one does not fit
+    or some transport is left out."""
+    st = _start(fleet)
+    todo = {r: list(ks) for r, ks in order.items() if ks}
+    if sorted(fleet.options[k].task for ks in todo.values() for k in ks) != list(
+        range(fleet.tasks)
+    ):
+        return None
+    while todo:
+        fits = [(_fit(fleet, st, ks[0]), r) for r, ks in sorted(todo.items())]
+        ok = [(got, r) for got, r in fits if got is not None]
+        if not ok:
+            return None
+        (_, dep), r = min(ok)
+        _commit(fleet, st, todo[r].pop(0), dep)
+        if not todo[r]:
+            del todo[r]
+    return st.order
+
+
+def _start(fleet: Fleet) -> _State:
+    st = _State({r: 0.0 for r in fleet.robots}, dict(fleet.start))
+    for s in fleet.held:
+        st.busy.setdefault(s, []).append(_Window("", 0.0, math.inf))
+    for r in fleet.robots:
+        if fleet.start[r] != OFF_STATION:
+            st.hold[r] = _Window(r, 0.0, math.inf)
+            st.busy.setdefault(fleet.start[r], []).append(st.hold[r])
+    return st
+
+
+def _longest(fleet: Fleet, t: int) -> float:
+    return max(o.body_s for o in fleet.options if o.task == t)
+
+
+def _windows(
+    fleet: Fleet, st: _State, k: int, dep: float
+) -> tuple[float, float, list[tuple[str, float, float]]]:
+    """(arrival, done, [(station, begin, end)]) of option ``k`` leaving at ``dep``."""
+    o = fleet.options[k]
+    arrive = dep + fleet.travel[(o.robot, st.at[o.robot], o.src)]
+    there = arrive + o.arrive_s
+    park = fleet.park_s.get(o.robot)
+    done = arrive + o.body_s + (park or 0.0)
+    end_dst = done if park is not None else math.inf
+    return arrive, done, [(o.src, arrive - EPS, there), (o.dst, there - EPS, end_dst)]
+
+
+def _fit(fleet: Fleet, st: _State, k: int) -> tuple[float, float] | None:
+    """(done, departure) of option ``k`` at its earliest departure with its stations free."""
+    r = fleet.options[k].robot
+    dep = st.free[r]
+    for _ in range(4 * len(fleet.options) + 4):
+        _, done, wins = _windows(fleet, st, k, dep)
+        late = 0.0
+        for s, b, e in wins:
+            for w in st.busy.get(s, []):
+                if w.robot != r and b < w.end and w.begin < e:
+                    late = max(late, w.end + EPS - b)
+        if late == 0.0:
+            return done, dep
+        if math.isinf(late):
+            return None
+        dep += late
+    return None
+
+
+def _commit(fleet: Fleet, st: _State, k: int, dep: float) -> None:
+    o = fleet.options[k]
+    r = o.robot
+    arrive, done, wins = _windows(fleet, st, k, dep)
+    if r in st.hold:
+        st.hold.pop(r).end = arrive
+    for s, b, e in wins:
+        w = _Window(r, b, e)
+        st.busy.setdefault(s, []).append(w)
+        if math.isinf(e):
+            st.hold[r] = w
+    park = r in fleet.park_s
+    st.order.setdefault(r, []).append(Visit(k, dep, arrive, park))
+    st.free[r] = done
+    st.at[r] = o.dst

@@ -1,0 +1,300 @@
+"""Allocation and scheduling of transports as a CP-SAT model (OR-Tools).
+
+Per (task, robot, chain) option an optional interval: the approach drive (leaves at ``dep``,
+sequence-dependent: from the robot's previous station) then the chain's body (``start`` ..
+``end``). Exactly one option per task. Per robot a circuit (``AddCircuit``) over a depot node
+(its start) and its options orders them: an arc i -> j makes j's approach leave after i ends,
+and the body start after the drive from i's destination to j's source. One robot per station:
+a robot holds a station from :data:`UNIT` before it arrives there until it arrives at the next
+one (or to the end of the plan at its last station); these visits are optional intervals,
+``NoOverlap`` per station. So a robot arrives at a station only after the one before it there
+arrived where it went, as the schedule (:mod:`planner.planning.schedule`) times a drive
+released by another robot's (a staged drive waits near the station for it), and the steps in
+the order of their arrivals (drives) and starts (the rest) are a sequential plan. The gripper and the platform hold one object because a robot does one transport at a
+time (the circuit); each object has one transport (a goal puts an object in one place), so
+transports on one object need no precedence. Objective: the makespan, then (fixed at its best)
+the sum of durations. Times in units of :data:`UNIT` [s].
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import Literal
+
+from ortools.sat.python import cp_model
+from ortools.sat.python import cp_model_helper as cph
+
+from domain.predicates import OFF_STATION
+from planner.planning.fleet.greedy import first_solution, replay
+from planner.planning.fleet.problem import Fleet, Solution, SolveStatus, Visit
+
+UNIT = 0.1  # [s] per model time unit
+WORKERS = 2  # this machine has 2 cores
+SEED = 0
+Hint = Mapping[str, Sequence[int]]  # robot -> the options it did in order (a plan's)
+Objective = Literal["makespan", "cost"]
+
+
+def _t(seconds: float) -> int:
+    return round(seconds / UNIT)
+
+
+@dataclass
+class _Vars:
+    pres: list[cp_model.IntVar]
+    dep: list[cp_model.IntVar]
+    start: list[cp_model.IntVar]
+    end: list[cp_model.IntVar]
+    done: list[cp_model.IntVar]
+    park: list[cp_model.IntVar]
+    park_t: list[int]
+    arcs: dict[str, dict[tuple[int, int], cph.Literal]]  # robot -> (node, node) -> literal
+    travel: list[cp_model.IntVar]  # arc literals with a drive
+    travel_s: list[int]  # their drives [UNIT]
+    makespan: cp_model.IntVar
+
+
+def solve(
+    fleet: Fleet,
+    time_limit_s: float = 5.0,
+    hint: Hint | None = None,
+    objective: Objective = "makespan",
+) -> Solution:
+    """The least-makespan schedule of ``fleet`` within ``time_limit_s`` [s], then the least sum
+    of durations at that makespan (``objective="cost"``: the other way round; ``bound_s`` is
+    then the bound on the sum), as one weighted objective: the first objective times a weight
+    above any value of the second, so the order is strict. ``hint``: a solution to start from
+    (a previous plan); the solver starts from the better of it and the list schedule
+    (:mod:`planner.planning.fleet.greedy`) and returns that one if it finds nothing better."""
+    model = cp_model.CpModel()
+    v = _build(model, fleet)
+    starts = [first_solution(fleet), replay(fleet, hint) if hint else None]
+    known = [_from_visits(fleet, x, objective) for x in starts if x is not None]
+    best = min(known, key=lambda x: (x.value_s, x.sum_s), default=None)
+    if best is not None:
+        _hint_times(model, fleet, v, best.order)
+    total = cp_model.LinearExpr.weighted_sum(
+        [*v.pres, *v.travel, *v.park],
+        [*(_t(o.body_s) for o in fleet.options), *v.travel_s, *v.park_t],
+    )
+    weight = _horizon(fleet) * max(1, fleet.tasks) * 4 + 1  # above any sum of durations
+    primary, secondary = (v.makespan, total) if objective == "makespan" else (total, v.makespan)
+    model.minimize(weight * primary + secondary)
+    solver = _solver(time_limit_s)
+    code = solver.solve(model)
+    bound = int(solver.best_objective_bound) // weight * UNIT
+    if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+        if best is None:
+            status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
+            return Solution(status, {}, 0.0, 0.0, 0.0)
+        return replace(best, bound_s=min(bound, best.value_s))
+    status = SolveStatus.OPTIMAL if code == cp_model.OPTIMAL else SolveStatus.FEASIBLE
+    return _read(fleet, v, solver, status, bound, objective)
+
+
+def _solver(limit_s: float) -> cp_model.CpSolver:
+    s = cp_model.CpSolver()
+    s.parameters.max_time_in_seconds = limit_s
+    s.parameters.num_workers = WORKERS
+    s.parameters.interleave_search = True  # deterministic with several workers
+    s.parameters.cp_model_probing_level = 0  # probing alone takes seconds on fleets of ten
+    s.parameters.random_seed = SEED
+    return s
+
+
+def _horizon(fleet: Fleet) -> int:
+    longest = max(fleet.travel.values(), default=0.0)
+    body = [0.0] * fleet.tasks
+    for o in fleet.options:
+        body[o.task] = max(body[o.task], o.body_s)
+    return _t(sum(body) + (fleet.tasks + 1) * longest) + 1
+
+
+def _build(model: cp_model.CpModel, fleet: Fleet) -> _Vars:
+    h = _horizon(fleet)
+    n = len(fleet.options)
+    pres = [model.new_bool_var(f"x{k}") for k in range(n)]
+    dep = [model.new_int_var(0, h, f"dep{k}") for k in range(n)]
+    start = [model.new_int_var(1, h, f"s{k}") for k in range(n)]
+    end = [model.new_int_var(0, h, f"e{k}") for k in range(n)]
+    leave = [model.new_int_var(0, h, f"lv{k}") for k in range(n)]  # gone from its destination
+    makespan = model.new_int_var(0, h, "makespan")
+    park = [model.new_bool_var(f"park{k}") for k in range(n)]
+    park_t = [_t(fleet.park_s.get(o.robot, 0.0)) for o in fleet.options]
+    done = [model.new_int_var(0, h, f"d{k}") for k in range(n)]  # the robot free again
+    for k in range(n):
+        model.add(done[k] == end[k] + park_t[k] * park[k])
+    for task in range(fleet.tasks):
+        model.add_exactly_one(pres[k] for k, o in enumerate(fleet.options) if o.task == task)
+    visits: dict[str, list[cp_model.IntervalVar]] = {}
+    for k, o in enumerate(fleet.options):
+        model.add(end[k] == start[k] + _t(o.body_s))
+        model.add(makespan >= done[k]).only_enforce_if(pres[k])
+        if o.robot not in fleet.park_s:
+            model.add(park[k] == 0)
+        model.add(leave[k] == done[k]).only_enforce_if(park[k])
+        model.add_implication(park[k], pres[k])
+        there = start[k] + _t(o.arrive_s)
+        visits.setdefault(o.src, []).append(_visit(model, start[k] - 1, there, pres[k], h))
+        visits.setdefault(o.dst, []).append(_visit(model, there - 1, leave[k], pres[k], h))
+    v = _Vars(pres, dep, start, end, done, park, park_t, {}, [], [], makespan)
+    for r in fleet.robots:
+        left = _circuit(model, fleet, v, r, leave, h)
+        here = fleet.start[r]
+        if here != OFF_STATION:
+            visits.setdefault(here, []).append(model.new_interval_var(0, left, left, f"at0_{r}"))
+    for s in fleet.held:
+        visits.setdefault(s, []).append(model.new_fixed_size_interval_var(0, h, f"held_{s}"))
+    for ivs in visits.values():
+        model.add_no_overlap(ivs)
+    return v
+
+
+def _visit(
+    model: cp_model.CpModel,
+    begin: cp_model.LinearExprT,
+    finish: cp_model.LinearExprT,
+    present: cp_model.IntVar,
+    h: int,
+) -> cp_model.IntervalVar:
+    size = model.new_int_var(0, h, "")
+    return model.new_optional_interval_var(begin, size, finish, present, "")
+
+
+def _circuit(
+    model: cp_model.CpModel,
+    fleet: Fleet,
+    v: _Vars,
+    robot: str,
+    leave: list[cp_model.IntVar],
+    h: int,
+) -> cp_model.IntVar:
+    """The robot's circuit; returns when it is clear of its start station."""
+    mine = fleet.options_of(robot)
+    left0 = model.new_int_var(0, h, f"left0_{robot}")
+    arcs: dict[tuple[int, int], cph.Literal] = {}
+    idle = model.new_bool_var(f"idle_{robot}")
+    arcs[(0, 0)] = idle
+    model.add(left0 == h).only_enforce_if(idle)
+    for a, k in enumerate(mine, 1):
+        arcs[(a, a)] = ~v.pres[k]
+        model.add_implication(idle, ~v.pres[k])
+    if not mine:
+        model.add(idle == 1)
+        return left0
+    here = fleet.start[robot]
+    nodes: list[tuple[int, int | None]] = [(0, None), *enumerate(mine, 1)]
+    for a, i in nodes:
+        src = here if i is None else fleet.options[i].dst
+        for b, j in enumerate(mine, 1):
+            if a == b:
+                continue
+            lit = model.new_bool_var("")
+            arcs[(a, b)] = lit
+            oj = fleet.options[j]
+            d = _t(fleet.travel[(robot, src, oj.src)])
+            gone = left0 if i is None else leave[i]
+            stays: list[cph.Literal] = [lit]
+            if i is not None:
+                model.add(v.dep[j] >= v.done[i]).only_enforce_if(lit)
+                stays.append(~v.park[i])
+            model.add(v.start[j] == v.dep[j] + d).only_enforce_if(lit)
+            model.add(gone == v.start[j] - (src == oj.src)).only_enforce_if(stays)
+            v.travel.append(lit)
+            v.travel_s.append(d)
+        if i is not None:
+            back = model.new_bool_var("")
+            arcs[(a, 0)] = back
+            model.add(leave[i] == h).only_enforce_if([back, ~v.park[i]])
+    model.add_circuit([(a, b, lit) for (a, b), lit in arcs.items()])
+    v.arcs[robot] = arcs
+    robot_ivs = [
+        model.new_optional_interval_var(
+            v.dep[i], model.new_int_var(0, h, ""), v.done[i], v.pres[i], ""
+        )
+        for i in mine
+    ]
+    model.add_no_overlap(robot_ivs)
+    return left0
+
+
+def _hint(model: cp_model.CpModel, fleet: Fleet, v: _Vars, hint: Hint) -> None:
+    hinted = {i for order in hint.values() for i in order}
+    for k in range(len(fleet.options)):
+        model.add_hint(v.pres[k], k in hinted)
+    for r, order in hint.items():
+        mine = {i: a for a, i in enumerate(fleet.options_of(r), 1)}
+        nodes = [0, *(mine[i] for i in order if i in mine), 0]
+        used = set(itertools.pairwise(nodes))
+        for key, lit in v.arcs.get(r, {}).items():
+            if key[0] != key[1]:
+                model.add_hint(lit, key in used)
+
+
+def _hint_times(
+    model: cp_model.CpModel, fleet: Fleet, v: _Vars, order: Mapping[str, Sequence[Visit]]
+) -> None:
+    """A complete solution (:mod:`planner.planning.fleet.greedy`) as the hint."""
+    _hint(model, fleet, v, {r: [x.option for x in xs] for r, xs in order.items()})
+    for xs in order.values():
+        for x in xs:
+            k = x.option
+            s = _t(x.start_s)
+            model.add_hint(v.dep[k], _t(x.depart_s))
+            model.add_hint(v.start[k], s)
+            model.add_hint(v.end[k], s + _t(fleet.options[k].body_s))
+            model.add_hint(v.park[k], x.park)
+
+
+def _read(
+    fleet: Fleet,
+    v: _Vars,
+    s: cp_model.CpSolver,
+    status: SolveStatus,
+    bound: float,
+    objective: str,
+) -> Solution:
+    order: dict[str, tuple[Visit, ...]] = {}
+    for r in fleet.robots:
+        mine = [i for i in fleet.options_of(r) if s.boolean_value(v.pres[i])]
+        mine.sort(key=lambda i: s.value(v.start[i]))
+        order[r] = tuple(
+            Visit(
+                i, s.value(v.dep[i]) * UNIT, s.value(v.start[i]) * UNIT, s.boolean_value(v.park[i])
+            )
+            for i in mine
+        )
+    taken = [x for vs in order.values() for x in vs]
+    span = max((s.value(v.done[x.option]) * UNIT for x in taken), default=0.0)
+    body = sum(_busy_s(fleet, x) for x in taken)
+    drives = sum(x.start_s - x.depart_s for vs in order.values() for x in vs)
+    return _solution(status, order, span, body + drives, bound, objective)
+
+
+def _solution(
+    status: SolveStatus,
+    order: dict[str, tuple[Visit, ...]],
+    span: float,
+    total: float,
+    bound: float,
+    objective: str,
+) -> Solution:
+    primary = span if objective == "makespan" else total
+    return Solution(status, order, span, total, min(bound, primary), primary)
+
+
+def _from_visits(fleet: Fleet, order: Mapping[str, Sequence[Visit]], objective: str) -> Solution:
+    """A solution known without the solver (its bound 0 until the solver proves one)."""
+    taken = [x for xs in order.values() for x in xs]
+    span = max((x.start_s + _busy_s(fleet, x) for x in taken), default=0.0)
+    total = sum(_busy_s(fleet, x) + x.start_s - x.depart_s for x in taken)
+    ordered = {r: tuple(xs) for r, xs in order.items()}
+    return _solution(SolveStatus.FEASIBLE, ordered, span, total, 0.0, objective)
+
+
+def _busy_s(fleet: Fleet, x: Visit) -> float:
+    """An option's body and, if it parks, its park [s]."""
+    o = fleet.options[x.option]
+    return o.body_s + (fleet.park_s.get(o.robot, 0.0) if x.park else 0.0)

@@ -1,0 +1,85 @@
+"""A goal of transports planned by the fleet model: tasks -> chains -> CP-SAT -> checked plan."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Mapping, Sequence
+
+from domain.goals.goal import Goal
+from domain.world.model import World
+from planner.planning import engines
+from planner.planning.engines import PlanResult, PlanStatus
+from planner.planning.fleet import model
+from planner.planning.fleet.build import build, hint_of, steps
+from planner.planning.fleet.check import valid
+from planner.planning.fleet.durations import Durations
+from planner.planning.fleet.tasks import only_tasks, tasks
+from planner.planning.schedule import schedule
+from skills.profile import RobotProfile
+from skills.results import SkillCall
+
+log = logging.getLogger(__name__)
+NAME = "fleet-cpsat"
+
+
+def covers(world: World, goal: Goal, robots: Sequence[str]) -> bool:
+    """Whether the fleet model plans ``goal``: only transports (and clauses true already), and
+    every acting robot's gripper and platform empty."""
+    if not only_tasks(world, goal, tasks(world, goal)):
+        return False
+    for r in robots:
+        platform = world.platform_of(r)
+        if world.held_by(r) is not None or (platform and world.objects_on(platform.id)):
+            return False
+    return True
+
+
+def fleet_plan(
+    world: World,
+    goal: Goal,
+    profiles: Mapping[str, RobotProfile],
+    robots: Sequence[str],
+    *,
+    seed: int = 0,
+    time_limit_s: float = 5.0,
+    hint: Sequence[SkillCall] = (),
+    objective: model.Objective = "makespan",
+) -> PlanResult | None:
+    """The plan of the fleet model (module :mod:`planner.planning.fleet.model`), checked by the
+    plan validator; None when the model does not cover the goal or finds no valid plan (the
+    caller plans classically)."""
+    if not covers(world, goal, robots):
+        return None
+    t0 = time.perf_counter()
+    todo = tasks(world, goal)
+    built = build(world, profiles, robots, todo, Durations(world), seed)
+    if built is None:
+        return None
+    t1 = time.perf_counter()
+    hinted = hint_of(built, todo, hint) if hint else None
+    sol = model.solve(built.fleet, time_limit_s, hinted, objective)
+    t2 = time.perf_counter()
+    if not sol.found:
+        log.info("fleet model: %s", sol.status.value)
+        return None
+    actions = steps(world, built, todo, sol)
+    if not valid(world, goal, robots, actions):
+        log.error("fleet model's plan failed validation (a bug); planning classically")
+        return None
+    t3 = time.perf_counter()
+    calls = engines.bind_plan(world, actions, profiles, seed)
+    sched = schedule(world, calls)
+    t4 = time.perf_counter()
+    timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "check_s": t3 - t2, "bind_s": t4 - t3}
+    return PlanResult(
+        PlanStatus.SOLVED,
+        goal,
+        NAME,
+        calls,
+        time_s=t4 - t0,
+        timings=timings,
+        schedule=sched,
+        bound_s=sol.bound_s,
+        gap=sol.gap,
+    )

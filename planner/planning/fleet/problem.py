@@ -1,0 +1,82 @@
+"""The fleet model's input and output as plain data (seconds, station ids): what the CP-SAT
+model (:mod:`planner.planning.fleet.model`) solves and a brute force can check."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from enum import Enum
+
+
+@dataclass(frozen=True)
+class Option:
+    """``robot`` doing transport ``task`` by one of its chains: after its approach drive to
+    ``src``, the chain's body takes ``body_s`` [s]; its drive from ``src`` arrives at ``dst``
+    ``arrive_s`` [s] into the body."""
+
+    task: int
+    robot: str
+    src: str
+    dst: str
+    body_s: float
+    arrive_s: float
+
+
+@dataclass(frozen=True)
+class Fleet:
+    """``start``: each acting robot's station (or a spot off every station); ``travel``: (robot, from, to) -> the approach drive's seconds [s] (0 when from == to);
+    ``held``: stations robots that do not act stand at (for the whole plan); ``park_s``: the
+    seconds [s] of a robot's drive off a station to a spot off every station (robots missing:
+    they cannot park); a drive from there is timed as from the station it parked off."""
+
+    tasks: int
+    robots: tuple[str, ...]
+    start: Mapping[str, str]
+    options: tuple[Option, ...]
+    travel: Mapping[tuple[str, str, str], float]
+    held: tuple[str, ...] = ()
+    park_s: Mapping[str, float] = field(default_factory=dict)
+
+    def options_of(self, robot: str) -> list[int]:
+        return [k for k, o in enumerate(self.options) if o.robot == robot]
+
+
+class SolveStatus(Enum):
+    OPTIMAL = "optimal"  # the makespan is proven least
+    FEASIBLE = "feasible"  # a solution within the time limit; bound_s says how far it may be
+    INFEASIBLE = "infeasible"  # no solution of the model exists
+    UNKNOWN = "unknown"  # no solution found within the time limit
+
+
+@dataclass(frozen=True)
+class Visit:
+    """One option taken: its approach drive leaves at ``depart_s``, its body starts at
+    ``start_s`` [s]; ``park``: the robot parks off the destination after it."""
+
+    option: int
+    depart_s: float
+    start_s: float
+    park: bool = False
+
+
+@dataclass(frozen=True)
+class Solution:
+    """``order``: per robot, the options it does in order; ``makespan_s``/``sum_s``: the
+    model's makespan and sum of durations (drives included) [s]; ``value_s``: the one of them
+    minimised first; ``bound_s``: the solver's proven lower bound on ``value_s`` [s]."""
+
+    status: SolveStatus
+    order: Mapping[str, tuple[Visit, ...]]
+    makespan_s: float
+    sum_s: float
+    bound_s: float
+    value_s: float = 0.0
+
+    @property
+    def found(self) -> bool:
+        return self.status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE)
+
+    @property
+    def gap(self) -> float:
+        """(value - bound) / value: 0 when proven optimal."""
+        return (self.value_s - self.bound_s) / self.value_s if self.value_s else 0.0
