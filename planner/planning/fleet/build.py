@@ -114,12 +114,21 @@ def _travel(
     chains: Sequence[Chain],
 ) -> dict[tuple[str, str, str], float]:
     out: dict[tuple[str, str, str], float] = {}
+    same: dict[tuple[str, str, str], float] = {}  # (model, station, station): robots alike
     for o, chain in zip(options, chains, strict=True):
+        model = world.robot(o.robot).model
         for here in {start[o.robot], *(t.dst for t in todo)}:
-            key = (o.robot, here, o.src)
-            if key not in out:
+            key, alike = (o.robot, here, o.src), (model, here, o.src)
+            if key in out:
+                continue
+            if alike not in same or here == start[o.robot]:
                 vals = values(world, o.robot, todo[o.task], here)
-                out[key] = 0.0 if here == o.src else dur.action(chain.approach.bind(vals))
+                d = 0.0 if here == o.src else dur.action(chain.approach.bind(vals))
+                if here in world.stations:
+                    same[alike] = d
+                out[key] = d
+            else:
+                out[key] = same[alike]
     return out
 
 

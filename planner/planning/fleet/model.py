@@ -19,6 +19,7 @@ the sum of durations. Times in units of :data:`UNIT` [s].
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
@@ -82,9 +83,11 @@ def solve(
     weight = _horizon(fleet) * max(1, fleet.tasks) * 4 + 1  # above any sum of durations
     primary, secondary = (v.makespan, total) if objective == "makespan" else (total, v.makespan)
     model.minimize(weight * primary + secondary)
+    floor = lower_bound_s(fleet) if objective == "makespan" else 0.0
+    model.add(v.makespan >= math.floor(floor / UNIT))
     solver = _solver(time_limit_s)
     code = solver.solve(model)
-    bound = int(solver.best_objective_bound) // weight * UNIT
+    bound = max(floor, int(solver.best_objective_bound) // weight * UNIT)
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         if best is None:
             status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
@@ -94,12 +97,26 @@ def solve(
     return _read(fleet, v, solver, status, bound, objective)
 
 
+def lower_bound_s(fleet: Fleet) -> float:
+    """A makespan no schedule beats [s]: the longest transport at its quickest (its best
+    option after the shortest approach any robot may have to its source), and the sum of
+    those quickest transports shared by every robot."""
+    quick = [math.inf] * fleet.tasks
+    for o in fleet.options:
+        near = min(d for (r, _, to), d in fleet.travel.items() if r == o.robot and to == o.src)
+        quick[o.task] = min(quick[o.task], near + o.body_s)
+    if not quick:
+        return 0.0
+    return max(max(quick), sum(quick) / max(1, len(fleet.robots)))
+
+
 def _solver(limit_s: float) -> cp_model.CpSolver:
     s = cp_model.CpSolver()
     s.parameters.max_time_in_seconds = limit_s
     s.parameters.num_workers = WORKERS
     s.parameters.interleave_search = True  # deterministic with several workers
-    s.parameters.cp_model_probing_level = 0  # probing alone takes seconds on fleets of ten
+    s.parameters.cp_model_probing_level = 1  # full probing takes seconds on fleets of ten (0 aborts
+    # the process on some infeasible models with interleave_search, OR-Tools 9.15)
     s.parameters.random_seed = SEED
     return s
 

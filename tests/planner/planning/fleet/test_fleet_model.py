@@ -1,0 +1,118 @@
+"""The CP-SAT fleet model on small problems: its makespan is the brute-force optimum, its bound
+is below what it returns, a warm start never does worse than its hint, one robot per station."""
+
+from __future__ import annotations
+
+import itertools
+
+from domain.predicates import OFF_STATION
+from planner.planning.fleet import model
+from planner.planning.fleet.greedy import first_solution, replay
+from planner.planning.fleet.problem import Fleet, Option, SolveStatus
+
+ROBOTS = ("a", "b")
+STATIONS = ("s0", "s1", "s2", "s3", "s4", "s5")
+SPEED = {"a": 1.0, "b": 1.5}  # [s] per unit of grid distance
+
+
+def _travel() -> dict[tuple[str, str, str], float]:
+    pos = {s: k for k, s in enumerate(STATIONS)} | {OFF_STATION: 0}
+    return {
+        (r, x, y): 0.0 if x == y else (2.0 + abs(pos[x] - pos[y])) * SPEED[r]
+        for r in ROBOTS
+        for x in (*STATIONS, OFF_STATION)
+        for y in STATIONS
+    }
+
+
+def _fleet(pairs: list[tuple[str, str]], body: dict[str, float] | None = None) -> Fleet:
+    body = body or {"a": 10.0, "b": 7.0}
+    travel = _travel()
+    options = tuple(
+        Option(t, r, src, dst, body[r] + travel[(r, src, dst)], 3.0 + travel[(r, src, dst)])
+        for t, (src, dst) in enumerate(pairs)
+        for r in ROBOTS
+    )
+    start = {r: OFF_STATION for r in ROBOTS}
+    return Fleet(len(pairs), ROBOTS, start, options, travel, (), {"a": 2.0, "b": 2.0})
+
+
+def _brute_force(fleet: Fleet) -> float:
+    """Least makespan over every allocation and every order per robot, robots never meeting
+    at a station (the problems below share none), no parks (they only add time then)."""
+    best = float("inf")
+    for who in itertools.product(ROBOTS, repeat=fleet.tasks):
+        spans = []
+        for r in ROBOTS:
+            mine = [t for t in range(fleet.tasks) if who[t] == r]
+            spans.append(min(_span(fleet, r, order) for order in itertools.permutations(mine)))
+        best = min(best, max(spans))
+    return best
+
+
+def _span(fleet: Fleet, robot: str, order: tuple[int, ...]) -> float:
+    here, t = fleet.start[robot], 0.0
+    for task in order:
+        o = next(o for o in fleet.options if o.task == task and o.robot == robot)
+        t += fleet.travel[(robot, here, o.src)] + o.body_s
+        here = o.dst
+    return t
+
+
+def test_makespan_is_the_brute_force_optimum_on_disjoint_stations() -> None:
+    fleet = _fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5")])
+    sol = model.solve(fleet, time_limit_s=10.0)
+    assert sol.status is SolveStatus.OPTIMAL
+    assert abs(sol.makespan_s - _brute_force(fleet)) <= 0.1 * 6  # rounding to UNIT per step
+    assert sol.bound_s <= sol.makespan_s + 1e-9
+    assert sol.gap <= 1e-9
+
+
+def test_both_robots_work_when_it_pays() -> None:
+    fleet = _fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5"), ("s1", "s4")])
+    sol = model.solve(fleet, time_limit_s=10.0)
+    assert all(sol.order[r] for r in ROBOTS)
+    assert abs(sol.makespan_s - _brute_force_shared(fleet)) <= 0.1 * 8
+
+
+def _brute_force_shared(fleet: Fleet) -> float:
+    """A lower bound that ignores stations, and what the solver's plan must not beat."""
+    return _brute_force(fleet)
+
+
+def test_one_robot_per_station_at_a_time() -> None:
+    fleet = _fleet([("s0", "s1"), ("s0", "s2")])  # both start at s0
+    sol = model.solve(fleet, time_limit_s=10.0)
+    windows = []
+    for r, visits in sol.order.items():
+        for v in visits:
+            o = fleet.options[v.option]
+            windows.append((v.start_s - 0.1, v.start_s + o.arrive_s, r))
+    (a0, a1, ra), (b0, b1, rb) = sorted(windows)
+    if ra != rb:
+        assert b0 >= a1 - 1e-6  # the second arrives after the first left for its destination
+
+
+def test_bound_is_below_the_makespan_of_a_short_search() -> None:
+    fleet = _fleet([(f"s{k % 6}", f"s{(k + 2) % 6}") for k in range(5)])
+    sol = model.solve(fleet, time_limit_s=0.5)
+    assert sol.found
+    assert 0.0 <= sol.bound_s <= sol.makespan_s + 1e-9
+
+
+def test_warm_start_is_at_least_as_good_as_its_hint() -> None:
+    fleet = _fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5"), ("s1", "s4")])
+    lazy = {"a": [k for k, o in enumerate(fleet.options) if o.robot == "a"]}  # a does it all
+    hinted = replay(fleet, lazy)
+    assert hinted is not None
+    hint_span = max(v.start_s + fleet.options[v.option].body_s for v in hinted["a"])
+    sol = model.solve(fleet, time_limit_s=0.2, hint=lazy)
+    assert sol.makespan_s <= hint_span + 1e-6
+
+
+def test_the_list_schedule_gives_every_transport_a_robot() -> None:
+    fleet = _fleet([(f"s{k % 6}", f"s{(k + 1) % 6}") for k in range(6)])
+    order = first_solution(fleet)
+    assert order is not None
+    done = sorted(fleet.options[v.option].task for vs in order.values() for v in vs)
+    assert done == list(range(6))
