@@ -6,6 +6,7 @@ import argparse
 
 from planner.cli.bench import (
     export,
+    fleet,
     lab,
     layouts,
     makespan,
@@ -18,7 +19,7 @@ from planner.cli.bench import (
 )
 
 BENCHES = (
-    planning, trials, reliability, layouts, primitives, render, export, run, lab, makespan,
+    planning, trials, reliability, layouts, primitives, render, export, run, lab, makespan, fleet,
 )  # fmt: skip
 
 

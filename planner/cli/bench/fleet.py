@@ -1,0 +1,69 @@
+"""`skillplan bench fleet`: generated warehouse floors (a grid of stations, Little Helpers and
+PR2s alternating, "box on table" goals) planned by the CP-SAT fleet model (``auto``), with its
+makespan, proven bound and gap, the robots doing work and the planning time, against the Fast
+Downward driver and the temporal engine on the same problems (see planner/bench/fleet.py);
+a table with ratios, and results.csv, results.json and fleet.png in --out."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from domain.errors import BadInputError
+from planner.bench.fleet import floors, format_table, run_all, write
+from planner.cli.common import EXIT_OK, say
+
+
+def _ints(text: str) -> list[int]:
+    try:
+        out = [int(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise BadInputError(
+            f"expected a comma-separated list of integers, found {text!r}"
+        ) from None
+    if not out or min(out) < 1:
+        raise BadInputError(f"expected positive integers (like 8,10), found {text!r}")
+    return out
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "fleet",
+        help="the fleet model vs the FD driver on generated warehouse floors",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--robots", default="8,10", help="fleet sizes (default 8,10)")
+    p.add_argument("--goals", default="12,16", help="goal counts (default 12,16)")
+    p.add_argument("--seeds", type=int, default=5, help="floors per size (default 5)")
+    p.add_argument(
+        "--backend",
+        default="symbolic",
+        choices=("symbolic", "sim"),
+        help="symbolic: planned figures (the default); sim: not built on this bench yet",
+    )
+    p.add_argument("--jobs", type=int, default=1, help="floors measured at once (default 1)")
+    p.add_argument("--timeout", type=float, default=60.0, help="per planner call [s]")
+    p.add_argument("--out", type=Path, default=Path("bench-fleet"), help="results folder")
+    p.add_argument("--lab", action="store_true", help="Downward Lab experiment (not built)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.seeds < 1 or args.jobs < 1:
+        raise BadInputError("--seeds and --jobs must be >= 1")
+    if args.backend == "sim":
+        raise BadInputError(
+            "bench fleet measures planned figures only (--backend symbolic); executed physics "
+            "on fleet floors is `skillplan bench makespan --backend sim` for now"
+        )
+    if args.lab:
+        raise BadInputError(
+            "--lab is not built for bench fleet; use `skillplan bench lab` for planner suites"
+        )
+    items = list(floors(_ints(args.robots), _ints(args.goals), args.seeds))
+    rows = run_all(items, args.jobs, args.timeout)
+    print(format_table(rows))
+    for path in write(rows, args.out):
+        say(f"wrote {path}")
+    return EXIT_OK
