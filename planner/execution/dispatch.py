@@ -2,10 +2,8 @@
 
 A step is dispatched when its robot is free and the steps it waits for are done (a drive
 released by another robot leaving its destination: once that one has started, timed as the
-schedule says; see :mod:`planner.planning.schedule`), in plan order. A drive the schedule
-predicts to give way to another (:mod:`planner.planning.traffic`) waits its lag after that one's
-start on the symbolic clock; in the sim it starts as soon as it may and navigation does the
-waiting (holding it back there made runs slower, measured). A staged drive starts
+schedule says; see :mod:`planner.planning.schedule`), in plan order; in the sim, navigation
+waits for robots in the way. A staged drive starts
 without waiting for its release: the skill waits near the station for its guard
 (:class:`~planner.execution.release.Release`), which the dispatcher releases as it would have started an unstaged one.
 ``sequential`` runs one step at a time in plan order. Time is one clock:
@@ -131,9 +129,6 @@ class Dispatcher:
         if self.mode == "sequential":
             return not run.running and all(i in run.done for i in range(s.index))
         now = self.now()
-        for i, lag in () if self.sim else s.yields:  # gives way (the sim: navigation does)
-            if i not in run.done and (i not in run.started or now < run.started[i] + lag - 1e-9):
-                return False
         for i in s.after:
             if i in run.done or (i in s.released_by and s.staged):
                 continue  # a staged drive's skill waits for the release (Release)
@@ -178,8 +173,6 @@ class Dispatcher:
             return out
         for s in run.pending:
             out += [run.started[i] + s.lag_s(i) for i in s.released_by if i in run.started]
-            if not self.sim:
-                out += [run.started[i] + lag for i, lag in s.yields if i in run.started]
         for r in run.running.values() if guards else ():
             if r.guard is not None and r.outcome is None:
                 out += r.guard.times()

@@ -6,6 +6,7 @@ import argparse
 
 from planner.cli.bench import (
     export,
+    fleet,
     lab,
     layouts,
     makespan,
@@ -20,7 +21,7 @@ from planner.cli.bench import (
 
 BENCHES = (
     planning, trials, reliability, layouts, primitives, render, export, run, lab, makespan,
-    perception,
+    perception, fleet,
 )  # fmt: skip
 
 
