@@ -215,7 +215,7 @@ def dock_pose(world: World, profile: RobotProfile, robot: str, station: str) -> 
     return profile.model.base_at(world.stations[station].pose)
 
 
-def _waiting_spots(
+def waiting_spots(
     ctx: SkillContext, dock: Pose, ways: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
 ) -> list[Pose]:
     """Free parking spots near the way in (``ENTRY`` behind the dock: on the side the robot
@@ -242,7 +242,7 @@ def _stage(ctx: SkillContext, dock: Pose, station: str) -> StepOutcome:
     assert guard is not None
     state, waited = guard.released(), 0.0
     if state is False:
-        for spot in _waiting_spots(ctx, dock, guard.ways_out):
+        for spot in waiting_spots(ctx, dock, guard.ways_out):
             log.debug("%s waits at (%.2f, %.2f) for the station", ctx.robot, *spot.t[:2])
             nav = prims.navigate(spot, until=lambda: guard.released() is not False)
             if nav.ok or nav.status is NavStatus.STOPPED:

@@ -157,7 +157,7 @@ def plan(
         if engine == temporal.ENGINE:
             status, message, actions = _solve_temporal(export, world, timeout_s)
         else:
-            status, message, actions, _ = _solve(export, engine, timeout_s)
+            status, message, actions, _ = solve_export(export, engine, timeout_s)
         init, acting = export.init, export.robots
     if status is PlanStatus.UNSOLVABLE:
         message += f" (robots that may act: {', '.join(acting) or 'none'})"
@@ -208,9 +208,12 @@ def _no_joint_choice(goal: Goal) -> str:
     )
 
 
-def _solve(
+def solve_export(
     export: Export, engine: str, timeout_s: float
 ) -> tuple[PlanStatus, str, list[PlannedAction], list[Atom]]:
+    """Solve the PDDL export with the unified-planning engine named (``pyperplan``,
+    ``fast-downward``, ``fast-downward-opt``) in at most ``timeout_s``: (status, message, the
+    plan's actions, the chosen options). The engine alone: no relaxed check before it."""
     kinds = upe.PlanGenerationResultStatus
     try:
         with (

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from robots.sim.world.scene import Scene, _apply_posture
+from robots.sim.world.scene import Scene, apply_posture
 
 
 def base_velocity(scene: Scene, robot_id: str) -> NDArray[np.float64]:
@@ -42,5 +42,5 @@ def set_arm_joints(scene: Scene, robot_id: str, q: NDArray[np.float64] | tuple[f
 
 def set_posture(scene: Scene, robot_id: str, name: str) -> None:
     """Put the robot in a named posture of its profile (arm, torso, head), instantly."""
-    _apply_posture(scene.model, scene.data, scene.robot(robot_id), name)
+    apply_posture(scene.model, scene.data, scene.robot(robot_id), name)
     scene.forward()

@@ -8,7 +8,7 @@ from skill_helpers import symbolic_ctx
 from domain.errors import WorldError
 from domain.world.pose import Pose
 from planner.execution.session import open_session
-from skills.drive import _waiting_spots
+from skills.drive import waiting_spots
 from skills.results import Outcome
 from skills.task_api import SkillFailed, drive_to_station, pick_up, task_session
 
@@ -60,6 +60,6 @@ def test_a_staged_drive_waits_on_the_side_it_drives_in_from_not_across_the_table
     world.move_robot("pr2", Pose.from_xyz_yaw(9.0, 3.0, 0.0, 0.0), None)
     dock = ctx.profile.model.base_at(station)
     way_in = dock @ Pose((-1.0, 0.0, 0.0))  # where the straight approach starts
-    spots = _waiting_spots(ctx, dock, ())
+    spots = waiting_spots(ctx, dock, ())
     assert spots
     assert all(p.distance(way_in) < 2.5 for p in spots), [p.position[:2] for p in spots]

@@ -118,7 +118,7 @@ class Scene:
         self.model.actuator_forcerange[h.gripper_ctrl] = [-f, f]
 
 
-def _apply_posture(model: mujoco.MjModel, data: mujoco.MjData, h: RobotHandle, name: str) -> None:
+def apply_posture(model: mujoco.MjModel, data: mujoco.MjData, h: RobotHandle, name: str) -> None:
     posture = h.profile.posture(name)
     q = np.array([posture[j] for j in h.profile.arm_joints])
     data.qpos[h.arm_qpos] = q
@@ -138,7 +138,7 @@ def _initial_state(scene: Scene) -> None:
     for rid, h in scene.robots.items():
         pose = scene.world.robots[rid].pose
         d.qpos[h.base_qpos] = [pose.position[0], pose.position[1], pose.yaw]
-        _apply_posture(m, d, h, "home")
+        apply_posture(m, d, h, "home")
         spec = h.profile.gripper
         d.qpos[h.gripper_qpos] = spec.joint_from_width(spec.max_width)
         d.ctrl[h.gripper_ctrl] = spec.max_width

@@ -28,7 +28,7 @@ from domain.world.model import World
 from planner import open_session
 from planner.execution.session import MODELS, ROUTES, SKILL_PROFILES
 from planner.planning import PlanResult, PlanStatus, direct, plan, sas
-from planner.planning.engines import _solve
+from planner.planning.engines import solve_export
 from planner.planning.grounding import ground
 from scenarios.generators import logistics
 from skills.effects import apply_effects
@@ -152,7 +152,7 @@ def test_fast_downward_and_pyperplan_agree_on_the_compiled_problem(data: st.Data
     export = build_problem(world, goal, planning_schemas())
     expected = PlanStatus.SOLVED if reachable(world, goal) else PlanStatus.UNSOLVABLE
     for engine in ("pyperplan", "fast-downward"):
-        status, message, _, _ = _solve(export, engine, 60.0)
+        status, message, _, _ = solve_export(export, engine, 60.0)
         assert status is expected, f"{engine}: {goal.literals}: {message}"
     task = ground(world, goal, planning_schemas())  # auto's own routes, both of them
     assert sas.search(task, 60.0).status == expected.value

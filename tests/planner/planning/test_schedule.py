@@ -9,12 +9,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from domain.goals.parse import parse_goal
-from domain.predicates import Atom
+from domain.pddl.export import PlannedAction
 from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
 from planner.planning import plan
-from planner.planning.schedule import effects, orderings, schedule
+from planner.planning.fleet.check import valid
+from planner.planning.schedule import orderings, schedule
 from robots.profiles import MODELS
 from scenarios.families import Size, generate
+from skills.library import planning_schemas
 
 GOAL = "finished pump on packing table and full rotor box on assembly table"
 
@@ -25,22 +27,13 @@ def _instance(seed: int, goals: int):  # type: ignore[no-untyped-def]
 
 
 def _valid_in_start_order(world, result) -> bool:  # type: ignore[no-untyped-def]
-    """Apply the steps in schedule start order (a staged drive: when it enters; ties: plan
-    order) to the initial facts."""
-    from domain.pddl.export import build_problem
-    from skills.library import planning_schemas
-
-    state = set(build_problem(world, result.goal, planning_schemas()).init)
+    """The steps in schedule start order (a staged drive: when it enters; ties: plan order),
+    checked by unified-planning's sequential plan validator on the PDDL problem: independent
+    of the effects model the schedule was built from."""
+    schemas = {a.name: a for a in planning_schemas()}
     steps = sorted(result.schedule.steps, key=lambda s: (s.entry_s or s.start_s, s.index))
-    for s in steps:
-        pos, neg, add, delete = effects(s.call)
-        if not pos <= state or neg & state:
-            return False
-        state = (state - delete) | add
-    return all(
-        any((Atom(o.predicate, o.args) in state) == o.positive for o in getattr(c, "options", (c,)))
-        for c in result.goal.clauses
-    )
+    actions = [PlannedAction(schemas[s.call.schema], s.call.binding) for s in steps]
+    return valid(world, result.goal, sorted(world.robots), actions)
 
 
 @settings(max_examples=6, deadline=None)
