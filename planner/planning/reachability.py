@@ -82,18 +82,59 @@ def _unreachable(
     world: World, goal: Goal, clause: Clause, acting: Sequence[str], task: GroundTask
 ) -> Refusal:
     atom = options_of(clause)[0]
-    reasons = dict.fromkeys(_why(world, goal, o, acting, task) for o in options_of(clause))
+    found = {o: _why(world, goal, o, acting, task) for o in options_of(clause)}
+    idle = dict.fromkeys(
+        b for o, why in found.items() if why is None for b in _idle_in_the_way(world, o, acting)
+    )
+    if idle:  # nothing static in the way, but a robot that does not act stands where it must
+        reason = "; ".join(
+            f"{r} stands at {s}, where {why}, and does not act in this plan (one robot a station)"
+            for r, s, why in idle
+        )
+        names = ", ".join(dict.fromkeys(r for r, _, _ in idle))
+        way_out = f"Let {names} act (drop --robot) so it can make way, or move it first"
+        return Refusal(said(clause), Cause.REACH, reason, way_out)
+    reasons = dict.fromkeys(why or _no_way(o) for o, why in found.items())
     places = _placeable(task)
     way_out = _way_out(atom, places, acting, world)
     return Refusal(said(clause), Cause.REACH, "; ".join(reasons), way_out)
 
 
-def _why(world: World, goal: Goal, atom: Atom, acting: Sequence[str], task: GroundTask) -> str:
+def _no_way(atom: Atom) -> str:
+    """The reason of an atom no static fact rules out."""
+    if atom.predicate == "robot_at":
+        return f"{atom.args[0]} cannot drive to {atom.args[1]}"
+    item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
+    return f"no acting robot that can pick {item} can get to where it must go"
+
+
+def _idle_in_the_way(world: World, atom: Atom, acting: Sequence[str]) -> list[tuple[str, str, str]]:
+    """(robot, station, what is worked there) for each robot that does not act and stands at a
+    station ``atom`` needs: the item's station and its destination's, or the robot's goal."""
+    needs: list[tuple[str, str]] = []  # (station, what is worked there)
+    if atom.predicate == "robot_at":
+        needs.append((atom.args[1], f"{atom.args[0]} must go"))
+    elif atom.predicate in ("on", "holding"):
+        item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
+        here = world.surfaces.get(getattr(world.objects[item].location, "surface", ""))
+        if here is not None and here.station is not None:
+            needs.append((here.station, f"{item} must be picked from {here.id}"))
+        there = world.surfaces.get(atom.args[1]) if atom.predicate == "on" else None
+        if there is not None and there.station is not None:
+            needs.append((there.station, f"{item} must be placed on {there.id}"))
+    standing = {r.station: r.id for r in world.robots.values() if r.id not in acting and r.station}
+    return [(standing[s], s, why) for s, why in needs if s in standing]
+
+
+def _why(
+    world: World, goal: Goal, atom: Atom, acting: Sequence[str], task: GroundTask
+) -> str | None:
+    """What static fact keeps ``atom`` out of reach; None when none does (see ``_no_way``)."""
     facts = task.world_facts
     if atom.predicate in ("robot_at", "holding") and atom.args[0] not in acting:
         return f"{atom.args[0]} does not act in this plan (acting: {', '.join(acting) or 'none'})"
     if atom.predicate == "robot_at":
-        return f"{atom.args[0]} cannot drive to {atom.args[1]}"
+        return None
     item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
     handler = dict(goal.handlers).get(item)
     if handler is not None and handler not in acting:
@@ -131,11 +172,13 @@ def _cannot_place(world: World, surface: str, acting: Sequence[str], handler: st
     return f"{surface} is out of reach of every acting robot ({', '.join(acting)})"
 
 
-def _cannot_pick(world: World, item: str, robots: Sequence[str], facts: frozenset[Atom]) -> str:
+def _cannot_pick(
+    world: World, item: str, robots: Sequence[str], facts: frozenset[Atom]
+) -> str | None:
     reach = [r for r in robots if Atom("may_reach", (r, item)) in facts]
     if not reach:
         return f"{item} is out of reach of {', '.join(robots) or 'every acting robot'}"
-    return f"no acting robot that can pick {item} can get to where it must go"
+    return None
 
 
 def _placeable(task: GroundTask) -> list[str]:

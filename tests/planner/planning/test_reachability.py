@@ -14,6 +14,7 @@ from planner.execution.session import MODELS, ROUTES, SKILL_PROFILES
 from planner.planning import PlanStatus, plan
 from planner.planning.reachability import check_goal
 from scenarios.catalogue import CATALOGUE, Case
+from scenarios.families import Size, generate
 from scenarios.loader import load_world
 
 
@@ -103,3 +104,26 @@ def _on(world: World, item: str, surface: str):  # type: ignore[no-untyped-def]
     from domain.world.pose import Pose
 
     return replace(world.objects[item], location=OnSurface(surface, Pose()))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_an_idle_robot_docked_where_the_goal_must_be_worked_is_named(seed: int) -> None:
+    """Generated floors: a robot that does not act stands at the station of the clause's
+    destination. The refusal names it, the station and the way out (let it act); letting it act
+    passes the check."""
+    inst = generate("multi-robot", Size(4, 6, 1), MODELS, seed)
+    world = inst.world
+    goal = parse_goal(inst.goal, world)
+    _item, target = goal.clauses[0].args  # type: ignore[union-attr]
+    station = world.surface(target).station
+    assert station is not None
+    idle, *acting = sorted(world.robots)
+    for r in acting:  # nobody else on that station
+        if world.robot(r).station == station:
+            world.move_robot(r, world.robot(r).pose, None)
+    world.move_robot(idle, world.station(station).pose, station)
+    why = check_goal(world, goal, tuple(acting))
+    assert why is not None and why.cause is Cause.REACH
+    assert f"{idle} stands at {station}" in why.reason and f"placed on {target}" in why.reason
+    assert why.way_out.startswith(f"Let {idle} act")
+    assert check_goal(world, goal, None) is None
