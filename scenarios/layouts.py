@@ -93,21 +93,38 @@ def _add_cell(world: World, rng: random.Random, k: int) -> None:
     cx, cy = (k % COLUMNS + 0.5) * CELL, AISLE + (k // COLUMNS + 0.5) * CELL
     yaw = rng.uniform(-math.pi, math.pi)
     facing = np.array([math.cos(yaw), math.sin(yaw)])
-    right = np.array([math.sin(yaw), -math.cos(yaw)])
     length, width = rng.uniform(*LENGTHS), rng.uniform(*WIDTHS)
     height = rng.uniform(*HEIGHTS)
-    along = rng.uniform(0.35, 0.65) * length  # where the station stands along the near edge
+    along = rng.uniform(0.35, 0.65)  # where the station stands along the near edge
     # the station sits behind the cell centre, so that the table and the docked robot share it
     station = np.array([cx, cy]) - facing * (width / 2 - 0.3)
-    corner = station + facing * GAP - right * along
-    sid = f"station_{k + 1}"
+    xy = (float(station[0]), float(station[1]))
+    add_station_table(world, xy, yaw, length, width, height, str(k + 1), along)
+
+
+def add_station_table(
+    world: World,
+    station_xy: tuple[float, float],
+    yaw: float,
+    length: float,
+    width: float,
+    height: float,
+    name: str,
+    along: float = 0.5,
+) -> None:
+    """Station ``station_{name}`` at ``station_xy`` facing ``yaw`` [rad] and its table
+    ``table_{name}`` (``length`` along the near edge, ``width`` deep, ``height`` high [m]),
+    ``GAP`` in front of it, the station ``along`` (a fraction) of the near edge from its end."""
+    facing = np.array([math.cos(yaw), math.sin(yaw)])
+    right = np.array([math.sin(yaw), -math.cos(yaw)])
+    station = np.array(station_xy)
+    corner = station + facing * GAP - right * along * length
+    sid = f"station_{name}"
     pose = Pose.from_xyz_yaw(float(station[0]), float(station[1]), 0.0, yaw)
-    world.add_station(Station(sid, f"station {k + 1}", pose))
+    world.add_station(Station(sid, f"station {name}", pose))
     origin = Pose.from_xyz_yaw(float(corner[0]), float(corner[1]), height, yaw - math.pi / 2)
     size = (round(length, 3), round(width, 3))
-    world.add_surface(
-        Surface(f"table_{k + 1}", f"table {k + 1}", "table", size, height, origin, sid)
-    )
+    world.add_surface(Surface(f"table_{name}", f"table {name}", "table", size, height, origin, sid))
 
 
 def _add_pillars(world: World, rng: random.Random) -> int:
@@ -169,7 +186,7 @@ def _add_objects(world: World, rng: random.Random, models: Mapping[str, RobotMod
         table = rng.choice(tables)
         sx, sy, sz = (round(rng.uniform(*r), 3) for r in (OBJECT_X, OBJECT_Y, OBJECT_Z))
         size = (sx, sy, sz)
-        spot = _reachable_spot(world, rng, table, size, present, models)
+        spot = reachable_spot(world, rng, table, size, present, models)
         if spot is None:
             continue
         count += 1
@@ -181,7 +198,7 @@ def _add_objects(world: World, rng: random.Random, models: Mapping[str, RobotMod
         )
 
 
-def _reachable_spot(
+def reachable_spot(
     world: World,
     rng: random.Random,
     table: Surface,

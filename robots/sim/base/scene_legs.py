@@ -5,18 +5,20 @@ round where they stand only), with the radius the robot sweeps turning in place 
 
 from __future__ import annotations
 
+import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from domain.world.pose import Pose
 from robots.sim.base import legs as leg_planner
 from robots.sim.base import map as nav_map
-from robots.sim.base.legs import Leg, LegPlan
-from robots.sim.base.obstacles import floor_map, goal_rects
+from robots.sim.base.legs import Leg, LegPlan, LegStatus
+from robots.sim.base.obstacles import floor_map, goal_rects, unmapped_rects
 from robots.sim.base.phases import Limits
 from robots.sim.world.scene import Scene
+from skills.floor import FloorMap, static_rects
 
 
 @dataclass(frozen=True)
@@ -70,7 +72,42 @@ def plan_legs(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig) -> LegPla
         plan = _plan_legs(scene, robot_id, goal, cfg, goals=True)
         if plan.ok:
             return plan
-    return _plan_legs(scene, robot_id, goal, cfg, goals=False)
+    plan = _plan_legs(scene, robot_id, goal, cfg, goals=False)
+    if plan.status is LegStatus.NO_ROUTE:
+        blocking = robots_across(scene, robot_id, goal, cfg)
+        if blocking:
+            return replace(plan, near=blocking[0])
+    return plan
+
+
+def robots_across(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig) -> list[str]:
+    """The other robots standing across the way to ``goal``: the route on the floor without any
+    robot, and the robots within reach of the base's swept circle along it (nearest to its start
+    first); none when there is no way even then."""
+    others = [r for r in unmapped_rects(scene, robot_id) if r.name in scene.robots]
+    if not others:
+        return []
+    size = scene.world.floor
+    bare = FloorMap((float(size[0]), float(size[1])), tuple(static_rects(scene.world)))
+    radius = sweep_radius(scene, robot_id) + cfg.margin
+    start = scene.base_pose(robot_id)
+    route = leg_planner.plan(
+        bare, start, goal, radius, scene.robot(robot_id).profile.footprint,
+        approach=cfg.approach, grid=cfg.grid,
+    )  # fmt: skip
+    if not route.ok:
+        return []
+    points = np.vstack([leg.points for leg in route.legs])
+    steps = [max(2, int(np.linalg.norm(b - a) / 0.1) + 1) for a, b in itertools.pairwise(points)]
+    dense = np.vstack(
+        [np.linspace(a, b, n) for (a, b), n in zip(itertools.pairwise(points), steps, strict=True)]
+    )
+    along = []
+    for r in others:
+        d = r.distance(dense)
+        if float(d.min()) < radius:
+            along.append((int(np.argmin(d)), r.name))
+    return [name for _, name in sorted(along)]
 
 
 def _plan_legs(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig, *, goals: bool) -> LegPlan:
