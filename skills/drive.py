@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
@@ -12,14 +13,13 @@ from domain.predicates import OFF_STATION
 from domain.world.model import World
 from domain.world.pose import Pose
 from skills.context import SkillContext
-from skills.durations import RouteModel
 from skills.failures import DriveFailed, DriveFailure
 from skills.motion import planned
 from skills.parking import park, parking_poses
 from skills.primitives import NavStatus
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
-from skills.skill import Skill
+from skills.skill import Skill, Timing
 
 log = logging.getLogger(__name__)
 SPOTS = 8  # parking spots near the station looked at for waiting
@@ -137,43 +137,31 @@ class DriveToStation(Skill):
         """The origin is no longer free because another robot drove in after this one left."""
         return lit == _FREES and ctx.world.robot(ctx.robot).station != binding["origin"]
 
-    def duration_s(
-        self,
-        binding: Mapping[str, object],
-        profile: RobotProfile,
-        world: World,
-        routes: RouteModel,
-    ) -> float:
+    def duration_s(self, t: Timing) -> float:
         """The route model's time [s] from the origin's dock (the robot's pose off any station)
         to the station's, plus ``drive_extra_s`` from a station or ``start_extra_s`` from off
         any (the arm into transport); a park (to ``off_station``) takes ``leave_s`` plus
         ``drive_extra_s``; 0 to where the robot is already or to a station not in the world."""
-        figures = profile.durations
-        origin, station = str(binding["origin"]), str(binding["station"])
+        figures = t.profile.durations
+        origin, station = str(t.binding["origin"]), str(t.binding["station"])
         if origin != station and station == OFF_STATION:
             return figures.leave_s + figures.drive_extra_s
-        ends = self.base_route(binding, profile, world)
+        ends = self.base_route(t.binding, t.profile, t.world)
         if ends is None:
             return 0.0
-        extra = figures.extra_s(from_station=origin in world.stations)
-        return routes.drive_s(world, str(binding["robot"]), *ends) + extra
+        extra = figures.extra_s(from_station=origin in t.world.stations)
+        return t.routes.drive_s(t.world, str(t.binding["robot"]), *ends) + extra
 
-    def cost_s(
-        self,
-        binding: Mapping[str, object],
-        profile: RobotProfile,
-        world: World,
-        routes: RouteModel,
-    ) -> float:
+    def cost_s(self, t: Timing) -> float:
         """A park costs the robot's longest station-to-station drive on top of its duration,
         so that a cost-optimal plan parks only to make way (static costs cannot place the
         parking spot, so the drive on from it is estimated from the robot's start pose)."""
-        seconds = self.duration_s(binding, profile, world, routes)
-        if binding.get("station") != OFF_STATION or binding.get("origin") == OFF_STATION:
+        seconds = self.duration_s(t)
+        if t.binding.get("station") != OFF_STATION or t.binding.get("origin") == OFF_STATION:
             return seconds
-        robot, stations = str(binding["robot"]), sorted(world.stations)
+        robot, stations = str(t.binding["robot"]), sorted(t.world.stations)
         drives = [
-            self.duration_s({"robot": robot, "origin": a, "station": b}, profile, world, routes)
+            self.duration_s(replace(t, binding={"robot": robot, "origin": a, "station": b}))
             for a in stations
             for b in stations
         ]

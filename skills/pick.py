@@ -11,25 +11,21 @@ Postconditions: object in gripper, object not at its previous location.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from functools import partial
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
 from domain.errors import WorldError
 from domain.world.entities import OnSurface
-from domain.world.model import World
 from domain.world.pose import Pose
 from skills import grasps
 from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
-from skills.durations import RouteModel
 from skills.failures import NOTHING_MOVED, GraspTry, PickFailed, PickFailure
 from skills.motion import planned, retreat, tff
 from skills.primitives import Approach, ViewStatus
-from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
-from skills.skill import Skill
+from skills.skill import Skill, Timing
 
 LIFT = 0.10  # lift height [m]
 ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
@@ -85,15 +81,9 @@ class Pick(Skill):
     )
     pre_checks = (OBJECT_WITHIN_REACH,)
 
-    def duration_s(
-        self,
-        binding: Mapping[str, object],
-        profile: RobotProfile,
-        world: World,
-        routes: RouteModel,
-    ) -> float:
+    def duration_s(self, t: Timing) -> float:
         """The robot's measured median ``pick_s`` [s] (from a table or its platform alike)."""
-        return profile.durations.pick_s
+        return t.profile.durations.pick_s
 
     def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
         obj = ctx.world.object(str(inputs["object"]))

@@ -12,25 +12,21 @@ Postconditions: gripper empty, object at the location (within 2 cm), gripper awa
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
 from domain.errors import WorldError
 from domain.world.entities import InGripper
-from domain.world.model import World
 from domain.world.pose import Pose
 from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
 from skills.context import SkillContext
-from skills.durations import RouteModel
 from skills.failures import PlaceFailed, PlaceFailure
 from skills.geometry import place_target
 from skills.motion import RETREAT_LIFT, planned, retreat, tff
 from skills.placement import sample_spot
 from skills.primitives import Approach, StopReason
-from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
-from skills.skill import Skill
+from skills.skill import Skill, Timing
 
 PREPLACE = 0.08  # height of the pre-place pose above the place pose [m]
 ARM_TIMEOUT = 20.0  # planned arm motion, planning + execution [s of simulated time]
@@ -84,15 +80,9 @@ class Place(Skill):
     pre_checks = (PLACE_WITHIN_REACH, PLACE_EMPTY)
     post_checks = (OBJECT_AT_LOCATION, GRIPPER_AWAY)
 
-    def duration_s(
-        self,
-        binding: Mapping[str, object],
-        profile: RobotProfile,
-        world: World,
-        routes: RouteModel,
-    ) -> float:
+    def duration_s(self, t: Timing) -> float:
         """The robot's measured median ``place_s`` [s] (onto a table or its platform alike)."""
-        return profile.durations.place_s
+        return t.profile.durations.place_s
 
     def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
         surface = ctx.world.surface(ctx.world.surface_id(str(inputs["surface"])))

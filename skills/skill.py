@@ -37,6 +37,18 @@ class Check:
         return ConditionResult(self.name, f"check: {self.name}", ok, "" if ok else detail)
 
 
+@dataclass(frozen=True)
+class Timing:
+    """What a skill's duration model is asked: the call's ``binding`` (world ids), the robot's
+    ``profile``, the ``world`` the call starts from, and the ``routes`` base drives are timed
+    by."""
+
+    binding: Mapping[str, object]
+    profile: RobotProfile
+    world: World
+    routes: RouteModel
+
+
 class Skill(ABC):
     """Subclasses declare ``name``, ``schemas``, ``pre_checks``, ``post_checks`` and implement
     ``bind`` (task-script arguments -> a call) and ``execute`` (primitives); a skill a planner
@@ -111,30 +123,17 @@ class Skill(ABC):
         skill made it true (robots act at once); never, unless a skill says so."""
         return False
 
-    def duration_s(
-        self,
-        binding: Mapping[str, object],
-        profile: RobotProfile,
-        world: World,
-        routes: RouteModel,
-    ) -> float:
-        """Estimated simulated seconds [s] of a call with ``binding`` (world ids) by a robot
-        with ``profile`` from ``world``, base drives timed by ``routes``."""
+    def duration_s(self, t: Timing) -> float:
+        """Estimated simulated seconds [s] of the call ``t`` asks of (see :class:`Timing`)."""
         raise SkillplanError(
             f"skill {self.name!r} has no duration model: give it a duration_s method resting on "
             "the measured figures of its robots (skills.durations.SkillDurations)"
         )
 
-    def cost_s(
-        self,
-        binding: Mapping[str, object],
-        profile: RobotProfile,
-        world: World,
-        routes: RouteModel,
-    ) -> float:
+    def cost_s(self, t: Timing) -> float:
         """What a call costs a cost-optimal search [s]: its duration, unless a skill says
         otherwise."""
-        return self.duration_s(binding, profile, world, routes)
+        return self.duration_s(t)
 
     def plan_binding(
         self, binding: Mapping[str, object], world: World, memo: dict[str, str]

@@ -23,6 +23,17 @@ GOAL_EPILOG = f"{grammar_table()}\n\n{EPILOG}"
 """The epilog of commands that take --goal: the goal grammar table, then the exit codes."""
 
 
+def command(
+    sub: argparse._SubParsersAction, name: str, about: str, doc: str | None
+) -> argparse.ArgumentParser:
+    """The parser of command ``name``: ``about`` in the list of commands, ``doc`` (a module
+    docstring, its line breaks kept) on its --help page."""
+    parser: argparse.ArgumentParser = sub.add_parser(
+        name, help=about, description=doc, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    return parser
+
+
 def add_scenario(p: argparse.ArgumentParser, optional: bool = False) -> None:
     p.add_argument(
         "scenario",

@@ -28,7 +28,7 @@ from skills.floor import Rect
 from skills.library import SKILLS
 from skills.profile import RobotProfile
 from skills.results import SkillCall
-from skills.skill import Skill
+from skills.skill import Skill, Timing
 
 COST_UNIT = 0.1  # [s] per PDDL cost unit
 COSTED_ENGINES = frozenset({"fast-downward-opt"})
@@ -65,12 +65,12 @@ class Durations:
     def of(self, skill: str, binding: Mapping[str, object]) -> float:
         """Estimated simulated seconds [s] of ``skill`` with ``binding`` (world ids)."""
         prof = self.profile(str(binding["robot"]))
-        return self.skill(skill).duration_s(binding, prof, self.world, self.routes)
+        return self.skill(skill).duration_s(Timing(binding, prof, self.world, self.routes))
 
     def cost_s(self, skill: str, binding: Mapping[str, object]) -> float:
         """What the call costs a cost-optimal search [s] (``Skill.cost_s``)."""
         prof = self.profile(str(binding["robot"]))
-        return self.skill(skill).cost_s(binding, prof, self.world, self.routes)
+        return self.skill(skill).cost_s(Timing(binding, prof, self.world, self.routes))
 
     def leave_s(self, robot: str) -> float:
         """Seconds [s] from the start of a drive until ``robot`` is clear of the station it

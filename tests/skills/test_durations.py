@@ -17,7 +17,7 @@ from skills.context import SkillContext
 from skills.durations import FIGURES
 from skills.library import SKILLS, check_duration_models, planning_schemas
 from skills.results import SkillCall, StepOutcome
-from skills.skill import Skill
+from skills.skill import Skill, Timing
 
 ROUTE_S = 42.0  # [s] every drive of the test route model
 
@@ -54,7 +54,7 @@ def test_pick_and_place_take_the_measured_median(skill: str, model: str) -> None
     robot = next(r.id for r in world.robots.values() if r.model == model)
     prof = PROFILES[model].skill
     (figure,) = SKILLS[skill].figures
-    seconds = SKILLS[skill].duration_s({"robot": robot}, prof, world, FixedRoutes())
+    seconds = SKILLS[skill].duration_s(Timing({"robot": robot}, prof, world, FixedRoutes()))
     assert seconds == prof.durations.figure(figure) > 0
 
 
@@ -66,8 +66,10 @@ def test_a_drive_is_the_route_models_time_plus_the_measured_extra(model: str) ->
     figures = prof.durations
     station = {"robot": robot, "origin": "assembly", "station": "packing"}
     start = {"robot": robot, "origin": "off_station", "station": "packing"}
-    assert drive.duration_s(station, prof, world, routes) == ROUTE_S + figures.drive_extra_s
-    assert drive.duration_s(start, prof, world, routes) == ROUTE_S + figures.figure("start_extra_s")
+    assert drive.duration_s(Timing(station, prof, world, routes)) == ROUTE_S + figures.drive_extra_s
+    assert drive.duration_s(Timing(start, prof, world, routes)) == ROUTE_S + figures.figure(
+        "start_extra_s"
+    )
     dock = prof.model.base_at(world.stations["packing"].pose)
     assert routes.asked[0] == (robot, prof.model.base_at(world.stations["assembly"].pose), dock)
     assert routes.asked[1] == (robot, world.robot(robot).pose, dock)
@@ -77,7 +79,7 @@ def test_a_park_takes_the_measured_leave_and_no_route() -> None:
     world = open_session("factory_small").world
     prof, routes = PROFILES["little_helper"].skill, FixedRoutes()
     park = {"robot": "little_helper", "origin": "packing", "station": "off_station"}
-    seconds = SKILLS["drive_to_station"].duration_s(park, prof, world, routes)
+    seconds = SKILLS["drive_to_station"].duration_s(Timing(park, prof, world, routes))
     assert seconds == prof.durations.leave_s + prof.durations.drive_extra_s
     assert routes.asked == []
 
@@ -86,7 +88,7 @@ def test_a_drive_to_where_the_robot_is_takes_nothing() -> None:
     world = open_session("factory_small").world
     here = {"robot": "pr2", "origin": "packing", "station": "packing"}
     prof = PROFILES["pr2"].skill
-    assert SKILLS["drive_to_station"].duration_s(here, prof, world, FixedRoutes()) == 0.0
+    assert SKILLS["drive_to_station"].duration_s(Timing(here, prof, world, FixedRoutes())) == 0.0
 
 
 def test_a_park_costs_the_longest_drive_on_top_in_cost_optimal_search() -> None:
@@ -94,8 +96,10 @@ def test_a_park_costs_the_longest_drive_on_top_in_cost_optimal_search() -> None:
     prof, drive = PROFILES["pr2"].skill, SKILLS["drive_to_station"]
     park = {"robot": "pr2", "origin": "packing", "station": "off_station"}
     longest = ROUTE_S + prof.durations.drive_extra_s  # every drive of FixedRoutes is as long
-    seconds = drive.duration_s(park, prof, world, FixedRoutes())
-    assert drive.cost_s(park, prof, world, FixedRoutes()) == pytest.approx(seconds + longest)
+    seconds = drive.duration_s(Timing(park, prof, world, FixedRoutes()))
+    assert drive.cost_s(Timing(park, prof, world, FixedRoutes())) == pytest.approx(
+        seconds + longest
+    )
 
 
 def test_an_unknown_figure_names_the_known_ones() -> None:
@@ -131,7 +135,7 @@ def test_a_model_on_an_unknown_figure_does_not_load() -> None:
     class Guessed(_Unmodelled):
         figures = ("guess_s",)
 
-        def duration_s(self, binding: Any, profile: Any, world: Any, routes: Any) -> float:
+        def duration_s(self, t: Any) -> float:
             return 5.0
 
     with pytest.raises(SkillplanError, match="unknown figures"):

@@ -13,16 +13,16 @@ import argparse
 from pathlib import Path
 
 from planner.bench.planning.suite import Suite, export_suite
-from planner.cli.common import EXIT_OK, say
+from planner.cli.common import EXIT_OK, command, say
 from scenarios.families import DEFAULT_SPEC, FAMILIES, family, parse_spec
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
+    p = command(
+        sub,
         "export",
-        help="write an IPC-style suite (domains, problems, manifest) of generated families",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        "write an IPC-style suite (domains, problems, manifest) of generated families",
+        __doc__,
     )
     add_suite_options(p)
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="a new or empty folder")

@@ -18,15 +18,15 @@ from planner.bench.planning.jobs import parse_planners
 from planner.bench.planning.lab import STEPS, run_steps, write_script
 from planner.bench.planning.suite import load_suite
 from planner.cli.bench.jobs import add_job_options, check_job_args
-from planner.cli.common import EXIT_FAILED, EXIT_OK, say
+from planner.cli.common import EXIT_FAILED, EXIT_OK, command, say
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
+    p = command(
+        sub,
         "lab",
-        help="run a suite as a Downward Lab experiment (locally; Slurm: see docs/benchmarks.md)",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        "run a suite as a Downward Lab experiment (locally; Slurm: see docs/benchmarks.md)",
+        __doc__,
     )
     p.add_argument("suite", type=Path, metavar="SUITE_DIR", help="a folder from `bench export`")
     add_job_options(p, timeout_s=60.0, jobs_help="lab processes")

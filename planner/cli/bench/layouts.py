@@ -19,17 +19,12 @@ from pathlib import Path
 from domain.errors import BadInputError
 from planner.bench.sim.layouts import LayoutJob, format_table, passed, run_job, write_csv
 from planner.bench.sim.pool import in_processes
-from planner.cli.common import EXIT_FAILED, EXIT_OK, say
+from planner.cli.common import EXIT_FAILED, EXIT_OK, command, say
 from planner.execution.dispatch import CONCURRENCY
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "layouts",
-        help="random goals on random layouts in the physics",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    p = command(sub, "layouts", "random goals on random layouts in the physics", __doc__)
     p.add_argument("--layouts", type=int, default=40, metavar="N", help="layouts (default 40)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="first seed (default 0)")
     p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes (default 2)")

@@ -14,15 +14,15 @@ from pathlib import Path
 
 from domain.errors import BadInputError
 from planner.bench.sim.makespan import Row, format_table, gantt, problems, run_all, timeline
-from planner.cli.common import EXIT_FAILED, EXIT_OK, say
+from planner.cli.common import EXIT_FAILED, EXIT_OK, command, say
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
+    p = command(
+        sub,
         "makespan",
-        help="planned vs executed makespan, parallel vs sequential, against a lower bound",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        "planned vs executed makespan, parallel vs sequential, against a lower bound",
+        __doc__,
     )
     p.add_argument(
         "--backend",

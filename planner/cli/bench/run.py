@@ -24,17 +24,17 @@ from planner.bench.planning.report import auto_vs_best, summary, write_results
 from planner.bench.planning.suite import MANIFEST, Suite, load_suite
 from planner.cli.bench.export import add_suite_options, suite_from_args
 from planner.cli.bench.jobs import add_job_options, check_job_args
-from planner.cli.common import EXIT_OK, say
+from planner.cli.common import EXIT_OK, command, say
 
 DEFAULT_TARGET = "logistics,multi-robot"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
+    p = command(
+        sub,
         "run",
-        help="run planners on a suite under time and memory limits; CSV, JSON, table, plots",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        "run planners on a suite under time and memory limits; CSV, JSON, table, plots",
+        __doc__,
     )
     p.add_argument(
         "target",

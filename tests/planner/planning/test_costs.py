@@ -17,6 +17,7 @@ from planner.planning import costs, plan
 from planner.planning.costs import Durations
 from skills.library import SKILLS, planning_schemas
 from skills.results import SkillCall
+from skills.skill import Timing
 
 GOAL = "finished pump on packing table and full rotor box on assembly table"
 PLANNER = Path(__file__).resolve().parents[3] / "planner"
@@ -70,7 +71,7 @@ def test_a_duration_is_the_skills_own_model() -> None:
     world = open_session("factory_small").world
     binding = {"robot": "pr2", "origin": "assembly", "station": "packing"}
     drive = SKILLS["drive_to_station"]
-    own = drive.duration_s(binding, SKILL_PROFILES["pr2"], world, ROUTES)
+    own = drive.duration_s(Timing(binding, SKILL_PROFILES["pr2"], world, ROUTES))
     assert Durations(world, ROUTES).of("drive_to_station", binding) == own > 0
 
 
