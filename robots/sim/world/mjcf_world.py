@@ -44,24 +44,15 @@ def configure(spec: mujoco.MjSpec, name: str) -> None:
     spec.stat.extent = 6.0
     spec.visual.headlight.ambient = [0.25, 0.25, 0.25]
     spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]
-    spec.add_texture(
-        name="sky",
-        type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
-        rgb1=[0.75, 0.8, 0.88],
-        rgb2=[0.35, 0.38, 0.45],
-        width=256,
-        height=256,
-    )
-    tex = spec.add_texture(
-        name="floor_grid",
-        type=mujoco.mjtTexture.mjTEXTURE_2D,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
-        rgb1=[0.82, 0.82, 0.80],
-        rgb2=[0.74, 0.74, 0.72],
-        width=256,
-        height=256,
-    )
+    sky, grid = mujoco.mjtTexture.mjTEXTURE_SKYBOX, mujoco.mjtTexture.mjTEXTURE_2D
+    gradient, checker = mujoco.mjtBuiltin.mjBUILTIN_GRADIENT, mujoco.mjtBuiltin.mjBUILTIN_CHECKER
+    for name, kind, builtin, rgb1, rgb2 in (
+        ("sky", sky, gradient, [0.75, 0.8, 0.88], [0.35, 0.38, 0.45]),
+        ("floor_grid", grid, checker, [0.82, 0.82, 0.80], [0.74, 0.74, 0.72]),
+    ):
+        tex = spec.add_texture(
+            name=name, type=kind, builtin=builtin, rgb1=rgb1, rgb2=rgb2, width=256, height=256
+        )
     mat = spec.add_material(name="floor", texrepeat=[1, 1], reflectance=0.0)
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex.name
 

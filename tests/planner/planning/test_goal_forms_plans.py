@@ -14,6 +14,7 @@ import itertools
 
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
+from test_goal_semantics import replay  # the plan replayed by the skills' declarations
 
 from domain.errors import GoalError
 from domain.goals.goal import Goal, options_of
@@ -21,9 +22,8 @@ from domain.goals.parse import parse_goal
 from domain.predicates import Atom
 from domain.world.model import World
 from planner.execution.session import MODELS, ROUTES, SKILL_PROFILES
-from planner.planning import PlanResult, PlanStatus, plan
+from planner.planning import PlanStatus, plan
 from scenarios.generators import logistics
-from skills.effects import apply_effects
 from skills.library import planning_schemas
 
 FLEETS = (("little_helper",), ("pr2",), ("little_helper", "pr2"))
@@ -104,16 +104,6 @@ def _satisfies(goal: Goal, state: set[Atom]) -> bool:
         if not any(len({o.args[0] for o in pick}) == len(group) for pick in choices):
             return False
     return True
-
-
-def replay(world: World, result: PlanResult) -> World:
-    end = world.copy()
-    for call in result.calls:
-        schema = SCHEMAS[call.schema]
-        unmet = [a for a in schema.preconditions(call.binding) if not a.holds(end)]
-        assert not unmet, f"{call}: preconditions unmet: {unmet}"
-        apply_effects(end, schema, call, SKILL_PROFILES)
-    return end
 
 
 @SETTINGS

@@ -1,4 +1,4 @@
-"""Fixtures of the skill tests: the bundled scenarios with the real robot profiles."""
+"""Fixtures shared by the tests: the bundled scenarios opened with the real robot profiles."""
 
 from __future__ import annotations
 
@@ -20,3 +20,8 @@ def rotor_pr2() -> Session:
 @pytest.fixture
 def tabletop() -> Session:
     return open_session("pr2_tabletop")
+
+
+@pytest.fixture
+def factory() -> Session:
+    return open_session("factory_small")
