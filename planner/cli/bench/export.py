@@ -16,14 +16,11 @@ from planner.bench.planning.suite import Suite, export_suite
 from planner.cli.common import EXIT_OK, command, say
 from scenarios.families import DEFAULT_SPEC, FAMILIES, family, parse_spec
 
+ABOUT = "write an IPC-style suite (domains, problems, manifest) of generated families"
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = command(
-        sub,
-        "export",
-        "write an IPC-style suite (domains, problems, manifest) of generated families",
-        __doc__,
-    )
+    p = command(sub, "export", ABOUT, __doc__)
     add_suite_options(p)
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="a new or empty folder")
     p.set_defaults(run=run)

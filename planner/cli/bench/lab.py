@@ -20,14 +20,11 @@ from planner.bench.planning.suite import load_suite
 from planner.cli.bench.jobs import add_job_options, check_job_args
 from planner.cli.common import EXIT_FAILED, EXIT_OK, command, say
 
+ABOUT = "run a suite as a Downward Lab experiment (locally; Slurm: see docs/benchmarks.md)"
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = command(
-        sub,
-        "lab",
-        "run a suite as a Downward Lab experiment (locally; Slurm: see docs/benchmarks.md)",
-        __doc__,
-    )
+    p = command(sub, "lab", ABOUT, __doc__)
     p.add_argument("suite", type=Path, metavar="SUITE_DIR", help="a folder from `bench export`")
     add_job_options(p, timeout_s=60.0, jobs_help="lab processes")
     p.set_defaults(run=run)

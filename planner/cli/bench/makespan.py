@@ -16,14 +16,11 @@ from domain.errors import BadInputError
 from planner.bench.sim.makespan import Row, format_table, gantt, problems, run_all, timeline
 from planner.cli.common import EXIT_FAILED, EXIT_OK, command, say
 
+ABOUT = "planned vs executed makespan, parallel vs sequential, against a lower bound"
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = command(
-        sub,
-        "makespan",
-        "planned vs executed makespan, parallel vs sequential, against a lower bound",
-        __doc__,
-    )
+    p = command(sub, "makespan", ABOUT, __doc__)
     p.add_argument(
         "--backend",
         default="symbolic",

@@ -29,13 +29,11 @@ from planner.cli.common import EXIT_OK, command, say
 DEFAULT_TARGET = "logistics,multi-robot"
 
 
+ABOUT = "run planners on a suite under time and memory limits; CSV, JSON, table, plots"
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = command(
-        sub,
-        "run",
-        "run planners on a suite under time and memory limits; CSV, JSON, table, plots",
-        __doc__,
-    )
+    p = command(sub, "run", ABOUT, __doc__)
     p.add_argument(
         "target",
         metavar="SUITE_DIR|FAMILY",
