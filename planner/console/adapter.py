@@ -40,9 +40,13 @@ def explain(session: Session, text: str) -> GoalExplanation:
     return explain_goal(text, session.world, goal_robot(session))
 
 
-def plan_goal(session: Session, text: str, planner: str, timeout_s: float) -> PlanResult:
-    """What `skillplan plan --json` prints for the goal (:meth:`Session.plan`)."""
-    return session.plan(text, planner=planner, timeout_s=timeout_s)
+def plan_goal(
+    session: Session, text: str, planner: str, timeout_s: float, geometry: bool = True
+) -> PlanResult:
+    """What `skillplan plan --json` prints for the goal (:meth:`Session.plan`): the run's first
+    plan, with what the feasibility check ruled out (``geometry``: `plan --no-geometry` when
+    False)."""
+    return session.plan(text, planner=planner, timeout_s=timeout_s, geometry=geometry)
 
 
 def export_pddl(session: Session, text: str) -> tuple[str, str]:

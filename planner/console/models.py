@@ -51,6 +51,11 @@ class GoalRequest(BaseModel):
 class PlanRequest(GoalRequest):
     planner: Planner = "auto"
     timeout_s: float = Field(60.0, gt=0, le=600)
+    geometry: bool = Field(
+        True,
+        description="check reach by IK, sight and the floor on the robots' models first, as a run"
+        " does (false: `skillplan plan --no-geometry`, the models' numbers only)",
+    )
 
 
 class RunRequest(GoalRequest):
@@ -113,6 +118,15 @@ class PlanStep(Open):
     args: dict[str, Any]
 
 
+class RuledOut(BaseModel):
+    """A pick (``object``) or place (``surface``) the check found one robot cannot do."""
+
+    robot: str
+    object: str | None = None
+    surface: str | None = None
+    reason: str
+
+
 class PlanResponse(Open):
     """The `skillplan plan --json` object."""
 
@@ -123,6 +137,8 @@ class PlanResponse(Open):
     chosen: list[str]
     plan: list[PlanStep]
     message: str
+    geometry: bool
+    ruled_out: list[RuledOut]
 
 
 class Pddl(BaseModel):

@@ -24,6 +24,7 @@ re-detection within detection noise of it), so a replan pays only for what moved
 from __future__ import annotations
 
 import logging
+import threading
 import time
 from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -65,24 +66,49 @@ class Verdict:
 
 
 @dataclass
+class Verdicts:
+    """The verdicts of checks on one world, by robot and target; shareable by every check of
+    that world (``lock`` held while a check reads or fills it)."""
+
+    lock: threading.RLock = field(default_factory=threading.RLock)
+    picks: dict[tuple[str, str], list[tuple[Pose, Verdict]]] = field(default_factory=dict)
+    places: dict[tuple[str, str], Verdict] = field(default_factory=dict)
+    regions: dict[float, floor.Regions] = field(default_factory=dict)  # floors, by drive radius
+
+
+@dataclass
 class Feasibility:
-    """Checks picks and places before planning; fills the world's planner facts."""
+    """Checks picks and places before planning; fills the world's planner facts.
+
+    sync: called with the world before each check (the kinematic scene of
+    :mod:`planner.execution.geometry` moves its objects there); cache: the verdicts, shared
+    with other checks of the same world; ruled_out: what the last :meth:`apply` ruled out for
+    the acting robots."""
 
     profiles: Mapping[str, RobotProfile]  # by model name
     ik: IKProbe | None = None
     sight: SightProbe | None = None
+    sync: Callable[[World], None] | None = None
+    cache: Verdicts = field(default_factory=Verdicts)
     calls: int = 0  # checks done (cache misses)
     seconds: float = 0.0  # time spent in them [s]
-    _picks: dict[tuple[str, str], list[tuple[Pose, Verdict]]] = field(default_factory=dict)
-    _places: dict[tuple[str, str], Verdict] = field(default_factory=dict)
+    ruled_out: tuple[Verdict, ...] = ()
     _marks: dict[str, set[tuple[str, str]]] = field(default_factory=dict)
-    _floor: dict[float, floor.Regions] = field(default_factory=dict)  # by drive radius
+
+    @property
+    def geometric(self) -> bool:
+        """Whether the check asks the robots' geometry (IK), not only the models' numbers."""
+        return self.ik is not None
 
     def apply(self, world: World, robots: Sequence[str], goal: Goal | None = None) -> list[str]:
         """Set ``world.out_of_reach`` / ``world.cannot_place`` from the checks; the messages
         for goal objects and goal surfaces that no acting robot can serve."""
-        picks = [self.pick(world, r, o) for o in _table_objects(world) for r in robots]
-        places = [self.place(world, r, s) for s in _tables(world) for r in robots]
+        with self.cache.lock:
+            if self.sync is not None:
+                self.sync(world)
+            picks = [self.pick(world, r, o) for o in _table_objects(world) for r in robots]
+            places = [self.place(world, r, s) for s in _tables(world) for r in robots]
+        self.ruled_out = tuple(v for v in (*picks, *places) if not v.ok)
         world.out_of_reach = self._mark(world.out_of_reach, picks, "pick")
         world.cannot_place = self._mark(world.cannot_place, places, "place")
         wanted = _goal_ids(goal) if goal is not None else None
@@ -108,7 +134,7 @@ class Feasibility:
     def pick(self, world: World, robot: str, object_id: str) -> Verdict:
         obj = world.object(object_id)
         pose = world.object_pose(object_id)
-        seen = self._picks.setdefault((robot, object_id), [])
+        seen = self.cache.picks.setdefault((robot, object_id), [])
         for checked, verdict in seen:
             if checked.distance(pose) <= SAME_POSE_M and checked.angle_to(pose) <= SAME_POSE_RAD:
                 return verdict
@@ -155,9 +181,9 @@ class Feasibility:
             return ""
         profile = self.profiles[r.model]
         radius = profile.drive_radius
-        if radius not in self._floor:
-            self._floor[radius] = floor.regions(floor.world_map(world), radius)
-        regions, static = self._floor[radius], floor.world_map(world)
+        if radius not in self.cache.regions:
+            self.cache.regions[radius] = floor.regions(floor.world_map(world), radius)
+        regions, static = self.cache.regions[radius], floor.world_map(world)
         half = footprint(profile)[1] / 2
         here = floor.way_out(static, regions, r.pose, half)
         there = floor.way_in(static, regions, world.station(station).pose, half)
@@ -168,9 +194,9 @@ class Feasibility:
     # places ------------------------------------------------------------------------------------
     def place(self, world: World, robot: str, surface_id: str) -> Verdict:
         key = (robot, surface_id)
-        if key not in self._places:
-            self._places[key] = self._timed(lambda: self._place(world, robot, surface_id))
-        return self._places[key]
+        if key not in self.cache.places:
+            self.cache.places[key] = self._timed(lambda: self._place(world, robot, surface_id))
+        return self.cache.places[key]
 
     def _place(self, world: World, robot: str, surface_id: str) -> Verdict:
         s = world.surface(surface_id)

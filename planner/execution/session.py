@@ -3,7 +3,7 @@
 ``from planner import open_session`` is the short form::
 
     s = open_session("rotor_press")             # a bundled name or a TOML path; robot="pr2"
-    p = s.plan("box on press table")            # PlanResult, the object `plan --json` prints
+    p = s.plan("box on press table")            # the plan `plan --json` prints (the run's first)
     r = s.run("box on press table", backend="symbolic", faults="grasp_slip@2")  # RunResult
     s.export_pddl("out/")                       # domain.pddl + problem.pddl of the last goal
 
@@ -33,7 +33,10 @@ from domain.world.entities import Robot
 from domain.world.model import World
 from planner.errors import PlannerError
 from planner.execution.backends import BackendOptions, check_video, make_backend
+from planner.execution.checked_plan import CheckedPlan
 from planner.execution.executor import Executor, Progress, RunResult, StepRecord
+from planner.execution.feasibility import Feasibility
+from planner.execution.geometry import check_for
 from planner.execution.options import RunOptions, check_planner
 from planner.execution.resume import (
     in_flight,
@@ -44,7 +47,7 @@ from planner.execution.resume import (
 )
 from planner.execution.run_dir import new_run_dir, run_meta, write_json
 from planner.execution.trace import Trace
-from planner.planning import PlanResult, plan
+from planner.planning import plan
 from planner.planning.costs import Durations
 from planner.planning.temporal import build as build_temporal
 from robots.profiles import PROFILES
@@ -72,6 +75,7 @@ class Session:
     source: str = ""  # the scenario as given (bundled name or path)
     robot: str | None = None  # the robot choice as given
     last_goal: str | None = field(default=None, compare=False)
+    _checks: dict[bool, Feasibility] = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def profiles(self) -> Mapping[str, RobotProfile]:
@@ -83,6 +87,20 @@ class Session:
         exactly one, stands in for an implied robot). Raises GoalError on bad text."""
         robot = self.robots[0] if self.robots and len(self.robots) == 1 else None
         return parse_goal(goal_text, self.world, robot)
+
+    @property
+    def acting(self) -> list[str]:
+        """The robots that may act (all of the world's when none was chosen)."""
+        return list(self.robots) if self.robots is not None else sorted(self.world.robots)
+
+    def check(self, geometry: bool = True) -> Feasibility:
+        """The feasibility check every plan of this session is made after, :meth:`plan`'s and
+        every plan of :meth:`run` (:mod:`planner.execution.geometry`); ``geometry``: ask the
+        robots' geometry (IK, sight, floor) when they have simulation models, else only the
+        models' numbers (payload, gripper opening, reach shell)."""
+        if geometry not in self._checks:
+            self._checks[geometry] = check_for(self.world, self.profiles, geometry=geometry)
+        return self._checks[geometry]
 
     def with_robot(self, robot: str | None) -> Session:
         """This session, or (``robot`` given) the same scenario opened fresh with that robot."""
@@ -98,12 +116,16 @@ class Session:
         robot: str | None = None,
         timeout_s: float = 60.0,
         seed: int = 0,
-    ) -> PlanResult:
+        geometry: bool = True,
+    ) -> CheckedPlan:
         """Plan ``goal_text`` from the current world; no execution.
 
         planner: one of :data:`planner.planning.PLANNERS`; robot: a robot choice for this plan
-        only (see the module doc); timeout_s: planning time limit [s]; seed: placement sampling.
-        Returns the PlanResult that ``skillplan plan --json`` prints (``.to_json()``).
+        only (see the module doc); timeout_s: planning time limit [s]; seed: placement sampling;
+        geometry: check reach by IK, sight and the floor on the robots' models first, as every
+        plan of :meth:`run` is (False: the models' numbers only, for symbolic studies).
+        Returns the plan that ``skillplan plan --json`` prints (``.to_json()``): the run's first
+        plan, with what the check ruled out.
         """
         check_planner(planner)
         if timeout_s <= 0:
@@ -111,8 +133,11 @@ class Session:
         s = self.with_robot(robot)
         goal = s.goal(goal_text)
         self.last_goal = goal_text
-        return plan(
-            s.world,
+        check = s.check(geometry)
+        world = s.world.copy()  # the check's facts go on the copy planned from
+        told = check.apply(world, s.acting, goal)
+        result = plan(
+            world,
             goal,
             s.profiles,
             routes=ROUTES,
@@ -121,6 +146,7 @@ class Session:
             timeout_s=timeout_s,
             seed=seed,
         )
+        return CheckedPlan.of(result, world, check, told)
 
     def export_pddl(
         self, out: str | Path, goal_text: str | None = None, *, temporal: bool = False
@@ -252,6 +278,7 @@ class PreparedRun:
             options.seed,
             first_step=first_step,
             concurrency=options.concurrency,
+            geometry=session.check(),  # the check `plan` makes: the plan shown is the first
         )
 
     @property

@@ -38,7 +38,7 @@ def plan_goal(body: PlanRequest, c: Dep) -> PlanResponse:
     """The `skillplan plan --json` object: status, planner, goal literals, the chosen options
     and the plan of skill calls (an unreachable goal is status "unreachable", not an error)."""
     session = c.catalogue.session(body.scenario, body.robot)
-    result = adapter.plan_goal(session, body.goal, body.planner, body.timeout_s)
+    result = adapter.plan_goal(session, body.goal, body.planner, body.timeout_s, body.geometry)
     return PlanResponse.model_validate(result.to_json())
 
 
