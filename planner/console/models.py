@@ -118,12 +118,11 @@ class PlanStep(Open):
     args: dict[str, Any]
 
 
-class RuledOut(BaseModel):
-    """A pick (``object``) or place (``surface``) the check found one robot cannot do."""
+class RuledOut(Open):
+    """A pick or place the check found one robot cannot do: ``robot``, ``object`` (a pick) or
+    ``surface`` (a place), and ``reason``, as `skillplan plan --json` lists it."""
 
     robot: str
-    object: str | None = None
-    surface: str | None = None
     reason: str
 
 
