@@ -225,6 +225,11 @@ function renderPlan(plan) {
   });
   const parts = [];
   if (plan.chosen.length) parts.push(el("p", { class: "small muted", text: "chosen: " + plan.chosen.join(", ") }));
+  const out = plan.ruled_out || [];
+  if (out.length) {
+    const what = out.map((r) => `${r.robot}: ${r.object || r.surface} (${r.reason})`).join("; ");
+    parts.push(el("p", { class: "small muted ruled-out", text: "ruled out: " + what }));
+  }
   for (const [robot, steps] of Object.entries(byRobot)) {
     const list = el("ol", { class: "steps" });
     for (const [k, step] of steps) {
