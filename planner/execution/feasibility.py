@@ -18,7 +18,10 @@ floor (skills.floor: a way for a robot of its size from where it stands into the
 approach). An object or a goal surface that no acting robot can serve is reported before anything
 moves, e.g. "part 3: out of reach of pr2_1 (0.93 m high, 0.43 m deep) and little_helper_2 (no
 IK)". Verdicts are cached by robot and target (a pick's by the object's pose, kept for a
-re-detection within detection noise of it), so a replan pays only for what moved.
+re-detection within detection noise of it), so a replan pays only for what moved; the cache
+(:class:`Verdicts`) is shared by the checks of one world. :mod:`planner.execution.geometry`
+makes the check that ``plan``, every plan of a run and the console use, its probes on the
+scenario's kinematic scene.
 """
 
 from __future__ import annotations

@@ -148,3 +148,13 @@ def test_no_geometry_keeps_the_models_numbers_only() -> None:
     checked = session.plan("motor housing on packing table")
     assert not checked.solved and checked.geometry
     assert checked.message.startswith("motor housing: out of reach of pr2 (no IK)")
+
+
+def test_the_check_never_steps_the_physics() -> None:
+    from planner.execution.geometry import SceneModel
+
+    world = open_session("factory_trio").world
+    scene = SceneModel(world, SKILL_PROFILES)
+    check = Feasibility(SKILL_PROFILES, scene.reach_ik, scene.sight, sync=scene.sync)
+    check.apply(world, sorted(world.robots))
+    assert check.calls > 0 and scene.sim_time == 0.0
