@@ -97,6 +97,11 @@ def _unreachable(
     reasons = dict.fromkeys(why or _no_way(o) for o, why in found.items())
     places = _placeable(task)
     way_out = _way_out(atom, places, acting, world)
+    item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
+    if atom.predicate in ("on", "holding") and not any(
+        Atom("may_reach", (r, item)) in task.world_facts for r in acting
+    ):  # the object itself is out of every acting robot's reach: no place helps
+        way_out = f"Move {item} where an acting robot reaches it, or let another robot act"
     return Refusal(said(clause), Cause.REACH, "; ".join(reasons), way_out)
 
 
