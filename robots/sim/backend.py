@@ -15,11 +15,13 @@ from typing import Any
 
 import mujoco
 import numpy as np
+from numpy.typing import NDArray
 
 from domain.errors import BadInputError
 from domain.world.entities import InGripper, OnSurface
 from domain.world.model import World
 from domain.world.pose import Pose
+from robots.sim.arm import approach
 from robots.sim.arm.ik import IKSolver
 from robots.sim.disturbances import AFTER, BEFORE
 from robots.sim.primitives import SimPrimitives
@@ -36,6 +38,7 @@ log = logging.getLogger(__name__)
 AT_STATION = (0.05, 0.09)  # [m, rad] within which a base counts as standing at a station
 HELD_NEAR = 0.08  # [m] a detected object this close to a closed gripper's tool is in it
 REACH_IK_ITERS = 80  # iterations per start of the IK reach check before planning
+REACH_TRIES = 6  # starts of the reach check's first target (the pick's own IK tries 6 too)
 
 
 class SimBackend:
@@ -84,7 +87,9 @@ class SimBackend:
         ``base``, arm from its home posture, the first target (a pregrasp or a place pose)
         collision-free except with the objects ``touching`` (those beside a place spot; a
         pick's pregrasp must clear the object to grasp as the pick's own motion does, so a pick
-        passes none; at the later targets the fingers touch them), with the gripper empty
+        passes none; at the later targets the fingers touch them), the straight motion from
+        each target to the next with the arm's links clear (the check the pick's and the
+        place's own approach makes: :mod:`robots.sim.arm.approach`), with the gripper empty
         (what it holds now it will have put down). A kinematic check: the simulation is not
         touched. The cheap check before planning
         (planner.execution.feasibility)."""
@@ -101,16 +106,14 @@ class SimBackend:
         prims.checker.detach()
         prims.checker.sync(q0)  # the scene as it is, this robot docked at ``base``
         try:
-            for k, target in enumerate(targets):
-                res = solver.solve(target, q0, max_iters=REACH_IK_ITERS, restarts=1, rng=rng)
-                if not res.converged:  # before saying "no IK", try harder (random starts)
-                    res = solver.solve(target, q0, max_iters=150, restarts=4, rng=rng)
+            q = self._first_reach(solver, prims, robot_id, q0, targets, touching, rng)
+            if q is None:
+                return False
+            for target in targets[1:]:
+                res = solver.solve(target, q, max_iters=REACH_IK_ITERS, restarts=1, rng=rng)
                 if not res.converged:
                     return False
-                hits = [] if k else prims.checker.colliding_pairs(res.q)
-                if any(not self._ignorable(pair, robot_id, touching) for pair in hits):
-                    return False
-                q0 = res.qpos
+                q = res.qpos
             return True
         finally:
             prims.checker.sync(self.scene.data.qpos)
@@ -134,6 +137,54 @@ class SimBackend:
         checkpoint.restore(self.scene.model, self.scene.data, path)
         for prims in self.prims.values():
             prims.park()
+
+    def _first_reach(
+        self,
+        solver: IKSolver,
+        prims: SimPrimitives,
+        robot_id: str,
+        q0: NDArray[np.float64],
+        targets: Sequence[Pose],
+        touching: Collection[str],
+        rng: np.random.Generator,
+    ) -> NDArray[np.float64] | None:
+        """A solution (nq,) for the first target, collision-free but for ``touching``, from
+        which the straight motion to the second target is clear; tried from ``q0`` and then
+        from random arm configurations, as the pick's and the place's own IK does
+        (``SimPrimitives.move_arm`` with an approach); None when there is none."""
+        first = targets[0]
+        for attempt in range(REACH_TRIES):
+            start = q0.copy()
+            if attempt:
+                b = prims.ik.bounds
+                start[prims.ik.qadr] = rng.uniform(b[:, 0], b[:, 1])
+            res = solver.solve(first, start, max_iters=REACH_IK_ITERS, restarts=1, rng=rng)
+            if not res.converged and attempt == 0:  # before saying "no IK", try harder
+                res = solver.solve(first, start, max_iters=150, restarts=4, rng=rng)
+            if not res.converged:
+                continue
+            hits = prims.checker.colliding_pairs(res.q)
+            if any(not self._ignorable(pair, robot_id, touching) for pair in hits):
+                continue
+            if len(targets) > 1 and self._approach_blocked(
+                solver, prims, res.qpos, first, targets[1]
+            ):
+                continue
+            return np.asarray(res.qpos, dtype=float)
+        return None
+
+    @staticmethod
+    def _approach_blocked(
+        solver: IKSolver, prims: SimPrimitives, qpos: NDArray[np.float64], a: Pose, b: Pose
+    ) -> bool:
+        """Whether the straight motion of the tool from ``a`` (at ``qpos``) to ``b`` hits
+        something with the arm's links."""
+        line = b.t - a.t
+        distance = float(np.linalg.norm(line))
+        if distance < 1e-6:
+            return False
+        why = approach.blocked(solver, prims.checker, qpos, a, line / distance, distance)
+        return why is not None
 
     def _ignorable(self, pair: Sequence[str], robot_id: str, touching: Collection[str]) -> bool:
         """A contact the reach check does not count: with an object the fingers may touch, or
