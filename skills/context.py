@@ -9,6 +9,7 @@ from typing import Literal, Protocol
 
 from domain.actions import ActionSchema
 from domain.world.model import World
+from skills.faults import Disturbance, FaultJournal
 from skills.primitives import Primitives
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
@@ -31,6 +32,8 @@ class Backend(Protocol):
 
     name: str
     profiles: Mapping[str, RobotProfile]  # by robot model name
+    step: int  # the run's steps started so far (as ``KIND@STEP`` counts them)
+    journal: FaultJournal  # a fault is written here before it changes the truth
 
     def primitives(self, robot_id: str) -> Primitives:
         """The robot's primitives (raises for backends without hardware)."""
@@ -49,7 +52,12 @@ class Backend(Protocol):
         ...
 
     def drain_events(self) -> list[str]:
-        """What happened outside the robot's control since the last call (injected faults)."""
+        """What happened outside the robot's control since the last call (injected faults)
+        while no run's :attr:`journal` was set."""
+        ...
+
+    def reapply(self, d: Disturbance) -> None:
+        """Make a lasting disturbance's change to the truth again (a resume)."""
         ...
 
     def close(self) -> None:

@@ -8,24 +8,27 @@ from __future__ import annotations
 import logging
 import random
 from collections.abc import Mapping
+from pathlib import Path
 
 from domain.errors import SkillplanError
+from domain.store.serialize import load_world_json, save_world_json
 from domain.world.entities import InGripper, OnSurface
 from domain.world.model import World
 from skills.context import Executable, Phase, SkillContext
 from skills.effects import apply_effects
 from skills.failures import DriveFailed, StepFailed, StepFailure
-from skills.faults import Fault, FaultPlan
+from skills.faults import Change, Disturbance, Fault, FaultJournal, FaultPlan
 from skills.primitives import NavigationResult, NavStatus, Primitives
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
-from skills.symbolic_faults import BEFORE
+from skills.symbolic_faults import BEFORE, apply
 
 log = logging.getLogger(__name__)
 
 
 class SymbolicBackend:
     name = "symbolic"
+    checkpoint_suffix = ".json"  # a checkpoint of the truth: the ground-truth world as JSON
 
     def __init__(
         self,
@@ -38,8 +41,9 @@ class SymbolicBackend:
         self.profiles = profiles
         self.faults = faults or FaultPlan()
         self.rng = random.Random(seed)
-        self.step = 0
+        self.step = 0  # the run's steps started so far (as KIND@STEP counts them)
         self.events: list[str] = []
+        self.journal: FaultJournal = self._keep  # where a fault goes before it applies
         self._origin: dict[str, OnSurface] = {}  # where each held object was picked from
         self._unseen: set[str] = set()  # objects the next perception misses (detection_miss)
         self._blocked = False  # the next drive is blocked (drive_blocked)
@@ -56,6 +60,25 @@ class SymbolicBackend:
     def drain_events(self) -> list[str]:
         events, self.events = self.events, []
         return events
+
+    def _keep(self, d: Disturbance) -> None:
+        """The journal of a backend no run has given one: kept for :meth:`drain_events`."""
+        self.events.append(f"{d.kind}: {d.what}")
+
+    # truth -------------------------------------------------------------------------------------
+    def checkpoint(self, path: Path) -> None:
+        """Save the truth (the ground-truth world) to ``path``."""
+        save_world_json(self.truth, path)
+
+    def restore(self, path: Path) -> None:
+        """Put the truth back as saved at ``path``."""
+        self.truth = load_world_json(path)
+
+    def reapply(self, d: Disturbance) -> None:
+        """Make a lasting disturbance's change again (a resume: it fired after the truth
+        restored was saved); one of the step in flight is gone with it and is left."""
+        if d.lasting:
+            apply(self.truth, d)
 
     # perception -------------------------------------------------------------------------------
     def perceive(self, ctx: SkillContext, call: SkillCall, phase: Phase) -> None:
@@ -119,29 +142,45 @@ class SymbolicBackend:
         apply_effects(self.truth, schema, call, self.profiles)
         for fault in self.faults.due(self.step, call.skill):
             if fault.kind == "grasp_slip":
-                origin = self._origin[call.binding["object"]]
-                self.truth.put_on(call.binding["object"], origin.surface, origin.local)
-                self._fired(
-                    fault,
-                    f"{call.binding['object']} slipped from the gripper onto {origin.surface}",
-                )
+                obj = call.binding["object"]
+                origin = self._origin[obj]
+                what = f"{obj} slipped from the gripper onto {origin.surface}"
+                self._fire(fault, call, Change(obj, None, what))
+                self.truth.put_on(obj, origin.surface, origin.local)
         return StepOutcome()
 
     # faults -----------------------------------------------------------------------------------
     def _before(self, fault: Fault, call: SkillCall) -> None:
         b = call.binding
         if fault.kind == "detection_miss" and b.get("object") in self.truth.objects:
+            self._fire(
+                fault, call, Change(b["object"], None, f"{b['object']} is not seen this time")
+            )
             self._unseen.add(b["object"])
-            self._fired(fault, f"{b['object']} is not seen this time")
         elif fault.kind == "drive_blocked":
+            way = f"the way to {b['station']} is blocked for a while"
+            self._fire(fault, call, Change("", None, way))
             self._blocked = True
-            self._fired(fault, f"the way to {b['station']} is blocked for a while")
         elif fault.kind in BEFORE:
-            what = BEFORE[fault.kind](self.truth, self.rng, b)
-            if what is not None:
-                self._fired(fault, what)
+            change = BEFORE[fault.kind](self.truth, self.rng, b)
+            if change is not None:
+                apply(self.truth, self._fire(fault, call, change))
 
-    def _fired(self, fault: Fault, what: str) -> None:
+    def _fire(self, fault: Fault, call: SkillCall, change: Change) -> Disturbance:
+        """Mark the fault fired and write it to the journal (before the caller applies it)."""
         fault.fired = True
-        self.events.append(f"{fault.kind}: {what}")
-        log.info("fault %s", what)
+        robot = str(call.binding["robot"])
+        obj = change.object or None
+        d = Disturbance(
+            fault.kind,
+            self.faults.index(fault),
+            self.step,
+            robot,
+            call.skill,
+            obj,
+            change.put,
+            change.what,
+        )
+        self.journal(d)
+        log.info("fault %s", change.what)
+        return d

@@ -33,6 +33,7 @@ from planner.planning.makespan import Objective
 from robots.sim.base.routes import MapRoutes
 from skills.context import Backend, Guard, SkillContext
 from skills.durations import RouteModel
+from skills.faults import Disturbance
 from skills.library import get_skill
 from skills.profile import RobotProfile
 from skills.results import SkillCall, SkillResult
@@ -71,7 +72,7 @@ class RunResult:
     status: RunStatus
     goal: Goal
     steps: tuple[StepRecord, ...]
-    replans: int
+    replans: int  # the replans made (at most the budget, max_replans)
     reached: tuple[str, ...]
     unmet: tuple[str, ...]
     message: str
@@ -106,6 +107,13 @@ class RunResult:
 Progress = Callable[[int, int, SkillCall, float], None]
 
 
+def gave_up(replans: int) -> str:
+    """Why a run whose replanning budget is spent stops, with the replans it made."""
+    if replans == 0:
+        return "gave up at the first failure (no replanning allowed: --max-replans 0)"
+    return f"gave up after {replans} replan{'s' if replans != 1 else ''}"
+
+
 @dataclass
 class Executor:
     world: World  # the robots' world model; updated in place
@@ -127,6 +135,13 @@ class Executor:
 
     def __post_init__(self) -> None:
         self.dispatcher = Dispatcher(self, self.concurrency)
+        self.backend.journal = self.journal_fault
+
+    def journal_fault(self, d: Disturbance) -> None:
+        """A fault fired: on record in the trace (on disk when this returns) before the backend
+        changes the truth. after_step: the steps committed by then; the truth checkpointed with
+        any later step has the change, a resume from an earlier one applies it again."""
+        self.trace.write("fault", after_step=self.first_step + len(self.steps), **d.to_json())
 
     geometry: Feasibility | None = None  # reach and IK of every pick and place, before planning
     _told: set[str] = field(default_factory=set)
@@ -205,15 +220,14 @@ class Executor:
                 status, message = RunStatus.SUCCEEDED, "goal reached"
                 break
             why = failed.describe() if failed else "goal not met after the plan"
-            replans += 1
-            if replans > self.max_replans:
-                status = RunStatus.FAILED
-                message = f"gave up after {self.max_replans} replans; last failure: {why}"
+            if replans >= self.max_replans:
+                status, message = RunStatus.FAILED, f"{gave_up(replans)}; last failure: {why}"
                 break
             stop = recovery.learn(failed)
             if stop is not None:
                 status, message = RunStatus.FAILED, stop
                 break
+            replans += 1
             same = None if failed is None else failed.signature
             seen[same] += 1
             alternative = seen[same] - 1  # the same failure again: take the next alternative
@@ -289,8 +303,6 @@ class Executor:
         )
 
     def _commit(self, outcome: SkillResult, began: float) -> None:
-        for event in self.backend.drain_events():
-            self.trace.write("fault", what=event)
         for seen in getattr(self.backend, "drain_detections", list)():  # sim with images
             self.trace.write("detection", **seen)
         record = outcome.to_json()

@@ -1,10 +1,15 @@
 """Resuming a run after a crash: the run folder's world store holds the belief (the world model)
 after the last committed step, and ``physics/step-NNNN.npz`` the truth (the simulated world's
-physics) after it; the run continues from there for the same goal.
+physics; ``.json``, the ground-truth world, with the symbolic backend) after it; the run
+continues from there for the same goal.
 
-The physics checkpoint of a step is written before the step is committed to the world store, so
-every committed step has one (a checkpoint of a step that a crash kept from being committed is
-ignored)."""
+The checkpoint of a step is written before the step is committed to the world store, so every
+committed step has one (a checkpoint of a step that a crash kept from being committed is
+ignored). A fault is written to the trace before it changes the truth, with the steps committed
+by then (``after_step``): the faults written after the last committed step are not in its
+checkpoint, and the lasting ones (an object moved or taken away) are made again in the truth
+restored (:func:`lost_disturbances`), so the resumed run meets the world as it was at the
+crash."""
 
 from __future__ import annotations
 
@@ -17,7 +22,7 @@ from typing import Any
 from domain.errors import BadInputError, StoreError
 from domain.store.world_store import WorldStore
 from planner.execution.run_dir import RUN_FORMAT, RUN_VERSION
-from skills.faults import FaultPlan, parse_faults
+from skills.faults import Disturbance, FaultPlan, parse_faults
 
 
 @dataclass(frozen=True)
@@ -52,29 +57,56 @@ def open_run_folder(path: Path) -> RunFolder:
     return RunFolder(path, meta)
 
 
-def fired_faults(trace: Path) -> Counter[str]:
-    """How often each fault kind already fired, from the trace."""
-    fired: Counter[str] = Counter()
+def read_trace(trace: Path) -> list[dict[str, Any]]:
+    """The trace's events (a last line cut by a crash is left out)."""
+    events: list[dict[str, Any]] = []
     if trace.is_file():
         for line in trace.read_text(encoding="utf-8", errors="replace").splitlines():
             try:
                 event = json.loads(line)
             except json.JSONDecodeError:
                 continue  # a line cut by the crash
-            if isinstance(event, dict) and event.get("event") == "fault":
-                fired[str(event.get("what", "")).split(":")[0]] += 1
+            if isinstance(event, dict):
+                events.append(event)
+    return events
+
+
+def fired_faults(events: list[dict[str, Any]]) -> Counter[str]:
+    """How often each fault kind already fired, from trace records without a fault index (a
+    run folder of an older version)."""
+    fired: Counter[str] = Counter()
+    for event in events:
+        if event.get("event") == "fault" and Disturbance.from_json(event) is None:
+            fired[str(event.get("what", "")).split(":")[0]] += 1
     return fired
 
 
 def resumed_faults(folder: RunFolder) -> FaultPlan:
     """The run's fault plan with the faults that already fired marked as such."""
     plan = parse_faults(folder.meta.get("faults"), int(folder.meta.get("seed", 0)))
-    fired = fired_faults(folder.path / "trace.jsonl")
+    events = read_trace(folder.path / "trace.jsonl")
+    for event in events:
+        d = Disturbance.from_json(event) if event.get("event") == "fault" else None
+        if d is not None and 0 <= d.fault < len(plan.faults):
+            plan.faults[d.fault].fired = True
+    fired = fired_faults(events)
     for fault in plan.faults:
-        if fired[fault.kind] > 0:
+        if fired[fault.kind] > 0 and not fault.fired:
             fired[fault.kind] -= 1
             fault.fired = True
     return plan
+
+
+def lost_disturbances(events: list[dict[str, Any]], step: int) -> list[Disturbance]:
+    """The lasting disturbances written to the trace after step ``step`` was committed, in the
+    order they fired: the truth checkpointed with that step does not have them."""
+    lost = []
+    for event in events:
+        after = event.get("after_step")
+        d = Disturbance.from_json(event) if event.get("event") == "fault" else None
+        if d is not None and d.lasting and isinstance(after, int) and after >= step:
+            lost.append(d)
+    return lost
 
 
 def open_store(folder: RunFolder) -> WorldStore:
@@ -84,24 +116,27 @@ def open_store(folder: RunFolder) -> WorldStore:
 PHYSICS = "physics"  # the run folder's checkpoints of the truth
 
 
-def physics_path(run_dir: Path, step: int) -> Path:
-    return run_dir / PHYSICS / f"step-{step:04d}.npz"
+def physics_path(run_dir: Path, step: int, suffix: str = ".npz") -> Path:
+    """The checkpoint of the truth after ``step``: ``.npz`` the physics, ``.json`` the symbolic
+    backend's ground-truth world."""
+    return run_dir / PHYSICS / f"step-{step:04d}{suffix}"
 
 
 def save_physics(backend: object, store: WorldStore) -> None:
-    """Checkpoint the backend's truth (sim: the physics) for the step about to be committed."""
+    """Checkpoint the backend's truth for the step about to be committed."""
     save = getattr(backend, "checkpoint", None)
     if save is not None:
-        path = physics_path(store.path.parent, store.last_step() + 1)
+        suffix = getattr(backend, "checkpoint_suffix", ".npz")
+        path = physics_path(store.path.parent, store.last_step() + 1, suffix)
         path.parent.mkdir(exist_ok=True)
         save(path)
 
 
 def restore_physics(backend: object, folder: RunFolder, step: int) -> bool:
     """Put the truth of ``step`` back into the backend; False when the run has no checkpoint of
-    it (symbolic backend, step 0, or a run folder of a version without checkpoints)."""
+    it (step 0, or a run folder of a version without checkpoints)."""
     restore = getattr(backend, "restore", None)
-    path = physics_path(folder.path, step)
+    path = physics_path(folder.path, step, getattr(backend, "checkpoint_suffix", ".npz"))
     if restore is None or not path.is_file():
         return False
     restore(path)

@@ -37,8 +37,10 @@ from planner.execution.executor import Executor, Progress, RunResult, StepRecord
 from planner.execution.options import RunOptions, check_planner
 from planner.execution.resume import (
     in_flight,
+    lost_disturbances,
     open_run_folder,
     open_store,
+    read_trace,
     restore_physics,
     resumed_faults,
 )
@@ -192,7 +194,9 @@ def resume_run(
     run_dir: str | Path, *, video: str | Path | None = None, progress: Progress | None = None
 ) -> RunResult:
     """Continue a crashed or interrupted run from its last committed step (same goal, backend
-    and faults, read from the run folder)."""
+    and faults, read from the run folder): the belief from the world store, the truth from the
+    checkpoint of that step, with the lasting faults written to the trace after it made again
+    (see :mod:`planner.execution.resume`) before anything is planned."""
     folder = open_run_folder(Path(run_dir))
     meta = folder.meta
     session = open_session(meta["scenario"], meta.get("robot"))
@@ -207,8 +211,14 @@ def resume_run(
     )
     truth = make_backend(opts.backend, session.world.copy(), session.profiles, backend_opts)
     if restore_physics(truth, folder, first):
-        log.info("resuming %s after step %d: physics restored", folder.path, first)
+        log.info("resuming %s after step %d: truth restored", folder.path, first)
+    truth.step = first  # KIND@STEP counts the run's steps, not the resumed run's
+    lost = lost_disturbances(read_trace(folder.path / "trace.jsonl"), first)
     job = PreparedRun(session, goal, truth, store, folder.path, opts, first, progress)
+    for d in lost:  # the world as it was at the crash
+        truth.reapply(d)
+        job.trace.write("reapplied", after_step=first, **d.to_json())
+        log.info("resuming %s: %s made again", folder.path, d.what)
     return job.execute()
 
 

@@ -21,13 +21,13 @@ from domain.world.entities import InGripper, OnSurface
 from domain.world.model import World
 from domain.world.pose import Pose
 from robots.sim.arm.ik import IKSolver
-from robots.sim.disturbances import AFTER, BEFORE
+from robots.sim.disturbances import AFTER, BEFORE, apply
 from robots.sim.primitives import SimPrimitives
 from robots.sim.sensing.video import Recorder
 from robots.sim.world import checkpoint
 from robots.sim.world.scene import build_scene
 from skills.context import Executable, Phase, SkillContext
-from skills.faults import SIM_FAULTS, Fault, FaultPlan
+from skills.faults import SIM_FAULTS, Change, Disturbance, Fault, FaultJournal, FaultPlan
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
 
@@ -40,6 +40,9 @@ REACH_IK_ITERS = 80  # iterations per start of the IK reach check before plannin
 
 class SimBackend:
     name = "sim"
+    checkpoint_suffix = (
+        ".npz"  # a checkpoint of the truth: the physics (robots.sim.world.checkpoint)
+    )
 
     def __init__(self, truth: World, profiles: Mapping[str, RobotProfile], opts: Any) -> None:
         self.profiles = profiles
@@ -69,8 +72,9 @@ class SimBackend:
         for obj in truth.objects.values():  # a resumed run: what the belief has in a gripper
             if isinstance(obj.location, InGripper):
                 self.prims[obj.location.robot].attach(obj.id, obj.location.grasp, obj.size)
-        self.step = 0
+        self.step = 0  # the run's steps started so far (as KIND@STEP counts them)
         self.events: list[str] = []
+        self.journal: FaultJournal = self._keep  # where a fault goes before it applies
         self.keyframes_due: list[str] = []
         self._started: dict[str, int] = {}  # robot -> the run's number of the step it runs
         self._origin: dict[str, OnSurface] = {}  # where held objects were last known to rest
@@ -135,6 +139,13 @@ class SimBackend:
         for prims in self.prims.values():
             prims.park()
 
+    def reapply(self, d: Disturbance) -> None:
+        """Make a lasting disturbance's change in the physics again (a resume: it fired after
+        the physics restored was saved); one of the step in flight is gone with it and is
+        left."""
+        if d.lasting:
+            apply(self.layout, self.prims.get(d.robot) or next(iter(self.prims.values())), d)
+
     def _ignorable(self, pair: Sequence[str], robot_id: str, touching: Collection[str]) -> bool:
         """A contact the reach check does not count: with an object the fingers may touch, or
         with another robot (it will have moved: a robot docks at a free station only)."""
@@ -153,6 +164,10 @@ class SimBackend:
     def drain_events(self) -> list[str]:
         events, self.events = self.events, []
         return events
+
+    def _keep(self, d: Disturbance) -> None:
+        """The journal of a backend no run has given one: kept for :meth:`drain_events`."""
+        self.events.append(f"{d.kind}: {d.what}")
 
     def drain_detections(self) -> list[dict[str, Any]]:
         """The image detections' estimates since the last call (for the trace), by robot."""
@@ -267,18 +282,26 @@ class SimBackend:
     def _inject(
         self, fault: Fault, ctx: SkillContext, call: SkillCall, table: Mapping[str, Any]
     ) -> None:
-        b = call.binding
+        """Decide the fault's change, write it to the journal, then make it."""
+        b, prims = call.binding, self.prims[ctx.robot]
+        change: Change | None
         if fault.kind == "detection_miss" and table is BEFORE:
-            self._unseen.add(b["object"])
-            what: str | None = f"{b['object']} is not seen this time"
+            change = Change(b["object"], None, f"{b['object']} is not seen this time")
         elif fault.kind in table:
-            what = table[fault.kind](self.layout, self.prims[ctx.robot], self.rng, b)
+            change = table[fault.kind](self.layout, prims, self.rng, b)
         else:
             return
-        if what is not None:
-            fault.fired = True
-            self.events.append(f"{fault.kind}: {what}")
-            log.info("fault %s", what)
+        if change is None:
+            return
+        fault.fired = True
+        index = self.faults.index(fault)
+        d = Disturbance(fault.kind, index, self.step, ctx.robot, call.skill, *change)
+        self.journal(d)
+        log.info("fault %s", change.what)
+        if fault.kind == "detection_miss":
+            self._unseen.add(b["object"])
+        else:
+            apply(self.layout, prims, d)
 
 
 def keyframe_name(step: int, robot: str, skill: str) -> str:

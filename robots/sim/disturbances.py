@@ -1,7 +1,8 @@
 """Faults in the physics: what a person, a slipping grasp or a careless forklift does to the
 scene. Objects are moved by an outside hand (their free joint is set, then physics settles
-them); a grasp slips by the gripper losing its hold. Each function returns a description, or None
-if it could not apply."""
+them); a grasp slips by the gripper losing its hold. Each function decides the change (a
+:class:`~skills.faults.Change`) without making it, or returns None if it could not apply;
+:func:`apply` makes it, once the fired fault is on record (and again on a resume)."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ from domain.world.model import World
 from domain.world.pose import Pose
 from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import Scene
+from skills.faults import Change, Disturbance, Spot
 
 SETTLE_S = 1.0  # physics time to let a moved object come to rest [s]
 OUTSIDE = (-30.0, -30.0)  # where objects taken out of the factory go [m]
@@ -65,7 +67,7 @@ def _put_on(
 
 def object_displaced(
     world: World, prims: SimPrimitives, rng: random.Random, b: Mapping[str, Any]
-) -> str | None:
+) -> Change | None:
     rest = resting(world, prims.scene, b["object"])
     if rest is None:
         return None
@@ -78,11 +80,12 @@ def object_displaced(
         if s.contains(x, y, margin=half + 0.03) and _clear(
             world, prims.scene, b["object"], surface, x, y
         ):
-            _put_on(
-                world, prims.scene, b["object"], surface, x, y, local.yaw + rng.uniform(-0.3, 0.3)
+            spot = Spot(
+                surface, round(x, 4), round(y, 4), round(local.yaw + rng.uniform(-0.3, 0.3), 4)
             )
-            _settle(prims)
-            return f"{b['object']} displaced on {surface} to ({x:.3f}, {y:.3f})"
+            return Change(
+                b["object"], spot, f"{b['object']} displaced on {surface} to ({x:.3f}, {y:.3f})"
+            )
     return None
 
 
@@ -104,41 +107,54 @@ def _clear(world: World, scene: Scene, obj_id: str, surface: str, x: float, y: f
 
 def place_occupied(
     world: World, prims: SimPrimitives, rng: random.Random, b: Mapping[str, Any]
-) -> str | None:
+) -> Change | None:
     """Another resting object is put where the place is about to go."""
     for other in sorted(world.objects):
         if other != b["object"] and resting(world, prims.scene, other) is not None:
-            _put_on(world, prims.scene, other, b["surface"], float(b["x"]), float(b["y"]), 0.0)
-            _settle(prims)
-            return f"{other} put on {b['surface']} at ({b['x']:.3f}, {b['y']:.3f})"
+            spot = Spot(b["surface"], float(b["x"]), float(b["y"]))
+            return Change(
+                other, spot, f"{other} put on {b['surface']} at ({b['x']:.3f}, {b['y']:.3f})"
+            )
     return None
 
 
 def object_removed(
     world: World, prims: SimPrimitives, rng: random.Random, b: Mapping[str, Any]
-) -> str | None:
-    size = world.object(b["object"]).size
-    set_object_pose(prims.scene, b["object"], Pose((*OUTSIDE, size[2] / 2 + 0.01)))
-    _settle(prims)
-    return f"{b['object']} was taken out of the factory"
+) -> Change | None:
+    return Change(b["object"], None, f"{b['object']} was taken out of the factory")
 
 
 def grasp_slip(
     world: World, prims: SimPrimitives, rng: random.Random, b: Mapping[str, Any]
-) -> str | None:
+) -> Change | None:
     """The grasp gives way: the fingers lose their hold and the object drops."""
     if not prims.gripper_state().holding:
         return None
-    prims.open_gripper()
+    return Change(b["object"], None, f"{b['object']} slips from the gripper")
+
+
+def apply(world: World, prims: SimPrimitives, d: Disturbance) -> None:
+    """Make the change in the physics and let it settle: an object put somewhere or taken out
+    of the factory, or (grasp_slip) the gripper of ``prims`` opened."""
+    if d.kind == "grasp_slip":
+        prims.open_gripper()
+    elif d.object is None or d.object not in world.objects:
+        return
+    elif d.removes:
+        size = world.object(d.object).size
+        set_object_pose(prims.scene, d.object, Pose((*OUTSIDE, size[2] / 2 + 0.01)))
+    elif d.put is not None:
+        p = d.put
+        _put_on(world, prims.scene, d.object, p.surface, p.x, p.y, p.yaw)
+    else:
+        return
     _settle(prims)
-    where = resting(world, prims.scene, b["object"])
-    return f"{b['object']} slipped from the gripper" + (f" onto {where[0]}" if where else "")
 
 
-Disturbance = Callable[[World, SimPrimitives, random.Random, Mapping[str, Any]], str | None]
-BEFORE: dict[str, Disturbance] = {
+Decide = Callable[[World, SimPrimitives, random.Random, Mapping[str, Any]], Change | None]
+BEFORE: dict[str, Decide] = {
     "object_displaced": object_displaced,
     "place_occupied": place_occupied,
     "object_removed": object_removed,
 }
-AFTER: dict[str, Disturbance] = {"grasp_slip": grasp_slip}
+AFTER: dict[str, Decide] = {"grasp_slip": grasp_slip}

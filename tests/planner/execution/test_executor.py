@@ -46,7 +46,7 @@ def test_object_displaced_before_the_pick_is_redetected(rotor):
 def test_the_budget_ends_a_run_that_keeps_failing(rotor):
     result, _, _ = _run(rotor, "box1 on press table", "grasp_slip@1,grasp_slip@3", max_replans=1)
     assert result.status is RunStatus.FAILED
-    assert "gave up after 1 replans" in result.message
+    assert "gave up after 1 replan;" in result.message and result.replans == 1
     assert result.unmet == ("on(box1, rotor_press_table)",)
 
 

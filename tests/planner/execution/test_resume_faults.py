@@ -1,0 +1,163 @@
+"""Resume keeps the truth: a fault is on record (the trace) before it changes the world, and a run
+killed after the record is resumed in the world the fault made, not the one the last checkpoint
+holds. kill -9 is a real SIGKILL of a real `skillplan run` process."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from domain.goals.parse import parse_goal
+from planner.execution.executor import Executor, RunStatus
+from planner.execution.resume import lost_disturbances, read_trace
+from planner.execution.session import SKILL_PROFILES, Session
+from planner.execution.trace import Trace
+from skills.faults import Disturbance, Spot, parse_faults
+from skills.symbolic import SymbolicBackend
+
+RUN = "import sys; from planner.cli.app import main; sys.exit(main())"
+# The child dies at the worst moment: the fault is on record, the truth not changed yet (and the
+# step it fired at not committed). It hangs there until the test kills it with SIGKILL.
+HANG_AFTER_RECORD = """
+import sys, threading
+from planner.execution.executor import Executor
+record = Executor.journal_fault
+def record_then_hang(self, d):
+    record(self, d)
+    threading.Event().wait()
+Executor.journal_fault = record_then_hang
+"""
+DEADLINE_S = 600  # only a bound for a broken child; the test waits on the trace, not a clock
+
+
+def _faults_on_record(run_dir: Path) -> list[dict[str, object]]:
+    return [e for e in read_trace(run_dir / "trace.jsonl") if e["event"] == "fault"]
+
+
+def _kill_after_the_fault(args: list[str], run_dir: Path, hang: bool) -> None:
+    """Start `skillplan run ARGS`, SIGKILL it as soon as a fault is in its trace."""
+    code = (HANG_AFTER_RECORD if hang else "") + RUN
+    child = subprocess.Popen(
+        [sys.executable, "-c", code, "run", *args, "--run-dir", str(run_dir)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + DEADLINE_S
+    while not _faults_on_record(run_dir) and child.poll() is None:
+        assert time.monotonic() < deadline, "the run never got to its fault"
+        time.sleep(0.02)
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(child.pid, signal.SIGKILL)
+    child.wait()
+    assert _faults_on_record(run_dir), "the run ended without its fault"
+
+
+def _resume(run_dir: Path) -> tuple[int, dict[str, object], str]:
+    done = subprocess.run(
+        [sys.executable, "-c", RUN, "run", "--resume", str(run_dir), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=DEADLINE_S,
+    )
+    out = json.loads(done.stdout) if done.stdout.strip() else {}
+    return done.returncode, out, done.stderr
+
+
+ROTOR = ["rotor_press", "--goal", "box1 on press table", "--backend", "symbolic"]
+
+
+@pytest.mark.parametrize("hang", [True, False], ids=["killed-before-the-change", "killed-later"])
+def test_an_object_removed_before_a_kill_stays_gone_after_resume(
+    tmp_path: Path, hang: bool
+) -> None:
+    run_dir = tmp_path / "run"
+    _kill_after_the_fault([*ROTOR, "--faults", "object_removed@pick"], run_dir, hang)
+    (fault,) = _faults_on_record(run_dir)
+    assert (fault["kind"], fault["object"], fault["robot"]) == (
+        "object_removed",
+        "box1",
+        "little_helper",
+    )
+    code, out, err = _resume(run_dir)
+    assert code == 3, err
+    assert out["status"] == "unreachable"
+    assert "box1 not found anywhere" in str(out["message"])
+    assert not any(s["skill"] == "place" for s in out["steps"])  # type: ignore[attr-defined]
+    if hang:  # the change the killed run never made was made by the resume
+        reapplied = [e for e in read_trace(run_dir / "trace.jsonl") if e["event"] == "reapplied"]
+        assert [e["object"] for e in reapplied] == ["box1"]
+    assert len(_faults_on_record(run_dir)) == 1  # it fired once: the resume did not fire it again
+
+
+def test_an_object_moved_before_a_kill_is_found_where_it_was_moved(tmp_path: Path) -> None:
+    run_dir = tmp_path / "run"
+    args = ["factory_small", "--goal", "box1 on packing table", "--robot", "little_helper"]
+    faults = ["--backend", "symbolic", "--faults", "object_moved@pick"]
+    _kill_after_the_fault([*args, *faults], run_dir, hang=True)
+    (fault,) = _faults_on_record(run_dir)
+    put = fault["put"]
+    assert isinstance(put, dict) and put["surface"] not in ("warehouse_table", "packing_table")
+    code, out, err = _resume(run_dir)
+    assert code == 0, err
+    # box1 was not where the belief had it: the resumed run searched and fetched it from there
+    steps: list[dict[str, Any]] = out["steps"]  # type: ignore[assignment]
+    picks = [
+        s["args"]["surface"] for s in steps if s["skill"] == "pick" and s["outcome"] == "succeeded"
+    ]
+    assert picks and picks[0] == put["surface"]
+
+
+def _fault(kind: str, after_step: int, obj: str = "box1") -> dict[str, object]:
+    d = Disturbance(kind, 0, after_step + 1, "pr2", "pick", obj, None, "x")  # type: ignore[arg-type]
+    return {"event": "fault", "after_step": after_step, **d.to_json()}
+
+
+def test_only_lasting_faults_recorded_after_the_checkpoint_are_made_again() -> None:
+    events = [
+        _fault("object_removed", 1, "box1"),  # in the checkpoint of step 2
+        _fault("object_removed", 2, "box2"),
+        _fault("grasp_slip", 2, "box3"),  # went with the step in flight
+        {"event": "fault", "what": "object_removed: box4 was taken out"},  # an older run folder
+        {"event": "step", "after_step": 2},
+    ]
+    assert [d.object for d in lost_disturbances(events, 2)] == ["box2"]
+
+
+def test_a_disturbance_reads_back_from_its_trace_record() -> None:
+    d = Disturbance("object_moved", 1, 4, "pr2", "pick", "box1", Spot("t2", 0.2, 0.3, 0.1), "moved")
+    assert Disturbance.from_json(json.loads(json.dumps(d.to_json()))) == d
+
+
+class _TruthAtRecord(Trace):
+    """A trace that notes, as each fault is written, whether its object is still in the truth."""
+
+    def __init__(self, backend: SymbolicBackend) -> None:
+        super().__init__(None)
+        self.backend, self.present = backend, []
+
+    def write(self, event: str, **fields: Any) -> None:
+        if event == "fault":
+            self.present.append(fields["object"] in self.backend.truth.objects)
+        super().write(event, **fields)
+
+
+def test_the_fault_is_on_record_before_the_truth_changes(rotor: Session) -> None:
+    faults = parse_faults("object_removed@pick")
+    backend = SymbolicBackend(rotor.world.copy(), SKILL_PROFILES, faults)
+    trace = _TruthAtRecord(backend)
+    ex = Executor(rotor.world, backend, SKILL_PROFILES, rotor.robots, trace=trace)
+    result = ex.run(parse_goal("box1 on press table", rotor.world))
+    assert result.status is RunStatus.UNREACHABLE
+    assert trace.present == [True] and "box1" not in backend.truth.objects
+    (fault,) = [e for e in trace.events if e["event"] == "fault"]
+    assert fault["after_step"] == 1  # written after the drive was committed, before the pick
