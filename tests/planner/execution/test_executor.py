@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
+import pytest
+
 from domain.goals.parse import parse_goal
+from planner.cli.app import main
 from planner.execution.executor import Executor, RunStatus
 from planner.execution.session import SKILL_PROFILES
 from planner.execution.trace import Trace
@@ -54,3 +60,22 @@ def test_world_model_tracks_the_truth_after_a_run(rotor):
     result, _, backend = _run(rotor, "all boxes on press table", "grasp_slip@2")
     assert result.ok
     assert rotor.world.objects == backend.truth.objects
+
+
+SLIPS = "grasp_slip@1,grasp_slip@4,grasp_slip@7,grasp_slip@10,grasp_slip@13"  # every pick slips
+
+
+@pytest.mark.parametrize("budget", [0, 1, 2])
+def test_replans_and_the_message_agree_with_the_trace(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], budget: int
+) -> None:
+    run_dir = tmp_path / "run"
+    args = ["run", "rotor_press", "--goal", "box1 on press table", "--backend", "symbolic"]
+    opts = ["--faults", SLIPS, "--max-replans", str(budget), "--run-dir", str(run_dir)]
+    assert main([*args, *opts, "--json"]) == 3
+    out = json.loads(capsys.readouterr().out)
+    traced = [json.loads(x)["event"] for x in (run_dir / "trace.jsonl").read_text().splitlines()]
+    assert out["status"] == "failed"
+    assert out["replans"] == budget == traced.count("replan")
+    said = "gave up at the first failure" if budget == 0 else f"gave up after {budget} replan"
+    assert out["message"].startswith(said)
