@@ -99,6 +99,20 @@ def test_an_object_removed_before_a_kill_stays_gone_after_resume(
     assert len(_faults_on_record(run_dir)) == 1  # it fired once: the resume did not fire it again
 
 
+@pytest.mark.sim
+def test_in_the_physics_an_object_removed_before_a_kill_stays_gone_after_resume(
+    tmp_path: Path,
+) -> None:
+    run_dir = tmp_path / "run"
+    args = ["rotor_press", "--goal", "box1 on press table", "--faults", "object_removed@pick"]
+    _kill_after_the_fault([*args, "--perception", "geometric"], run_dir, hang=True)
+    code, out, err = _resume(run_dir)
+    assert code == 3, err
+    assert "box1 not found anywhere" in str(out["message"])
+    reapplied = [e for e in read_trace(run_dir / "trace.jsonl") if e["event"] == "reapplied"]
+    assert [e["object"] for e in reapplied] == ["box1"]
+
+
 def test_an_object_moved_before_a_kill_is_found_where_it_was_moved(tmp_path: Path) -> None:
     run_dir = tmp_path / "run"
     args = ["factory_small", "--goal", "box1 on packing table", "--robot", "little_helper"]
