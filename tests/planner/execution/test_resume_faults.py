@@ -74,28 +74,37 @@ def _resume(run_dir: Path) -> tuple[int, dict[str, object], str]:
 
 
 ROTOR = ["rotor_press", "--goal", "box1 on press table", "--backend", "symbolic"]
+TWO_ROBOTS = [  # two robots at once (parallel dispatch): the other one's step may be in flight
+    "factory_small",
+    "--goal",
+    "box1 on packing table and box5 on warehouse table",
+    "--backend",
+    "symbolic",
+]
 
 
-@pytest.mark.parametrize("hang", [True, False], ids=["killed-before-the-change", "killed-later"])
+@pytest.mark.parametrize(
+    ("args", "hang"),
+    [(ROTOR, True), (ROTOR, False), (TWO_ROBOTS, True)],
+    ids=["killed-before-the-change", "killed-later", "two-robots-killed-before-the-change"],
+)
 def test_an_object_removed_before_a_kill_stays_gone_after_resume(
-    tmp_path: Path, hang: bool
+    tmp_path: Path, args: list[str], hang: bool
 ) -> None:
     run_dir = tmp_path / "run"
-    _kill_after_the_fault([*ROTOR, "--faults", "object_removed@pick"], run_dir, hang)
+    _kill_after_the_fault([*args, "--faults", "object_removed@pick"], run_dir, hang)
     (fault,) = _faults_on_record(run_dir)
-    assert (fault["kind"], fault["object"], fault["robot"]) == (
-        "object_removed",
-        "box1",
-        "little_helper",
-    )
+    assert fault["kind"] == "object_removed" and fault["skill"] == "pick"
+    gone = fault["object"]
     code, out, err = _resume(run_dir)
     assert code == 3, err
     assert out["status"] == "unreachable"
-    assert "box1 not found anywhere" in str(out["message"])
-    assert not any(s["skill"] == "place" for s in out["steps"])  # type: ignore[attr-defined]
+    assert f"{gone} not found anywhere" in str(out["message"])
+    steps: list[dict[str, Any]] = out["steps"]  # type: ignore[assignment]
+    assert not any(s["args"].get("object") == gone and s["outcome"] == "succeeded" for s in steps)
     if hang:  # the change the killed run never made was made by the resume
         reapplied = [e for e in read_trace(run_dir / "trace.jsonl") if e["event"] == "reapplied"]
-        assert [e["object"] for e in reapplied] == ["box1"]
+        assert [e["object"] for e in reapplied] == [gone]
     assert len(_faults_on_record(run_dir)) == 1  # it fired once: the resume did not fire it again
 
 
