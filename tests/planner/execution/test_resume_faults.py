@@ -11,6 +11,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -19,33 +20,41 @@ import pytest
 from domain.goals.parse import parse_goal
 from planner.execution.executor import Executor, RunStatus
 from planner.execution.resume import lost_disturbances, read_trace
-from planner.execution.session import SKILL_PROFILES, Session
+from planner.execution.session import SKILL_PROFILES, Session, resume_run
 from planner.execution.trace import Trace
 from skills.faults import Disturbance, Spot, parse_faults
 from skills.symbolic import SymbolicBackend
 
 RUN = "import sys; from planner.cli.app import main; sys.exit(main())"
-# The child dies at the worst moment: the fault is on record, the truth not changed yet (and the
-# step it fired at not committed). It hangs there until the test kills it with SIGKILL.
-HANG_AFTER_RECORD = """
+# The child dies at a chosen moment: right after it wrote a record of EVENT to its trace (a fault:
+# on record, the truth not changed yet, the step it fired at not committed). It hangs there until
+# the test kills it with SIGKILL.
+HANG_AFTER = """
 import sys, threading
-from planner.execution.executor import Executor
-record = Executor.journal_fault
-def record_then_hang(self, d):
-    record(self, d)
-    threading.Event().wait()
-Executor.journal_fault = record_then_hang
+from planner.execution.trace import Trace
+write = Trace.write
+def write_then_hang(self, event, **fields):
+    write(self, event, **fields)
+    if event == {event!r}:
+        threading.Event().wait()
+Trace.write = write_then_hang
 """
 DEADLINE_S = 600  # only a bound for a broken child; the test waits on the trace, not a clock
 
 
-def _faults_on_record(run_dir: Path) -> list[dict[str, object]]:
-    return [e for e in read_trace(run_dir / "trace.jsonl") if e["event"] == "fault"]
+def _events(run_dir: Path, event: str) -> list[dict[str, Any]]:
+    return [e for e in read_trace(run_dir / "trace.jsonl") if e["event"] == event]
 
 
-def _kill_after_the_fault(args: list[str], run_dir: Path, hang: bool) -> None:
-    """Start `skillplan run ARGS`, SIGKILL it as soon as a fault is in its trace."""
-    code = (HANG_AFTER_RECORD if hang else "") + RUN
+def _faults_on_record(run_dir: Path) -> list[dict[str, Any]]:
+    return _events(run_dir, "fault")
+
+
+def _kill_after_the_fault(args: list[str], run_dir: Path, hang: bool, event: str = "fault") -> None:
+    """Start `skillplan run ARGS`, SIGKILL it as soon as a fault is in its trace; ``hang``: it
+    stops right after its first record of ``event``."""
+    code = (HANG_AFTER.format(event=event) if hang else "") + RUN
+    seen = _faults_on_record if event == "fault" else lambda d: _events(d, event)
     child = subprocess.Popen(
         [sys.executable, "-c", code, "run", *args, "--run-dir", str(run_dir)],
         stdout=subprocess.DEVNULL,
@@ -53,7 +62,7 @@ def _kill_after_the_fault(args: list[str], run_dir: Path, hang: bool) -> None:
         start_new_session=True,
     )
     deadline = time.monotonic() + DEADLINE_S
-    while not _faults_on_record(run_dir) and child.poll() is None:
+    while not seen(run_dir) and child.poll() is None:
         assert time.monotonic() < deadline, "the run never got to its fault"
         time.sleep(0.02)
     with contextlib.suppress(ProcessLookupError):
@@ -103,7 +112,7 @@ def test_an_object_removed_before_a_kill_stays_gone_after_resume(
     steps: list[dict[str, Any]] = out["steps"]  # type: ignore[assignment]
     assert not any(s["args"].get("object") == gone and s["outcome"] == "succeeded" for s in steps)
     if hang:  # the change the killed run never made was made by the resume
-        reapplied = [e for e in read_trace(run_dir / "trace.jsonl") if e["event"] == "reapplied"]
+        reapplied = _events(run_dir, "reapplied")
         assert [e["object"] for e in reapplied] == [gone]
     assert len(_faults_on_record(run_dir)) == 1  # it fired once: the resume did not fire it again
 
@@ -118,7 +127,7 @@ def test_in_the_physics_an_object_removed_before_a_kill_stays_gone_after_resume(
     code, out, err = _resume(run_dir)
     assert code == 3, err
     assert "box1 not found anywhere" in str(out["message"])
-    reapplied = [e for e in read_trace(run_dir / "trace.jsonl") if e["event"] == "reapplied"]
+    reapplied = _events(run_dir, "reapplied")
     assert [e["object"] for e in reapplied] == ["box1"]
 
 
@@ -138,6 +147,26 @@ def test_an_object_moved_before_a_kill_is_found_where_it_was_moved(tmp_path: Pat
         s["args"]["surface"] for s in steps if s["skill"] == "pick" and s["outcome"] == "succeeded"
     ]
     assert picks and picks[0] == put["surface"]
+
+
+def test_the_truth_checkpoint_keeps_an_object_moved_where_the_belief_lost_it(
+    tmp_path: Path,
+) -> None:
+    """Killed after the failed pick was committed: the belief has box1 missing from the
+    warehouse, the truth (the symbolic backend's checkpoint) has it where the fault put it."""
+    run_dir = tmp_path / "run"
+    args = ["factory_small", "--goal", "box1 on packing table", "--robot", "little_helper"]
+    faults = ["--backend", "symbolic", "--faults", "object_moved@pick"]
+    _kill_after_the_fault([*args, *faults], run_dir, hang=True, event="replan")
+    (fault,) = _faults_on_record(run_dir)
+    code, out, err = _resume(run_dir)
+    assert code == 0, err
+    assert not _events(run_dir, "reapplied")  # the checkpoint has it: nothing to make again
+    steps: list[dict[str, Any]] = out["steps"]  # type: ignore[assignment]
+    picks = [
+        s["args"]["surface"] for s in steps if s["skill"] == "pick" and s["outcome"] == "succeeded"
+    ]
+    assert picks and picks[0] == fault["put"]["surface"]
 
 
 def _fault(kind: str, after_step: int, obj: str = "box1") -> dict[str, object]:
@@ -184,3 +213,34 @@ def test_the_fault_is_on_record_before_the_truth_changes(rotor: Session) -> None
     assert trace.present == [True] and "box1" not in backend.truth.objects
     (fault,) = [e for e in trace.events if e["event"] == "fault"]
     assert fault["after_step"] == 1  # written after the drive was committed, before the pick
+
+
+class _Stop(Exception):
+    pass
+
+
+def _stop_before(step: int) -> Callable[[int, int, object, float], None]:
+    def progress(k: int, n: int, call: object, elapsed_s: float) -> None:
+        if k == step:
+            raise _Stop
+
+    return progress
+
+
+def test_a_step_numbered_fault_counts_the_run_s_steps_across_a_resume(
+    rotor: Session, tmp_path: Path
+) -> None:
+    run_dir = tmp_path / "run"
+    # drive, pick, place on the platform, drive, pick from the platform (step 5), place
+    with pytest.raises(_Stop):
+        rotor.run(
+            "box1 on press table",
+            backend="symbolic",
+            faults="grasp_slip@4",
+            run_dir=run_dir,
+            progress=_stop_before(3),
+        )
+    result = resume_run(run_dir)
+    assert result.ok and result.replans == 1
+    (slipped,) = [s for s in result.steps if not s.result.ok]
+    assert (slipped.index, slipped.result.call.binding["surface"]) == (5, "platform")
