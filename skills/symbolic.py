@@ -169,18 +169,9 @@ class SymbolicBackend:
     def _fire(self, fault: Fault, call: SkillCall, change: Change) -> Disturbance:
         """Mark the fault fired and write it to the journal (before the caller applies it)."""
         fault.fired = True
-        robot = str(call.binding["robot"])
-        obj = change.object or None
-        d = Disturbance(
-            fault.kind,
-            self.faults.index(fault),
-            self.step,
-            robot,
-            call.skill,
-            obj,
-            change.put,
-            change.what,
-        )
+        robot, index = str(call.binding["robot"]), self.faults.index(fault)
+        obj = change.object or None  # drive_blocked changes no object
+        d = Disturbance(fault.kind, index, self.step, robot, call.skill, obj, *change[1:])
         self.journal(d)
         log.info("fault %s", change.what)
         return d

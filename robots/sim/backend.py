@@ -40,9 +40,8 @@ REACH_IK_ITERS = 80  # iterations per start of the IK reach check before plannin
 
 class SimBackend:
     name = "sim"
-    checkpoint_suffix = (
-        ".npz"  # a checkpoint of the truth: the physics (robots.sim.world.checkpoint)
-    )
+    # a checkpoint of the truth: the physics (robots.sim.world.checkpoint)
+    checkpoint_suffix = ".npz"
 
     def __init__(self, truth: World, profiles: Mapping[str, RobotProfile], opts: Any) -> None:
         self.profiles = profiles
