@@ -170,23 +170,37 @@ class SimBackend:
             if any(not self._ignorable(pair, robot_id, touching) for pair in hits):
                 continue
             if len(targets) > 1 and self._approach_blocked(
-                solver, prims, res.qpos, first, targets[1]
+                solver, prims, res.qpos, first, targets[1], robot_id, touching
             ):
                 continue
             return np.asarray(res.qpos, dtype=float)
         return None
 
-    @staticmethod
     def _approach_blocked(
-        solver: IKSolver, prims: SimPrimitives, qpos: NDArray[np.float64], a: Pose, b: Pose
+        self,
+        solver: IKSolver,
+        prims: SimPrimitives,
+        qpos: NDArray[np.float64],
+        a: Pose,
+        b: Pose,
+        robot_id: str,
+        touching: Collection[str],
     ) -> bool:
         """Whether the straight motion of the tool from ``a`` (at ``qpos``) to ``b`` hits
-        something with the arm's links."""
+        something with the arm's links (what :meth:`_ignorable` says aside)."""
         line = b.t - a.t
         distance = float(np.linalg.norm(line))
         if distance < 1e-6:
             return False
-        why = approach.blocked(solver, prims.checker, qpos, a, line / distance, distance)
+        why = approach.blocked(
+            solver,
+            prims.checker,
+            qpos,
+            a,
+            line / distance,
+            distance,
+            lambda pair: self._ignorable(pair, robot_id, touching),
+        )
         return why is not None
 
     def reapply(self, d: Disturbance) -> None:

@@ -13,6 +13,7 @@ passes through; the servo lag aside) and checks each configuration's links
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import mink
 import numpy as np
@@ -34,9 +35,11 @@ def blocked(
     start: Pose,
     direction: NDArray[np.float64],
     distance: float,
+    ignorable: Callable[[tuple[str, str]], bool] | None = None,
 ) -> str | None:
     """Why the tool cannot move ``distance`` [m] along ``direction`` (world, unit) from ``start``
-    (its pose at full configuration ``qpos`` (nq,)) with the links clear, or None when it can."""
+    (its pose at full configuration ``qpos`` (nq,)) with the links clear, or None when it can;
+    ``ignorable``: contacts (pairs of names) that do not count."""
     q = np.array(qpos, dtype=float)
     n = max(1, math.ceil(distance / STEP))
     for k in range(1, n + 1):
@@ -53,6 +56,8 @@ def blocked(
         if ik.errors(target)[0] > TOLERANCE:
             return f"the arm cannot follow the approach {s:.3f} m along it"
         pairs = checker.link_collisions(q[checker.qadr])
+        if ignorable is not None:
+            pairs = [p for p in pairs if not ignorable(p)]
         if pairs:
             a, b = pairs[0]
             return f"{a} hits {b} {s:.3f} m along the approach"
