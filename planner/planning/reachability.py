@@ -23,6 +23,7 @@ from domain.goals.goal import AnyOf, Clause, Goal, options_of
 from domain.goals.refusal import Cause, Refusal
 from domain.pddl.export import extra_goals
 from domain.predicates import Atom
+from domain.world.entities import Missing
 from domain.world.model import World
 from planner.planning.grounding import GroundTask, ground
 from skills.library import planning_schemas
@@ -98,7 +99,9 @@ def _unreachable(
     places = _placeable(task)
     way_out = _way_out(atom, places, acting, world)
     item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
-    if atom.predicate in ("on", "holding") and not any(
+    if atom.predicate in ("on", "holding") and isinstance(world.objects[item].location, Missing):
+        way_out = f"Put {item} back where a robot can see it (or say where it is), then plan again"
+    elif atom.predicate in ("on", "holding") and not any(
         Atom("may_reach", (r, item)) in task.world_facts for r in acting
     ):  # the object itself is out of every acting robot's reach: no place helps
         way_out = f"Move {item} where an acting robot reaches it, or let another robot act"
@@ -141,6 +144,8 @@ def _why(
     if atom.predicate == "robot_at":
         return None
     item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
+    if isinstance(world.objects[item].location, Missing):
+        return f"{item} is missing: no robot has seen it where the world model had it"
     handler = dict(goal.handlers).get(item)
     if handler is not None and handler not in acting:
         return f"{item} is addressed to {handler}, which does not act in this plan"

@@ -127,3 +127,10 @@ def test_an_idle_robot_docked_where_the_goal_must_be_worked_is_named(seed: int) 
     assert f"{idle} stands at {station}" in why.reason and f"placed on {target}" in why.reason
     assert why.way_out.startswith(f"Let {idle} act")
     assert check_goal(world, goal, None) is None
+
+
+def test_a_missing_object_is_named_as_missing(rotor: World) -> None:
+    rotor.mark_missing("box1")
+    why = refused(rotor, "box1 on the press table")
+    assert why.reason == "box1 is missing: no robot has seen it where the world model had it"
+    assert why.way_out.startswith("Put box1 back where a robot can see it")
