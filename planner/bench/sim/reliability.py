@@ -66,10 +66,11 @@ def draw(seed: int) -> tuple[str, str, str]:
     return scenario, goal, faults
 
 
-def run_episode(seed: int) -> Episode:
-    """One episode; a bug in it is recorded as that episode's failure, not the run's end."""
+def run_episode(seed: int, perception: str = "images") -> Episode:
+    """One episode (``perception``: the sim backend's, ``images`` or ``geometric``); a bug in it
+    is recorded as that episode's failure, not the run's end."""
     try:
-        return _episode(seed)
+        return _episode(seed, perception)
     except Exception as e:  # a crash is a result of this benchmark
         scenario, goal, faults = draw(seed)
         return Episode(
@@ -89,9 +90,9 @@ def run_episode(seed: int) -> Episode:
         )
 
 
-def _episode(seed: int) -> Episode:
+def _episode(seed: int, perception: str) -> Episode:
     from domain.goals.parse import parse_goal
-    from planner.execution.backends import BackendOptions
+    from planner.execution.backends import BackendOptions, check_perception
     from planner.execution.executor import Executor, RunStatus
     from planner.execution.recovery import missing_goal_objects
     from planner.execution.session import open_session
@@ -101,7 +102,7 @@ def _episode(seed: int) -> Episode:
     scenario, goal_text, faults = draw(seed)
     session = open_session(scenario)
     world = session.world
-    opts = BackendOptions(parse_faults(faults, seed), seed)
+    opts = BackendOptions(parse_faults(faults, seed), seed, perception=check_perception(perception))
     backend = SimBackend(world.copy(), session.profiles, opts)
     start = time.perf_counter()
     goal = parse_goal(goal_text, world)

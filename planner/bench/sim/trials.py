@@ -101,10 +101,11 @@ class Trial:
     model: str = ""  # the robot model that acted
 
 
-def run_trial(spec_name: str, seed: int) -> Trial:
-    """One seeded trial in a fresh scene (runs in a worker process)."""
+def run_trial(spec_name: str, seed: int, perception: str = "images") -> Trial:
+    """One seeded trial in a fresh scene (runs in a worker process); ``perception``: the sim
+    backend's (``images`` or ``geometric``)."""
     from domain.goals.parse import parse_goal
-    from planner.execution.backends import BackendOptions
+    from planner.execution.backends import BackendOptions, check_perception
     from planner.execution.executor import Executor
     from planner.execution.session import open_session
     from planner.execution.task_runner import load_function, run_task
@@ -116,7 +117,8 @@ def run_trial(spec_name: str, seed: int) -> Trial:
     session = open_session(spec.scenario, spec.robot)
     world = perturb(session.world, seed)
     initial = world.copy()  # drives are estimated from where the robots started
-    backend = SimBackend(world.copy(), session.profiles, BackendOptions(FaultPlan(), seed))
+    opts = BackendOptions(FaultPlan(), seed, perception=check_perception(perception))
+    backend = SimBackend(world.copy(), session.profiles, opts)
     start = time.perf_counter()
     if spec.script is not None:
         robot = next(iter(world.robots))

@@ -10,6 +10,7 @@ import argparse
 
 from planner.bench.sim.pool import in_processes
 from planner.bench.sim.reliability import Episode, format_table, passed, run_episode
+from planner.cli.bench.sim_options import add_perception
 from planner.cli.common import EXIT_FAILED, EXIT_OK, say
 
 
@@ -19,6 +20,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--episodes", type=int, default=50, help="episodes (default 50)")
     p.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
+    add_perception(p)
     p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
     p.set_defaults(run=run)
 
@@ -26,7 +28,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     seeds = list(range(args.seed, args.seed + args.episodes))
     episodes: list[Episode] = []
-    for ep in in_processes(run_episode, [(s,) for s in seeds], args.jobs):
+    for ep in in_processes(run_episode, [(s, args.perception) for s in seeds], args.jobs):
         episodes.append(ep)
         mark = "ok" if ep.ok else f"FAILED: {ep.message}"
         say(

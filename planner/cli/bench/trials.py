@@ -14,6 +14,7 @@ import argparse
 
 from planner.bench.sim.pool import in_processes
 from planner.bench.sim.trials import SPECS, Trial, format_tables, run_trial
+from planner.cli.bench.sim_options import add_perception
 from planner.cli.common import EXIT_FAILED, EXIT_OK, say
 
 
@@ -32,13 +33,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="task to run (repeatable; default: all)",
     )
     p.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
+    add_perception(p)
     p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     names = args.task or list(SPECS)
-    jobs = [(n, args.seed + k) for n in names for k in range(args.trials)]
+    jobs = [(n, args.seed + k, args.perception) for n in names for k in range(args.trials)]
     trials: list[Trial] = []
     for trial in in_processes(run_trial, jobs, args.jobs):
         trials.append(trial)
