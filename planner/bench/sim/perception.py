@@ -47,7 +47,8 @@ OCCLUSION_BINS = ((0.0, 0.1), (0.1, 0.3), (0.3, 0.6), (0.6, 1.01))
 @dataclass(frozen=True)
 class View:
     """One view's outcome: robot, box size, truth (distance [m], occluded fraction), whether
-    detected on the table, errors (position [m], heading [rad]; nan if not), detect wall time."""
+    detected on the table, errors (position [m], heading [rad]; nan if not), the detect's wall
+    time and CPU time (of every thread of the process: the render thread's too) [s]."""
 
     robot: str
     size: tuple[float, float, float]
@@ -57,6 +58,7 @@ class View:
     position_error: float
     yaw_error: float
     wall_s: float
+    cpu_s: float = math.nan
 
     @property
     def missed(self) -> bool:
@@ -136,19 +138,19 @@ def _view(
     if free < 20:
         return None
     occluded = max(0.0, 1.0 - _pixels(scene, prims, cam, oid) / free)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     found = {d.object_id: d for d in prims.detect("table")}
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     truth = scene.object_pose(oid)
     est = next((e for e in prims.eyes.last if e.object_id == oid), None) if prims.eyes else None
     dist = est.distance if est is not None and est.pose is not None else _dist(scene, cam, target)
     if oid not in found:
-        return View(model, size, dist, occluded, False, math.nan, math.nan, wall)
+        return View(model, size, dist, occluded, False, math.nan, math.nan, wall, cpu)
     d = found[oid]
     period = math.pi / 2 if abs(size[0] - size[1]) < 0.01 else math.pi
     dyaw = (d.pose.yaw - truth.yaw + period / 2) % period - period / 2
     err = float(np.linalg.norm(d.pose.t - truth.t))
-    return View(model, size, dist, occluded, True, err, abs(dyaw), wall)
+    return View(model, size, dist, occluded, True, err, abs(dyaw), wall, cpu)
 
 
 def _dist(scene: Scene, cam: int, p: np.ndarray) -> float:
@@ -224,6 +226,7 @@ def summary(views: Sequence[View]) -> dict[str, object]:
         "missed": sum(v.missed for v in views),
         "false": sum(v.false for v in views),
         "detect_wall_ms_median": _r(np.median(walls) * 1000),
+        "detect_cpu_ms_median": _r(np.median([v.cpu_s for v in views]) * 1000),
         "views": [asdict(v) for v in views],
     }
 
@@ -247,7 +250,8 @@ def format_table(summary_: dict[str, object]) -> str:
     lines.append("(position errors in mm, heading errors in deg)")
     lines.append(f"missed: {summary_['missed']}; false detections: {summary_['false']}")
     lines.append(
-        f"time per detection (all cameras of the robot): {summary_['detect_wall_ms_median']} ms median (wall)"
+        f"time per detection (all cameras of the robot): {summary_['detect_wall_ms_median']} ms "
+        f"wall, {summary_['detect_cpu_ms_median']} ms CPU (medians)"
     )
     return "\n".join(lines)
 

@@ -30,6 +30,7 @@ SIZE_TOL = 0.02  # [m] an extent longer than the known size by this is a mismatc
 TRUNCATED = 0.012  # [m] an extent shorter than the known size by this is partly hidden
 SQUARE_TOL = 0.01  # [m] length and width this close: a square footprint
 COARSE = np.deg2rad(np.arange(0.0, 90.0, 1.0))
+HEADING_POINTS = 2000  # the heading search reads at most this many points (evenly subsampled)
 
 
 class FitStatus(Enum):
@@ -111,7 +112,9 @@ def _span(q: NDArray[np.float64], axes: NDArray[np.float64]) -> tuple[NDArray, N
 
 
 def _heading(q: NDArray[np.float64]) -> float:
-    """The footprint axis angle [rad] in [0, pi/2) of least trimmed bounding-rectangle area."""
+    """The footprint axis angle [rad] in [0, pi/2) of least trimmed bounding-rectangle area
+    (over at most ``HEADING_POINTS`` of the points ``q`` (n, 2), evenly subsampled)."""
+    q = q[:: max(1, -(-len(q) // HEADING_POINTS))]
 
     def areas(angles: NDArray[np.float64]) -> NDArray[np.float64]:
         c, s = np.cos(angles), np.sin(angles)
