@@ -86,17 +86,25 @@ class DepthImage:
 
 def grazing_angles(depth: FloatImage, intrinsics: Intrinsics) -> FloatImage:
     """Angle (h, w) [rad] between each pixel's viewing ray and the surface normal estimated from
-    its right and lower neighbours in ``depth`` (pi/2 where a neighbour is missing)."""
-    img = DepthImage(-1, depth, np.empty((0, 0), np.int32), intrinsics, np.eye(3), np.zeros(3))
-    p = img.camera_points()
-    du = np.full_like(p, np.nan)
-    dv = np.full_like(p, np.nan)
-    du[:, :-1] = p[:, 1:] - p[:, :-1]
-    dv[:-1, :] = p[1:, :] - p[:-1, :]
-    n = np.cross(du, dv)
-    ray = p / np.linalg.norm(p, axis=-1, keepdims=True)
-    cos = np.abs(np.sum(n * ray, axis=-1)) / np.linalg.norm(n, axis=-1)
-    return np.nan_to_num(np.arccos(np.clip(cos, 0.0, 1.0)), nan=np.pi / 2)
+    its right and lower neighbours in ``depth`` (pi/2 where a neighbour is missing, and on the
+    last row and column). Component-wise on the camera points (x, y, -z), the cross product
+    of the two neighbour steps written out: a full image's worth of points per call."""
+    k = intrinsics
+    h, w = depth.shape
+    px = ((np.arange(w) + 0.5 - k.cx) / k.f)[None, :] * depth
+    py = (-(np.arange(h) + 0.5 - k.cy) / k.f)[:, None] * depth
+    pz = -depth
+    rx, ry, rz = px[:-1, :-1], py[:-1, :-1], pz[:-1, :-1]
+    ux, uy, uz = px[:-1, 1:] - rx, py[:-1, 1:] - ry, pz[:-1, 1:] - rz
+    vx, vy, vz = px[1:, :-1] - rx, py[1:, :-1] - ry, pz[1:, :-1] - rz
+    nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    num = np.abs(nx * rx + ny * ry + nz * rz)
+    den = np.sqrt((nx * nx + ny * ny + nz * nz) * (rx * rx + ry * ry + rz * rz))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cos = num / den
+    out = np.full((h, w), np.pi / 2)
+    out[:-1, :-1] = np.nan_to_num(np.arccos(np.clip(cos, 0.0, 1.0)), nan=np.pi / 2)
+    return out
 
 
 def add_noise(
