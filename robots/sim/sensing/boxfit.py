@@ -8,8 +8,9 @@ refined); its extents (0.5th .. 99.5th percentile) are checked against the known
 width: longer than ``SIZE_TOL`` beyond the known size is a mismatch (not this object); shorter
 than ``TRUNCATED`` means a part is hidden, and the centre is put the known half size in from the
 end the camera saw whole (the other end is the one the hidden part's boundary pixels, next to a
-nearer surface or the image border, lie closest to); cut along both axes, or with no sign of
-where, it is too hidden to fit. The heading is canonical: in (-90, 90] deg
+nearer surface or the image border, lie clearly closest to; without such a sign, the end away
+from the camera: a part neither seen nor cut off lies behind the faces seen); cut along both
+axes, or with no sign of where, it is too hidden to fit. The heading is canonical: in (-90, 90] deg
 (in (-45, 45] for a square footprint), as a box looks the same turned half a turn.
 """
 
@@ -28,6 +29,7 @@ from robots.sim.sensing.plane import Plane, Points
 HEIGHT_TOL = 0.025  # [m] top of the points vs the known height, for resting on the plane
 SIZE_TOL = 0.02  # [m] an extent longer than the known size by this is a mismatch
 TRUNCATED = 0.012  # [m] an extent shorter than the known size by this is partly hidden
+CLEAR = 0.5  # hidden points this much nearer one end (mean distance) say the part is cut there
 SQUARE_TOL = 0.01  # [m] length and width this close: a square footprint
 COARSE = np.deg2rad(np.arange(0.0, 90.0, 1.0))
 HEADING_POINTS = 2000  # the heading search reads at most this many points (evenly subsampled)
@@ -57,11 +59,16 @@ class BoxFit:
 
 
 def fit_box(
-    points: Points, plane: Plane, size: tuple[float, float, float], hidden: Points
+    points: Points,
+    plane: Plane,
+    size: tuple[float, float, float],
+    hidden: Points,
+    eye: NDArray[np.float64] | None = None,
 ) -> BoxFit:
     """Fit the upright box of ``size`` (x, y, z) [m] to ``points`` (n, 3) seen of it on
     ``plane``; ``hidden`` (m, 3): the object's boundary points next to something nearer or the
-    image border (where a part of it may be hidden)."""
+    image border (where a part of it may be hidden); ``eye`` (3,): the camera's position (where
+    the hidden points say nothing clear, the part not seen is the one away from it)."""
     h = plane.height(points)
     top = float(np.percentile(h, 97))
     if abs(top - size[2]) > HEIGHT_TOL:
@@ -83,9 +90,12 @@ def fit_box(
     th = (
         (np.stack([hidden @ e1, hidden @ e2], axis=1) @ axes.T) if len(hidden) else np.empty((0, 2))
     )
+    te = None if eye is None else axes @ np.array([eye @ e1, eye @ e2])
     centre2, cut = [], []
     for k in range(2):
-        c, truncated = _centre(float(lo[k]), float(hi[k]), size[k], th[:, k])
+        c, truncated = _centre(
+            float(lo[k]), float(hi[k]), size[k], th[:, k], None if te is None else float(te[k])
+        )
         centre2.append(c)
         cut.append(truncated)
     if all(cut) or any(c is None for c in centre2):
@@ -130,15 +140,25 @@ def _heading(q: NDArray[np.float64]) -> float:
 
 
 def _centre(
-    lo: float, hi: float, length: float, hidden: NDArray[np.float64]
+    lo: float, hi: float, length: float, hidden: NDArray[np.float64], eye: float | None
 ) -> tuple[float | None, bool]:
     """The centre along one axis [m] (None: truncated with no sign of where) and whether the
-    seen extent was truncated."""
+    seen extent was truncated. Truncated, the hidden part is at the end the ``hidden`` points
+    lie clearly nearer (their mean distance to it under ``CLEAR`` of that to the other end);
+    else at the end away from the camera (``eye``: its coordinate along the axis), a part not
+    seen and not cut off by something nearer being behind the faces seen."""
     if hi - lo >= length - TRUNCATED:
         return (lo + hi) / 2, False
-    if len(hidden) == 0:
+    to_lo = float(np.mean(np.abs(hidden - lo))) if len(hidden) else math.inf
+    to_hi = float(np.mean(np.abs(hidden - hi))) if len(hidden) else math.inf
+    if to_lo < CLEAR * to_hi:
+        lo_hidden = True
+    elif to_hi < CLEAR * to_lo:
+        lo_hidden = False
+    elif eye is not None:
+        lo_hidden = abs(eye - lo) > abs(eye - hi)
+    else:
         return None, True
-    lo_hidden = float(np.mean(np.abs(hidden - lo))) < float(np.mean(np.abs(hidden - hi)))
     return (hi - length / 2, True) if lo_hidden else (lo + length / 2, True)
 
 

@@ -43,6 +43,7 @@ MIN_CLUSTER = 8  # [px] smaller clusters are flying pixels
 NEAR = 0.15  # [m] beyond the object's half diagonal, where its support must have been seen
 PLANE_SAMPLES = 3000  # surface points a plane is fitted to (subsampled)
 DEPTH_STEP = 0.01  # [m] a neighbour nearer than this is in front (the mask is cut there)
+CUT_RADIUS = 3  # [px] how far across the mask's boundary what is in front is looked for
 
 
 @dataclass(frozen=True)
@@ -173,15 +174,15 @@ def _estimate(img: DepthImage, t: Target, planes: Mapping[str, Plane]) -> Estima
         return None
     valid = _object_pixels(img, mask, t.size)
     pts = img.world_points[valid]
-    hidden_px = _cut_boundary(img, mask)
+    hidden_px, near = _cut_boundary(img, mask)
     boundary = int((mask & ~ndimage.binary_erosion(mask)).sum())
     cut = float(hidden_px.sum()) / max(boundary, 1)
     n = len(pts)
     dist = float(np.linalg.norm(pts.mean(axis=0) - img.pos)) if n else math.inf
     if n < MIN_PIXELS:
         return Estimate(t.object_id, img.camera, "too few pixels", None, None, n, dist, cut)
-    hidden = img.world_points[hidden_px & np.isfinite(img.depth)]
-    fit, surface = _support(pts, planes, t.size, hidden)
+    hidden = _points_at(img, hidden_px, near)
+    fit, surface = _support(pts, planes, t.size, hidden, img.pos)
     if fit is None or fit.pose is None:
         status = fit.status.value if fit is not None else "no support plane seen"
         if fit is not None and fit.status in (FitStatus.SIZE_MISMATCH, FitStatus.TOO_HIDDEN):
@@ -201,11 +202,15 @@ def _support(
     planes: Mapping[str, Plane],
     size: tuple[float, float, float],
     hidden: NDArray[np.float64],
+    eye: NDArray[np.float64],
 ) -> tuple[BoxFit | None, str | None]:
-    """The best box fit over the planes seen near the points, and that plane's surface."""
+    """The best box fit over the planes seen near the points, and that plane's surface (``eye``:
+    the camera's position)."""
     xy = pts[:, :2].mean(axis=0)
     radius = math.hypot(size[0], size[1]) / 2 + NEAR
-    fits = [(fit_box(pts, p, size, hidden), sid) for sid, p in planes.items() if p.near(xy, radius)]
+    fits = [
+        (fit_box(pts, p, size, hidden, eye), sid) for sid, p in planes.items() if p.near(xy, radius)
+    ]
     if not fits:
         return None, None
     ok = [(f, sid) for f, sid in fits if f.ok]
@@ -236,15 +241,43 @@ def _object_pixels(
     return keep[labels] & valid
 
 
-def _cut_boundary(img: DepthImage, mask: NDArray[np.bool_]) -> NDArray[np.bool_]:
-    """Pixels of ``mask`` on the image border or next to a pixel of something else nearer
-    (by ``DEPTH_STEP``): where a part of the object may be hidden."""
+def _cut_boundary(
+    img: DepthImage, mask: NDArray[np.bool_]
+) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """The pixels of ``mask``'s boundary where a part of the object may be hidden: on the image
+    border, or within ``CUT_RADIUS`` px of a valid pixel of something else nearer (by
+    ``DEPTH_STEP``) than the object's nearest valid pixel within that radius (a depth edge's own
+    pixels drop out, so what is in front is looked for a few pixels across); and that nearest
+    object depth per pixel [m] (inf where none), the depth the hidden boundary is placed at."""
+    h, w = mask.shape
+    vs, us = np.nonzero(mask)
+    r = CUT_RADIUS + 1
+    v0, v1 = max(0, int(vs.min()) - r), min(h, int(vs.max()) + r + 1)
+    u0, u1 = max(0, int(us.min()) - r), min(w, int(us.max()) + r + 1)
+    m, d = mask[v0:v1, u0:u1], img.depth[v0:v1, u0:u1]
+    valid = np.isfinite(d)
+    size = 2 * CUT_RADIUS + 1
+    own = ndimage.minimum_filter(np.where(m & valid, d, np.inf), size=size, mode="nearest")
+    other = ndimage.minimum_filter(np.where(~m & valid, d, np.inf), size=size, mode="nearest")
+    edge = m & ~ndimage.binary_erosion(m, border_value=1)
+    crop = edge & np.isfinite(own) & (other < own - DEPTH_STEP)
     cut = np.zeros_like(mask)
-    cut[0, :], cut[-1, :], cut[:, 0], cut[:, -1] = mask[0, :], mask[-1, :], mask[:, 0], mask[:, -1]
-    d = np.nan_to_num(img.depth, nan=np.inf)
-    for axis in (0, 1):
-        for shift in (1, -1):
-            nb_mask = np.roll(mask, shift, axis=axis)
-            nb_depth = np.roll(d, shift, axis=axis)
-            cut |= mask & ~nb_mask & (nb_depth < d - DEPTH_STEP) & np.isfinite(img.depth)
-    return cut
+    cut[v0:v1, u0:u1] = crop
+    cut[0, :] |= mask[0, :]
+    cut[-1, :] |= mask[-1, :]
+    cut[:, 0] |= mask[:, 0]
+    cut[:, -1] |= mask[:, -1]
+    near = np.full(mask.shape, np.inf)
+    near[v0:v1, u0:u1] = own
+    return cut, near
+
+
+def _points_at(
+    img: DepthImage, pixels: NDArray[np.bool_], depth: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """World points (n, 3) of the ``pixels`` (h, w) with finite ``depth`` (h, w) [m] there."""
+    k = img.intrinsics
+    vs, us = np.nonzero(pixels & np.isfinite(depth))
+    z = depth[vs, us]
+    cam = np.stack([(us + 0.5 - k.cx) / k.f * z, -(vs + 0.5 - k.cy) / k.f * z, -z], axis=1)
+    return np.asarray(cam @ img.rot.T + img.pos)

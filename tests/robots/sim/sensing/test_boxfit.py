@@ -94,3 +94,31 @@ def test_a_box_cut_at_one_end_is_put_its_known_length_in_from_the_end_seen_whole
     assert abs(fit.pose.t[0] - 1.0) < 0.005
     unknown = fit_box(p, _table(rng), size, np.empty((0, 3)))
     assert unknown.status is FitStatus.TOO_HIDDEN
+
+
+def test_a_box_seen_by_its_front_face_only_lies_behind_that_face() -> None:
+    """Its top mostly hidden, no sign of what hides it: the part not seen is the one away from
+    the camera, so the centre is put half the box in behind the face seen, not before it."""
+    rng = np.random.default_rng(4)
+    size, yaw, centre = (0.06, 0.06, 0.12), 0.3, (1.2, 0.4)
+    u, w = rng.uniform(-0.5, 0.5, 600), rng.uniform(0.0, 1.0, 600)
+    front = np.stack([u * size[0], np.full(600, -size[1] / 2), w * size[2]], axis=1)
+    strip = np.stack(
+        [u * size[0], rng.uniform(-0.5, -0.35, 600) * size[1], np.full(600, size[2])], 1
+    )
+    c, s = math.cos(yaw), math.sin(yaw)
+    rot = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    pts = np.vstack([front, strip]) @ rot.T + [*centre, TABLE] + rng.normal(0, 0.0015, (1200, 3))
+    eye = np.array([centre[0], centre[1], TABLE]) + rot @ np.array([0.0, -1.2, 0.7])
+    fit = fit_box(pts, _table(rng), size, np.empty((0, 3)), eye)
+    assert fit.status is FitStatus.FITTED and fit.pose is not None
+    assert math.hypot(fit.pose.t[0] - centre[0], fit.pose.t[1] - centre[1]) < 0.005
+
+
+def test_without_the_camera_a_part_hidden_with_no_sign_of_where_is_too_hidden() -> None:
+    rng = np.random.default_rng(5)
+    size = (0.2, 0.15, 0.1)
+    pts = _box_points((1.2, 0.4), 0.0, size, rng)
+    pts = pts[pts[:, 1] < 0.4 - 0.02]  # the +y part not seen
+    fit = fit_box(pts, _table(rng), size, np.empty((0, 3)))
+    assert fit.status is FitStatus.TOO_HIDDEN
