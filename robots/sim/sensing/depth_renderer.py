@@ -11,6 +11,7 @@ that is neither object's).
 
 from __future__ import annotations
 
+import dataclasses
 import weakref
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -21,9 +22,13 @@ from numpy.typing import NDArray
 
 from robots.sim.sensing.render import Renderers
 from robots.sim.sensing.worker import pose_state
+from robots.sim.world import offscreen
 from robots.sim.world.offscreen import Quality
 
 RAW = Quality(shadows=False, shadowsize=1024, samples=0)
+# the sensors' own render settings, whatever SKILLPLAN_RENDER says of pictures (off: no keyframes
+# or video, and the robots still see): buffers fitted to the image, raw quality
+SENSORS = dataclasses.replace(offscreen.LEAN, still=RAW, video=RAW, worker=False)
 Raw = tuple[NDArray[np.float64], NDArray[np.int32]]  # depth (h, w) [m], geom id (h, w) or -1
 
 
@@ -33,7 +38,7 @@ class DepthRenderer:
 
     def __init__(self, model: mujoco.MjModel) -> None:
         self.model = model
-        self._pool: Renderers | None = Renderers(model)
+        self._pool: Renderers | None = Renderers(model, SENSORS)
         self._data = mujoco.MjData(model)
         self._thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix="depth")
         self.drawn = 0  # images drawn (depth and labels of one camera count one)

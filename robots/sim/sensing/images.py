@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -116,15 +116,17 @@ class ImagePerception:
     ) -> tuple[Detection, ...]:
         """Detections of the targets seen in any camera's image (per object, the estimate of
         the camera that saw most of it, a fitted one first)."""
-        self.images = self.capture(data, cameras)
+        images = self.capture(data, cameras)
         best: dict[str, Estimate] = {}
-        for img, (_, sensor) in zip(self.images, cameras, strict=True):
+        kept = []
+        for img, (_, sensor) in zip(images, cameras, strict=True):
             planes = _planes(img, surface_of, sensor, self.rng)
             for t in targets:
                 e = _estimate(img, t, planes)
                 if e is not None and _better(e, best.get(t.object_id)):
                     best[t.object_id] = e
-        self.last = tuple(best.values())
+            kept.append(replace(img))  # a copy without its cached world points (h, w, 3)
+        self.images, self.last = tuple(kept), tuple(best.values())
         self._log += self.last
         return tuple(
             Detection(e.object_id, e.pose, e.surface) for e in self.last if e.pose is not None

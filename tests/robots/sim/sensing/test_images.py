@@ -73,3 +73,12 @@ def test_a_detection_filtered_by_surface_and_the_estimates_drained_for_the_trace
     assert {r["object"] for r in rows} >= {"seen", "long"}
     assert all("xyz" in r for r in rows if r["status"] == "fitted")
     assert prim.eyes.drain() == []
+
+
+def test_the_robots_see_with_pictures_turned_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    """SKILLPLAN_RENDER=off turns off keyframes and video, not the robots' depth cameras."""
+    monkeypatch.setenv("SKILLPLAN_RENDER", "off")
+    boxes = {"seen": (*table_xy(1.35, 1.0), BOX, 0.3)}
+    scene = build_scene(table_world("pr2", boxes))
+    prim = SimPrimitives(scene, "r1", perception="images")
+    assert [d.object_id for d in prim.detect()] == ["seen"]
