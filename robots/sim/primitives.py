@@ -186,7 +186,8 @@ class SimPrimitives:
             first, count = int(m.body_geomadr[body]), int(m.body_geomnum[body])
             size = self.scene.world.objects[oid].size
             targets.append(ImageTarget(oid, tuple(range(first, first + count)), size))
-        seen = self.eyes.detect(d, self._depth_cameras(), targets, self._surface_geoms())
+        own = [int(g) for g in self.handle.geom_ids]  # the self-filter: the robot's own body
+        seen = self.eyes.detect(d, self._depth_cameras(), targets, self._surface_geoms(), own)
         return tuple(x for x in seen if surface is None or x.surface == surface)
 
     def _depth_cameras(self) -> list[tuple[int, DepthSensor]]:

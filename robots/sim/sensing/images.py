@@ -113,16 +113,18 @@ class ImagePerception:
         cameras: Sequence[tuple[int, DepthSensor]],
         targets: Sequence[Target],
         surface_of: Mapping[int, str],
+        own: Sequence[int] = (),
     ) -> tuple[Detection, ...]:
         """Detections of the targets seen in any camera's image (per object, the estimate of
-        the camera that saw most of it, a fitted one first)."""
+        the camera that saw most of it, a fitted one first); ``own``: the robot's own geoms
+        (its self-filter: where they have no depth, they are nearer than the sensor measures)."""
         images = self.capture(data, cameras)
         best: dict[str, Estimate] = {}
         kept = []
         for img, (_, sensor) in zip(images, cameras, strict=True):
             planes = _planes(img, surface_of, sensor, self.rng)
             for t in targets:
-                e = _estimate(img, t, planes)
+                e = _estimate(img, t, planes, own)
                 if e is not None and _better(e, best.get(t.object_id)):
                     best[t.object_id] = e
             kept.append(replace(img))  # a copy without its cached world points (h, w, 3)
@@ -169,14 +171,16 @@ def _planes(
     return out
 
 
-def _estimate(img: DepthImage, t: Target, planes: Mapping[str, Plane]) -> Estimate | None:
+def _estimate(
+    img: DepthImage, t: Target, planes: Mapping[str, Plane], own: Sequence[int] = ()
+) -> Estimate | None:
     """The estimate of target ``t`` from ``img``; None when it has no pixels at all."""
     mask = np.isin(img.labels, t.geoms)
     if not mask.any():
         return None
     valid = _object_pixels(img, mask, t.size)
     pts = img.world_points[valid]
-    hidden_px, near = _cut_boundary(img, mask)
+    hidden_px, near = _cut_boundary(img, mask, own)
     boundary = int((mask & ~ndimage.binary_erosion(mask)).sum())
     cut = float(hidden_px.sum()) / max(boundary, 1)
     n = len(pts)
@@ -244,13 +248,15 @@ def _object_pixels(
 
 
 def _cut_boundary(
-    img: DepthImage, mask: NDArray[np.bool_]
+    img: DepthImage, mask: NDArray[np.bool_], own: Sequence[int] = ()
 ) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
     """The pixels of ``mask``'s boundary where a part of the object may be hidden: on the image
     border, or within ``CUT_RADIUS`` px of a valid pixel of something else nearer (by
     ``DEPTH_STEP``) than the object's nearest valid pixel within that radius (a depth edge's own
-    pixels drop out, so what is in front is looked for a few pixels across); and that nearest
-    object depth per pixel [m] (inf where none), the depth the hidden boundary is placed at."""
+    pixels drop out, so what is in front is looked for a few pixels across), or of a pixel of
+    the robot's ``own`` geoms with no depth (an arm too near the camera to be measured); and
+    that nearest object depth per pixel [m] (inf where none), the depth the hidden boundary is
+    placed at."""
     h, w = mask.shape
     vs, us = np.nonzero(mask)
     r = CUT_RADIUS + 1
@@ -259,10 +265,13 @@ def _cut_boundary(
     m, d = mask[v0:v1, u0:u1], img.depth[v0:v1, u0:u1]
     valid = np.isfinite(d)
     size = 2 * CUT_RADIUS + 1
-    own = ndimage.minimum_filter(np.where(m & valid, d, np.inf), size=size, mode="nearest")
-    other = ndimage.minimum_filter(np.where(~m & valid, d, np.inf), size=size, mode="nearest")
+    seen = ndimage.minimum_filter(np.where(m & valid, d, np.inf), size=size, mode="nearest")
+    front = np.where(~m & valid, d, np.inf)
+    if len(own):
+        front[~m & ~valid & np.isin(img.labels[v0:v1, u0:u1], own)] = 0.0
+    other = ndimage.minimum_filter(front, size=size, mode="nearest")
     edge = m & ~ndimage.binary_erosion(m, border_value=1)
-    crop = edge & np.isfinite(own) & (other < own - DEPTH_STEP)
+    crop = edge & np.isfinite(seen) & (other < seen - DEPTH_STEP)
     cut = np.zeros_like(mask)
     cut[v0:v1, u0:u1] = crop
     cut[0, :] |= mask[0, :]
@@ -270,7 +279,7 @@ def _cut_boundary(
     cut[:, 0] |= mask[:, 0]
     cut[:, -1] |= mask[:, -1]
     near = np.full(mask.shape, np.inf)
-    near[v0:v1, u0:u1] = own
+    near[v0:v1, u0:u1] = seen
     return cut, near
 
 
