@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -43,6 +43,7 @@ MIN_CLUSTER = 8  # [px] smaller clusters are flying pixels
 NEAR = 0.15  # [m] beyond the object's half diagonal, where its support must have been seen
 PLANE_SAMPLES = 3000  # surface points a plane is fitted to (subsampled)
 DEPTH_STEP = 0.01  # [m] a neighbour nearer than this is in front (the mask is cut there)
+CUT_RADIUS = 3  # [px] how far across the mask's boundary what is in front is looked for
 
 
 @dataclass(frozen=True)
@@ -112,18 +113,22 @@ class ImagePerception:
         cameras: Sequence[tuple[int, DepthSensor]],
         targets: Sequence[Target],
         surface_of: Mapping[int, str],
+        own: Sequence[int] = (),
     ) -> tuple[Detection, ...]:
         """Detections of the targets seen in any camera's image (per object, the estimate of
-        the camera that saw most of it, a fitted one first)."""
-        self.images = self.capture(data, cameras)
+        the camera that saw most of it, a fitted one first); ``own``: the robot's own geoms
+        (its self-filter: where they have no depth, they are nearer than the sensor measures)."""
+        images = self.capture(data, cameras)
         best: dict[str, Estimate] = {}
-        for img, (_, sensor) in zip(self.images, cameras, strict=True):
+        kept = []
+        for img, (_, sensor) in zip(images, cameras, strict=True):
             planes = _planes(img, surface_of, sensor, self.rng)
             for t in targets:
-                e = _estimate(img, t, planes)
+                e = _estimate(img, t, planes, own)
                 if e is not None and _better(e, best.get(t.object_id)):
                     best[t.object_id] = e
-        self.last = tuple(best.values())
+            kept.append(replace(img))  # a copy without its cached world points (h, w, 3)
+        self.images, self.last = tuple(kept), tuple(best.values())
         self._log += self.last
         return tuple(
             Detection(e.object_id, e.pose, e.surface) for e in self.last if e.pose is not None
@@ -166,22 +171,24 @@ def _planes(
     return out
 
 
-def _estimate(img: DepthImage, t: Target, planes: Mapping[str, Plane]) -> Estimate | None:
+def _estimate(
+    img: DepthImage, t: Target, planes: Mapping[str, Plane], own: Sequence[int] = ()
+) -> Estimate | None:
     """The estimate of target ``t`` from ``img``; None when it has no pixels at all."""
     mask = np.isin(img.labels, t.geoms)
     if not mask.any():
         return None
     valid = _object_pixels(img, mask, t.size)
     pts = img.world_points[valid]
-    hidden_px = _cut_boundary(img, mask)
+    hidden_px, near = _cut_boundary(img, mask, own)
     boundary = int((mask & ~ndimage.binary_erosion(mask)).sum())
     cut = float(hidden_px.sum()) / max(boundary, 1)
     n = len(pts)
     dist = float(np.linalg.norm(pts.mean(axis=0) - img.pos)) if n else math.inf
     if n < MIN_PIXELS:
         return Estimate(t.object_id, img.camera, "too few pixels", None, None, n, dist, cut)
-    hidden = img.world_points[hidden_px & np.isfinite(img.depth)]
-    fit, surface = _support(pts, planes, t.size, hidden)
+    hidden = _points_at(img, hidden_px, near)
+    fit, surface = _support(pts, planes, t.size, hidden, img.pos)
     if fit is None or fit.pose is None:
         status = fit.status.value if fit is not None else "no support plane seen"
         if fit is not None and fit.status in (FitStatus.SIZE_MISMATCH, FitStatus.TOO_HIDDEN):
@@ -201,11 +208,15 @@ def _support(
     planes: Mapping[str, Plane],
     size: tuple[float, float, float],
     hidden: NDArray[np.float64],
+    eye: NDArray[np.float64],
 ) -> tuple[BoxFit | None, str | None]:
-    """The best box fit over the planes seen near the points, and that plane's surface."""
+    """The best box fit over the planes seen near the points, and that plane's surface (``eye``:
+    the camera's position)."""
     xy = pts[:, :2].mean(axis=0)
     radius = math.hypot(size[0], size[1]) / 2 + NEAR
-    fits = [(fit_box(pts, p, size, hidden), sid) for sid, p in planes.items() if p.near(xy, radius)]
+    fits = [
+        (fit_box(pts, p, size, hidden, eye), sid) for sid, p in planes.items() if p.near(xy, radius)
+    ]
     if not fits:
         return None, None
     ok = [(f, sid) for f, sid in fits if f.ok]
@@ -236,15 +247,48 @@ def _object_pixels(
     return keep[labels] & valid
 
 
-def _cut_boundary(img: DepthImage, mask: NDArray[np.bool_]) -> NDArray[np.bool_]:
-    """Pixels of ``mask`` on the image border or next to a pixel of something else nearer
-    (by ``DEPTH_STEP``): where a part of the object may be hidden."""
+def _cut_boundary(
+    img: DepthImage, mask: NDArray[np.bool_], own: Sequence[int] = ()
+) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """The pixels of ``mask``'s boundary where a part of the object may be hidden: on the image
+    border, or within ``CUT_RADIUS`` px of a valid pixel of something else nearer (by
+    ``DEPTH_STEP``) than the object's nearest valid pixel within that radius (a depth edge's own
+    pixels drop out, so what is in front is looked for a few pixels across), or of a pixel of
+    the robot's ``own`` geoms with no depth (an arm too near the camera to be measured); and
+    that nearest object depth per pixel [m] (inf where none), the depth the hidden boundary is
+    placed at."""
+    h, w = mask.shape
+    vs, us = np.nonzero(mask)
+    r = CUT_RADIUS + 1
+    v0, v1 = max(0, int(vs.min()) - r), min(h, int(vs.max()) + r + 1)
+    u0, u1 = max(0, int(us.min()) - r), min(w, int(us.max()) + r + 1)
+    m, d = mask[v0:v1, u0:u1], img.depth[v0:v1, u0:u1]
+    valid = np.isfinite(d)
+    size = 2 * CUT_RADIUS + 1
+    seen = ndimage.minimum_filter(np.where(m & valid, d, np.inf), size=size, mode="nearest")
+    front = np.where(~m & valid, d, np.inf)
+    if len(own):
+        front[~m & ~valid & np.isin(img.labels[v0:v1, u0:u1], own)] = 0.0
+    other = ndimage.minimum_filter(front, size=size, mode="nearest")
+    edge = m & ~ndimage.binary_erosion(m, border_value=1)
+    crop = edge & np.isfinite(seen) & (other < seen - DEPTH_STEP)
     cut = np.zeros_like(mask)
-    cut[0, :], cut[-1, :], cut[:, 0], cut[:, -1] = mask[0, :], mask[-1, :], mask[:, 0], mask[:, -1]
-    d = np.nan_to_num(img.depth, nan=np.inf)
-    for axis in (0, 1):
-        for shift in (1, -1):
-            nb_mask = np.roll(mask, shift, axis=axis)
-            nb_depth = np.roll(d, shift, axis=axis)
-            cut |= mask & ~nb_mask & (nb_depth < d - DEPTH_STEP) & np.isfinite(img.depth)
-    return cut
+    cut[v0:v1, u0:u1] = crop
+    cut[0, :] |= mask[0, :]
+    cut[-1, :] |= mask[-1, :]
+    cut[:, 0] |= mask[:, 0]
+    cut[:, -1] |= mask[:, -1]
+    near = np.full(mask.shape, np.inf)
+    near[v0:v1, u0:u1] = seen
+    return cut, near
+
+
+def _points_at(
+    img: DepthImage, pixels: NDArray[np.bool_], depth: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """World points (n, 3) of the ``pixels`` (h, w) with finite ``depth`` (h, w) [m] there."""
+    k = img.intrinsics
+    vs, us = np.nonzero(pixels & np.isfinite(depth))
+    z = depth[vs, us]
+    cam = np.stack([(us + 0.5 - k.cx) / k.f * z, -(vs + 0.5 - k.cy) / k.f * z, -z], axis=1)
+    return np.asarray(cam @ img.rot.T + img.pos)
