@@ -108,6 +108,8 @@ class SimBackend:
         held = prims.checker.attached  # what it holds now it will have put down by then
         prims.checker.detach()
         prims.checker.sync(q0)  # the scene as it is, this robot docked at ``base``
+        if held is not None:  # nor is it in the way where it hangs in the gripper now
+            touching = {*touching, held.object_id}
         try:
             q = self._first_reach(solver, prims, robot_id, q0, targets, touching, rng)
             if q is None:
