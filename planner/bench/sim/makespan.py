@@ -61,6 +61,7 @@ class Row:
     ok: bool
     contacts: int  # robot-robot contacts, parallel and sequential runs together
     blind_s: float = float("nan")  # planned, without the traffic predicted (the bound's model)
+    failed: tuple[str, ...] = ()  # "run: message" of each run that did not reach the goal
 
     @property
     def ratio(self) -> float:
@@ -186,6 +187,11 @@ def measure(p: Problem, backend: str, seed: int) -> tuple[Row, RunResult]:
         par.ok and seq.ok and own.ok,
         par.robot_contacts + seq.robot_contacts + own.robot_contacts,
         blind,
+        tuple(
+            f"{name}: {r.status.value}: {r.message}"
+            for name, r in (("parallel", par), ("sequential", seq), ("seq-own", own))
+            if not r.ok
+        ),
     )
     return row, par
 
@@ -233,6 +239,7 @@ def format_table(rows: Sequence[Row]) -> str:
             f"{r.parallel_s / r.planned_s:>8.2f} {'yes' if r.ok else 'NO':>3} "
             f"{r.contacts:>8}"
         )
+    lines += [f"not ok: {r.problem}: {why}" for r in rows for why in r.failed]
     gen = [r for r in rows if r.problem.startswith("gen-")]
     if gen:
         fast = sum(r.ratio <= 0.7 for r in gen)
