@@ -33,7 +33,8 @@ from skills.profile import RobotProfile
 from skills.results import SkillCall
 
 OBJECTIVES: tuple[Objective, ...] = ("makespan", "cost")
-FLEET_LIMIT_S = 5.0  # [s] the fleet model's time limit (at most; ``timeout_s`` if less)
+FLEET_LIMIT_S = 2.5  # [s] the fleet model's time limit (at most; ``timeout_s`` if less)
+REPLAN_LIMIT_S = 0.2  # [s] its limit warm-started from a plan (replanning: the hint is good)
 
 
 def plan(
@@ -71,7 +72,7 @@ def _plan(
     t0 = time.perf_counter()
     acting = sorted(robots if robots is not None else world.robots)
     if planner == "auto":
-        limit = min(FLEET_LIMIT_S, timeout_s)
+        limit = min(REPLAN_LIMIT_S if hint else FLEET_LIMIT_S, timeout_s)
         kw = {"seed": seed, "time_limit_s": limit, "hint": hint, "objective": objective}
         found = fleet_plan(world, goal, profiles, acting, **kw)  # type: ignore[arg-type]
         if found is not None:

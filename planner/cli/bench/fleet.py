@@ -2,7 +2,9 @@
 PR2s alternating, "box on table" goals) planned by the CP-SAT fleet model (``auto``), with its
 makespan, proven bound and gap, the robots doing work and the planning time, against the Fast
 Downward driver and the temporal engine on the same problems (see planner/bench/fleet.py);
-a table with ratios, and results.csv, results.json and fleet.png in --out."""
+with --replan, the replanning time after a failure a third of the way into the plan, warm-started
+from the remaining plan. A table with ratios, and results.csv, results.json and fleet.png in
+--out. Progress on stderr, one line per floor."""
 
 from __future__ import annotations
 
@@ -10,7 +12,7 @@ import argparse
 from pathlib import Path
 
 from domain.errors import BadInputError
-from planner.bench.fleet import floors, format_table, run_all, write
+from planner.bench.fleet import FleetRow, Settings, describe, floors, format_table, run_all, write
 from planner.cli.common import EXIT_OK, say
 
 
@@ -42,8 +44,17 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         choices=("symbolic", "sim"),
         help="symbolic: planned figures (the default); sim: not built on this bench yet",
     )
+    p.add_argument(
+        "--temporal-timeout",
+        type=float,
+        default=20.0,
+        help="the temporal engine's time per floor [s] (default 20; 0: not run)",
+    )
+    p.add_argument(
+        "--replan", action="store_true", help="also time a replan after a failure on each floor"
+    )
     p.add_argument("--jobs", type=int, default=1, help="floors measured at once (default 1)")
-    p.add_argument("--timeout", type=float, default=60.0, help="per planner call [s]")
+    p.add_argument("--timeout", type=float, default=60.0, help="per classical planner call [s]")
     p.add_argument("--out", type=Path, default=Path("bench-fleet"), help="results folder")
     p.add_argument("--lab", action="store_true", help="Downward Lab experiment (not built)")
     p.set_defaults(run=run)
@@ -51,7 +62,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     if args.seeds < 1 or args.jobs < 1:
-        raise BadInputError("--seeds and --jobs must be >= 1")
+        raise BadInputError(f"--seeds and --jobs must be >= 1, found {args.seeds} and {args.jobs}")
+    if args.timeout <= 0 or args.temporal_timeout < 0:
+        raise BadInputError("--timeout must be > 0 and --temporal-timeout >= 0 (0: not run)")
     if args.backend == "sim":
         raise BadInputError(
             "bench fleet measures planned figures only (--backend symbolic); executed physics "
@@ -62,7 +75,13 @@ def run(args: argparse.Namespace) -> int:
             "--lab is not built for bench fleet; use `skillplan bench lab` for planner suites"
         )
     items = list(floors(_ints(args.robots), _ints(args.goals), args.seeds))
-    rows = run_all(items, args.jobs, args.timeout)
+    settings = Settings(args.timeout, args.temporal_timeout, args.replan)
+    say(f"bench fleet: {len(items)} floors, {args.jobs} at a time")
+
+    def progress(k: int, n: int, row: FleetRow) -> None:
+        say(f"[{k}/{n}] {describe(row)}")
+
+    rows = run_all(items, settings, args.jobs, progress)
     print(format_table(rows))
     for path in write(rows, args.out):
         say(f"wrote {path}")

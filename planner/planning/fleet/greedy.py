@@ -34,6 +34,7 @@ class _State:
     hold: dict[str, _Window] = field(default_factory=dict)  # robot -> open-ended window
     busy: dict[str, list[_Window]] = field(default_factory=dict)  # station -> windows
     order: dict[str, list[Visit]] = field(default_factory=dict)
+    seq: list[int] = field(default_factory=list)  # the options in the order they were placed
 
 
 PASSES = 8  # orders of the transports tried (longest first, then shuffled by a fixed seed)
@@ -42,15 +43,22 @@ PASSES = 8  # orders of the transports tried (longest first, then shuffled by a 
 def first_solution(fleet: Fleet) -> dict[str, list[Visit]] | None:
     """Per robot its visits in order, the least makespan of :data:`PASSES` list schedules;
     None when some transport fits no option."""
+    got = first_sequence(fleet)
+    return None if got is None else in_sequence(fleet, got)
+
+
+def first_sequence(fleet: Fleet) -> list[int] | None:
+    """The options of the least-makespan list schedule of :data:`PASSES` orders of the
+    transports, in the order it placed them."""
     order = sorted(range(fleet.tasks), key=lambda t: -_longest(fleet, t))
     rng = random.Random(0)
-    best: tuple[float, dict[str, list[Visit]]] | None = None
+    best: tuple[float, list[int]] | None = None
     for k in range(PASSES):
         got = _list_schedule(fleet, order)
         if got is not None:
             span = max(st for st in got[0].free.values())
             if best is None or span < best[0] - 1e-9:
-                best = (span, got[0].order)
+                best = (span, got[0].seq)
         order = order[:]
         rng.shuffle(order)
         if k == 0 and got is None:
@@ -70,6 +78,30 @@ def _list_schedule(fleet: Fleet, order: Sequence[int]) -> tuple[_State] | None:
             return None
         _commit(fleet, st, best[1], best[2])
     return (st,)
+
+
+def in_sequence(fleet: Fleet, seq: Sequence[int]) -> dict[str, list[Visit]] | None:
+    """The list schedule that places the options ``seq`` in that order, each at its earliest
+    departure with its stations free, of least makespan of two ways to park: a robot parks
+    after a transport when another robot comes to its destination anywhere in ``seq``, or
+    later in ``seq``. None if one does not fit or a transport is left out."""
+    if sorted(fleet.options[k].task for k in seq) != list(range(fleet.tasks)):
+        return None
+    got = [x for x in (_placed(fleet, seq, later) for later in (False, True)) if x is not None]
+    return min(got, key=lambda st: max(st.free.values())).order if got else None
+
+
+def _placed(fleet: Fleet, seq: Sequence[int], later: bool) -> _State | None:
+    st = _start(fleet)
+    for a, k in enumerate(seq):
+        o = fleet.options[k]
+        others = (fleet.options[j] for j in (seq[a + 1 :] if later else seq))
+        park = any(x.robot != o.robot and o.dst in (x.src, x.dst) for x in others)
+        got = _fit(fleet, st, k, park)
+        if got is None:
+            return None
+        _commit(fleet, st, k, got[1], park)
+    return st
 
 
 def replay(fleet: Fleet, order: Mapping[str, Sequence[int]]) -> dict[str, list[Visit]] | None:
@@ -110,24 +142,25 @@ def _longest(fleet: Fleet, t: int) -> float:
 
 
 def _windows(
-    fleet: Fleet, st: _State, k: int, dep: float
+    fleet: Fleet, st: _State, k: int, dep: float, park: bool = True
 ) -> tuple[float, float, list[tuple[str, float, float]]]:
-    """(arrival, done, [(station, begin, end)]) of option ``k`` leaving at ``dep``."""
+    """(arrival, done, [(station, begin, end)]) of option ``k`` leaving at ``dep``, parking
+    after it if ``park`` and its robot may."""
     o = fleet.options[k]
     arrive = dep + fleet.travel[(o.robot, st.at[o.robot], o.src)]
     there = arrive + o.arrive_s
-    park = fleet.park_s.get(o.robot)
-    done = arrive + o.body_s + (park or 0.0)
-    end_dst = done if park is not None else math.inf
+    park_s = fleet.park_s.get(o.robot) if park else None
+    done = arrive + o.body_s + (park_s or 0.0)
+    end_dst = done if park_s is not None else math.inf
     return arrive, done, [(o.src, arrive - EPS, there), (o.dst, there - EPS, end_dst)]
 
 
-def _fit(fleet: Fleet, st: _State, k: int) -> tuple[float, float] | None:
+def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, float] | None:
     """(done, departure) of option ``k`` at its earliest departure with its stations free."""
     r = fleet.options[k].robot
     dep = st.free[r]
     for _ in range(4 * len(fleet.options) + 4):
-        _, done, wins = _windows(fleet, st, k, dep)
+        _, done, wins = _windows(fleet, st, k, dep, park)
         late = 0.0
         for s, b, e in wins:
             for w in st.busy.get(s, []):
@@ -141,10 +174,10 @@ def _fit(fleet: Fleet, st: _State, k: int) -> tuple[float, float] | None:
     return None
 
 
-def _commit(fleet: Fleet, st: _State, k: int, dep: float) -> None:
+def _commit(fleet: Fleet, st: _State, k: int, dep: float, park: bool = True) -> None:
     o = fleet.options[k]
     r = o.robot
-    arrive, done, wins = _windows(fleet, st, k, dep)
+    arrive, done, wins = _windows(fleet, st, k, dep, park)
     if r in st.hold:
         st.hold.pop(r).end = arrive
     for s, b, e in wins:
@@ -152,7 +185,8 @@ def _commit(fleet: Fleet, st: _State, k: int, dep: float) -> None:
         st.busy.setdefault(s, []).append(w)
         if math.isinf(e):
             st.hold[r] = w
-    park = r in fleet.park_s
+    park = park and r in fleet.park_s
     st.order.setdefault(r, []).append(Visit(k, dep, arrive, park))
+    st.seq.append(k)
     st.free[r] = done
     st.at[r] = o.dst

@@ -28,12 +28,15 @@ from ortools.sat.python import cp_model
 from ortools.sat.python import cp_model_helper as cph
 
 from domain.predicates import OFF_STATION
-from planner.planning.fleet.greedy import first_solution, replay
+from planner.planning.fleet.bounds import lower_bound_s
+from planner.planning.fleet.greedy import first_sequence, replay
+from planner.planning.fleet.improve import improve
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus, Visit
 
 UNIT = 0.1  # [s] per model time unit
 WORKERS = 2  # this machine has 2 cores
 SEED = 0
+GAP_LIMIT = 0.02  # stop once the makespan is within 2% of the proven bound
 Hint = Mapping[str, Sequence[int]]  # robot -> the options it did in order (a plan's)
 Objective = Literal["makespan", "cost"]
 
@@ -67,27 +70,40 @@ def solve(
     of durations at that makespan (``objective="cost"``: the other way round; ``bound_s`` is
     then the bound on the sum), as one weighted objective: the first objective times a weight
     above any value of the second, so the order is strict. ``hint``: a solution to start from
-    (a previous plan); the solver starts from the better of it and the list schedule
-    (:mod:`planner.planning.fleet.greedy`) and returns that one if it finds nothing better."""
-    model = cp_model.CpModel()
-    v = _build(model, fleet)
-    starts = [first_solution(fleet), replay(fleet, hint) if hint else None]
+    (a previous plan); the solver starts from the better of it and the list schedule improved
+    by local search (:mod:`planner.planning.fleet.greedy`, :mod:`~planner.planning.fleet.
+    improve`), and returns that one if it finds nothing better. The makespan is at least
+    :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
+    starts there) and at most the start's (the horizon)."""
+    seq = first_sequence(fleet)
+    starts = [None if seq is None else improve(fleet, seq), replay(fleet, hint) if hint else None]
     known = [_from_visits(fleet, x, objective) for x in starts if x is not None]
     best = min(known, key=lambda x: (x.value_s, x.sum_s), default=None)
+    h = _horizon(fleet)
+    if best is not None and objective == "makespan":  # no better schedule ends later
+        h = min(h, _t(best.makespan_s) + 2 * fleet.tasks + 2)
+    model = cp_model.CpModel()
+    v = _build(model, fleet, h)
     if best is not None:
         _hint_times(model, fleet, v, best.order)
     total = cp_model.LinearExpr.weighted_sum(
         [*v.pres, *v.travel, *v.park],
         [*(_t(o.body_s) for o in fleet.options), *v.travel_s, *v.park_t],
     )
-    weight = _horizon(fleet) * max(1, fleet.tasks) * 4 + 1  # above any sum of durations
+    # each robot's durations fit in its time, so the sum is below h per robot
     primary, secondary = (v.makespan, total) if objective == "makespan" else (total, v.makespan)
+    weight = (h * max(1, len(fleet.robots)) if objective == "makespan" else h) + 1
     model.minimize(weight * primary + secondary)
-    floor = lower_bound_s(fleet) if objective == "makespan" else 0.0
-    model.add(v.makespan >= math.floor(floor / UNIT))
+    # the bound in model units, less the rounding of each transport's two durations
+    floor = (
+        max(0, math.floor(lower_bound_s(fleet) / UNIT) - fleet.tasks)
+        if objective == "makespan"
+        else 0
+    )
+    model.add(v.makespan >= floor)
     solver = _solver(time_limit_s)
     code = solver.solve(model)
-    bound = max(floor, int(solver.best_objective_bound) // weight * UNIT)
+    bound = max(floor, int(solver.best_objective_bound) // weight) * UNIT
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         if best is None:
             status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
@@ -97,26 +113,15 @@ def solve(
     return _read(fleet, v, solver, status, bound, objective)
 
 
-def lower_bound_s(fleet: Fleet) -> float:
-    """A makespan no schedule beats [s]: the longest transport at its quickest (its best
-    option after the shortest approach any robot may have to its source), and the sum of
-    those quickest transports shared by every robot."""
-    quick = [math.inf] * fleet.tasks
-    for o in fleet.options:
-        near = min(d for (r, _, to), d in fleet.travel.items() if r == o.robot and to == o.src)
-        quick[o.task] = min(quick[o.task], near + o.body_s)
-    if not quick:
-        return 0.0
-    return max(max(quick), sum(quick) / max(1, len(fleet.robots)))
-
-
 def _solver(limit_s: float) -> cp_model.CpSolver:
     s = cp_model.CpSolver()
     s.parameters.max_time_in_seconds = limit_s
+    # two workers race (the full search and the neighbourhood searches that improve the hint):
+    # on fleets of ten the deterministic interleaved search spends its batches in one LP
+    # subsolver and never runs a neighbourhood search, and presolve (its probing) takes seconds
     s.parameters.num_workers = WORKERS
-    s.parameters.interleave_search = True  # deterministic with several workers
-    s.parameters.cp_model_probing_level = 1  # full probing takes seconds on fleets of ten (0 aborts
-    # the process on some infeasible models with interleave_search, OR-Tools 9.15)
+    s.parameters.cp_model_presolve = False
+    s.parameters.relative_gap_limit = GAP_LIMIT
     s.parameters.random_seed = SEED
     return s
 
@@ -129,8 +134,7 @@ def _horizon(fleet: Fleet) -> int:
     return _t(sum(body) + (fleet.tasks + 1) * longest) + 1
 
 
-def _build(model: cp_model.CpModel, fleet: Fleet) -> _Vars:
-    h = _horizon(fleet)
+def _build(model: cp_model.CpModel, fleet: Fleet, h: int) -> _Vars:
     n = len(fleet.options)
     pres = [model.new_bool_var(f"x{k}") for k in range(n)]
     dep = [model.new_int_var(0, h, f"dep{k}") for k in range(n)]
