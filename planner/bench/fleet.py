@@ -62,6 +62,8 @@ class FleetRow:
     bound_s: float
     gap: float
     plan_s: float  # wall-clock planning time [s]
+    solve_s: float  # of it: the start schedule and CP-SAT [s]
+    bind_s: float  # of it: binding the steps to skill calls (place and parking poses) [s]
     planner: str
     routes_s: float  # the route estimates, computed once per floor [s]
     fd_makespan_s: float  # nan: no plan
@@ -139,7 +141,8 @@ def measure(f: Floor, settings: Settings = Settings()) -> FleetRow:
         f.robots, f.goals, f.seed, _used(res), _span(res),
         math.nan if res.bound_s is None else res.bound_s,
         math.nan if res.gap is None else res.gap,
-        took, res.planner, routes_s, _span(fd), fd_s, _used(fd), tm, tm_s,
+        took, res.timings.get("solve_s", math.nan), res.timings.get("bind_s", math.nan),
+        res.planner, routes_s, _span(fd), fd_s, _used(fd), tm, tm_s,
     )  # fmt: skip
     if settings.replan and res.solved:
         again, again_s = replan(world, goal, res, settings.timeout_s)
@@ -216,7 +219,7 @@ def describe(row: FleetRow) -> str:
 def format_table(rows: Sequence[FleetRow]) -> str:
     head = (
         f"{'rob':>3} {'goals':>5} {'seed':>4} {'used':>4} {'makespan':>8} {'bound':>6} "
-        f"{'ms/bd':>5} {'plan s':>6} {'FD ms':>6} {'FD s':>5} {'pl/FD':>5} {'FD/ms':>5} "
+        f"{'ms/bd':>5} {'plan s':>6} {'solve':>5} {'bind':>5} {'FD ms':>6} {'FD s':>5} {'pl/FD':>5} {'FD/ms':>5} "
         f"{'temp ms':>7} {'temp s':>6} {'replan s':>8}"
     )
     lines = [head]
@@ -224,6 +227,7 @@ def format_table(rows: Sequence[FleetRow]) -> str:
         lines.append(
             f"{r.robots:>3} {r.goals:>5} {r.seed:>4} {r.used:>4} {_num(r.makespan_s):>8} "
             f"{_num(r.bound_s):>6} {_num(r.ratio, '.2f'):>5} {r.plan_s:>6.2f} "
+            f"{_num(r.solve_s, '.2f'):>5} {_num(r.bind_s, '.2f'):>5} "
             f"{_num(r.fd_makespan_s):>6} {_num(r.fd_s, '.2f'):>5} "
             f"{_num(_ratio(r.plan_s, r.fd_s), '.2f'):>5} "
             f"{_num(_ratio(r.fd_makespan_s, r.makespan_s), '.2f'):>5} "

@@ -23,6 +23,7 @@ from __future__ import annotations
 import itertools
 import math
 
+from domain.predicates import OFF_STATION
 from planner.planning.fleet.problem import Fleet
 
 
@@ -43,7 +44,7 @@ def loads_s(fleet: Fleet) -> dict[str, list[float]]:
                 fleet.options[k].src for k in fleet.options_of(r) if fleet.options[k].task == t
             )
             before = [here, *(d for u, d in dst.items() if u != t)]
-            quick.append(b + min(fleet.travel[(r, p, src)] for p in before))
+            quick.append(b + min(fleet.travel.get((r, p, src), math.inf) for p in before))
             first = min(first, b + fleet.travel[(r, here, src)])
         quick.sort()
         sums = [0.0, *itertools.accumulate(quick)]
@@ -90,6 +91,7 @@ def station_bound_s(fleet: Fleet) -> float:
         h = min(_release(fleet, r, src[t], ready[r], ends) for r in fleet.robots)
         stays.setdefault(src[t], []).append((h, arrive[t], place[t]))
         stays.setdefault(dst[t], []).append((h + arrive[t], place[t], 0.0))
+    stays.pop(OFF_STATION, None)  # a spot off every station is no station to hold
     return max((_one_machine(js) for js in stays.values()), default=0.0)
 
 

@@ -49,6 +49,8 @@ def build(
         chain = chain_for(world, profiles, r, todo, seed)
         for k, t in enumerate(todo) if chain is not None else ():
             assert chain is not None
+            if t.holder not in (None, r):
+                continue
             got = _option(world, dur, chain, r, k, t, known)
             if got is not None:
                 options.append(got[0])
@@ -77,15 +79,45 @@ def _option(
 ) -> tuple[Option, tuple[PlannedAction, ...], tuple[float, ...]] | None:
     vals = values(world, robot, task, world.robot(robot).station or OFF_STATION)
     body = tuple(s.bind(vals) for s in chain.body)
-    if not allowed([chain.approach.bind(vals), *body], facts):
+    if task.holder is not None:
+        body = _resumed(body, facts, robot, task.obj)
+    elif not allowed([chain.approach.bind(vals), *body], facts):
+        return None
+    if not body or not allowed(body, facts):
         return None
     times = tuple(dur.action(a) for a in body)
     drives = [i for i, a in enumerate(body) if a.schema.chain is not None]
-    if len(drives) != 1:
+    there_already = task.holder is not None and task.src == task.dst and not drives
+    if len(drives) != 1 and not there_already:
         log.info("chain of %s drives %d times in its body; one expected", robot, len(drives))
         return None
-    there = sum(times[: drives[0] + 1])
-    return Option(k, robot, task.src, task.dst, sum(times), there), body, times
+    there = 0.0 if there_already else sum(times[: drives[0] + 1])
+    first = task.holder is not None
+    return Option(k, robot, task.src, task.dst, sum(times), there, first), body, times
+
+
+def _resumed(
+    body: tuple[PlannedAction, ...], facts: frozenset[Atom], robot: str, obj: str
+) -> tuple[PlannedAction, ...]:
+    """The rest of a transport under way (``obj`` held by ``robot``, where it stands): the
+    shortest tail of ``body`` that runs from ``facts`` by the steps' declared conditions on
+    the robot or the object and their effects (the stations' state is the model's to
+    schedule); () when none does."""
+    for i in range(len(body) - 1, -1, -1):
+        if _runs(body[i:], facts, {robot, obj}):
+            return body[i:]
+    return ()
+
+
+def _runs(steps: Sequence[PlannedAction], facts: frozenset[Atom], about: set[str]) -> bool:
+    now = set(facts)
+    for a in steps:
+        for p in a.schema.preconditions(a.binding):
+            if about & set(p.args) and (Atom(p.predicate, p.args) in now) != p.positive:
+                return False
+        for e in a.schema.postconditions(a.binding):
+            (now.add if e.positive else now.discard)(Atom(e.predicate, e.args))
+    return True
 
 
 def _park_s(
@@ -117,7 +149,8 @@ def _travel(
     same: dict[tuple[str, str, str], float] = {}  # (model, station, station): robots alike
     for o, chain in zip(options, chains, strict=True):
         model = world.robot(o.robot).model
-        for here in {start[o.robot], *(t.dst for t in todo)}:
+        # a transport under way is its robot's first: it drives to it from nowhere else
+        for here in {start[o.robot]} if o.first else {start[o.robot], *(t.dst for t in todo)}:
             key, alike = (o.robot, here, o.src), (model, here, o.src)
             if key in out:
                 continue

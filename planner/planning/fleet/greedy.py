@@ -50,7 +50,8 @@ def first_solution(fleet: Fleet) -> dict[str, list[Visit]] | None:
 def first_sequence(fleet: Fleet) -> list[int] | None:
     """The options of the least-makespan list schedule of :data:`PASSES` orders of the
     transports, in the order it placed them."""
-    order = sorted(range(fleet.tasks), key=lambda t: -_longest(fleet, t))
+    under_way = {o.task for o in fleet.options if o.first}  # placed first, by their robots
+    order = sorted(range(fleet.tasks), key=lambda t: (t not in under_way, -_longest(fleet, t)))
     rng = random.Random(0)
     best: tuple[float, list[int]] | None = None
     for k in range(PASSES):
@@ -61,6 +62,7 @@ def first_sequence(fleet: Fleet) -> list[int] | None:
                 best = (span, got[0].seq)
         order = order[:]
         rng.shuffle(order)
+        order.sort(key=lambda t: t not in under_way)
         if k == 0 and got is None:
             break
     return None if best is None else best[1]
@@ -82,26 +84,81 @@ def _list_schedule(fleet: Fleet, order: Sequence[int]) -> tuple[_State] | None:
 
 def in_sequence(fleet: Fleet, seq: Sequence[int]) -> dict[str, list[Visit]] | None:
     """The list schedule that places the options ``seq`` in that order, each at its earliest
-    departure with its stations free, of least makespan of two ways to park: a robot parks
-    after a transport when another robot comes to its destination anywhere in ``seq``, or
-    later in ``seq``. None if one does not fit or a transport is left out."""
+    departure with its stations free, of least makespan (then fewest parks) of three ways to
+    park: a robot parks after a transport when another robot comes to its destination anywhere
+    in ``seq``; later in ``seq``; or, in the first way's schedule, while it would stay there.
+    None if one does not fit or a transport is left out."""
     if sorted(fleet.options[k].task for k in seq) != list(range(fleet.tasks)):
         return None
-    got = [x for x in (_placed(fleet, seq, later) for later in (False, True)) if x is not None]
-    return min(got, key=lambda st: max(st.free.values())).order if got else None
+    if not _first_first(fleet, seq):
+        return None
+    parks = [_comes(fleet, seq, later) for later in (False, True)]
+    got = [x for x in (_placed(fleet, seq, p) for p in parks) if x is not None]
+    if got:
+        got += [x for x in [_placed(fleet, seq, _comes_after(fleet, got[0]))] if x is not None]
+    best = min(got, key=lambda st: (max(st.free.values()), sum(v.park for v in _visits(st))))
+    return best.order if got else None
 
 
-def _placed(fleet: Fleet, seq: Sequence[int], later: bool) -> _State | None:
-    st = _start(fleet)
+def _visits(st: _State) -> list[Visit]:
+    return [v for vs in st.order.values() for v in vs]
+
+
+def _comes(fleet: Fleet, seq: Sequence[int], later: bool) -> list[bool]:
+    """Per place in ``seq``: whether another robot comes to its destination (after it in
+    ``seq`` if ``later``)."""
+    out = []
     for a, k in enumerate(seq):
         o = fleet.options[k]
         others = (fleet.options[j] for j in (seq[a + 1 :] if later else seq))
-        park = any(x.robot != o.robot and o.dst in (x.src, x.dst) for x in others)
+        out.append(any(x.robot != o.robot and o.dst in (x.src, x.dst) for x in others))
+    return out
+
+
+def _comes_after(fleet: Fleet, st: _State) -> list[bool]:
+    """Per place in ``st.seq``: whether, in the schedule ``st``, another robot arrives at its
+    destination after it did and before it arrives at its next source (if it has one)."""
+    arrive: dict[str, list[tuple[str, float]]] = {}
+    there: dict[int, float] = {}
+    until: dict[int, float] = {}
+    for vs in st.order.values():
+        for a, v in enumerate(vs):
+            o = fleet.options[v.option]
+            there[v.option] = v.start_s + o.arrive_s
+            until[v.option] = vs[a + 1].start_s if a + 1 < len(vs) else math.inf
+            arrive.setdefault(o.src, []).append((o.robot, v.start_s))
+            arrive.setdefault(o.dst, []).append((o.robot, there[v.option]))
+    out = []
+    for k in st.seq:
+        o = fleet.options[k]
+        came = (t for r, t in arrive.get(o.dst, []) if r != o.robot)
+        out.append(any(there[k] < t < until[k] for t in came))
+    return out
+
+
+def _placed(fleet: Fleet, seq: Sequence[int], parks: Sequence[bool]) -> _State | None:
+    st = _start(fleet)
+    for k, park in zip(seq, parks, strict=True):
         got = _fit(fleet, st, k, park)
         if got is None:
             return None
         _commit(fleet, st, k, got[1], park)
     return st
+
+
+def _first_first(fleet: Fleet, seq: Sequence[int]) -> bool:
+    """Whether each robot's transport under way (if any) is the first of its in ``seq``."""
+    seen: set[str] = set()
+    for k in seq:
+        o = fleet.options[k]
+        if (
+            o.robot not in seen
+            and not o.first
+            and any(x.first and x.robot == o.robot for x in fleet.options)
+        ):
+            return False
+        seen.add(o.robot)
+    return True
 
 
 def replay(fleet: Fleet, order: Mapping[str, Sequence[int]]) -> dict[str, list[Visit]] | None:
@@ -110,6 +167,8 @@ def replay(fleet: Fleet, order: Mapping[str, Sequence[int]]) -> dict[str, list[V
     or some transport is left out."""
     st = _start(fleet)
     todo = {r: list(ks) for r, ks in order.items() if ks}
+    if not _first_first(fleet, [k for ks in todo.values() for k in ks]):
+        return None
     if sorted(fleet.options[k].task for ks in todo.values() for k in ks) != list(
         range(fleet.tasks)
     ):
@@ -152,7 +211,10 @@ def _windows(
     park_s = fleet.park_s.get(o.robot) if park else None
     done = arrive + o.body_s + (park_s or 0.0)
     end_dst = done if park_s is not None else math.inf
-    return arrive, done, [(o.src, arrive - EPS, there), (o.dst, there - EPS, end_dst)]
+    wins = [(o.src, arrive - EPS, there), (o.dst, there - EPS, end_dst)]
+    if o.src == o.dst:  # a transport under way, at its destination already
+        wins = wins[1:]
+    return arrive, done, [w for w in wins if w[0] != OFF_STATION]
 
 
 def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, float] | None:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
@@ -36,6 +37,7 @@ from planner.planning.fleet.problem import Fleet, Solution, SolveStatus, Visit
 UNIT = 0.1  # [s] per model time unit
 WORKERS = 2  # this machine has 2 cores
 SEED = 0
+MIN_SEARCH_S = 0.1  # [s] the solver's time at least, after the start schedule
 GAP_LIMIT = 0.02  # stop once the makespan is within 2% of the proven bound
 Hint = Mapping[str, Sequence[int]]  # robot -> the options it did in order (a plan's)
 Objective = Literal["makespan", "cost"]
@@ -66,7 +68,8 @@ def solve(
     hint: Hint | None = None,
     objective: Objective = "makespan",
 ) -> Solution:
-    """The least-makespan schedule of ``fleet`` within ``time_limit_s`` [s], then the least sum
+    """The least-makespan schedule of ``fleet`` within ``time_limit_s`` [s] (the start schedule's
+    time included), then the least sum
     of durations at that makespan (``objective="cost"``: the other way round; ``bound_s`` is
     then the bound on the sum), as one weighted objective: the first objective times a weight
     above any value of the second, so the order is strict. ``hint``: a solution to start from
@@ -75,6 +78,7 @@ def solve(
     improve`), and returns that one if it finds nothing better. The makespan is at least
     :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
     starts there) and at most the start's (the horizon)."""
+    t0 = time.perf_counter()
     seq = first_sequence(fleet)
     starts = [None if seq is None else improve(fleet, seq), replay(fleet, hint) if hint else None]
     known = [_from_visits(fleet, x, objective) for x in starts if x is not None]
@@ -101,7 +105,7 @@ def solve(
         else 0
     )
     model.add(v.makespan >= floor)
-    solver = _solver(time_limit_s)
+    solver = _solver(max(MIN_SEARCH_S, time_limit_s - (time.perf_counter() - t0)))
     code = solver.solve(model)
     bound = max(floor, int(solver.best_objective_bound) // weight) * UNIT
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
@@ -158,7 +162,8 @@ def _build(model: cp_model.CpModel, fleet: Fleet, h: int) -> _Vars:
         model.add(leave[k] == done[k]).only_enforce_if(park[k])
         model.add_implication(park[k], pres[k])
         there = start[k] + _t(o.arrive_s)
-        visits.setdefault(o.src, []).append(_visit(model, start[k] - 1, there, pres[k], h))
+        if o.src not in (OFF_STATION, o.dst):  # off every station: none to hold
+            visits.setdefault(o.src, []).append(_visit(model, start[k] - 1, there, pres[k], h))
         visits.setdefault(o.dst, []).append(_visit(model, there - 1, leave[k], pres[k], h))
     v = _Vars(pres, dep, start, end, done, park, park_t, {}, [], [], makespan)
     for r in fleet.robots:
@@ -210,7 +215,7 @@ def _circuit(
     for a, i in nodes:
         src = here if i is None else fleet.options[i].dst
         for b, j in enumerate(mine, 1):
-            if a == b:
+            if a == b or (i is not None and fleet.options[j].first):
                 continue
             lit = model.new_bool_var("")
             arcs[(a, b)] = lit
@@ -229,6 +234,9 @@ def _circuit(
             back = model.new_bool_var("")
             arcs[(a, 0)] = back
             model.add(leave[i] == h).only_enforce_if([back, ~v.park[i]])
+    for a, k in enumerate(mine, 1):
+        if fleet.options[k].first:  # a transport under way: the robot's first
+            model.add(arcs[(0, a)] == 1)
     model.add_circuit([(a, b, lit) for (a, b), lit in arcs.items()])
     v.arcs[robot] = arcs
     robot_ivs = [

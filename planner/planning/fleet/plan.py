@@ -24,13 +24,17 @@ NAME = "fleet-cpsat"
 
 
 def covers(world: World, goal: Goal, robots: Sequence[str]) -> bool:
-    """Whether the fleet model plans ``goal``: only transports (and clauses true already), and
-    every acting robot's gripper and platform empty."""
-    if not only_tasks(world, goal, tasks(world, goal)):
+    """Whether the fleet model plans ``goal``: only transports (and clauses true already); an
+    acting robot holds (gripper and platform) at most one object, and only one the goal moves."""
+    todo = tasks(world, goal)
+    if not only_tasks(world, goal, todo):
         return False
+    moved = {t.obj for t in todo}
     for r in robots:
         platform = world.platform_of(r)
-        if world.held_by(r) is not None or (platform and world.objects_on(platform.id)):
+        held = [o.id for o in (world.held_by(r),) if o is not None]
+        held += [o.id for o in world.objects_on(platform.id)] if platform else []
+        if len(held) > 1 or not set(held) <= moved:
             return False
     return True
 

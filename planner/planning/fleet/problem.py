@@ -12,7 +12,8 @@ from enum import Enum
 class Option:
     """``robot`` doing transport ``task`` by one of its chains: after its approach drive to
     ``src``, the chain's body takes ``body_s`` [s]; its drive from ``src`` arrives at ``dst``
-    ``arrive_s`` [s] into the body."""
+    ``arrive_s`` [s] into the body. ``first``: a transport under way (the robot holds the
+    object, at ``src``): the robot's first, with no approach."""
 
     task: int
     robot: str
@@ -20,6 +21,7 @@ class Option:
     dst: str
     body_s: float
     arrive_s: float
+    first: bool = False
 
 
 @dataclass(frozen=True)

@@ -1,19 +1,25 @@
-"""The transports a goal asks for: its "object on a station's surface" clauses not yet true."""
+"""The transports a goal asks for: its "object on a station's surface" clauses not yet true.
+
+An object may rest on a station's surface, or be held by a robot (in its gripper or on its
+platform: a transport under way when a plan was cut short); the holder then finishes it.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from domain.goals.goal import Goal
-from domain.predicates import Atom
-from domain.world.entities import OnSurface
+from domain.predicates import OFF_STATION, Atom
+from domain.world.entities import InGripper, OnSurface
 from domain.world.model import World
 
 
 @dataclass(frozen=True)
 class Task:
     """Carry ``obj`` from ``src_surface`` (worked from station ``src``) to ``dst_surface``
-    (worked from ``dst``); ``clause``: the goal clause's index."""
+    (worked from ``dst``); ``clause``: the goal clause's index. ``holder``: the robot that holds
+    the object (gripper or platform: ``src_surface`` is then its platform, or ""), standing at
+    ``src`` (a station, or off every station)."""
 
     clause: int
     obj: str
@@ -21,6 +27,7 @@ class Task:
     dst: str
     src_surface: str
     dst_surface: str
+    holder: str | None = None
 
 
 def tasks(world: World, goal: Goal) -> list[Task]:
@@ -32,12 +39,23 @@ def tasks(world: World, goal: Goal) -> list[Task]:
             continue
         obj, dst = c.args
         loc = world.objects[obj].location if obj in world.objects else None
-        if not isinstance(loc, OnSurface):
+        b = world.surface(dst).station
+        if b is None or loc is None:
             continue
-        a, b = world.surface(loc.surface).station, world.surface(dst).station
-        if a is not None and b is not None:
-            out.append(Task(k, obj, a, b, loc.surface, dst))
+        if isinstance(loc, InGripper):
+            out.append(Task(k, obj, _at(world, loc.robot), b, "", dst, loc.robot))
+        elif isinstance(loc, OnSurface):
+            surface = world.surface(loc.surface)
+            if surface.carried_by is not None:
+                at = _at(world, surface.carried_by)
+                out.append(Task(k, obj, at, b, surface.id, dst, surface.carried_by))
+            elif surface.station is not None:
+                out.append(Task(k, obj, surface.station, b, loc.surface, dst))
     return out
+
+
+def _at(world: World, robot: str) -> str:
+    return world.robot(robot).station or OFF_STATION
 
 
 def only_tasks(world: World, goal: Goal, todo: list[Task]) -> bool:

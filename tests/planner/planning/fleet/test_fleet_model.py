@@ -1,14 +1,17 @@
 """The CP-SAT fleet model on small problems: its makespan is the brute-force optimum, its bound
-is below what it returns, a warm start never does worse than its hint, one robot per station."""
+(and the load and station bounds it starts from) is below the optimum, a warm start never does
+worse than its hint, one robot per station, a transport under way is its robot's first."""
 
 from __future__ import annotations
 
 import itertools
+from dataclasses import replace
 
 from domain.predicates import OFF_STATION
-from planner.planning.fleet import model
-from planner.planning.fleet.greedy import first_solution, replay
-from planner.planning.fleet.problem import Fleet, Option, SolveStatus
+from planner.planning.fleet import bounds, model
+from planner.planning.fleet.greedy import first_sequence, first_solution, in_sequence, replay
+from planner.planning.fleet.improve import improve
+from planner.planning.fleet.problem import Fleet, Option, SolveStatus, Visit
 
 ROBOTS = ("a", "b")
 STATIONS = ("s0", "s1", "s2", "s3", "s4", "s5")
@@ -116,3 +119,49 @@ def test_the_list_schedule_gives_every_transport_a_robot() -> None:
     assert order is not None
     done = sorted(fleet.options[v.option].task for vs in order.values() for v in vs)
     assert done == list(range(6))
+
+
+def test_the_lower_bound_is_below_the_brute_force_optimum() -> None:
+    for pairs in (
+        [("s0", "s1"), ("s2", "s3"), ("s4", "s5")],
+        [("s0", "s1"), ("s2", "s3"), ("s4", "s5"), ("s1", "s4")],
+        [("s0", "s1"), ("s2", "s3"), ("s4", "s5"), ("s1", "s2"), ("s3", "s0")],
+    ):  # stations shared by one robot at most in the optimum: the brute force is exact
+        fleet = _fleet(pairs)
+        assert bounds.lower_bound_s(fleet) <= _brute_force(fleet) + 1e-9
+
+
+def test_the_station_bound_counts_every_stay_at_a_busy_station() -> None:
+    fleet = _fleet([("s0", "s1"), ("s0", "s2"), ("s0", "s3")])
+    quickest_arrival = min(o.arrive_s for o in fleet.options)
+    assert bounds.station_bound_s(fleet) >= 3 * quickest_arrival
+    sol = model.solve(fleet, time_limit_s=10.0)
+    assert sol.bound_s >= bounds.station_bound_s(fleet) - 0.1 * (fleet.tasks + 1)
+
+
+def test_the_local_search_is_no_worse_than_its_start() -> None:
+    fleet = _fleet([(f"s{k % 6}", f"s{(k + 3) % 6}") for k in range(6)])
+    seq = first_sequence(fleet)
+    assert seq is not None
+    start, better = in_sequence(fleet, seq), improve(fleet, seq)
+    assert start is not None and better is not None
+    assert _end(fleet, better) <= _end(fleet, start) + 1e-9
+
+
+def _end(fleet: Fleet, order: dict[str, list[Visit]]) -> float:
+    return max(v.start_s + fleet.options[v.option].body_s for vs in order.values() for v in vs)
+
+
+def test_a_transport_under_way_is_its_robots_first() -> None:
+    base = _fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5")])
+    # robot a holds task 2's object at s4: its only option for it, first, no approach
+    options = tuple(
+        replace(o, first=True) if (o.task, o.robot) == (2, "a") else o
+        for o in base.options
+        if o.task != 2 or o.robot == "a"
+    )
+    fleet = replace(base, options=options, start={"a": "s4", "b": OFF_STATION})
+    sol = model.solve(fleet, time_limit_s=10.0)
+    assert sol.found
+    assert fleet.options[sol.order["a"][0].option].task == 2
+    assert sol.order["a"][0].start_s == sol.order["a"][0].depart_s  # no drive before it

@@ -1,0 +1,79 @@
+"""`bench fleet` rows on a small generated floor (symbolic): the fleet model's plan against its
+bound and the FD driver's, and the replan after a failure planned by the fleet model."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from planner.bench.fleet import (
+    Floor,
+    Settings,
+    after_failure,
+    floor_world,
+    format_table,
+    measure,
+    write,
+)
+from planner.execution.session import ROUTES, SKILL_PROFILES
+from planner.planning import plan
+from planner.planning.fleet import NAME, covers
+
+FLOOR = Floor(robots=3, goals=3, seed=1)
+
+
+@pytest.fixture(scope="module")
+def row():  # type: ignore[no-untyped-def]
+    return measure(FLOOR, Settings(timeout_s=60.0, temporal_timeout_s=0.0, replan=True))
+
+
+def test_a_row_has_the_model_plan_its_bound_and_the_fd_driver(row) -> None:  # type: ignore[no-untyped-def]
+    assert (row.robots, row.goals, row.seed) == (3, 3, 1)
+    assert row.planner == NAME
+    assert 1 <= row.used <= 3
+    assert 0.0 < row.bound_s <= row.makespan_s + 0.1 * row.goals  # the model rounds to 0.1 s
+    assert 0.0 <= row.gap < 1.0
+    assert not math.isnan(row.fd_makespan_s)
+    assert math.isnan(row.temporal_makespan_s)  # not run (temporal timeout 0)
+
+
+def test_the_replan_after_a_failure_is_the_fleet_model(row) -> None:  # type: ignore[no-untyped-def]
+    assert row.replan_planner == NAME
+    assert not math.isnan(row.replan_makespan_s)
+
+
+def test_table_and_files(row, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    text = format_table([row])
+    assert "makespan <= 1.25x bound" in text and "replan after a failure" in text
+    paths = write([row], tmp_path)
+    assert [p.name for p in paths] == ["results.csv", "results.json", "fleet.png"]
+    assert all(p.stat().st_size > 0 for p in paths)
+
+
+def test_the_fleet_model_finishes_transports_under_way() -> None:
+    world, goal = floor_world(Floor(robots=2, goals=3, seed=0))
+    res = plan(world, goal, SKILL_PROFILES, routes=ROUTES)
+    now, remaining = after_failure(world, res)
+    held = [r for r in now.robots if now.held_by(r) is not None or _on_platform(now, r)]
+    assert held, "the failure should come with a transport under way (another seed?)"
+    assert covers(now, goal, sorted(now.robots))
+    again = plan(now, goal, SKILL_PROFILES, routes=ROUTES, hint=remaining)
+    assert again.planner == NAME  # checked by the plan validator inside
+    for r in held:  # it carries on: it does not put down what it holds first
+        ours = [c for c in again.calls if c.binding["robot"] == r]
+        assert ours and ours[0].binding.get("object") in (None, _held(now, r))
+
+
+def _on_platform(world, robot: str) -> bool:  # type: ignore[no-untyped-def]
+    platform = world.platform_of(robot)
+    return bool(platform and world.objects_on(platform.id))
+
+
+def _held(world, robot: str) -> str:  # type: ignore[no-untyped-def]
+    obj = world.held_by(robot)
+    if obj is not None:
+        return str(obj.id)
+    platform = world.platform_of(robot)
+    return str(world.objects_on(platform.id)[0].id)
