@@ -94,10 +94,11 @@ def in_sequence(fleet: Fleet, seq: Sequence[int]) -> dict[str, list[Visit]] | No
         return None
     parks = [_comes(fleet, seq, later) for later in (False, True)]
     got = [x for x in (_placed(fleet, seq, p) for p in parks) if x is not None]
-    if got:
-        got += [x for x in [_placed(fleet, seq, _comes_after(fleet, got[0]))] if x is not None]
+    if not got:
+        return None
+    got += [x for x in [_placed(fleet, seq, _comes_after(fleet, got[0]))] if x is not None]
     best = min(got, key=lambda st: (max(st.free.values()), sum(v.park for v in _visits(st))))
-    return best.order if got else None
+    return best.order
 
 
 def _visits(st: _State) -> list[Visit]:

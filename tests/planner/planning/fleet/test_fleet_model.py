@@ -165,3 +165,12 @@ def test_a_transport_under_way_is_its_robots_first() -> None:
     assert sol.found
     assert fleet.options[sol.order["a"][0].option].task == 2
     assert sol.order["a"][0].start_s == sol.order["a"][0].depart_s  # no drive before it
+
+
+def test_a_sequence_that_puts_a_transport_under_way_second_does_not_fit() -> None:
+    base = _fleet([("s0", "s1"), ("s2", "s3")])
+    options = tuple(replace(o, first=(o.task, o.robot) == (1, "a")) for o in base.options)
+    fleet = replace(base, options=options)
+    a = {o.task: k for k, o in enumerate(options) if o.robot == "a"}
+    assert in_sequence(fleet, [a[0], a[1]]) is None
+    assert in_sequence(fleet, [a[1], a[0]]) is not None
