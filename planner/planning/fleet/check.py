@@ -35,6 +35,9 @@ def valid(
         ]
         steps.append(ActionInstance(problem.action(a.schema.name), args))
     with PlanValidator(name="sequential_plan_validator") as validator:
+        # the export is always a problem this validator takes (classical, typed, negative
+        # conditions): computing the problem's kind to say so took a third of a validation
+        validator.skip_checks = True
         result = validator.validate(problem, SequentialPlan(steps))
     if result.status is not ValidationResultStatus.VALID:
         log.warning("plan not valid: %s at %s", result.reason, result.inapplicable_action)
