@@ -34,7 +34,8 @@ from skills.results import SkillCall
 
 OBJECTIVES: tuple[Objective, ...] = ("makespan", "cost")
 FLEET_LIMIT_S = 2.5  # [s] the fleet model's time limit (at most; ``timeout_s`` if less)
-REPLAN_LIMIT_S = 0.2  # [s] its limit warm-started from a plan (replanning: the hint is good)
+REPLAN_LIMIT_S = 1.0  # [s] its limit warm-started from a plan (0.2 s kept too much of the
+# remaining plan: 107.9 s against 88.2 s after a failure on a 10-robot floor, bench fleet --replan)
 
 
 def plan(
