@@ -12,7 +12,8 @@ floor per (robots, goals, seed). Per floor:
 - the Fast Downward driver (``fast-downward``, then the schedule) and the temporal engine
   (``temporal``, TAMER on the PDDL 2.1 export) on the same problem: makespan and time;
 - with ``replan``: a failure a third of the way into the plan (the step running then that
-  started first fails and leaves the world as it was; the other steps started by then finish),
+  started first fails and leaves the world as it was; the other steps started by then finish,
+  unless they wait for one that does not),
   and the replan from there warm-started from the remaining plan (``hint``), its time and path.
 """
 
@@ -35,6 +36,7 @@ from planner.planning import PlanResult, costs, plan
 from planner.planning.fleet.build import build
 from planner.planning.fleet.durations import Durations
 from planner.planning.fleet.tasks import tasks
+from planner.planning.schedule import Scheduled
 from scenarios.generators import logistics
 from skills.effects import apply_effects
 from skills.library import get_skill
@@ -153,22 +155,24 @@ def measure(f: Floor, settings: Settings = Settings()) -> FleetRow:
 
 def after_failure(world: World, res: PlanResult) -> tuple[World, list[SkillCall]]:
     """The world a third of the way into ``res``'s schedule when the step running then that
-    started first fails (leaving the world as it was, with every step that waits for it not
-    started) and the other steps started by then finish; and the remaining plan."""
+    started first fails (leaving the world as it was) and the other steps started by then
+    whose predecessors finished finish; and the remaining plan (every step not finished)."""
     assert res.schedule is not None
     steps = res.schedule.steps
     at = FAIL_AT * res.schedule.makespan_s
     running = [s for s in steps if s.start_s <= at < s.end_s]
     failed = min(running, key=lambda s: (s.start_s, s.index)).index if running else None
-    blocked = set() if failed is None else {failed}
+    done: list[Scheduled] = []
+    gone: set[int] = set()
     for s in steps:  # in plan order: a step's predecessors come before it
-        if any(i in blocked for i in s.after):
-            blocked.add(s.index)
-    done = [s for s in steps if s.start_s <= at and s.index not in blocked]
+        # a step finishes if it started and what it waits for finished (a staged drive that
+        # started waits near its station for the robot there to leave)
+        if s.start_s <= at and s.index != failed and all(i in gone for i in s.after):
+            done.append(s)
+            gone.add(s.index)
     now = world.copy()
-    for s in sorted(done, key=lambda s: s.index):
+    for s in done:
         apply_effects(now, get_skill(s.call.skill).schema(s.call.schema), s.call, SKILL_PROFILES)
-    gone = {s.index for s in done}
     return now, [s.call for s in steps if s.index not in gone]
 
 
