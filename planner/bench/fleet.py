@@ -14,7 +14,8 @@ floor per (robots, goals, seed). Per floor:
 - with ``replan``: a failure a third of the way into the plan (the step running then that
   started first fails and leaves the world as it was; the other steps started by then finish,
   unless they wait for one that does not),
-  and the replan from there warm-started from the remaining plan (``hint``), its time and path.
+  and the replan from there warm-started from the remaining plan (``hint``), its time and path,
+  and its time again with the new poses' route estimates cached.
 """
 
 from __future__ import annotations
@@ -73,9 +74,11 @@ class FleetRow:
     fd_used: int
     temporal_makespan_s: float  # nan: no plan within the timeout (or not run)
     temporal_s: float
-    replan_s: float = math.nan  # nan: not measured
+    replan_s: float = math.nan  # nan: not measured; the new poses' route estimates included
     replan_planner: str = ""
     replan_makespan_s: float = math.nan
+    replan_warm_s: float = math.nan  # the same replan again: route estimates cached [s]
+    replan_bind_s: float = math.nan  # of it: binding (place and parking poses) [s]
 
     @property
     def ratio(self) -> float:
@@ -148,8 +151,10 @@ def measure(f: Floor, settings: Settings = Settings()) -> FleetRow:
     )  # fmt: skip
     if settings.replan and res.solved:
         again, again_s = replan(world, goal, res, settings.timeout_s)
+        warm, warm_s = replan(world, goal, res, settings.timeout_s)
         row = FleetRow(**{**asdict(row), "replan_s": again_s, "replan_planner": again.planner,
-                          "replan_makespan_s": _span(again)})  # fmt: skip
+                          "replan_makespan_s": _span(again), "replan_warm_s": warm_s,
+                          "replan_bind_s": warm.timings.get("bind_s", math.nan)})  # fmt: skip
     return row
 
 
@@ -224,7 +229,7 @@ def format_table(rows: Sequence[FleetRow]) -> str:
     head = (
         f"{'rob':>3} {'goals':>5} {'seed':>4} {'used':>4} {'makespan':>8} {'bound':>6} "
         f"{'ms/bd':>5} {'plan s':>6} {'solve':>5} {'bind':>5} {'FD ms':>6} {'FD s':>5} {'pl/FD':>5} {'FD/ms':>5} "
-        f"{'temp ms':>7} {'temp s':>6} {'replan s':>8}"
+        f"{'temp ms':>7} {'temp s':>6} {'replan s':>8} {'warm':>5}"
     )
     lines = [head]
     for r in rows:
@@ -236,7 +241,7 @@ def format_table(rows: Sequence[FleetRow]) -> str:
             f"{_num(_ratio(r.plan_s, r.fd_s), '.2f'):>5} "
             f"{_num(_ratio(r.fd_makespan_s, r.makespan_s), '.2f'):>5} "
             f"{_num(r.temporal_makespan_s):>7} {_num(r.temporal_s, '.1f'):>6} "
-            f"{_num(r.replan_s, '.3f'):>8}"
+            f"{_num(r.replan_s, '.3f'):>8} {_num(r.replan_warm_s, '.2f'):>5}"
         )
     return "\n".join([*lines, "", *summary(rows)])
 
@@ -265,10 +270,12 @@ def summary(rows: Sequence[FleetRow]) -> list[str]:
     ]
     again = sorted(r.replan_s for r in rows if not math.isnan(r.replan_s))
     if again:
+        warm = [r.replan_warm_s for r in rows if not math.isnan(r.replan_warm_s)]
         fleet = sum(r.replan_planner == rows[0].planner for r in rows if r.replan_planner)
         out.append(
             f"replan after a failure: p50 {_p50(again) * 1000:.0f} ms, max "
-            f"{again[-1] * 1000:.0f} ms over {len(again)}; by the fleet model {fleet}/{len(again)}"
+            f"{again[-1] * 1000:.0f} ms over {len(again)} (route estimates cached: p50 "
+            f"{_p50(warm) * 1000:.0f} ms); by the fleet model {fleet}/{len(again)}"
         )
     return out
 
