@@ -34,6 +34,7 @@ class _State:
     hold: dict[str, _Window] = field(default_factory=dict)  # robot -> open-ended window
     busy: dict[str, list[_Window]] = field(default_factory=dict)  # station -> windows
     order: dict[str, list[Visit]] = field(default_factory=dict)
+    seq: list[int] = field(default_factory=list)  # the options in the order they were placed
 
 
 PASSES = 8  # orders of the transports tried (longest first, then shuffled by a fixed seed)
@@ -42,17 +43,26 @@ PASSES = 8  # orders of the transports tried (longest first, then shuffled by a 
 def first_solution(fleet: Fleet) -> dict[str, list[Visit]] | None:
     """Per robot its visits in order, the least makespan of :data:`PASSES` list schedules;
     None when some transport fits no option."""
-    order = sorted(range(fleet.tasks), key=lambda t: -_longest(fleet, t))
+    got = first_sequence(fleet)
+    return None if got is None else in_sequence(fleet, got)
+
+
+def first_sequence(fleet: Fleet) -> list[int] | None:
+    """The options of the least-makespan list schedule of :data:`PASSES` orders of the
+    transports, in the order it placed them."""
+    under_way = {o.task for o in fleet.options if o.first}  # placed first, by their robots
+    order = sorted(range(fleet.tasks), key=lambda t: (t not in under_way, -_longest(fleet, t)))
     rng = random.Random(0)
-    best: tuple[float, dict[str, list[Visit]]] | None = None
+    best: tuple[float, list[int]] | None = None
     for k in range(PASSES):
         got = _list_schedule(fleet, order)
         if got is not None:
             span = max(st for st in got[0].free.values())
             if best is None or span < best[0] - 1e-9:
-                best = (span, got[0].order)
+                best = (span, got[0].seq)
         order = order[:]
         rng.shuffle(order)
+        order.sort(key=lambda t: t not in under_way)
         if k == 0 and got is None:
             break
     return None if best is None else best[1]
@@ -72,12 +82,94 @@ def _list_schedule(fleet: Fleet, order: Sequence[int]) -> tuple[_State] | None:
     return (st,)
 
 
+def in_sequence(fleet: Fleet, seq: Sequence[int]) -> dict[str, list[Visit]] | None:
+    """The list schedule that places the options ``seq`` in that order, each at its earliest
+    departure with its stations free, of least makespan (then fewest parks) of three ways to
+    park: a robot parks after a transport when another robot comes to its destination anywhere
+    in ``seq``; later in ``seq``; or, in the first way's schedule, while it would stay there.
+    None if one does not fit or a transport is left out."""
+    if sorted(fleet.options[k].task for k in seq) != list(range(fleet.tasks)):
+        return None
+    if not _first_first(fleet, seq):
+        return None
+    parks = [_comes(fleet, seq, later) for later in (False, True)]
+    got = [x for x in (_placed(fleet, seq, p) for p in parks) if x is not None]
+    if not got:
+        return None
+    got += [x for x in [_placed(fleet, seq, _comes_after(fleet, got[0]))] if x is not None]
+    best = min(got, key=lambda st: (max(st.free.values()), sum(v.park for v in _visits(st))))
+    return best.order
+
+
+def _visits(st: _State) -> list[Visit]:
+    return [v for vs in st.order.values() for v in vs]
+
+
+def _comes(fleet: Fleet, seq: Sequence[int], later: bool) -> list[bool]:
+    """Per place in ``seq``: whether another robot comes to its destination (after it in
+    ``seq`` if ``later``)."""
+    out = []
+    for a, k in enumerate(seq):
+        o = fleet.options[k]
+        others = (fleet.options[j] for j in (seq[a + 1 :] if later else seq))
+        out.append(any(x.robot != o.robot and o.dst in (x.src, x.dst) for x in others))
+    return out
+
+
+def _comes_after(fleet: Fleet, st: _State) -> list[bool]:
+    """Per place in ``st.seq``: whether, in the schedule ``st``, another robot arrives at its
+    destination after it did and before it arrives at its next source (if it has one)."""
+    arrive: dict[str, list[tuple[str, float]]] = {}
+    there: dict[int, float] = {}
+    until: dict[int, float] = {}
+    for vs in st.order.values():
+        for a, v in enumerate(vs):
+            o = fleet.options[v.option]
+            there[v.option] = v.start_s + o.arrive_s
+            until[v.option] = vs[a + 1].start_s if a + 1 < len(vs) else math.inf
+            arrive.setdefault(o.src, []).append((o.robot, v.start_s))
+            arrive.setdefault(o.dst, []).append((o.robot, there[v.option]))
+    out = []
+    for k in st.seq:
+        o = fleet.options[k]
+        came = (t for r, t in arrive.get(o.dst, []) if r != o.robot)
+        out.append(any(there[k] < t < until[k] for t in came))
+    return out
+
+
+def _placed(fleet: Fleet, seq: Sequence[int], parks: Sequence[bool]) -> _State | None:
+    st = _start(fleet)
+    for k, park in zip(seq, parks, strict=True):
+        got = _fit(fleet, st, k, park)
+        if got is None:
+            return None
+        _commit(fleet, st, k, got[1], park)
+    return st
+
+
+def _first_first(fleet: Fleet, seq: Sequence[int]) -> bool:
+    """Whether each robot's transport under way (if any) is the first of its in ``seq``."""
+    seen: set[str] = set()
+    for k in seq:
+        o = fleet.options[k]
+        if (
+            o.robot not in seen
+            and not o.first
+            and any(x.first and x.robot == o.robot for x in fleet.options)
+        ):
+            return False
+        seen.add(o.robot)
+    return True
+
+
 def replay(fleet: Fleet, order: Mapping[str, Sequence[int]]) -> dict[str, list[Visit]] | None:
     """The list schedule of a given allocation and order (per robot, its options in order):
     each step the robot whose next option can finish first takes it; None if one does not fit
     or some transport is left out."""
     st = _start(fleet)
     todo = {r: list(ks) for r, ks in order.items() if ks}
+    if not _first_first(fleet, [k for ks in todo.values() for k in ks]):
+        return None
     if sorted(fleet.options[k].task for ks in todo.values() for k in ks) != list(
         range(fleet.tasks)
     ):
@@ -110,24 +202,28 @@ def _longest(fleet: Fleet, t: int) -> float:
 
 
 def _windows(
-    fleet: Fleet, st: _State, k: int, dep: float
+    fleet: Fleet, st: _State, k: int, dep: float, park: bool = True
 ) -> tuple[float, float, list[tuple[str, float, float]]]:
-    """(arrival, done, [(station, begin, end)]) of option ``k`` leaving at ``dep``."""
+    """(arrival, done, [(station, begin, end)]) of option ``k`` leaving at ``dep``, parking
+    after it if ``park`` and its robot may."""
     o = fleet.options[k]
     arrive = dep + fleet.travel[(o.robot, st.at[o.robot], o.src)]
     there = arrive + o.arrive_s
-    park = fleet.park_s.get(o.robot)
-    done = arrive + o.body_s + (park or 0.0)
-    end_dst = done if park is not None else math.inf
-    return arrive, done, [(o.src, arrive - EPS, there), (o.dst, there - EPS, end_dst)]
+    park_s = fleet.park_s.get(o.robot) if park else None
+    done = arrive + o.body_s + (park_s or 0.0)
+    end_dst = done if park_s is not None else math.inf
+    wins = [(o.src, arrive - EPS, there), (o.dst, there - EPS, end_dst)]
+    if o.src == o.dst:  # a transport under way, at its destination already
+        wins = wins[1:]
+    return arrive, done, [w for w in wins if w[0] != OFF_STATION]
 
 
-def _fit(fleet: Fleet, st: _State, k: int) -> tuple[float, float] | None:
+def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, float] | None:
     """(done, departure) of option ``k`` at its earliest departure with its stations free."""
     r = fleet.options[k].robot
     dep = st.free[r]
     for _ in range(4 * len(fleet.options) + 4):
-        _, done, wins = _windows(fleet, st, k, dep)
+        _, done, wins = _windows(fleet, st, k, dep, park)
         late = 0.0
         for s, b, e in wins:
             for w in st.busy.get(s, []):
@@ -141,10 +237,10 @@ def _fit(fleet: Fleet, st: _State, k: int) -> tuple[float, float] | None:
     return None
 
 
-def _commit(fleet: Fleet, st: _State, k: int, dep: float) -> None:
+def _commit(fleet: Fleet, st: _State, k: int, dep: float, park: bool = True) -> None:
     o = fleet.options[k]
     r = o.robot
-    arrive, done, wins = _windows(fleet, st, k, dep)
+    arrive, done, wins = _windows(fleet, st, k, dep, park)
     if r in st.hold:
         st.hold.pop(r).end = arrive
     for s, b, e in wins:
@@ -152,7 +248,8 @@ def _commit(fleet: Fleet, st: _State, k: int, dep: float) -> None:
         st.busy.setdefault(s, []).append(w)
         if math.isinf(e):
             st.hold[r] = w
-    park = r in fleet.park_s
+    park = park and r in fleet.park_s
     st.order.setdefault(r, []).append(Visit(k, dep, arrive, park))
+    st.seq.append(k)
     st.free[r] = done
     st.at[r] = o.dst
