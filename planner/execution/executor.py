@@ -204,9 +204,10 @@ class Executor:
         while True:
             t0 = time.perf_counter()
             self._check_geometry(goal)
-            result = self._plan(goal, self.seed + replans + alternative)
+            hint = plans[-1].calls if plans else ()  # a replan starts from the plan it replaces
+            result = self._plan(goal, self.seed + replans + alternative, hint)
             if not result.solved and recovery.search(goal, replans):
-                result = self._plan(goal, self.seed + replans + alternative)
+                result = self._plan(goal, self.seed + replans + alternative, hint)
             if replans:
                 latencies.append(time.perf_counter() - t0 + recovery.last_scan_s)
             plans.append(result)
@@ -289,7 +290,9 @@ class Executor:
             self.dispatcher.contacts,
         )
 
-    def _plan(self, goal: Goal, seed: int) -> PlanResult:
+    def _plan(self, goal: Goal, seed: int, hint: Sequence[SkillCall] = ()) -> PlanResult:
+        """A plan of ``goal``; ``hint``: the plan being replaced, for the fleet model's warm
+        start (what is left of it: the transports done are no longer in the goal's work)."""
         objective = self.objective or ("makespan" if self.concurrency == "parallel" else "cost")
         return plan(
             self.world,
@@ -300,6 +303,7 @@ class Executor:
             robots=self.robots,
             seed=seed,
             objective=objective,
+            hint=hint,
         )
 
     def _commit(self, outcome: SkillResult, began: float) -> None:
