@@ -85,14 +85,27 @@ def chain_for(
     kind: Kind = (r.model, r.capabilities)
     if kind not in _CHAINS:
         found = None
-        for task in _representatives(world, robot, todo)[:TRIES]:
-            found = _derive(world, profiles, robot, task, seed)
+        tasks, where = _representatives(world, robot, todo), world
+        if not tasks:  # every transport's stations held (robots docked there): learn the chain
+            where = _undocked(world)  # on the floor with every robot off its station
+            tasks = list(todo)
+        for task in tasks[:TRIES]:
+            found = _derive(where, profiles, robot, task, seed)
             if found is not None:
                 break
         if found is None:
             return None  # not cached: another world may have a transport to learn it from
         _CHAINS[kind] = found
     return _CHAINS[kind]
+
+
+def _undocked(world: World) -> World:
+    """A copy of ``world`` with every robot standing where it is, off every station."""
+    out = world.copy()
+    for r in world.robots.values():
+        if r.station is not None:
+            out.move_robot(r.id, r.pose, None)
+    return out
 
 
 def _representatives(world: World, robot: str, todo: Sequence[Task]) -> list[Task]:
