@@ -70,15 +70,19 @@ class DepthRenderer:
             self.drawn += 1
         return out
 
-    def close(self) -> None:
-        """Free the renderers (in their thread) and stop the thread."""
+    def close(self, wait: bool = True) -> None:
+        """Free the renderers (in their thread) and stop the thread; ``wait=False`` (from a
+        finalizer, which may run in any thread, this one's own too): queue both, wait for
+        neither."""
         pool, self._pool = self._pool, None
         try:
             if pool is not None:
-                self._thread.submit(pool.close).result()
+                job = self._thread.submit(pool.close)
+                if wait:
+                    job.result()
         except RuntimeError:  # at interpreter exit the thread is gone; so is the context
             pass
-        self._thread.shutdown(wait=True)
+        self._thread.shutdown(wait=wait)
 
 
 def _labels_of_last_pass(r: mujoco.Renderer) -> NDArray[np.int32]:
@@ -99,19 +103,28 @@ def _labels_of_last_pass(r: mujoco.Renderer) -> NDArray[np.int32]:
     return lut[np.clip(seg, 0, scene.ngeom)]
 
 
-_BY_SCENE: dict[int, DepthRenderer] = {}
+_BY_SCENE: dict[int, tuple[weakref.ref[object], DepthRenderer]] = {}
 
 
 def depth_renderer(scene: object, model: mujoco.MjModel) -> DepthRenderer:
-    """The scene's depth renderer (one per scene, closed when the scene is freed)."""
+    """The scene's depth renderer (one per scene, closed when the scene is freed). Keyed by the
+    scene's id, checked against the scene itself: a new scene may get a freed one's id before
+    that one's finalizer ran."""
     key = id(scene)
-    if key not in _BY_SCENE:
-        _BY_SCENE[key] = DepthRenderer(model)
-        weakref.finalize(scene, _close, key)
-    return _BY_SCENE[key]
+    held = _BY_SCENE.get(key)
+    if held is None or held[0]() is not scene:
+        renderer = DepthRenderer(model)
+        _BY_SCENE[key] = (weakref.ref(scene), renderer)
+        weakref.finalize(scene, _close, key, renderer)
+        return renderer
+    return held[1]
 
 
-def _close(key: int) -> None:
-    r = _BY_SCENE.pop(key, None)
-    if r is not None:
-        r.close()
+def _close(key: int, renderer: DepthRenderer) -> None:
+    """The finalizer of a freed scene: its own renderer closed (never another scene's that took
+    its id: closing that one from inside its own ``submit`` deadlocked), its entry dropped if
+    still its own."""
+    held = _BY_SCENE.get(key)
+    if held is not None and held[1] is renderer:
+        del _BY_SCENE[key]
+    renderer.close()
