@@ -271,8 +271,13 @@ def _token_fluents(problem: upm.Problem, goal: Goal) -> dict[str, upm.Fluent]:
 
 def write_pddl(export: Export, out_dir: Path) -> tuple[Path, Path]:
     """Write domain.pddl and problem.pddl with unified-planning's PDDL writer."""
+    return write_problem(export.problem, out_dir)
+
+
+def write_problem(problem: upm.Problem, out_dir: Path) -> tuple[Path, Path]:
+    """Write ``problem``'s domain.pddl and problem.pddl into ``out_dir`` (made if absent)."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    writer = PDDLWriter(export.problem)
+    writer = PDDLWriter(problem)
     domain_path, problem_path = out_dir / "domain.pddl", out_dir / "problem.pddl"
     writer.write_domain(str(domain_path))
     writer.write_problem(str(problem_path))

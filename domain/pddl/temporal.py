@@ -28,7 +28,6 @@ from fractions import Fraction
 from pathlib import Path
 
 import unified_planning.model as upm
-from unified_planning.io import PDDLWriter
 from unified_planning.shortcuts import (
     BoolType,
     ClosedTimeInterval,
@@ -42,7 +41,7 @@ from unified_planning.shortcuts import (
 
 from domain.actions import ActionSchema
 from domain.pddl.costs import CostParams
-from domain.pddl.export import Export, param_name
+from domain.pddl.export import Export, param_name, write_problem
 
 IDLE = "robot_idle"  # the fluent: the robot runs no skill now
 ROBOT = "robot"  # the schema parameter that names the acting robot
@@ -143,9 +142,4 @@ def _renamed(expr: upm.FNode, old: upm.Action, new: upm.Action) -> upm.FNode:
 
 def write_temporal(export: TemporalExport, out_dir: Path) -> tuple[Path, Path]:
     """Write domain.pddl and problem.pddl (PDDL 2.1) with unified-planning's PDDL writer."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    writer = PDDLWriter(export.problem)
-    domain_path, problem_path = out_dir / "domain.pddl", out_dir / "problem.pddl"
-    writer.write_domain(str(domain_path))
-    writer.write_problem(str(problem_path))
-    return domain_path, problem_path
+    return write_problem(export.problem, out_dir)
