@@ -96,24 +96,20 @@ def _unreachable(
         way_out = f"Let {names} act (drop --robot) so it can make way, or move it first"
         return Refusal(said(clause), Cause.REACH, reason, way_out)
     reasons = dict.fromkeys(why or _no_way(o) for o, why in found.items())
-    places = _placeable(task)
-    way_out = _way_out(atom, places, acting, world)
-    item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
-    if atom.predicate in ("on", "holding") and isinstance(world.objects[item].location, Missing):
-        way_out = f"Put {item} back where a robot can see it (or say where it is), then plan again"
-    elif atom.predicate in ("on", "holding") and not any(
-        Atom("may_reach", (r, item)) in task.world_facts for r in acting
-    ):  # the object itself is out of every acting robot's reach: no place helps
-        way_out = f"Move {item} where an acting robot reaches it, or let another robot act"
+    way_out = _way_out(atom, task, acting, world)
     return Refusal(said(clause), Cause.REACH, "; ".join(reasons), way_out)
+
+
+def _item(atom: Atom) -> str:
+    """The object an "on" or "holding" atom is about."""
+    return atom.args[1] if atom.predicate == "holding" else atom.args[0]
 
 
 def _no_way(atom: Atom) -> str:
     """The reason of an atom no static fact rules out."""
     if atom.predicate == "robot_at":
         return f"{atom.args[0]} cannot drive to {atom.args[1]}"
-    item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
-    return f"no acting robot that can pick {item} can get to where it must go"
+    return f"no acting robot that can pick {_item(atom)} can get to where it must go"
 
 
 def _idle_in_the_way(world: World, atom: Atom, acting: Sequence[str]) -> list[tuple[str, str, str]]:
@@ -123,7 +119,7 @@ def _idle_in_the_way(world: World, atom: Atom, acting: Sequence[str]) -> list[tu
     if atom.predicate == "robot_at":
         needs.append((atom.args[1], f"{atom.args[0]} must go"))
     elif atom.predicate in ("on", "holding"):
-        item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
+        item = _item(atom)
         here = world.surfaces.get(getattr(world.objects[item].location, "surface", ""))
         if here is not None and here.station is not None:
             needs.append((here.station, f"{item} must be picked from {here.id}"))
@@ -143,7 +139,7 @@ def _why(
         return f"{atom.args[0]} does not act in this plan (acting: {', '.join(acting) or 'none'})"
     if atom.predicate == "robot_at":
         return None
-    item = atom.args[1] if atom.predicate == "holding" else atom.args[0]
+    item = _item(atom)
     if isinstance(world.objects[item].location, Missing):
         return f"{item} is missing: no robot has seen it where the world model had it"
     handler = dict(goal.handlers).get(item)
@@ -195,7 +191,14 @@ def _placeable(task: GroundTask) -> list[str]:
     return sorted({a.args[1] for a in task.world_facts if a.predicate == "may_place"})
 
 
-def _way_out(atom: Atom, places: Sequence[str], acting: Sequence[str], world: World) -> str:
+def _way_out(atom: Atom, task: GroundTask, acting: Sequence[str], world: World) -> str:
+    if atom.predicate in ("on", "holding"):
+        item = _item(atom)
+        if isinstance(world.objects[item].location, Missing):
+            return f"Put {item} back where a robot can see it (or say where it is), then plan again"
+        if not any(Atom("may_reach", (r, item)) in task.world_facts for r in acting):
+            return f"Move {item} where an acting robot reaches it, or let another robot act"
+    places = _placeable(task)
     if atom.predicate == "on" and places:
         return f"Choose a place some acting robot reaches ({', '.join(places)}), or let another robot act"
     if len(acting) < len(world.robots):
