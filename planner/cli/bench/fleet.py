@@ -13,7 +13,7 @@ from pathlib import Path
 
 from domain.errors import BadInputError
 from planner.bench.fleet import FleetRow, Settings, describe, floors, format_table, run_all, write
-from planner.cli.common import EXIT_OK, say
+from planner.cli.common import EXIT_OK, command, say
 
 
 def _ints(text: str) -> list[int]:
@@ -28,13 +28,11 @@ def _ints(text: str) -> list[int]:
     return out
 
 
+ABOUT = "the fleet model vs the FD driver on generated warehouse floors"
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "fleet",
-        help="the fleet model vs the FD driver on generated warehouse floors",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    p = command(sub, "fleet", ABOUT, __doc__)
     p.add_argument("--robots", default="8,10", help="fleet sizes (default 8,10)")
     p.add_argument("--goals", default="12,16", help="goal counts (default 12,16)")
     p.add_argument("--seeds", type=int, default=5, help="floors per size (default 5)")

@@ -7,16 +7,13 @@ import os
 
 from planner.bench.planning import compare
 from planner.bench.planning.compare import SIZES, measure_all, table
-from planner.cli.common import EXIT_OK, say
+from planner.cli.common import EXIT_OK, command, say
+
+ABOUT = "auto vs the Fast Downward driver vs the pyperplan command"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "planning",
-        help="auto vs the Fast Downward driver vs the pyperplan command",
-        description=compare.__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    p = command(sub, "planning", ABOUT, compare.__doc__)
     p.add_argument("--repeat", type=int, default=3, help="runs per measurement (median; default 3)")
     p.add_argument(
         "--timeout",

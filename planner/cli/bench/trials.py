@@ -15,16 +15,13 @@ import argparse
 from planner.bench.sim.pool import in_processes
 from planner.bench.sim.trials import SPECS, Trial, format_tables, run_trial
 from planner.cli.bench.sim_options import add_perception
-from planner.cli.common import EXIT_FAILED, EXIT_OK, say
+from planner.cli.common import EXIT_FAILED, EXIT_OK, command, say
+
+ABOUT = "seeded physics trials of the pick-and-place tasks"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "trials",
-        help="seeded physics trials of the pick-and-place tasks",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    p = command(sub, "trials", ABOUT, __doc__)
     p.add_argument("--trials", type=int, default=20, help="trials per task (default 20)")
     p.add_argument(
         "--task",
