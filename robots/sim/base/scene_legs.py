@@ -5,7 +5,6 @@ round where they stand only), with the radius the robot sweeps turning in place 
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, replace
 
@@ -18,7 +17,7 @@ from robots.sim.base.legs import Leg, LegPlan, LegStatus
 from robots.sim.base.obstacles import floor_map, goal_rects, unmapped_rects
 from robots.sim.base.phases import Limits
 from robots.sim.world.scene import Scene
-from skills.floor import FloorMap, static_rects
+from skills.floor import FloorMap, world_map
 
 
 @dataclass(frozen=True)
@@ -87,20 +86,12 @@ def robots_across(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig) -> li
     others = [r for r in unmapped_rects(scene, robot_id) if r.name in scene.robots]
     if not others:
         return []
-    size = scene.world.floor
-    bare = FloorMap((float(size[0]), float(size[1])), tuple(static_rects(scene.world)))
-    radius = sweep_radius(scene, robot_id) + cfg.margin
-    start = scene.base_pose(robot_id)
-    route = leg_planner.plan(
-        bare, start, goal, radius, scene.robot(robot_id).profile.footprint,
-        approach=cfg.approach, grid=cfg.grid,
-    )  # fmt: skip
+    route = _plan_on(world_map(scene.world), scene, robot_id, goal, cfg)  # no robot on it
     if not route.ok:
         return []
-    points = np.vstack([leg.points for leg in route.legs])
-    steps = [max(2, int(np.linalg.norm(b - a) / 0.1) + 1) for a, b in itertools.pairwise(points)]
-    dense = np.vstack(
-        [np.linspace(a, b, n) for (a, b), n in zip(itertools.pairwise(points), steps, strict=True)]
+    radius = sweep_radius(scene, robot_id) + cfg.margin
+    dense = np.array(
+        [leg.at(s) for leg in route.legs for s in [*np.arange(0.0, leg.length, 0.1), leg.length]]
     )
     along = []
     for r in others:
@@ -111,8 +102,13 @@ def robots_across(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig) -> li
 
 
 def _plan_legs(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig, *, goals: bool) -> LegPlan:
+    return _plan_on(floor_map(scene, robot_id, goals=goals), scene, robot_id, goal, cfg)
+
+
+def _plan_on(fmap: FloorMap, scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig) -> LegPlan:
+    """The legs of ``robot_id`` from where it stands to ``goal`` on ``fmap``."""
     return leg_planner.plan(
-        floor_map(scene, robot_id, goals=goals),
+        fmap,
         scene.base_pose(robot_id),
         goal,
         sweep_radius(scene, robot_id) + cfg.margin,
