@@ -14,6 +14,7 @@ from pathlib import Path
 from hypothesis import strategies as st
 
 import scenarios.loader
+from domain.predicates import OFF_STATION
 from domain.world.entities import (
     Capabilities,
     InGripper,
@@ -68,7 +69,8 @@ capabilities = st.builds(
 def worlds(draw: st.DrawFn) -> World:
     world = World(draw(labels))
     world.floor = (draw(lengths), draw(lengths))
-    ids = draw(st.lists(labels, min_size=12, max_size=30, unique=True))
+    free = labels.filter(lambda s: s != OFF_STATION)  # reserved: a robot at no station
+    ids = draw(st.lists(free, min_size=12, max_size=30, unique=True))
     n_st, n_rb, n_sf, n_ob = (draw(st.integers(lo, 3)) for lo in (1, 0, 1, 0))
     stations, ids = ids[:n_st], ids[n_st:]
     for sid in stations:
