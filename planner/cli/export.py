@@ -29,10 +29,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="PDDL 2.1: durative actions with the skills' durations (what --planner temporal solves)",
     )
+    p.add_argument(
+        "--no-geometry",
+        dest="geometry",
+        action="store_false",
+        help="leave out the IK, sight and floor checks on the robots' models (as `plan"
+        " --no-geometry`); payload, gripper opening and reach shell still apply",
+    )
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    domain, problem = session_of(args).export_pddl(args.out, args.goal, temporal=args.temporal)
+    domain, problem = session_of(args).export_pddl(
+        args.out, args.goal, temporal=args.temporal, geometry=args.geometry
+    )
     print(f"wrote {domain} and {problem}")
     return EXIT_OK

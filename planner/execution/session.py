@@ -151,19 +151,29 @@ class Session:
         return CheckedPlan.of(result, world, check, told)
 
     def export_pddl(
-        self, out: str | Path, goal_text: str | None = None, *, temporal: bool = False
+        self,
+        out: str | Path,
+        goal_text: str | None = None,
+        *,
+        temporal: bool = False,
+        geometry: bool = True,
     ) -> tuple[Path, Path]:
         """Write ``out``/domain.pddl and ``out``/problem.pddl for ``goal_text`` (default: the
         goal last planned or run in this session); ``temporal``: PDDL 2.1 with durative actions
-        whose durations are the skills' (:mod:`domain.pddl.temporal`). Returns the two paths."""
+        whose durations are the skills' (:mod:`domain.pddl.temporal`). The problem holds the
+        feasibility check's facts (``may_reach``, ``may_place``) that :meth:`plan` plans with
+        (``geometry`` as there), so an outside planner solves the problem ``plan`` solves.
+        Returns the two paths."""
         text = goal_text if goal_text is not None else self.last_goal
         if text is None:
             raise BadInputError("export_pddl needs a goal: pass goal_text or plan a goal first")
         goal = self.goal(text)
         self.last_goal = text
-        export = build_problem(self.world, goal, planning_schemas(), self.robots)
+        world = self.world.copy()  # the check's facts go on the copy exported
+        self.check(geometry).apply(world, self.acting, goal)
+        export = build_problem(world, goal, planning_schemas(), self.robots)
         if temporal:
-            timed = build_temporal(export, Durations(self.world, ROUTES, self.profiles))
+            timed = build_temporal(export, Durations(world, ROUTES, self.profiles))
             return write_temporal(timed, Path(out))
         return write_pddl(export, Path(out))
 

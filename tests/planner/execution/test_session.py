@@ -76,6 +76,18 @@ def test_export_pddl_uses_the_last_goal(tmp_path: Path) -> None:
     assert domain.is_file() and "rotor_press_table" in problem.read_text()
 
 
+def test_the_exported_problem_holds_what_plan_rules_out(tmp_path: Path) -> None:
+    """An outside planner given the export solves the problem `plan` solves: the PR2's arm
+    reaches no grasp of box4 (the motor housing) from the packing station's dock."""
+    s = open_session("factory_small", robot="pr2")
+    goal = "motor housing on packing table"
+    _, kinematic = s.export_pddl(tmp_path / "geometry", goal)
+    _, numbers = s.export_pddl(tmp_path / "numbers", goal, geometry=False)
+    assert "(may_reach pr2 box4)" in numbers.read_text()
+    assert "(may_reach pr2 box4)" not in kinematic.read_text()
+    assert not s.plan(goal).solved
+
+
 def test_a_prepared_run_has_its_folder_before_it_executes(tmp_path: Path) -> None:
     s = open_session("rotor_press")
     job = s.prepare_run("box1 on press table", backend="symbolic", run_dir=tmp_path / "run")
