@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import weakref
+from collections import deque
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 
@@ -104,27 +105,37 @@ def _labels_of_last_pass(r: mujoco.Renderer) -> NDArray[np.int32]:
 
 
 _BY_SCENE: dict[int, tuple[weakref.ref[object], DepthRenderer]] = {}
+_FREED: deque[DepthRenderer] = deque()  # renderers of freed scenes, closed at the next request
 
 
 def depth_renderer(scene: object, model: mujoco.MjModel) -> DepthRenderer:
-    """The scene's depth renderer (one per scene, closed when the scene is freed). Keyed by the
-    scene's id, checked against the scene itself: a new scene may get a freed one's id before
-    that one's finalizer ran."""
+    """The scene's depth renderer (one per scene; closed after the scene is freed, at the next
+    request for one). Keyed by the scene's id, checked against the scene itself: a new scene
+    may get a freed one's id before that one's finalizer ran."""
+    close_freed()
     key = id(scene)
     held = _BY_SCENE.get(key)
     if held is None or held[0]() is not scene:
         renderer = DepthRenderer(model)
         _BY_SCENE[key] = (weakref.ref(scene), renderer)
-        weakref.finalize(scene, _close, key, renderer)
+        weakref.finalize(scene, _FREED.append, renderer)
         return renderer
     return held[1]
 
 
-def _close(key: int, renderer: DepthRenderer) -> None:
-    """The finalizer of a freed scene: its own renderer closed (never another scene's that took
-    its id: closing that one from inside its own ``submit`` deadlocked), its entry dropped if
-    still its own."""
-    held = _BY_SCENE.get(key)
-    if held is not None and held[1] is renderer:
-        del _BY_SCENE[key]
-    renderer.close()
+def close_freed() -> None:
+    """Close the renderers of the scenes freed since the last call, and forget them.
+
+    Not done in the scene's finalizer: the garbage collector runs finalizers wherever an
+    allocation triggers it, inside ``ThreadPoolExecutor.submit`` too, which holds the module's
+    one shutdown lock that closing (``submit``, ``shutdown``) takes again: a deadlock. The
+    finalizer only queues the renderer (a deque append takes no lock)."""
+    while _FREED:
+        try:
+            renderer = _FREED.popleft()
+        except IndexError:  # another thread took the last one
+            return
+        for key, (_, held) in list(_BY_SCENE.items()):
+            if held is renderer:
+                del _BY_SCENE[key]
+        renderer.close()
