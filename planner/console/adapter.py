@@ -87,6 +87,7 @@ def stopped(job: PreparedRun, message: str, time_s: float) -> RunResult:
     """The result of a run stopped between steps (reported with status "stopped")."""
     world, goal = job.world, job.goal
     replans = max((s.attempt for s in job.steps), default=0)
+    dispatcher = job.executor.dispatcher
     return RunResult(
         RunStatus.FAILED,
         goal,
@@ -96,4 +97,6 @@ def stopped(job: PreparedRun, message: str, time_s: float) -> RunResult:
         tuple(str(c) for c in goal.unmet(world)),
         message,
         time_s,
+        makespan_s=dispatcher.makespan_s,  # the steps that ran, first start to last end
+        robot_contacts=dispatcher.contacts,
     )

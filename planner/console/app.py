@@ -38,7 +38,7 @@ def create_app(settings: Settings, step_gate: StepGate | None = None) -> FastAPI
         version="1",
         description="State a goal, see the plan, run it, watch the robots and the world. "
         "The same JSON as the CLI's --json.",
-        openapi_url="/api/openapi.json",
+        openapi_url=None,  # served below, behind the token like every other /api call
         docs_url=None,  # the Swagger and ReDoc pages load scripts from a CDN: not here
         redoc_url=None,
     )
@@ -53,6 +53,11 @@ def create_app(settings: Settings, step_gate: StepGate | None = None) -> FastAPI
     guard = [Depends(require_token)]
     for router in (scenarios.router, plans.router, runs.router):
         app.include_router(router, dependencies=guard)
+
+    @app.get("/api/openapi.json", include_in_schema=False, dependencies=guard)
+    def openapi() -> JSONResponse:
+        return JSONResponse(app.openapi())
+
     _add_error_handlers(app)
     app.add_middleware(BodyLimit, limit=settings.max_upload_bytes)
 

@@ -25,7 +25,7 @@ class History:
     def folder(self, run_id: str) -> Path:
         found = self.folders().get(run_id)
         if found is None:
-            raise ConsoleError(404, f"no run {run_id!r} in {self.root}; GET /api/runs lists them")
+            raise ConsoleError(404, f"no run {run_id!r} on this server; GET /api/runs lists them")
         return found
 
     def recent(self) -> list[str]:
@@ -35,11 +35,23 @@ class History:
         return ids[::-1][:MAX_LISTED]
 
     def summary(self, run_id: str) -> dict[str, Any]:
-        """run.json's fields and result.json's (the `run --json` object) of a finished run."""
+        """run.json's fields and result.json's (the `run --json` object) of a finished run; a
+        run continued by `skillplan run --resume` whose trace has no end since is "running"."""
         folder = self.folder(run_id)
         meta = _read_json(folder / "run.json")
         result = _read_json(folder / "result.json")
-        if not result:
+        trace = self.trace(run_id)
+        state = "done"
+        if _resumed_since_end(trace):
+            state = "running"
+            steps = [r for r in trace if r.get("event") == "step"]
+            result = {
+                "status": None,
+                "message": f"continued by skillplan run --resume: {len(steps)} steps committed "
+                "so far (no end in the trace yet: running, or interrupted again)",
+                "steps": steps,
+            }
+        elif not result:
             result = {
                 "status": "interrupted",
                 "message": "the run ended without result.json (crashed or killed); "
@@ -47,7 +59,7 @@ class History:
             }
         return {
             "id": run_id,
-            "state": "done",
+            "state": state,
             "scenario": meta.get("scenario"),
             "goal_text": meta.get("goal"),
             "backend": meta.get("backend"),
@@ -83,6 +95,14 @@ class History:
 
     def video(self, run_id: str) -> Path | None:
         return next(iter(sorted(self.folder(run_id).glob("*.mp4"))), None)
+
+
+def _resumed_since_end(trace: list[dict[str, Any]]) -> bool:
+    """Whether the trace's last resume came after its last end (a resume under way)."""
+    last: dict[str, int] = {}
+    for k, record in enumerate(trace):
+        last[str(record.get("event"))] = k
+    return last.get("resume", -1) > last.get("end", -1)
 
 
 def _read_json(path: Path) -> dict[str, Any]:

@@ -83,6 +83,11 @@ class NameMatch(BaseModel):
     tier: Literal["exact", "subset", "prefix"] | None
     ids: list[str]
     ambiguous: bool
+    unresolved: bool = Field(
+        False,
+        description="ambiguous, and the goal as read kept only some of the candidates: the "
+        "console asks which before it runs",
+    )
 
 
 class ClauseExplanation(BaseModel):
@@ -111,6 +116,9 @@ class GoalExplanation(BaseModel):
     literals: list[str]
     error: str
     refusal: Refusal | None = None
+    blocking: list[str] = Field(
+        default_factory=list, description="what to say before the goal is run (unresolved names)"
+    )
 
 
 class PlanStep(Open):

@@ -8,10 +8,15 @@ the run's ordered list of items, which the events stream replays from any index:
     progress  a step about to start: {"k", "n", "robot", "call", "skill", "args"}
     world     the robots' world model after a plan or step (world_view)
     keyframe  a new camera keyframe of the sim backend: {"index", "name"}
+    poses     the robots' base poses while they move: {"t", "robots": {id: [x, y, yaw]}}, read
+              from the backend every POSE_S (the sim's physics; the symbolic backend moves a
+              robot when its step commits)
     state     {"state", "status"} when the run starts and ends
 
 A stop request is honoured between steps: the step under way finishes and is committed (world
-store, journal, trace) before the run ends with status "stopped". One run at a time per robot.
+store, journal, trace) before the run ends with status "stopped". One run at a time per
+scenario: each run has its own copy of the scenario's world, so a second run on the same floor
+would move the same objects in another world (409; orders share one fleet instead).
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ from skills.results import SkillCall
 log = logging.getLogger(__name__)
 Item = tuple[str, dict[str, Any]]
 StepGate = Callable[[str, int], None]  # (run id, step k) -> None; may block (tests)
+POSE_S = 0.25  # how often a run's robot poses are read while it runs [s] (4 Hz)
 
 
 class RunStopped(Exception):
@@ -93,6 +99,37 @@ class LiveRun:
             self.push("world", self.view)
         self._new_keyframes()
 
+    def steps(self) -> list[dict[str, Any]]:
+        """The steps committed so far (the `run --json` step objects)."""
+        job = self.job
+        return [step.to_json() for step in list(job.steps)] if job is not None else []
+
+    def watch_poses(self) -> None:
+        """Push the robots' base poses every POSE_S while the run goes on, when they moved
+        (run in a thread of its own; reads the backend's base joints, nothing else)."""
+        last: dict[str, list[float]] = {}
+        while self.state != "done":
+            time.sleep(POSE_S)
+            poses = self._poses()
+            if poses and poses != last:
+                last = poses
+                self.push("poses", {"t": self._clock(), "robots": poses})
+
+    def _poses(self) -> dict[str, list[float]]:
+        job = self.job
+        if job is None or job.backend.name != "sim":
+            return {}  # the symbolic backend moves a robot when its step commits: world events
+        out = {}
+        for rid in sorted(job.world.robots):
+            pose = job.backend.primitives(rid).base_pose()
+            out[rid] = [round(pose.position[0], 3), round(pose.position[1], 3), round(pose.yaw, 3)]
+        return out
+
+    def _clock(self) -> float | None:
+        job = self.job
+        sim_time = getattr(job.backend, "sim_time", None) if job is not None else None
+        return round(float(sim_time()), 3) if sim_time is not None else None
+
     def _new_keyframes(self) -> None:
         folder = self.run_dir / "keyframes"
         frames = sorted(p.name for p in folder.glob("*.png")) if folder.is_dir() else []
@@ -109,24 +146,20 @@ class RunManager:
         self._lock = threading.Lock()
 
     def start(self, scenario: str, session: Session, spec: RunSpec) -> LiveRun:
-        """Start a run in a worker thread; 409 when one of its robots is busy."""
+        """Start a run in a worker thread; 409 while another run of the scenario goes on."""
         acting = session.robots or tuple(sorted(session.world.robots))
         wanted = frozenset((scenario, r) for r in acting)
         with self._lock:
             for other in self.live.values():
-                busy = sorted(r for _, r in other.robots & wanted)
-                if other.state != "done" and busy:
-                    raise ConsoleError(
-                        409,
-                        f"robot {busy[0]} is busy with run {other.id} ({other.state}); wait for"
-                        f" it to end or stop it (POST /api/runs/{other.id}/stop)",
-                    )
+                if other.state != "done" and other.scenario == scenario:
+                    raise ConsoleError(409, _busy(other, wanted))
             run_dir = self._new_folder(scenario)
             run = LiveRun(run_dir.name, run_dir, scenario, spec, wanted)
             self.live[run.id] = run
         threading.Thread(
             target=self._work, args=(run, session), name=f"run-{run.id}", daemon=True
         ).start()
+        threading.Thread(target=run.watch_poses, name=f"poses-{run.id}", daemon=True).start()
         return run
 
     def stop(self, run_id: str) -> LiveRun:
@@ -197,6 +230,21 @@ class RunManager:
             replans=result.replans,
         )
         return {**result_json(result, run.run_dir), "status": "stopped"}
+
+
+def _busy(other: LiveRun, wanted: frozenset[tuple[str, str]]) -> str:
+    """Why a run cannot start while ``other`` goes on, and the ways out."""
+    mine = sorted(r for _, r in wanted)
+    held = sorted(r for _, r in other.robots)
+    shared = sorted(set(mine) & set(held))
+    who = f"robot {shared[0]} is busy" if shared else f"{other.scenario} is busy"
+    return (
+        f"{who} with run {other.id} ({other.state}, robots {', '.join(held)}); a run has the "
+        f"scenario's floor to itself (a second run would move the same objects in a world of "
+        f"its own). Wait for it to end, stop it (POST /api/runs/{other.id}/stop), or give the "
+        "goal as an order (POST /api/orders): orders share one fleet and are planned into "
+        "its schedule"
+    )
 
 
 def _error(run: LiveRun, message: str) -> dict[str, Any]:

@@ -1,7 +1,8 @@
 """Who may call the API and how much they may send.
 
 With a token, every /api call needs ``Authorization: Bearer TOKEN`` (401 otherwise); request
-bodies above the upload limit are refused with 413 before they are read whole.
+bodies above the upload limit (declared, or streamed in chunks) are refused with 413 before
+the app reads them.
 """
 
 from __future__ import annotations
@@ -40,20 +41,28 @@ class BodyLimit:
         if declared is not None and declared.isdigit() and int(declared) > self.limit:
             await self._refuse(send)
             return
-        seen = 0
-
-        async def counted() -> Message:
-            nonlocal seen
+        chunks, seen = [], 0
+        while True:  # the whole body first (it is small): a refusal comes before the app runs
             message = await receive()
-            seen += len(message.get("body", b""))
+            if message["type"] != "http.request":
+                break  # the client went away
+            chunks.append(message.get("body", b""))
+            seen += len(chunks[-1])
             if seen > self.limit:
-                raise _TooLarge
-            return message
+                await self._refuse(send)
+                return
+            if not message.get("more_body", False):
+                break
+        body, replayed = b"".join(chunks), False
 
-        try:
-            await self.app(scope, counted, send)
-        except _TooLarge:
-            await self._refuse(send)
+        async def replay() -> Message:
+            nonlocal replayed
+            if not replayed:
+                replayed = True
+                return {"type": "http.request", "body": body, "more_body": False}
+            return await receive()  # then the disconnect, for streaming responses
+
+        await self.app(scope, replay, send)
 
     async def _refuse(self, send: Send) -> None:
         body = json.dumps(
@@ -65,7 +74,3 @@ class BodyLimit:
         ]
         await send({"type": "http.response.start", "status": 413, "headers": headers})
         await send({"type": "http.response.body", "body": body})
-
-
-class _TooLarge(Exception):
-    pass

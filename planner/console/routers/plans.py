@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import asdict
 from typing import Annotated
 
@@ -23,14 +24,31 @@ def explain_goal(body: GoalRequest, c: Dep) -> GoalExplanation:
     session = c.catalogue.session(body.scenario, body.robot)
     found = adapter.explain(session, body.goal)
     data = asdict(found)
+    data["blocking"] = []
     for clause, explained in zip(data["clauses"], found.clauses, strict=True):
         for name, match in zip(clause["names"], explained.names, strict=True):
             name["ambiguous"] = match.ambiguous
+            name["unresolved"] = (
+                _picked(name["ids"], clause["literals"]) if match.ambiguous else False
+            )
+            if name["unresolved"]:
+                data["blocking"].append(_say_which(name["phrase"], name["ids"]))
     refused = found.refusal
     if found.ok and refused is None:  # the relaxed check, as `plan` makes it before searching
         refused = check_goal(session.world, adapter.parse(session, body.goal), session.robots)
     data["refusal"] = refused.to_json() if refused is not None else None
     return GoalExplanation.model_validate(data)
+
+
+def _picked(ids: list[str], literals: list[str]) -> bool:
+    """Whether the goal read kept only some of an ambiguous name's candidates (it chose one
+    for the user: 'press' as the table, not the station)."""
+    text = " ".join(literals)
+    return not all(re.search(rf"\b{re.escape(i)}\b", text) for i in ids)
+
+
+def _say_which(phrase: str, ids: list[str]) -> str:
+    return f"'{phrase}' could be {', '.join(ids[:-1])} or {ids[-1]}: say which (e.g. '{ids[-1]}')"
 
 
 @router.post("/plan")

@@ -103,18 +103,19 @@ def run_video(run_id: str, c: Dep) -> FileResponse:
 
 
 def _state(c: Console, run_id: str) -> RunState:
+    """A run's state: a live run's from this server while it runs (its steps as they commit),
+    else its folder's (the folder is the record: a run continued by `skillplan run --resume`
+    shows what that made of it)."""
     run = c.runs.live.get(run_id)
-    if run is None:
-        return RunState(**c.history.summary(run_id), live=False)
+    if run is None or run.state == "done":
+        return RunState(**c.history.summary(run_id), live=run is not None)
     data: dict[str, Any] = {"id": run.id, "state": run.state, "goal_text": run.spec.goal}
     data |= {
         "scenario": run.scenario,
         "backend": run.spec.options.backend,
         "keyframes": run.keyframes,
+        "steps": run.steps(),
     }
-    if run.result is not None:
-        data |= run.result
-        data["video"] = (run.run_dir / "video.mp4").is_file()
     return RunState(**data, live=True)
 
 

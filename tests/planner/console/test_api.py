@@ -121,6 +121,7 @@ def test_goal_explain_shows_each_clause_its_names_and_unknown_words(client: Test
         "tier": "exact",
         "ids": ["box1", "box2"],
         "ambiguous": True,
+        "unresolved": False,  # any of them: the goal keeps every candidate
     }
     assert not second["ok"] and "wearhouse" in second["error"]
     assert second["unknown"] == ["wearhouse"]
