@@ -6,15 +6,42 @@ const COLORS = ["#1f6feb", "#d6336c", "#2f9e44", "#e8590c", "#7048e8", "#0c8599"
 const SVG = "http://www.w3.org/2000/svg";
 const state = {
   scenario: "", world: null, plan: null, robotColor: {}, run: null, current: {},
-  goalSeq: 0, renders: 0, prevWhere: {},
+  goalSeq: 0, renders: 0, poses: 0, prevWhere: {}, blocking: [], following: false,
 };
 
 // --- API ---------------------------------------------------------------------------------
-const token = (() => {
+// The token: from the address the server printed (#token=...), kept for this tab only, and the
+// address cleaned at once; asked for once when the server wants it (one dialog for every call).
+const TOKEN_KEY = "skillplan-token";
+(() => {
   const m = location.hash.match(/token=([^&]+)/);
-  if (m) sessionStorage.setItem("skillplan-token", decodeURIComponent(m[1]));
-  return () => sessionStorage.getItem("skillplan-token");
+  if (m) {
+    sessionStorage.setItem(TOKEN_KEY, decodeURIComponent(m[1]));
+    history.replaceState(null, "", location.pathname + location.search);
+  }
 })();
+const token = () => sessionStorage.getItem(TOKEN_KEY);
+let asking = null;
+
+function askToken(refused) {
+  if (asking) return asking;
+  asking = new Promise((resolve) => {
+    const dlg = $("token-dialog");
+    $("token-message").textContent = refused
+      ? "The server refused that token. Give the token `skillplan serve --token` was started with."
+      : "This console needs its token: the one given to `skillplan serve --token`.";
+    dlg.classList.toggle("refused", refused);
+    $("token-input").value = "";
+    dlg.addEventListener("close", () => {
+      const t = $("token-input").value.trim();
+      if (t) sessionStorage.setItem(TOKEN_KEY, t);
+      asking = null;
+      resolve(Boolean(t));
+    }, { once: true });
+    dlg.showModal();
+  });
+  return asking;
+}
 
 function headers(json) {
   const h = json ? { "Content-Type": "application/json" } : {};
@@ -22,9 +49,10 @@ function headers(json) {
   return h;
 }
 
-async function api(path, body) {
-  const opts = body === undefined ? { headers: headers(false) }
-    : { method: "POST", headers: headers(true), body: JSON.stringify(body) };
+// fetch with the token; a 401 asks for it (once for all calls waiting) and tries again
+async function request(path, method, body) {
+  const opts = { method, headers: headers(body !== undefined) };
+  if (body !== undefined) opts.body = JSON.stringify(body);
   let res;
   try {
     res = await fetch(path, opts);
@@ -34,23 +62,29 @@ async function api(path, body) {
     throw new Error("the server does not answer: " + e.message);
   }
   if (res.status === 401) {
-    const t = prompt("This console needs its token (skillplan serve --token):");
-    if (t) { sessionStorage.setItem("skillplan-token", t); return api(path, body); }
+    const refused = Boolean(token());
+    if (refused) sessionStorage.removeItem(TOKEN_KEY);
+    if (await askToken(refused)) return request(path, method, body);
   }
+  return res;
+}
+
+async function api(path, body, method) {
+  const res = await request(path, method || (body === undefined ? "GET" : "POST"), body);
   const data = await res.json().catch(() => ({ detail: res.statusText }));
   if (!res.ok) throw new Error(data.detail || res.statusText);
   return data;
 }
 
 async function blobUrl(path) {
-  const res = await fetch(path, { headers: headers(false) });
+  const res = await request(path, "GET");
   if (!res.ok) throw new Error(res.statusText);
   return URL.createObjectURL(await res.blob());
 }
 
 // Server-sent events over fetch (EventSource cannot send the Authorization header).
 async function streamEvents(path, onEvent) {
-  const res = await fetch(path, { headers: headers(false) });
+  const res = await request(path, "GET");
   if (!res.ok || !res.body) throw new Error("no event stream: " + res.statusText);
   const reader = res.body.getReader();
   const decoder = new TextDecoder();
@@ -165,34 +199,61 @@ const onGoal = debounce(async () => {
   const seq = ++state.goalSeq;
   const body = goalBody();
   show("goal-error", "");
-  if (!body.goal.trim()) { $("resolution").replaceChildren(); renderPlan(null); return; }
+  state.blocking = [];
+  if (!body.goal.trim()) { $("resolution").replaceChildren(); offerPlan(null); return; }
   try {
     const ex = await api("/api/goal/explain", body);
     if (seq !== state.goalSeq) return;
+    state.blocking = ex.blocking || [];
     renderResolution(ex);
-    if (!ex.ok) { show("goal-error", ex.clauses.every((c) => c.ok) ? ex.error : ""); renderPlan(null); return; }
-    $("plan").replaceChildren(el("p", { class: "muted", text: "planning…" }));
+    if (!ex.ok) { show("goal-error", ex.clauses.every((c) => c.ok) ? ex.error : ""); offerPlan(null); return; }
+    if (!(state.run && state.run.live)) $("plan").replaceChildren(el("p", { class: "muted", text: "planning…" }));
     const plan = await api("/api/plan", { ...body, planner: $("planner").value });
     if (seq !== state.goalSeq) return;
-    renderPlan(plan);
+    if (state.run && !state.run.live) state.run = null;  // a new plan: the last run's marks go
+    offerPlan(plan);
   } catch (e) {
-    if (seq === state.goalSeq) { show("goal-error", e.message); renderPlan(null); }
+    if (seq === state.goalSeq) { show("goal-error", e.message); offerPlan(null); }
   }
 }, 250);
+
+function offerPlan(plan) {
+  // the typed goal's plan; while a run goes on its plan stays on show (with its marks)
+  if (state.run && state.run.live) return;
+  renderPlan(plan);
+}
+
+// "cannot read 'box' as a goal. Write ... each one of:\n  <form>   example\n..." -> a hint
+function softHint(c) {
+  const lines = c.error.split("\n");
+  const form = lines.find((l) => /^\s+<\w/.test(l));
+  const example = form ? form.trim().split(/\s{2,}/)[1] : "";
+  const hint = el("div", { class: "hint", text: `keep typing: '${c.text}' is not a goal yet` +
+    (example ? ` (e.g. ${example})` : "") });
+  const forms = el("details", { class: "grammar" }, el("summary", { text: "goal forms" }),
+    el("pre", { class: "mono small", text: lines.slice(1).join("\n").trim() }));
+  return [hint, forms];
+}
 
 function renderResolution(ex) {
   $("resolution").replaceChildren(...ex.clauses.map((c) => {
     const names = el("div", { class: "names" });
     for (const n of c.names) {
-      const cls = n.ids.length === 0 ? "chip none" : n.ambiguous ? "chip amb" : "chip";
+      const cls = n.ids.length === 0 ? "chip none" : n.unresolved ? "chip picked" : n.ambiguous ? "chip amb" : "chip";
       const what = n.ids.length === 0 ? "names nothing" : n.ids.join(", ");
-      names.append(el("span", { class: cls, title: n.tier || "" , text: `${n.phrase} → ${what}` }));
+      names.append(el("span", { class: cls, title: n.tier || "", text: `${n.phrase} → ${what}` }));
     }
     for (const w of c.unknown) names.append(el("span", { class: "chip unknown", text: `unknown word: ${w}` }));
+    if (!c.ok && c.error.startsWith("cannot read")) {
+      return el("li", { class: "typing" }, ...softHint(c), names);
+    }
     const head = c.ok ? el("div", { class: "meaning", text: c.meaning })
       : el("div", { class: "error-text", text: c.error });
     return el("li", { class: c.ok ? "ok" : "bad" }, head, names);
   }));
+  for (const b of ex.blocking || []) {
+    $("resolution").append(el("li", { class: "blocking" }, el("div", { text: b })));
+  }
   const r = ex.refusal;
   if (r) {
     $("resolution").append(el("li", { class: "refused", "data-cause": r.cause },
@@ -201,10 +262,20 @@ function renderResolution(ex) {
   }
 }
 
+function planOk() { return Boolean(state.plan && state.plan.status === "solved"); }
+
+function updateButtons() {
+  const live = Boolean(state.run && state.run.live);
+  $("run").disabled = live || !planOk() || state.blocking.length > 0 || state.following;
+  $("stop").disabled = !live || state.run.stopAsked;
+  $("run-hint").textContent = live ? "a run is going on: Stop it, or wait for its end"
+    : planOk() && state.blocking.length ? "say which name you mean first" : "";
+}
+
 function renderPlan(plan) {
   state.plan = plan;
   $("show-pddl").disabled = !plan;
-  $("run").disabled = !plan || plan.status !== "solved";
+  updateButtons();
   if (!plan) {
     $("plan-meta").textContent = "";
     $("plan").replaceChildren(el("p", { class: "muted", text: "Type a goal to see its plan." }));
@@ -218,11 +289,6 @@ function renderPlan(plan) {
     drawMap();
     return;
   }
-  const byRobot = {};
-  plan.plan.forEach((step, i) => {
-    const r = step.args.robot || "?";
-    (byRobot[r] = byRobot[r] || []).push([i + 1, step]);
-  });
   const parts = [];
   if (plan.chosen.length) parts.push(el("p", { class: "small muted", text: "chosen: " + plan.chosen.join(", ") }));
   const out = plan.ruled_out || [];
@@ -230,10 +296,10 @@ function renderPlan(plan) {
     const what = out.map((r) => `${r.robot}: ${r.object || r.surface} (${r.reason})`).join("; ");
     parts.push(el("p", { class: "small muted ruled-out", text: "ruled out: " + what }));
   }
-  for (const [robot, steps] of Object.entries(byRobot)) {
-    const list = el("ol", { class: "steps" });
+  for (const [robot, steps] of Object.entries(byRobot(plan))) {
+    const list = el("ol", { class: "steps", "data-robot": robot });
     for (const [k, step] of steps) {
-      list.append(el("li", { value: k, "data-step": k, text: callText(step) },
+      list.append(el("li", { value: k, "data-step": k, "data-robot": robot, text: callText(step) },
         el("span", { class: "dur", text: duration(step) })));
     }
     parts.push(el("div", { class: "robot-plan" },
@@ -241,6 +307,16 @@ function renderPlan(plan) {
   }
   $("plan").replaceChildren(...parts);
   drawMap();
+}
+
+function byRobot(plan) {
+  // robot -> [[plan index (1-based), step], ...] in plan order
+  const out = {};
+  plan.plan.forEach((step, i) => {
+    const r = step.args.robot || "?";
+    (out[r] = out[r] || []).push([i + 1, step]);
+  });
+  return out;
 }
 
 async function showPddl() {
@@ -271,6 +347,10 @@ function drawMap() {
   const [W, H] = w.floor;
   const P = ([x, y]) => `${x.toFixed(3)},${(H - y).toFixed(3)}`;
   map.setAttribute("viewBox", `-0.2 -0.2 ${W + 0.4} ${H + 0.4}`);
+  // labels of at least 11 px (9 px the small ones) whatever the map's width on screen
+  const perM = (map.clientWidth || 600) / (W + 0.4);
+  map.style.setProperty("--label", `${Math.max(0.16, 11 / perM).toFixed(3)}px`);
+  map.style.setProperty("--label-small", `${Math.max(0.12, 9 / perM).toFixed(3)}px`);
   const g = [svg("rect", { class: "floor", x: 0, y: 0, width: W, height: H })];
   for (let x = 1; x < W; x++) g.push(svg("line", { class: "grid-line", x1: x, y1: 0, x2: x, y2: H }));
   for (let y = 1; y < H; y++) g.push(svg("line", { class: "grid-line", x1: 0, y1: y, x2: W, y2: y }));
@@ -316,14 +396,15 @@ function drawMap() {
 }
 
 function routes(stations, P) {
-  // the planned routes: from each robot's pose through the stations its drive steps go to
+  // the planned routes: from each robot's pose through the stations its drive steps still go
+  // to; none once a run has ended (what is drawn is what is still to come)
   const out = [];
-  if (!state.plan || state.plan.status !== "solved" || !state.world) return out;
-  const done = state.run ? state.run.stepsDone : 0;
+  if (!planOk() || !state.world || (state.run && state.run.ended)) return out;
+  const done = state.run ? state.run.done : new Set();
   for (const r of state.world.robots) {
     const pts = [r.xy];
     state.plan.plan.forEach((step, i) => {
-      if (i + 1 > done && step.args.robot === r.id && step.args.station && step.skill.startsWith("drive")) {
+      if (!done.has(i + 1) && step.args.robot === r.id && step.args.station && step.skill.startsWith("drive")) {
         pts.push(stations[step.args.station]);
       }
     });
@@ -332,6 +413,17 @@ function routes(stations, P) {
     }
   }
   return out;
+}
+
+function onPoses(p) {
+  // the robots' base poses read from the physics while they drive: move them on the map
+  if (!state.world) return;
+  for (const r of state.world.robots) {
+    const pose = p.robots[r.id];
+    if (pose) { r.xy = [pose[0], pose[1]]; r.yaw = pose[2]; }
+  }
+  state.poses += 1;
+  drawMap();
 }
 
 function renderWorldTable() {
@@ -346,42 +438,88 @@ function renderWorldTable() {
 }
 
 // --- runs --------------------------------------------------------------------------------
+function newRun(id) {
+  return { id, live: true, stopAsked: false, ended: false, done: new Set(), outcome: {},
+    faults: 0, replans: [], failed: [], status: "queued", message: "", unmet: [], steps: 0 };
+}
+
 async function startRun() {
   show("run-error", "");
   const body = {
     ...goalBody(), planner: $("planner").value, backend: $("backend").value,
     faults: $("faults").value.trim() || null, seed: Number($("seed").value || 0), video: $("video").checked,
   };
+  state.following = true;  // no second click while the request is on its way
+  updateButtons();
+  let id;
   try {
-    const { id } = await api("/api/runs", body);
-    state.run = { id, stepsDone: 0 };
-    state.current = {};
-    $("run-id").textContent = id;
-    $("log").replaceChildren();
-    $("robots-now").replaceChildren();
-    $("camera").hidden = true;
-    $("stop").disabled = false;
-    $("run").disabled = true;
-    setStatus("queued");
+    ({ id } = await api("/api/runs", body));
+  } catch (e) {
+    show("run-error", e.message);
+    return;
+  } finally {
+    state.following = false;
+    updateButtons();
+  }
+  await follow(id);
+}
+
+async function follow(id) {
+  // follow run ``id`` from its first event (a run started here, or found running on load)
+  state.run = newRun(id);
+  state.current = {};
+  $("run-id").textContent = id;
+  $("log").replaceChildren();
+  $("robots-now").replaceChildren();
+  $("camera").hidden = true;
+  setStatus("queued");
+  renderSummary();
+  updateButtons();
+  const run = state.run;
+  try {
     await streamEvents(`/api/runs/${encodeURIComponent(id)}/events`, onRunEvent);
     const final = await api(`/api/runs/${encodeURIComponent(id)}`);  // also after a cut stream
-    if (final.state === "done") setStatus(final.status); else setStatus(final.state + " (stream lost)");
+    if (final.state === "done") {
+      Object.assign(run, { status: final.status, message: final.message || run.message, unmet: final.unmet || run.unmet });
+      setStatus(final.status);
+    } else setStatus(final.state + " (stream lost)");
   } catch (e) {
     show("run-error", e.message);
   } finally {
-    $("stop").disabled = true;
-    $("run").disabled = !state.plan || state.plan.status !== "solved";
+    run.live = false;
+    run.ended = true;
+    renderSummary();
+    drawMap();
+    updateButtons();
     loadHistory();
   }
 }
 
+async function reattach() {
+  // a run this server is running (the page was reloaded, or opened on another screen): follow it
+  const { runs } = await api("/api/runs");
+  const going = runs.find((r) => r.live && r.state !== "done");
+  if (!going || (state.run && state.run.live)) return;
+  if (going.scenario && going.scenario !== state.scenario && [...$("scenario").options].some((o) => o.value === going.scenario)) {
+    $("scenario").value = going.scenario;
+    await selectScenario(going.scenario);
+  }
+  $("goal").value = going.goal_text || "";
+  follow(going.id);
+}
+
 async function stopRun() {
-  if (!state.run) return;
+  if (!state.run || !state.run.live) return;
   try {
+    state.run.stopAsked = true;
+    updateButtons();
     const r = await api(`/api/runs/${encodeURIComponent(state.run.id)}/stop`, {});
     log("warn", "stop requested", r.message);
-    $("stop").disabled = true;
-  } catch (e) { show("run-error", e.message); }
+  } catch (e) {
+    state.run.stopAsked = false;
+    updateButtons();
+    show("run-error", e.message);
+  }
 }
 
 function log(kind, title, detail, conds) {
@@ -398,14 +536,15 @@ function log(kind, title, detail, conds) {
 
 function onRunEvent(kind, data) {
   if (kind === "state") {
-    setStatus(data.state === "done" ? data.status : data.state);
+    state.run.status = data.state === "done" ? data.status : data.state;
+    setStatus(state.run.status);
+    renderSummary();
   } else if (kind === "world") {
     setWorld(data);
+  } else if (kind === "poses") {
+    onPoses(data);
   } else if (kind === "progress") {
-    state.current[data.robot] = data;
-    markStep(data.k - 1, "current");
-    renderRobotsNow();
-    drawMap();
+    onProgress(data);
   } else if (kind === "keyframe") {
     showKeyframe(data);
   } else if (kind === "trace") {
@@ -413,45 +552,92 @@ function onRunEvent(kind, data) {
   }
 }
 
+function onProgress(p) {
+  // step k of the plan (1-based) starts: its robot's card shows it, as step i of its own m
+  const mine = planOk() ? (byRobot(state.plan)[p.robot] || []) : [];
+  const at = mine.findIndex(([k]) => k === p.k);
+  state.current[p.robot] = { ...p, i: at + 1, m: mine.length, outcome: null };
+  markStep(p.robot, p.k, "current");
+  renderRobotsNow();
+}
+
 function onTrace(t) {
+  const run = state.run;
   if (t.event === "plan") {
-    state.run.stepsDone = 0;
+    run.done = new Set();
     if (t.status === "solved") renderPlan(t);
     log(t.status === "solved" ? "ok" : "bad", t.attempt ? `new plan (attempt ${t.attempt})` : "plan",
       t.status === "solved" ? `${t.plan.length} steps, ${t.planner}` : t.message);
   } else if (t.event === "step") {
-    state.run.stepsDone += 1;
+    run.outcome[t.args.robot] = t;  // its plan step comes with step_end, next
+    run.steps += 1;
     const ok = t.outcome === "succeeded";
-    markStep(state.run.stepsDone - 1, ok ? "done" : "failed");
-    const robot = t.args.robot;
-    if (state.current[robot]) state.current[robot].outcome = t.outcome;
-    renderRobotsNow();
     const why = ok ? "" : ` — ${t.failed_step || ""} ${t.reason || ""}`;
-    log(ok ? "ok" : "bad", `${ok ? "✓" : "✗"} ${callText(t)}`, `[${robot}] ${t.outcome}${why}`,
+    log(ok ? "ok" : "bad", `${ok ? "✓" : "✗"} ${callText(t)}`, `[${t.args.robot}] ${t.outcome}${why}`,
       [...t.preconditions, ...t.postconditions]);
+    if (!ok) run.failed.push({ robot: t.args.robot, call: callText(t), why: `${t.outcome}${why}` });
+    renderSummary();
+  } else if (t.event === "step_end") {
+    const rec = run.outcome[t.robot];
+    const ok = rec ? rec.outcome === "succeeded" : true;
+    run.done.add(t.plan_step);
+    markStep(t.robot, t.plan_step, ok ? "done" : "failed");
+    const card = state.current[t.robot];
+    if (card && card.k === t.plan_step) card.outcome = rec ? rec.outcome : "done";
+    renderRobotsNow();
+    drawMap();
   } else if (t.event === "fault") {
+    run.faults += 1;
     log("warn", "⚠ fault", String(t.what));
+    renderSummary();
   } else if (t.event === "replan") {
+    run.replans.push(t.reason);
     log("warn", `↻ replan ${t.attempt}`, t.reason);
+    renderSummary();
   } else if (t.event === "end") {
+    Object.assign(run, { status: t.status, message: t.message, unmet: t.unmet || [], ended: true });
     log(t.status === "succeeded" ? "ok" : "bad", `end: ${t.status}`, t.message +
       (t.unmet && t.unmet.length ? ` (not reached: ${t.unmet.join(", ")})` : ""));
+    renderSummary();
+    drawMap();
   }
 }
 
-function markStep(index, cls) {
-  const items = $("plan").querySelectorAll(".steps li");
-  items.forEach((li) => { if (li.classList.contains("current")) li.classList.remove("current"); });
-  const li = $("plan").querySelector(`.steps li[data-step="${index + 1}"]`);
+function renderSummary() {
+  // the run at a glance, above everything else: status, why, faults, replans, what is not met,
+  // and every failed step (kept when a replan replaces the plan)
+  const run = state.run, box = $("run-summary");
+  box.hidden = !run;
+  if (!run) return;
+  const line = el("div", { class: "sum-line" },
+    el("span", { class: "badge " + String(run.status).split(" ")[0], text: run.status }),
+    el("span", { text: `${run.steps} steps · ${run.faults} fault${run.faults === 1 ? "" : "s"} · ${run.replans.length} replan${run.replans.length === 1 ? "" : "s"}` }));
+  const parts = [line];
+  if (run.message) parts.push(el("div", { class: "sum-why", text: run.message }));
+  if (run.unmet.length) parts.push(el("div", { class: "sum-unmet", text: "not met: " + run.unmet.join(", ") }));
+  if (run.failed.length) {
+    parts.push(el("ul", { class: "sum-failed" }, ...run.failed.map((f) =>
+      el("li", { text: `✗ [${f.robot}] ${f.call}: ${f.why}` }))));
+  }
+  box.className = "run-summary " + String(run.status).split(" ")[0];
+  box.replaceChildren(...parts);
+}
+
+function markStep(robot, k, cls) {
+  // the mark of plan step k; "current" moves within that robot's list only
+  if (cls === "current") {
+    $("plan").querySelectorAll(`.steps li.current[data-robot="${robot}"]`).forEach((li) => li.classList.remove("current"));
+  }
+  const li = $("plan").querySelector(`.steps li[data-step="${k}"]`);
   if (li) { li.classList.remove("done", "failed", "current"); li.classList.add(cls); }
 }
 
 function renderRobotsNow() {
   $("robots-now").replaceChildren(...Object.entries(state.current).map(([robot, p]) =>
-    el("div", { class: "robot-now" },
+    el("div", { class: "robot-now " + (p.outcome || "running"), "data-robot": robot },
       el("b", {}, el("span", { class: "swatch", style: `background:${colorOf(robot)}` }), robot),
-      el("div", { text: `step ${p.k}/${p.n}: ${callText(p)}` }),
-      el("div", { class: "muted small", text: p.outcome ? p.outcome : "running…" }))));
+      el("div", { class: "card-step", text: `step ${p.i || "?"}/${p.m || "?"}: ${callText(p)}` }),
+      el("div", { class: "muted small card-outcome", text: p.outcome ? p.outcome : "running…" }))));
 }
 
 async function showKeyframe(k) {
@@ -469,10 +655,11 @@ async function loadHistory() {
     $("history-table").tBodies[0].replaceChildren(...runs.map((r) => {
       const b = el("button", { class: "ghost", text: "details" });
       b.onclick = () => showRun(r);
+      const result = r.status || r.state;
       return el("tr", { "data-id": r.id },
-        el("td", { class: "mono small", text: r.id }), el("td", { text: r.goal_text || "" }),
-        el("td", { text: r.backend || "" }),
-        el("td", {}, el("span", { class: "badge " + (r.status || r.state), text: r.status || r.state })),
+        el("td", { class: "mono small", text: r.id }), el("td", { "data-label": "goal", text: r.goal_text || "" }),
+        el("td", { "data-label": "backend", text: r.backend || "" }),
+        el("td", {}, el("span", { class: "badge " + result, text: result })),
         el("td", {}, b));
     }));
   } catch (e) { /* the history is a convenience */ }
@@ -512,6 +699,7 @@ window.addEventListener("DOMContentLoaded", () => {
   $("run").addEventListener("click", startRun);
   $("stop").addEventListener("click", stopRun);
   $("refresh-history").addEventListener("click", loadHistory);
-  loadScenarios().catch((e) => show("upload-error", e.message));
+  window.addEventListener("resize", debounce(drawMap, 150));
+  loadScenarios().then(reattach).catch((e) => show("upload-error", e.message));
   loadHistory();
 });

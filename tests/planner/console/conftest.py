@@ -55,15 +55,24 @@ def loopback_port() -> int:
     return free_port()
 
 
-@pytest.fixture
-def server(runs_root: Path) -> Iterator[str]:
-    """A real uvicorn server on 127.0.0.1 (a free port) in a thread; yields its base URL."""
+class Gate:
+    """A step gate that holds a run before plan step ``at`` (None: never) until released."""
+
+    def __init__(self, at: int | None = None) -> None:
+        self.at, self.reached, self.release = at, threading.Event(), threading.Event()
+
+    def __call__(self, run_id: str, k: int) -> None:
+        if k == self.at and not self.reached.is_set():
+            self.reached.set()
+            assert self.release.wait(60), "the test never released the run"
+
+
+def serve(app: object) -> Iterator[str]:
+    """A real uvicorn server of ``app`` on 127.0.0.1 (a free port) in a thread; yields its URL."""
     import uvicorn
 
     port = free_port()
-    config = uvicorn.Config(
-        create_app(Settings(runs_root=runs_root)), host="127.0.0.1", port=port, log_level="warning"
-    )
+    config = uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning")  # type: ignore[arg-type]
     srv = uvicorn.Server(config)
     thread = threading.Thread(target=srv.run, daemon=True)
     thread.start()
@@ -75,6 +84,26 @@ def server(runs_root: Path) -> Iterator[str]:
     yield f"http://127.0.0.1:{port}"
     srv.should_exit = True
     thread.join(timeout=10)
+
+
+@pytest.fixture
+def server(runs_root: Path) -> Iterator[str]:
+    """The console on a real server; yields its base URL."""
+    yield from serve(create_app(Settings(runs_root=runs_root)))
+
+
+@pytest.fixture
+def gate() -> Iterator[Gate]:
+    """The step gate of ``gated_server`` (set ``gate.at`` before a run starts)."""
+    held = Gate()
+    yield held
+    held.release.set()
+
+
+@pytest.fixture
+def gated_server(runs_root: Path, gate: Gate) -> Iterator[str]:
+    """The console on a real server whose runs pass ``gate`` before each step."""
+    yield from serve(create_app(Settings(runs_root=runs_root), step_gate=gate))
 
 
 def _binaries() -> tuple[str, str] | None:
