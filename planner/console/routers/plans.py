@@ -28,8 +28,9 @@ def explain_goal(body: GoalRequest, c: Dep) -> GoalExplanation:
     for clause, explained in zip(data["clauses"], found.clauses, strict=True):
         for name, match in zip(clause["names"], explained.names, strict=True):
             name["ambiguous"] = match.ambiguous
+            reads = clause["ok"] and bool(clause["literals"])
             name["unresolved"] = (
-                _picked(name["ids"], clause["literals"]) if match.ambiguous else False
+                reads and match.ambiguous and _picked(name["ids"], clause["literals"])
             )
             if name["unresolved"]:
                 data["blocking"].append(_say_which(name["phrase"], name["ids"]))
