@@ -14,6 +14,7 @@ import contextlib
 import json
 import os
 import sqlite3
+import threading
 import time
 from collections.abc import Mapping
 from datetime import UTC, datetime
@@ -22,7 +23,7 @@ from types import TracebackType
 from typing import Any
 
 from domain.errors import StoreError
-from domain.store import sqlite_file
+from domain.store import order_log, sqlite_file
 from domain.store.atomic_file import fsync_dir, new_temp
 from domain.store.journal import JournalEntry, JournalRow
 from domain.store.json_reader import parse_json
@@ -43,11 +44,13 @@ def _to_json(value: Any, what: str) -> str:
 
 class WorldStore:
     """An open world store file. Build with :meth:`create` or :meth:`open`; use as a context
-    manager or call :meth:`close`."""
+    manager or call :meth:`close`. Its writes may come from several threads (a fleet's worker
+    commits steps while requests add orders): each transaction runs under one lock."""
 
     def __init__(self, path: Path, conn: sqlite3.Connection) -> None:
         self.path = path
         self._db: sqlite3.Connection | None = conn
+        self._lock = threading.RLock()
 
     # opening -----------------------------------------------------------------------------------
     @classmethod
@@ -92,7 +95,12 @@ class WorldStore:
             sqlite_file.recover(target)
             sqlite_file.check_contents(target)
         try:
-            conn = sqlite3.connect(sqlite_file.uri(target, "rw"), uri=True, isolation_level=None)
+            conn = sqlite3.connect(
+                sqlite_file.uri(target, "rw"),
+                uri=True,
+                isolation_level=None,
+                check_same_thread=False,  # serialised by the store's lock
+            )
         except sqlite3.Error as e:
             raise StoreError(f"cannot open world store {target} for writing: {e}") from e
         store = cls(target, conn)
@@ -167,6 +175,10 @@ class WorldStore:
         """Store ``world`` as the current world and append ``entry`` as the next step, in one
         transaction: on any failure neither is stored. Returns the step number (1, 2, ...)."""
         world_text = checked_text(world, compact=True)
+        with self._lock:
+            return self._commit(world_text, entry)
+
+    def _commit(self, world_text: str, entry: JournalEntry) -> int:
         conn = self._conn()
         try:
             conn.execute("BEGIN IMMEDIATE")
@@ -184,6 +196,29 @@ class WorldStore:
                 raise StoreError(f"commit to {self.path} failed, nothing was stored: {e}") from e
             raise
         return step
+
+    def record_order(self, record: Mapping[str, Any], t_s: float) -> int:
+        """Append an order's state (its JSON, with ``id`` and ``state``) to the order log
+        (:mod:`domain.store.order_log`) in one transaction, on disk when this returns; ``t_s``:
+        the fleet's clock [s]. Returns the row's sequence number (0, 1, ...)."""
+        with self._lock:
+            conn = self._conn()
+            try:
+                conn.execute("BEGIN IMMEDIATE")
+                seq = order_log.append(conn, record, t_s)
+                conn.execute("COMMIT")
+            except BaseException as e:
+                with contextlib.suppress(sqlite3.Error):
+                    conn.execute("ROLLBACK")
+                if isinstance(e, sqlite3.Error | ValueError | TypeError):
+                    raise StoreError(f"order log of {self.path}: nothing was stored: {e}") from e
+                raise
+            return seq
+
+    def order_log(self) -> list[tuple[int, dict[str, Any], float]]:
+        """The order log's rows as (seq, order JSON, t_s), in order (empty: no orders)."""
+        with self._lock:
+            return order_log.read(self._conn())
 
     def export_json(self, path: str | os.PathLike[str], step: int | None = None) -> None:
         """Save the world after ``step`` (default: current) as human-readable JSON, atomically."""

@@ -89,6 +89,10 @@ class Dispatcher:
         self.contacts = 0
         self._wall0 = time.perf_counter()
         self._halt: BaseException | None = None  # raised by the progress callback (a stop)
+        # called as the clock reaches the time it last returned (first: at once), with the
+        # time; may raise, as the progress callback may, to stop the run between step starts
+        self.alarm: Callable[[float], float | None] | None = None
+        self._alarm_s: float | None = None
         self.failed = False  # a step of this plan failed: no new step starts
 
     @property
@@ -115,6 +119,7 @@ class Dispatcher:
         with costs.using(self.port.routes):
             sched = result.schedule or schedule(self.port.world, result.calls)
         run = _Run(sched, attempt, alternative, list(sched.steps))
+        self._alarm_s = None if self.alarm is None else self.now()
         if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
             self._run_lockstep(run)
         else:  # symbolic, sequential or one robot: no threads
@@ -211,6 +216,23 @@ class Dispatcher:
             return False
         return True
 
+    def _ring(self) -> None:
+        """Call the alarm once the clock has reached its time; an exception from it stops the
+        run as one from the progress callback does."""
+        if self.alarm is None or self._alarm_s is None or self.stopping:
+            return
+        if self.now() < self._alarm_s - 1e-9:
+            return
+        try:
+            self._alarm_s = self.alarm(self.now())
+        except Exception as e:  # re-raised once nothing runs
+            self._halt = e
+
+    def _alarm_wait(self) -> list[float]:
+        """The alarm's time, when the symbolic clock should stop there (not while stopping)."""
+        t = self._alarm_s
+        return [] if t is None or self.stopping or t <= self.now() + 1e-9 else [t]
+
     def _halted(self) -> None:
         if self._halt is not None:
             halt, self._halt = self._halt, None
@@ -235,12 +257,13 @@ class Dispatcher:
     def _run_events(self, run: _Run) -> None:
         launch: Launch = lambda s, guard: self._run_now(s, run.alternative, guard)  # noqa: E731
         while run.pending or run.running:
+            self._ring()
             self._start_ready(run, launch)
             if not run.running:
                 waits = [] if self.stopping else self._release_times(run)
                 if not waits:
                     break  # nothing can start: the goal check finds what is missing
-                self.t = min(waits)
+                self.t = min(waits + self._alarm_wait())
                 continue
             self._localise(run)
             for r in run.running.values():
@@ -252,7 +275,7 @@ class Dispatcher:
                     for r in run.running.values():
                         self._released(r, run.alternative, never=True)
                     t_next = self.now()
-                self.t = min([t_next, *waits])
+                self.t = min([t_next, *waits, *self._alarm_wait()])
             for _, r in sorted(run.running.items(), key=lambda kv: (kv[1].end_s, kv[0])):
                 if r.end_s <= self.now() + 1e-9:
                     self._end(run, r)
@@ -306,6 +329,7 @@ class Dispatcher:
                     self._end(run, r)
                 for robot in clock.touching & set(run.running):
                     run.running[robot].touched = True
+                self._ring()
         finally:
             self.contacts += clock.contacts
             clock.close()

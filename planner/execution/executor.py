@@ -132,6 +132,8 @@ class Executor:
     # what auto's plans minimise: None: the makespan in parallel, the sum of durations in sequence
     objective: Objective | None = None
     routes: RouteModel = field(default_factory=MapRoutes)  # what planning times drives with
+    committed: Callable[[StepRecord], None] | None = None  # told of each step once committed
+    last_plan: PlanResult | None = None  # the plan being run (or the last one made)
 
     def __post_init__(self) -> None:
         self.dispatcher = Dispatcher(self, self.concurrency)
@@ -193,8 +195,13 @@ class Executor:
         index = self.first_step + len(self.steps) + 1
         self.steps.append(StepRecord(index, attempt, outcome, start_s, end_s))
         self._commit(outcome, began)
+        if self.committed is not None:
+            self.committed(self.steps[-1])
 
-    def run(self, goal: Goal) -> RunResult:
+    def run(self, goal: Goal, hint: Sequence[SkillCall] = ()) -> RunResult:
+        """Plan ``goal``, run it, recover and replan within the budget. hint: a plan to start
+        the first plan from (the rest of a plan cut short for a changed goal: a fleet's
+        orders, :mod:`planner.orders`); a replan starts from the plan it replaces."""
         start = time.perf_counter()
         plans: list[PlanResult] = []
         latencies: list[float] = []
@@ -204,10 +211,11 @@ class Executor:
         while True:
             t0 = time.perf_counter()
             self._check_geometry(goal)
-            hint = plans[-1].calls if plans else ()  # a replan starts from the plan it replaces
-            result = self._plan(goal, self.seed + replans + alternative, hint)
+            warm = plans[-1].calls if plans else hint
+            result = self._plan(goal, self.seed + replans + alternative, warm)
             if not result.solved and recovery.search(goal, replans):
-                result = self._plan(goal, self.seed + replans + alternative, hint)
+                result = self._plan(goal, self.seed + replans + alternative, warm)
+            self.last_plan = result
             if replans:
                 latencies.append(time.perf_counter() - t0 + recovery.last_scan_s)
             plans.append(result)

@@ -1,0 +1,650 @@
+"""A long-lived fleet that takes orders while its robots work.
+
+One :class:`~planner.execution.executor.Executor` (one world, dispatcher, clock and world store)
+runs the conjunction of the orders in hand (:func:`planner.orders.goals.conjunction`). When an
+order arrives or is cancelled, the executor's progress hook raises :class:`OrdersChanged` as the
+next step is about to start: no new step starts, the running ones finish and commit (the
+dispatcher's stop), then the fleet plans the new conjunction, warm-started from what was left of
+the plan (not a replan of the budget). What is planned first: the orders in hand by priority
+(higher first), then deadline (earliest due first), then submission, at most
+:data:`MERGE_PER_ROBOT` per acting robot in one plan; the rest wait, queued.
+
+An order is done when its clauses hold after a step serving it commits; running once such a
+step starts; failed (the executor's reason) when it cannot be reached: a plan of several orders
+that fails is followed by each of its unfinished orders planned alone, so one bad order fails
+alone. Cancel takes an order's clauses out of the goal; an object a robot holds for it is put
+down on the station surface nearest to the robot (``put_down``).
+
+Every change of an order is a row of the world store's order log (on disk when the change is
+made), so :func:`open_fleet` with ``resume=True`` continues after a crash, ``kill -9``
+included: the world from the store, the truth from the physics checkpoint of the last step.
+"""
+
+from __future__ import annotations
+
+import bisect
+import logging
+import threading
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from domain.errors import BadInputError
+from domain.goals.goal import Goal
+from domain.goals.parse import parse_goal
+from domain.predicates import Atom
+from domain.world.model import World
+from planner.execution.executor import Executor, RunResult, StepRecord
+from planner.execution.options import RunOptions
+from planner.orders.errors import OrderError, OrderRefused
+from planner.orders.goals import conjunction, holder_of, put_down_place, serving, things
+from planner.orders.model import Order, OrderEvent, OrderState
+from planner.orders.runtime import Runtime, open_runtime
+from planner.planning.reachability import check_goal
+from skills.results import SkillCall
+
+log = logging.getLogger(__name__)
+MERGE_PER_ROBOT = 2  # orders planned together per acting robot (the rest wait, queued)
+TICK_S = 0.5  # [s of wall time] how often a paced fleet looks for new orders between steps
+Subscriber = Callable[[OrderEvent], None]
+
+
+class OrdersChanged(Exception):
+    """The orders in hand changed: the running steps finish, then the fleet plans again."""
+
+
+class _Closing(OrdersChanged):
+    """The fleet is closing: the running steps finish, nothing more starts."""
+
+
+@dataclass(frozen=True)
+class Arrival:
+    """An order that arrives at ``at_s`` on the fleet's clock (:meth:`Fleet.run_until_idle`)."""
+
+    at_s: float
+    goal: str
+    priority: int = 0
+    robot: str | None = None
+    deadline_s: float | None = None
+
+
+@dataclass
+class _Plan:
+    """The plan being run: when it started on the fleet's clock, what each step serves."""
+
+    calls: tuple[SkillCall, ...]
+    serves: list[tuple[str, ...]]
+    base_s: float
+    times: list[tuple[float, float, str]]  # per step: planned start, end [s from base], robot
+    started: set[int] = field(default_factory=set)
+
+
+class Fleet:
+    """Orders in, robots at work: see the module doc. Thread-safe: :meth:`submit` and
+    :meth:`cancel` may be called from any thread while :meth:`start`'s worker runs."""
+
+    def __init__(
+        self, rt: Runtime, orders: Iterable[Order] = (), events: Iterable[OrderEvent] = ()
+    ) -> None:
+        self.rt = rt
+        self.executor: Executor = rt.executor
+        self.executor.progress = self._on_step
+        self.executor.committed = self._on_commit
+        self.executor.dispatcher.alarm = self._on_alarm
+        self._lock = threading.RLock()
+        self._wake = threading.Condition(self._lock)
+        self._orders: dict[str, Order] = {o.id: o for o in orders}
+        self._goals: dict[str, Goal] = {}
+        self._events: list[OrderEvent] = list(events)
+        self._subscribers: list[Subscriber] = []
+        self._changed = False
+        self._closed = False
+        self._busy = False
+        self._suspects: list[str] = []  # unfinished orders of a failed merge: planned alone
+        self._putdowns: dict[str, tuple[str, Atom]] = {}  # object -> (cancelled order, clause)
+        self._await_put: set[str] = set()  # cancelled while running: put down after the drain
+        self._cancelled_things: dict[str, frozenset[str]] = {}
+        self._serving_ids: list[str] = []
+        self._plan: _Plan | None = None
+        self._hint: tuple[SkillCall, ...] = ()
+        self._history: list[dict[str, object]] = []  # Gantt rows of started steps
+        # by robot: the step running, the orders it serves, its start and estimated end [s]
+        self._running: dict[str, tuple[SkillCall, tuple[str, ...], float, float]] = {}
+        self._arrivals: list[Arrival] = []
+        self.refusals: list[tuple[Arrival, str]] = []  # arrivals refused (run_until_idle)
+        self._snapshot = self.executor.world.copy()
+        self._pace: float | None = None
+        self._anchor = (time.monotonic(), self.now_s())
+        self._thread: threading.Thread | None = None
+        self.error: BaseException | None = None  # what stopped the worker (a bug)
+        for o in self._orders.values():
+            if not o.state.final:
+                self._goals[o.id] = self._parse(o.goal, o.robot, self._snapshot)
+
+    # reading ------------------------------------------------------------------------------------
+    @property
+    def folder(self) -> Path:
+        """The fleet's run folder (run.json, world.sqlite, trace.jsonl, physics/)."""
+        return self.rt.folder
+
+    @property
+    def world(self) -> World:
+        """A copy of the robots' world model (belief) as of the last step start or commit."""
+        with self._lock:
+            return self._snapshot.copy()
+
+    def now_s(self) -> float:
+        """The fleet's clock [s]: simulated time (symbolic clock or physics)."""
+        with self._lock:
+            if self._pace is not None and not self._busy:
+                wall0, sim0 = self._anchor
+                self.rt.advance_to(sim0 + (time.monotonic() - wall0) * self._pace)
+            return self.rt.now()
+
+    def orders(self) -> list[Order]:
+        """Every order, in submission order."""
+        with self._lock:
+            return sorted(self._orders.values(), key=lambda o: o.number)
+
+    def order(self, order_id: str) -> Order:
+        """The order ``order_id``; OrderError naming the known ids when there is none."""
+        with self._lock:
+            if order_id not in self._orders:
+                known = ", ".join(sorted(self._orders, key=lambda i: int(i[1:]))) or "none yet"
+                raise OrderError(f"no order {order_id!r}; the orders are: {known}")
+            return self._orders[order_id]
+
+    def events_since(self, index: int) -> list[OrderEvent]:
+        """The order events from ``index`` on (0: all)."""
+        with self._lock:
+            return self._events[max(index, 0) :]
+
+    def subscribe(self, callback: Subscriber) -> Callable[[], None]:
+        """Call ``callback(event)`` for every later order event (from the thread that made it,
+        under the fleet's lock: keep it short). Returns a function that unsubscribes."""
+        with self._lock:
+            self._subscribers.append(callback)
+
+        def unsubscribe() -> None:
+            with self._lock:
+                if callback in self._subscribers:
+                    self._subscribers.remove(callback)
+
+        return unsubscribe
+
+    def schedule(self) -> list[dict[str, object]]:
+        """Per step, for a Gantt: robot, skill, orders (the ids it serves), start_s, end_s [s on
+        the fleet's clock] and state: ``done`` / ``failed`` (committed), ``running`` (end: its
+        estimate) or ``planned`` (the plan's estimate)."""
+        with self._lock:
+            rows = [dict(r) for r in self._history]
+            for call, serves, start, end in self._running.values():
+                rows.append(self._row(call, serves, start, end, "running"))
+            p = self._plan
+            if p is not None:
+                for i, call in enumerate(p.calls):
+                    if i in p.started:
+                        continue
+                    start, end, _ = p.times[i]
+                    rows.append(
+                        self._row(call, p.serves[i], p.base_s + start, p.base_s + end, "planned")
+                    )
+            return rows
+
+    # orders in ----------------------------------------------------------------------------------
+    def submit(
+        self,
+        goal: str,
+        priority: int = 0,
+        robot: str | None = None,
+        deadline_s: float | None = None,
+        *,
+        at_s: float | None = None,
+    ) -> Order:
+        """Take an order: ``goal`` (goal text), ``priority`` (higher first), ``robot`` (only it
+        acts for the order), ``deadline_s`` (finish within this long [s]). Refused with
+        :class:`OrderRefused` (a bad goal, a contradiction with an order in hand, out of every
+        acting robot's reach) before anything is recorded. at_s: the arrival time on the
+        fleet's clock (default now)."""
+        if deadline_s is not None and not deadline_s > 0:
+            raise OrderRefused(
+                f"deadline_s must be > 0 s, found {deadline_s!r}; leave it out for no deadline"
+            )
+        with self._lock:
+            if self._closed:
+                raise OrderError(
+                    "the fleet is closed; open it again (open_fleet(..., resume=True))"
+                )
+            world = self._snapshot
+            robot_id = None if robot is None else self._robot(robot, world)
+            parsed = self._parse(goal, robot_id, world)
+            self._check(parsed, goal, world)
+            number = 1 + max((o.number for o in self._orders.values()), default=0)
+            now = self.now_s() if at_s is None else at_s
+            order = Order(f"o{number}", goal, int(priority), robot_id, deadline_s, submitted_s=now)
+            self._goals[order.id] = parsed
+            if parsed.holds(world):
+                order = order.changed(state=OrderState.DONE, finished_s=now, started_s=now)
+                self._goals.pop(order.id)
+                self._emit(order, "already true when submitted")
+            else:
+                self._emit(order, f"priority {priority}")
+                self._changed = True
+            self._wake.notify_all()
+            return order
+
+    def cancel(self, order_id: str) -> Order:
+        """Cancel an order not finished: its clauses leave the goal; a robot holding its object
+        puts it down once its running step ends (``put_down``, an event). OrderError for an
+        unknown or finished order."""
+        with self._lock:
+            order = self.order(order_id)
+            if order.state.final:
+                raise OrderError(
+                    f"order {order_id} is already {order.state.value} and cannot be cancelled"
+                )
+            goal = self._goals.pop(order_id)
+            was = order.state
+            order = order.changed(
+                state=OrderState.CANCELLED,
+                finished_s=self.now_s(),
+                reason="cancelled by the operator",
+                eta_s=None,
+            )
+            self._emit(order, f"cancelled while {was.value}")
+            if was is OrderState.RUNNING:
+                self._pending_put_down(order_id, goal)
+            self._changed = True
+            self._wake.notify_all()
+            return order
+
+    # running ------------------------------------------------------------------------------------
+    def start(self, pace: float | None = 1.0) -> None:
+        """Run the fleet in a worker thread until :meth:`close`. pace: simulated seconds per
+        wall second the clock keeps to at most (None: as fast as it computes)."""
+        with self._lock:
+            if self._thread is not None:
+                raise OrderError("the fleet is already running")
+            self._pace = pace
+            self._anchor = (time.monotonic(), self.rt.now())
+            self._thread = threading.Thread(target=self._loop, name="fleet", daemon=True)
+            self._thread.start()
+
+    def close(self) -> None:
+        """Stop: the running steps finish and commit, then the store and backend close."""
+        with self._lock:
+            self._closed = self._changed = True
+            self._wake.notify_all()
+            thread = self._thread
+        if thread is not None:
+            thread.join()
+        self.rt.close()
+
+    def __enter__(self) -> Fleet:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def run_until_idle(self, arrivals: Sequence[Arrival] = ()) -> list[Order]:
+        """Without a thread: take ``arrivals`` as the clock passes their times (a refused one
+        goes to :attr:`refusals`), jump the clock to the next arrival when nothing is in hand,
+        and return every order once all are finished and no arrival is left."""
+        with self._lock:
+            for a in arrivals:
+                bisect.insort(self._arrivals, a, key=lambda x: x.at_s)
+        while True:
+            with self._lock:
+                self._deliver_due()
+                if not self._in_hand():
+                    if not self._arrivals:
+                        break
+                    self.rt.advance_to(self._arrivals[0].at_s)
+                    continue
+            self._cycle()
+        return self.orders()
+
+    def _loop(self) -> None:
+        try:
+            while True:
+                with self._lock:
+                    if self._closed:
+                        return
+                    if not self._in_hand():
+                        self._wake.wait(0.5)
+                        continue
+                self._cycle()
+        except BaseException as e:  # a bug: said, and kept for the caller
+            log.exception("the fleet's worker stopped")
+            self.error = e
+
+    def _cycle(self) -> None:
+        """Plan and run the orders in hand once: until they are reached, fail, or change."""
+        with self._lock:
+            ids = self._plan_set()
+            goals = [self._goals[i] for i in ids] + [c for _, c in self._putdowns.values()]
+            if not goals:
+                return
+            goal = conjunction(
+                [g if isinstance(g, Goal) else Goal((g,)) for g in goals], " and ".join(ids)
+            )
+            self._changed, self._busy = False, True
+            self._serving_ids = ids
+            hint, self._hint = self._hint, ()
+        result: RunResult | None = None
+        try:
+            result = self.executor.run(goal, hint)
+        except _Closing:
+            pass
+        except OrdersChanged:
+            pass
+        finally:
+            with self._lock:
+                self._busy = False
+                self._anchor_idle()
+                self._hint = self._rest_of_plan()
+                self._plan = None
+                self._settle(ids, result)
+
+    # hooks (the worker's thread, inside executor.run) -------------------------------------------
+    def _on_step(self, k: int, n: int, call: SkillCall, elapsed_s: float) -> None:
+        self._keep_pace()
+        with self._lock:
+            self._snapshot = self.executor.world.copy()
+            if self._closed:
+                raise _Closing()
+            if self._plan is None or self._plan.calls is not self._plan_calls():
+                self._new_plan()
+            self._deliver_due()
+            if self._changed:
+                raise OrdersChanged()
+            p = self._plan
+            assert p is not None
+            now = self.rt.now()
+            p.started.add(k - 1)
+            serves = p.serves[k - 1] if k - 1 < len(p.serves) else ()
+            for oid in serves:
+                o = self._orders.get(oid)
+                if o is not None and o.state in (OrderState.QUEUED, OrderState.PLANNED):
+                    self._emit(
+                        o.changed(state=OrderState.RUNNING, started_s=now),
+                        f"{call.skill} by {call.binding.get('robot')}",
+                    )
+            start, end, robot = p.times[k - 1]
+            self._running[robot] = (call, tuple(serves), now, now + (end - start))
+
+    def _on_alarm(self, now: float) -> float | None:
+        """The dispatcher's clock reached the time asked for: the next arrival (without a
+        thread), or the next tick of a paced clock. A change of the orders stops the run."""
+        self._keep_pace()
+        with self._lock:
+            self._deliver_due()
+            if self._closed:
+                raise _Closing()
+            if self._changed:
+                raise OrdersChanged()
+            if self._pace is not None:
+                return now + TICK_S * self._pace
+            return self._arrivals[0].at_s if self._arrivals else None
+
+    def _on_commit(self, record: StepRecord) -> None:
+        self._keep_pace()
+        with self._lock:
+            self._snapshot = world = self.executor.world.copy()
+            robot = str(record.result.call.binding.get("robot"))
+            now = self.rt.now()
+            _, serves, start, _ = self._running.pop(robot, (None, (), now, now))
+            state = "done" if record.result.ok else "failed"
+            self._history.append(self._row(record.result.call, serves, start, now, state))
+            for oid in serves:
+                self._check_done(oid, world, now)
+            for obj, (_, clause) in list(self._putdowns.items()):
+                if clause.holds(world):
+                    del self._putdowns[obj]
+            self._deliver_due()
+
+    # internals (under the lock) -----------------------------------------------------------------
+    def _plan_calls(self) -> tuple[SkillCall, ...]:
+        plan = self.executor.last_plan
+        return () if plan is None else plan.calls
+
+    def _new_plan(self) -> None:
+        """The executor made a plan: what each step serves, and each order's ETA."""
+        plan = self.executor.last_plan
+        assert plan is not None
+        about = {i: things(self._goals[i]) for i in self._serving_ids if i in self._goals}
+        serves = serving(plan.calls, about)
+        steps = plan.schedule.steps if plan.schedule is not None else ()
+        times = [(s.start_s, s.end_s, s.robot) for s in steps]
+        if len(times) != len(plan.calls):
+            times = [(0.0, 0.0, str(c.binding.get("robot"))) for c in plan.calls]
+        base = self.rt.now()
+        self._plan = _Plan(plan.calls, serves, base, times)
+        for oid in about:
+            ends = [base + times[i][1] for i, s in enumerate(serves) if oid in s]
+            o = self._orders[oid]
+            eta = max(ends) if ends else None
+            if o.state is OrderState.QUEUED:
+                self._emit(
+                    o.changed(state=OrderState.PLANNED, eta_s=eta),
+                    "" if eta is None else f"eta {eta:.1f} s",
+                )
+            else:
+                self._orders[oid] = o.changed(eta_s=eta)
+
+    def _rest_of_plan(self) -> tuple[SkillCall, ...]:
+        p = self._plan
+        if p is None:
+            return ()
+        return tuple(c for i, c in enumerate(p.calls) if i not in p.started)
+
+    def _settle(self, ids: Sequence[str], result: RunResult | None) -> None:
+        """After a run of the orders ``ids``: done what holds; put-downs of cancelled orders;
+        failures (alone: failed; in a merge: each planned alone next)."""
+        world = self._snapshot = self.executor.world.copy()
+        now = self.rt.now()
+        for oid in ids:
+            self._check_done(oid, world, now)
+        for obj, (_, clause) in list(self._putdowns.items()):
+            if clause.holds(world):
+                del self._putdowns[obj]
+        for oid in [
+            i
+            for i, o in self._orders.items()
+            if o.state is OrderState.CANCELLED and i in self._await_put
+        ]:
+            self._put_down_now(oid, world)
+        if result is None or result.ok:
+            return
+        left = [i for i in ids if i in self._goals]
+        if not left and self._putdowns:  # only put-downs failed: leave the objects held
+            log.warning("put-down failed: %s", result.message)
+            self._putdowns.clear()
+        if len(left) == 1 or (left and left[0] in self._suspects):
+            oid = left[0]
+            self._fail(oid, result.message, now)
+            if oid in self._suspects:
+                self._suspects.remove(oid)
+        elif left:
+            self._suspects = left + [s for s in self._suspects if s not in left]
+
+    def _check_done(self, oid: str, world: World, now: float) -> None:
+        goal = self._goals.get(oid)
+        if goal is not None and goal.holds(world):
+            o = self._orders[oid]
+            del self._goals[oid]
+            if oid in self._suspects:
+                self._suspects.remove(oid)
+            started = o.started_s if o.started_s is not None else now
+            self._emit(
+                o.changed(state=OrderState.DONE, finished_s=now, started_s=started, eta_s=now), ""
+            )
+
+    def _fail(self, oid: str, reason: str, now: float) -> None:
+        self._goals.pop(oid, None)
+        o = self._orders[oid]
+        self._emit(
+            o.changed(state=OrderState.FAILED, finished_s=now, reason=reason, eta_s=None), reason
+        )
+
+    def _pending_put_down(self, oid: str, goal: Goal) -> None:
+        """The cancelled order ``oid`` was running: once the running steps end, an object a
+        robot holds for it (and no other order needs) is put down (:meth:`_put_down_now`)."""
+        self._await_put.add(oid)
+        self._cancelled_things[oid] = things(goal)
+
+    def _put_down_now(self, oid: str, world: World) -> None:
+        self._await_put.discard(oid)
+        needed = set().union(*(things(g) for g in self._goals.values())) if self._goals else set()
+        places = []
+        for obj in sorted(self._cancelled_things.pop(oid, frozenset())):
+            robot = holder_of(world, obj) if obj in world.objects else None
+            if robot is None or obj in needed:
+                continue
+            surface = put_down_place(world, obj, robot)
+            if surface is None:
+                log.warning("order %s: no surface has room for %s; %s keeps it", oid, obj, robot)
+                continue
+            self._putdowns[obj] = (oid, Atom("on", (obj, surface)))
+            places.append(f"{world.objects[obj].label} on the {world.surfaces[surface].label}")
+        if places:
+            o = self._orders[oid]
+            where = ", ".join(places)
+            self._emit(o.changed(put_down=where), f"put down: {where}")
+            self._changed = True
+
+    def _plan_set(self) -> list[str]:
+        """The orders planned next: one suspect alone, else the first by priority, deadline and
+        submission, at most :data:`MERGE_PER_ROBOT` per acting robot."""
+        if self._suspects:
+            return self._suspects[:1]
+        hand = [self._orders[i] for i in self._goals]
+        hand.sort(
+            key=lambda o: (-o.priority, o.due_s if o.due_s is not None else float("inf"), o.number)
+        )
+        limit = MERGE_PER_ROBOT * max(1, len(self.rt.acting))
+        return [o.id for o in hand[:limit]]
+
+    def _in_hand(self) -> bool:
+        return bool(self._goals or self._putdowns or self._await_put)
+
+    def _deliver_due(self) -> None:
+        now = self.rt.now()
+        while self._arrivals and self._arrivals[0].at_s <= now + 1e-9:
+            a = self._arrivals.pop(0)
+            try:
+                self.submit(a.goal, a.priority, a.robot, a.deadline_s, at_s=a.at_s)
+            except OrderRefused as e:
+                self.refusals.append((a, str(e)))
+
+    def _emit(self, order: Order, detail: str) -> None:
+        old = self._orders.get(order.id)
+        self._orders[order.id] = order
+        t = self.rt.now()
+        self.rt.store.record_order(order.to_json(), t)
+        if old is not None and old.state is order.state and detail == "":
+            return
+        event = OrderEvent(len(self._events), order.id, order.state, t, detail)
+        self._events.append(event)
+        self.rt.trace.write("order", **event.to_json())
+        for callback in list(self._subscribers):
+            try:
+                callback(event)
+            except Exception:  # a subscriber's bug must not stop the fleet
+                log.exception("order event subscriber failed")
+
+    def _row(
+        self, call: SkillCall, serves: Sequence[str], start: float, end: float, state: str
+    ) -> dict[str, object]:
+        return {
+            "robot": str(call.binding.get("robot")),
+            "skill": call.skill,
+            "orders": list(serves),
+            "start_s": round(start, 3),
+            "end_s": round(end, 3),
+            "state": state,
+        }
+
+    def _keep_pace(self) -> None:
+        """In the worker with a pace: wait until the wall clock catches the simulated one (an
+        order or a cancel cuts the wait short)."""
+        if self._pace is None:
+            return
+        with self._lock:
+            wall0, sim0 = self._anchor
+            while not (self._changed or self._closed):
+                ahead = (self.rt.now() - sim0) / self._pace - (time.monotonic() - wall0)
+                if ahead <= 0:
+                    break
+                self._wake.wait(min(ahead, 0.5))
+
+    def _anchor_idle(self) -> None:
+        """Paced: the clock may lag the wall after computing; idle time counts from now."""
+        if self._pace is not None:
+            self._anchor = (time.monotonic(), self.rt.now())
+
+    def _robot(self, name: str, world: World) -> str:
+        key = name.strip().lower()
+        for r in world.robots.values():
+            if key in (r.id.lower(), r.label.lower()):
+                if r.id not in self.rt.acting:
+                    break
+                return r.id
+        raise OrderRefused(
+            f"robot {name!r} is not one of the fleet's robots; choose one of {', '.join(self.rt.acting)} or leave it out"
+        )
+
+    def _parse(self, text: str, robot: str | None, world: World) -> Goal:
+        acting = self.rt.acting
+        implied = robot or (acting[0] if len(acting) == 1 else None)
+        try:
+            goal = parse_goal(text, world, implied)
+        except BadInputError as e:
+            raise OrderRefused(f"order refused: {e}") from e
+        if robot is not None:
+            mine = [(t, robot) for t in sorted(things(goal)) if t in world.objects]
+            goal = Goal(
+                goal.clauses,
+                goal.text,
+                goal.distinct,
+                goal.cleared,
+                tuple(dict.fromkeys([*goal.handlers, *mine])),
+            )
+        return goal
+
+    def _check(self, goal: Goal, text: str, world: World) -> None:
+        """Refuse a goal no acting robot can reach, or one that contradicts an order in hand."""
+        refusal = check_goal(world, goal, self.rt.acting)
+        if refusal is not None:
+            raise OrderRefused(f"order refused: {refusal}")
+        from domain.goals.check import check_consistent
+
+        for oid, other in self._goals.items():
+            try:
+                check_consistent(conjunction([other, goal]), world)
+            except BadInputError as e:
+                theirs = self._orders[oid].goal
+                raise OrderRefused(
+                    f"order refused: it contradicts order {oid} ({theirs!r}) in hand: {e}."
+                    f" Cancel {oid} first, or submit this once {oid} is done"
+                ) from e
+
+
+def open_fleet(
+    source: str | Path,
+    *,
+    robot: str | None = None,
+    backend: str = "symbolic",
+    folder: Path,
+    options: RunOptions | None = None,
+    resume: bool = False,
+) -> Fleet:
+    """A fleet over scenario ``source`` (a bundled name or a .toml path) with the ``robot``
+    choice of :func:`planner.open_session`, on ``backend`` (``symbolic`` or ``sim``), keeping
+    its run folder in ``folder`` (empty or absent; ``resume=True``: the folder of a fleet that
+    stopped or crashed, continued with its orders). options: how steps run (seed, faults,
+    planner, replanning budget); its backend is ``backend``."""
+    rt, orders, events = open_runtime(source, robot, backend, Path(folder), options, resume)
+    fleet = Fleet(rt, orders, events)
+    return fleet
