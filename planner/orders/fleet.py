@@ -85,9 +85,16 @@ class Fleet:
     :meth:`cancel` may be called from any thread while :meth:`start`'s worker runs."""
 
     def __init__(
-        self, rt: Runtime, orders: Iterable[Order] = (), events: Iterable[OrderEvent] = ()
+        self,
+        rt: Runtime,
+        orders: Iterable[Order] = (),
+        events: Iterable[OrderEvent] = (),
+        merge: bool = True,
     ) -> None:
+        """merge: plan new orders into the running plan (False: each order waits until the
+        fleet is idle and runs alone, in submission order: the batch baseline of the bench)."""
         self.rt = rt
+        self.merge = merge
         self.executor: Executor = rt.executor
         self.executor.progress = self._on_step
         self.executor.committed = self._on_commit
@@ -230,7 +237,7 @@ class Fleet:
                 self._emit(order, "already true when submitted")
             else:
                 self._emit(order, f"priority {priority}")
-                self._changed = True
+                self._changed = self._changed or self.merge
             self._wake.notify_all()
             return order
 
@@ -520,6 +527,8 @@ class Fleet:
         if self._suspects:
             return self._suspects[:1]
         hand = [self._orders[i] for i in self._goals]
+        if not self.merge:
+            return [min(hand, key=lambda o: o.number).id] if hand else []
         hand.sort(
             key=lambda o: (-o.priority, o.due_s if o.due_s is not None else float("inf"), o.number)
         )
@@ -639,12 +648,13 @@ def open_fleet(
     folder: Path,
     options: RunOptions | None = None,
     resume: bool = False,
+    merge: bool = True,
 ) -> Fleet:
     """A fleet over scenario ``source`` (a bundled name or a .toml path) with the ``robot``
     choice of :func:`planner.open_session`, on ``backend`` (``symbolic`` or ``sim``), keeping
     its run folder in ``folder`` (empty or absent; ``resume=True``: the folder of a fleet that
     stopped or crashed, continued with its orders). options: how steps run (seed, faults,
-    planner, replanning budget); its backend is ``backend``."""
+    planner, replanning budget); its backend is ``backend``. merge: see :class:`Fleet`."""
     rt, orders, events = open_runtime(source, robot, backend, Path(folder), options, resume)
-    fleet = Fleet(rt, orders, events)
+    fleet = Fleet(rt, orders, events, merge)
     return fleet

@@ -10,6 +10,7 @@ from planner.cli.bench import (
     lab,
     layouts,
     makespan,
+    orders,
     perception,
     planning,
     primitives,
@@ -21,7 +22,7 @@ from planner.cli.bench import (
 
 BENCHES = (
     planning, trials, reliability, layouts, primitives, render, export, run, lab, makespan,
-    perception, fleet,
+    perception, fleet, orders,
 )  # fmt: skip
 
 
