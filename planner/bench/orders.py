@@ -44,6 +44,7 @@ class ModeResult:
     latency_p95_s: float | None
     utilisation: float
     first_step_wait_p95_s: float | None  # arrival -> its first step [s]
+    drain_idle: float  # robot time idle while running steps finished for a merge, of all
     span_s: float
     lost: int
     duplicated: int
@@ -97,6 +98,7 @@ def run_mode(
         rows = fleet.schedule()
         contacts = fleet.executor.dispatcher.contacts
         robots = len(fleet.rt.acting)
+        drain = fleet.drain_idle_s
         refused = len(fleet.refusals)
     finally:
         fleet.close()
@@ -119,6 +121,7 @@ def run_mode(
         _pct(lat, 95),
         busy / (robots * span),
         _pct(waits, 95),
+        drain / (robots * span),
         span,
         lost,
         dup,
@@ -220,6 +223,7 @@ def summary(
         "latency_p95_ratio": ratio(merged.latency_p95_s, batch.latency_p95_s),
         "utilisation": round(merged.utilisation, 3),
         "batch_utilisation": round(batch.utilisation, 3),
+        "drain_idle": round(merged.drain_idle, 3),
         "lost": merged.lost + batch.lost,
         "duplicated": merged.duplicated + batch.duplicated,
         "robot_contacts": merged.robot_contacts + batch.robot_contacts,
@@ -233,7 +237,7 @@ def format_table(s: dict[str, Any]) -> str:
     """The two modes side by side, with the ratios."""
     keys = (
         "done", "failed", "refused", "throughput_per_h", "latency_p50_s", "latency_p95_s",
-        "utilisation", "first_step_wait_p95_s", "span_s", "lost", "duplicated",
+        "utilisation", "first_step_wait_p95_s", "drain_idle", "span_s", "lost", "duplicated",
         "robot_contacts", "wall_s",
     )  # fmt: skip
     lines = [

@@ -38,7 +38,14 @@ from domain.world.model import World
 from planner.execution.executor import Executor, RunResult, StepRecord
 from planner.execution.options import RunOptions
 from planner.orders.errors import OrderError, OrderRefused
-from planner.orders.goals import conjunction, holder_of, put_down_place, serving, things
+from planner.orders.goals import (
+    conjunction,
+    holder_of,
+    places,
+    put_down_place,
+    serving,
+    things,
+)
 from planner.orders.model import Order, OrderEvent, OrderState
 from planner.orders.runtime import Runtime, open_runtime
 from planner.planning.reachability import check_goal
@@ -67,6 +74,36 @@ class Arrival:
     priority: int = 0
     robot: str | None = None
     deadline_s: float | None = None
+    cancel: str | None = None  # not an order: the cancel of this order id
+
+
+@dataclass(frozen=True)
+class StepRow:
+    """One step on the Gantt: robot, skill, the orders it serves, start and end [s on the
+    fleet's clock], state (done, failed, running, planned)."""
+
+    robot: str
+    skill: str
+    orders: tuple[str, ...]
+    start_s: float
+    end_s: float
+    state: str
+
+    @classmethod
+    def of(
+        cls, call: SkillCall, serves: Sequence[str], start: float, end: float, state: str
+    ) -> StepRow:
+        return cls(str(call.binding.get("robot")), call.skill, tuple(serves), start, end, state)
+
+    def to_json(self) -> dict[str, object]:
+        return {
+            "robot": self.robot,
+            "skill": self.skill,
+            "orders": list(self.orders),
+            "start_s": round(self.start_s, 3),
+            "end_s": round(self.end_s, 3),
+            "state": self.state,
+        }
 
 
 @dataclass
@@ -111,15 +148,17 @@ class Fleet:
         self._suspects: list[str] = []  # unfinished orders of a failed merge: planned alone
         self._putdowns: dict[str, tuple[str, Atom]] = {}  # object -> (cancelled order, clause)
         self._await_put: set[str] = set()  # cancelled while running: put down after the drain
-        self._cancelled_things: dict[str, frozenset[str]] = {}
+        self._cancelled: dict[str, Goal] = {}  # their goals, until put down
         self._serving_ids: list[str] = []
         self._plan: _Plan | None = None
         self._hint: tuple[SkillCall, ...] = ()
-        self._history: list[dict[str, object]] = []  # Gantt rows of started steps
+        self._history: list[StepRow] = []  # the steps committed, for the Gantt
         # by robot: the step running, the orders it serves, its start and estimated end [s]
         self._running: dict[str, tuple[SkillCall, tuple[str, ...], float, float]] = {}
         self._arrivals: list[Arrival] = []
         self.refusals: list[tuple[Arrival, str]] = []  # arrivals refused (run_until_idle)
+        self.drain_idle_s = 0.0  # [robot s] robots idle while running steps finished for a merge
+        self._halt_s = 0.0
         self._snapshot = self.executor.world.copy()
         self._pace: float | None = None
         self._anchor = (time.monotonic(), self.now_s())
@@ -185,7 +224,7 @@ class Fleet:
         the fleet's clock] and state: ``done`` / ``failed`` (committed), ``running`` (end: its
         estimate) or ``planned`` (the plan's estimate)."""
         with self._lock:
-            rows = [dict(r) for r in self._history]
+            rows = [r.to_json() for r in self._history]
             for call, serves, start, end in self._running.values():
                 rows.append(self._row(call, serves, start, end, "running"))
             p = self._plan
@@ -294,13 +333,19 @@ class Fleet:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def run_until_idle(self, arrivals: Sequence[Arrival] = ()) -> list[Order]:
+    def run_until_idle(
+        self, arrivals: Sequence[Arrival] = (), cancels: Sequence[tuple[float, str]] = ()
+    ) -> list[Order]:
         """Without a thread: take ``arrivals`` as the clock passes their times (a refused one
-        goes to :attr:`refusals`), jump the clock to the next arrival when nothing is in hand,
-        and return every order once all are finished and no arrival is left."""
+        goes to :attr:`refusals`) and make the ``cancels`` ((time [s], order id)) at theirs
+        (one of an order finished by then is left out), jump the clock to the next arrival
+        when nothing is in hand, and return every order once all are finished and no arrival
+        is left."""
         with self._lock:
             for a in arrivals:
                 bisect.insort(self._arrivals, a, key=lambda x: x.at_s)
+            for at, oid in cancels:
+                bisect.insort(self._arrivals, Arrival(at, "", cancel=oid), key=lambda x: x.at_s)
         while True:
             with self._lock:
                 self._deliver_due()
@@ -345,7 +390,8 @@ class Fleet:
         except _Closing:
             pass
         except OrdersChanged:
-            pass
+            with self._lock:
+                self._count_drain()
         finally:
             with self._lock:
                 self._busy = False
@@ -365,7 +411,7 @@ class Fleet:
                 self._new_plan()
             self._deliver_due()
             if self._changed:
-                raise OrdersChanged()
+                raise self._stop()
             p = self._plan
             assert p is not None
             now = self.rt.now()
@@ -390,7 +436,7 @@ class Fleet:
             if self._closed:
                 raise _Closing()
             if self._changed:
-                raise OrdersChanged()
+                raise self._stop()
             if self._pace is not None:
                 return now + TICK_S * self._pace
             return self._arrivals[0].at_s if self._arrivals else None
@@ -403,7 +449,7 @@ class Fleet:
             now = self.rt.now()
             _, serves, start, _ = self._running.pop(robot, (None, (), now, now))
             state = "done" if record.result.ok else "failed"
-            self._history.append(self._row(record.result.call, serves, start, now, state))
+            self._history.append(StepRow.of(record.result.call, serves, start, now, state))
             for oid in serves:
                 self._check_done(oid, world, now)
             for obj, (_, clause) in list(self._putdowns.items()):
@@ -412,6 +458,20 @@ class Fleet:
             self._deliver_due()
 
     # internals (under the lock) -----------------------------------------------------------------
+    def _stop(self) -> OrdersChanged:
+        """The stop for a change of the orders; the robots' wait while the running steps
+        finish is counted from now (:attr:`drain_idle_s`)."""
+        self._halt_s = self.rt.now()
+        return OrdersChanged()
+
+    def _count_drain(self) -> None:
+        """Add the robot time idle between the last stop and the end of its drain: each acting
+        robot from the stop, or the end of its step running then, to the last such end."""
+        end, t0 = self.rt.now(), self._halt_s
+        for robot in self.rt.acting:
+            ends = [r.end_s for r in self._history if r.robot == robot and r.end_s > t0]
+            self.drain_idle_s += end - max([t0, *ends])
+
     def _plan_calls(self) -> tuple[SkillCall, ...]:
         plan = self.executor.last_plan
         return () if plan is None else plan.calls
@@ -499,25 +559,28 @@ class Fleet:
         """The cancelled order ``oid`` was running: once the running steps end, an object a
         robot holds for it (and no other order needs) is put down (:meth:`_put_down_now`)."""
         self._await_put.add(oid)
-        self._cancelled_things[oid] = things(goal)
+        self._cancelled[oid] = goal
 
     def _put_down_now(self, oid: str, world: World) -> None:
         self._await_put.discard(oid)
         needed = set().union(*(things(g) for g in self._goals.values())) if self._goals else set()
-        places = []
-        for obj in sorted(self._cancelled_things.pop(oid, frozenset())):
+        goal = self._cancelled.pop(oid, None)
+        if goal is None:
+            return
+        left = []
+        for obj in sorted(things(goal)):
             robot = holder_of(world, obj) if obj in world.objects else None
             if robot is None or obj in needed:
                 continue
-            surface = put_down_place(world, obj, robot)
+            surface = put_down_place(world, obj, robot, places(goal))
             if surface is None:
                 log.warning("order %s: no surface has room for %s; %s keeps it", oid, obj, robot)
                 continue
             self._putdowns[obj] = (oid, Atom("on", (obj, surface)))
-            places.append(f"{world.objects[obj].label} on the {world.surfaces[surface].label}")
-        if places:
+            left.append(f"{world.objects[obj].label} on the {world.surfaces[surface].label}")
+        if left:
             o = self._orders[oid]
-            where = ", ".join(places)
+            where = ", ".join(left)
             self._emit(o.changed(put_down=where), f"put down: {where}")
             self._changed = True
 
@@ -542,6 +605,10 @@ class Fleet:
         now = self.rt.now()
         while self._arrivals and self._arrivals[0].at_s <= now + 1e-9:
             a = self._arrivals.pop(0)
+            if a.cancel is not None:
+                if not self.order(a.cancel).state.final:
+                    self.cancel(a.cancel)
+                continue
             try:
                 self.submit(a.goal, a.priority, a.robot, a.deadline_s, at_s=a.at_s)
             except OrderRefused as e:
@@ -566,14 +633,7 @@ class Fleet:
     def _row(
         self, call: SkillCall, serves: Sequence[str], start: float, end: float, state: str
     ) -> dict[str, object]:
-        return {
-            "robot": str(call.binding.get("robot")),
-            "skill": call.skill,
-            "orders": list(serves),
-            "start_s": round(start, 3),
-            "end_s": round(end, 3),
-            "state": state,
-        }
+        return StepRow.of(call, serves, start, end, state).to_json()
 
     def _keep_pace(self) -> None:
         """In the worker with a pace: wait until the wall clock catches the simulated one (an

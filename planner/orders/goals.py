@@ -9,12 +9,12 @@
   an order's things serves it; a step naming none (a drive) serves what its robot's next step
   serves (its last one's when none follows);
 - :func:`put_down_place`: where a robot leaves an object it holds for a cancelled order: the
-  surface of the station nearest to it that has room for the object.
+  surface of the station nearest to it that has room for the object (not one the order named).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 
 from domain.goals.capacity import has_room
 from domain.goals.goal import Goal, options_of
@@ -36,6 +36,11 @@ def conjunction(goals: Sequence[Goal], text: str = "") -> Goal:
         cleared += [s for s in g.cleared if s not in cleared]
         handlers += [h for h in g.handlers if h not in handlers]
     return Goal(tuple(clauses), text, tuple(distinct), tuple(cleared), tuple(handlers))
+
+
+def places(goal: Goal) -> frozenset[str]:
+    """The places ``goal``'s clauses name (each option's last argument)."""
+    return frozenset(a.args[-1] for c in goal.clauses for a in options_of(c) if len(a.args) > 1)
 
 
 def things(goal: Goal) -> frozenset[str]:
@@ -84,12 +89,13 @@ def holder_of(world: World, obj: str) -> str | None:
     return None
 
 
-def put_down_place(world: World, obj: str, robot: str) -> str | None:
-    """The station surface nearest to ``robot`` with room for ``obj`` (None: none has)."""
+def put_down_place(world: World, obj: str, robot: str, avoid: Collection[str] = ()) -> str | None:
+    """The station surface nearest to ``robot`` with room for ``obj``, other than ``avoid``
+    (the places the cancelled order named: a cancel does not deliver); None: none has."""
     here = world.robot(robot).pose
     best: tuple[float, str] | None = None
     for s in world.surfaces.values():
-        if s.station is None or s.carried_by is not None:
+        if s.station is None or s.carried_by is not None or s.id in avoid:
             continue
         items = [o.id for o in world.objects_on(s.id)] + [obj]
         if not has_room(world, s.id, items):

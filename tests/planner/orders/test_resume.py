@@ -1,0 +1,71 @@
+"""Nothing lost: a fleet killed with SIGKILL mid-run continues its orders when reopened."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+from planner import open_fleet
+from planner.bench.orders import count_lost
+from planner.orders import OrderState
+
+CHILD = textwrap.dedent(
+    """
+    import sys, time
+    from pathlib import Path
+    from planner import open_fleet
+
+    fleet = open_fleet("factory_trio", robot="pr2", backend="symbolic", folder=Path(sys.argv[1]))
+    for goal in sys.argv[2:]:
+        fleet.submit(goal)
+
+    def hold(event):  # the second order is under way: say so, then wait to be killed
+        if event.order == "o2" and event.state.value == "running":
+            print("running", flush=True)
+            time.sleep(120)
+
+    fleet.subscribe(hold)
+    fleet.run_until_idle()
+    print("finished", flush=True)
+    """
+)
+GOALS = [
+    "full rotor box on packing table",
+    "motor housing on assembly table",
+    "screw box on press table",
+    "finished pump on warehouse table",
+]
+
+
+def test_orders_queued_and_running_at_a_kill_9_all_end_done_after_a_restart(tmp_path: Path) -> None:
+    folder = tmp_path / "fleet"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    child = subprocess.Popen(
+        [sys.executable, "-c", CHILD, str(folder), *GOALS],
+        stdout=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+    try:
+        assert child.stdout is not None
+        assert child.stdout.readline().strip() == "running"
+        child.send_signal(signal.SIGKILL)
+    finally:
+        child.wait(timeout=60)
+    assert child.returncode == -signal.SIGKILL
+
+    fleet = open_fleet("factory_trio", backend="symbolic", folder=folder, resume=True)
+    try:
+        before = {o.id: o.state for o in fleet.orders()}
+        assert sorted(before) == ["o1", "o2", "o3", "o4"]
+        assert OrderState.QUEUED in before.values() and before["o2"] is OrderState.RUNNING
+        fleet.run_until_idle()
+        assert [o.state for o in fleet.orders()] == [OrderState.DONE] * 4
+        assert count_lost(fleet) == (0, 0)
+        assert fleet.submit("packing box on press table").id == "o5"  # numbering goes on
+    finally:
+        fleet.close()
