@@ -439,7 +439,9 @@ class Fleet:
                 raise self._stop()
             if self._pace is not None:
                 return now + TICK_S * self._pace
-            return self._arrivals[0].at_s if self._arrivals else None
+            if not self._arrivals:
+                return None
+            return self._arrivals[0].at_s - self.rt.offset_s  # on the dispatcher's clock
 
     def _on_commit(self, record: StepRecord) -> None:
         self._keep_pace()
