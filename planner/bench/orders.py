@@ -19,6 +19,7 @@ import math
 import random
 import tempfile
 import time
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -39,6 +40,7 @@ class ModeResult:
     failed: int
     cancelled: int
     refused: int
+    refused_by: dict[str, int]  # contradiction (with an order in hand), capacity, reach, other
     throughput_per_h: float
     latency_p50_s: float | None
     latency_p95_s: float | None
@@ -100,6 +102,7 @@ def run_mode(
         robots = len(fleet.rt.acting)
         drain = fleet.drain_idle_s
         refused = len(fleet.refusals)
+        refused_by = dict(Counter(refusal_kind(why) for _, why in fleet.refusals))
     finally:
         fleet.close()
     done = [o for o in orders if o.state is OrderState.DONE]
@@ -116,6 +119,7 @@ def run_mode(
         sum(o.state is OrderState.FAILED for o in orders),
         sum(o.state is OrderState.CANCELLED for o in orders),
         refused,
+        refused_by,
         len(done) / span * 3600.0,
         _pct(lat, 50),
         _pct(lat, 95),
@@ -128,6 +132,17 @@ def run_mode(
         contacts,
         time.perf_counter() - t0,
     )
+
+
+def refusal_kind(message: str) -> str:
+    """What a refusal was for, from the fleet's message: a contradiction with an order in
+    hand, a surface's capacity, a robot's reach, or other."""
+    if "contradicts order" in message:
+        return "contradiction"
+    for kind in ("capacity", "reach"):
+        if f"({kind})" in message:
+            return kind
+    return "other"
 
 
 def _length(row: dict[str, object]) -> float:
@@ -213,6 +228,7 @@ def summary(
         "done": merged.done,
         "failed": merged.failed,
         "refused": merged.refused,
+        "refused_by": merged.refused_by,
         "throughput_per_h": round(merged.throughput_per_h, 2),
         "batch_throughput_per_h": round(batch.throughput_per_h, 2),
         "throughput_ratio": ratio(merged.throughput_per_h, batch.throughput_per_h),

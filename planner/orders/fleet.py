@@ -30,12 +30,12 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from domain.errors import BadInputError
+from domain.errors import BadInputError, SkillplanError
 from domain.goals.goal import Goal
 from domain.goals.parse import parse_goal
 from domain.predicates import Atom
 from domain.world.model import World
-from planner.execution.executor import Executor, RunResult, StepRecord
+from planner.execution.executor import Executor, StepRecord
 from planner.execution.options import RunOptions
 from planner.orders.errors import OrderError, OrderRefused
 from planner.orders.goals import (
@@ -384,21 +384,27 @@ class Fleet:
             self._changed, self._busy = False, True
             self._serving_ids = ids
             hint, self._hint = self._hint, ()
-        result: RunResult | None = None
+        failure: str | None = (
+            None  # why the orders ``ids`` were not reached (None: reached, or cut)
+        )
         try:
             result = self.executor.run(goal, hint)
+            failure = None if result.ok else result.message
         except _Closing:
             pass
         except OrdersChanged:
             with self._lock:
                 self._count_drain()
+        except SkillplanError as e:  # bad input found while planning: the orders' fault
+            log.warning("orders %s: %s", ", ".join(ids), e)
+            failure = str(e)
         finally:
             with self._lock:
                 self._busy = False
                 self._anchor_idle()
                 self._hint = self._rest_of_plan()
                 self._plan = None
-                self._settle(ids, result)
+                self._settle(ids, failure)
 
     # hooks (the worker's thread, inside executor.run) -------------------------------------------
     def _on_step(self, k: int, n: int, call: SkillCall, elapsed_s: float) -> None:
@@ -508,9 +514,9 @@ class Fleet:
             return ()
         return tuple(c for i, c in enumerate(p.calls) if i not in p.started)
 
-    def _settle(self, ids: Sequence[str], result: RunResult | None) -> None:
+    def _settle(self, ids: Sequence[str], failure: str | None) -> None:
         """After a run of the orders ``ids``: done what holds; put-downs of cancelled orders;
-        failures (alone: failed; in a merge: each planned alone next)."""
+        a ``failure`` (alone: the order failed; in a merge: each planned alone next)."""
         world = self._snapshot = self.executor.world.copy()
         now = self.rt.now()
         for oid in ids:
@@ -524,15 +530,15 @@ class Fleet:
             if o.state is OrderState.CANCELLED and i in self._await_put
         ]:
             self._put_down_now(oid, world)
-        if result is None or result.ok:
+        if failure is None:
             return
         left = [i for i in ids if i in self._goals]
         if not left and self._putdowns:  # only put-downs failed: leave the objects held
-            log.warning("put-down failed: %s", result.message)
+            log.warning("put-down failed: %s", failure)
             self._putdowns.clear()
         if len(left) == 1 or (left and left[0] in self._suspects):
             oid = left[0]
-            self._fail(oid, result.message, now)
+            self._fail(oid, failure, now)
             if oid in self._suspects:
                 self._suspects.remove(oid)
         elif left:

@@ -29,7 +29,7 @@ def test_bench_orders_json_has_the_keys_and_loses_nothing(
     argv = ["bench", "orders", "--orders", "2", "--rate", "4", "--backend", "symbolic"]
     assert main([*argv, "--json", "--out", str(tmp_path / "out")]) == 0
     result = json.loads(capsys.readouterr().out)
-    assert KEYS <= set(result)
+    assert set(result) >= KEYS
     assert result["orders"] == 2 and result["done"] + result["refused"] + result["failed"] == 2
     assert result["lost"] == 0 and result["duplicated"] == 0
     assert result["batch"]["orders"] == 2
