@@ -11,7 +11,7 @@ import threading
 from collections.abc import Sequence
 
 from domain.errors import SkillplanError
-from planner.cli import bench, export, plan, render, run, scenarios, schema, serve, task
+from planner.cli import bench, export, order, plan, render, run, scenarios, schema, serve, task
 from planner.cli.common import (
     EPILOG,
     EXIT_BAD_INPUT,
@@ -20,7 +20,7 @@ from planner.cli.common import (
     EXIT_TERMINATED,
 )
 
-COMMANDS = (scenarios, plan, export, run, task, render, serve, bench, schema)
+COMMANDS = (scenarios, plan, export, run, task, render, serve, order, bench, schema)
 
 
 def build_parser() -> argparse.ArgumentParser:

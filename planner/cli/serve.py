@@ -16,10 +16,11 @@ LOCAL_HOSTS = {"localhost"}
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "serve",
-        help="the web console: goal, plan, live run, map, world table, history",
+        help="the web console: goal, plan, live run, map, world table, history, orders",
         description="Serve the operator's console: a web page to state a goal, see how it "
         "resolves and its plan, run it on the sim or symbolic backend and watch the robots and "
-        "the world, and the JSON API behind it (OpenAPI at /api/openapi.json).",
+        "the world, give orders to one long-lived fleet while it works (its folder RUNS/fleet-SCENARIO; a "
+        "restart continues it), and the JSON API behind it (OpenAPI at /api/openapi.json).",
         epilog=EPILOG,
     )
     p.add_argument(
@@ -50,6 +51,21 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="BYTES",
         help=f"largest request body, e.g. an uploaded scenario (default {MAX_UPLOAD_BYTES})",
     )
+    p.add_argument(
+        "--fleet-backend",
+        choices=("symbolic", "sim"),
+        default="symbolic",
+        help="the backend of the fleet that takes orders (/api/orders, `skillplan order`; "
+        "default symbolic)",
+    )
+    p.add_argument(
+        "--pace",
+        type=float,
+        default=1.0,
+        metavar="X",
+        help="the fleet's clock runs at most X simulated seconds per second (default 1: real "
+        "time; 0: as fast as it computes)",
+    )
     p.set_defaults(run=run)
 
 
@@ -71,6 +87,8 @@ def check(args: argparse.Namespace) -> None:
         )
     if not 0 < args.port < 65536:
         raise BadInputError(f"--port must be 1..65535, found {args.port}")
+    if args.pace < 0:
+        raise BadInputError(f"--pace must be >= 0 (0: as fast as it computes), found {args.pace}")
     if args.max_upload < 1024:
         raise BadInputError(f"--max-upload must be at least 1024 bytes, found {args.max_upload}")
 
@@ -81,7 +99,10 @@ def run(args: argparse.Namespace) -> int:
 
     from planner.console import Settings, create_app
 
-    settings = Settings(args.runs, args.token, args.scenario, args.max_upload)
+    pace = args.pace or None
+    settings = Settings(
+        args.runs, args.token, args.scenario, args.max_upload, args.fleet_backend, pace
+    )
     app = create_app(settings)  # a bad SCENARIO is refused here, before binding
     fragment = f"#token={args.token}" if args.token else ""
     say(f"skillplan console on http://{args.host}:{args.port}/{fragment}  (Ctrl-C stops it)")

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import logging
 import tempfile
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from pathlib import Path
 
 from fastapi import Depends, FastAPI, Request
@@ -19,8 +21,9 @@ from fastapi.staticfiles import StaticFiles
 from domain.errors import SkillplanError
 from planner.console.catalogue import Catalogue
 from planner.console.errors import ConsoleError
+from planner.console.fleet import FleetHost, FleetSpec
 from planner.console.history import History
-from planner.console.routers import plans, runs, scenarios
+from planner.console.routers import orders, plans, runs, scenarios
 from planner.console.runs import RunManager, StepGate
 from planner.console.security import BodyLimit, require_token
 from planner.console.settings import Settings
@@ -33,25 +36,38 @@ STATIC = Path(__file__).parent / "static"
 def create_app(settings: Settings, step_gate: StepGate | None = None) -> FastAPI:
     """The app; ``step_gate(run_id, k)`` is called before each step of a run (tests use it
     to hold a run at a step)."""
+    upload_dir = Path(tempfile.mkdtemp(prefix="skillplan-uploads-"))
+    catalogue = Catalogue(upload_dir, settings.scenario)
+    first = catalogue.entry(catalogue.default)
+    spec = FleetSpec(first.name, first.source, settings.fleet_backend, settings.pace)
+    fleet = FleetHost(settings.runs_root, spec)
+
+    @asynccontextmanager
+    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
+        yield
+        fleet.close()  # the running steps finish and commit
+
     app = FastAPI(
         title="skillplan console",
         version="1",
-        description="State a goal, see the plan, run it, watch the robots and the world. "
-        "The same JSON as the CLI's --json.",
+        description="State a goal, see the plan, run it, watch the robots and the world; "
+        "give orders to the fleet while it works. The same JSON as the CLI's --json.",
         openapi_url=None,  # served below, behind the token like every other /api call
         docs_url=None,  # the Swagger and ReDoc pages load scripts from a CDN: not here
         redoc_url=None,
+        lifespan=lifespan,
     )
-    upload_dir = Path(tempfile.mkdtemp(prefix="skillplan-uploads-"))
+    fleet.resume_if_there()  # a server restarted after a crash continues the orders it had
     app.state.settings = settings
     app.state.console = Console(
         settings,
-        Catalogue(upload_dir, settings.scenario),
-        RunManager(settings.runs_root, step_gate),
+        catalogue,
+        RunManager(settings.runs_root, step_gate, fleet),
         History(settings.runs_root),
+        fleet,
     )
     guard = [Depends(require_token)]
-    for router in (scenarios.router, plans.router, runs.router):
+    for router in (scenarios.router, plans.router, runs.router, orders.router):
         app.include_router(router, dependencies=guard)
 
     @app.get("/api/openapi.json", include_in_schema=False, dependencies=guard)

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from planner.console.errors import ConsoleError
+from planner.console.fleet import is_fleet_folder
 
 MAX_LISTED = 100
 
@@ -17,10 +18,15 @@ class History:
         self.root = runs_root
 
     def folders(self) -> dict[str, Path]:
-        """Run id -> folder, for every folder of the root that has a run.json."""
+        """Run id -> folder, for every folder of the root that has a run.json (the fleet's
+        folder aside: its orders are served by /api/orders)."""
         if not self.root.is_dir():
             return {}
-        return {p.name: p for p in self.root.iterdir() if (p / "run.json").is_file()}
+        return {
+            p.name: p
+            for p in self.root.iterdir()
+            if (p / "run.json").is_file() and not is_fleet_folder(p)
+        }
 
     def folder(self, run_id: str) -> Path:
         found = self.folders().get(run_id)

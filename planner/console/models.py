@@ -199,3 +199,49 @@ class Stopped(BaseModel):
     id: str
     state: RunStateName
     message: str
+
+
+class OrderRequest(BaseModel):
+    """An order for the server's fleet: `skillplan order add`."""
+
+    goal: str = Field(max_length=MAX_GOAL_CHARS, examples=["box1 on press table"])
+    priority: int = Field(0, ge=-100, le=100, description="higher first")
+    robot: str | None = Field(None, description="only this robot acts for it (None: any)")
+    deadline_s: float | None = Field(
+        None, gt=0, le=86400, description="finish within this long after submission [s]"
+    )
+
+
+class OrderOut(Open):
+    """An order (``Order.to_json``): id, goal, priority, robot, deadline_s, state, submitted_s,
+    eta_s (its planned finish), started_s, finished_s [s on the fleet's clock], reason,
+    put_down."""
+
+    id: str
+    goal: str
+    state: Literal["queued", "planned", "running", "done", "failed", "cancelled"]
+    priority: int = 0
+    eta_s: float | None = None
+    reason: str | None = None
+
+
+class OrderList(BaseModel):
+    scenario: str
+    backend: str
+    now_s: float = Field(description="the fleet's clock [s]")
+    orders: list[OrderOut]
+
+
+class FleetState(BaseModel):
+    """The fleet for a Gantt: its clock, the steps done, running and planned, its world."""
+
+    scenario: str
+    backend: str
+    open: bool = Field(description="opened (by a first order, or continued at start)")
+    now_s: float
+    pace: float | None = Field(description="simulated s per wall s at most (None: flat out)")
+    steps: list[dict[str, Any]] = Field(
+        description="robot, skill, orders, start_s, end_s [s on the fleet's clock], state "
+        "(done, failed, running, planned)"
+    )
+    world: WorldView | None = None

@@ -32,6 +32,7 @@ from typing import Any
 from domain.errors import SkillplanError
 from planner.console.adapter import RunSpec, prepare_run, stopped
 from planner.console.errors import ConsoleError
+from planner.console.fleet import FleetHost
 from planner.console.models import RunStateName
 from planner.console.world_view import world_view
 from planner.execution.run_dir import write_json
@@ -139,9 +140,12 @@ class LiveRun:
 
 
 class RunManager:
-    def __init__(self, runs_root: Path, step_gate: StepGate | None = None) -> None:
+    def __init__(
+        self, runs_root: Path, step_gate: StepGate | None = None, fleet: FleetHost | None = None
+    ) -> None:
         self.runs_root = runs_root
         self.step_gate = step_gate
+        self.fleet = fleet
         self.live: dict[str, LiveRun] = {}
         self._lock = threading.Lock()
 
@@ -153,6 +157,14 @@ class RunManager:
             for other in self.live.values():
                 if other.state != "done" and other.scenario == scenario:
                     raise ConsoleError(409, _busy(other, wanted))
+            fleet = self.fleet
+            if fleet is not None and fleet.spec.scenario == scenario and fleet.busy():
+                raise ConsoleError(
+                    409,
+                    f"the fleet works on {scenario} (orders {', '.join(fleet.busy())} in hand);"
+                    " give this goal as an order too (POST /api/orders), or wait until the "
+                    "orders are done",
+                )
             run_dir = self._new_folder(scenario)
             run = LiveRun(run_dir.name, run_dir, scenario, spec, wanted)
             self.live[run.id] = run
@@ -161,6 +173,12 @@ class RunManager:
         ).start()
         threading.Thread(target=run.watch_poses, name=f"poses-{run.id}", daemon=True).start()
         return run
+
+    def going_on(self, scenario: str) -> LiveRun | None:
+        """The run of ``scenario`` going on now, if any."""
+        return next(
+            (r for r in self.live.values() if r.state != "done" and r.scenario == scenario), None
+        )
 
     def stop(self, run_id: str) -> LiveRun:
         run = self.live.get(run_id)

@@ -1,4 +1,5 @@
-"""What the routers share: the settings, the scenario catalogue, the live runs, the history."""
+"""What the routers share: the settings, the scenario catalogue, the live runs, the history,
+the fleet that takes orders."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ from dataclasses import dataclass
 from fastapi import Request
 
 from planner.console.catalogue import Catalogue
+from planner.console.fleet import FleetHost
 from planner.console.history import History
 from planner.console.runs import RunManager
 from planner.console.settings import Settings
@@ -18,6 +20,7 @@ class Console:
     catalogue: Catalogue
     runs: RunManager
     history: History
+    fleet: FleetHost
 
 
 def console(request: Request) -> Console:

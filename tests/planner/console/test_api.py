@@ -307,13 +307,23 @@ API_CALLS = [
     ("get", "/api/runs/x/keyframes/0", None),
     ("get", "/api/runs/x/video", None),
     ("post", "/api/runs/x/stop", None),
+    ("post", "/api/orders", {"goal": "box1 on press table"}),
+    ("get", "/api/orders", None),
+    ("get", "/api/orders/events?follow=false", None),
+    ("get", "/api/orders/x", None),
+    ("delete", "/api/orders/x", None),
+    ("get", "/api/fleet", None),
 ]
 
 
 def test_every_api_route_is_in_the_auth_list(client: TestClient) -> None:
     paths = client.get("/api/openapi.json").json()["paths"]
     routes = {(m, p) for p, ops in paths.items() for m in ops}
-    listed = {(m, p.replace("/x", "/{run_id}").replace("/0", "/{index}")) for m, p, _ in API_CALLS}
+    listed = {
+        (m, p.split("?")[0].replace("/x", "/{order_id}" if "orders" in p else "/{run_id}"))
+        for m, p, _ in API_CALLS
+    }
+    listed = {(m, p.replace("/0", "/{index}")) for m, p in listed}
     listed = {(m, p.replace("rotor_press", "{name}")) for m, p in listed}
     assert routes == listed
 
