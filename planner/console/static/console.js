@@ -7,7 +7,10 @@ const SVG = "http://www.w3.org/2000/svg";
 const state = {
   scenario: "", world: null, plan: null, robotColor: {}, run: null, current: {},
   goalSeq: 0, renders: 0, poses: 0, prevWhere: {}, blocking: [], following: false,
+  fleetWorld: false,  // the map shows the fleet's world (orders), not the scenario's start
 };
+// the server's fleet: its clock (read at ``at``, moving at ``pace``), schedule and orders
+const fleet = { scenario: "", backend: "", pace: 1, now: 0, at: 0, steps: [], orders: [], open: false };
 
 // --- API ---------------------------------------------------------------------------------
 // The token: from the address the server printed (#token=...), kept for this tab only, and the
@@ -171,6 +174,7 @@ async function selectScenario(name) {
     ...world.robots.map((r) => el("option", { value: r.id, text: r.label })));
   world.robots.forEach((r) => colorOf(r.id));
   state.prevWhere = {};
+  state.fleetWorld = false;
   setWorld(world);
   state.plan = null;
   renderPlan(null);
@@ -266,10 +270,17 @@ function planOk() { return Boolean(state.plan && state.plan.status === "solved")
 
 function updateButtons() {
   const live = Boolean(state.run && state.run.live);
-  $("run").disabled = live || !planOk() || state.blocking.length > 0 || state.following;
+  const fleetBusy = state.scenario === fleet.scenario &&
+    fleet.orders.some((o) => !["done", "failed", "cancelled"].includes(o.state));
+  $("run").disabled = live || fleetBusy || !planOk() || state.blocking.length > 0 || state.following;
   $("stop").disabled = !live || state.run.stopAsked;
+  const goalReads = planOk() && state.blocking.length === 0;
+  $("order-add").disabled = !goalReads || (fleet.scenario !== "" && state.scenario !== fleet.scenario);
+  $("order-add").title = state.scenario !== fleet.scenario && fleet.scenario
+    ? `the fleet works on ${fleet.scenario}` : "";
   $("run-hint").textContent = live ? "a run is going on: Stop it, or wait for its end"
-    : planOk() && state.blocking.length ? "say which name you mean first" : "";
+    : planOk() && state.blocking.length ? "say which name you mean first"
+      : fleetBusy ? "the fleet works on orders here: add the goal as an order" : "";
 }
 
 function renderPlan(plan) {
@@ -400,6 +411,7 @@ function routes(stations, P) {
   // to; none once a run has ended (what is drawn is what is still to come)
   const out = [];
   if (!planOk() || !state.world || (state.run && state.run.ended)) return out;
+  if (state.fleetWorld && !(state.run && state.run.live)) return out;  // the fleet's world: its own plan
   const done = state.run ? state.run.done : new Set();
   for (const r of state.world.robots) {
     const pts = [r.xy];
@@ -468,6 +480,7 @@ async function follow(id) {
   // follow run ``id`` from its first event (a run started here, or found running on load)
   state.run = newRun(id);
   state.current = {};
+  state.fleetWorld = false;
   $("run-id").textContent = id;
   $("log").replaceChildren();
   $("robots-now").replaceChildren();
@@ -687,6 +700,156 @@ async function showRun(r) {
   box.replaceChildren(...parts);
 }
 
+// --- orders: the fleet's queue and its per-robot Gantt -------------------------------------
+
+function fleetNow() {
+  // the fleet's clock between its events: the last reading moved on at its pace
+  const pace = fleet.pace || 0;
+  return fleet.now + (pace ? ((performance.now() - fleet.at) / 1000) * pace : 0);
+}
+
+async function loadFleet() {
+  const f = await api("/api/fleet");
+  Object.assign(fleet, { scenario: f.scenario, backend: f.backend, pace: f.pace, open: f.open });
+  onFleet({ now_s: f.now_s, steps: f.steps });
+  if (f.world) onFleetWorld(f.world);
+  await loadOrders();
+}
+
+async function loadOrders() {
+  const data = await api("/api/orders");
+  fleet.orders = data.orders;
+  fleet.now = data.now_s; fleet.at = performance.now();
+  renderOrders();
+  updateButtons();
+}
+const reloadOrders = debounce(() => loadOrders().catch(() => {}), 150);
+
+function renderOrders() {
+  $("fleet-meta").textContent = `fleet on ${fleet.scenario} · ${fleet.backend} · clock ${fleetNow().toFixed(0)} s`;
+  $("orders-empty").hidden = fleet.orders.length > 0;
+  const now = fleetNow();
+  const rows = fleet.orders.slice().reverse().map((o) => {
+    const live = !["done", "failed", "cancelled"].includes(o.state);
+    const cancel = el("button", { class: "ghost small", text: "Cancel", "data-order": o.id });
+    cancel.disabled = !live;
+    cancel.onclick = () => cancelOrder(o.id);
+    return el("tr", { "data-id": o.id, "data-state": o.state },
+      el("td", { class: "mono", text: o.id }),
+      el("td", { "data-label": "goal", text: o.goal }),
+      el("td", {}, el("span", { class: "badge " + o.state, text: o.state })),
+      el("td", { "data-label": "priority", text: String(o.priority) }),
+      el("td", { class: "eta", "data-label": "ETA", text: eta(o, now) }),
+      el("td", {}, live ? cancel : el("span", { class: "why", text: o.reason || o.put_down || "" })));
+  });
+  $("orders-table").tBodies[0].replaceChildren(...rows);
+}
+
+function eta(o, now) {
+  if ((o.state === "planned" || o.state === "running") && typeof o.eta_s === "number") {
+    const left = o.eta_s - now;
+    return left > 0 ? `in ${left.toFixed(0)} s (at ${o.eta_s.toFixed(0)} s)` : `due (${o.eta_s.toFixed(0)} s)`;
+  }
+  if (o.state === "done" && typeof o.finished_s === "number") return `done at ${o.finished_s.toFixed(0)} s`;
+  return o.state === "queued" ? "waiting to be planned" : "";
+}
+
+async function addOrder() {
+  show("order-error", "");
+  const deadline = $("order-deadline").value.trim();
+  const body = { goal: $("goal").value, priority: Number($("order-priority").value || 0),
+    robot: $("robot").value || null, deadline_s: deadline ? Number(deadline) : null };
+  try {
+    await api("/api/orders", body);
+    fleet.open = true;
+    await loadOrders();
+  } catch (e) { show("order-error", e.message); }
+}
+
+async function cancelOrder(id) {
+  show("order-error", "");
+  try { await api(`/api/orders/${encodeURIComponent(id)}`, undefined, "DELETE"); await loadOrders(); }
+  catch (e) { show("order-error", e.message); }
+}
+
+function onFleet(f) {
+  fleet.now = f.now_s; fleet.at = performance.now();
+  fleet.steps = f.steps || [];
+  drawGantt();
+}
+
+function onFleetWorld(world) {
+  // the fleet's world on the map when it is the scenario on show and no single run goes on
+  if (state.scenario === fleet.scenario && !(state.run && state.run.live)) {
+    state.fleetWorld = true;
+    setWorld(world);
+  }
+}
+
+async function followOrders() {
+  // the orders' live stream, for as long as the page is open (again after a cut)
+  for (;;) {
+    try {
+      await streamEvents("/api/orders/events", (kind, data) => {
+        if (kind === "order") reloadOrders();
+        else if (kind === "fleet") onFleet(data);
+        else if (kind === "world") onFleetWorld(data);
+      });
+    } catch (e) { /* the server went away: try again */ }
+    await new Promise((r) => setTimeout(r, 2000));
+  }
+}
+
+function drawGantt() {
+  const g = $("gantt");
+  const steps = fleet.steps;
+  g.hidden = steps.length === 0;
+  if (!steps.length) return;
+  const robots = [...new Set(steps.map((s) => s.robot))].sort();
+  const W = Math.max(320, g.clientWidth || 600), row = 26, top = 18, left = 92, right = 10;
+  const H = top + robots.length * row + 6;
+  const now = fleetNow();
+  const t0 = Math.min(...steps.map((s) => s.start_s));
+  const t1 = Math.max(now, ...steps.map((s) => s.end_s)) + 1;
+  const X = (t) => left + ((t - t0) / (t1 - t0)) * (W - left - right);
+  g.setAttribute("viewBox", `0 0 ${W} ${H}`);
+  g.setAttribute("height", String(H));
+  const parts = [];
+  const every = niceStep((t1 - t0) / 6);
+  for (let t = Math.ceil(t0 / every) * every; t <= t1; t += every) {
+    parts.push(svg("line", { class: "tick", x1: X(t), y1: top - 4, x2: X(t), y2: H }));
+    parts.push(svg("text", { class: "axis", x: X(t), y: 11, "text-anchor": "middle" }, `${t.toFixed(0)} s`));
+  }
+  robots.forEach((r, i) => {
+    const y = top + i * row;
+    parts.push(svg("text", { class: "row-label", x: 4, y: y + row / 2 + 4 }, r));
+    for (const s of steps.filter((x) => x.robot === r)) {
+      const x = X(s.start_s), w = Math.max(2, X(s.end_s) - x);
+      parts.push(svg("rect", { class: "bar " + s.state, x, y: y + 3, width: w, height: row - 8, rx: 3,
+        fill: colorOf(r), "data-state": s.state, "data-orders": s.orders.join(" ") },
+      ));
+      if (w > 44) {
+        parts.push(svg("text", { class: "bar-label " + s.state, x: x + 3, y: y + row / 2 + 3 },
+          `${s.skill.replace("drive_to_station", "drive")} ${s.orders.join(",")}`.slice(0, Math.floor(w / 5.5))));
+      }
+    }
+  });
+  parts.push(svg("line", { class: "now", x1: X(now), y1: top - 6, x2: X(now), y2: H, "data-now": now.toFixed(1) }));
+  parts.push(svg("text", { class: "now-label", x: Math.min(X(now) + 3, W - 30), y: top - 8 + 10 }, "now"));
+  g.replaceChildren(...parts);
+}
+
+function niceStep(raw) {
+  for (const s of [1, 2, 5, 10, 20, 30, 60, 120, 300, 600, 1800, 3600]) if (s >= raw) return s;
+  return 7200;
+}
+
+setInterval(() => {
+  // the "now" line and the ETAs move with the fleet's clock between its events
+  if (fleet.steps.length) drawGantt();
+  if (fleet.orders.length) renderOrders();
+}, 500);
+
 // --- wiring ------------------------------------------------------------------------------
 window.addEventListener("DOMContentLoaded", () => {
   $("scenario").addEventListener("change", (e) => selectScenario(e.target.value).catch((err) => show("upload-error", err.message)));
@@ -699,7 +862,9 @@ window.addEventListener("DOMContentLoaded", () => {
   $("run").addEventListener("click", startRun);
   $("stop").addEventListener("click", stopRun);
   $("refresh-history").addEventListener("click", loadHistory);
-  window.addEventListener("resize", debounce(drawMap, 150));
-  loadScenarios().then(reattach).catch((e) => show("upload-error", e.message));
+  window.addEventListener("resize", debounce(() => { drawMap(); drawGantt(); }, 150));
+  $("order-add").addEventListener("click", addOrder);
+  loadScenarios().then(reattach).then(loadFleet).then(followOrders)
+    .catch((e) => show("upload-error", e.message));
   loadHistory();
 });

@@ -101,3 +101,41 @@ def test_on_a_phone_the_dialog_closes_history_is_cards_labels_read(
     )
     close.click()
     wait(browser, lambda d: not by_css(d, "#pddl-dialog").is_displayed())
+
+
+@pytest.fixture
+def fleet_server(runs_root: Path) -> Iterator[str]:
+    yield from serve(create_app(Settings(runs_root=runs_root, pace=4.0)))  # 4x real time
+
+
+ROW = """const tr = document.querySelector(`#orders-table tr[data-id="${arguments[0]}"]`);
+return tr && {state: tr.dataset.state, text: tr.innerText, eta: tr.querySelector('.eta').innerText,
+  priority: tr.children[3].innerText};"""  # one read: the rows are redrawn twice a second
+
+
+def order_row(driver: Any, oid: str) -> dict[str, str] | None:
+    found: dict[str, str] | None = driver.execute_script(ROW, oid)
+    return found
+
+
+def test_orders_are_submitted_shown_with_eta_and_cancelled(browser: Any, fleet_server: str) -> None:
+    open_console(browser, fleet_server)
+    for goal, priority in (("box1 on press table", "0"), ("box2 on press table", "3")):
+        type_goal(browser, goal)
+        add = by_css(browser, "#order-add")
+        wait(browser, lambda d, b=add: b.is_enabled())
+        by_css(browser, "#order-priority").clear()
+        by_css(browser, "#order-priority").send_keys(priority)
+        add.click()
+    o2 = wait(browser, lambda d: (r := order_row(d, "o2")) and r["eta"].startswith("in ") and r)
+    assert o2["state"] in ("planned", "running") and o2["priority"] == "3"
+    read_bars = "return Array.from(document.querySelectorAll('#gantt .bar'), b => b.dataset.orders)"
+    wait(browser, lambda d: "o2" in d.execute_script(read_bars))  # merged into the schedule
+    read_now = "return Number(document.querySelector('#gantt .now').dataset.now)"
+    now = browser.execute_script(read_now)
+    wait(browser, lambda d: d.execute_script(read_now) > now)  # the now line moves
+    browser.execute_script(
+        "document.querySelector('#orders-table tr[data-id=\"o1\"] button').click()"
+    )
+    o1 = wait(browser, lambda d: (r := order_row(d, "o1")) and r["state"] == "cancelled" and r)
+    assert "cancelled by the operator" in o1["text"]
