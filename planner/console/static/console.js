@@ -10,7 +10,7 @@ const state = {
   fleetWorld: false,  // the map shows the fleet's world (orders), not the scenario's start
 };
 // the server's fleet: its clock (read at ``at``, moving at ``pace``), schedule and orders
-const fleet = { scenario: "", backend: "", pace: 1, now: 0, at: 0, steps: [], orders: [], open: false };
+const fleet = { scenario: "", backend: "", pace: 1, now: 0, at: 0, steps: [], orders: [], open: false, robots: [] };
 
 // --- API ---------------------------------------------------------------------------------
 // The token: from the address the server printed (#token=...), kept for this tab only, and the
@@ -360,8 +360,9 @@ function drawMap() {
   map.setAttribute("viewBox", `-0.2 -0.2 ${W + 0.4} ${H + 0.4}`);
   // labels of at least 11 px (9 px the small ones) whatever the map's width on screen
   const perM = (map.clientWidth || 600) / (W + 0.4);
-  map.style.setProperty("--label", `${Math.max(0.16, 11 / perM).toFixed(3)}px`);
-  map.style.setProperty("--label-small", `${Math.max(0.12, 9 / perM).toFixed(3)}px`);
+  const big = Math.max(0.16, 11 / perM), small = Math.max(0.12, 9 / perM);  // [m]
+  map.style.setProperty("--label", `${big.toFixed(3)}px`);
+  map.style.setProperty("--label-small", `${small.toFixed(3)}px`);
   const g = [svg("rect", { class: "floor", x: 0, y: 0, width: W, height: H })];
   for (let x = 1; x < W; x++) g.push(svg("line", { class: "grid-line", x1: x, y1: 0, x2: x, y2: H }));
   for (let y = 1; y < H; y++) g.push(svg("line", { class: "grid-line", x1: 0, y1: y, x2: W, y2: y }));
@@ -371,7 +372,9 @@ function drawMap() {
   }
   for (const s of w.surfaces) {
     g.push(svg("polygon", { class: "surface" + (s.carried_by ? " carried" : ""), points: s.corners.map(P).join(" "), "data-id": s.id }));
-    if (!s.carried_by) {
+    const xs = s.corners.map((c) => c[0]);
+    const wide = Math.max(...xs) - Math.min(...xs);
+    if (!s.carried_by && s.label.length * 0.55 * small <= wide * 1.15) {  // else its station names it
       const cx = s.corners.reduce((a, c) => a + c[0], 0) / 4, cy = s.corners.reduce((a, c) => a + c[1], 0) / 4;
       g.push(svg("text", { class: "label small", x: cx, y: H - cy, "text-anchor": "middle" }, s.label));
     }
@@ -384,9 +387,18 @@ function drawMap() {
     // the label on the station's right-hand side, clear of its surface and of a docked robot
     const c = Math.cos(s.yaw), sn = Math.sin(s.yaw);
     const side = Math.abs(sn) > 0.5;  // facing up or down: the label beside it, else above it
-    const lx = side ? x + 0.25 * sn : x + 0.1 * c, ly = side ? y : y + 0.4;
-    const anchor = side ? (sn > 0 ? "start" : "end") : (c > 0 ? "end" : "start");
-    g.push(svg("text", { class: "label", x: lx, y: H - ly + 0.05, "text-anchor": anchor }, s.label));
+    let lx = side ? x + 0.25 * sn : x + 0.1 * c;
+    const ly = side ? y : y + 0.4;
+    let anchor = side ? (sn > 0 ? "start" : "end") : (c > 0 ? "end" : "start");
+    const long = s.label.length * 0.55 * big;  // the label's width [m], about
+    let lyy = ly;
+    if ((anchor === "start" && lx + long > W + 0.2) || (anchor === "end" && lx - long < -0.2)) {
+      // past the floor's edge: centred above the station instead, kept inside the floor
+      anchor = "middle";
+      lx = Math.min(Math.max(x, long / 2 - 0.2), W + 0.2 - long / 2);
+      lyy = y + 0.25 + big;
+    }
+    g.push(svg("text", { class: "label", x: lx, y: H - lyy + 0.05, "text-anchor": anchor }, s.label));
   }
   g.push(...routes(stations, P));
   for (const o of w.objects) {
@@ -585,10 +597,10 @@ function onTrace(t) {
     run.outcome[t.args.robot] = t;  // its plan step comes with step_end, next
     run.steps += 1;
     const ok = t.outcome === "succeeded";
-    const why = ok ? "" : ` — ${t.failed_step || ""} ${t.reason || ""}`;
+    const why = ok ? "" : ` — ${failureText(t)}`;
     log(ok ? "ok" : "bad", `${ok ? "✓" : "✗"} ${callText(t)}`, `[${t.args.robot}] ${t.outcome}${why}`,
       [...t.preconditions, ...t.postconditions]);
-    if (!ok) run.failed.push({ robot: t.args.robot, call: callText(t), why: `${t.outcome}${why}` });
+    if (!ok) run.failed.push({ robot: t.args.robot, call: callText(t), why: failureText(t) });
     renderSummary();
   } else if (t.event === "step_end") {
     const rec = run.outcome[t.robot];
@@ -616,6 +628,15 @@ function onTrace(t) {
   }
 }
 
+function failureText(t) {
+  // why a step failed, in words: its failed primitive and reason, or the conditions that failed
+  if (t.reason) return `${t.failed_step ? t.failed_step + ": " : ""}${t.reason}`;
+  const failed = [...(t.preconditions || []), ...(t.postconditions || [])].filter((c) => !c.ok);
+  const kind = t.outcome.replace("_failed", "").replace("_", " ");
+  return failed.length ? `${kind} failed: ` + failed.map((c) => `'${c.name}'${c.detail ? " (" + c.detail + ")" : ""}`).join("; ")
+    : t.outcome;
+}
+
 function renderSummary() {
   // the run at a glance, above everything else: status, why, faults, replans, what is not met,
   // and every failed step (kept when a replan replaces the plan)
@@ -629,6 +650,8 @@ function renderSummary() {
   if (run.message) parts.push(el("div", { class: "sum-why", text: run.message }));
   if (run.unmet.length) parts.push(el("div", { class: "sum-unmet", text: "not met: " + run.unmet.join(", ") }));
   if (run.failed.length) {
+    const after = run.replans.length ? "failed steps (each followed by a replan)" : "failed steps";
+    parts.push(el("div", { class: "muted small", text: after }));
     parts.push(el("ul", { class: "sum-failed" }, ...run.failed.map((f) =>
       el("li", { text: `✗ [${f.robot}] ${f.call}: ${f.why}` }))));
   }
@@ -779,6 +802,7 @@ function onFleet(f) {
 }
 
 function onFleetWorld(world) {
+  fleet.robots = world.robots.map((r) => r.id);
   // the fleet's world on the map when it is the scenario on show and no single run goes on
   if (state.scenario === fleet.scenario && !(state.run && state.run.live)) {
     state.fleetWorld = true;
@@ -805,7 +829,7 @@ function drawGantt() {
   const steps = fleet.steps;
   g.hidden = steps.length === 0;
   if (!steps.length) return;
-  const robots = [...new Set(steps.map((s) => s.robot))].sort();
+  const robots = [...new Set([...fleet.robots, ...steps.map((s) => s.robot)])].sort();
   const W = Math.max(320, g.clientWidth || 600), row = 26, top = 18, left = 92, right = 10;
   const H = top + robots.length * row + 6;
   const now = fleetNow();
