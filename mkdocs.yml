@@ -15,6 +15,7 @@ nav:
   - Runs: runs.md
   - Web console: console.md
   - Fleet planning: fleet.md
+  - Orders: orders.md
   - Robots: robots.md
   - Benchmarks: benchmarks.md
   - Architecture: architecture.md

@@ -56,6 +56,7 @@ class _Running:
     outcome: SkillResult | None = None
     touched: bool = False
     guard: Release | None = None  # a staged drive's
+    carried: int | None = None  # a step of an earlier plan still running: that plan's attempt
 
 
 @dataclass
@@ -94,6 +95,10 @@ class Dispatcher:
         self.alarm: Callable[[float], float | None] | None = None
         self._alarm_s: float | None = None
         self.failed = False  # a step of this plan failed: no new step starts
+        # symbolic clock: a stop leaves the running steps running into the next plan (their
+        # robots busy until they end) instead of waiting for them (see carry)
+        self.carry = False
+        self._carried: list[_Running] = []
 
     @property
     def makespan_s(self) -> float:
@@ -119,6 +124,8 @@ class Dispatcher:
         with costs.using(self.port.routes):
             sched = result.schedule or schedule(self.port.world, result.calls)
         run = _Run(sched, attempt, alternative, list(sched.steps))
+        run.running.update((r.step.robot, r) for r in self._carried)
+        self._carried = []
         self._alarm_s = None if self.alarm is None else self.now()
         if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
             self._run_lockstep(run)
@@ -233,6 +240,32 @@ class Dispatcher:
         t = self._alarm_s
         return [] if t is None or self.stopping or t <= self.now() + 1e-9 else [t]
 
+    def _carry_on(self, run: _Run) -> bool:
+        """On a stop with :attr:`carry` set (the symbolic clock), keep the running steps for
+        the next plan and return at once; not a staged drive still waiting for its release
+        (its guard watches this plan) nor after a failure: those runs finish first."""
+        if not self.carry or self.sim or self._halt is None or self.failed or not run.running:
+            return False
+        if any(r.guard is not None and r.outcome is None for r in run.running.values()):
+            return False
+        for r in run.running.values():
+            if r.carried is None:
+                r.carried = run.attempt
+            self._carried.append(r)
+        run.running.clear()
+        return True
+
+    def finish_carried(self) -> None:
+        """Run the steps kept running from an earlier plan to their ends and commit them
+        (nothing more will be planned now)."""
+        while self._carried:
+            r = min(self._carried, key=lambda x: (x.end_s, x.step.robot))
+            self._carried.remove(r)
+            self.t = max(self.t, r.end_s)
+            run = _Run(Schedule(()), r.carried or 0, 0, [])
+            run.running[r.step.robot] = r
+            self._end(run, r)
+
     def _halted(self) -> None:
         if self._halt is not None:
             halt, self._halt = self._halt, None
@@ -241,14 +274,16 @@ class Dispatcher:
     def _end(self, run: _Run, r: _Running) -> None:
         """Commit a step that ended; the first failure stops new steps."""
         del run.running[r.step.robot]
-        run.done.add(r.step.index)
+        if r.carried is None:
+            run.done.add(r.step.index)
         outcome = r.outcome
         assert outcome is not None
         if r.touched and outcome.ok:
             touched = StepFailed(StepFailure.TOUCHED_ROBOT, outcome.call.skill, r.step.robot)
             outcome = replace(outcome, outcome=Outcome.EXECUTION_FAILED, failure=touched)
         self.last = max(self.last, r.end_s)
-        self.port.commit_step(outcome, run.attempt, r.began, r.start_s, r.end_s)
+        attempt = run.attempt if r.carried is None else r.carried
+        self.port.commit_step(outcome, attempt, r.began, r.start_s, r.end_s)
         self.record("step_end", robot=r.step.robot, plan_step=r.step.index + 1, t=round(r.end_s, 4))
         if not outcome.ok and run.failed is None:
             run.failed, self.failed = outcome, True
@@ -259,6 +294,8 @@ class Dispatcher:
         while run.pending or run.running:
             self._ring()
             self._start_ready(run, launch)
+            if self._carry_on(run):
+                break
             if not run.running:
                 waits = [] if self.stopping else self._release_times(run)
                 if not waits:

@@ -136,6 +136,8 @@ class Fleet:
         self.executor.progress = self._on_step
         self.executor.committed = self._on_commit
         self.executor.dispatcher.alarm = self._on_alarm
+        self.executor.dispatcher.carry = True  # symbolic: no drain at a merge (sim: drains)
+        rt.trace.on_plan = self._on_plan
         self._lock = threading.RLock()
         self._wake = threading.Condition(self._lock)
         self._orders: dict[str, Order] = {o.id: o for o in orders}
@@ -325,6 +327,8 @@ class Fleet:
             thread = self._thread
         if thread is not None:
             thread.join()
+        if not self.rt.closed:
+            self.executor.dispatcher.finish_carried()  # the steps still running end, committed
         self.rt.close()
 
     def __enter__(self) -> Fleet:
@@ -350,8 +354,11 @@ class Fleet:
             with self._lock:
                 self._deliver_due()
                 if not self._in_hand():
-                    if not self._arrivals:
+                    self.executor.dispatcher.finish_carried()
+                    if not self._in_hand() and not self._arrivals:
                         break
+                    if self._in_hand():
+                        continue
                     self.rt.advance_to(self._arrivals[0].at_s)
                     continue
             self._cycle()
@@ -364,6 +371,7 @@ class Fleet:
                     if self._closed:
                         return
                     if not self._in_hand():
+                        self.executor.dispatcher.finish_carried()
                         self._wake.wait(0.5)
                         continue
                 self._cycle()
@@ -377,6 +385,7 @@ class Fleet:
             ids = self._plan_set()
             goals = [self._goals[i] for i in ids] + [c for _, c in self._putdowns.values()]
             if not goals:
+                self.executor.dispatcher.finish_carried()
                 return
             goal = conjunction(
                 [g if isinstance(g, Goal) else Goal((g,)) for g in goals], " and ".join(ids)
@@ -389,6 +398,7 @@ class Fleet:
         )
         try:
             result = self.executor.run(goal, hint)
+            self.executor.dispatcher.finish_carried()  # a plan not made leaves some running
             failure = None if result.ok else result.message
         except _Closing:
             pass
@@ -413,7 +423,7 @@ class Fleet:
             self._snapshot = self.executor.world.copy()
             if self._closed:
                 raise _Closing()
-            if self._plan is None or self._plan.calls is not self._plan_calls():
+            if self._plan is None:
                 self._new_plan()
             self._deliver_due()
             if self._changed:
@@ -432,6 +442,13 @@ class Fleet:
                     )
             start, end, robot = p.times[k - 1]
             self._running[robot] = (call, tuple(serves), now, now + (end - start))
+
+    def _on_plan(self) -> None:
+        """The executor made a plan (the first, or a replan after a failure)."""
+        plan = self.executor.last_plan
+        with self._lock:
+            if plan is not None and plan.solved:
+                self._new_plan()
 
     def _on_alarm(self, now: float) -> float | None:
         """The dispatcher's clock reached the time asked for: the next arrival (without a
@@ -479,10 +496,6 @@ class Fleet:
         for robot in self.rt.acting:
             ends = [r.end_s for r in self._history if r.robot == robot and r.end_s > t0]
             self.drain_idle_s += end - max([t0, *ends])
-
-    def _plan_calls(self) -> tuple[SkillCall, ...]:
-        plan = self.executor.last_plan
-        return () if plan is None else plan.calls
 
     def _new_plan(self) -> None:
         """The executor made a plan: what each step serves, and each order's ETA."""

@@ -11,8 +11,10 @@ and the clock from the last time recorded (order log or trace).
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 from domain.errors import BadInputError
 from domain.store.world_store import WorldStore
@@ -30,12 +32,26 @@ from skills.context import Backend
 log = logging.getLogger(__name__)
 
 
+class WatchedTrace(Trace):
+    """The run trace, telling the fleet of each plan the executor makes (its ``plan`` event,
+    written right after the plan is made, before any of its steps starts)."""
+
+    def __init__(self, path: Path) -> None:
+        super().__init__(path)
+        self.on_plan: Callable[[], None] | None = None
+
+    def write(self, event: str, **fields: Any) -> None:
+        super().write(event, **fields)
+        if event == "plan" and self.on_plan is not None:
+            self.on_plan()
+
+
 @dataclass
 class Runtime:
     session: Session
     backend: Backend
     store: WorldStore
-    trace: Trace
+    trace: WatchedTrace
     executor: Executor
     folder: Path
     offset_s: float = 0.0  # the fleet's clock minus the backend's (sim: idle time jumped)
@@ -148,7 +164,7 @@ def _runtime(
     backend_opts: BackendOptions,
 ) -> Runtime:
     truth = make_backend(opts.backend, session.world.copy(), session.profiles, backend_opts)
-    trace = Trace(folder / "trace.jsonl")
+    trace = WatchedTrace(folder / "trace.jsonl")
     executor = Executor(
         session.world,
         truth,
