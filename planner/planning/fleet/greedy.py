@@ -221,6 +221,8 @@ def _windows(
 def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, float] | None:
     """(done, departure) of option ``k`` at its earliest departure with its stations free."""
     r = fleet.options[k].robot
+    if (r, st.at[r], fleet.options[k].src) not in fleet.travel:
+        return None  # a transport under way is its robot's first: not after another
     dep = st.free[r]
     for _ in range(4 * len(fleet.options) + 4):
         _, done, wins = _windows(fleet, st, k, dep, park)

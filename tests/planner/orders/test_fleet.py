@@ -38,9 +38,7 @@ def test_an_order_goes_queued_planned_running_done_with_an_eta(tmp_path: Path) -
         assert all(r["state"] == "done" and r["orders"] == ["o1"] for r in fleet.schedule())
 
 
-def test_an_order_arriving_mid_run_is_merged_and_idle_robots_take_it_at_once(
-    tmp_path: Path,
-) -> None:
+def test_an_order_arriving_mid_run_is_taken_at_once_by_an_idle_robot(tmp_path: Path) -> None:
     with fleet_in(tmp_path) as fleet:
         arrivals = [
             Arrival(0.0, "full rotor box on packing table"),
@@ -50,10 +48,14 @@ def test_an_order_arriving_mid_run_is_merged_and_idle_robots_take_it_at_once(
         o1, o2 = fleet.order("o1"), fleet.order("o2")
         assert o1.state is o2.state is OrderState.DONE
         assert o2.submitted_s == 5.0
-        first_o2 = min(float(r["start_s"]) for r in fleet.schedule() if "o2" in r["orders"])  # type: ignore[arg-type]
-        assert o1.finished_s is not None and first_o2 < o1.finished_s  # not after o1: merged
-        robots = {r["robot"] for r in fleet.schedule()}
-        assert len(robots) >= 2
+        rows = fleet.schedule()
+        first_o2 = min(float(r["start_s"]) for r in rows if "o2" in r["orders"])  # type: ignore[arg-type]
+        assert first_o2 == 5.0  # no wait for the step running then (o1's first drive)
+        o1_robots = {r["robot"] for r in rows if "o1" in r["orders"]}
+        o2_robots = {r["robot"] for r in rows if "o2" in r["orders"]}
+        assert o1_robots.isdisjoint(o2_robots)
+        running_then = [r for r in rows if r["robot"] in o1_robots and float(r["start_s"]) < 5.0]  # type: ignore[arg-type]
+        assert running_then and all(float(r["end_s"]) > 5.0 for r in running_then)  # type: ignore[arg-type]
 
 
 def test_an_order_that_contradicts_one_in_hand_is_refused_with_the_way_out(tmp_path: Path) -> None:
