@@ -11,6 +11,7 @@ from planner.cli.common import EPILOG, EXIT_OK, say
 from planner.console.settings import MAX_UPLOAD_BYTES
 
 LOCAL_HOSTS = {"localhost"}
+SHUTDOWN_S = 3  # [s] the open requests get to end after Ctrl-C
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -106,5 +107,12 @@ def run(args: argparse.Namespace) -> int:
     app = create_app(settings)  # a bad SCENARIO is refused here, before binding
     fragment = f"#token={args.token}" if args.token else ""
     say(f"skillplan console on http://{args.host}:{args.port}/{fragment}  (Ctrl-C stops it)")
-    uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
+    # open event streams (a page's orders) do not end by themselves: cut them on shutdown
+    uvicorn.run(
+        app,
+        host=args.host,
+        port=args.port,
+        log_level="warning",
+        timeout_graceful_shutdown=SHUTDOWN_S,
+    )
     return EXIT_OK

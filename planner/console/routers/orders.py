@@ -124,6 +124,7 @@ def _sse(kind: str, data: object, index: int | None = None) -> str:
 
 async def _stream(host: FleetHost, after: int, follow: bool) -> AsyncIterator[str]:
     index, since_fleet, steps = after, FLEET_S, -1
+    yield ": the fleet's orders\n\n"  # a first line before the fleet has any news
     while True:
         fleet = host.opened
         if fleet is not None:

@@ -134,3 +134,20 @@ def test_kill_9_with_orders_in_hand_and_a_restart_loses_none(
     for o in after.values():
         assert o["state"] == "done" or o["reason"], o
     assert [o["state"] for o in after.values()] == ["done", "done", "done"]
+
+
+def test_ctrl_c_ends_serve_with_a_page_s_orders_stream_open(runs_root: Path) -> None:
+    port = free_port()
+    url = f"http://127.0.0.1:{port}"
+    server = _serve(port, runs_root)
+    try:
+        _until("the server answers", lambda: _get(url + "/api/orders"))
+        stream = urllib.request.urlopen(url + "/api/orders/events", timeout=30)
+        assert stream.readline().startswith(b": ")  # the stream is open, and stays so
+        server.send_signal(signal.SIGINT)
+        assert server.wait(timeout=30) == 0  # the open stream is cut; serve ends
+        stream.close()
+    finally:
+        if server.poll() is None:
+            server.kill()
+            server.wait(timeout=30)
