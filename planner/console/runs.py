@@ -24,7 +24,7 @@ from __future__ import annotations
 import logging
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -118,13 +118,7 @@ class LiveRun:
 
     def _poses(self) -> dict[str, list[float]]:
         job = self.job
-        if job is None or job.backend.name != "sim":
-            return {}  # the symbolic backend moves a robot when its step commits: world events
-        out = {}
-        for rid in sorted(job.world.robots):
-            pose = job.backend.primitives(rid).base_pose()
-            out[rid] = [round(pose.position[0], 3), round(pose.position[1], 3), round(pose.yaw, 3)]
-        return out
+        return {} if job is None else base_poses(job.backend, job.world.robots)
 
     def _clock(self) -> float | None:
         job = self.job
@@ -248,6 +242,19 @@ class RunManager:
             replans=result.replans,
         )
         return {**result_json(result, run.run_dir), "status": "stopped"}
+
+
+def base_poses(backend: Any, robots: Iterable[str]) -> dict[str, list[float]]:
+    """The robots' base poses [x, y, yaw] in the sim's physics now (read from its base joints:
+    safe beside the stepping thread); {} with the symbolic backend, whose robots move when
+    their steps commit."""
+    if getattr(backend, "name", None) != "sim":
+        return {}
+    out = {}
+    for rid in sorted(robots):
+        pose = backend.primitives(rid).base_pose()
+        out[rid] = [round(pose.position[0], 3), round(pose.position[1], 3), round(pose.yaw, 3)]
+    return out
 
 
 def _busy(other: LiveRun, wanted: frozenset[tuple[str, str]]) -> str:

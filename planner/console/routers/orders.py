@@ -20,6 +20,7 @@ from fastapi.responses import StreamingResponse
 from planner.console.errors import ConsoleError
 from planner.console.fleet import FleetHost
 from planner.console.models import FleetState, OrderList, OrderOut, OrderRequest, WorldView
+from planner.console.runs import base_poses
 from planner.console.state import Console, console
 from planner.console.world_view import world_view
 from planner.orders import Fleet, OrderError, OrderRefused
@@ -62,8 +63,9 @@ def list_orders(c: Dep) -> OrderList:
 @router.get("/api/orders/events", response_class=StreamingResponse)
 async def order_events(c: Dep, after: int = 0, follow: bool = True) -> StreamingResponse:
     """Server-sent events, live: ``order`` (an order changed state: {index, order, state, t_s,
-    detail}, from event ``after`` on), ``fleet`` (the clock and the schedule, every FLEET_S)
-    and ``world`` (the fleet's world model after a step). The stream goes on until the client
+    detail}, from event ``after`` on), ``fleet`` (the clock and the schedule, every FLEET_S),
+    ``world`` (the fleet's world model after a step) and, in the sim, ``poses`` (the robots'
+    base poses as they drive, every POLL_S when they moved). The stream goes on until the client
     leaves (``follow=false``: what there is now, then the stream ends)."""
     headers = {"Cache-Control": "no-cache", "X-Accel-Buffering": "no"}
     return StreamingResponse(
@@ -124,6 +126,7 @@ def _sse(kind: str, data: object, index: int | None = None) -> str:
 
 async def _stream(host: FleetHost, after: int, follow: bool) -> AsyncIterator[str]:
     index, since_fleet, steps = after, FLEET_S, -1
+    poses: dict[str, list[float]] = {}
     yield ": the fleet's orders\n\n"  # a first line before the fleet has any news
     while True:
         fleet = host.opened
@@ -139,6 +142,10 @@ async def _stream(host: FleetHost, after: int, follow: bool) -> AsyncIterator[st
                 if done != steps:
                     steps = done
                     yield _sse("world", world_view(fleet.world))
+            now = base_poses(fleet.rt.backend, fleet.world.robots)
+            if now and now != poses:  # the sim: the robots as they drive
+                poses = now
+                yield _sse("poses", {"t": round(fleet.now_s(), 3), "robots": now})
         if not follow:
             return
         await asyncio.sleep(POLL_S)

@@ -818,6 +818,7 @@ async function followOrders() {
         if (kind === "order") reloadOrders();
         else if (kind === "fleet") onFleet(data);
         else if (kind === "world") onFleetWorld(data);
+        else if (kind === "poses" && state.fleetWorld && !(state.run && state.run.live)) onPoses(data);
       });
     } catch (e) { /* the server went away: try again */ }
     await new Promise((r) => setTimeout(r, 2000));

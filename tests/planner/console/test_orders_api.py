@@ -124,3 +124,22 @@ def test_the_floor_is_the_fleet_s_or_a_run_s(runs_root: Path) -> None:
     assert (
         r.status_code == 409 and "the fleet works on rotor_press (orders o1" in r.json()["detail"]
     )
+
+
+@pytest.mark.sim
+def test_a_sim_fleet_streams_its_robots_driving(runs_root: Path) -> None:
+    client = TestClient(create_app(Settings(runs_root=runs_root, pace=None, fleet_backend="sim")))
+    assert client.post("/api/orders", json={"goal": "go to warehouse"}).status_code == 201
+    seen: list[tuple[str, dict[str, Any]]] = []
+    kind = ""
+    with client.stream("GET", "/api/orders/events") as stream:
+        for line in stream.iter_lines():
+            if line.startswith("event: "):
+                kind = line[7:]
+            elif line.startswith("data: "):
+                seen.append((kind, json.loads(line[6:])))
+                if kind == "order" and seen[-1][1]["state"] in FINAL:
+                    break
+    assert seen[-1][1]["state"] == "done"
+    xy = [tuple(d["robots"]["little_helper"][:2]) for k, d in seen if k == "poses"]
+    assert len(set(xy)) >= 3  # on its way, not only where it started and ended
