@@ -24,7 +24,7 @@ const TOKEN_KEY = "skillplan-token";
   }
 })();
 const token = () => sessionStorage.getItem(TOKEN_KEY);
-let asking = null;
+let asking = null, declined = false;
 
 function askToken(refused) {
   if (asking) return asking;
@@ -64,10 +64,12 @@ async function request(path, method, body) {
     $("conn").classList.add("down");
     throw new Error("the server does not answer: " + e.message);
   }
-  if (res.status === 401) {
+  if (res.status === 401 && !declined) {
     const refused = Boolean(token());
     if (refused) sessionStorage.removeItem(TOKEN_KEY);
     if (await askToken(refused)) return request(path, method, body);
+    declined = true;  // dismissed: not asked again by every call; said once, on the page
+    show("upload-error", "This console needs its token: reload the page to give it.");
   }
   return res;
 }
