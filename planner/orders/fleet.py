@@ -52,7 +52,9 @@ from planner.planning.reachability import check_goal
 from skills.results import SkillCall
 
 log = logging.getLogger(__name__)
-MERGE_PER_ROBOT = 2  # orders planned together per acting robot (the rest wait, queued)
+MERGE_PER_ROBOT = 1  # orders planned together per acting robot (the rest wait, queued): more
+# lets the makespan objective put an old order last again at every merge (seed 0, 40 orders: p95
+# latency 324 s with 2 a robot, 217 s with 1)
 TICK_S = 0.5  # [s of wall time] how often a paced fleet looks for new orders between steps
 Subscriber = Callable[[OrderEvent], None]
 
@@ -532,8 +534,10 @@ class Fleet:
         a ``failure`` (alone: the order failed; in a merge: each planned alone next)."""
         world = self._snapshot = self.executor.world.copy()
         now = self.rt.now()
-        for oid in ids:
-            self._check_done(oid, world, now)
+        under_way = {o for _, serves, _, _ in self._running.values() for o in serves}
+        for oid in ids:  # one a step still runs for is done when that step commits
+            if oid not in under_way:
+                self._check_done(oid, world, now)
         for obj, (_, clause) in list(self._putdowns.items()):
             if clause.holds(world):
                 del self._putdowns[obj]
