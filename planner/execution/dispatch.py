@@ -19,6 +19,12 @@ Each step commits (world + journal + trace) when it ends, in the order steps end
 fails, no new step starts; the running ones finish and commit; then the executor observes and
 replans for all robots.
 
+A stop (an exception from the progress callback before a step starts, or from the ``alarm``
+called at the times it asks for, between step starts: a fleet's new order) keeps new steps from
+starting; the running ones finish and commit, then it is raised. With ``carry`` (the symbolic
+clock only) they are instead kept running into the next plan, their robots busy until they end
+(:mod:`planner.orders`).
+
 The dispatcher works through a port, :class:`~planner.execution.port.StepHost` (the executor): it makes the skills'
 contexts, commits the steps that end, writes the trace and localises the robots whose departure
 a step waits for (the belief updated from sensing); the dispatcher reads the belief only.
