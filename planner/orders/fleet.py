@@ -242,6 +242,18 @@ class Fleet:
                     )
             return rows
 
+    def to_json(self) -> dict[str, object]:
+        """The fleet at a glance: its clock, orders, Gantt rows and the index of the next
+        event (for ``events_since``)."""
+        with self._lock:
+            return {
+                "now_s": round(self.now_s(), 3),
+                "running": self._thread is not None and not self._closed,
+                "orders": [o.to_json() for o in self.orders()],
+                "schedule": self.schedule(),
+                "next_event": len(self._events),
+            }
+
     # orders in ----------------------------------------------------------------------------------
     def submit(
         self,

@@ -36,6 +36,8 @@ def test_an_order_goes_queued_planned_running_done_with_an_eta(tmp_path: Path) -
             "packing_table", world.objects["box1"].location.local
         )  # type: ignore[union-attr]
         assert all(r["state"] == "done" and r["orders"] == ["o1"] for r in fleet.schedule())
+        glance = fleet.to_json()
+        assert glance["orders"] == [done.to_json()] and glance["next_event"] == 4
 
 
 def test_an_order_arriving_mid_run_is_taken_at_once_by_an_idle_robot(tmp_path: Path) -> None:
