@@ -41,6 +41,7 @@ class ModeResult:
     cancelled: int
     refused: int
     refused_by: dict[str, int]  # contradiction (with an order in hand), capacity, reach, other
+    refusals: list[str]  # the messages, in arrival order
     throughput_per_h: float
     latency_p50_s: float | None
     latency_p95_s: float | None
@@ -103,6 +104,7 @@ def run_mode(
         drain = fleet.drain_idle_s
         refused = len(fleet.refusals)
         refused_by = dict(Counter(refusal_kind(why) for _, why in fleet.refusals))
+        said = [f"{a.goal} (at {a.at_s:.0f} s): {why}" for a, why in fleet.refusals]
     finally:
         fleet.close()
     done = [o for o in orders if o.state is OrderState.DONE]
@@ -120,6 +122,7 @@ def run_mode(
         sum(o.state is OrderState.CANCELLED for o in orders),
         refused,
         refused_by,
+        said,
         len(done) / span * 3600.0,
         _pct(lat, 50),
         _pct(lat, 95),
