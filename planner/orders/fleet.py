@@ -720,7 +720,13 @@ class Fleet:
         return goal
 
     def _check(self, goal: Goal, text: str, world: World) -> None:
-        """Refuse a goal no acting robot can reach, or one that contradicts an order in hand."""
+        """Refuse a goal no acting robot can reach, or one that contradicts an order in hand.
+        Reach from the objects' places now: the checks before planning on a copy of the world
+        (its marks are the last plan's, and objects have moved since)."""
+        geometry = self.executor.geometry
+        if geometry is not None:
+            world = world.copy()
+            geometry.apply(world, self.rt.acting, goal)
         refusal = check_goal(world, goal, self.rt.acting)
         if refusal is not None:
             raise OrderRefused(f"order refused: {refusal}")
