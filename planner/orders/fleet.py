@@ -52,7 +52,9 @@ from planner.planning.reachability import check_goal
 from skills.results import SkillCall
 
 log = logging.getLogger(__name__)
-MERGE_PER_ROBOT = 2  # orders planned together per acting robot (the rest wait, queued)
+MERGE_PER_ROBOT = 1  # orders planned together per acting robot (the rest wait, queued): more
+# lets the makespan objective put an old order last again at every merge (seed 0, 40 orders: p95
+# latency 324 s with 2 a robot, 217 s with 1)
 TICK_S = 0.5  # [s of wall time] how often a paced fleet looks for new orders between steps
 Subscriber = Callable[[OrderEvent], None]
 
@@ -239,6 +241,18 @@ class Fleet:
                         self._row(call, p.serves[i], p.base_s + start, p.base_s + end, "planned")
                     )
             return rows
+
+    def to_json(self) -> dict[str, object]:
+        """The fleet at a glance: its clock, orders, Gantt rows and the index of the next
+        event (for ``events_since``)."""
+        with self._lock:
+            return {
+                "now_s": round(self.now_s(), 3),
+                "running": self._thread is not None and not self._closed,
+                "orders": [o.to_json() for o in self.orders()],
+                "schedule": self.schedule(),
+                "next_event": len(self._events),
+            }
 
     # orders in ----------------------------------------------------------------------------------
     def submit(
@@ -532,8 +546,10 @@ class Fleet:
         a ``failure`` (alone: the order failed; in a merge: each planned alone next)."""
         world = self._snapshot = self.executor.world.copy()
         now = self.rt.now()
-        for oid in ids:
-            self._check_done(oid, world, now)
+        under_way = {o for _, serves, _, _ in self._running.values() for o in serves}
+        for oid in ids:  # one a step still runs for is done when that step commits
+            if oid not in under_way:
+                self._check_done(oid, world, now)
         for obj, (_, clause) in list(self._putdowns.items()):
             if clause.holds(world):
                 del self._putdowns[obj]
@@ -704,7 +720,13 @@ class Fleet:
         return goal
 
     def _check(self, goal: Goal, text: str, world: World) -> None:
-        """Refuse a goal no acting robot can reach, or one that contradicts an order in hand."""
+        """Refuse a goal no acting robot can reach, or one that contradicts an order in hand.
+        Reach from the objects' places now: the checks before planning on a copy of the world
+        (its marks are the last plan's, and objects have moved since)."""
+        geometry = self.executor.geometry
+        if geometry is not None:
+            world = world.copy()
+            geometry.apply(world, self.rt.acting, goal)
         refusal = check_goal(world, goal, self.rt.acting)
         if refusal is not None:
             raise OrderRefused(f"order refused: {refusal}")
