@@ -581,6 +581,8 @@ class Fleet:
             if oid in self._suspects:
                 self._suspects.remove(oid)
             started = o.started_s if o.started_s is not None else now
+            if self.merge and any(i not in self._serving_ids for i in self._goals):
+                self._changed = True  # room in the plan: the next order queued joins it
             self._emit(
                 o.changed(state=OrderState.DONE, finished_s=now, started_s=started, eta_s=now), ""
             )
