@@ -19,6 +19,12 @@ Each step commits (world + journal + trace) when it ends, in the order steps end
 fails, no new step starts; the running ones finish and commit; then the executor observes and
 replans for all robots.
 
+A stop (an exception from the progress callback before a step starts, or from the ``alarm``
+called at the times it asks for, between step starts: a fleet's new order) keeps new steps from
+starting; the running ones finish and commit, then it is raised. With ``carry`` (the symbolic
+clock only) they are instead kept running into the next plan, their robots busy until they end
+(:mod:`planner.orders`).
+
 The dispatcher works through a port, :class:`~planner.execution.port.StepHost` (the executor): it makes the skills'
 contexts, commits the steps that end, writes the trace and localises the robots whose departure
 a step waits for (the belief updated from sensing); the dispatcher reads the belief only.
@@ -56,6 +62,7 @@ class _Running:
     outcome: SkillResult | None = None
     touched: bool = False
     guard: Release | None = None  # a staged drive's
+    carried: int | None = None  # a step of an earlier plan still running: that plan's attempt
 
 
 @dataclass
@@ -89,7 +96,15 @@ class Dispatcher:
         self.contacts = 0
         self._wall0 = time.perf_counter()
         self._halt: BaseException | None = None  # raised by the progress callback (a stop)
+        # called as the clock reaches the time it last returned (first: at once), with the
+        # time; may raise, as the progress callback may, to stop the run between step starts
+        self.alarm: Callable[[float], float | None] | None = None
+        self._alarm_s: float | None = None
         self.failed = False  # a step of this plan failed: no new step starts
+        # symbolic clock: a stop leaves the running steps running into the next plan (their
+        # robots busy until they end) instead of waiting for them (see carry)
+        self.carry = False
+        self._carried: list[_Running] = []
 
     @property
     def makespan_s(self) -> float:
@@ -115,6 +130,9 @@ class Dispatcher:
         with costs.using(self.port.routes):
             sched = result.schedule or schedule(self.port.world, result.calls)
         run = _Run(sched, attempt, alternative, list(sched.steps))
+        run.running.update((r.step.robot, r) for r in self._carried)
+        self._carried = []
+        self._alarm_s = None if self.alarm is None else self.now()
         if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
             self._run_lockstep(run)
         else:  # symbolic, sequential or one robot: no threads
@@ -211,6 +229,49 @@ class Dispatcher:
             return False
         return True
 
+    def _ring(self) -> None:
+        """Call the alarm once the clock has reached its time; an exception from it stops the
+        run as one from the progress callback does."""
+        if self.alarm is None or self._alarm_s is None or self.stopping:
+            return
+        if self.now() < self._alarm_s - 1e-9:
+            return
+        try:
+            self._alarm_s = self.alarm(self.now())
+        except Exception as e:  # re-raised once nothing runs
+            self._halt = e
+
+    def _alarm_wait(self) -> list[float]:
+        """The alarm's time, when the symbolic clock should stop there (not while stopping)."""
+        t = self._alarm_s
+        return [] if t is None or self.stopping or t <= self.now() + 1e-9 else [t]
+
+    def _carry_on(self, run: _Run) -> bool:
+        """On a stop with :attr:`carry` set (the symbolic clock), keep the running steps for
+        the next plan and return at once; not a staged drive still waiting for its release
+        (its guard watches this plan) nor after a failure: those runs finish first."""
+        if not self.carry or self.sim or self._halt is None or self.failed or not run.running:
+            return False
+        if any(r.guard is not None and r.outcome is None for r in run.running.values()):
+            return False
+        for r in run.running.values():
+            if r.carried is None:
+                r.carried = run.attempt
+            self._carried.append(r)
+        run.running.clear()
+        return True
+
+    def finish_carried(self) -> None:
+        """Run the steps kept running from an earlier plan to their ends and commit them
+        (nothing more will be planned now)."""
+        while self._carried:
+            r = min(self._carried, key=lambda x: (x.end_s, x.step.robot))
+            self._carried.remove(r)
+            self.t = max(self.t, r.end_s)
+            run = _Run(Schedule(()), r.carried or 0, 0, [])
+            run.running[r.step.robot] = r
+            self._end(run, r)
+
     def _halted(self) -> None:
         if self._halt is not None:
             halt, self._halt = self._halt, None
@@ -219,14 +280,16 @@ class Dispatcher:
     def _end(self, run: _Run, r: _Running) -> None:
         """Commit a step that ended; the first failure stops new steps."""
         del run.running[r.step.robot]
-        run.done.add(r.step.index)
+        if r.carried is None:
+            run.done.add(r.step.index)
         outcome = r.outcome
         assert outcome is not None
         if r.touched and outcome.ok:
             touched = StepFailed(StepFailure.TOUCHED_ROBOT, outcome.call.skill, r.step.robot)
             outcome = replace(outcome, outcome=Outcome.EXECUTION_FAILED, failure=touched)
         self.last = max(self.last, r.end_s)
-        self.port.commit_step(outcome, run.attempt, r.began, r.start_s, r.end_s)
+        attempt = run.attempt if r.carried is None else r.carried
+        self.port.commit_step(outcome, attempt, r.began, r.start_s, r.end_s)
         self.record("step_end", robot=r.step.robot, plan_step=r.step.index + 1, t=round(r.end_s, 4))
         if not outcome.ok and run.failed is None:
             run.failed, self.failed = outcome, True
@@ -235,12 +298,15 @@ class Dispatcher:
     def _run_events(self, run: _Run) -> None:
         launch: Launch = lambda s, guard: self._run_now(s, run.alternative, guard)  # noqa: E731
         while run.pending or run.running:
+            self._ring()
             self._start_ready(run, launch)
+            if self._carry_on(run):
+                break
             if not run.running:
                 waits = [] if self.stopping else self._release_times(run)
                 if not waits:
                     break  # nothing can start: the goal check finds what is missing
-                self.t = min(waits)
+                self.t = min(waits + self._alarm_wait())
                 continue
             self._localise(run)
             for r in run.running.values():
@@ -252,7 +318,7 @@ class Dispatcher:
                     for r in run.running.values():
                         self._released(r, run.alternative, never=True)
                     t_next = self.now()
-                self.t = min([t_next, *waits])
+                self.t = min([t_next, *waits, *self._alarm_wait()])
             for _, r in sorted(run.running.items(), key=lambda kv: (kv[1].end_s, kv[0])):
                 if r.end_s <= self.now() + 1e-9:
                     self._end(run, r)
@@ -306,6 +372,7 @@ class Dispatcher:
                     self._end(run, r)
                 for robot in clock.touching & set(run.running):
                     run.running[robot].touched = True
+                self._ring()
         finally:
             self.contacts += clock.contacts
             clock.close()
