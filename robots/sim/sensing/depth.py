@@ -19,14 +19,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robots.profiles import DepthSensor
 
-FloatImage = NDArray[np.float64]
+FloatImage = NDArray[np.floating[Any]]  # (h, w) [m]: rendered float64 or measured float32
 
 
 @dataclass(frozen=True)
@@ -73,50 +73,75 @@ class DepthImage:
         h, w = self.depth.shape
         u = np.arange(w) + 0.5
         v = np.arange(h) + 0.5
-        z = self.depth
+        z = self.depth.astype(np.float64)
         x = (u[None, :] - k.cx) / k.f * z
         y = -(v[:, None] - k.cy) / k.f * z
         return np.stack([x, y, -z], axis=-1)
 
-    @cached_property
-    def world_points(self) -> NDArray[np.float64]:
-        """World points (h, w, 3) of every pixel [m] (NaN where depth is NaN), computed once."""
-        return self.camera_points() @ self.rot.T + self.pos
+    def points(self, mask: NDArray[np.bool_]) -> NDArray[np.float64]:
+        """World points (n, 3) [m] of the pixels of ``mask`` (h, w), in row-major order (NaN
+        where depth is NaN): only those pixels are back-projected (a whole image's points are
+        7 MB at 640 x 480)."""
+        return self.points_at(*np.nonzero(mask))
+
+    def points_at(self, vs: NDArray[np.intp], us: NDArray[np.intp]) -> NDArray[np.float64]:
+        """World points (n, 3) [m] of the pixels at rows ``vs`` (n,) and columns ``us`` (n,)."""
+        k = self.intrinsics
+        z = self.depth[vs, us].astype(np.float64)
+        x = (us + 0.5 - k.cx) / k.f * z
+        y = -(vs + 0.5 - k.cy) / k.f * z
+        return np.asarray(np.stack([x, y, -z], axis=1) @ self.rot.T + self.pos)
 
 
-def grazing_angles(depth: FloatImage, intrinsics: Intrinsics) -> FloatImage:
+def grazing_angles(depth: FloatImage, intrinsics: Intrinsics) -> NDArray[np.float32]:
     """Angle (h, w) [rad] between each pixel's viewing ray and the surface normal estimated from
     its right and lower neighbours in ``depth`` (pi/2 where a neighbour is missing, and on the
-    last row and column). Component-wise on the camera points (x, y, -z), the cross product
-    of the two neighbour steps written out: a full image's worth of points per call."""
+    last row and column).
+
+    The cross product of the two neighbour steps, written out for the pinhole model: with the
+    ray r = (a, b, -1) of pixel (u, v) (a = (u + 0.5 - cx) / f, b = -(v + 0.5 - cy) / f), the
+    points z0 r, z1 (r + e_x / f), z2 (r - e_y / f) of the pixel and its right and lower
+    neighbours give the normal n ~ (-g1, g2, b g2 - a g1 - 1) with g1 = f (z1 - z0) / z1,
+    g2 = f (z2 - z0) / z2, and n . r = 1, so cos = 1 / (|n| |r|): a few float32 operations
+    per pixel, no (h, w, 3) arrays."""
     k = intrinsics
-    h, w = depth.shape
-    px = ((np.arange(w) + 0.5 - k.cx) / k.f)[None, :] * depth
-    py = (-(np.arange(h) + 0.5 - k.cy) / k.f)[:, None] * depth
-    pz = -depth
-    rx, ry, rz = px[:-1, :-1], py[:-1, :-1], pz[:-1, :-1]
-    ux, uy, uz = px[:-1, 1:] - rx, py[:-1, 1:] - ry, pz[:-1, 1:] - rz
-    vx, vy, vz = px[1:, :-1] - rx, py[1:, :-1] - ry, pz[1:, :-1] - rz
-    nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-    num = np.abs(nx * rx + ny * ry + nz * rz)
-    den = np.sqrt((nx * nx + ny * ny + nz * nz) * (rx * rx + ry * ry + rz * rz))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cos = num / den
-    out = np.full((h, w), np.pi / 2)
+    z = np.asarray(depth, dtype=np.float32)
+    h, w = z.shape
+    a = ((np.arange(w - 1, dtype=np.float32) + 0.5 - k.cx) / k.f)[None, :]
+    b = (-(np.arange(h - 1, dtype=np.float32) + 0.5 - k.cy) / k.f)[:, None]
+    z0, z1, z2 = z[:-1, :-1], z[:-1, 1:], z[1:, :-1]
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        g1 = (z1 - z0) / z1
+        g1 *= np.float32(k.f)
+        g2 = (z2 - z0) / z2
+        g2 *= np.float32(k.f)
+        nz = b * g2 - a * g1 - np.float32(1.0)
+        nz *= nz
+        nz += g1 * g1
+        nz += g2 * g2
+        nz *= a * a + b * b + np.float32(1.0)
+        cos = np.float32(1.0) / np.sqrt(nz)
+    out = np.full((h, w), np.pi / 2, dtype=np.float32)
     out[:-1, :-1] = np.nan_to_num(np.arccos(np.clip(cos, 0.0, 1.0)), nan=np.pi / 2)
     return out
 
 
 def add_noise(
     depth: FloatImage, intrinsics: Intrinsics, sensor: DepthSensor, rng: np.random.Generator
-) -> FloatImage:
-    """The measured depth (h, w) [m] of a true ``depth`` image: range limits, grazing dropouts
+) -> NDArray[np.float32]:
+    """The measured depth (h, w) [m] (float32) of a true ``depth`` image: range limits, grazing dropouts
     and depth noise of standard deviation ``sigma_k * z**2`` (see the module docstring)."""
     angle = np.degrees(grazing_angles(depth, intrinsics))
     span = max(sensor.grazing_end - sensor.grazing_start, 1e-9)
     p_drop = np.clip((angle - sensor.grazing_start) / span, 0.0, 1.0)
-    out = depth + rng.normal(0.0, 1.0, depth.shape) * sensor.sigma_k * depth**2
-    dropped = rng.random(depth.shape) < p_drop
-    dropped |= (depth < sensor.near) | (depth > sensor.far)
+    dropped = rng.random(depth.shape, dtype=np.float32) < p_drop
+    del angle, p_drop
+    out = np.array(depth, dtype=np.float32)
+    noise = rng.standard_normal(depth.shape, dtype=np.float32)
+    noise *= np.float32(sensor.sigma_k)
+    noise *= out
+    noise *= out
+    dropped |= (out < sensor.near) | (out > sensor.far)
+    out += noise
     out[dropped] = np.nan
     return out

@@ -2,16 +2,16 @@
 
 Skills run in threads of their own (one per skill call, :mod:`robots.sim.world.lockstep`) and an
 OpenGL context belongs to the thread that made it, so the images are drawn by one long-lived
-thread per scene: it owns one ``mujoco.Renderer`` per image size, made on first use and reused,
-and an ``MjData`` of its own into which it puts the joint positions it is handed (forward
-kinematics only): rendering never touches the simulation. Images are drawn only when perception
-asks for them. Quality: no shadows, no multisampling (a blended edge pixel would carry a label
-that is neither object's).
+thread per scene: it owns one OpenGL context, made on first use, whose offscreen buffer is the
+largest image asked for so far; an image of another size is drawn in a viewport of it (a
+context per image size cost 20-30 MB each with Mesa's llvmpipe). It keeps an ``MjData`` of its
+own into which it puts the joint positions it is handed (forward kinematics only): rendering
+never touches the simulation. Images are drawn only when perception asks for them. Quality: no
+shadows, no multisampling (a blended edge pixel would carry a label that is neither object's).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import weakref
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -20,16 +20,84 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from robots.sim.sensing.render import Renderers
+from robots.sim.sensing.render import check_size, select_backend
 from robots.sim.sensing.worker import pose_state
-from robots.sim.world import offscreen
-from robots.sim.world.offscreen import Quality
 
-RAW = Quality(shadows=False, shadowsize=1024, samples=0)
-# the sensors' own render settings, whatever SKILLPLAN_RENDER says of pictures (off: no keyframes
-# or video, and the robots still see): buffers fitted to the image, raw quality
-SENSORS = dataclasses.replace(offscreen.LEAN, still=RAW, video=RAW, worker=False)
-Raw = tuple[NDArray[np.float64], NDArray[np.int32]]  # depth (h, w) [m], geom id (h, w) or -1
+Raw = tuple[NDArray[np.float32], NDArray[np.int32]]  # depth (h, w) [m], geom id (h, w) or -1
+SCENE_MARGIN = 64  # scene geoms beyond the model's geoms and sites (tendons, decor)
+
+
+class _Context:
+    """One OpenGL context with an offscreen buffer of ``width`` x ``height`` (no multisampling,
+    no shadow map) and a scene drawn with segmentation colours (MuJoCo draws depth passes so,
+    for depth precision: one pass gives the depth and every pixel's segment id + 1)."""
+
+    def __init__(self, model: mujoco.MjModel, width: int, height: int) -> None:
+        select_backend()
+        from mujoco.rendering.classic import gl_context
+
+        self.size = (width, height)
+        glob, vq = model.vis.global_, model.vis.quality
+        saved = (glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples)
+        glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = width, height, 0, 0
+        try:
+            self.gl = gl_context.GLContext(width, height)
+            self.gl.make_current()
+            self.con = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
+        finally:
+            glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = saved
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self.con)
+        self.con.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+        self.scene = mujoco.MjvScene(model, maxgeom=model.ngeom + model.nsite + SCENE_MARGIN)
+        flags = self.scene.flags
+        flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+        flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
+        flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
+        self.option = mujoco.MjvOption()
+        self.camera = mujoco.MjvCamera()
+        self.camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        ext = model.stat.extent  # the clip planes, as mujoco.Renderer reads them
+        self.clip = (float(model.vis.map.znear * ext), float(model.vis.map.zfar * ext))
+
+    def draw(self, model: mujoco.MjModel, data: mujoco.MjData, cam: int, w: int, h: int) -> Raw:
+        """Depth [m] (along the optical axis) and geom labels (h, w) of camera ``cam``."""
+        self.gl.make_current()
+        self.camera.fixedcamid = cam
+        mujoco.mjv_updateScene(
+            model, data, self.option, None, self.camera, mujoco.mjtCatBit.mjCAT_ALL, self.scene
+        )
+        rect = mujoco.MjrRect(0, 0, w, h)
+        mujoco.mjr_render(rect, self.scene, self.con)
+        rgb = np.empty((h, w, 3), dtype=np.uint8)
+        z = np.empty((h, w), dtype=np.float32)
+        mujoco.mjr_readPixels(rgb, z, rect, self.con)
+        return np.flipud(self._metric(z)), np.flipud(self._labels(rgb))
+
+    def _metric(self, z: NDArray[np.float32]) -> NDArray[np.float32]:
+        """Distance along the optical axis [m] of a reversed-z depth buffer (mujoco.Renderer's
+        conversion for perspective cameras, in float64)."""
+        near, far = np.float32(self.clip[0]), np.float32(self.clip[1])
+        c = np.float32(-0.5) * (-(far + near) / (far - near)) - np.float32(0.5)
+        d = np.float32(-0.5) * (-(np.float32(2) * far * near) / (far - near))
+        return (float(d) / (z.astype(np.float64) + float(c))).astype(np.float32)
+
+    def _labels(self, rgb: NDArray[np.uint8]) -> NDArray[np.int32]:
+        """Each pixel's geom id (-1: none) from its segmentation colour (segment id + 1)."""
+        seg = rgb[..., 0].astype(np.int32)
+        seg |= rgb[..., 1].astype(np.int32) << 8
+        seg |= rgb[..., 2].astype(np.int32) << 16
+        scene = self.scene
+        lut = np.full(scene.ngeom + 1, -1, dtype=np.int32)
+        geom = int(mujoco.mjtObj.mjOBJ_GEOM)
+        for g in scene.geoms[: scene.ngeom]:
+            if int(g.segid) >= 0 and int(g.objtype) == geom:
+                lut[int(g.segid) + 1] = int(g.objid)
+        return lut[np.clip(seg, 0, scene.ngeom)]
+
+    def free(self) -> None:
+        self.gl.make_current()
+        self.con.free()
+        self.gl.free()
 
 
 class DepthRenderer:
@@ -38,7 +106,8 @@ class DepthRenderer:
 
     def __init__(self, model: mujoco.MjModel) -> None:
         self.model = model
-        self._pool: Renderers | None = Renderers(model, SENSORS)
+        self._context: _Context | None = None
+        self._closed = False
         self._data = mujoco.MjData(model)
         self._thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix="depth")
         self.drawn = 0  # images drawn (depth and labels of one camera count one)
@@ -48,6 +117,7 @@ class DepthRenderer:
     ) -> list[Raw]:
         """Depth [m] (distance along the optical axis) and geom labels of each camera for joint
         positions ``qpos`` (nq,) (copied)."""
+        check_size(width, height)
         job = self._thread.submit(
             self._draw, np.array(qpos, dtype=float), list(cameras), width, height
         )
@@ -56,51 +126,44 @@ class DepthRenderer:
     def _draw(
         self, qpos: NDArray[np.float64], cameras: list[int], width: int, height: int
     ) -> list[Raw]:
-        if self._pool is None:
+        if self._closed:
             raise RuntimeError("the depth renderer is closed")
+        ctx = self._context_for(width, height)
         pose_state(self.model, self._data, qpos)
-        r = self._pool.get(width, height, RAW)
         out = []
         for cam in cameras:
-            r.enable_depth_rendering()
-            r.update_scene(self._data, camera=cam)
-            depth = np.asarray(r.render(), dtype=np.float64)
-            r.disable_depth_rendering()
-            out.append((depth, _labels_of_last_pass(r)))
+            out.append(ctx.draw(self.model, self._data, cam, width, height))
             self.drawn += 1
         return out
 
+    def _context_for(self, width: int, height: int) -> _Context:
+        """The context, remade with a larger buffer when this image does not fit its buffer."""
+        ctx = self._context
+        if ctx is not None and width <= ctx.size[0] and height <= ctx.size[1]:
+            return ctx
+        if ctx is not None:
+            ctx.free()
+            width, height = max(width, ctx.size[0]), max(height, ctx.size[1])
+        self._context = _Context(self.model, width, height)
+        return self._context
+
     def close(self, wait: bool = True) -> None:
-        """Free the renderers (in their thread) and stop the thread; ``wait=False`` (from a
+        """Free the context (in its thread) and stop the thread; ``wait=False`` (from a
         finalizer, which may run in any thread, this one's own too): queue both, wait for
         neither."""
-        pool, self._pool = self._pool, None
+        self._closed = True
         try:
-            if pool is not None:
-                job = self._thread.submit(pool.close)
-                if wait:
-                    job.result()
+            job = self._thread.submit(self._free)
+            if wait:
+                job.result()
         except RuntimeError:  # at interpreter exit the thread is gone; so is the context
             pass
         self._thread.shutdown(wait=wait)
 
-
-def _labels_of_last_pass(r: mujoco.Renderer) -> NDArray[np.int32]:
-    """The geom labels (h, w) (-1: none) of the pass just drawn: a depth pass is drawn with
-    segmentation colours (mujoco's Renderer does so for depth precision), so the colour buffer
-    holds every pixel's segment id + 1 (read here, in the render's own context: one pass
-    gives both images)."""
-    rgb = np.empty((r.height, r.width, 3), dtype=np.uint8)
-    mujoco.mjr_readPixels(rgb, None, r._rect, r._mjr_context)  # private: no public way
-    img = rgb.astype(np.int32)
-    seg = np.flipud(img[..., 0] + img[..., 1] * 256 + img[..., 2] * 65536)
-    scene = r.scene
-    lut = np.full(scene.ngeom + 1, -1, dtype=np.int32)
-    geom = int(mujoco.mjtObj.mjOBJ_GEOM)
-    for g in scene.geoms[: scene.ngeom]:
-        if int(g.segid) >= 0 and int(g.objtype) == geom:
-            lut[int(g.segid) + 1] = int(g.objid)
-    return lut[np.clip(seg, 0, scene.ngeom)]
+    def _free(self) -> None:
+        ctx, self._context = self._context, None
+        if ctx is not None:
+            ctx.free()
 
 
 _BY_SCENE: dict[int, tuple[weakref.ref[object], DepthRenderer]] = {}

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -90,7 +90,6 @@ class ImagePerception:
     ) -> None:
         self.model, self.renderer, self.rng = model, renderer, rng
         self.last: tuple[Estimate, ...] = ()  # the estimates of the last detect
-        self.images: tuple[DepthImage, ...] = ()  # the measured images of the last detect
         self._log: list[Estimate] = []  # every estimate since the last drain
 
     def capture(
@@ -118,17 +117,15 @@ class ImagePerception:
         """Detections of the targets seen in any camera's image (per object, the estimate of
         the camera that saw most of it, a fitted one first); ``own``: the robot's own geoms
         (its self-filter: where they have no depth, they are nearer than the sensor measures)."""
-        images = self.capture(data, cameras)
         best: dict[str, Estimate] = {}
-        kept = []
-        for img, (_, sensor) in zip(images, cameras, strict=True):
-            planes = _planes(img, surface_of, sensor, self.rng)
+        for cam in cameras:  # one image at a time: none is kept past its camera's estimates
+            (img,) = self.capture(data, [cam])
+            planes = _planes(img, surface_of, cam[1], self.rng)
             for t in targets:
                 e = _estimate(img, t, planes, own)
                 if e is not None and _better(e, best.get(t.object_id)):
                     best[t.object_id] = e
-            kept.append(replace(img))  # a copy without its cached world points (h, w, 3)
-        self.images, self.last = tuple(kept), tuple(best.values())
+        self.last = tuple(best.values())
         self._log += self.last
         return tuple(
             Detection(e.object_id, e.pose, e.surface) for e in self.last if e.pose is not None
@@ -154,17 +151,18 @@ def _planes(
     img: DepthImage, surface_of: Mapping[int, str], sensor: DepthSensor, rng: np.random.Generator
 ) -> dict[str, Plane]:
     """The support plane of every known surface with enough points in ``img``."""
-    pts = img.world_points
     valid = np.isfinite(img.depth)
     out: dict[str, Plane] = {}
     for geom, sid in surface_of.items():
         mask = valid & (img.labels == geom)
         if mask.sum() < 50:
             continue
-        p = pts[mask]
-        if len(p) > PLANE_SAMPLES:
-            p = p[rng.choice(len(p), PLANE_SAMPLES, replace=False)]
-        z = float(np.median(img.depth[mask]))
+        vs, us = np.nonzero(mask)
+        if len(vs) > PLANE_SAMPLES:  # subsampled before back-projection
+            pick = np.sort(rng.choice(len(vs), PLANE_SAMPLES, replace=False))
+            vs, us = vs[pick], us[pick]
+        p = img.points_at(vs, us)
+        z = float(np.median(img.depth[vs, us]))
         plane = fit_plane(p, max(0.004, 3 * sensor.sigma_k * z * z), rng)
         if plane is not None:
             out[sid] = plane
@@ -178,8 +176,7 @@ def _estimate(
     mask = np.isin(img.labels, t.geoms)
     if not mask.any():
         return None
-    valid = _object_pixels(img, mask, t.size)
-    pts = img.world_points[valid]
+    pts = _object_points(img, mask, t.size)
     hidden_px, near = _cut_boundary(img, mask, own)
     boundary = int((mask & ~ndimage.binary_erosion(mask)).sum())
     cut = float(hidden_px.sum()) / max(boundary, 1)
@@ -225,26 +222,28 @@ def _support(
     return fits[0][0], None
 
 
-def _object_pixels(
+def _object_points(
     img: DepthImage, mask: NDArray[np.bool_], size: tuple[float, float, float]
-) -> NDArray[np.bool_]:
-    """The object's valid pixels: its 8-connected clusters, the largest and those whose points
-    lie within the object's diagonal of it (the rest are flying pixels)."""
+) -> NDArray[np.float64]:
+    """World points (n, 3) of the object's valid pixels: its 8-connected clusters, the largest
+    and those whose points lie within the object's diagonal of it (the rest are flying
+    pixels)."""
     valid = mask & np.isfinite(img.depth)
     labels, n = ndimage.label(valid, structure=np.ones((3, 3)))
+    pts = img.points(valid)
     if n <= 1:
-        return valid
-    counts = np.bincount(labels.ravel())[1:]
+        return pts
+    of = labels[valid]  # each point's cluster, in the points' (row-major) order
+    counts = np.bincount(of, minlength=n + 1)
     keep = np.zeros(n + 1, dtype=bool)
-    pts = img.world_points
-    main = int(np.argmax(counts)) + 1
-    centre = np.median(pts[labels == main], axis=0)
+    main = int(np.argmax(counts[1:])) + 1
+    centre = np.median(pts[of == main], axis=0)
     diag = float(np.linalg.norm(size))
     for k in range(1, n + 1):
-        if counts[k - 1] >= MIN_CLUSTER:
-            c = np.median(pts[labels == k], axis=0)
+        if counts[k] >= MIN_CLUSTER:
+            c = np.median(pts[of == k], axis=0)
             keep[k] = bool(np.linalg.norm(c - centre) <= diag)
-    return keep[labels] & valid
+    return pts[keep[of]]
 
 
 def _cut_boundary(

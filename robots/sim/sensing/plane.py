@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 Points = NDArray[np.float64]  # (n, 3) [m]
 MIN_POINTS = 50  # fewer surface points than this: no plane is fitted
-ITERATIONS = 60  # RANSAC samples of three points
+ITERATIONS = 300  # RANSAC samples of three points (99% to draw three of a quarter's inliers once)
 MAX_TILT = 0.26  # [rad] (15 deg) a support plane's normal from the vertical at most: a surface an
 # object rests on is near level; a table's side faces (the same geom, so the same label) are not
 
@@ -49,20 +49,18 @@ def fit_plane(
     principal axis); None below ``MIN_POINTS`` points or inliers."""
     if len(points) < MIN_POINTS:
         return None
-    best = np.zeros(len(points), dtype=bool)
-    min_up = math.cos(max_tilt)
-    for _ in range(ITERATIONS):
-        a, b, c = points[rng.choice(len(points), 3, replace=False)]
-        n = np.cross(b - a, c - a)
-        norm = np.linalg.norm(n)
-        if norm < 1e-9:
-            continue
-        n /= norm
-        if abs(n[2]) < min_up:
-            continue  # a side face, not a support
-        inl = np.abs((points - a) @ n) < threshold
-        if inl.sum() > best.sum():
-            best = inl
+    a, b, c = points[rng.integers(0, len(points), (ITERATIONS, 3))].transpose(1, 0, 2)
+    n = np.cross(b - a, c - a)  # (ITERATIONS, 3): every sample's normal at once
+    norm = np.linalg.norm(n, axis=1)
+    ok = norm > 1e-9  # a repeated or collinear sample spans no plane
+    n[ok] /= norm[ok, None]
+    keep = np.flatnonzero(ok & (np.abs(n[:, 2]) >= math.cos(max_tilt)))  # side faces: no supports
+    if len(keep) == 0:
+        return None
+    offsets = np.einsum("ij,ij->i", a[keep], n[keep])
+    counts = (np.abs(points @ n[keep].T - offsets) < threshold).sum(axis=0)  # (k,) inliers
+    k = int(np.argmax(counts))
+    best = np.abs(points @ n[keep[k]] - offsets[k]) < threshold
     if best.sum() < MIN_POINTS:
         return None
     return _refit(points[best])
