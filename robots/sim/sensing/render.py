@@ -71,6 +71,7 @@ def select_backend() -> str:
 
 
 MAX_SIZE = 8192  # [px] the largest image side a renderer is made for
+SCENE_MARGIN = 64  # scene geoms beyond the model's geoms and sites (tendons, decor)
 
 
 def check_size(width: int, height: int) -> None:
@@ -112,7 +113,13 @@ def make_renderer(
     glob.offwidth, glob.offheight = buffer
     vq.shadowsize, vq.offsamples = q.shadowsize, q.samples
     try:
-        renderer = mujoco.Renderer(model, height=height, width=width)
+        renderer = mujoco.Renderer(
+            model,
+            height=height,
+            width=width,
+            max_geom=model.ngeom + model.nsite + SCENE_MARGIN,
+            font_scale=mujoco.mjtFontScale.mjFONTSCALE_50,
+        )
     finally:
         glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = saved
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = q.shadows
