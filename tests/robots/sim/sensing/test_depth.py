@@ -43,3 +43,17 @@ def test_a_surface_seen_at_a_grazing_angle_drops_out_a_frontal_one_does_not() ->
 def test_depths_outside_the_range_are_dropped() -> None:
     out = add_noise(np.array([[0.2, 1.0, 6.0]] * 3), K, KINECT, np.random.default_rng(2))
     assert np.isnan(out[1, 0]) and np.isnan(out[1, 2])
+
+
+def test_grazing_angle_is_between_the_ray_and_the_normal_of_the_neighbour_steps() -> None:
+    rng = np.random.default_rng(3)
+    depth = 1.0 + 0.3 * rng.random((6, 8))
+    img = DepthImage(0, depth, np.zeros((6, 8), np.int32), K, np.eye(3), np.zeros(3))
+    p = img.camera_points()
+    angles = grazing_angles(depth, K)
+    for v, u in [(0, 0), (2, 5), (4, 6)]:
+        n = np.cross(p[v, u + 1] - p[v, u], p[v + 1, u] - p[v, u])
+        ray = p[v, u]
+        cos = abs(n @ ray) / (np.linalg.norm(n) * np.linalg.norm(ray))
+        assert abs(angles[v, u] - np.arccos(cos)) < 1e-4
+    assert np.allclose(angles[-1, :], np.pi / 2) and np.allclose(angles[:, -1], np.pi / 2)
