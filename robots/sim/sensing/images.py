@@ -22,7 +22,7 @@ is cut by a nearer surface or the image border is found at the mask's boundary.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -91,6 +91,7 @@ class ImagePerception:
         self.model, self.renderer, self.rng = model, renderer, rng
         self.last: tuple[Estimate, ...] = ()  # the estimates of the last detect
         self._log: list[Estimate] = []  # every estimate since the last drain
+        self._frame: Hashable = None  # what the last detect looked at (joints, cameras, ...)
 
     def capture(
         self, data: mujoco.MjData, cameras: Sequence[tuple[int, DepthSensor]]
@@ -116,7 +117,31 @@ class ImagePerception:
     ) -> tuple[Detection, ...]:
         """Detections of the targets seen in any camera's image (per object, the estimate of
         the camera that saw most of it, a fitted one first); ``own``: the robot's own geoms
-        (its self-filter: where they have no depth, they are nearer than the sensor measures)."""
+        (its self-filter: where they have no depth, they are nearer than the sensor measures).
+
+        The images are a function of the joint positions only (nothing else moves in the
+        scene), so asked again before anything moved (no physics step, no camera turned: the
+        checks after one skill and before the next, a scan's looks from where it stands) the
+        cameras give the frame they gave, and its detections are returned again (the trace
+        does not count them twice)."""
+        frame = (data.qpos.tobytes(), *cameras, *targets, *surface_of.items(), *own)
+        if frame != self._frame:
+            self._frame = frame
+            self.last = self._estimates(data, cameras, targets, surface_of, own)
+            self._log += self.last
+        return tuple(
+            Detection(e.object_id, e.pose, e.surface) for e in self.last if e.pose is not None
+        )
+
+    def _estimates(
+        self,
+        data: mujoco.MjData,
+        cameras: Sequence[tuple[int, DepthSensor]],
+        targets: Sequence[Target],
+        surface_of: Mapping[int, str],
+        own: Sequence[int],
+    ) -> tuple[Estimate, ...]:
+        """Per object, the best estimate of the cameras' new images."""
         best: dict[str, Estimate] = {}
         for cam in cameras:  # one image at a time: none is kept past its camera's estimates
             (img,) = self.capture(data, [cam])
@@ -125,11 +150,7 @@ class ImagePerception:
                 e = _estimate(img, t, planes, own)
                 if e is not None and _better(e, best.get(t.object_id)):
                     best[t.object_id] = e
-        self.last = tuple(best.values())
-        self._log += self.last
-        return tuple(
-            Detection(e.object_id, e.pose, e.surface) for e in self.last if e.pose is not None
-        )
+        return tuple(best.values())
 
     def drain(self) -> list[Estimate]:
         """Every estimate made since the last drain."""

@@ -82,3 +82,19 @@ def test_the_robots_see_with_pictures_turned_off(monkeypatch: pytest.MonkeyPatch
     scene = build_scene(table_world("pr2", boxes))
     prim = SimPrimitives(scene, "r1", perception="images")
     assert [d.object_id for d in prim.detect()] == ["seen"]
+
+
+def test_asked_again_before_anything_moved_the_cameras_give_the_same_frame() -> None:
+    prim = _prims("little_helper", seed=4)
+    assert prim.eyes is not None
+    first = {d.object_id: d.pose.t for d in prim.detect()}
+    again = {d.object_id: d.pose.t for d in prim.detect()}
+    assert first.keys() == again.keys() and all(np.array_equal(first[k], again[k]) for k in first)
+    assert len(prim.eyes.drain()) == len(prim.eyes.last)  # one frame's estimates in the trace
+    qpos, was = prim.data.qpos, float(prim.data.qpos[0])
+    qpos[0] += 1e-9  # a joint moved: a new frame, new noise
+    try:
+        moved = {d.object_id: d.pose.t for d in prim.detect()}
+    finally:
+        qpos[0] = was
+    assert not np.array_equal(moved["seen"], first["seen"])
