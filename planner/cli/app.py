@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import logging
 import os
 import signal
@@ -11,7 +12,6 @@ import threading
 from collections.abc import Sequence
 
 from domain.errors import SkillplanError
-from planner.cli import bench, export, order, plan, render, run, scenarios, schema, serve, task
 from planner.cli.common import (
     EPILOG,
     EXIT_BAD_INPUT,
@@ -20,10 +20,24 @@ from planner.cli.common import (
     EXIT_TERMINATED,
 )
 
-COMMANDS = (scenarios, plan, export, run, task, render, serve, order, bench, schema)
+COMMANDS = {  # name -> the module that makes its parser (add_parser) and runs it
+    "scenarios": "planner.cli.scenarios",
+    "plan": "planner.cli.plan",
+    "export-pddl": "planner.cli.export",
+    "run": "planner.cli.run",
+    "task": "planner.cli.task",
+    "render": "planner.cli.render",
+    "serve": "planner.cli.serve",
+    "order": "planner.cli.order",
+    "bench": "planner.cli.bench",
+    "schema": "planner.cli.schema",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The whole command line; given ``argv`` that names a command, only that command's module
+    is imported (the others get a bare entry): a run does not load the console's web stack,
+    the benchmarks' plotting or Downward Lab (about 40 MB of a sim run's memory)."""
     parser = argparse.ArgumentParser(
         prog="skillplan",
         description="Task-level programming of mobile manipulators: say what you want "
@@ -32,9 +46,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log what happens inside")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for command in COMMANDS:
-        command.add_parser(sub)
+    wanted = _command_of(argv)
+    for name, module in COMMANDS.items():
+        if wanted is None or name == wanted:
+            importlib.import_module(module).add_parser(sub)
+        else:
+            sub.add_parser(name)
     return parser
+
+
+def _command_of(argv: Sequence[str] | None) -> str | None:
+    """The command ``argv`` names (its first word that is not an option), when it names one."""
+    words = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("-")]
+    return words[0] if words and words[0] in COMMANDS else None
 
 
 class Terminated(KeyboardInterrupt):
@@ -47,7 +71,7 @@ def _terminate(signum: int, _frame: object) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     before = None
     if threading.current_thread() is threading.main_thread():
