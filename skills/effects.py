@@ -26,7 +26,7 @@ Profiles = Mapping[str, RobotProfile]  # by robot model name
 def _robot_at(w: World, args: tuple[str, ...], b: Mapping[str, Any], profiles: Profiles) -> None:
     robot = w.robot(args[0])
     if args[1] == OFF_STATION:  # parked: the nearest free spot, or where it stands
-        spots = parking_poses(w, robot.id, profiles)
+        spots = parking_poses(w, robot.id, profiles, tries=1)
         w.move_robot(robot.id, spots[0] if spots else robot.pose, None)
         return
     station = w.station(args[1])

@@ -9,6 +9,7 @@ radius can drive between, so that a robot is never parked where it cuts the floo
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -22,6 +23,7 @@ from domain.world.pose import Pose
 
 Points = NDArray[np.float64]  # (n, 2)
 GRID = 0.1  # [m] cell side of the floor grid used by :func:`regions`
+BROADCAST = 1 << 15  # points x rectangles computed at once, at most (more: one rectangle at a time)
 
 
 @dataclass(frozen=True)
@@ -64,9 +66,24 @@ class FloorMap:
             [pts[:, 0], pts[:, 1], self.size[0] - pts[:, 0], self.size[1] - pts[:, 1]]
         )
         out = np.asarray(edge, dtype=float)
-        for r in self.rects:
-            out = np.minimum(out, r.distance(pts))
-        return out
+        if len(pts) * len(self.rects) > BROADCAST:
+            for r in self.rects:
+                out = np.minimum(out, r.distance(pts))
+            return out
+        if not self.rects:
+            return out
+        # every rectangle at once (as Rect.distance, term by term): (rects, n)
+        x, y, c, s, hx, hy = self._table
+        dx, dy = pts[None, :, 0] - x, pts[None, :, 1] - y
+        qx = np.maximum(np.abs(c * dx + s * dy) - hx, 0.0)
+        qy = np.maximum(np.abs(-s * dx + c * dy) - hy, 0.0)
+        return np.minimum(out, np.hypot(qx, qy).min(axis=0))
+
+    @functools.cached_property
+    def _table(self) -> tuple[NDArray[np.float64], ...]:
+        """The rectangles as columns (rects, 1): x, y, cos yaw, sin yaw, half sizes."""
+        rows = [(r.x, r.y, math.cos(r.yaw), math.sin(r.yaw), r.hx, r.hy) for r in self.rects]
+        return tuple(np.array(col, dtype=float)[:, None] for col in zip(*rows, strict=True))
 
     def nearest(self, pts: Points) -> list[str]:
         """Name of the obstacle nearest to each point."""
@@ -133,13 +150,43 @@ class Regions:
 
 def regions(fmap: FloorMap, radius: float) -> Regions:
     """The connected regions (4-connected grid cells of side ``GRID``) of a disc of ``radius``."""
-    nx_, ny_ = int(fmap.size[0] / GRID), int(fmap.size[1] / GRID)
+    return label(clearance_grid(fmap) >= radius, radius)
+
+
+def label(free: NDArray[np.bool_], radius: float) -> Regions:
+    """The connected regions of the cells ``free`` (nx, ny) for a disc of ``radius`` [m]."""
+    labels, _ = ndimage.label(free)  # the default structure: 4-connected
+    return Regions(labels.astype(np.int32), radius)
+
+
+@functools.lru_cache(maxsize=16)
+def clearance_grid(fmap: FloorMap) -> NDArray[np.float64]:
+    """:meth:`FloorMap.clearance` at the centre of every grid cell (nx, ny) of the floor
+    (cached per map: a layout's is shared by every parking check on it; read-only)."""
+    out = fmap.clearance(grid_centres(fmap.size)).reshape(_cells(fmap.size))
+    out.setflags(write=False)
+    return out
+
+
+def rect_grid(rect: Rect, size: tuple[float, float]) -> NDArray[np.float64]:
+    """:meth:`Rect.distance` at the centre of every grid cell (nx, ny) of a floor of ``size``."""
+    return rect.distance(grid_centres(size)).reshape(_cells(size))
+
+
+def _cells(size: tuple[float, float]) -> tuple[int, int]:
+    return int(size[0] / GRID), int(size[1] / GRID)
+
+
+@functools.lru_cache(maxsize=4)
+def grid_centres(size: tuple[float, float]) -> Points:
+    """The centres (nx * ny, 2) [m] of the grid cells of a floor of ``size`` (read-only)."""
+    nx_, ny_ = _cells(size)
     gx, gy = np.meshgrid(
         (np.arange(nx_) + 0.5) * GRID, (np.arange(ny_) + 0.5) * GRID, indexing="ij"
     )
-    free = (fmap.clearance(np.stack([gx.ravel(), gy.ravel()], axis=1)) >= radius).reshape(nx_, ny_)
-    labels, _ = ndimage.label(free)  # the default structure: 4-connected
-    return Regions(labels.astype(np.int32), radius)
+    out = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    out.setflags(write=False)
+    return out
 
 
 def first_in_region(
@@ -153,13 +200,24 @@ def first_in_region(
     """The first point along ``sign`` * heading from ``pose``, ``start`` [m] on, that lies in a
     region, before the way gets narrower than ``half`` [m] on ``fmap`` (a body of that half width
     passes): e.g. where a docked robot can turn after backing out; [] when there is none."""
-    for d in np.arange(start, 3.0, 0.1):
-        p = (pose @ Pose((sign * float(d), 0.0, 0.0))).t[:2]
-        if fmap.clearance(p[None, :])[0] < half:
-            return []
+    for p in _passable(fmap, pose, sign, half, start):
         if regions.at(p):
             return [(float(p[0]), float(p[1]))]
     return []
+
+
+@functools.lru_cache(maxsize=4096)
+def _passable(
+    fmap: FloorMap, pose: Pose, sign: float, half: float, start: float
+) -> tuple[Points, ...]:
+    """The points every 0.1 m along ``sign`` * heading from ``pose``, ``start`` [m] on, up to
+    3 m, before the way gets narrower than ``half`` [m] (cached: the same for every view of the
+    floor's regions)."""
+    pts = [(pose @ Pose((sign * float(d), 0.0, 0.0))).t[:2] for d in np.arange(start, 3.0, 0.1)]
+    if not pts:
+        return ()
+    narrow = np.nonzero(fmap.clearance(np.stack(pts)) < half)[0]
+    return tuple(pts[: int(narrow[0]) if len(narrow) else len(pts)])
 
 
 DOCKED = 0.6  # [m] behind a station point: about where a docked base's centre stands

@@ -65,8 +65,12 @@ def _candidates(world: World, here: Pose) -> Iterator[Pose]:
     yield from sorted(near, key=lambda p: p.distance(here))
     xs = np.arange(GRID_STEP, world.floor[0], GRID_STEP)
     ys = np.arange(GRID_STEP, world.floor[1], GRID_STEP)
-    grid = [Pose.from_xyz_yaw(float(x), float(y), 0.0, here.yaw) for x in xs for y in ys]
-    yield from sorted(grid, key=lambda p: p.distance(here))
+    cells = [(float(x), float(y)) for x in xs for y in ys]
+    # as Pose.distance to each cell's pose (computed before any pose is made)
+    far = [float(np.linalg.norm(np.array((x, y, 0.0)) - here.t)) for x, y in cells]
+    yaw = here.yaw
+    for k in sorted(range(len(cells)), key=far.__getitem__):
+        yield Pose.from_xyz_yaw(*cells[k], 0.0, yaw)
 
 
 def parking_poses(
@@ -88,23 +92,41 @@ def parking_poses(
     ways = _views(world, others, wide)
     out: list[Pose] = []
     checked = 0  # candidates whose ways were checked (a few floor fills each)
+    reach = _reach(blocked)
     for pose in _candidates(world, robot.pose if near is None else near):
         x, y = pose.position[:2]
         if not (radius <= x <= world.floor[0] - radius and radius <= y <= world.floor[1] - radius):
             continue
         quad = _rect(pose, grown)
-        if any(rectangles_overlap(quad, b) for b in blocked):
+        if any(rectangles_overlap(quad, blocked[i]) for i in _near(reach, x, y, radius)):
             continue
         if any(pose.distance(world.robot(o).pose) < radius + 0.8 for o in others):
             continue
         if not ways[0].room_at(pose):
             continue
         checked += 1
-        if all(w.kept(floor.Rect.of_base(robot_id, pose, size)) for w in ways):
+        there = floor.rect_grid(floor.Rect.of_base(robot_id, pose, size), ways[0].size) >= wide
+        if all(w.kept(there) for w in ways):
             out.append(pose)
         if len(out) == tries or checked == MAX_CHECKED:
             break
     return out
+
+
+def _reach(quads: Sequence[np.ndarray]) -> np.ndarray:
+    """Each quad's centre and circumscribed radius (n, 3) [m]."""
+    if not quads:
+        return np.zeros((0, 3))
+    c = np.array([q.mean(axis=0) for q in quads])
+    r = np.array([np.linalg.norm(q - q.mean(axis=0), axis=1).max() for q in quads])
+    return np.column_stack([c, r])
+
+
+def _near(reach: np.ndarray, x: float, y: float, radius: float) -> Iterator[int]:
+    """The quads whose circumscribed circles meet the disc of ``radius`` at (x, y): the only
+    ones a quad within that disc may overlap."""
+    d = np.hypot(reach[:, 0] - x, reach[:, 1] - y)
+    yield from (int(i) for i in np.nonzero(d <= reach[:, 2] + radius + 1e-9)[0])
 
 
 def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float) -> list[_Ways]:
@@ -114,11 +136,15 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
     point behind or ahead of it), found along a straight way that a body passes."""
     static = floor.world_map(world)
     half = max([f[1] for f in others.values()], default=0.0) / 2
-    views = [_Ways(static, wide)]
+    clear = floor.clearance_grid(static)
+    bodies = {
+        rid: floor.rect_grid(floor.Rect.of_base(rid, world.robot(rid).pose, f), static.size)
+        for rid, f in others.items()
+    }
+    views = [_Ways(clear >= wide, wide, static.size)]
     for rid in others:
-        views.append(
-            _Ways(floor.world_map(world, {o: f for o, f in others.items() if o != rid}), wide)
-        )
+        seen = [clear, *(b for o, b in bodies.items() if o != rid)]
+        views.append(_Ways(np.minimum.reduce(seen) >= wide, wide, static.size))
     for view in views:
         for st in world.stations.values():
             view.anchors += floor.way_in(static, view.before, st.pose, half)
@@ -130,12 +156,13 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
 
 
 class _Ways:
-    """The ways on a floor map for a disc of radius ``wide`` [m]: regions, anchors (the points
-    that must stay connected) and whether a robot standing somewhere keeps them."""
+    """The ways on a floor for a disc of radius ``wide`` [m]: the cells where it fits (``free``,
+    the floor grid's), their regions, anchors (the points that must stay connected) and whether
+    a robot standing somewhere keeps them."""
 
-    def __init__(self, fmap: floor.FloorMap, wide: float) -> None:
-        self.fmap, self.wide = fmap, wide
-        self.before = floor.regions(fmap, wide)
+    def __init__(self, free: np.ndarray, wide: float, size: tuple[float, float]) -> None:
+        self.free, self.wide, self.size = free, wide, size
+        self.before = floor.label(free, wide)
         self.anchors: list[tuple[float, float]] = []
 
     def room_at(self, pose: Pose) -> bool:
@@ -143,9 +170,10 @@ class _Ways:
         here = self.before.at(pose.t[:2])
         return bool(here) and any(self.before.at(a) == here for a in self.anchors)
 
-    def kept(self, rect: floor.Rect) -> bool:
-        """Whether every two anchors connected now stay connected with ``rect`` on the floor."""
-        after = floor.regions(self.fmap.with_rects([rect]), self.wide)
+    def kept(self, there: np.ndarray) -> bool:
+        """Whether every two anchors connected now stay connected with a robot standing where
+        the cells ``there`` (the grid's) are false: those the disc no longer fits in."""
+        after = floor.label(self.free & there, self.wide)
         return _same_ways(
             [self.before.at(a) for a in self.anchors], [after.at(a) for a in self.anchors]
         )

@@ -131,13 +131,19 @@ def grid_graph(fmap: FloorMap, radius: float, res: float) -> tuple[nx.Graph, flo
 
 
 def _cell(g: nx.Graph, res: float, xy: NDArray[np.float64]) -> tuple[int, int] | None:
-    """The graph node nearest to point ``xy``."""
-    best, dist = None, math.inf
-    for n in g.nodes:
-        d = math.hypot((n[0] + 0.5) * res - xy[0], (n[1] + 0.5) * res - xy[1])
-        if d < dist:
-            best, dist = n, d
-    return best if dist <= 3 * res else None
+    """The graph node nearest to point ``xy`` (the first in the graph's order of the nearest)."""
+    nodes = _nodes(g)
+    if not len(nodes):
+        return None
+    d = np.hypot((nodes[:, 0] + 0.5) * res - xy[0], (nodes[:, 1] + 0.5) * res - xy[1])
+    k = int(np.argmin(d))
+    return (int(nodes[k, 0]), int(nodes[k, 1])) if d[k] <= 3 * res else None
+
+
+@functools.lru_cache(maxsize=8)
+def _nodes(g: nx.Graph) -> NDArray[np.int64]:
+    """The nodes of a (shared, unchanged: :func:`grid_graph`) graph as an array (n, 2)."""
+    return np.array(list(g.nodes), dtype=np.int64).reshape(-1, 2)
 
 
 def segment_free(fmap: FloorMap, a: Points, b: Points, radius: float) -> bool:
