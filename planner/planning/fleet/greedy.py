@@ -69,16 +69,30 @@ def first_sequence(fleet: Fleet) -> list[int] | None:
 
 
 def _list_schedule(fleet: Fleet, order: Sequence[int]) -> tuple[_State] | None:
+    """Each transport in ``order`` to the option that finishes it first; a transport that fits
+    none yet (a station held by a robot standing there until its next transport) waits for the
+    next pass, after the others; None when a pass places none."""
     st = _start(fleet)
-    for t in order:
-        best: tuple[float, int, float] | None = None
-        for k, o in enumerate(fleet.options):
-            got = _fit(fleet, st, k) if o.task == t else None
-            if got is not None and (best is None or got[0] < best[0]):
-                best = (got[0], k, got[1])
-        if best is None:
+    waiting = {o.robot for o in fleet.options if o.first}  # until its transport under way
+    todo = list(order)
+    while todo:
+        left = []
+        for t in todo:
+            best: tuple[float, int, float] | None = None
+            for k, o in enumerate(fleet.options):
+                if o.task != t or (o.robot in waiting and not o.first):
+                    continue
+                got = _fit(fleet, st, k)
+                if got is not None and (best is None or got[0] < best[0]):
+                    best = (got[0], k, got[1])
+            if best is None:
+                left.append(t)
+                continue
+            _commit(fleet, st, best[1], best[2])
+            waiting.discard(fleet.options[best[1]].robot)
+        if len(left) == len(todo):
             return None
-        _commit(fleet, st, best[1], best[2])
+        todo = left
     return (st,)
 
 

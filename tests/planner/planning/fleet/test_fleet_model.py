@@ -174,3 +174,29 @@ def test_a_sequence_that_puts_a_transport_under_way_second_does_not_fit() -> Non
     a = {o.task: k for k, o in enumerate(options) if o.robot == "a"}
     assert in_sequence(fleet, [a[0], a[1]]) is None
     assert in_sequence(fleet, [a[1], a[0]]) is not None
+
+
+def test_a_transport_into_a_station_a_robot_stands_at_waits_for_it_to_leave() -> None:
+    """Robot a carries task 1's object to s3, where robot b stands until its next transport:
+    the list schedule places a's transport after b's, which takes b away."""
+    base = _fleet([("s3", "s0"), ("s2", "s3")])
+    options = tuple(
+        replace(o, first=True, src="s2") if (o.task, o.robot) == (1, "a") else o
+        for o in base.options
+        if o.task != 1 or o.robot == "a"
+    )
+    b_only = [o for o in options if o.task == 0 and o.robot == "b"]
+    fleet = replace(
+        base,
+        options=(*b_only, *(o for o in options if o.task == 1)),
+        start={"a": "s2", "b": "s3"},
+        park_s={},
+    )
+    seq = first_sequence(fleet)
+    assert seq is not None
+    assert [fleet.options[k].task for k in seq] == [0, 1]
+    sol = model.solve(fleet, time_limit_s=10.0)
+    assert sol.found
+    (b_visit,), (a_visit,) = sol.order["b"], sol.order["a"]
+    b_gone = b_visit.start_s + fleet.options[b_visit.option].arrive_s  # b arrives at s0
+    assert a_visit.start_s + fleet.options[a_visit.option].arrive_s >= b_gone - 1e-6
