@@ -34,8 +34,9 @@ from skills.results import SkillCall
 
 OBJECTIVES: tuple[Objective, ...] = ("makespan", "cost")
 FLEET_LIMIT_S = 2.5  # [s] the fleet model's time limit (at most; ``timeout_s`` if less)
-REPLAN_LIMIT_S = 1.0  # [s] its limit warm-started from a plan (0.2 s kept too much of the
-# remaining plan: 107.9 s against 88.2 s after a failure on a 10-robot floor, bench fleet --replan)
+REPLAN_LIMIT_S = 0.3  # [s] its limit warm-started from a plan: after a failure on the five
+# 10-robot / 16-goal floors of bench fleet, the same makespans as with 1 s on four, 3.7% longer
+# on one (99.9 s against 96.3 s)
 
 
 def plan(

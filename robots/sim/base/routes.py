@@ -84,8 +84,13 @@ def _key(p: Pose) -> tuple[float, float, float]:
 
 
 def _layout_key(world: World) -> tuple[object, ...]:
+    """What the legs are planned on (:func:`skills.floor.world_map`): the floor, the tables
+    (surfaces no robot carries: a platform moves with its robot and is no obstacle) and the
+    obstacles."""
     tables = tuple(
-        sorted((s.id, _key(world.surface_pose(s.id)), s.size) for s in world.surfaces.values())
+        sorted(
+            (s.id, _key(s.origin), s.size) for s in world.surfaces.values() if s.carried_by is None
+        )
     )
     obstacles = tuple(sorted((o.id, _key(o.pose), o.size) for o in world.obstacles.values()))
     return (tuple(world.floor), tables, obstacles)
