@@ -50,22 +50,29 @@ def first_solution(fleet: Fleet) -> dict[str, list[Visit]] | None:
 def first_sequence(fleet: Fleet) -> list[int] | None:
     """The options of the least-makespan list schedule of :data:`PASSES` orders of the
     transports, in the order it placed them."""
+    seqs = sequences(fleet)
+    return seqs[0] if seqs else None
+
+
+def sequences(fleet: Fleet) -> list[list[int]]:
+    """The options of the list schedules of :data:`PASSES` orders of the transports (longest
+    first, then shuffled by a fixed seed), each in the order it placed them, least makespan
+    first, each once; [] when the first order fits none."""
     under_way = {o.task for o in fleet.options if o.first}  # placed first, by their robots
     order = sorted(range(fleet.tasks), key=lambda t: (t not in under_way, -_longest(fleet, t)))
     rng = random.Random(0)
-    best: tuple[float, list[int]] | None = None
+    found: dict[tuple[int, ...], float] = {}
     for k in range(PASSES):
         got = _list_schedule(fleet, order)
         if got is not None:
             span = max(st for st in got[0].free.values())
-            if best is None or span < best[0] - 1e-9:
-                best = (span, got[0].seq)
+            found.setdefault(tuple(got[0].seq), span)
         order = order[:]
         rng.shuffle(order)
         order.sort(key=lambda t: t not in under_way)
         if k == 0 and got is None:
             break
-    return None if best is None else best[1]
+    return [list(seq) for seq in sorted(found, key=lambda q: found[q])]
 
 
 def _list_schedule(fleet: Fleet, order: Sequence[int]) -> tuple[_State] | None:

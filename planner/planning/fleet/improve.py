@@ -16,30 +16,54 @@ from collections.abc import Iterator, Mapping, Sequence
 from planner.planning.fleet.greedy import in_sequence
 from planner.planning.fleet.problem import Fleet, Visit
 
-EVALS = 1500  # list schedules timed at most
+EVALS = 1500  # list schedules timed at most, from one start
+TOTAL = 6000  # list schedules timed at most, over every start of :func:`improve_all`
+
+
+def improve_all(fleet: Fleet, seqs: Sequence[Sequence[int]]) -> dict[str, list[Visit]] | None:
+    """The best schedule of the local search from each sequence of ``seqs`` in turn (up to
+    :data:`EVALS` schedules each, :data:`TOTAL` in all): the search ends at a local optimum,
+    and other starts reach others, often better (None when no sequence fits)."""
+    best: dict[str, list[Visit]] | None = None
+    left = TOTAL
+    for seq in seqs:
+        got, used = _improve(fleet, seq, min(EVALS, left))
+        left -= used
+        if got is not None and (best is None or _score(fleet, got) < _score(fleet, best)):
+            best = got
+        if left <= 0:
+            break
+    return best
 
 
 def improve(fleet: Fleet, seq: Sequence[int]) -> dict[str, list[Visit]] | None:
     """The best schedule found from the sequence ``seq`` (see the module docstring); None
     when ``seq`` does not fit."""
+    return _improve(fleet, seq, EVALS)[0]
+
+
+def _improve(
+    fleet: Fleet, seq: Sequence[int], limit: int
+) -> tuple[dict[str, list[Visit]] | None, int]:
+    """:func:`improve` with at most ``limit`` schedules timed; and how many were."""
     best = in_sequence(fleet, seq)
     if best is None:
-        return None
+        return None, 1
     score, cur = _score(fleet, best), list(seq)
     option = {(o.task, o.robot): k for k, o in reversed(list(enumerate(fleet.options)))}
-    evals = 0
-    while evals < EVALS:
+    evals = 1
+    while evals < limit:
         for cand in _moves(fleet, cur, _last(fleet, best), option):
             evals += 1
             got = in_sequence(fleet, cand)
             if got is not None and (s := _score(fleet, got)) < score:
                 best, score, cur = got, s, cand
                 break
-            if evals >= EVALS:
-                return best
+            if evals >= limit:
+                return best, evals
         else:
-            return best
-    return best
+            return best, evals
+    return best, evals
 
 
 def _moves(

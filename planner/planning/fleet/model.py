@@ -30,8 +30,8 @@ from ortools.sat.python import cp_model_helper as cph
 
 from domain.predicates import OFF_STATION
 from planner.planning.fleet.bounds import lower_bound_s
-from planner.planning.fleet.greedy import first_sequence, replay
-from planner.planning.fleet.improve import improve
+from planner.planning.fleet.greedy import replay, sequences
+from planner.planning.fleet.improve import improve_all
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus, Visit
 
 UNIT = 0.1  # [s] per model time unit
@@ -79,8 +79,7 @@ def solve(
     :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
     starts there) and at most the start's (the horizon)."""
     t0 = time.perf_counter()
-    seq = first_sequence(fleet)
-    starts = [None if seq is None else improve(fleet, seq), replay(fleet, hint) if hint else None]
+    starts = [improve_all(fleet, sequences(fleet)), replay(fleet, hint) if hint else None]
     known = [_from_visits(fleet, x, objective) for x in starts if x is not None]
     best = min(known, key=lambda x: (x.value_s, x.sum_s), default=None)
     h = _horizon(fleet)

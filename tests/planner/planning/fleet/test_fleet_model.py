@@ -9,8 +9,14 @@ from dataclasses import replace
 
 from domain.predicates import OFF_STATION
 from planner.planning.fleet import bounds, model
-from planner.planning.fleet.greedy import first_sequence, first_solution, in_sequence, replay
-from planner.planning.fleet.improve import improve
+from planner.planning.fleet.greedy import (
+    first_sequence,
+    first_solution,
+    in_sequence,
+    replay,
+    sequences,
+)
+from planner.planning.fleet.improve import improve, improve_all
 from planner.planning.fleet.problem import Fleet, Option, SolveStatus, Visit
 
 ROBOTS = ("a", "b")
@@ -146,6 +152,16 @@ def test_the_local_search_is_no_worse_than_its_start() -> None:
     start, better = in_sequence(fleet, seq), improve(fleet, seq)
     assert start is not None and better is not None
     assert _end(fleet, better) <= _end(fleet, start) + 1e-9
+
+
+def test_the_local_search_from_every_start_is_no_worse_than_from_the_first() -> None:
+    fleet = _fleet([(f"s{k % 6}", f"s{(k + 3) % 6}") for k in range(7)])
+    seqs = sequences(fleet)
+    assert seqs and seqs[0] == first_sequence(fleet)
+    assert len({tuple(q) for q in seqs}) == len(seqs)
+    first, every = improve(fleet, seqs[0]), improve_all(fleet, seqs)
+    assert first is not None and every is not None
+    assert _end(fleet, every) <= _end(fleet, first) + 1e-9
 
 
 def _end(fleet: Fleet, order: dict[str, list[Visit]]) -> float:
