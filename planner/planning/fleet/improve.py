@@ -6,27 +6,35 @@ schedule's own sequence, one transport of the robot that finishes last is given 
 robot (at its place in the sequence or earlier) or placed earlier; each candidate is timed and
 the first that is better is taken (it ends sooner; or as soon, with the next robot sooner; or
 with less driving), until none is or :data:`EVALS` schedules were timed. A count, not a clock:
-the same start on a busy machine as on an idle one.
+the same start on a busy machine as on an idle one. The solver's start is the best of that from
+several starts (:func:`improve_all`), as many as a share of its time limit allows.
 """
 
 from __future__ import annotations
 
+import math
+import time
 from collections.abc import Iterator, Mapping, Sequence
 
 from planner.planning.fleet.greedy import in_sequence
 from planner.planning.fleet.problem import Fleet, Visit
 
 EVALS = 1500  # list schedules timed at most, from one start
-TOTAL = 6000  # list schedules timed at most, over every start of :func:`improve_all`
+TOTAL = 3000  # list schedules timed at most, over every start of :func:`improve_all`
 
 
-def improve_all(fleet: Fleet, seqs: Sequence[Sequence[int]]) -> dict[str, list[Visit]] | None:
+def improve_all(
+    fleet: Fleet, seqs: Sequence[Sequence[int]], until: float = math.inf
+) -> dict[str, list[Visit]] | None:
     """The best schedule of the local search from each sequence of ``seqs`` in turn (up to
-    :data:`EVALS` schedules each, :data:`TOTAL` in all): the search ends at a local optimum,
-    and other starts reach others, often better (None when no sequence fits)."""
+    :data:`EVALS` schedules each, :data:`TOTAL` in all; no new start after ``until``, a
+    ``time.perf_counter()`` [s]): the search ends at a local optimum, and other starts reach
+    others, often better (None when no sequence fits)."""
     best: dict[str, list[Visit]] | None = None
     left = TOTAL
-    for seq in seqs:
+    for n, seq in enumerate(seqs):
+        if n and time.perf_counter() > until:
+            break
         got, used = _improve(fleet, seq, min(EVALS, left))
         left -= used
         if got is not None and (best is None or _score(fleet, got) < _score(fleet, best)):
