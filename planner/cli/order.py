@@ -142,9 +142,11 @@ def call(args: argparse.Namespace, method: str, path: str, body: Any = None) -> 
 
 def _refused(e: urllib.error.HTTPError, args: argparse.Namespace) -> OrderCommandError:
     try:
-        detail = json.loads(e.read().decode() or "{}").get("detail", e.reason)
-    except (ValueError, AttributeError):
-        detail = e.reason
+        body = json.loads(e.read().decode() or "{}")
+    except ValueError:
+        body = None
+    sent = body.get("detail") if isinstance(body, dict) else None
+    detail = e.reason if sent is None else sent
     if e.code == 401:
         said = "refused the token given" if args.token else "wants a token"
         return OrderCommandError(

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import re
 from dataclasses import asdict
 from typing import Annotated
 
@@ -44,8 +43,12 @@ def explain_goal(body: GoalRequest, c: Dep) -> GoalExplanation:
 def _picked(ids: list[str], literals: list[str]) -> bool:
     """Whether the goal read kept only some of an ambiguous name's candidates (it chose one
     for the user: 'press' as the table, not the station)."""
-    text = " ".join(literals)
-    return not all(re.search(rf"\b{re.escape(i)}\b", text) for i in ids)
+    named = set()  # every word of the literals: "any of (on(box1, t) | on(box2, t))"
+    for literal in literals:
+        for sep in "(),|":
+            literal = literal.replace(sep, " ")
+        named.update(literal.split())
+    return not all(i in named for i in ids)
 
 
 def _say_which(phrase: str, ids: list[str]) -> str:

@@ -207,6 +207,8 @@ const onGoal = debounce(async () => {
   show("goal-error", "");
   state.blocking = [];
   if (!body.goal.trim()) { $("resolution").replaceChildren(); offerPlan(null); return; }
+  // a run followed while this goal plans, or going on when it was asked, keeps the card
+  const runBefore = state.run, during = !!(state.run && state.run.live);
   try {
     const ex = await api("/api/goal/explain", body);
     if (seq !== state.goalSeq) return;
@@ -215,7 +217,7 @@ const onGoal = debounce(async () => {
     if (!ex.ok) { show("goal-error", ex.clauses.every((c) => c.ok) ? ex.error : ""); offerPlan(null); return; }
     if (!(state.run && state.run.live)) $("plan").replaceChildren(el("p", { class: "muted", text: "planning…" }));
     const plan = await api("/api/plan", { ...body, planner: $("planner").value });
-    if (seq !== state.goalSeq) return;
+    if (seq !== state.goalSeq || state.run !== runBefore || during) return;
     if (state.run && !state.run.live) state.run = null;  // a new plan: the last run's marks go
     offerPlan(plan);
   } catch (e) {
@@ -507,7 +509,8 @@ async function follow(id) {
     await streamEvents(`/api/runs/${encodeURIComponent(id)}/events`, onRunEvent);
     const final = await api(`/api/runs/${encodeURIComponent(id)}`);  // also after a cut stream
     if (final.state === "done") {
-      Object.assign(run, { status: final.status, message: final.message || run.message, unmet: final.unmet || run.unmet });
+      Object.assign(run, { status: final.status, message: final.message || run.message, unmet: final.unmet || run.unmet, ended: true });
+      drawMap();
       setStatus(final.status);
     } else setStatus(final.state + " (stream lost)");
   } catch (e) {
@@ -564,6 +567,10 @@ function log(kind, title, detail, conds) {
 function onRunEvent(kind, data) {
   if (kind === "state") {
     state.run.status = data.state === "done" ? data.status : data.state;
+    if (data.state === "done") {  // ended: its routes go before the status says so
+      state.run.ended = true;
+      drawMap();
+    }
     setStatus(state.run.status);
     renderSummary();
   } else if (kind === "world") {

@@ -49,7 +49,8 @@ def test_reload_during_a_run_reattaches_and_stop_works(
     summary = by_css(browser, "#run-summary").text
     assert "stopped by the operator after step 2" in summary
     assert "not met: on(box1, rotor_press_table)" in summary
-    assert browser.find_elements("css selector", "#map .route") == []  # the run has ended
+    # the run has ended: its routes go (the map redraws on the run's last event)
+    wait(browser, lambda d: d.find_elements("css selector", "#map .route") == [])
     wait(browser, lambda d: by_css(d, "#history-table tbody tr .badge").text == "stopped")
 
 
@@ -82,7 +83,7 @@ def test_two_robots_marks_follow_plan_index_per_robot(
     assert set(marks.values()) == {"done"} and len(marks) == 10
     assert "succeeded" in by_css(browser, '.robot-now[data-robot="pr2"]').text
     assert "step 4/4" in by_css(browser, '.robot-now[data-robot="pr2"]').text
-    assert browser.find_elements("css selector", "#map .route") == []
+    wait(browser, lambda d: d.find_elements("css selector", "#map .route") == [])
 
 
 def test_a_failed_step_stays_in_the_summary_after_the_replan(browser: Any, server: str) -> None:
