@@ -133,6 +133,7 @@ class Executor:
     objective: Objective | None = None
     routes: RouteModel = field(default_factory=MapRoutes)  # what planning times drives with
     committed: Callable[[StepRecord], None] | None = None  # told of each step once committed
+    planned: Callable[[PlanResult], None] | None = None  # told of each plan made, before it runs
     last_plan: PlanResult | None = None  # the plan being run (or the last one made)
 
     def __post_init__(self) -> None:
@@ -220,6 +221,8 @@ class Executor:
                 latencies.append(time.perf_counter() - t0 + recovery.last_scan_s)
             plans.append(result)
             self.trace.write("plan", attempt=replans, **result.to_json())
+            if self.planned is not None:
+                self.planned(result)
             if not result.solved:
                 status, message = RunStatus.UNREACHABLE, recovery.explain(goal, result.message)
                 message = "; ".join([*sorted(self._told), message])

@@ -48,6 +48,7 @@ from planner.orders.goals import (
 )
 from planner.orders.model import Order, OrderEvent, OrderState
 from planner.orders.runtime import Runtime, open_runtime
+from planner.planning import PlanResult
 from planner.planning.reachability import check_goal
 from skills.results import SkillCall
 
@@ -139,7 +140,7 @@ class Fleet:
         self.executor.committed = self._on_commit
         self.executor.dispatcher.alarm = self._on_alarm
         self.executor.dispatcher.carry = True  # symbolic: no drain at a merge (sim: drains)
-        rt.trace.on_plan = self._on_plan
+        self.executor.planned = self._on_plan
         self._lock = threading.RLock()
         self._wake = threading.Condition(self._lock)
         self._orders: dict[str, Order] = {o.id: o for o in orders}
@@ -407,9 +408,7 @@ class Fleet:
             self._changed, self._busy = False, True
             self._serving_ids = ids
             hint, self._hint = self._hint, ()
-        failure: str | None = (
-            None  # why the orders ``ids`` were not reached (None: reached, or cut)
-        )
+        failure: str | None = None  # why the orders ``ids`` were not reached (None: reached, cut)
         try:
             result = self.executor.run(goal, hint)
             self.executor.dispatcher.finish_carried()  # a plan not made leaves some running
@@ -457,11 +456,10 @@ class Fleet:
             start, end, robot = p.times[k - 1]
             self._running[robot] = (call, tuple(serves), now, now + (end - start))
 
-    def _on_plan(self) -> None:
+    def _on_plan(self, plan: PlanResult) -> None:
         """The executor made a plan (the first, or a replan after a failure)."""
-        plan = self.executor.last_plan
         with self._lock:
-            if plan is not None and plan.solved:
+            if plan.solved:
                 self._new_plan()
 
     def _on_alarm(self, now: float) -> float | None:

@@ -11,10 +11,8 @@ and the clock from the last time recorded (order log or trace).
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
 
 from domain.errors import BadInputError
 from domain.store.world_store import WorldStore
@@ -32,26 +30,12 @@ from skills.context import Backend
 log = logging.getLogger(__name__)
 
 
-class WatchedTrace(Trace):
-    """The run trace, telling the fleet of each plan the executor makes (its ``plan`` event,
-    written right after the plan is made, before any of its steps starts)."""
-
-    def __init__(self, path: Path) -> None:
-        super().__init__(path)
-        self.on_plan: Callable[[], None] | None = None
-
-    def write(self, event: str, **fields: Any) -> None:
-        super().write(event, **fields)
-        if event == "plan" and self.on_plan is not None:
-            self.on_plan()
-
-
 @dataclass
 class Runtime:
     session: Session
     backend: Backend
     store: WorldStore
-    trace: WatchedTrace
+    trace: Trace
     executor: Executor
     folder: Path
     offset_s: float = 0.0  # the fleet's clock minus the backend's (sim: idle time jumped)
@@ -120,7 +104,7 @@ def _resume(folder: Path) -> tuple[Runtime, list[Order], list[OrderEvent]]:
     run = open_run_folder(folder)
     if not run.meta.get("fleet"):
         raise BadInputError(
-            f"{folder} is the folder of a single run, not of a fleet; resume it with `skillplan resume {folder}`"
+            f"{folder} is the folder of a single run, not of a fleet; resume it with `skillplan run --resume {folder}`"
         )
     session = open_session(run.meta["scenario"], run.meta.get("robot"))
     opts = replace(RunOptions.from_json(run.meta), run_dir=folder)
@@ -164,7 +148,7 @@ def _runtime(
     backend_opts: BackendOptions,
 ) -> Runtime:
     truth = make_backend(opts.backend, session.world.copy(), session.profiles, backend_opts)
-    trace = WatchedTrace(folder / "trace.jsonl")
+    trace = Trace(folder / "trace.jsonl")
     executor = Executor(
         session.world,
         truth,

@@ -9,7 +9,10 @@ import sys
 import textwrap
 from pathlib import Path
 
-from planner import open_fleet
+import pytest
+
+from domain.errors import BadInputError
+from planner import open_fleet, open_session
 from planner.bench.orders import count_lost
 from planner.orders import OrderState
 
@@ -69,3 +72,10 @@ def test_orders_queued_and_running_at_a_kill_9_all_end_done_after_a_restart(tmp_
         assert fleet.submit("packing box on press table").id == "o5"  # numbering goes on
     finally:
         fleet.close()
+
+
+def test_the_folder_of_a_single_run_is_not_resumed_as_a_fleet(tmp_path: Path) -> None:
+    open_session("rotor_press").run("box1 on press table", backend="symbolic", run_dir=tmp_path)
+    with pytest.raises(BadInputError, match="not of a fleet") as refused:
+        open_fleet("rotor_press", folder=tmp_path, resume=True)
+    assert f"skillplan run --resume {tmp_path}" in str(refused.value)
