@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from domain.goals.goal import AnyOf, Goal
+from domain.goals.goal import Goal, options_of
 from domain.world.entities import OnSurface, Surface, WorldObject
 from domain.world.model import World
 from domain.world.pose import Pose
@@ -276,11 +276,7 @@ def _tables(world: World) -> list[str]:
 
 
 def _goal_ids(goal: Goal) -> set[str]:
-    ids: set[str] = set()
-    for clause in goal.clauses:
-        for atom in clause.options if isinstance(clause, AnyOf) else (clause,):
-            ids.update(atom.args)
-    return ids
+    return {arg for clause in goal.clauses for atom in options_of(clause) for arg in atom.args}
 
 
 def _message(world: World, target: str, verdicts: list[Verdict]) -> str:
