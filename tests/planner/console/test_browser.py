@@ -15,9 +15,14 @@ WAIT_S = 30
 
 
 def wait(driver: Any, condition: Any) -> Any:
+    """Poll ``condition(driver)`` until it is truthy; an element the page redrew between being
+    found and being read (stale) is found again at the next poll."""
+    from selenium.common.exceptions import StaleElementReferenceException
     from selenium.webdriver.support.ui import WebDriverWait
 
-    return WebDriverWait(driver, WAIT_S, poll_frequency=0.05).until(condition)
+    return WebDriverWait(
+        driver, WAIT_S, poll_frequency=0.05, ignored_exceptions=(StaleElementReferenceException,)
+    ).until(condition)
 
 
 def by_css(driver: Any, selector: str) -> Any:

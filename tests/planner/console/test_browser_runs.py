@@ -73,8 +73,8 @@ def test_two_robots_marks_follow_plan_index_per_robot(
     wait(browser, lambda d: "step 1/4" in by_css(d, '.robot-now[data-robot="pr2"]').text)
     done = {k for k, c in classes(browser, "#plan .steps li").items() if c == "done"}
     assert done == {"1", "2", "3", "4", "6"}  # by plan index, not by how many have ended
-    pr2 = by_css(browser, '.robot-now[data-robot="pr2"]').text
-    helper = by_css(browser, '.robot-now[data-robot="little_helper"]').text
+    pr2 = wait(browser, lambda d: by_css(d, '.robot-now[data-robot="pr2"]').text)
+    helper = wait(browser, lambda d: by_css(d, '.robot-now[data-robot="little_helper"]').text)
     assert "step 1/4: drive_to_station(station=warehouse" in pr2 and "succeeded" in pr2
     assert "step 4/6: drive_to_station(station=assembly" in helper
     gate.release.set()
