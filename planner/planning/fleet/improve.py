@@ -7,13 +7,11 @@ robot (at its place in the sequence or earlier) or placed earlier; each candidat
 the first that is better is taken (it ends sooner; or as soon, with the next robot sooner; or
 with less driving), until none is or :data:`EVALS` schedules were timed. A count, not a clock:
 the same start on a busy machine as on an idle one. The solver's start is the best of that from
-several starts (:func:`improve_all`), as many as a share of its time limit allows.
+several starts (:func:`improve_all`), up to a count of schedules timed (never a clock).
 """
 
 from __future__ import annotations
 
-import math
-import time
 from collections.abc import Iterator, Mapping, Sequence
 
 from planner.planning.fleet.greedy import in_sequence
@@ -23,18 +21,14 @@ EVALS = 1500  # list schedules timed at most, from one start
 TOTAL = 3000  # list schedules timed at most, over every start of :func:`improve_all`
 
 
-def improve_all(
-    fleet: Fleet, seqs: Sequence[Sequence[int]], until: float = math.inf
-) -> dict[str, list[Visit]] | None:
+def improve_all(fleet: Fleet, seqs: Sequence[Sequence[int]]) -> dict[str, list[Visit]] | None:
     """The best schedule of the local search from each sequence of ``seqs`` in turn (up to
-    :data:`EVALS` schedules each, :data:`TOTAL` in all; no new start after ``until``, a
-    ``time.perf_counter()`` [s]): the search ends at a local optimum, and other starts reach
+    :data:`EVALS` schedules each, :data:`TOTAL` in all: counted, never timed, so that a plan is
+    the same on a busy machine): the search ends at a local optimum, and other starts reach
     others, often better (None when no sequence fits)."""
     best: dict[str, list[Visit]] | None = None
     left = TOTAL
-    for n, seq in enumerate(seqs):
-        if n and time.perf_counter() > until:
-            break
+    for seq in seqs:
         got, used = _improve(fleet, seq, min(EVALS, left))
         left -= used
         if got is not None and (best is None or _score(fleet, got) < _score(fleet, best)):

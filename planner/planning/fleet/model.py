@@ -39,7 +39,6 @@ WORKERS = 2  # this machine has 2 cores
 SEED = 0
 MIN_SEARCH_S = 0.1  # [s] the solver's time at least, after the start schedule
 GAP_LIMIT = 0.02  # stop once the makespan is within 2% of the proven bound
-START_SHARE = 0.4  # of the time limit: no new start of the local search after it
 Hint = Mapping[str, Sequence[int]]  # robot -> the options it did in order (a plan's)
 Objective = Literal["makespan", "cost"]
 
@@ -80,9 +79,8 @@ def solve(
     :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
     starts there) and at most the start's (the horizon)."""
     t0 = time.perf_counter()
-    restarts_until = t0 + START_SHARE * time_limit_s
     starts = [
-        improve_all(fleet, sequences(fleet), restarts_until),
+        improve_all(fleet, sequences(fleet)),
         replay(fleet, hint) if hint else None,
     ]
     known = [_from_visits(fleet, x, objective) for x in starts if x is not None]
