@@ -37,6 +37,20 @@ class UnreachableError(SkillplanError):
     exit_code = 3
 
 
+class NoRoomError(UnreachableError):
+    """No free spot on a surface within a robot's reach for the object it would place there
+    (found when a plan's place is bound to a spot). Planning takes the pair as ``may_place``
+    false and plans again; when no plan is left, the goal is unreachable."""
+
+    def __init__(self, robot: str, surface: str, obj: str, surface_label: str = "") -> None:
+        self.robot, self.surface, self.object = robot, surface, obj
+        where = surface_label or surface
+        super().__init__(
+            f"no free spot on {where} within {robot}'s reach for {obj}: "
+            f"clear room on {where}, or choose another surface"
+        )
+
+
 def closest(name: str, candidates: list[str] | tuple[str, ...], n: int = 3) -> list[str]:
     """The ``n`` candidates most similar to ``name`` (for 'did you mean' messages)."""
     import difflib

@@ -15,7 +15,7 @@ from __future__ import annotations
 from typing import Any
 
 from domain.actions import ActionSchema, Lit, Param
-from domain.errors import WorldError
+from domain.errors import NoRoomError, WorldError
 from domain.world.entities import InGripper
 from domain.world.pose import Pose
 from skills.checks import GRIPPER_AWAY, OBJECT_AT_LOCATION, PLACE_EMPTY, PLACE_WITHIN_REACH
@@ -96,7 +96,7 @@ class Place(Skill):
         if x is None or y is None:
             spot = sample_spot(ctx, surface.id, held)
             if spot is None:
-                raise WorldError(f"no free reachable spot on {surface.id!r} for {held.id!r}")
+                raise NoRoomError(ctx.robot, surface.id, held.id, surface.label)
             x, y = spot
         args["x"], args["y"] = float(x), float(y)
         schema = "place_on_platform" if surface.carried_by is not None else "place"

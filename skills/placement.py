@@ -5,7 +5,9 @@ aligned with the surface frame), be within the arm's reach from where the robot 
 keep ``GAP`` from the bounding boxes of the objects already there (so that neither blocks the
 other's grasp). Among the valid spots it prefers
 those straight ahead of the robot (in its cameras' view, so the place can be verified) and near the
-median reach distance (away from the reach limits), with seeded jitter. Spots near one where this
+median reach distance (away from the reach limits), with seeded jitter; spots ``REACH_MARGIN``
+inside the reach shell are taken before the shell's rim, so that the robot can pick the object
+again from its dock. Spots near one where this
 robot's place already failed to reach (``World.bad_spots``) are left out.
 """
 
@@ -24,6 +26,9 @@ GAP = 0.065  # clearance to other objects [m]: room for the open fingers of a la
 # collision clearance, and detection noise)
 EDGE = 0.04  # clearance to the surface's edges [m]
 BAD_RADIUS = 0.08  # keep this far from spots where a place failed to reach [m]
+REACH_MARGIN = 0.02  # spots this far inside the reach shell are preferred [m]: the object must stay
+# pickable where it lands, and the pick's check takes the base 1 cm behind its dock (docking slack)
+# and sees the object within detection noise (~3 mm) of the spot
 
 
 def _robot_base(ctx: SkillContext, surface_id: str) -> Pose:
@@ -75,6 +80,10 @@ def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[f
     ok &= ~_failed_before(ctx, surface_id, xy)
     if not ok.any():
         return None
+    inner = ok & (dist >= ctx.profile.reach_min + REACH_MARGIN)
+    inner &= dist <= ctx.profile.reach_max - REACH_MARGIN
+    if inner.any():  # else the shell's rim: placed, though a later pick may not reach it
+        ok = inner
     base = _robot_base(ctx, surface_id)
     rel = (world[:, :2] - base.t[:2]) @ base.rotation[:2, :2]  # (N, 2) in the base frame
     planar = np.linalg.norm(world[:, :2] - shoulder[:2], axis=1)

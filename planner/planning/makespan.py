@@ -13,6 +13,11 @@
   (:func:`planner.planning.engines.plan`), then the schedule of their plan;
 - planners ``pyperplan``, ``fast-downward``, ``fast-downward-opt``: that planner, then the
   schedule (no allocation).
+
+When a plan's place finds no free spot within its robot's reach on the surface
+(:class:`domain.errors.NoRoomError`, raised when the place is bound to a spot), that robot and
+surface are taken as ``may_place`` false and the goal is planned again (on a copy of the world),
+up to ``ROOM_RETRIES`` times; the last plan's result says which surfaces had no room.
 """
 
 from __future__ import annotations
@@ -21,10 +26,11 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
+from domain.errors import NoRoomError
 from domain.goals.goal import Goal
 from domain.world.model import World
 from planner.planning import costs, engines
-from planner.planning.engines import PlanResult
+from planner.planning.engines import PlanResult, PlanStatus
 from planner.planning.fleet import fleet_plan
 from planner.planning.fleet.model import Objective
 from planner.planning.schedule import schedule
@@ -37,6 +43,7 @@ FLEET_LIMIT_S = 2.5  # [s] the fleet model's time limit (at most; ``timeout_s`` 
 REPLAN_LIMIT_S = 0.3  # [s] its limit warm-started from a plan: after a failure on the five
 # 10-robot / 16-goal floors of bench fleet, the same makespans as with 1 s on four, 3.7% longer
 # on one (99.9 s against 96.3 s)
+ROOM_RETRIES = 8  # plans again after a place found no room, at most this many times
 
 
 def plan(
@@ -55,7 +62,22 @@ def plan(
     """Plan ``goal`` with a schedule (see the module docstring), drives timed by ``routes``;
     ``hint``: a plan to start the fleet model from (the remaining plan when replanning)."""
     with costs.using(routes):
-        return _plan(world, goal, profiles, planner, robots, timeout_s, seed, objective, hint)
+        full: list[NoRoomError] = []
+        for _ in range(ROOM_RETRIES + 1):
+            try:
+                result = _plan(
+                    world, goal, profiles, planner, robots, timeout_s, seed, objective, hint
+                )
+            except NoRoomError as e:
+                full.append(e)
+                world = world.copy()
+                world.cannot_place.add((e.robot, e.surface))
+                continue
+            if full and not result.solved:
+                said = "; ".join(str(e) for e in full)
+                return replace(result, message=f"{result.message} ({said})")
+            return result
+        return PlanResult(PlanStatus.UNSOLVABLE, goal, planner, (), message=str(full[-1]))
 
 
 def _plan(

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from skill_helpers import symbolic_ctx
 
 from domain.errors import WorldError
+from domain.world.pose import Pose
+from skills.placement import BAD_RADIUS, REACH_MARGIN, sample_spot
 from skills.results import Outcome
 from skills.task_api import SkillFailed, drive_to_station, pick_up, place, task_session
 
@@ -66,3 +69,26 @@ def test_placement_sampler_finds_a_free_reachable_spot(rotor):
         result = place("warehouse table")
     assert result.ok
     assert all(c.ok for c in result.preconditions)
+
+
+def test_placement_sampler_keeps_inside_the_reach_shells_rim(rotor):
+    """Offered a spot on the rim of the reach shell straight ahead (where the sampler looks
+    first) and one well inside it off to the side, the sampler takes the one inside: an object
+    placed on the rim may be out of the pick's reach from where the robot docks next time."""
+    ctx = _holding_box1(rotor)
+    world, table = ctx.world, "warehouse_table"
+    surface, pose = world.surface(table), world.surface_pose(table)
+    shoulder = np.array(ctx.profile.shoulder(world.robot(ctx.robot).pose))
+    xs, ys = np.arange(0.0, surface.size[0], 0.025), np.arange(0.0, surface.size[1], 0.025)
+    xy = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    local = np.column_stack([xy, np.full(len(xy), 0.05)])
+    dist = np.linalg.norm(local @ pose.rotation.T + pose.t - shoulder, axis=1)
+    rim = (dist > ctx.profile.reach_max - REACH_MARGIN / 2) & (dist < ctx.profile.reach_max)
+    inside = dist < ctx.profile.reach_max - 3 * REACH_MARGIN
+    assert rim.any() and inside.any()
+    keep = [xy[np.flatnonzero(rim)[len(np.flatnonzero(rim)) // 2]], xy[np.flatnonzero(inside)[0]]]
+    far = [p for p in xy if min(np.linalg.norm(p - k) for k in keep) > BAD_RADIUS + 0.03]
+    world.bad_spots |= {(ctx.robot, table, float(x), float(y)) for x, y in far}
+    x, y = sample_spot(ctx, table, world.object("box1"))
+    point = pose @ Pose((x, y, 0.05))
+    assert np.linalg.norm(point.t - shoulder) <= ctx.profile.reach_max - REACH_MARGIN

@@ -91,6 +91,41 @@ def test_unreachable_goal_says_so(rotor):
     assert "no robot acts in this plan" in result.message  # refused by the relaxed check
 
 
+def _no_room_for(world, robot, surface):
+    """Every spot of ``surface`` marked as one where ``robot``'s place failed to reach."""
+    sx, sy = world.surface(surface).size
+    world.bad_spots |= {
+        (robot, surface, x / 20, y / 20)
+        for x in range(int(sx * 20) + 1)
+        for y in range(int(sy * 20) + 1)
+    }
+
+
+def test_a_place_with_no_room_in_reach_goes_to_a_robot_with_room(factory):
+    w = factory.world
+    goal = parse_goal("box1 on packing table", w)
+    first = plan(w, goal, factory.profiles, routes=ROUTES)
+    placer = next(
+        c.binding["robot"] for c in first.calls if c.binding.get("surface") == "packing_table"
+    )
+    _no_room_for(w, placer, "packing_table")
+    result = plan(w, goal, factory.profiles, routes=ROUTES)
+    assert result.solved
+    placers = {
+        c.binding["robot"] for c in result.calls if c.binding.get("surface") == "packing_table"
+    }
+    assert placers and placer not in placers
+
+
+def test_no_room_in_any_robots_reach_makes_the_goal_unreachable(factory):
+    w = factory.world
+    for robot in w.robots:
+        _no_room_for(w, robot, "packing_table")
+    result = plan(w, parse_goal("box1 on packing table", w), factory.profiles, routes=ROUTES)
+    assert result.status is PlanStatus.UNSOLVABLE
+    assert "no free spot on packing table" in result.message
+
+
 def test_multi_robot_plans_over_all_robots_unless_one_is_named(factory):
     w = factory.world
     goal = parse_goal("finished pump on packing table and full rotor box on platform", w)
