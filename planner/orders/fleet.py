@@ -27,29 +27,22 @@ import logging
 import threading
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 
-from domain.errors import BadInputError, SkillplanError
+from domain.errors import SkillplanError
 from domain.goals.goal import Goal
-from domain.goals.parse import parse_goal
-from domain.predicates import Atom
 from domain.world.model import World
 from planner.execution.executor import Executor, StepRecord
 from planner.execution.options import RunOptions
+from planner.orders.admission import check_order, parse_order, robot_id
+from planner.orders.book import OrderBook, Subscriber
 from planner.orders.errors import OrderError, OrderRefused
-from planner.orders.goals import (
-    conjunction,
-    holder_of,
-    places,
-    put_down_place,
-    serving,
-    things,
-)
+from planner.orders.goals import conjunction, serving, things
 from planner.orders.model import Order, OrderEvent, OrderState
+from planner.orders.putdown import PutDowns
 from planner.orders.runtime import Runtime, open_runtime
+from planner.orders.steps import Arrival, RunningPlan, StepRow
 from planner.planning import PlanResult
-from planner.planning.reachability import check_goal
 from skills.results import SkillCall
 
 log = logging.getLogger(__name__)
@@ -57,7 +50,6 @@ MERGE_PER_ROBOT = 1  # orders planned together per acting robot (the rest wait, 
 # lets the makespan objective put an old order last again at every merge (seed 0, 40 orders: p95
 # latency 324 s with 2 a robot, 217 s with 1)
 TICK_S = 0.5  # [s of wall time] how often a paced fleet looks for new orders between steps
-Subscriber = Callable[[OrderEvent], None]
 
 
 class OrdersChanged(Exception):
@@ -66,58 +58,6 @@ class OrdersChanged(Exception):
 
 class _Closing(OrdersChanged):
     """The fleet is closing: the running steps finish, nothing more starts."""
-
-
-@dataclass(frozen=True)
-class Arrival:
-    """An order that arrives at ``at_s`` on the fleet's clock (:meth:`Fleet.run_until_idle`)."""
-
-    at_s: float
-    goal: str
-    priority: int = 0
-    robot: str | None = None
-    deadline_s: float | None = None
-    cancel: str | None = None  # not an order: the cancel of this order id
-
-
-@dataclass(frozen=True)
-class StepRow:
-    """One step on the Gantt: robot, skill, the orders it serves, start and end [s on the
-    fleet's clock], state (done, failed, running, planned)."""
-
-    robot: str
-    skill: str
-    orders: tuple[str, ...]
-    start_s: float
-    end_s: float
-    state: str
-
-    @classmethod
-    def of(
-        cls, call: SkillCall, serves: Sequence[str], start: float, end: float, state: str
-    ) -> StepRow:
-        return cls(str(call.binding.get("robot")), call.skill, tuple(serves), start, end, state)
-
-    def to_json(self) -> dict[str, object]:
-        return {
-            "robot": self.robot,
-            "skill": self.skill,
-            "orders": list(self.orders),
-            "start_s": round(self.start_s, 3),
-            "end_s": round(self.end_s, 3),
-            "state": self.state,
-        }
-
-
-@dataclass
-class _Plan:
-    """The plan being run: when it started on the fleet's clock, what each step serves."""
-
-    calls: tuple[SkillCall, ...]
-    serves: list[tuple[str, ...]]
-    base_s: float
-    times: list[tuple[float, float, str]]  # per step: planned start, end [s from base], robot
-    started: set[int] = field(default_factory=set)
 
 
 class Fleet:
@@ -143,19 +83,14 @@ class Fleet:
         self.executor.planned = self._on_plan
         self._lock = threading.RLock()
         self._wake = threading.Condition(self._lock)
-        self._orders: dict[str, Order] = {o.id: o for o in orders}
-        self._goals: dict[str, Goal] = {}
-        self._events: list[OrderEvent] = list(events)
-        self._subscribers: list[Subscriber] = []
+        self.book = OrderBook(rt, orders, events)
         self._changed = False
         self._closed = False
         self._busy = False
         self._suspects: list[str] = []  # unfinished orders of a failed merge: planned alone
-        self._putdowns: dict[str, tuple[str, Atom]] = {}  # object -> (cancelled order, clause)
-        self._await_put: set[str] = set()  # cancelled while running: put down after the drain
-        self._cancelled: dict[str, Goal] = {}  # their goals, until put down
+        self._putdowns = PutDowns()
         self._serving_ids: list[str] = []
-        self._plan: _Plan | None = None
+        self._plan: RunningPlan | None = None
         self._hint: tuple[SkillCall, ...] = ()
         self._history: list[StepRow] = []  # the steps committed, for the Gantt
         # by robot: the step running, the orders it serves, its start and estimated end [s]
@@ -169,9 +104,9 @@ class Fleet:
         self._anchor = (time.monotonic(), self.now_s())
         self._thread: threading.Thread | None = None
         self.error: BaseException | None = None  # what stopped the worker (a bug)
-        for o in self._orders.values():
+        for o in self.book.orders.values():
             if not o.state.final:
-                self._goals[o.id] = self._parse(o.goal, o.robot, self._snapshot)
+                self.book.goals[o.id] = parse_order(o.goal, o.robot, self._snapshot, rt.acting)
 
     # reading ------------------------------------------------------------------------------------
     @property
@@ -196,31 +131,28 @@ class Fleet:
     def orders(self) -> list[Order]:
         """Every order, in submission order."""
         with self._lock:
-            return sorted(self._orders.values(), key=lambda o: o.number)
+            return self.book.all()
 
     def order(self, order_id: str) -> Order:
         """The order ``order_id``; OrderError naming the known ids when there is none."""
         with self._lock:
-            if order_id not in self._orders:
-                known = ", ".join(sorted(self._orders, key=lambda i: int(i[1:]))) or "none yet"
-                raise OrderError(f"no order {order_id!r}; the orders are: {known}")
-            return self._orders[order_id]
+            return self.book.get(order_id)
 
     def events_since(self, index: int) -> list[OrderEvent]:
         """The order events from ``index`` on (0: all)."""
         with self._lock:
-            return self._events[max(index, 0) :]
+            return self.book.events[max(index, 0) :]
 
     def subscribe(self, callback: Subscriber) -> Callable[[], None]:
         """Call ``callback(event)`` for every later order event (from the thread that made it,
         under the fleet's lock: keep it short). Returns a function that unsubscribes."""
         with self._lock:
-            self._subscribers.append(callback)
+            self.book.subscribers.append(callback)
 
         def unsubscribe() -> None:
             with self._lock:
-                if callback in self._subscribers:
-                    self._subscribers.remove(callback)
+                if callback in self.book.subscribers:
+                    self.book.subscribers.remove(callback)
 
         return unsubscribe
 
@@ -231,16 +163,9 @@ class Fleet:
         with self._lock:
             rows = [r.to_json() for r in self._history]
             for call, serves, start, end in self._running.values():
-                rows.append(self._row(call, serves, start, end, "running"))
-            p = self._plan
-            if p is not None:
-                for i, call in enumerate(p.calls):
-                    if i in p.started:
-                        continue
-                    start, end, _ = p.times[i]
-                    rows.append(
-                        self._row(call, p.serves[i], p.base_s + start, p.base_s + end, "planned")
-                    )
+                rows.append(StepRow.of(call, serves, start, end, "running").to_json())
+            if self._plan is not None:
+                rows.extend(self._plan.rows())
             return rows
 
     def to_json(self) -> dict[str, object]:
@@ -252,7 +177,7 @@ class Fleet:
                 "running": self._thread is not None and not self._closed,
                 "orders": [o.to_json() for o in self.orders()],
                 "schedule": self.schedule(),
-                "next_event": len(self._events),
+                "next_event": len(self.book.events),
             }
 
     # orders in ----------------------------------------------------------------------------------
@@ -279,20 +204,20 @@ class Fleet:
                 raise OrderError(
                     "the fleet is closed; open it again (open_fleet(..., resume=True))"
                 )
-            world = self._snapshot
-            robot_id = None if robot is None else self._robot(robot, world)
-            parsed = self._parse(goal, robot_id, world)
-            self._check(parsed, goal, world)
-            number = 1 + max((o.number for o in self._orders.values()), default=0)
+            world, acting = self._snapshot, self.rt.acting
+            rid = None if robot is None else robot_id(robot, world, acting)
+            parsed = parse_order(goal, rid, world, acting)
+            check_order(parsed, world, acting, self.executor.geometry, self.book.in_hand())
             now = self.now_s() if at_s is None else at_s
-            order = Order(f"o{number}", goal, int(priority), robot_id, deadline_s, submitted_s=now)
-            self._goals[order.id] = parsed
+            order = Order(
+                self.book.next_id(), goal, int(priority), rid, deadline_s, submitted_s=now
+            )
             if parsed.holds(world):
                 order = order.changed(state=OrderState.DONE, finished_s=now, started_s=now)
-                self._goals.pop(order.id)
-                self._emit(order, "already true when submitted")
+                self.book.emit(order, "already true when submitted")
             else:
-                self._emit(order, f"priority {priority}")
+                self.book.goals[order.id] = parsed
+                self.book.emit(order, f"priority {priority}")
                 self._changed = self._changed or self.merge
             self._wake.notify_all()
             return order
@@ -302,12 +227,12 @@ class Fleet:
         puts it down once its running step ends (``put_down``, an event). OrderError for an
         unknown or finished order."""
         with self._lock:
-            order = self.order(order_id)
+            order = self.book.get(order_id)
             if order.state.final:
                 raise OrderError(
                     f"order {order_id} is already {order.state.value} and cannot be cancelled"
                 )
-            goal = self._goals.pop(order_id)
+            goal = self.book.goals.pop(order_id)
             was = order.state
             order = order.changed(
                 state=OrderState.CANCELLED,
@@ -315,9 +240,9 @@ class Fleet:
                 reason="cancelled by the operator",
                 eta_s=None,
             )
-            self._emit(order, f"cancelled while {was.value}")
+            self.book.emit(order, f"cancelled while {was.value}")
             if was is OrderState.RUNNING:
-                self._pending_put_down(order_id, goal)
+                self._putdowns.later(order_id, goal)
             self._changed = True
             self._wake.notify_all()
             return order
@@ -398,7 +323,7 @@ class Fleet:
         """Plan and run the orders in hand once: until they are reached, fail, or change."""
         with self._lock:
             ids = self._plan_set()
-            goals = [self._goals[i] for i in ids] + [c for _, c in self._putdowns.values()]
+            goals = [self.book.goals[i] for i in ids] + self._putdowns.goals()
             if not goals:
                 self.executor.dispatcher.finish_carried()
                 return
@@ -425,7 +350,7 @@ class Fleet:
             with self._lock:
                 self._busy = False
                 self._anchor_idle()
-                self._hint = self._rest_of_plan()
+                self._hint = self._plan.rest() if self._plan is not None else ()
                 self._plan = None
                 self._settle(ids, failure)
 
@@ -447,9 +372,9 @@ class Fleet:
             p.started.add(k - 1)
             serves = p.serves[k - 1] if k - 1 < len(p.serves) else ()
             for oid in serves:
-                o = self._orders.get(oid)
+                o = self.book.orders.get(oid)
                 if o is not None and o.state in (OrderState.QUEUED, OrderState.PLANNED):
-                    self._emit(
+                    self.book.emit(
                         o.changed(state=OrderState.RUNNING, started_s=now),
                         f"{call.skill} by {call.binding.get('robot')}",
                     )
@@ -489,9 +414,7 @@ class Fleet:
             self._history.append(StepRow.of(record.result.call, serves, start, now, state))
             for oid in serves:
                 self._check_done(oid, world, now)
-            for obj, (_, clause) in list(self._putdowns.items()):
-                if clause.holds(world):
-                    del self._putdowns[obj]
+            self._putdowns.prune(world)
             self._deliver_due()
 
     # internals (under the lock) -----------------------------------------------------------------
@@ -513,31 +436,20 @@ class Fleet:
         """The executor made a plan: what each step serves, and each order's ETA."""
         plan = self.executor.last_plan
         assert plan is not None
-        about = {i: things(self._goals[i]) for i in self._serving_ids if i in self._goals}
+        goals = self.book.goals
+        about = {i: things(goals[i]) for i in self._serving_ids if i in goals}
         serves = serving(plan.calls, about)
         steps = plan.schedule.steps if plan.schedule is not None else ()
         times = [(s.start_s, s.end_s, s.robot) for s in steps]
         if len(times) != len(plan.calls):
             times = [(0.0, 0.0, str(c.binding.get("robot"))) for c in plan.calls]
         base = self.rt.now()
-        self._plan = _Plan(plan.calls, serves, base, times)
-        for oid in about:
-            ends = [base + times[i][1] for i, s in enumerate(serves) if oid in s]
-            o = self._orders[oid]
-            eta = max(ends) if ends else None
-            if o.state is OrderState.QUEUED:
-                self._emit(
-                    o.changed(state=OrderState.PLANNED, eta_s=eta),
-                    "" if eta is None else f"eta {eta:.1f} s",
-                )
-            else:
-                self._orders[oid] = o.changed(eta_s=eta)
-
-    def _rest_of_plan(self) -> tuple[SkillCall, ...]:
-        p = self._plan
-        if p is None:
-            return ()
-        return tuple(c for i, c in enumerate(p.calls) if i not in p.started)
+        self._plan = RunningPlan(plan.calls, serves, base, times)
+        ends = {
+            oid: max((base + times[i][1] for i, s in enumerate(serves) if oid in s), default=None)
+            for oid in about
+        }
+        self.book.planned(list(about), ends)
 
     def _settle(self, ids: Sequence[str], failure: str | None) -> None:
         """After a run of the orders ``ids``: done what holds; put-downs of cancelled orders;
@@ -548,129 +460,58 @@ class Fleet:
         for oid in ids:  # one a step still runs for is done when that step commits
             if oid not in under_way:
                 self._check_done(oid, world, now)
-        for obj, (_, clause) in list(self._putdowns.items()):
-            if clause.holds(world):
-                del self._putdowns[obj]
-        for oid in [
-            i
-            for i, o in self._orders.items()
-            if o.state is OrderState.CANCELLED and i in self._await_put
-        ]:
-            self._put_down_now(oid, world)
+        self._putdowns.prune(world)
+        for oid in self._putdowns.due():
+            needed = set().union(*(things(g) for g in self.book.goals.values()))
+            said = self._putdowns.now(oid, world, needed)
+            if said:
+                where = ", ".join(said)
+                self.book.emit(self.book.orders[oid].changed(put_down=where), f"put down: {where}")
+                self._changed = True
         if failure is None:
             return
-        left = [i for i in ids if i in self._goals]
-        if not left and self._putdowns:  # only put-downs failed: leave the objects held
+        left = [i for i in ids if i in self.book.goals]
+        if not left and self._putdowns.clauses:  # only put-downs failed: leave the objects held
             log.warning("put-down failed: %s", failure)
             self._putdowns.clear()
         if len(left) == 1 or (left and left[0] in self._suspects):
             oid = left[0]
-            self._fail(oid, failure, now)
+            self.book.fail(oid, failure, now)
             if oid in self._suspects:
                 self._suspects.remove(oid)
         elif left:
             self._suspects = left + [s for s in self._suspects if s not in left]
 
     def _check_done(self, oid: str, world: World, now: float) -> None:
-        goal = self._goals.get(oid)
-        if goal is not None and goal.holds(world):
-            o = self._orders[oid]
-            del self._goals[oid]
-            if oid in self._suspects:
-                self._suspects.remove(oid)
-            started = o.started_s if o.started_s is not None else now
-            if self.merge and any(i not in self._serving_ids for i in self._goals):
-                self._changed = True  # room in the plan: the next order queued joins it
-            self._emit(
-                o.changed(state=OrderState.DONE, finished_s=now, started_s=started, eta_s=now), ""
-            )
-
-    def _fail(self, oid: str, reason: str, now: float) -> None:
-        self._goals.pop(oid, None)
-        o = self._orders[oid]
-        self._emit(
-            o.changed(state=OrderState.FAILED, finished_s=now, reason=reason, eta_s=None), reason
-        )
-
-    def _pending_put_down(self, oid: str, goal: Goal) -> None:
-        """The cancelled order ``oid`` was running: once the running steps end, an object a
-        robot holds for it (and no other order needs) is put down (:meth:`_put_down_now`)."""
-        self._await_put.add(oid)
-        self._cancelled[oid] = goal
-
-    def _put_down_now(self, oid: str, world: World) -> None:
-        self._await_put.discard(oid)
-        needed = set().union(*(things(g) for g in self._goals.values())) if self._goals else set()
-        goal = self._cancelled.pop(oid, None)
-        if goal is None:
+        if not self.book.finish_if_done(oid, world, now):
             return
-        left = []
-        for obj in sorted(things(goal)):
-            robot = holder_of(world, obj) if obj in world.objects else None
-            if robot is None or obj in needed:
-                continue
-            surface = put_down_place(world, obj, robot, places(goal))
-            if surface is None:
-                log.warning("order %s: no surface has room for %s; %s keeps it", oid, obj, robot)
-                continue
-            self._putdowns[obj] = (oid, Atom("on", (obj, surface)))
-            left.append(f"{world.objects[obj].label} on the {world.surfaces[surface].label}")
-        if left:
-            o = self._orders[oid]
-            where = ", ".join(left)
-            self._emit(o.changed(put_down=where), f"put down: {where}")
-            self._changed = True
+        if oid in self._suspects:
+            self._suspects.remove(oid)
+        if self.merge and any(i not in self._serving_ids for i in self.book.goals):
+            self._changed = True  # room in the plan: the next order queued joins it
 
     def _plan_set(self) -> list[str]:
         """The orders planned next: one suspect alone, else the first by priority, deadline and
         submission, at most :data:`MERGE_PER_ROBOT` per acting robot."""
         if self._suspects:
             return self._suspects[:1]
-        hand = [self._orders[i] for i in self._goals]
-        if not self.merge:
-            return [min(hand, key=lambda o: o.number).id] if hand else []
-        hand.sort(
-            key=lambda o: (-o.priority, o.due_s if o.due_s is not None else float("inf"), o.number)
-        )
-        limit = MERGE_PER_ROBOT * max(1, len(self.rt.acting))
-        return [o.id for o in hand[:limit]]
+        return self.book.next_set(self.merge, MERGE_PER_ROBOT * max(1, len(self.rt.acting)))
 
     def _in_hand(self) -> bool:
-        return bool(self._goals or self._putdowns or self._await_put)
+        return bool(self.book.goals or self._putdowns)
 
     def _deliver_due(self) -> None:
         now = self.rt.now()
         while self._arrivals and self._arrivals[0].at_s <= now + 1e-9:
             a = self._arrivals.pop(0)
             if a.cancel is not None:
-                if not self.order(a.cancel).state.final:
+                if not self.book.get(a.cancel).state.final:
                     self.cancel(a.cancel)
                 continue
             try:
                 self.submit(a.goal, a.priority, a.robot, a.deadline_s, at_s=a.at_s)
             except OrderRefused as e:
                 self.refusals.append((a, str(e)))
-
-    def _emit(self, order: Order, detail: str) -> None:
-        old = self._orders.get(order.id)
-        self._orders[order.id] = order
-        t = self.rt.now()
-        self.rt.store.record_order(order.to_json(), t)
-        if old is not None and old.state is order.state and detail == "":
-            return
-        event = OrderEvent(len(self._events), order.id, order.state, t, detail)
-        self._events.append(event)
-        self.rt.trace.write("order", **event.to_json())
-        for callback in list(self._subscribers):
-            try:
-                callback(event)
-            except Exception:  # a subscriber's bug must not stop the fleet
-                log.exception("order event subscriber failed")
-
-    def _row(
-        self, call: SkillCall, serves: Sequence[str], start: float, end: float, state: str
-    ) -> dict[str, object]:
-        return StepRow.of(call, serves, start, end, state).to_json()
 
     def _keep_pace(self) -> None:
         """In the worker with a pace: wait until the wall clock catches the simulated one (an
@@ -689,58 +530,6 @@ class Fleet:
         """Paced: the clock may lag the wall after computing; idle time counts from now."""
         if self._pace is not None:
             self._anchor = (time.monotonic(), self.rt.now())
-
-    def _robot(self, name: str, world: World) -> str:
-        key = name.strip().lower()
-        for r in world.robots.values():
-            if key in (r.id.lower(), r.label.lower()):
-                if r.id not in self.rt.acting:
-                    break
-                return r.id
-        raise OrderRefused(
-            f"robot {name!r} is not one of the fleet's robots; choose one of {', '.join(self.rt.acting)} or leave it out"
-        )
-
-    def _parse(self, text: str, robot: str | None, world: World) -> Goal:
-        acting = self.rt.acting
-        implied = robot or (acting[0] if len(acting) == 1 else None)
-        try:
-            goal = parse_goal(text, world, implied)
-        except BadInputError as e:
-            raise OrderRefused(f"order refused: {e}") from e
-        if robot is not None:
-            mine = [(t, robot) for t in sorted(things(goal)) if t in world.objects]
-            goal = Goal(
-                goal.clauses,
-                goal.text,
-                goal.distinct,
-                goal.cleared,
-                tuple(dict.fromkeys([*goal.handlers, *mine])),
-            )
-        return goal
-
-    def _check(self, goal: Goal, text: str, world: World) -> None:
-        """Refuse a goal no acting robot can reach, or one that contradicts an order in hand.
-        Reach from the objects' places now: the checks before planning on a copy of the world
-        (its marks are the last plan's, and objects have moved since)."""
-        geometry = self.executor.geometry
-        if geometry is not None:
-            world = world.copy()
-            geometry.apply(world, self.rt.acting, goal)
-        refusal = check_goal(world, goal, self.rt.acting)
-        if refusal is not None:
-            raise OrderRefused(f"order refused: {refusal}")
-        from domain.goals.check import check_consistent
-
-        for oid, other in self._goals.items():
-            try:
-                check_consistent(conjunction([other, goal]), world)
-            except BadInputError as e:
-                theirs = self._orders[oid].goal
-                raise OrderRefused(
-                    f"order refused: it contradicts order {oid} ({theirs!r}) in hand: {e}."
-                    f" Cancel {oid} first, or submit this once {oid} is done"
-                ) from e
 
 
 def open_fleet(
