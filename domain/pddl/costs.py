@@ -13,10 +13,10 @@ import itertools
 from collections.abc import Callable, Mapping
 
 import unified_planning.model as upm
-from unified_planning.shortcuts import Fluent, Int, IntType, MinimizeActionCosts
 
 from domain.actions import ActionSchema
 from domain.pddl.export import Export, param_name
+from domain.pddl.up import Fluent, Int, IntType, MinimizeActionCosts
 
 CostParams = Callable[[ActionSchema], tuple[str, ...]]
 """The entity parameters a schema's cost depends on."""

@@ -34,11 +34,11 @@ from pathlib import Path
 
 import unified_planning.model as upm
 from unified_planning.io import PDDLWriter
-from unified_planning.shortcuts import BoolType, Fluent, InstantaneousAction, Object, UserType
 
 from domain.actions import ActionSchema
 from domain.goals.goal import AnyOf, Goal, options_of
 from domain.pddl.names import ACTING, FINISH, FINISHED, GOAL_FLAG, TOKEN, NameMap, sanitize
+from domain.pddl.up import BoolType, Fluent, InstantaneousAction, Object, UserType
 from domain.predicates import ENTITY_TYPES, OFF_STATION, PREDICATES, Atom
 from domain.world.model import World
 
@@ -158,7 +158,7 @@ def build_problem(
     schemas = tuple(schemas)
     own = {*PREDICATES, *(s.name for s in schemas), "total-cost", sanitize(name)}
     names = NameMap(taken=frozenset(own))  # an object called "pick" or "on" becomes "pick_"
-    types: dict[str, UserType] = {t: UserType(t) for t in ENTITY_TYPES}
+    types: dict[str, upm.Type] = {t: UserType(t) for t in ENTITY_TYPES}
     entities, facts = problem_facts(world, acting, goal)
     chosen = usable_schemas(schemas, facts)
     problem = upm.Problem(sanitize(name))
@@ -188,7 +188,7 @@ def build_problem(
     return export
 
 
-def _action(schema: ActionSchema, types: dict[str, UserType], fluents: dict) -> InstantaneousAction:
+def _action(schema: ActionSchema, types: dict[str, upm.Type], fluents: dict) -> InstantaneousAction:
     """A schema as a PDDL action; parameters get PDDL names (``?object`` is a keyword)."""
     pname = {p.name: param_name(p.name) for p in schema.entity_params}
     params = {pname[p.name]: types[p.type] for p in schema.entity_params}

@@ -28,7 +28,11 @@ from fractions import Fraction
 from pathlib import Path
 
 import unified_planning.model as upm
-from unified_planning.shortcuts import (
+
+from domain.actions import ActionSchema
+from domain.pddl.costs import CostParams
+from domain.pddl.export import Export, param_name, write_problem
+from domain.pddl.up import (
     BoolType,
     ClosedTimeInterval,
     DurativeAction,
@@ -38,10 +42,6 @@ from unified_planning.shortcuts import (
     RealType,
     StartTiming,
 )
-
-from domain.actions import ActionSchema
-from domain.pddl.costs import CostParams
-from domain.pddl.export import Export, param_name, write_problem
 
 IDLE = "robot_idle"  # the fluent: the robot runs no skill now
 ROBOT = "robot"  # the schema parameter that names the acting robot

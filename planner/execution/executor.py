@@ -18,6 +18,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from domain.goals.goal import Goal
 from domain.store.journal import JournalEntry
@@ -29,7 +30,6 @@ from planner.execution.recovery import Recovery
 from planner.execution.resume import save_physics
 from planner.execution.trace import Trace
 from planner.planning import PlanResult, plan
-from planner.planning.makespan import Objective
 from robots.sim.base.routes import MapRoutes
 from skills.context import Backend, Guard, SkillContext
 from skills.durations import RouteModel
@@ -37,6 +37,9 @@ from skills.faults import Disturbance
 from skills.library import get_skill
 from skills.profile import RobotProfile
 from skills.results import SkillCall, SkillResult
+
+if TYPE_CHECKING:  # the fleet model's module imports OR-Tools: only when it plans
+    from planner.planning.makespan import Objective
 
 log = logging.getLogger(__name__)
 LEAVE_M = 1.0  # [m] from its dock: a robot driving away has left the station

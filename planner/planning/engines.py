@@ -19,9 +19,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
 
-import unified_planning.engines as upe
-from unified_planning.shortcuts import OneshotPlanner, get_environment
-
 from domain.goals.check import joint_choice
 from domain.goals.goal import AnyOf, Goal
 from domain.pddl.export import Export, PlannedAction, build_problem, read_up_plan
@@ -33,6 +30,7 @@ from planner.planning import costs, direct, temporal
 from planner.planning.children import end_child
 from planner.planning.costs import COSTED_ENGINES, add_costs
 from planner.planning.grounding import GroundTask, ground
+from planner.planning.oneshot import oneshot_planner, result_status
 from planner.planning.prune import drop_idle_moves
 from planner.planning.reachability import refusal
 from planner.planning.schedule import Schedule
@@ -44,7 +42,6 @@ from skills.results import SkillCall
 from skills.symbolic import SymbolicBackend
 
 log = logging.getLogger(__name__)
-get_environment().credits_stream = None
 
 ENGINES = {
     "pyperplan": "pyperplan",
@@ -214,11 +211,11 @@ def solve_export(
     """Solve the PDDL export with the unified-planning engine named (``pyperplan``,
     ``fast-downward``, ``fast-downward-opt``) in at most ``timeout_s``: (status, message, the
     plan's actions, the chosen options). The engine alone: no relaxed check before it."""
-    kinds = upe.PlanGenerationResultStatus
+    kinds = result_status()
     try:
         with (
             warnings.catch_warnings(),
-            OneshotPlanner(name=engine, params=ENGINE_PARAMS.get(engine)) as solver,
+            oneshot_planner(engine, ENGINE_PARAMS.get(engine)) as solver,
         ):
             warnings.simplefilter("ignore", UserWarning)  # "Pyperplan does not support timeout"
             try:

@@ -20,17 +20,20 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from domain.goals.goal import Goal
 from domain.world.model import World
 from planner.planning import costs, engines
 from planner.planning.engines import PlanResult
 from planner.planning.fleet import fleet_plan
-from planner.planning.fleet.model import Objective
 from planner.planning.schedule import schedule
 from skills.durations import RouteModel
 from skills.profile import RobotProfile
 from skills.results import SkillCall
+
+if TYPE_CHECKING:  # the model imports OR-Tools (and pandas): only when it plans
+    from planner.planning.fleet.model import Objective
 
 OBJECTIVES: tuple[Objective, ...] = ("makespan", "cost")
 FLEET_LIMIT_S = 2.5  # [s] the fleet model's time limit (at most; ``timeout_s`` if less)

@@ -16,16 +16,26 @@ import subprocess
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from importlib.util import find_spec
 from pathlib import Path
-
-import up_fast_downward
 
 from domain.predicates import Atom
 from planner.planning.grounding import GroundOp, GroundTask
 
 log = logging.getLogger(__name__)
 
-DOWNWARD = Path(up_fast_downward.__file__).parent / "downward" / "builds" / "release" / "bin" / "downward"  # fmt: skip
+
+def _package_dir(name: str) -> Path:
+    """The folder of the installed package ``name``, found without importing it (importing
+    up_fast_downward imports its grounder, Fast Downward's translator and unified-planning's
+    engines: about 100 MB)."""
+    spec = find_spec(name)
+    if spec is None or spec.origin is None:
+        raise ModuleNotFoundError(f"{name} is not installed; `pip install -e .` installs it")
+    return Path(spec.origin).parent
+
+
+DOWNWARD = _package_dir("up_fast_downward") / "downward" / "builds" / "release" / "bin" / "downward"  # fmt: skip
 """The Fast Downward search binary shipped with up-fast-downward."""
 SEARCH = "let(hff, ff(), eager_greedy([hff], preferred=[hff]))"
 """Eager greedy best-first search with h_FF and preferred operators. Search time, median of 3 on

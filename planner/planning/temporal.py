@@ -17,13 +17,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from queue import Empty
 
-from unified_planning.shortcuts import OneshotPlanner
-
 from domain.actions import ActionSchema
 from domain.pddl.export import Export, PlannedAction, read_steps
 from domain.pddl.temporal import TemporalExport, temporal_problem
 from domain.predicates import Atom
 from planner.planning.costs import Durations
+from planner.planning.oneshot import oneshot_planner
 
 log = logging.getLogger(__name__)
 
@@ -85,7 +84,7 @@ def run(export: TemporalExport, timeout_s: float) -> Outcome:
 def _search(export: TemporalExport, queue: multiprocessing.Queue[Outcome]) -> None:
     """In the child: solve and put the outcome (plain values) on ``queue``."""
     try:
-        with warnings.catch_warnings(), OneshotPlanner(name=ENGINE) as engine:
+        with warnings.catch_warnings(), oneshot_planner(ENGINE) as engine:
             warnings.simplefilter("ignore", UserWarning)  # "Tamer does not support timeout"
             result = engine.solve(export.problem)
         timed: list[Timed] = []

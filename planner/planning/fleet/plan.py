@@ -5,19 +5,21 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 from domain.goals.goal import Goal
 from domain.world.model import World
 from planner.planning import engines
 from planner.planning.engines import PlanResult, PlanStatus
-from planner.planning.fleet import model
 from planner.planning.fleet.build import build, hint_of, steps
-from planner.planning.fleet.check import valid
 from planner.planning.fleet.durations import Durations
 from planner.planning.fleet.tasks import only_tasks, tasks
 from planner.planning.schedule import schedule
 from skills.profile import RobotProfile
 from skills.results import SkillCall
+
+if TYPE_CHECKING:
+    from planner.planning.fleet import model
 
 log = logging.getLogger(__name__)
 NAME = "fleet-cpsat"
@@ -55,6 +57,11 @@ def fleet_plan(
     caller plans classically)."""
     if not covers(world, goal, robots):
         return None
+    # imported where used: OR-Tools' cp_model imports pandas, the validator unified-planning's
+    # engines (with scipy.stats); a goal the model does not cover needs neither
+    from planner.planning.fleet import model
+    from planner.planning.fleet.check import valid
+
     t0 = time.perf_counter()
     todo = tasks(world, goal)
     built = build(world, profiles, robots, todo, Durations(world), seed)

@@ -1,0 +1,67 @@
+"""The unified-planning names the exports build with, without ``unified_planning.shortcuts``.
+
+Importing ``shortcuts`` imports ``unified_planning.engines``, and with it ConfigSpace and
+scipy.stats (about 75 MB of a process's memory). The model classes here come from
+``unified_planning.model``, the types and constants from the global environment, as the
+shortcuts make them. The environment (and with it the engines) is made at the first call: a run
+whose planner grounds the world model itself (``auto``) never makes one.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from unified_planning.environment import get_environment
+from unified_planning.model import (
+    ClosedTimeInterval,
+    DurativeAction,
+    EndTiming,
+    Fluent,
+    FNode,
+    InstantaneousAction,
+    MinimizeActionCosts,
+    Object,
+    StartTiming,
+    Type,
+)
+
+__all__ = [
+    "BoolType",
+    "ClosedTimeInterval",
+    "DurativeAction",
+    "EndTiming",
+    "Fluent",
+    "InstantaneousAction",
+    "Int",
+    "IntType",
+    "MinimizeActionCosts",
+    "Object",
+    "Real",
+    "RealType",
+    "StartTiming",
+    "UserType",
+]
+
+
+def BoolType() -> Type:
+    return get_environment().type_manager.BoolType()
+
+
+def IntType(lower: int | None = None, upper: int | None = None) -> Type:
+    return get_environment().type_manager.IntType(lower, upper)
+
+
+def RealType(lower: Fraction | int | None = None, upper: Fraction | int | None = None) -> Type:
+    return get_environment().type_manager.RealType(lower, upper)
+
+
+def UserType(name: str, father: Type | None = None) -> Type:
+    return get_environment().type_manager.UserType(name, father)
+
+
+def Int(value: int) -> FNode:
+    return get_environment().expression_manager.Int(value)
+
+
+def Real(value: Fraction) -> FNode:
+    return get_environment().expression_manager.Real(value)
