@@ -12,6 +12,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from robots.sim.sensing.depth_renderer import depth_renderer
 from robots.sim.sensing.render import RenderError, Renderers, overview_camera
 from robots.sim.sensing.worker import RenderWorker, Sink
 from robots.sim.world import offscreen
@@ -32,7 +33,8 @@ class Recorder:
     settings: how frames are drawn (default: the process's, ``SKILLPLAN_RENDER``). With
     ``settings.worker`` a render thread draws and encodes video frames while the physics runs
     on; otherwise they are drawn between physics steps. Video frames are encoded as they come;
-    keyframes are drawn between skills."""
+    keyframes are drawn between skills, with ``settings.shared`` in the OpenGL context the
+    scene's sensors draw in (one context for both)."""
 
     def __init__(
         self,
@@ -53,6 +55,8 @@ class Recorder:
         self._worker: RenderWorker | None = None
         self._writer: Any = None
         self.frames = 0
+        if self.keyframes is not None and self.settings.shared:
+            depth_renderer(scene, scene.model).reserve(*SIZE, self.settings.still)
 
     @property
     def active(self) -> bool:
@@ -102,7 +106,12 @@ class Recorder:
         self.keyframes.mkdir(parents=True, exist_ok=True)
         path = self.keyframes / f"{name}.png"
         try:
-            self._draw(lambda image: write_png(path, image), self.settings.still, here=True)
+            if self.settings.shared:
+                shared = depth_renderer(self.scene, self.scene.model)
+                camera, q = self.camera(), self.settings.still
+                write_png(path, shared.picture(self.scene.data.qpos, camera, *SIZE, q))
+            else:
+                self._draw(lambda image: write_png(path, image), self.settings.still, here=True)
         except RenderError as e:
             self._no_keyframes(e)
             return None

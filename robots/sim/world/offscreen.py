@@ -3,7 +3,8 @@
 Two settings are kept side by side: :data:`BEFORE` (issue 13's starting point: one 3840x2160
 buffer and an 8192 px shadow map for every renderer, whatever it draws, frames drawn between
 physics steps) and :data:`LEAN` (the default: each renderer's buffer is the size it draws;
-keyframes and pictures with shadows from a 2048 px map and 4x multisampling; video frames
+keyframes and pictures with shadows from a 2048 px map and 4 samples a pixel (keyframes drawn
+in the sensors' OpenGL context at twice the size, averaged in 2 x 2 blocks); video frames
 without shadows or multisampling (a twentieth of the CPU of a frame before: shadows were two
 thirds of it), drawn by a render thread while the physics runs). ``skillplan bench render``
 measures one against the other.
@@ -45,7 +46,10 @@ class RenderSettings:
     second, so it is what a video run pays for); worker: video frames drawn and encoded by a
     render thread fed with the joint positions to draw (keyframes stay between skills);
     preset: the x264 preset the video is encoded with (``veryfast`` takes half the CPU of
-    ``medium`` for files of the same size at 480x360); enabled: False draws nothing."""
+    ``medium`` for files of the same size at 480x360); enabled: False draws nothing;
+    shared: keyframes drawn in the scene's one OpenGL context, the sensors'
+    (:mod:`robots.sim.sensing.depth_renderer`), supersampled for ``still.samples`` (that
+    context's buffer is not multisampled), instead of in a context of their own."""
 
     name: Mode
     buffer: tuple[int, int]
@@ -55,6 +59,7 @@ class RenderSettings:
     worker: bool
     preset: str = "medium"
     enabled: bool = True
+    shared: bool = False
 
 
 _SHARP = Quality(shadows=True, shadowsize=8192, samples=4)
@@ -69,6 +74,7 @@ LEAN = RenderSettings(
     video=Quality(shadows=False, shadowsize=1024, samples=0),
     worker=True,
     preset="veryfast",
+    shared=True,
 )
 _NONE = Quality(shadows=False, shadowsize=1024, samples=0)
 OFF = RenderSettings(

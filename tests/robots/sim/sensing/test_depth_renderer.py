@@ -12,7 +12,7 @@ import pytest
 
 from planner.execution.session import load_scenario_world
 from robots.sim.sensing.depth_renderer import DepthRenderer
-from robots.sim.sensing.render import make_renderer
+from robots.sim.sensing.render import make_renderer, overview_camera
 from robots.sim.world import offscreen
 from robots.sim.world.offscreen import Quality
 from robots.sim.world.scene import Scene, build_scene
@@ -52,5 +52,39 @@ def test_every_size_is_the_image_mujocos_renderer_draws_at_that_size(sizes: list
                 assert depth.shape == (h, w)
                 assert np.array_equal(depth, want_depth)
                 assert np.array_equal(labels, want_labels)
+    finally:
+        renderer.close()
+
+
+def _mujoco_picture(scene: Scene, cam: mujoco.MjvCamera, w: int, h: int) -> np.ndarray:
+    """mujoco.Renderer's lit picture at twice the size with a 2048 px shadow map, averaged in
+    2 x 2 blocks (rounded)."""
+    q = Quality(shadows=True, shadowsize=2048, samples=0)
+    r = make_renderer(
+        scene.model, 2 * w, 2 * h, dataclasses.replace(offscreen.LEAN, worker=False), q
+    )
+    try:
+        r.update_scene(scene.data, camera=cam)
+        big = r.render().astype(np.uint16)
+    finally:
+        r.close()
+    blocks = big[0::2, 0::2] + big[1::2, 0::2] + big[0::2, 1::2] + big[1::2, 1::2]
+    return ((blocks + 2) // 4).astype(np.uint8)
+
+
+def test_pictures_and_depth_images_share_the_context_each_as_mujoco_draws_it() -> None:
+    scene = _scene()
+    renderer = DepthRenderer(scene.model)
+    still = Quality(shadows=True, shadowsize=2048, samples=4)  # supersampled 2 x 2
+    cam = overview_camera(scene, 160, 120)
+    try:
+        depth_before = renderer.render(scene.data.qpos, [0], 320, 240)[0][0]
+        picture = renderer.picture(scene.data.qpos, cam, 160, 120, still)  # remade with shadows
+        depth_after, labels = renderer.render(scene.data.qpos, [0], 320, 240)[0]
+        assert renderer.pictures == 1
+        assert picture.shape == (120, 160, 3)
+        assert np.array_equal(picture, _mujoco_picture(scene, cam, 160, 120))
+        assert np.array_equal(depth_after, depth_before)
+        assert np.array_equal(labels, _mujoco_images(scene, 0, 320, 240)[1])
     finally:
         renderer.close()

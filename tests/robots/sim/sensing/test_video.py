@@ -13,6 +13,7 @@ import pytest
 from worlds import two_robot_world
 
 from domain.errors import BadInputError
+from robots.sim.sensing.depth_renderer import depth_renderer
 from robots.sim.sensing.render import make_renderer, overview_camera
 from robots.sim.sensing.video import FPS, SIZE, Recorder
 from robots.sim.sensing.worker import RenderWorker
@@ -91,3 +92,16 @@ def test_unknown_render_setting_names_the_valid_ones(monkeypatch: pytest.MonkeyP
     monkeypatch.setenv(offscreen.ENV, "fast")
     with pytest.raises(BadInputError, match="lean, before, off"):
         offscreen.current()
+
+
+@pytest.mark.parametrize("shared", [True, False])
+def test_keyframes_are_drawn_in_the_sensors_context_when_shared(
+    tmp_path: Path, shared: bool
+) -> None:
+    scene = build_scene(two_robot_world())
+    rec = Recorder(scene, None, tmp_path / "k", dataclasses.replace(LEAN, shared=shared))
+    rec.focus = "pr2"
+    key = rec.keyframe("01_pick")
+    rec.close()
+    assert key is not None and iio.imread(key).shape == (SIZE[1], SIZE[0], 3)
+    assert depth_renderer(scene, scene.model).pictures == (1 if shared else 0)
