@@ -8,6 +8,10 @@ state is never touched: rendering cannot change the physics.
 
 Frames are drawn in the order they were submitted; at most ``depth`` wait, after which
 :meth:`RenderWorker.submit` blocks (memory stays bounded when drawing is slower than physics).
+A waiting frame is its joint positions and camera (under a kilobyte), so the default lets the
+render thread, which runs at a lower priority, fall 3.2 simulated seconds behind (at ten frames
+a second) before the physics waits for it: with 4 the physics of the factory_small video run
+waited 2-3 s for frames on a busy machine, with 64 not at all.
 """
 
 from __future__ import annotations
@@ -66,7 +70,7 @@ class RenderWorker:
         width: int,
         height: int,
         settings: RenderSettings | None = None,
-        depth: int = 4,
+        depth: int = 32,
     ) -> None:
         self.model, self.size, self.settings = model, (width, height), settings
         self.error: BaseException | None = None
