@@ -9,13 +9,15 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from domain.pddl.up import environment
+
 
 def oneshot_planner(name: str, params: Mapping[str, str] | None = None) -> Any:
     """unified-planning's ``OneshotPlanner`` of engine ``name`` with ``params``, used as a context
     manager; the engine's credits are not printed (the CLI's JSON goes to stdout)."""
-    from unified_planning.shortcuts import OneshotPlanner, get_environment
+    from unified_planning.shortcuts import OneshotPlanner
 
-    get_environment().credits_stream = None
+    environment().credits_stream = None
     return OneshotPlanner(name=name, params=params)
 
 
