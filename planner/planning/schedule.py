@@ -15,12 +15,13 @@ the plan reaches (each precondition keeps its producer and no step in between un
 steps may run concurrently wherever it leaves them unordered. The schedule starts every step as
 early as its predecessors allow (they end before it starts), in plan order, with one exception:
 a drive that waits only for another robot to leave its destination (the link is ``station_free``)
-may enter it once that robot has started leaving, timed to arrive no earlier than it arrives where
-it goes (:func:`release_lag`). Such a drive is *staged* when that ends it sooner: it starts as
-soon as its robot is free, drives to a spot near the destination and waits there (the drive's
-guard, ``station_free``), then takes the last leg in (``STAGE_S``); otherwise it starts once
-the other robot has started leaving, and the navigation sees a robot still in the way and waits
-for it.
+may enter it once that robot is clear of it, its ``leave_s`` into its drive (:func:`release_lag`),
+though it arrives before that robot arrives where it goes. Such a drive is *staged* when that ends
+it sooner: it starts as soon as its robot is free, drives to a spot near the destination and waits
+there (the drive's guard, ``station_free``), then takes the last leg in (``STAGE_S``); otherwise
+it starts once the other robot is clear, and the navigation sees a robot still in the way and
+waits for it. Either way it waits for what the drive it waits for waited for (the robot that
+leaves arrived first) through that drive: a staged drive starts before, and drives in after.
 """
 
 from __future__ import annotations
@@ -139,11 +140,11 @@ def releases(a: Effects, b: Effects) -> bool:
     return bool(link) and only and no_effects and all(x.predicate == "station_free" for x in link)
 
 
-def release_lag(d_a: float, d_b: float, leave_a: float) -> float:
-    """Start of a released drive after the start of the drive it waits for [s]: once the other
-    robot is clear of the station (``leave_a`` [s] into its drive), and arriving no earlier than
-    it arrives where it goes (``d_a``, ``d_b``: the two drives' durations [s])."""
-    return max(leave_a, d_a - d_b)
+def release_lag(leave_a: float) -> float:
+    """Start of a released drive (staged: of its last leg) after the start of the drive it
+    waits for [s]: once the other robot is clear of the station (``leave_a`` [s] into its
+    drive)."""
+    return leave_a
 
 
 def stage_s(drive_s: float) -> float:
@@ -166,16 +167,19 @@ def orderings(calls: Sequence[SkillCall]) -> dict[int, set[int]]:
 def _reduce(
     before: Mapping[int, set[int]], released: Mapping[int, set[int]]
 ) -> dict[int, tuple[int, ...]]:
-    """Direct predecessors: drop i from j's set when another predecessor k waits for i to end
-    (through a chain of orderings; a released drive waits neither for the end of the drive
-    that releases it nor, staged, for what that one waits for)."""
-    ended: dict[int, set[int]] = {}  # steps that end before j starts
+    """Direct predecessors: drop i from j's set when j waits for i's end through another
+    predecessor k: k waits for it to end (a released drive j: its start, staged: its drive in,
+    comes after k's start, so what k's start waits for; otherwise what k's end does)."""
+    starts: dict[int, set[int]] = {}  # steps that end before j starts
+    ends: dict[int, set[int]] = {}  # steps that end before j ends
     for j in sorted(before):
         full = before[j] - released[j]
-        ended[j] = set(full).union(*(ended[i] for i in full))
+        starts[j] = set(full).union(*(ends[i] for i in full))
+        ends[j] = starts[j].union(*(starts[i] for i in released[j]))
     out = {}
     for j, preds in before.items():
-        implied = set().union(*(ended[k] for k in preds - released[j]))
+        rel = released[j]
+        implied = set().union(*(ends[k] for k in preds - rel), *(starts[k] for k in rel))
         out[j] = tuple(sorted(preds - implied))
     return out
 
@@ -216,22 +220,21 @@ class _Plan:
         for j, call in enumerate(self.calls):
             after = self.after[j]
             rel = tuple(i for i in after if i in self.released[j])
-            out = [(starts[i], durations[i], leave_s(world, robots[i])) for i in rel]
-            lags = tuple(release_lag(d, durations[j], lv) for _, d, lv in out)
+            out = [(starts[i], leave_s(world, robots[i])) for i in rel]
+            lags = tuple(release_lag(lv) for _, lv in out)
             ready = max([*(ends[i] for i in after if i not in rel), 0.0])
-            start = max([ready, *(t + lag for (t, _, _), lag in zip(out, lags, strict=True))])
+            start = max([ready, *(t + lag for (t, _), lag in zip(out, lags, strict=True))])
             end, entry = start + durations[j], None
             leg = stage_s(durations[j])
             if rel and leg < durations[j]:
-                late = tuple(release_lag(d, leg, lv) for _, d, lv in out)
                 at = max(
                     [
                         ready + durations[j] - leg,
-                        *(t + g for (t, _, _), g in zip(out, late, strict=True)),
+                        *(t + g for (t, _), g in zip(out, lags, strict=True)),
                     ]
                 )
                 if at + leg < end - 1e-9:
-                    start, end, entry, lags = ready, at + leg, at, late
+                    start, end, entry = ready, at + leg, at
             starts[j], ends[j] = start, end
             steps.append(
                 Scheduled(j, call, robots[j], start, end, after, rel, lags, entry, durations[j])

@@ -9,9 +9,10 @@ transport is done by some robot, so with ``n`` transports no schedule ends befor
 (:func:`load_bound_s`).
 
 A station holds one robot at a time (:func:`station_bound_s`): each transport holds its source
-from the robot's arrival until it arrives at the destination, and its destination from then
-until it is done there, and these stays at one station never overlap. Each stay has a
-release (the earliest a robot can be there: a drive from a robot's start, or from a
+from the robot's arrival until it is clear of it (its ``leave_s`` into the body's drive), and its
+destination from the drive's approach window (:func:`planner.planning.schedule.stage_s` before
+it arrives) until it is done there, and these stays at one station never overlap. Each stay has
+a release (the earliest a robot can be there: a drive from a robot's start, or from a
 destination it reached first) and a tail (what the transport still does after it), so a
 station is a machine with release dates and tails, and its classic one-machine bound holds:
 for every release ``h``, ``h`` + the stays released at ``h`` or later + their least tail.
@@ -25,6 +26,7 @@ import math
 
 from domain.predicates import OFF_STATION
 from planner.planning.fleet.problem import Fleet
+from planner.planning.schedule import stage_s
 
 
 def loads_s(fleet: Fleet) -> dict[str, list[float]]:
@@ -76,21 +78,29 @@ def quickest_s(fleet: Fleet) -> float:
 
 def station_bound_s(fleet: Fleet) -> float:
     """The least makespan [s] the stations allow, one at a time (see the module docstring)."""
-    arrive = [math.inf] * fleet.tasks
-    place = [math.inf] * fleet.tasks
+    inf = math.inf
+    held = [inf] * fleet.tasks  # the source stay, from the arrival
+    tail = [inf] * fleet.tasks  # what the transport does after it
+    window = [inf] * fleet.tasks  # from the arrival to the destination stay
+    place = [inf] * fleet.tasks  # the destination stay
     src: dict[int, str] = {}
     dst: dict[int, str] = {}
     for o in fleet.options:
-        arrive[o.task] = min(arrive[o.task], o.arrive_s)
-        place[o.task] = min(place[o.task], o.body_s - o.arrive_s)
-        src[o.task], dst[o.task] = o.src, o.dst
+        t, leave, w = o.task, fleet.leave_s.get(o.robot, 0.0), stage_s(o.drive_s)
+        clear = o.arrive_s - o.drive_s + leave  # from the arrival until clear of the source
+        held[t] = min(held[t], clear)
+        tail[t] = min(tail[t], max(0.0, o.body_s - clear))
+        window[t] = min(window[t], o.arrive_s - w)
+        place[t] = min(place[t], o.body_s - o.arrive_s + w)
+        src[t], dst[t] = o.src, o.dst
     ready = {r: min((_first(fleet, k) for k in fleet.options_of(r)), default=math.inf) for r in fleet.robots}  # fmt: skip
     ends = set(dst.values())
     stays: dict[str, list[tuple[float, float, float]]] = {}  # station -> (release, length, tail)
     for t in range(fleet.tasks):
         h = min(_release(fleet, r, src[t], ready[r], ends) for r in fleet.robots)
-        stays.setdefault(src[t], []).append((h, arrive[t], place[t]))
-        stays.setdefault(dst[t], []).append((h + arrive[t], place[t], 0.0))
+        if src[t] != dst[t]:
+            stays.setdefault(src[t], []).append((h, held[t], tail[t]))
+        stays.setdefault(dst[t], []).append((h + window[t], place[t], 0.0))
     stays.pop(OFF_STATION, None)  # a spot off every station is no station to hold
     return max((_one_machine(js) for js in stays.values()), default=0.0)
 

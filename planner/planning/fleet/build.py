@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import logging
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from domain.pddl.export import PlannedAction, problem_facts
 from domain.predicates import OFF_STATION, Atom
 from domain.world.model import World
+from planner.planning.costs import leave_s
 from planner.planning.fleet.chains import Chain, allowed, chain_for, values
 from planner.planning.fleet.durations import Durations
 from planner.planning.fleet.problem import Fleet, Option, Solution
@@ -64,7 +66,8 @@ def build(
     travel = _travel(world, dur, robots, start, todo, options, chains)
     held = tuple(sorted({s.station for s in world.robots.values() if s.id not in robots and s.station}))  # fmt: skip
     park = _park_s(world, dur, robots, chains, options, todo)
-    fleet = Fleet(len(todo), tuple(robots), start, tuple(options), travel, held, park)
+    leave = {r: leave_s(world, r) for r in robots}
+    fleet = Fleet(len(todo), tuple(robots), start, tuple(options), travel, held, park, leave)
     return Built(fleet, tuple(chains), tuple(bodies), tuple(times))
 
 
@@ -92,8 +95,9 @@ def _option(
         log.info("chain of %s drives %d times in its body; one expected", robot, len(drives))
         return None
     there = 0.0 if there_already else sum(times[: drives[0] + 1])
+    drive = 0.0 if there_already else times[drives[0]]
     first = task.holder is not None
-    return Option(k, robot, task.src, task.dst, sum(times), there, first), body, times
+    return Option(k, robot, task.src, task.dst, sum(times), there, first, drive), body, times
 
 
 def _resumed(
@@ -166,26 +170,31 @@ def _travel(
 
 
 def steps(world: World, built: Built, todo: Sequence[Task], sol: Solution) -> list[PlannedAction]:
-    """The solution's planned actions in the order of their arrivals (drives) and starts (the
-    other steps): a sequential plan (see :mod:`planner.planning.fleet.model`)."""
+    """The solution's planned actions in the order of their places in the plan (drives:
+    :attr:`~planner.planning.fleet.problem.Visit.at_s`) and starts (the other steps): a
+    sequential plan (see :mod:`planner.planning.fleet.model`)."""
     timed: list[tuple[float, str, int, PlannedAction]] = []
     for r, visits in sol.order.items():
         here, seq = built.fleet.start[r], 0
         for v in visits:
             o = built.fleet.options[v.option]
+            t_in, t_body, t_park = v.at_s or (v.start_s, v.start_s + o.arrive_s, math.inf)
             if here != o.src:
                 vals = values(world, r, todo[o.task], here)
-                timed.append((v.start_s, r, seq, built.chains[v.option].approach.bind(vals)))
+                timed.append((t_in, r, seq, built.chains[v.option].approach.bind(vals)))
                 seq += 1
             t = v.start_s
             for a, d in zip(built.bodies[v.option], built.durations[v.option], strict=True):
-                timed.append((t + d if a.schema.chain else t, r, seq, a))
+                # a step that is no drive never before its robot's step before it (the
+                # model's times are rounded to its unit); a drive where the model put it
+                key = t_body if a.schema.chain else max(t, timed[-1][0] if seq else 0.0)
+                timed.append((key, r, seq, a))
                 t, seq = t + d, seq + 1
             here = o.dst
             park = built.chains[v.option].park
             if v.park and park is not None:
                 vals = values(world, r, todo[o.task], here)
-                timed.append((t + built.fleet.park_s[r], r, seq, park.bind(vals)))
+                timed.append((min(t_park, t + built.fleet.park_s[r]), r, seq, park.bind(vals)))
                 here, seq = OFF_STATION, seq + 1
     timed.sort(key=lambda x: (round(x[0], 6), x[1], x[2]))
     return [a for *_, a in timed]

@@ -1,10 +1,13 @@
 """A first solution of the fleet model by list scheduling: the model's starting point.
 
 Transports longest first, each to the option that finishes it earliest after what its robot
-does already, its departure shifted until the stations it visits are free; a robot holds the
-station it stands at until its next drive arrives elsewhere, and robots that may park park after
-every transport (they hold no station while idle). Any solution is a valid hint; CP-SAT improves
-on it and proves the bound.
+does already, its departure shifted until the stations it visits are free. A robot holds a
+station from where its drive in is placed in the sequential plan, the start of the drive's
+approach window (:func:`planner.planning.schedule.stage_s` before it arrives), until it is clear
+of the station (its ``leave_s`` into the drive out) and the drive out is placed: that covers
+both the model's stays, held and in the plan (:mod:`planner.planning.fleet.model`). Robots that
+may park park after every transport (they hold no station while idle). Any solution is a valid
+hint; CP-SAT improves on it and proves the bound.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from dataclasses import dataclass, field
 
 from domain.predicates import OFF_STATION
 from planner.planning.fleet.problem import Fleet, Visit
+from planner.planning.schedule import stage_s
 
 EPS = 0.1  # [s] a visit begins this long before the arrival (the model's UNIT)
 
@@ -35,6 +39,7 @@ class _State:
     busy: dict[str, list[_Window]] = field(default_factory=dict)  # station -> windows
     order: dict[str, list[Visit]] = field(default_factory=dict)
     seq: list[int] = field(default_factory=list)  # the options in the order they were placed
+    parked: set[str] = field(default_factory=set)  # robots off every station, parked
 
 
 PASSES = 8  # orders of the transports tried (longest first, then shuffled by a fixed seed)
@@ -222,21 +227,41 @@ def _longest(fleet: Fleet, t: int) -> float:
     return max(o.body_s for o in fleet.options if o.task == t)
 
 
-def _windows(
-    fleet: Fleet, st: _State, k: int, dep: float, park: bool = True
-) -> tuple[float, float, list[tuple[str, float, float]]]:
-    """(arrival, done, [(station, begin, end)]) of option ``k`` leaving at ``dep``, parking
-    after it if ``park`` and its robot may."""
+@dataclass(frozen=True)
+class _Timed:
+    """Option ``k`` leaving at ``dep``: its arrival, when its robot is free again, its drives'
+    places in the plan (:attr:`Visit.at_s`), when its robot is clear of the station it leaves
+    and its stays [(station, begin, end)] [s]."""
+
+    arrive: float
+    done: float
+    at: tuple[float, float, float]
+    out: float
+    stays: list[tuple[str, float, float]]
+
+
+def _windows(fleet: Fleet, st: _State, k: int, dep: float, park: bool = True) -> _Timed:
+    """Option ``k`` leaving at ``dep``, parking after it if ``park`` and its robot may."""
     o = fleet.options[k]
-    arrive = dep + fleet.travel[(o.robot, st.at[o.robot], o.src)]
+    r = o.robot
+    leave = fleet.leave_s.get(r, 0.0)
+    d = fleet.travel[(r, st.at[r], o.src)]
+    arrive = dep + d
+    drive_in = d > 0 or r in st.parked
+    a_in = arrive - stage_s(d) if drive_in else arrive
     there = arrive + o.arrive_s
-    park_s = fleet.park_s.get(o.robot) if park else None
-    done = arrive + o.body_s + (park_s or 0.0)
-    end_dst = done if park_s is not None else math.inf
-    wins = [(o.src, arrive - EPS, there), (o.dst, there - EPS, end_dst)]
-    if o.src == o.dst:  # a transport under way, at its destination already
-        wins = wins[1:]
-    return arrive, done, [w for w in wins if w[0] != OFF_STATION]
+    a_body = there - stage_s(o.drive_s) if o.drives else there
+    park_s = fleet.park_s.get(r) if park else None
+    end = arrive + o.body_s
+    done = end + (park_s or 0.0)
+    a_park = end + min(leave, park_s) if park_s is not None else end
+    end_dst = max(a_park + EPS, end + leave) if park_s is not None else math.inf
+    wins = [(o.dst, a_body if o.drives else a_in, end_dst)]
+    if o.drives:
+        wins.append((o.src, a_in, max(a_body + EPS, there - o.drive_s + leave)))
+    out = max(a_in + EPS, dep + leave) if drive_in else arrive
+    stays = [w for w in wins if w[0] != OFF_STATION]
+    return _Timed(arrive, done, (a_in, a_body, a_park), out, stays)
 
 
 def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, float] | None:
@@ -246,14 +271,14 @@ def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, fl
         return None  # a transport under way is its robot's first: not after another
     dep = st.free[r]
     for _ in range(4 * len(fleet.options) + 4):
-        _, done, wins = _windows(fleet, st, k, dep, park)
+        timed = _windows(fleet, st, k, dep, park)
         late = 0.0
-        for s, b, e in wins:
+        for s, b, e in timed.stays:
             for w in st.busy.get(s, []):
                 if w.robot != r and b < w.end and w.begin < e:
                     late = max(late, w.end + EPS - b)
         if late == 0.0:
-            return done, dep
+            return timed.done, dep
         if math.isinf(late):
             return None
         dep += late
@@ -263,16 +288,17 @@ def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, fl
 def _commit(fleet: Fleet, st: _State, k: int, dep: float, park: bool = True) -> None:
     o = fleet.options[k]
     r = o.robot
-    arrive, done, wins = _windows(fleet, st, k, dep, park)
+    timed = _windows(fleet, st, k, dep, park)
     if r in st.hold:
-        st.hold.pop(r).end = arrive
-    for s, b, e in wins:
+        st.hold.pop(r).end = timed.out
+    for s, b, e in timed.stays:
         w = _Window(r, b, e)
         st.busy.setdefault(s, []).append(w)
         if math.isinf(e):
             st.hold[r] = w
     park = park and r in fleet.park_s
-    st.order.setdefault(r, []).append(Visit(k, dep, arrive, park))
+    st.order.setdefault(r, []).append(Visit(k, dep, timed.arrive, park, timed.at))
     st.seq.append(k)
-    st.free[r] = done
+    st.free[r] = timed.done
     st.at[r] = o.dst
+    (st.parked.add if park else st.parked.discard)(r)

@@ -1,19 +1,24 @@
 """Allocation and scheduling of transports as a CP-SAT model (OR-Tools).
 
 Per (task, robot, chain) option an optional interval: the approach drive (leaves at ``dep``,
-sequence-dependent: from the robot's previous station) then the chain's body (``start`` ..
-``end``). Exactly one option per task. Per robot a circuit (``AddCircuit``) over a depot node
-(its start) and its options orders them: an arc i -> j makes j's approach leave after i ends,
-and the body start after the drive from i's destination to j's source. One robot per station:
-a robot holds a station from :data:`UNIT` before it arrives there until it arrives at the next
-one (or to the end of the plan at its last station); these visits are optional intervals,
-``NoOverlap`` per station. So a robot arrives at a station only after the one before it there
-arrived where it went, as the schedule (:mod:`planner.planning.schedule`) times a drive
-released by another robot's (a staged drive waits near the station for it), and the steps in
-the order of their arrivals (drives) and starts (the rest) are a sequential plan. The gripper and the platform hold one object because a robot does one transport at a
-time (the circuit); each object has one transport (a goal puts an object in one place), so
-transports on one object need no precedence. Objective: the makespan, then (fixed at its best)
-the sum of durations. Times in units of :data:`UNIT` [s].
+sequence-dependent: from the robot's previous station; it may wait near the station, staged)
+then the chain's body (``start`` .. ``end``). Exactly one option per task. Per robot a circuit
+(``AddCircuit``) over a depot node (its start) and its options orders them: an arc i -> j makes
+j's approach leave after i ends (and its park, if it parks), and its body start after the drive
+from i's destination to j's source. One robot per station, with its approach and leave windows:
+a robot holds a station from the last :func:`~planner.planning.schedule.stage_s` of its drive in
+(the approach window) until it is clear of it (``leave_s`` into its drive out), as the schedule
+(:mod:`planner.planning.schedule`) times a drive released by another robot's; these stays are
+optional intervals, ``NoOverlap`` per station. Each drive also has a place in the sequential
+plan (``at``), between its start and its end; a robot's stay at a station in the plan, from the
+place of its drive in to just past the place of its drive out, is a second interval per stay,
+``NoOverlap`` per station too: so the steps in the order of their places (drives) and starts (the
+rest) are a sequential plan whose partial order the schedule times as the model did (a robot
+leaves a station in the plan before the next one drives in, though it may arrive after it).
+The gripper and the platform hold one object because a robot does one transport at a time (the
+circuit); each object has one transport (a goal puts an object in one place), so transports on
+one object need no precedence. Objective: the makespan, then (fixed at its best) the sum of
+durations. Times in units of :data:`UNIT` [s].
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ from planner.planning.fleet.bounds import lower_bound_s
 from planner.planning.fleet.greedy import replay, sequences
 from planner.planning.fleet.improve import improve_all
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus, Visit
+from planner.planning.schedule import stage_s
 
 UNIT = 0.1  # [s] per model time unit
 WORKERS = 2  # this machine has 2 cores
@@ -56,10 +62,25 @@ class _Vars:
     done: list[cp_model.IntVar]
     park: list[cp_model.IntVar]
     park_t: list[int]
+    at: list[tuple[cp_model.IntVar, cp_model.IntVar, cp_model.IntVar]]  # drives' plan points
     arcs: dict[str, dict[tuple[int, int], cph.Literal]]  # robot -> (node, node) -> literal
     travel: list[cp_model.IntVar]  # arc literals with a drive
     travel_s: list[int]  # their drives [UNIT]
     makespan: cp_model.IntVar
+    stays: _Stays | None = None
+    depot: dict[str, tuple[cp_model.IntVar, cp_model.IntVar]] | None = None  # clear of start
+
+
+@dataclass
+class _Stays:
+    """Per option, the ends of its stays that its robot's next move decides: when its source
+    stay begins (``src_in``, ``src_log``: held, and in the plan) and its destination stay ends
+    (``dst_out``, ``dst_log``)."""
+
+    src_in: list[cp_model.IntVar]
+    src_log: list[cp_model.IntVar]
+    dst_out: list[cp_model.IntVar]
+    dst_log: list[cp_model.IntVar]
 
 
 def solve(
@@ -77,8 +98,11 @@ def solve(
     by local search (:mod:`planner.planning.fleet.greedy`, :mod:`~planner.planning.fleet.
     improve`), and returns that one if it finds nothing better. The makespan is at least
     :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
-    starts there) and at most the start's (the horizon)."""
+    starts there) and at most the start's (the horizon). Every duration is first rounded to
+    the model's :data:`UNIT`, so that the start schedule is a solution of the model as it is
+    (a complete hint)."""
     t0 = time.perf_counter()
+    fleet = rounded(fleet)
     starts = [
         improve_all(fleet, sequences(fleet)),
         replay(fleet, hint) if hint else None,
@@ -91,7 +115,7 @@ def solve(
     model = cp_model.CpModel()
     v = _build(model, fleet, h)
     if best is not None:
-        _hint_times(model, fleet, v, best.order)
+        _hint_times(model, fleet, v, best.order, h)
     total = cp_model.LinearExpr.weighted_sum(
         [*v.pres, *v.travel, *v.park],
         [*(_t(o.body_s) for o in fleet.options), *v.travel_s, *v.park_t],
@@ -119,6 +143,25 @@ def solve(
     return _read(fleet, v, solver, status, bound, objective)
 
 
+def rounded(fleet: Fleet) -> Fleet:
+    """``fleet`` with every duration rounded to the model's :data:`UNIT`."""
+
+    def u(x: float) -> float:
+        return _t(x) * UNIT
+
+    options = tuple(
+        replace(o, body_s=u(o.body_s), arrive_s=u(o.arrive_s), drive_s=u(o.drive_s))
+        for o in fleet.options
+    )
+    return replace(
+        fleet,
+        options=options,
+        travel={k: u(x) for k, x in fleet.travel.items()},
+        park_s={k: u(x) for k, x in fleet.park_s.items()},
+        leave_s={k: u(x) for k, x in fleet.leave_s.items()},
+    )
+
+
 def _solver(limit_s: float) -> cp_model.CpSolver:
     s = cp_model.CpSolver()
     s.parameters.max_time_in_seconds = limit_s
@@ -144,43 +187,61 @@ def _build(model: cp_model.CpModel, fleet: Fleet, h: int) -> _Vars:
     n = len(fleet.options)
     pres = [model.new_bool_var(f"x{k}") for k in range(n)]
     dep = [model.new_int_var(0, h, f"dep{k}") for k in range(n)]
-    start = [model.new_int_var(1, h, f"s{k}") for k in range(n)]
+    start = [model.new_int_var(0, h, f"s{k}") for k in range(n)]
     end = [model.new_int_var(0, h, f"e{k}") for k in range(n)]
-    leave = [model.new_int_var(0, h, f"lv{k}") for k in range(n)]  # gone from its destination
     makespan = model.new_int_var(0, h, "makespan")
     park = [model.new_bool_var(f"park{k}") for k in range(n)]
     park_t = [_t(fleet.park_s.get(o.robot, 0.0)) for o in fleet.options]
     done = [model.new_int_var(0, h, f"d{k}") for k in range(n)]  # the robot free again
-    for k in range(n):
-        model.add(done[k] == end[k] + park_t[k] * park[k])
+    at = [tuple(model.new_int_var(0, h, f"{w}{k}") for w in "abp") for k in range(n)]
+    stays = _Stays(*([model.new_int_var(0, h, "") for _ in range(n)] for _ in range(4)))
     for task in range(fleet.tasks):
         model.add_exactly_one(pres[k] for k, o in enumerate(fleet.options) if o.task == task)
-    visits: dict[str, list[cp_model.IntervalVar]] = {}
+    held: dict[str, list[cp_model.IntervalVar]] = {}  # station -> physical stays
+    plan: dict[str, list[cp_model.IntervalVar]] = {}  # station -> stays in the plan's order
     for k, o in enumerate(fleet.options):
+        model.add(done[k] == end[k] + park_t[k] * park[k])
         model.add(end[k] == start[k] + _t(o.body_s))
         model.add(makespan >= done[k]).only_enforce_if(pres[k])
         if o.robot not in fleet.park_s:
             model.add(park[k] == 0)
-        model.add(leave[k] == done[k]).only_enforce_if(park[k])
         model.add_implication(park[k], pres[k])
+        leave = _t(fleet.leave_s.get(o.robot, 0.0))
+        a, b, p = at[k]
+        model.add(dep[k] <= a)
+        model.add(a <= start[k])
         there = start[k] + _t(o.arrive_s)
-        if o.src not in (OFF_STATION, o.dst):  # off every station: none to hold
-            visits.setdefault(o.src, []).append(_visit(model, start[k] - 1, there, pres[k], h))
-        visits.setdefault(o.dst, []).append(_visit(model, there - 1, leave[k], pres[k], h))
-    v = _Vars(pres, dep, start, end, done, park, park_t, {}, [], [], makespan)
+        off = there - _t(o.drive_s)  # the body's drive leaves the source
+        model.add(off <= b)
+        model.add(b <= there)
+        model.add(end[k] <= p)
+        model.add(p <= done[k])
+        model.add(stays.dst_out[k] == end[k] + leave).only_enforce_if(park[k])
+        model.add(stays.dst_log[k] == p + 1).only_enforce_if(park[k])
+        if o.drives and o.src != OFF_STATION:  # off every station: none to hold
+            held.setdefault(o.src, []).append(_stay(model, stays.src_in[k], off + leave, pres[k], h))  # fmt: skip
+            plan.setdefault(o.src, []).append(_stay(model, stays.src_log[k], b + 1, pres[k], h))
+        phys_in = there - _t(stage_s(o.drive_s)) if o.drives else stays.src_in[k]
+        log_in = b if o.drives else stays.src_log[k]
+        held.setdefault(o.dst, []).append(_stay(model, phys_in, stays.dst_out[k], pres[k], h))
+        plan.setdefault(o.dst, []).append(_stay(model, log_in, stays.dst_log[k], pres[k], h))
+    v = _Vars(pres, dep, start, end, done, park, park_t, at, {}, [], [], makespan, stays, {})  # type: ignore[arg-type]
     for r in fleet.robots:
-        left = _circuit(model, fleet, v, r, leave, h)
+        out, log_out = _circuit(model, fleet, v, stays, r, h)
+        v.depot[r] = (out, log_out)  # type: ignore[index]
         here = fleet.start[r]
         if here != OFF_STATION:
-            visits.setdefault(here, []).append(model.new_interval_var(0, left, left, f"at0_{r}"))
+            held.setdefault(here, []).append(model.new_interval_var(0, out, out, f"at0_{r}"))
+            plan.setdefault(here, []).append(model.new_interval_var(0, log_out, log_out, ""))
     for s in fleet.held:
-        visits.setdefault(s, []).append(model.new_fixed_size_interval_var(0, h, f"held_{s}"))
-    for ivs in visits.values():
+        for stays_at in (held, plan):
+            stays_at.setdefault(s, []).append(model.new_fixed_size_interval_var(0, h, ""))
+    for ivs in (*held.values(), *plan.values()):
         model.add_no_overlap(ivs)
     return v
 
 
-def _visit(
+def _stay(
     model: cp_model.CpModel,
     begin: cp_model.LinearExprT,
     finish: cp_model.LinearExprT,
@@ -192,50 +253,60 @@ def _visit(
 
 
 def _circuit(
-    model: cp_model.CpModel,
-    fleet: Fleet,
-    v: _Vars,
-    robot: str,
-    leave: list[cp_model.IntVar],
-    h: int,
-) -> cp_model.IntVar:
-    """The robot's circuit; returns when it is clear of its start station."""
+    model: cp_model.CpModel, fleet: Fleet, v: _Vars, stays: _Stays, robot: str, h: int
+) -> tuple[cp_model.IntVar, cp_model.IntVar]:
+    """The robot's circuit and, per arc, when it leaves the station it drives from (held, and
+    in the plan) and enters the next (see the module docstring); returns when it is clear of
+    its start station (held, and in the plan)."""
     mine = fleet.options_of(robot)
-    left0 = model.new_int_var(0, h, f"left0_{robot}")
+    out0 = model.new_int_var(0, h, f"out0_{robot}")
+    log0 = model.new_int_var(0, h, f"log0_{robot}")
+    leave = _t(fleet.leave_s.get(robot, 0.0))
     arcs: dict[tuple[int, int], cph.Literal] = {}
     idle = model.new_bool_var(f"idle_{robot}")
     arcs[(0, 0)] = idle
-    model.add(left0 == h).only_enforce_if(idle)
+    model.add(out0 == h).only_enforce_if(idle)
+    model.add(log0 == h).only_enforce_if(idle)
     for a, k in enumerate(mine, 1):
         arcs[(a, a)] = ~v.pres[k]
         model.add_implication(idle, ~v.pres[k])
     if not mine:
         model.add(idle == 1)
-        return left0
+        return out0, log0
     here = fleet.start[robot]
     nodes: list[tuple[int, int | None]] = [(0, None), *enumerate(mine, 1)]
     for a, i in nodes:
         src = here if i is None else fleet.options[i].dst
+        out, log = (out0, log0) if i is None else (stays.dst_out[i], stays.dst_log[i])
         for b, j in enumerate(mine, 1):
             if a == b or (i is not None and fleet.options[j].first):
                 continue
             lit = model.new_bool_var("")
             arcs[(a, b)] = lit
-            oj = fleet.options[j]
-            d = _t(fleet.travel[(robot, src, oj.src)])
-            gone = left0 if i is None else leave[i]
-            stays: list[cph.Literal] = [lit]
+            d = _t(fleet.travel[(robot, src, fleet.options[j].src)])
+            stays_on: list[cph.Literal] = [lit] if i is None else [lit, ~v.park[i]]
             if i is not None:
                 model.add(v.dep[j] >= v.done[i]).only_enforce_if(lit)
-                stays.append(~v.park[i])
-            model.add(v.start[j] == v.dep[j] + d).only_enforce_if(lit)
-            model.add(gone == v.start[j] - (src == oj.src)).only_enforce_if(stays)
+                # parked: the drive back in comes from off every station
+                _drive_in(model, v, stays, j, d, [lit, v.park[i]])
+            if d > 0:  # a drive in may wait near the station (staged)
+                model.add(v.start[j] >= v.dep[j] + d).only_enforce_if(lit)
+            else:
+                model.add(v.start[j] == v.dep[j]).only_enforce_if(lit)
+            if d > 0:
+                _drive_in(model, v, stays, j, d, stays_on)
+                model.add(out == v.dep[j] + leave).only_enforce_if(stays_on)
+                model.add(log == v.at[j][0] + 1).only_enforce_if(stays_on)
+            else:  # no drive: it stays where it is
+                for x in (stays.src_in[j], stays.src_log[j], out, log):
+                    model.add(x == v.start[j]).only_enforce_if(stays_on)
             v.travel.append(lit)
             v.travel_s.append(d)
         if i is not None:
             back = model.new_bool_var("")
             arcs[(a, 0)] = back
-            model.add(leave[i] == h).only_enforce_if([back, ~v.park[i]])
+            model.add(out == h).only_enforce_if([back, ~v.park[i]])
+            model.add(log == h).only_enforce_if([back, ~v.park[i]])
     for a, k in enumerate(mine, 1):
         if fleet.options[k].first:  # a transport under way: the robot's first
             model.add(arcs[(0, a)] == 1)
@@ -248,7 +319,15 @@ def _circuit(
         for i in mine
     ]
     model.add_no_overlap(robot_ivs)
-    return left0
+    return out0, log0
+
+
+def _drive_in(
+    model: cp_model.CpModel, v: _Vars, stays: _Stays, j: int, d: int, when: list[cph.Literal]
+) -> None:
+    """Option ``j``'s source stay begins with its approach drive's (``d`` [UNIT]) window."""
+    model.add(stays.src_in[j] == v.start[j] - _t(stage_s(d * UNIT))).only_enforce_if(when)
+    model.add(stays.src_log[j] == v.at[j][0]).only_enforce_if(when)
 
 
 def _hint(model: cp_model.CpModel, fleet: Fleet, v: _Vars, hint: Hint) -> None:
@@ -265,18 +344,52 @@ def _hint(model: cp_model.CpModel, fleet: Fleet, v: _Vars, hint: Hint) -> None:
 
 
 def _hint_times(
-    model: cp_model.CpModel, fleet: Fleet, v: _Vars, order: Mapping[str, Sequence[Visit]]
+    model: cp_model.CpModel,
+    fleet: Fleet,
+    v: _Vars,
+    order: Mapping[str, Sequence[Visit]],
+    h: int,
 ) -> None:
-    """A complete solution (:mod:`planner.planning.fleet.greedy`) as the hint."""
+    """A complete solution (:mod:`planner.planning.fleet.greedy`, on the rounded fleet) as the
+    hint: every variable the search decides, so that it starts from a solution."""
     _hint(model, fleet, v, {r: [x.option for x in xs] for r, xs in order.items()})
-    for xs in order.values():
+    assert v.stays is not None and v.depot is not None
+    st = v.stays
+    span = 0
+    for r in fleet.robots:
+        xs = list(order.get(r, ()))
+        if r in v.arcs:
+            model.add_hint(v.arcs[r][(0, 0)], not xs)
+        here, parked = fleet.start[r], False
+        out, log = v.depot[r]
         for x in xs:
-            k = x.option
-            s = _t(x.start_s)
-            model.add_hint(v.dep[k], _t(x.depart_s))
-            model.add_hint(v.start[k], s)
-            model.add_hint(v.end[k], s + _t(fleet.options[k].body_s))
-            model.add_hint(v.park[k], x.park)
+            k, o = x.option, fleet.options[x.option]
+            s, dep = _t(x.start_s), _t(x.depart_s)
+            a_in, a_body, a_park = (_t(t) for t in (x.at_s or (x.start_s, x.start_s, x.start_s)))
+            d = _t(fleet.travel[(r, here, o.src)])
+            drive_in = d > 0 or parked
+            src_in, src_log = (s - _t(stage_s(d * UNIT)), a_in) if drive_in else (s, s)
+            out_t, log_t = (dep + _t(fleet.leave_s.get(r, 0.0)), a_in + 1) if d > 0 else (s, s)
+            if not parked:
+                model.add_hint(out, out_t)
+                model.add_hint(log, log_t)
+            end = s + _t(o.body_s)
+            done = end + (v.park_t[k] if x.park else 0)
+            for var, val in (
+                (v.dep[k], dep), (v.start[k], s), (v.end[k], end), (v.done[k], done),
+                (v.park[k], x.park), (v.at[k][0], a_in), (v.at[k][1], a_body),
+                (v.at[k][2], a_park), (st.src_in[k], src_in), (st.src_log[k], src_log),
+            ):  # fmt: skip
+                model.add_hint(var, val)
+            if x.park:
+                model.add_hint(st.dst_out[k], end + _t(fleet.leave_s.get(r, 0.0)))
+                model.add_hint(st.dst_log[k], a_park + 1)
+            out, log = st.dst_out[k], st.dst_log[k]
+            here, parked, span = o.dst, x.park, max(span, done)
+        if not parked:
+            model.add_hint(out, h)
+            model.add_hint(log, h)
+    model.add_hint(v.makespan, span)
 
 
 def _read(
@@ -293,7 +406,15 @@ def _read(
         mine.sort(key=lambda i: s.value(v.start[i]))
         order[r] = tuple(
             Visit(
-                i, s.value(v.dep[i]) * UNIT, s.value(v.start[i]) * UNIT, s.boolean_value(v.park[i])
+                i,
+                s.value(v.dep[i]) * UNIT,
+                s.value(v.start[i]) * UNIT,
+                s.boolean_value(v.park[i]),
+                (
+                    s.value(v.at[i][0]) * UNIT,
+                    s.value(v.at[i][1]) * UNIT,
+                    s.value(v.at[i][2]) * UNIT,
+                ),
             )
             for i in mine
         )

@@ -11,9 +11,9 @@ from enum import Enum
 @dataclass(frozen=True)
 class Option:
     """``robot`` doing transport ``task`` by one of its chains: after its approach drive to
-    ``src``, the chain's body takes ``body_s`` [s]; its drive from ``src`` arrives at ``dst``
-    ``arrive_s`` [s] into the body. ``first``: a transport under way (the robot holds the
-    object, at ``src``): the robot's first, with no approach."""
+    ``src``, the chain's body takes ``body_s`` [s]; its drive from ``src`` (``drive_s`` [s])
+    arrives at ``dst`` ``arrive_s`` [s] into the body. ``first``: a transport under way (the
+    robot holds the object, at ``src``): the robot's first, with no approach."""
 
     task: int
     robot: str
@@ -22,14 +22,25 @@ class Option:
     body_s: float
     arrive_s: float
     first: bool = False
+    drive_s: float = 0.0
+
+    @property
+    def drives(self) -> bool:
+        """Whether the body drives from ``src`` to ``dst`` (not a transport under way that is
+        at its destination already)."""
+        return self.src != self.dst
 
 
 @dataclass(frozen=True)
 class Fleet:
-    """``start``: each acting robot's station (or a spot off every station); ``travel``: (robot, from, to) -> the approach drive's seconds [s] (0 when from == to);
-    ``held``: stations robots that do not act stand at (for the whole plan); ``park_s``: the
-    seconds [s] of a robot's drive off a station to a spot off every station (robots missing:
-    they cannot park); a drive from there is timed as from the station it parked off."""
+    """``start``: each acting robot's station (or a spot off every station); ``travel``:
+    (robot, from, to) -> the approach drive's seconds [s] (0 when from == to); ``held``:
+    stations robots that do not act stand at (for the whole plan); ``park_s``: the seconds [s]
+    of a robot's drive off a station to a spot off every station (robots missing: they cannot
+    park); a drive from there is timed as from the station it parked off. ``leave_s``: per
+    robot, the seconds [s] from the start of a drive until it is clear of the station it
+    leaves (missing: 0). A robot holds a station from its approach window (the last
+    :func:`planner.planning.schedule.stage_s` of the drive in) until it is clear of it."""
 
     tasks: int
     robots: tuple[str, ...]
@@ -38,6 +49,7 @@ class Fleet:
     travel: Mapping[tuple[str, str, str], float]
     held: tuple[str, ...] = ()
     park_s: Mapping[str, float] = field(default_factory=dict)
+    leave_s: Mapping[str, float] = field(default_factory=dict)
 
     def options_of(self, robot: str) -> list[int]:
         return [k for k, o in enumerate(self.options) if o.robot == robot]
@@ -53,12 +65,16 @@ class SolveStatus(Enum):
 @dataclass(frozen=True)
 class Visit:
     """One option taken: its approach drive leaves at ``depart_s``, its body starts at
-    ``start_s`` [s]; ``park``: the robot parks off the destination after it."""
+    ``start_s`` [s]; ``park``: the robot parks off the destination after it. ``at_s``: where
+    its drives (the approach, the body's, the park) go in the sequential plan [s], each between
+    the drive's start and end, so that a robot leaves a station in the plan before the next
+    one drives in (see :mod:`planner.planning.fleet.model`); None: at its end."""
 
     option: int
     depart_s: float
     start_s: float
     park: bool = False
+    at_s: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)

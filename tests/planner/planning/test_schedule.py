@@ -47,13 +47,14 @@ def test_schedules_respect_every_ordering(seed: int, goals: int) -> None:
     before = orderings(result.calls)
     for j, preds in before.items():
         s = sched.steps[j]
+        enters = s.start_s if s.entry_s is None else s.entry_s
         for i in preds:
             p = sched.steps[i]
-            if i in s.released_by:  # it enters once the other one has left
-                enters = s.start_s if s.entry_s is None else s.entry_s
+            if i in s.released_by:  # it enters once the other one is clear of the station
                 assert enters >= p.start_s + s.lag_s(i) - 1e-9
                 assert s.lag_s(i) >= 0.0
-                assert s.end_s >= p.end_s - 1e-9  # it arrives after the other one arrived
+            elif s.staged and p.robot != s.robot:  # it waits near the station, then enters
+                assert enters >= p.end_s - 1e-9
             else:
                 assert s.start_s >= p.end_s - 1e-9
     for robot, steps in sched.by_robot().items():  # one robot does one thing at a time
