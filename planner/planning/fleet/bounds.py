@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import dataclass
 
 from domain.predicates import OFF_STATION
 from planner.planning.fleet.problem import Fleet
@@ -83,26 +84,79 @@ def station_bound_s(fleet: Fleet) -> float:
     tail = [inf] * fleet.tasks  # what the transport does after it
     window = [inf] * fleet.tasks  # from the arrival to the destination stay
     place = [inf] * fleet.tasks  # the destination stay
+    leave = [inf] * fleet.tasks  # clear of the destination after the robot's drive on
     src: dict[int, str] = {}
     dst: dict[int, str] = {}
     for o in fleet.options:
-        t, leave, w = o.task, fleet.leave_s.get(o.robot, 0.0), stage_s(o.drive_s)
-        clear = o.arrive_s - o.drive_s + leave  # from the arrival until clear of the source
+        t, lv, w = o.task, fleet.leave_s.get(o.robot, 0.0), stage_s(o.drive_s)
+        clear = o.arrive_s - o.drive_s + lv  # from the arrival until clear of the source
         held[t] = min(held[t], clear)
         tail[t] = min(tail[t], max(0.0, o.body_s - clear))
         window[t] = min(window[t], o.arrive_s - w)
         place[t] = min(place[t], o.body_s - o.arrive_s + w)
+        leave[t] = min(leave[t], lv)
         src[t], dst[t] = o.src, o.dst
     ready = {r: min((_first(fleet, k) for k in fleet.options_of(r)), default=math.inf) for r in fleet.robots}  # fmt: skip
     ends = set(dst.values())
-    stays: dict[str, list[tuple[float, float, float]]] = {}  # station -> (release, length, tail)
+    stays: dict[str, list[_Stay]] = {}
     for t in range(fleet.tasks):
         h = min(_release(fleet, r, src[t], ready[r], ends) for r in fleet.robots)
         if src[t] != dst[t]:
-            stays.setdefault(src[t], []).append((h, held[t], tail[t]))
-        stays.setdefault(dst[t], []).append((h + window[t], place[t], 0.0))
+            w = _approach_window(fleet, t, src[t])
+            stays.setdefault(src[t], []).append(_Stay(h - w, held[t] + w, tail[t], w, True))
+        lv = leave[t]
+        stays.setdefault(dst[t], []).append(_Stay(h + window[t], place[t] + lv, -lv, lv, False))
     stays.pop(OFF_STATION, None)  # a spot off every station is no station to hold
-    return max((_one_machine(js) for js in stays.values()), default=0.0)
+    starts = [s for s in fleet.start.values()]
+    best = 0.0
+    for station, js in stays.items():
+        n_src = sum(j.source for j in js)
+        merges = len(js) - n_src + starts.count(station)  # source stays with no window
+        bare = [_Stay(j.release + j.extra, j.length - j.extra, max(0.0, j.tail), 0.0, j.source) if j.source else _Stay(j.release, j.length - j.extra, 0.0, 0.0, False) for j in js]  # fmt: skip
+        best = max(best, _one_machine(js, merges, n_src), _one_machine(bare, 0, 0))
+    return best
+
+
+@dataclass(frozen=True)
+class _Stay:
+    """A stay at a station: its earliest begin, its least length and what the transport does
+    after it (a destination's: less its ``extra``, the leave window) [s]; ``extra``: the
+    window in its length (a source's approach window, a destination's leave window) that a
+    stay has unless its robot stays on at the station (or started there)."""
+
+    release: float
+    length: float
+    tail: float
+    extra: float
+    source: bool
+
+
+def _approach_window(fleet: Fleet, t: int, station: str) -> float:
+    """The least approach window [s] of a drive into ``station`` for transport ``t``."""
+    drives = [
+        d
+        for (r, frm, to), d in fleet.travel.items()
+        if to == station and frm != station and d > 0
+        and any(o.task == t and o.robot == r for o in fleet.options)
+    ]  # fmt: skip
+    return stage_s(min(drives)) if drives else 0.0
+
+
+def _one_machine(jobs: list[_Stay], merges: int, n_src: int) -> float:
+    """The one-machine bound over ``jobs``: up to ``merges`` source stays and ``n_src``
+    destination stays may lack their window (a robot stays on), the largest ones; a
+    destination stay that lacks it has no tail."""
+    best = 0.0
+    for h in {j.release for j in jobs}:
+        later = [j for j in jobs if j.release >= h]
+        sources = sorted((j for j in later if j.source), key=lambda j: -j.extra)
+        ends = sorted((j for j in later if not j.source), key=lambda j: -j.extra)
+        total = sum(j.length for j in later)
+        total -= sum(j.extra for j in sources[:merges]) + sum(j.extra for j in ends[:n_src])
+        tails = [j.tail for j in sources] + [0.0] * len(ends[:n_src])
+        tails += [j.tail for j in ends[n_src:]]
+        best = max(best, h + total + min(tails))
+    return best
 
 
 def _first(fleet: Fleet, k: int) -> float:
@@ -117,14 +171,6 @@ def _release(fleet: Fleet, r: str, s: str, ready: float, ends: set[str]) -> floa
     direct = fleet.travel.get((r, fleet.start[r], s), math.inf)
     via = min((fleet.travel.get((r, p, s), math.inf) for p in ends), default=math.inf)
     return min(direct, ready + via)
-
-
-def _one_machine(jobs: list[tuple[float, float, float]]) -> float:
-    best = 0.0
-    for h in {j[0] for j in jobs}:
-        later = [j for j in jobs if j[0] >= h]
-        best = max(best, h + sum(j[1] for j in later) + min(j[2] for j in later))
-    return best
 
 
 def lower_bound_s(fleet: Fleet) -> float:

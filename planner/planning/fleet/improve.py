@@ -21,13 +21,15 @@ EVALS = 1500  # list schedules timed at most, from one start
 TOTAL = 3000  # list schedules timed at most, over every start of :func:`improve_all`
 
 
-def improve_all(fleet: Fleet, seqs: Sequence[Sequence[int]]) -> dict[str, list[Visit]] | None:
+def improve_all(
+    fleet: Fleet, seqs: Sequence[Sequence[int]], total: int = TOTAL
+) -> dict[str, list[Visit]] | None:
     """The best schedule of the local search from each sequence of ``seqs`` in turn (up to
-    :data:`EVALS` schedules each, :data:`TOTAL` in all: counted, never timed, so that a plan is
+    :data:`EVALS` schedules each, ``total`` in all: counted, never timed, so that a plan is
     the same on a busy machine): the search ends at a local optimum, and other starts reach
     others, often better (None when no sequence fits)."""
     best: dict[str, list[Visit]] | None = None
-    left = TOTAL
+    left = total
     for seq in seqs:
         got, used = _improve(fleet, seq, min(EVALS, left))
         left -= used

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
@@ -36,15 +35,20 @@ from ortools.sat.python import cp_model_helper as cph
 from domain.predicates import OFF_STATION
 from planner.planning.fleet.bounds import lower_bound_s
 from planner.planning.fleet.greedy import replay, sequences
-from planner.planning.fleet.improve import improve_all
+from planner.planning.fleet.improve import TOTAL, improve_all
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus, Visit
 from planner.planning.schedule import stage_s
 
 UNIT = 0.1  # [s] per model time unit
-WORKERS = 2  # this machine has 2 cores
+WORKERS = 1  # one search: deterministic under a work limit (two race: not)
 SEED = 0
-MIN_SEARCH_S = 0.1  # [s] the solver's time at least, after the start schedule
+SEARCH_SHARE = 0.6  # of the time limit, the solver's (the rest: the local search's count)
+WORK_PER_S = 0.12  # the solver's deterministic work limit per second of its share (0.25 took
+# about 2 s here, load 3-4, 8-10 robots): a plan is the same on a busy machine as on an idle one
+BACKSTOP = 3.0  # the solver's wall-clock limit, in time limits (a backstop only)
 GAP_LIMIT = 0.02  # stop once the makespan is within 2% of the proven bound
+EVALS_PER_S = 400  # list schedules the local search times per second of the time limit (a
+# count from the limit, never the clock: about 1 - SEARCH_SHARE of it here, 1 ms a schedule)
 Hint = Mapping[str, Sequence[int]]  # robot -> the options it did in order (a plan's)
 Objective = Literal["makespan", "cost"]
 
@@ -101,10 +105,9 @@ def solve(
     starts there) and at most the start's (the horizon). Every duration is first rounded to
     the model's :data:`UNIT`, so that the start schedule is a solution of the model as it is
     (a complete hint)."""
-    t0 = time.perf_counter()
     fleet = rounded(fleet)
     starts = [
-        improve_all(fleet, sequences(fleet)),
+        improve_all(fleet, sequences(fleet), min(TOTAL, round(EVALS_PER_S * time_limit_s))),
         replay(fleet, hint) if hint else None,
     ]
     known = [_from_visits(fleet, x, objective) for x in starts if x is not None]
@@ -131,7 +134,7 @@ def solve(
         else 0
     )
     model.add(v.makespan >= floor)
-    solver = _solver(max(MIN_SEARCH_S, time_limit_s - (time.perf_counter() - t0)))
+    solver = _solver(time_limit_s)
     code = solver.solve(model)
     bound = max(floor, int(solver.best_objective_bound) // weight) * UNIT
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
@@ -162,14 +165,17 @@ def rounded(fleet: Fleet) -> Fleet:
     )
 
 
-def _solver(limit_s: float) -> cp_model.CpSolver:
+def _solver(time_limit_s: float) -> cp_model.CpSolver:
+    """The solver for a time limit [s]: its work limit is deterministic (:data:`WORK_PER_S`);
+    one search worker with a fixed seed (two race: the plan would depend on the machine's
+    load); no presolve and no linear relaxation (its probing and the circuits' LP cost it a
+    second on fleets of ten before the first neighbourhood search)."""
     s = cp_model.CpSolver()
-    s.parameters.max_time_in_seconds = limit_s
-    # two workers race (the full search and the neighbourhood searches that improve the hint):
-    # on fleets of ten the deterministic interleaved search spends its batches in one LP
-    # subsolver and never runs a neighbourhood search, and presolve (its probing) takes seconds
+    s.parameters.max_deterministic_time = WORK_PER_S * SEARCH_SHARE * time_limit_s
+    s.parameters.max_time_in_seconds = BACKSTOP * time_limit_s
     s.parameters.num_workers = WORKERS
     s.parameters.cp_model_presolve = False
+    s.parameters.linearization_level = 0
     s.parameters.relative_gap_limit = GAP_LIMIT
     s.parameters.random_seed = SEED
     return s
