@@ -189,12 +189,13 @@ def steps(world: World, built: Built, todo: Sequence[Task], sol: Solution) -> li
                 # model's times are rounded to its unit); a drive where the model put it
                 key = t_body if a.schema.chain else max(t, timed[-1][0] if seq else 0.0)
                 timed.append((key, r, seq, a))
-                t, seq = t + d, seq + 1
+                t, seq = t + d + (v.wait_s if a.schema.chain else 0.0), seq + 1
             here = o.dst
             park = built.chains[v.option].park
             if v.park and park is not None:
                 vals = values(world, r, todo[o.task], here)
-                timed.append((min(t_park, t + built.fleet.park_s[r]), r, seq, park.bind(vals)))
+                at = t_park if v.at_s is not None else t + built.fleet.park_s[r]
+                timed.append((at, r, seq, park.bind(vals)))
                 here, seq = OFF_STATION, seq + 1
     timed.sort(key=lambda x: (round(x[0], 6), x[1], x[2]))
     return [a for *_, a in timed]

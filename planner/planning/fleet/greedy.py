@@ -90,17 +90,17 @@ def _list_schedule(fleet: Fleet, order: Sequence[int]) -> tuple[_State] | None:
     while todo:
         left = []
         for t in todo:
-            best: tuple[float, int, float] | None = None
+            best: tuple[float, int, float, float] | None = None
             for k, o in enumerate(fleet.options):
                 if o.task != t or (o.robot in waiting and not o.first):
                     continue
                 got = _fit(fleet, st, k)
                 if got is not None and (best is None or got[0] < best[0]):
-                    best = (got[0], k, got[1])
+                    best = (got[0], k, got[1], got[2])
             if best is None:
                 left.append(t)
                 continue
-            _commit(fleet, st, best[1], best[2])
+            _commit(fleet, st, best[1], best[2], wait=best[3])
             waiting.discard(fleet.options[best[1]].robot)
         if len(left) == len(todo):
             return None
@@ -112,19 +112,36 @@ def in_sequence(fleet: Fleet, seq: Sequence[int]) -> dict[str, list[Visit]] | No
     """The list schedule that places the options ``seq`` in that order, each at its earliest
     departure with its stations free, of least makespan (then fewest parks) of three ways to
     park: a robot parks after a transport when another robot comes to its destination anywhere
-    in ``seq``; later in ``seq``; or, in the first way's schedule, while it would stay there.
-    None if one does not fit or a transport is left out."""
+    in ``seq``; later in ``seq``; or, in the first way's schedule, while it would stay there;
+    never when its own next transport starts there (it stays on). None if one does not fit or a
+    transport is left out."""
     if sorted(fleet.options[k].task for k in seq) != list(range(fleet.tasks)):
         return None
     if not _first_first(fleet, seq):
         return None
+    stays_on = _stays_on(fleet, seq)
     parks = [_comes(fleet, seq, later) for later in (False, True)]
+    parks = [[p and not s for p, s in zip(ps, stays_on, strict=True)] for ps in parks]
     got = [x for x in (_placed(fleet, seq, p) for p in parks) if x is not None]
     if not got:
         return None
-    got += [x for x in [_placed(fleet, seq, _comes_after(fleet, got[0]))] if x is not None]
+    after = [p and not s for p, s in zip(_comes_after(fleet, got[0]), stays_on, strict=True)]
+    got += [x for x in [_placed(fleet, seq, after)] if x is not None]
     best = min(got, key=lambda st: (max(st.free.values()), sum(v.park for v in _visits(st))))
     return best.order
+
+
+def _stays_on(fleet: Fleet, seq: Sequence[int]) -> list[bool]:
+    """Per place in ``seq``: whether its robot's next transport in ``seq`` starts at its
+    destination."""
+    out = [False] * len(seq)
+    last: dict[str, int] = {}
+    for a, k in enumerate(seq):
+        o = fleet.options[k]
+        if o.robot in last:
+            out[last[o.robot]] = fleet.options[seq[last[o.robot]]].dst == o.src
+        last[o.robot] = a
+    return out
 
 
 def _visits(st: _State) -> list[Visit]:
@@ -151,7 +168,7 @@ def _comes_after(fleet: Fleet, st: _State) -> list[bool]:
     for vs in st.order.values():
         for a, v in enumerate(vs):
             o = fleet.options[v.option]
-            there[v.option] = v.start_s + o.arrive_s
+            there[v.option] = v.start_s + o.arrive_s + v.wait_s
             until[v.option] = vs[a + 1].start_s if a + 1 < len(vs) else math.inf
             arrive.setdefault(o.src, []).append((o.robot, v.start_s))
             arrive.setdefault(o.dst, []).append((o.robot, there[v.option]))
@@ -169,7 +186,7 @@ def _placed(fleet: Fleet, seq: Sequence[int], parks: Sequence[bool]) -> _State |
         got = _fit(fleet, st, k, park)
         if got is None:
             return None
-        _commit(fleet, st, k, got[1], park)
+        _commit(fleet, st, k, got[1], park, got[2])
     return st
 
 
@@ -205,8 +222,8 @@ def replay(fleet: Fleet, order: Mapping[str, Sequence[int]]) -> dict[str, list[V
         ok = [(got, r) for got, r in fits if got is not None]
         if not ok:
             return None
-        (_, dep), r = min(ok)
-        _commit(fleet, st, todo[r].pop(0), dep)
+        (_, dep, wait), r = min(ok)
+        _commit(fleet, st, todo[r].pop(0), dep, wait=wait)
         if not todo[r]:
             del todo[r]
     return st.order
@@ -240,8 +257,11 @@ class _Timed:
     stays: list[tuple[str, float, float]]
 
 
-def _windows(fleet: Fleet, st: _State, k: int, dep: float, park: bool = True) -> _Timed:
-    """Option ``k`` leaving at ``dep``, parking after it if ``park`` and its robot may."""
+def _windows(
+    fleet: Fleet, st: _State, k: int, dep: float, park: bool = True, wait: float = 0.0
+) -> _Timed:
+    """Option ``k`` leaving at ``dep``, its body's drive waiting ``wait`` [s] near its
+    destination, parking after it if ``park`` and its robot may."""
     o = fleet.options[k]
     r = o.robot
     leave = fleet.leave_s.get(r, 0.0)
@@ -249,46 +269,57 @@ def _windows(fleet: Fleet, st: _State, k: int, dep: float, park: bool = True) ->
     arrive = dep + d
     drive_in = d > 0 or r in st.parked
     a_in = arrive - stage_s(d) if drive_in else arrive
-    there = arrive + o.arrive_s
+    there = arrive + o.arrive_s + wait
     a_body = there - stage_s(o.drive_s) if o.drives else there
     park_s = fleet.park_s.get(r) if park else None
-    end = arrive + o.body_s
+    end = arrive + o.body_s + wait
     done = end + (park_s or 0.0)
     a_park = end + min(leave, park_s) if park_s is not None else end
     end_dst = max(a_park + EPS, end + leave) if park_s is not None else math.inf
     wins = [(o.dst, a_body if o.drives else a_in, end_dst)]
     if o.drives:
-        wins.append((o.src, a_in, max(a_body + EPS, there - o.drive_s + leave)))
+        wins.append((o.src, a_in, max(a_body + EPS, arrive + o.arrive_s - o.drive_s + leave)))
     out = max(a_in + EPS, dep + leave) if drive_in else arrive
     stays = [w for w in wins if w[0] != OFF_STATION]
     return _Timed(arrive, done, (a_in, a_body, a_park), out, stays)
 
 
-def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, float] | None:
-    """(done, departure) of option ``k`` at its earliest departure with its stations free."""
-    r = fleet.options[k].robot
-    if (r, st.at[r], fleet.options[k].src) not in fleet.travel:
+def _fit(fleet: Fleet, st: _State, k: int, park: bool = True) -> tuple[float, float, float] | None:
+    """(done, departure, wait) of option ``k`` at its earliest departure with its source free,
+    its body's drive waiting near its destination until that is free."""
+    o = fleet.options[k]
+    r = o.robot
+    if (r, st.at[r], o.src) not in fleet.travel:
         return None  # a transport under way is its robot's first: not after another
-    dep = st.free[r]
+    dep, wait = st.free[r], 0.0
     for _ in range(4 * len(fleet.options) + 4):
-        timed = _windows(fleet, st, k, dep, park)
-        late = 0.0
+        timed = _windows(fleet, st, k, dep, park, wait)
+        late = {o.src: 0.0, o.dst: 0.0}
         for s, b, e in timed.stays:
             for w in st.busy.get(s, []):
                 if w.robot != r and b < w.end and w.begin < e:
-                    late = max(late, w.end + EPS - b)
-        if late == 0.0:
-            return timed.done, dep
-        if math.isinf(late):
+                    late[s] = max(late[s], w.end + EPS - b)
+        if o.drives and late[o.src] > 0.0:
+            shift = late[o.src]
+            dep, wait = dep + shift, max(0.0, wait - shift)
+        elif late[o.dst] > 0.0:
+            if not o.drives:
+                dep += late[o.dst]
+            else:
+                wait += late[o.dst]
+        else:
+            return timed.done, dep, wait
+        if math.isinf(dep) or math.isinf(wait):
             return None
-        dep += late
     return None
 
 
-def _commit(fleet: Fleet, st: _State, k: int, dep: float, park: bool = True) -> None:
+def _commit(
+    fleet: Fleet, st: _State, k: int, dep: float, park: bool = True, wait: float = 0.0
+) -> None:
     o = fleet.options[k]
     r = o.robot
-    timed = _windows(fleet, st, k, dep, park)
+    timed = _windows(fleet, st, k, dep, park, wait)
     if r in st.hold:
         st.hold.pop(r).end = timed.out
     for s, b, e in timed.stays:
@@ -297,7 +328,7 @@ def _commit(fleet: Fleet, st: _State, k: int, dep: float, park: bool = True) -> 
         if math.isinf(e):
             st.hold[r] = w
     park = park and r in fleet.park_s
-    st.order.setdefault(r, []).append(Visit(k, dep, timed.arrive, park, timed.at))
+    st.order.setdefault(r, []).append(Visit(k, dep, timed.arrive, park, timed.at, wait))
     st.seq.append(k)
     st.free[r] = timed.done
     st.at[r] = o.dst

@@ -90,7 +90,7 @@ def _moves(
 
 def _busy(fleet: Fleet, v: Visit) -> float:
     o = fleet.options[v.option]
-    return o.body_s + (fleet.park_s.get(o.robot, 0.0) if v.park else 0.0)
+    return o.body_s + v.wait_s + (fleet.park_s.get(o.robot, 0.0) if v.park else 0.0)
 
 
 def _last(fleet: Fleet, order: Mapping[str, Sequence[Visit]]) -> str:

@@ -73,6 +73,7 @@ class _Vars:
     makespan: cp_model.IntVar
     stays: _Stays | None = None
     depot: dict[str, tuple[cp_model.IntVar, cp_model.IntVar]] | None = None  # clear of start
+    there: list[cp_model.IntVar] | None = None  # the body's drive arrives
 
 
 @dataclass
@@ -204,10 +205,17 @@ def _build(model: cp_model.CpModel, fleet: Fleet, h: int) -> _Vars:
     for task in range(fleet.tasks):
         model.add_exactly_one(pres[k] for k, o in enumerate(fleet.options) if o.task == task)
     held: dict[str, list[cp_model.IntervalVar]] = {}  # station -> physical stays
+    arrivals: list[cp_model.IntVar] = []
     plan: dict[str, list[cp_model.IntervalVar]] = {}  # station -> stays in the plan's order
     for k, o in enumerate(fleet.options):
         model.add(done[k] == end[k] + park_t[k] * park[k])
-        model.add(end[k] == start[k] + _t(o.body_s))
+        there = model.new_int_var(0, h, f"t{k}")  # the body's drive arrives
+        if o.drives:  # it may wait near the destination (staged)
+            model.add(there >= start[k] + _t(o.arrive_s))
+        else:
+            model.add(there == start[k] + _t(o.arrive_s))
+        arrivals.append(there)
+        model.add(end[k] == there + _t(o.body_s) - _t(o.arrive_s))
         model.add(makespan >= done[k]).only_enforce_if(pres[k])
         if o.robot not in fleet.park_s:
             model.add(park[k] == 0)
@@ -216,8 +224,7 @@ def _build(model: cp_model.CpModel, fleet: Fleet, h: int) -> _Vars:
         a, b, p = at[k]
         model.add(dep[k] <= a)
         model.add(a <= start[k])
-        there = start[k] + _t(o.arrive_s)
-        off = there - _t(o.drive_s)  # the body's drive leaves the source
+        off = start[k] + _t(o.arrive_s) - _t(o.drive_s)  # the body's drive leaves the source
         model.add(off <= b)
         model.add(b <= there)
         model.add(end[k] <= p)
@@ -231,7 +238,9 @@ def _build(model: cp_model.CpModel, fleet: Fleet, h: int) -> _Vars:
         log_in = b if o.drives else stays.src_log[k]
         held.setdefault(o.dst, []).append(_stay(model, phys_in, stays.dst_out[k], pres[k], h))
         plan.setdefault(o.dst, []).append(_stay(model, log_in, stays.dst_log[k], pres[k], h))
-    v = _Vars(pres, dep, start, end, done, park, park_t, at, {}, [], [], makespan, stays, {})  # type: ignore[arg-type]
+    v = _Vars(
+        pres, dep, start, end, done, park, park_t, at, {}, [], [], makespan, stays, {}, arrivals
+    )  # type: ignore[arg-type]
     for r in fleet.robots:
         out, log_out = _circuit(model, fleet, v, stays, r, h)
         v.depot[r] = (out, log_out)  # type: ignore[index]
@@ -379,8 +388,11 @@ def _hint_times(
             if not parked:
                 model.add_hint(out, out_t)
                 model.add_hint(log, log_t)
-            end = s + _t(o.body_s)
+            there = s + _t(o.arrive_s) + _t(x.wait_s)
+            end = there + _t(o.body_s) - _t(o.arrive_s)
             done = end + (v.park_t[k] if x.park else 0)
+            assert v.there is not None
+            model.add_hint(v.there[k], there)
             for var, val in (
                 (v.dep[k], dep), (v.start[k], s), (v.end[k], end), (v.done[k], done),
                 (v.park[k], x.park), (v.at[k][0], a_in), (v.at[k][1], a_body),
@@ -421,6 +433,7 @@ def _read(
                     s.value(v.at[i][1]) * UNIT,
                     s.value(v.at[i][2]) * UNIT,
                 ),
+                (s.value(v.end[i]) - s.value(v.start[i]) - _t(fleet.options[i].body_s)) * UNIT,
             )
             for i in mine
         )
@@ -455,4 +468,4 @@ def _from_visits(fleet: Fleet, order: Mapping[str, Sequence[Visit]], objective: 
 def _busy_s(fleet: Fleet, x: Visit) -> float:
     """An option's body and, if it parks, its park [s]."""
     o = fleet.options[x.option]
-    return o.body_s + (fleet.park_s.get(o.robot, 0.0) if x.park else 0.0)
+    return o.body_s + x.wait_s + (fleet.park_s.get(o.robot, 0.0) if x.park else 0.0)

@@ -68,13 +68,15 @@ class Visit:
     ``start_s`` [s]; ``park``: the robot parks off the destination after it. ``at_s``: where
     its drives (the approach, the body's, the park) go in the sequential plan [s], each between
     the drive's start and end, so that a robot leaves a station in the plan before the next
-    one drives in (see :mod:`planner.planning.fleet.model`); None: at its end."""
+    one drives in (see :mod:`planner.planning.fleet.model`); None: at its end. ``wait_s``: the
+    body's drive waits that long [s] near its destination before it drives in (staged)."""
 
     option: int
     depart_s: float
     start_s: float
     park: bool = False
     at_s: tuple[float, float, float] | None = None
+    wait_s: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,7 @@ from planner.planning.fleet.greedy import (
 )
 from planner.planning.fleet.improve import improve, improve_all
 from planner.planning.fleet.problem import Fleet, Option, SolveStatus, Visit
+from planner.planning.schedule import stage_s
 
 ROBOTS = ("a", "b")
 STATIONS = ("s0", "s1", "s2", "s3", "s4", "s5")
@@ -34,16 +35,26 @@ def _travel() -> dict[tuple[str, str, str], float]:
     }
 
 
-def _fleet(pairs: list[tuple[str, str]], body: dict[str, float] | None = None) -> Fleet:
+def _fleet(
+    pairs: list[tuple[str, str]], body: dict[str, float] | None = None, leave_s: float = 0.0
+) -> Fleet:
+    """Transports ``pairs``: 3 s at the source, the drive, the rest of ``body`` at the
+    destination; robots clear of a station ``leave_s`` [s] into a drive out."""
     body = body or {"a": 10.0, "b": 7.0}
     travel = _travel()
     options = tuple(
-        Option(t, r, src, dst, body[r] + travel[(r, src, dst)], 3.0 + travel[(r, src, dst)])
+        Option(
+            t, r, src, dst, body[r] + travel[(r, src, dst)], 3.0 + travel[(r, src, dst)],
+            drive_s=travel[(r, src, dst)],
+        )
         for t, (src, dst) in enumerate(pairs)
         for r in ROBOTS
-    )
+    )  # fmt: skip
     start = {r: OFF_STATION for r in ROBOTS}
-    return Fleet(len(pairs), ROBOTS, start, options, travel, (), {"a": 2.0, "b": 2.0})
+    park = {"a": 2.0, "b": 2.0}
+    return Fleet(
+        len(pairs), ROBOTS, start, options, travel, (), park, dict.fromkeys(ROBOTS, leave_s)
+    )
 
 
 def _brute_force(fleet: Fleet) -> float:
@@ -92,14 +103,15 @@ def _brute_force_shared(fleet: Fleet) -> float:
 def test_one_robot_per_station_at_a_time() -> None:
     fleet = _fleet([("s0", "s1"), ("s0", "s2")])  # both start at s0
     sol = model.solve(fleet, time_limit_s=10.0)
-    windows = []
+    windows = []  # at s0: from the approach window until clear (leave_s 0: the drive out)
     for r, visits in sol.order.items():
         for v in visits:
             o = fleet.options[v.option]
-            windows.append((v.start_s - 0.1, v.start_s + o.arrive_s, r))
+            window = stage_s(fleet.travel[(r, OFF_STATION, "s0")])
+            windows.append((v.start_s - window, v.start_s + o.arrive_s - o.drive_s, r))
     (_a0, a1, ra), (b0, _b1, rb) = sorted(windows)
     if ra != rb:
-        assert b0 >= a1 - 1e-6  # the second arrives after the first left for its destination
+        assert b0 >= a1 - 1e-6  # the second's approach once the first has driven out
 
 
 def test_bound_is_below_the_makespan_of_a_short_search() -> None:
@@ -194,7 +206,8 @@ def test_a_sequence_that_puts_a_transport_under_way_second_does_not_fit() -> Non
 
 def test_a_transport_into_a_station_a_robot_stands_at_waits_for_it_to_leave() -> None:
     """Robot a carries task 1's object to s3, where robot b stands until its next transport:
-    the list schedule places a's transport after b's, which takes b away."""
+    the list schedule places a's transport after b's, which takes b away; a's approach window
+    at s3 begins once b has driven out."""
     base = _fleet([("s3", "s0"), ("s2", "s3")])
     options = tuple(
         replace(o, first=True, src="s2") if (o.task, o.robot) == (1, "a") else o
@@ -214,5 +227,60 @@ def test_a_transport_into_a_station_a_robot_stands_at_waits_for_it_to_leave() ->
     sol = model.solve(fleet, time_limit_s=10.0)
     assert sol.found
     (b_visit,), (a_visit,) = sol.order["b"], sol.order["a"]
-    b_gone = b_visit.start_s + fleet.options[b_visit.option].arrive_s  # b arrives at s0
-    assert a_visit.start_s + fleet.options[a_visit.option].arrive_s >= b_gone - 1e-6
+    b_out = fleet.options[b_visit.option]
+    b_gone = b_visit.start_s + b_out.arrive_s - b_out.drive_s  # b drives out of s3
+    a_in = fleet.options[a_visit.option]
+    a_window = a_visit.start_s + a_in.arrive_s - stage_s(a_in.drive_s)  # a's approach to s3
+    assert a_window >= b_gone - 1e-6
+
+
+def test_a_robot_enters_a_station_once_the_one_before_it_is_clear_not_once_it_arrived() -> None:
+    """Both transports start at s0: the second robot's approach window at s0 begins once the
+    first is ``leave_s`` into its drive out; so it arrives before the first arrives at s5."""
+    fleet = _fleet([("s0", "s5"), ("s0", "s4")], leave_s=2.0)
+    sol = model.solve(fleet, time_limit_s=10.0)
+    assert sol.status is SolveStatus.OPTIMAL
+    (r1, v1), (r2, v2) = sorted(((r, vs[0]) for r, vs in sol.order.items()), key=lambda x: x[1].start_s)  # fmt: skip
+    assert r1 != r2
+    first = fleet.options[v1.option]
+    clear = v1.start_s + first.arrive_s - first.drive_s + 2.0
+    window = stage_s(fleet.travel[(r2, OFF_STATION, "s0")])
+    assert v2.start_s - window >= clear - 1e-6
+    assert v2.start_s < v1.start_s + first.arrive_s  # before the first reaches s5
+
+
+def test_the_lower_bound_is_below_the_proven_optimum_with_shared_stations() -> None:
+    for pairs in (
+        [("s0", "s1"), ("s0", "s2"), ("s0", "s3")],
+        [("s0", "s1"), ("s1", "s2"), ("s2", "s0")],
+        [("s1", "s0"), ("s2", "s0"), ("s3", "s0"), ("s0", "s4")],
+    ):
+        fleet = _fleet(pairs, leave_s=2.0)
+        sol = model.solve(fleet, time_limit_s=20.0)
+        assert sol.status is SolveStatus.OPTIMAL
+        # the model's durations are rounded to its unit, two per transport
+        rounding = 2 * model.UNIT * fleet.tasks
+        assert bounds.lower_bound_s(fleet) <= sol.makespan_s + rounding
+        assert bounds.station_bound_s(fleet) <= sol.makespan_s + rounding
+
+
+def test_the_same_problem_gets_the_same_schedule() -> None:
+    fleet = _fleet([(f"s{k % 6}", f"s{(k + 2) % 6}") for k in range(6)], leave_s=2.0)
+    one, two = model.solve(fleet, time_limit_s=0.5), model.solve(fleet, time_limit_s=0.5)
+    assert one.found and one.order == two.order
+
+
+def test_a_transport_into_a_busy_station_waits_near_it_not_at_its_source() -> None:
+    """Robot b stands at s1 until its transport out; robot a's transport into s1 leaves its
+    source on time and its drive waits near s1 until b is clear (staged)."""
+    base = _fleet([("s1", "s4"), ("s0", "s1")], leave_s=6.0)
+    only = tuple(o for o in base.options if (o.task, o.robot) in ((0, "b"), (1, "a")))
+    fleet = replace(base, options=only, start={"a": OFF_STATION, "b": "s1"}, park_s={})
+    b, a = (next(k for k, o in enumerate(only) if o.robot == r) for r in "ba")
+    order = in_sequence(fleet, [b, a])
+    assert order is not None
+    (visit,) = order["a"]
+    assert visit.depart_s == 0.0 and visit.wait_s > 0.0
+    clear = order["b"][0].start_s + only[b].arrive_s - only[b].drive_s + 6.0
+    window = visit.start_s + only[a].arrive_s + visit.wait_s - stage_s(only[a].drive_s)
+    assert window >= clear - 1e-9
