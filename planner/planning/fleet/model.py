@@ -200,7 +200,10 @@ def _build(model: cp_model.CpModel, fleet: Fleet, h: int) -> _Vars:
     park = [model.new_bool_var(f"park{k}") for k in range(n)]
     park_t = [_t(fleet.park_s.get(o.robot, 0.0)) for o in fleet.options]
     done = [model.new_int_var(0, h, f"d{k}") for k in range(n)]  # the robot free again
-    at = [tuple(model.new_int_var(0, h, f"{w}{k}") for w in "abp") for k in range(n)]
+    at = [
+        (model.new_int_var(0, h, f"a{k}"), model.new_int_var(0, h, f"b{k}"), model.new_int_var(0, h, f"p{k}"))
+        for k in range(n)
+    ]  # fmt: skip
     stays = _Stays(*([model.new_int_var(0, h, "") for _ in range(n)] for _ in range(4)))
     for task in range(fleet.tasks):
         model.add_exactly_one(pres[k] for k, o in enumerate(fleet.options) if o.task == task)
@@ -240,7 +243,7 @@ def _build(model: cp_model.CpModel, fleet: Fleet, h: int) -> _Vars:
         plan.setdefault(o.dst, []).append(_stay(model, log_in, stays.dst_log[k], pres[k], h))
     v = _Vars(
         pres, dep, start, end, done, park, park_t, at, {}, [], [], makespan, stays, {}, arrivals
-    )  # type: ignore[arg-type]
+    )
     for r in fleet.robots:
         out, log_out = _circuit(model, fleet, v, stays, r, h)
         v.depot[r] = (out, log_out)  # type: ignore[index]
