@@ -12,8 +12,17 @@ import argparse
 from pathlib import Path
 
 from domain.errors import BadInputError
-from planner.bench.fleet import FleetRow, Settings, describe, floors, format_table, run_all, write
-from planner.cli.common import EXIT_OK, command, say
+from planner.bench.fleet import (
+    FleetRow,
+    Floor,
+    Settings,
+    describe,
+    floors,
+    format_table,
+    run_all,
+    write,
+)
+from planner.cli.common import EXIT_FAILED, EXIT_OK, command, say
 
 
 def _ints(text: str) -> list[int]:
@@ -54,7 +63,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--jobs", type=int, default=1, help="floors measured at once (default 1)")
     p.add_argument("--timeout", type=float, default=60.0, help="per classical planner call [s]")
     p.add_argument("--out", type=Path, default=Path("bench-fleet"), help="results folder")
-    p.add_argument("--lab", action="store_true", help="Downward Lab experiment (not built)")
+    p.add_argument(
+        "--lab",
+        action="store_true",
+        help="run the floors as a Downward Lab experiment in --out (experiment.py, one run a floor)",
+    )
     p.set_defaults(run=run)
 
 
@@ -68,12 +81,10 @@ def run(args: argparse.Namespace) -> int:
             "bench fleet measures planned figures only (--backend symbolic); executed physics "
             "on fleet floors is `skillplan bench makespan --backend sim` for now"
         )
-    if args.lab:
-        raise BadInputError(
-            "--lab is not built for bench fleet; use `skillplan bench lab` for planner suites"
-        )
     items = list(floors(_ints(args.robots), _ints(args.goals), args.seeds))
     settings = Settings(args.timeout, args.temporal_timeout, args.replan)
+    if args.lab:
+        return _lab(args.out, items, args.jobs, settings)
     say(f"bench fleet: {len(items)} floors, {args.jobs} at a time")
 
     def progress(k: int, n: int, row: FleetRow) -> None:
@@ -83,4 +94,20 @@ def run(args: argparse.Namespace) -> int:
     print(format_table(rows))
     for path in write(rows, args.out):
         say(f"wrote {path}")
+    return EXIT_OK
+
+
+def _lab(out: Path, items: list[Floor], jobs: int, settings: Settings) -> int:
+    """The floors as a Downward Lab experiment in ``out`` (see planner/bench/fleet_lab.py)."""
+    from planner.bench.fleet_lab import STEPS, run_steps, write_script
+
+    out.mkdir(parents=True, exist_ok=True)
+    script = write_script(out, items, jobs, settings)
+    say(f"wrote {script}; running steps {' '.join(STEPS)}")
+    code = run_steps(script)
+    summary = out / "summary.txt"
+    if code != 0 or not summary.is_file():
+        say(f"lab experiment failed (exit {code}); see {out / 'exp'}")
+        return EXIT_FAILED
+    print(summary.read_text(encoding="utf-8"), end="")
     return EXIT_OK

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import random
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
@@ -43,12 +44,15 @@ UNIT = 0.1  # [s] per model time unit
 WORKERS = 1  # one search: deterministic under a work limit (two race: not)
 SEED = 0
 SEARCH_SHARE = 0.6  # of the time limit, the solver's (the rest: the local search's count)
-WORK_PER_S = 0.12  # the solver's deterministic work limit per second of its share (0.25 took
-# about 2 s here, load 3-4, 8-10 robots): a plan is the same on a busy machine as on an idle one
+WORK_PER_S = 0.03  # the whole model's deterministic work limit per second of its share: on
+# fleets of 8-10 it rarely improves on its start, so the neighbourhoods get the time
 BACKSTOP = 3.0  # the solver's wall-clock limit, in time limits (a backstop only)
+LNS_PER_S = 10  # neighbourhoods solved per second of the time limit (a count, never a clock)
+LNS_FREE = 2  # robots solved again with the one that finishes last (3: worse within the work)
+LNS_WORK = 0.01  # the solver's deterministic work limit per neighbourhood (about 60 ms here)
 GAP_LIMIT = 0.02  # stop once the makespan is within 2% of the proven bound
-EVALS_PER_S = 400  # list schedules the local search times per second of the time limit (a
-# count from the limit, never the clock: about 1 - SEARCH_SHARE of it here, 1 ms a schedule)
+EVALS_PER_S = 100  # list schedules the local search times per second of the time limit (a
+# count from the limit, never the clock: 250 in 2.5 s, about 0.6 s on ten robots here)
 Hint = Mapping[str, Sequence[int]]  # robot -> the options it did in order (a plan's)
 Objective = Literal["makespan", "cost"]
 
@@ -120,14 +124,7 @@ def solve(
     v = _build(model, fleet, h)
     if best is not None:
         _hint_times(model, fleet, v, best.order, h)
-    total = cp_model.LinearExpr.weighted_sum(
-        [*v.pres, *v.travel, *v.park],
-        [*(_t(o.body_s) for o in fleet.options), *v.travel_s, *v.park_t],
-    )
-    # each robot's durations fit in its time, so the sum is below h per robot
-    primary, secondary = (v.makespan, total) if objective == "makespan" else (total, v.makespan)
-    weight = (h * max(1, len(fleet.robots)) if objective == "makespan" else h) + 1
-    model.minimize(weight * primary + secondary)
+    weight = _objective(model, fleet, v, h, objective)
     # the bound in model units, less the rounding of each transport's two durations
     floor = (
         max(0, math.floor(lower_bound_s(fleet) / UNIT) - fleet.tasks)
@@ -138,13 +135,94 @@ def solve(
     solver = _solver(time_limit_s)
     code = solver.solve(model)
     bound = max(floor, int(solver.best_objective_bound) // weight) * UNIT
+    if code in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+        status = SolveStatus.OPTIMAL if code == cp_model.OPTIMAL else SolveStatus.FEASIBLE
+        got = _read(fleet, v, solver, status, bound, objective)
+    elif best is not None:
+        got = replace(best, bound_s=min(bound, best.value_s))
+    else:
+        status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
+        return Solution(status, {}, 0.0, 0.0, 0.0)
+    if got.status is SolveStatus.FEASIBLE and objective == "makespan":
+        got = _neighbourhoods(fleet, got, h, round(LNS_PER_S * time_limit_s))
+    return got
+
+
+def _neighbourhoods(fleet: Fleet, sol: Solution, h: int, rounds: int) -> Solution:
+    """Large neighbourhood search: ``rounds`` times, the robot that finishes last and
+    :data:`LNS_FREE` others (a fixed sequence of draws) are solved again together, on a model of
+    only their transports' options and the others' own (the other robots keep their transports
+    and their order, their times free); a better solution is kept. Each round has a work limit
+    (:data:`LNS_WORK`), never a clock."""
+    rng = random.Random(SEED)
+    for _ in range(rounds):
+        ends = {r: max((x.start_s + _busy_s(fleet, x) for x in xs), default=0.0) for r, xs in sol.order.items()}  # fmt: skip
+        last = max(sorted(ends), key=lambda r: ends[r])
+        others = [r for r in fleet.robots if r != last]
+        free = {last, *rng.sample(others, min(LNS_FREE, len(others)))}
+        got = _again(fleet, sol, free, h)
+        if got is not None and (got.value_s, got.sum_s) < (sol.value_s, sol.sum_s):
+            sol = replace(got, status=sol.status, bound_s=sol.bound_s)
+    return sol
+
+
+def _again(fleet: Fleet, sol: Solution, free: set[str], h: int) -> Solution | None:
+    """``sol`` with the robots ``free`` solved again (see :func:`_neighbourhoods`)."""
+    kept = {x.option for r, xs in sol.order.items() if r not in free for x in xs}
+    done = {fleet.options[k].task for k in kept}
+    keep = [
+        k
+        for k, o in enumerate(fleet.options)
+        if k in kept or (o.robot in free and o.task not in done)
+    ]
+    new = {k: a for a, k in enumerate(keep)}
+    sub = replace(fleet, options=tuple(fleet.options[k] for k in keep))
+    order = {r: [replace(x, option=new[x.option]) for x in xs] for r, xs in sol.order.items()}
+    model = cp_model.CpModel()
+    v = _build(model, sub, h)
+    _hint_times(model, sub, v, order, h)
+    _objective(model, sub, v, h, "makespan")
+    for r in fleet.robots:
+        if r not in free:
+            _keep(model, sub, v, r, [x.option for x in order.get(r, ())])
+    solver = _solver(0.0)
+    solver.parameters.max_deterministic_time = LNS_WORK
+    solver.parameters.max_time_in_seconds = BACKSTOP
+    code = solver.solve(model)
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        if best is None:
-            status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
-            return Solution(status, {}, 0.0, 0.0, 0.0)
-        return replace(best, bound_s=min(bound, best.value_s))
-    status = SolveStatus.OPTIMAL if code == cp_model.OPTIMAL else SolveStatus.FEASIBLE
-    return _read(fleet, v, solver, status, bound, objective)
+        return None
+    got = _read(sub, v, solver, SolveStatus.FEASIBLE, 0.0, "makespan")
+    back = {r: tuple(replace(x, option=keep[x.option]) for x in xs) for r, xs in got.order.items()}
+    return replace(got, order=back)
+
+
+def _keep(
+    model: cp_model.CpModel, fleet: Fleet, v: _Vars, robot: str, order: Sequence[int]
+) -> None:
+    """``robot`` does the options ``order`` in that order (its times free)."""
+    taken = set(order)
+    for k in fleet.options_of(robot):
+        model.add(v.pres[k] == (k in taken))
+    mine = {i: a for a, i in enumerate(fleet.options_of(robot), 1)}
+    used = set(itertools.pairwise([0, *(mine[i] for i in order), 0]))
+    for key, lit in v.arcs.get(robot, {}).items():
+        if key[0] != key[1]:
+            model.add(lit == (key in used))
+
+
+def _objective(
+    model: cp_model.CpModel, fleet: Fleet, v: _Vars, h: int, objective: Objective
+) -> int:
+    """Minimise the first objective times its weight plus the second; returns the weight."""
+    total = cp_model.LinearExpr.weighted_sum(
+        [*v.pres, *v.travel, *v.park],
+        [*(_t(o.body_s) for o in fleet.options), *v.travel_s, *v.park_t],
+    )
+    # each robot's durations fit in its time, so the sum is below h per robot
+    primary, secondary = (v.makespan, total) if objective == "makespan" else (total, v.makespan)
+    weight = (h * max(1, len(fleet.robots)) if objective == "makespan" else h) + 1
+    model.minimize(weight * primary + secondary)
+    return weight
 
 
 def rounded(fleet: Fleet) -> Fleet:

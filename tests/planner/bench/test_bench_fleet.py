@@ -1,8 +1,10 @@
 """`bench fleet` rows on a small generated floor (symbolic): the fleet model's plan against its
-bound and the FD driver's, and the replan after a failure planned by the fleet model."""
+bound and the FD driver's, the replan after a failure planned by the fleet model, and the same
+floor as a Downward Lab experiment (`--lab`)."""
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -17,6 +19,7 @@ from planner.bench.fleet import (
     measure,
     write,
 )
+from planner.cli.app import main
 from planner.execution.session import ROUTES, SKILL_PROFILES
 from planner.planning import plan
 from planner.planning.fleet import NAME, covers
@@ -77,3 +80,21 @@ def _held(world, robot: str) -> str:  # type: ignore[no-untyped-def]
         return str(obj.id)
     platform = world.platform_of(robot)
     return str(world.objects_on(platform.id)[0].id)
+
+
+def test_the_lab_experiment_of_a_floor_gives_the_rows_of_bench_fleet(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`bench fleet --lab`: one lab run per floor, its row (the plan is deterministic) that of
+    `bench fleet` on the same floor."""
+    out = tmp_path / "lab"
+    args = ["bench", "fleet", "--robots", "2", "--goals", "2", "--seeds", "1", "--lab"]
+    assert main([*args, "--temporal-timeout", "0", "--timeout", "30", "--out", str(out)]) == 0
+    data = json.loads((out / "results.json").read_text())
+    direct = measure(Floor(2, 2, 0), Settings(timeout_s=30.0, temporal_timeout_s=0.0))
+    assert [(r["robots"], r["goals"], r["seed"], r["planner"]) for r in data] == [(2, 2, 0, NAME)]
+    assert data[0]["makespan_s"] == pytest.approx(direct.makespan_s)
+    assert data[0]["fd_makespan_s"] == pytest.approx(direct.fd_makespan_s)
+    assert "LocalEnvironment(processes=1)" in (out / "experiment.py").read_text()
+    assert (out / "fleet.png").is_file() and (out / "exp-eval/properties").is_file()
+    assert "makespan <= 1.25x bound" in capsys.readouterr().out
