@@ -4,7 +4,8 @@ makespan, proven bound and gap, the robots doing work and the planning time, aga
 Downward driver and the temporal engine on the same problems (see planner/bench/fleet.py);
 with --replan, the replanning time after a failure a third of the way into the plan, warm-started
 from the remaining plan. A table with ratios, and results.csv, results.json and fleet.png in
---out. Progress on stderr, one line per floor."""
+--out. Progress on stderr, one line per floor. With --lab, the same floors as a Downward Lab
+experiment in --out (experiment.py, one lab run per floor: planner/bench/fleet_lab.py)."""
 
 from __future__ import annotations
 
