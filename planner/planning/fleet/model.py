@@ -17,8 +17,9 @@ rest) are a sequential plan whose partial order the schedule times as the model 
 leaves a station in the plan before the next one drives in, though it may arrive after it).
 The gripper and the platform hold one object because a robot does one transport at a time (the
 circuit); each object has one transport (a goal puts an object in one place), so transports on
-one object need no precedence. Objective: the makespan, then (fixed at its best) the sum of
-durations. Times in units of :data:`UNIT` [s].
+one object need no precedence. Objective: the makespan, then the sum of the transports' ends
+(no robot idle while a transport waits that it could do sooner), then the sum of durations.
+Times in units of :data:`UNIT` [s].
 """
 
 from __future__ import annotations
@@ -98,11 +99,11 @@ def solve(
     hint: Hint | None = None,
     objective: Objective = "makespan",
 ) -> Solution:
-    """The least-makespan schedule of ``fleet`` within ``time_limit_s`` [s] (the start schedule's
-    time included), then the least sum
-    of durations at that makespan (``objective="cost"``: the other way round; ``bound_s`` is
-    then the bound on the sum), as one weighted objective: the first objective times a weight
-    above any value of the second, so the order is strict. ``hint``: a solution to start from
+    """The least-makespan schedule of ``fleet`` for ``time_limit_s`` [s] (a work limit from it,
+    the start schedule's included), then the least sum of the transports' ends, then the least
+    sum of durations (``objective="cost"``: the sum of durations, then the makespan; ``bound_s``
+    is then the bound on the sum), as one weighted objective (:func:`_objective`: each weight
+    above any value of what follows, so the order is strict), then :func:`_neighbourhoods`. ``hint``: a solution to start from
     (a previous plan); the solver starts from the better of it and the list schedule improved
     by local search (:mod:`planner.planning.fleet.greedy`, :mod:`~planner.planning.fleet.
     improve`), and returns that one if it finds nothing better. The makespan is at least
@@ -161,9 +162,15 @@ def _neighbourhoods(fleet: Fleet, sol: Solution, h: int, rounds: int) -> Solutio
         others = [r for r in fleet.robots if r != last]
         free = {last, *rng.sample(others, min(LNS_FREE, len(others)))}
         got = _again(fleet, sol, free, h)
-        if got is not None and (got.value_s, got.sum_s) < (sol.value_s, sol.sum_s):
+        if got is not None and _rank(fleet, got) < _rank(fleet, sol):
             sol = replace(got, status=sol.status, bound_s=sol.bound_s)
     return sol
+
+
+def _rank(fleet: Fleet, sol: Solution) -> tuple[float, float, float]:
+    """The makespan, the sum of the transports' ends, the sum of durations (model units)."""
+    ends = sum(x.start_s + fleet.options[x.option].body_s + x.wait_s for xs in sol.order.values() for x in xs)  # fmt: skip
+    return (_t(sol.makespan_s), _t(ends), _t(sol.sum_s))
 
 
 def _again(fleet: Fleet, sol: Solution, free: set[str], h: int) -> Solution | None:
@@ -213,15 +220,25 @@ def _keep(
 def _objective(
     model: cp_model.CpModel, fleet: Fleet, v: _Vars, h: int, objective: Objective
 ) -> int:
-    """Minimise the first objective times its weight plus the second; returns the weight."""
+    """Minimise the first objective times its weight plus the rest; returns the weight. The
+    makespan first: then the sum of the transports' ends (no robot idle while a transport
+    waits that it could do sooner), then the sum of durations; the sum of durations first
+    (``"cost"``): then the makespan."""
     total = cp_model.LinearExpr.weighted_sum(
         [*v.pres, *v.travel, *v.park],
         [*(_t(o.body_s) for o in fleet.options), *v.travel_s, *v.park_t],
     )
-    # each robot's durations fit in its time, so the sum is below h per robot
-    primary, secondary = (v.makespan, total) if objective == "makespan" else (total, v.makespan)
-    weight = (h * max(1, len(fleet.robots)) if objective == "makespan" else h) + 1
-    model.minimize(weight * primary + secondary)
+    n = max(1, len(fleet.robots), len(fleet.options))
+    if objective == "makespan":
+        # each robot's durations fit in its time, so the sum is below h per robot; an option
+        # not taken ends at its least (its body: a constant)
+        ends = cp_model.LinearExpr.sum(v.end)
+        flow = n * h + 1
+        weight = flow * (n * h + 1)
+        model.minimize(weight * v.makespan + flow * ends + total)
+        return weight
+    weight = h + 1
+    model.minimize(weight * total + v.makespan)
     return weight
 
 
