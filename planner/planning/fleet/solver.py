@@ -1,0 +1,39 @@
+"""The CP-SAT solver's settings: deterministic (one worker, a fixed seed, a work limit)."""
+
+from __future__ import annotations
+
+from ortools.sat.python import cp_model
+
+WORKERS = 1  # one search: deterministic under a work limit (two race: not)
+
+
+SEED = 0
+
+
+SEARCH_SHARE = 0.6  # of the time limit, the solver's (the rest: the local search's count)
+
+
+WORK_PER_S = 0.03  # the whole model's deterministic work limit per second of its share: on
+# fleets of 8-10 it rarely improves on its start, so the neighbourhoods get the time
+
+
+BACKSTOP = 3.0  # the solver's wall-clock limit, in time limits (a backstop only)
+
+
+GAP_LIMIT = 0.02  # stop once the makespan is within 2% of the proven bound
+
+
+def make_solver(time_limit_s: float) -> cp_model.CpSolver:
+    """The solver for a time limit [s]: its work limit is deterministic (:data:`WORK_PER_S`);
+    one search worker with a fixed seed (two race: the plan would depend on the machine's
+    load); no presolve and no linear relaxation (its probing and the circuits' LP cost it a
+    second on fleets of ten before the first neighbourhood search)."""
+    s = cp_model.CpSolver()
+    s.parameters.max_deterministic_time = WORK_PER_S * SEARCH_SHARE * time_limit_s
+    s.parameters.max_time_in_seconds = BACKSTOP * time_limit_s
+    s.parameters.num_workers = WORKERS
+    s.parameters.cp_model_presolve = False
+    s.parameters.linearization_level = 0
+    s.parameters.relative_gap_limit = GAP_LIMIT
+    s.parameters.random_seed = SEED
+    return s
