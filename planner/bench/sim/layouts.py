@@ -89,7 +89,7 @@ def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
     rng = random.Random(seed)
     world = layout.world.copy()
     backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), seed))
-    text = " and ".join(goals(layout, rng, rng.choice((1, 2)), _feasible(world, backend)))
+    text = " and ".join(goals(layout, rng, rng.choice((1, 2)), one_robot_feasible(world, backend)))
     if not text:
         why = "no part that one robot can both pick and place on another table (the reach, sight, IK and drive check)"
         return LayoutJob(seed, False, f"{layout.summary}: {why}", "", False, "rejected",
@@ -121,7 +121,7 @@ def _job(seed: int, out_dir: str | None, concurrency: str) -> LayoutJob:
     )
 
 
-def _feasible(world: Any, backend: Any) -> Any:
+def one_robot_feasible(world: Any, backend: Any) -> Any:
     """(object, table) -> whether some robot may both pick the object and place it on the
     table, by the geometric check the executor runs before planning (reach, sight, IK and a way
     to drive there). One robot: a goal that needs a hand-over between two robots (through a table

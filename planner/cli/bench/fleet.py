@@ -4,7 +4,14 @@ makespan, proven bound and gap, the robots doing work and the planning time, aga
 Downward driver and the temporal engine on the same problems (see planner/bench/fleet.py);
 with --replan, the replanning time after a failure a third of the way into the plan, warm-started
 from the remaining plan. A table with ratios, and results.csv, results.json and fleet.png in
---out. Progress on stderr, one line per floor."""
+--out. Progress on stderr, one line per floor.
+
+With --backend sim: warehouse floors that MuJoCo can run (scenarios/warehouse.py: two rows of
+stations along an aisle, 4 and 6 robots by default, one "part on table" goal per robot), each
+run by the executor in the physics as `skillplan run` does; per floor whether every goal was
+reached, planned and executed makespan, robot-robot contacts, objects lost, replans and wall
+time (planner/bench/sim/fleet.py); results.csv, results.json and each floor's scenario file
+(floor-rN-sS.toml) in --out."""
 
 from __future__ import annotations
 
@@ -33,14 +40,23 @@ ABOUT = "the fleet model vs the FD driver on generated warehouse floors"
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "fleet", ABOUT, __doc__)
-    p.add_argument("--robots", default="8,10", help="fleet sizes (default 8,10)")
-    p.add_argument("--goals", default="12,16", help="goal counts (default 12,16)")
-    p.add_argument("--seeds", type=int, default=5, help="floors per size (default 5)")
+    p.add_argument(
+        "--robots", default=None, help="fleet sizes (default 8,10; with --backend sim 4,6)"
+    )
+    p.add_argument(
+        "--goals",
+        default=None,
+        help="goal counts (default 12,16; with --backend sim one goal per robot)",
+    )
+    p.add_argument(
+        "--seeds", type=int, default=None, help="floors per size (default 5; with --backend sim 3)"
+    )
     p.add_argument(
         "--backend",
         default="symbolic",
         choices=("symbolic", "sim"),
-        help="symbolic: planned figures (the default); sim: not built on this bench yet",
+        help="symbolic: planned figures (the default); sim: warehouse floors run in MuJoCo "
+        "(planner/bench/sim/fleet.py)",
     )
     p.add_argument(
         "--temporal-timeout",
@@ -59,20 +75,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.seeds is None:
+        args.seeds = 3 if args.backend == "sim" else 5
     if args.seeds < 1 or args.jobs < 1:
         raise BadInputError(f"--seeds and --jobs must be >= 1, found {args.seeds} and {args.jobs}")
     if args.timeout <= 0 or args.temporal_timeout < 0:
         raise BadInputError("--timeout must be > 0 and --temporal-timeout >= 0 (0: not run)")
-    if args.backend == "sim":
-        raise BadInputError(
-            "bench fleet measures planned figures only (--backend symbolic); executed physics "
-            "on fleet floors is `skillplan bench makespan --backend sim` for now"
-        )
     if args.lab:
         raise BadInputError(
             "--lab is not built for bench fleet; use `skillplan bench lab` for planner suites"
         )
-    items = list(floors(_ints(args.robots), _ints(args.goals), args.seeds))
+    if args.backend == "sim":
+        return _sim(args)
+    items = list(floors(_ints(args.robots or "8,10"), _ints(args.goals or "12,16"), args.seeds))
     settings = Settings(args.timeout, args.temporal_timeout, args.replan)
     say(f"bench fleet: {len(items)} floors, {args.jobs} at a time")
 
@@ -82,5 +97,24 @@ def run(args: argparse.Namespace) -> int:
     rows = run_all(items, settings, args.jobs, progress)
     print(format_table(rows))
     for path in write(rows, args.out):
+        say(f"wrote {path}")
+    return EXIT_OK
+
+
+def _sim(args: argparse.Namespace) -> int:
+    from planner.bench.sim import fleet as sim
+
+    robots = _ints(args.robots) if args.robots else list(sim.SIZES)
+    goals = _ints(args.goals) if args.goals else []
+    items = list(sim.floors(robots, goals, args.seeds))
+    args.out.mkdir(parents=True, exist_ok=True)
+    say(f"bench fleet --backend sim: {len(items)} floors, {args.jobs} at a time")
+
+    def progress(k: int, n: int, row: sim.SimFleetRow) -> None:
+        say(f"[{k}/{n}] {sim.describe(row)}")
+
+    rows = sim.run_all(items, args.jobs, args.out, progress)
+    print(sim.format_table(rows))
+    for path in sim.write(rows, args.out):
         say(f"wrote {path}")
     return EXIT_OK
