@@ -205,31 +205,37 @@ def reachable_spot(
     size: tuple[float, float, float],
     present: list[str],
     models: Mapping[str, RobotModel],
+    deep: float = 0.45,
+    every: bool = False,
 ) -> tuple[float, float] | None:
-    """A free spot near the station (objects turned 90 deg: ``size[1]`` along the table) that
-    some robot model of the layout reaches; None after a few tries."""
+    """A free spot near the station (objects turned 90 deg: ``size[1]`` along the table), at
+    most ``deep`` [m] from the near edge, that some robot model of the layout reaches (with
+    ``every``: each of them); None after a few tries."""
     assert table.station is not None
     station = world.station(table.station).pose
     along = (station.inverse() @ table.origin).inverse().t  # the station point in table frame
     for _ in range(20):
         x = along[0] + rng.uniform(-0.3, 0.3)
-        y = rng.uniform(size[0] / 2 + 0.06, min(0.45, table.size[1] - size[0] / 2 - 0.04))
+        y = rng.uniform(size[0] / 2 + 0.06, min(deep, table.size[1] - size[0] / 2 - 0.04))
         if not (size[1] / 2 + 0.04 <= x <= table.size[0] - size[1] / 2 - 0.04):
             continue
         if _crowded(world, table.id, x, y, size):
             continue
         point = table.origin @ Pose((x, y, size[2] / 2))  # the object's centre
-        for name in present:
-            reach = models[name].reach
-            base = models[name].base_at(station)
-            if reach is None:
-                continue
-            shell = replace(
-                reach, reach_min=reach.reach_min + MARGIN, reach_max=reach.reach_max - MARGIN
-            )
-            if reach_gap(shell, base, point.t[None, :])[0] == 0.0:
-                return round(x, 3), round(y, 3)
+        inside = [_in_shell(models[name], station, point) for name in present]
+        if all(inside) if every else any(inside):
+            return round(x, 3), round(y, 3)
     return None
+
+
+def _in_shell(model: RobotModel, station: Pose, point: Pose) -> bool:
+    """Whether ``point`` lies ``MARGIN`` inside the reach shell of ``model`` docked at
+    ``station`` (False for a model without reach data)."""
+    reach = model.reach
+    if reach is None:
+        return False
+    shell = replace(reach, reach_min=reach.reach_min + MARGIN, reach_max=reach.reach_max - MARGIN)
+    return reach_gap(shell, model.base_at(station), point.t[None, :])[0] == 0.0
 
 
 def _crowded(world: World, surface: str, x: float, y: float, size: tuple[float, ...]) -> bool:

@@ -2,11 +2,12 @@
 
 Two rows of cells along a central aisle, one station and its table per cell (``robots + 2``
 stations). A station faces its row's wall (the table between it and the wall, turned by up to
-``TURN`` either way, anywhere along the table's near edge); the table is 0.6-0.9 m high and of
-varied size. The robots, Little Helpers and PR2s alternating, start spread along the middle of
-the aisle, facing along it, so that none stands in a station's way in. Each table holds one or
-two box-shaped parts, each where some robot model of the floor reaches it from the table's
-station (:func:`scenarios.layouts.reachable_spot`), light and narrow enough for both arms.
+``TURN`` either way, anywhere along the table's near edge), the table of varied size. The
+robots, Little Helpers and PR2s alternating, start in the aisle, at its sides where two cells meet, facing along it, so that none stands in a
+station's way in or in the aisle's middle. Each table (0.62-0.75 m high: both arms work there)
+holds one or two box-shaped parts, each where every robot model of the floor reaches it from the
+table's station (:func:`scenarios.layouts.reachable_spot`), light and narrow enough for both
+arms: any robot may do any transport.
 
 Unlike :func:`scenarios.generators.logistics` (the symbolic fleet bench's floors: a grid of
 stations every 4 m, robots in a column at one edge, boxes anywhere on the tables, some out of
@@ -30,7 +31,6 @@ from scenarios.checks import check_world
 from scenarios.errors import ScenarioError
 from scenarios.layouts import (
     CELL,
-    HEIGHTS,
     LENGTHS,
     MASS,
     OBJECT_X,
@@ -44,8 +44,11 @@ from scenarios.layouts import (
 )
 from scenarios.loader import add_platform
 
-AISLE = 3.0  # [m] the aisle between the two rows of cells: two robots pass in it
-TURN = math.radians(30)  # [rad] a station turns this far at most from facing its wall
+AISLE = 4.0  # [m] the aisle between the two rows of cells
+SIDE = 0.65  # [m] from the aisle's edge to the middle of a robot waiting at its side
+TURN = math.radians(20)  # [rad] a station turns this far at most from facing its wall
+HEIGHTS = (0.62, 0.75)  # [m] table tops both arms work on (the PR2 found no IK over 0.78 m)
+DEEP = 0.32  # [m] parts lie at most this far from a table's near edge (the PR2's reach)
 MODEL_CYCLE = ("little_helper", "pr2")
 EXTRA_STATIONS = 2  # stations beyond one per robot (free tables to carry to)
 
@@ -99,13 +102,17 @@ def _add_cell(world: World, rng: random.Random, k: int, columns: int) -> None:
 def _add_robots(
     world: World, rng: random.Random, names: list[str], models: Mapping[str, RobotModel]
 ) -> None:
-    """Spread along the aisle's middle line, each in its own stretch of it, facing along it."""
-    stretch = world.floor[0] / len(names)
+    """At the aisle's sides, where two cells meet (between two stations' ways in), facing
+    along it: the middle of the aisle stays free for driving. Spots are drawn without
+    replacement; more robots than spots (never with two extra stations) start in the middle."""
+    columns = round(world.floor[0] / CELL)
+    lo, hi = CELL + SIDE, CELL + AISLE - SIDE
+    spots = [(c * CELL, y) for c in range(1, columns) for y in (lo, hi)]
+    rng.shuffle(spots)
     for i, name in enumerate(names):
         model = models[name]
         rid = f"{name}_{i + 1}"
-        x = (i + 0.5) * stretch + rng.uniform(-0.15, 0.15) * stretch
-        y = CELL + AISLE / 2 + rng.uniform(-0.2, 0.2)
+        x, y = spots[i] if i < len(spots) else ((i + 0.5) * CELL, CELL + AISLE / 2)
         pose = Pose.from_xyz_yaw(x, y, 0.0, rng.choice((0.0, math.pi)))
         world.add_robot(Robot(rid, rid.replace("_", " "), name, model.capabilities, pose))
         if model.platform is not None:
@@ -113,7 +120,7 @@ def _add_robots(
 
 
 def _add_parts(world: World, rng: random.Random, models: Mapping[str, RobotModel]) -> None:
-    """One or two parts per table, each where some robot model of the floor reaches it."""
+    """One or two parts per table, each where every robot model of the floor reaches it."""
     present = sorted({r.model for r in world.robots.values()})
     tables = [s for s in world.surfaces.values() if s.carried_by is None]
     count = 0
@@ -121,7 +128,7 @@ def _add_parts(world: World, rng: random.Random, models: Mapping[str, RobotModel
         for _ in range(rng.randint(1, 2)):
             sx, sy, sz = (round(rng.uniform(*r), 3) for r in (OBJECT_X, OBJECT_Y, OBJECT_Z))
             size = (sx, sy, sz)
-            spot = reachable_spot(world, rng, table, size, present, models)
+            spot = reachable_spot(world, rng, table, size, present, models, DEEP, every=True)
             if spot is None:
                 continue
             count += 1
