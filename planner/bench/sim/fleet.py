@@ -21,6 +21,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 SIZES = (4, 6)  # robots per floor, by default
 
@@ -115,6 +116,8 @@ def _floor(f: SimFloor, out_dir: str | None, start: float) -> SimFleetRow:
     finally:
         backend.close()
     planned = result.plans[0].schedule if result.plans else None
+    if out_dir is not None:
+        _write_steps(Path(out_dir, f"floor-r{f.robots}-s{f.seed}.json"), result)
     return SimFleetRow(
         f.robots,
         len(texts),
@@ -132,6 +135,16 @@ def _floor(f: SimFloor, out_dir: str | None, start: float) -> SimFleetRow:
         goal,
         result.message if not result.ok else "",
     )
+
+
+def _write_steps(path: Path, result: Any) -> None:
+    """The run's steps as executed and the first plan's schedule, for reading a floor's run."""
+    from planner.bench.sim.makespan import timeline
+
+    first = result.plans[0].schedule if result.plans else None
+    planned = [{"call": str(s.call), **s.to_json()} for s in first.steps] if first else []
+    data = {"executed": timeline(result), "planned": planned, "message": result.message}
+    path.write_text(json.dumps(data, indent=1), encoding="utf-8")
 
 
 def run_all(

@@ -10,8 +10,8 @@ With --backend sim: warehouse floors that MuJoCo can run (scenarios/warehouse.py
 stations along an aisle, 4 and 6 robots by default, one "part on table" goal per robot), each
 run by the executor in the physics as `skillplan run` does; per floor whether every goal was
 reached, planned and executed makespan, robot-robot contacts, objects lost, replans and wall
-time (planner/bench/sim/fleet.py); results.csv, results.json and each floor's scenario file
-(floor-rN-sS.toml) in --out."""
+time (planner/bench/sim/fleet.py); results.csv, results.json, and per floor its scenario file
+(floor-rN-sS.toml) and its steps planned and executed (floor-rN-sS.json) in --out."""
 
 from __future__ import annotations
 
