@@ -19,7 +19,9 @@ import json
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
+from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
@@ -153,13 +155,15 @@ def run_all(
     out_dir: Path | None,
     progress: Callable[[int, int, SimFleetRow], None],
 ) -> list[SimFleetRow]:
-    from planner.bench.sim.pool import in_processes
-
+    """Each floor in a new process of its own (MuJoCo and OMPL, whose random generator takes
+    its seed once per process, start from the floor's seed as in a ``skillplan run``)."""
     rows: list[SimFleetRow] = []
-    work = [(f, None if out_dir is None else str(out_dir)) for f in items]
-    for row in in_processes(run_floor, work, jobs):
-        rows.append(row)
-        progress(len(rows), len(items), row)
+    where = None if out_dir is None else str(out_dir)
+    ctx = get_context("spawn")
+    with ProcessPoolExecutor(max(1, jobs), mp_context=ctx, max_tasks_per_child=1) as pool:
+        for row in pool.map(run_floor, items, [where] * len(items)):
+            rows.append(row)
+            progress(len(rows), len(items), row)
     return rows
 
 

@@ -91,6 +91,7 @@ class Navigation:
         self._seen = ahead.others_at(scene, robot_id)  # the others where shorter ways were looked
         self._until_way = math.inf  # [s] WAIT_FOR_WAY: the end of the wait ...
         self._next_plan = math.nan  # ... and of this second of it (nan: not begun)
+        self._waited_way = False  # REROUTE found no way once and waited for one
         self.phase = self._start()
 
     def _start(self) -> Phase:
@@ -273,8 +274,15 @@ class Navigation:
         return Event.GOING_ON
 
     def _reroute(self) -> Event:
-        """A new route round the robot that stays in the way, where it stands."""
+        """A new route round the robot that stays in the way, where it stands; none while
+        other robots move (the one in the way turning to leave, say): wait for a way, once
+        per navigation (NO_ROUTE_YET)."""
         plan = plan_legs(self.scene, self.robot_id, self.goal, self.cfg)
+        if not plan.ok and not self._waited_way and ahead.others_moving(self.scene, self.robot_id):
+            self._waited_way = True
+            self._no_way, self._until_way = plan, self.scene.time + self.cfg.wait_s
+            self._next_plan = math.nan
+            return Event.NO_ROUTE_YET
         if not plan.ok:
             self.status, self.detail = NavStatus.NO_PATH, f"{self.detail}; {plan.detail}"
             self._name_plan(plan)

@@ -22,7 +22,8 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
 - WAIT: stand while the robot is in the way ahead (at most ``wait_s``); the way ahead
   (``clear_ahead``) free again: DRIVE on along the same route; the robot stood still
   (``still_s``) or the wait ran out: REROUTE.
-- REROUTE: plan round the robot where it stands (at most ``reroutes`` times), then DRIVE.
+- REROUTE: plan round the robot where it stands (at most ``reroutes`` times), then DRIVE;
+  no way round it while other robots move: WAIT_FOR_WAY (once per navigation).
 - SETTLE: the fine alignment on the goal; a differential base that settled beside it backs up
   along the goal heading (where that is free) and approaches again (``retries``).
 - DONE: ARRIVED (within ``pos_tol`` and ``yaw_tol``, else TIMEOUT). FAILED: NO_PATH, BLOCKED

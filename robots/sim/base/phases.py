@@ -48,6 +48,7 @@ class Event(Enum):
     GOING_ON = "going_on"  # nothing new (a control period went by, or no way yet): go on
     ROUTE_FOUND = "route_found"  # a plan gave legs
     NO_ROUTE = "no_route"  # a plan gave none (and waiting for one is over)
+    NO_ROUTE_YET = "no_route_yet"  # a new route round a robot: none, while others move
     LEGS_DONE = "legs_done"  # the end of the last leg is reached
     ROBOT_IN_WAY = "robot_in_way"  # another robot is in the way ahead, or about to cross it
     SHORTER_WAY = "shorter_way"  # the others moved: a much shorter way is free now
@@ -110,6 +111,8 @@ def transition(phase: Phase, event: Event, used: Used, limits: Limits) -> tuple[
             return Phase.DRIVE, used
         case ((Phase.WAIT_FOR_WAY | Phase.REROUTE), Event.NO_ROUTE):
             return Phase.FAILED, used
+        case Phase.REROUTE, Event.NO_ROUTE_YET:
+            return Phase.WAIT_FOR_WAY, used
         case Phase.DRIVE, Event.LEGS_DONE:
             return Phase.SETTLE, used
         case Phase.DRIVE, Event.SHORTER_WAY if used.shortcuts < limits.shortcuts:

@@ -57,6 +57,11 @@ def test_no_route_round_it_fails_the_navigation() -> None:
     assert _run(Phase.REROUTE, Event.NO_ROUTE)[0] == [Phase.FAILED]
 
 
+def test_no_route_round_it_while_others_move_waits_for_a_way() -> None:
+    phases = _run(Phase.REROUTE, Event.NO_ROUTE_YET, Event.GOING_ON, Event.ROUTE_FOUND)[0]
+    assert phases == [Phase.WAIT_FOR_WAY, Phase.WAIT_FOR_WAY, Phase.DRIVE]
+
+
 def test_a_shorter_way_is_taken_and_driven() -> None:
     phases, used = _run(Phase.DRIVE, Event.SHORTER_WAY, Event.TAKEN)
     assert phases == [Phase.SHORTCUT, Phase.DRIVE]

@@ -1,0 +1,19 @@
+"""`bench fleet --backend sim` on one small generated floor: four robots of both models on a
+warehouse floor, run in MuJoCo by the executor; every goal reached as planned (executed within
+15% of the first plan's makespan), no robot touching another, nothing lost."""
+
+from __future__ import annotations
+
+import pytest
+
+from planner.bench.sim.fleet import SimFloor, format_table, run_floor
+
+
+@pytest.mark.sim
+def test_a_four_robot_floor_reaches_its_goals_as_planned_without_contact() -> None:
+    row = run_floor(SimFloor(robots=4, goals=2, seed=0))
+    assert row.status == "succeeded", row.message
+    assert row.reached and row.goals == 2
+    assert row.contacts == 0 and row.lost == 0 and row.duplicated == 0
+    assert row.executed_s <= 1.15 * row.planned_s, (row.executed_s, row.planned_s)
+    assert "every goal reached on 1/1 floors" in format_table([row])
