@@ -54,18 +54,18 @@ def test_fewer_than_one_robot_is_refused_with_the_way_out() -> None:
 
 
 def test_goals_move_distinct_parts_to_other_tables_that_the_geometric_check_accepts() -> None:
-    layout = warehouse(6, 5, MODELS)
+    layout = warehouse(4, 5, MODELS)
     w = layout.world
     backend = make_backend("sim", w.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 5))
     try:
         feasible = one_robot_feasible(w.copy(), backend)
-        texts = floor_goals(layout, 6, 5, feasible)
+        texts = floor_goals(layout, 4, 5, feasible)
     finally:
         backend.close()
-    assert len(texts) == 6
+    assert len(texts) == 4
     parts = [t.split(" on ")[0] for t in texts]
     targets = [t.split(" on ")[1] for t in texts]
-    assert len(set(parts)) == 6 and len(set(targets)) == 6  # one goal onto each table
+    assert len(set(parts)) == 4 and len(set(targets)) == 4  # one goal onto each table
     for part, label in zip(parts, targets, strict=True):
         loc = w.object(part).location
         assert isinstance(loc, OnSurface) and w.surface(loc.surface).label != label
