@@ -145,7 +145,11 @@ def _write_steps(path: Path, result: Any) -> None:
 
     first = result.plans[0].schedule if result.plans else None
     planned = [{"call": str(s.call), **s.to_json()} for s in first.steps] if first else []
-    data = {"executed": timeline(result), "planned": planned, "message": result.message}
+    executed = timeline(result)
+    for row, step in zip(executed, result.steps, strict=True):
+        if not step.result.ok:
+            row["failure"] = step.result.describe()
+    data = {"executed": executed, "planned": planned, "message": result.message}
     path.write_text(json.dumps(data, indent=1), encoding="utf-8")
 
 
