@@ -20,7 +20,7 @@ from domain.world.pose import Pose
 from robots.sim.base import ahead
 from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Driver, Halt, HaltKind, TickKind
 from robots.sim.base.legs import Leg, LegPlan, LegStatus, length
-from robots.sim.base.obstacles import first_in_way
+from robots.sim.base.obstacles import first_in_way, wait_for, yields_to
 from robots.sim.base.phases import Event, NavStep, Phase, Used, transition
 from robots.sim.base.scene_legs import NavConfig, floor_pose, plan_legs, reapproach_legs
 from robots.sim.world.scene import Scene
@@ -128,6 +128,8 @@ class Navigation:
     def _enter(self, phase: Phase, used: Used) -> None:
         if phase is not self.phase:
             self._rested = False
+            if self.phase is Phase.WAIT:
+                wait_for(self.scene, self.robot_id, None)
             if self.phase is Phase.DRIVE:
                 self.drv.end_leg()
             if phase is Phase.DRIVE:
@@ -252,6 +254,7 @@ class Navigation:
         if self._wait is None:
             there = scene.base_pose(self._blocker)
             self._wait = _Wait(self._blocker, scene.time + cfg.wait_s, scene.time, there)
+            wait_for(scene, self.robot_id, self._blocker)
             log.info("navigate %s: waiting for %s", self.robot_id, self._blocker)
         w = self._wait
         if scene.time >= w.end:
@@ -269,8 +272,8 @@ class Navigation:
         if clear and not ahead.crossed(self.drv, remaining):
             self._next = remaining
             return Event.WAY_CLEAR
-        if scene.time - w.since >= cfg.still_s:
-            return Event.STANDS_STILL
+        if scene.time - w.since >= cfg.still_s and not yields_to(scene, self.robot_id, w.robot):
+            return Event.STANDS_STILL  # (a robot that yields waits on: the other drives round)
         return Event.GOING_ON
 
     def _reroute(self) -> Event:

@@ -21,7 +21,8 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
   robot that stood in the way and has left since is a detour.
 - WAIT: stand while the robot is in the way ahead (at most ``wait_s``); the way ahead
   (``clear_ahead``) free again: DRIVE on along the same route; the robot stood still
-  (``still_s``) or the wait ran out: REROUTE.
+  (``still_s``) or the wait ran out: REROUTE. Of two robots waiting for each other, the one
+  with the greater id waits on (``obstacles.yields_to``) while the other drives round it.
 - REROUTE: plan round the robot where it stands (at most ``reroutes`` times), then DRIVE;
   no way round it while other robots move: WAIT_FOR_WAY (once per navigation).
 - SETTLE: the fine alignment on the goal; a differential base that settled beside it backs up

@@ -61,6 +61,29 @@ def heading_for(scene: Scene, robot_id: str, goal: Pose) -> Iterator[None]:
         goals.pop(robot_id, None)
         if not goals:
             _GOALS.pop(id(scene), None)
+        wait_for(scene, robot_id, None)
+
+
+_WAITS: dict[int, dict[str, str]] = {}  # per scene (its id): robot -> the robot it waits for
+
+
+def wait_for(scene: Scene, robot_id: str, other: str | None) -> None:
+    """``robot_id`` stands waiting for ``other`` in its way (None: it waits for no one now)."""
+    waits = _WAITS.setdefault(id(scene), {})
+    if other is None:
+        waits.pop(robot_id, None)
+    else:
+        waits[robot_id] = other
+    if not waits:
+        _WAITS.pop(id(scene), None)
+
+
+def yields_to(scene: Scene, robot_id: str, other: str) -> bool:
+    """Whether ``robot_id``, waiting for ``other`` in its way, keeps waiting while ``other``
+    drives round it: ``other`` waits for it too and has the way (robots give way by id, the
+    greater to the lesser, as in :func:`crossing`). Without this, two robots that each stand
+    in the other's way both drive round at once, often into each other's way again."""
+    return _WAITS.get(id(scene), {}).get(other) == robot_id and other < robot_id
 
 
 def goal_rects(scene: Scene, robot_id: str) -> list[Rect]:

@@ -120,3 +120,17 @@ def test_waiting_rerouting_and_the_end_begin_at_rest() -> None:
         Phase.DONE,
         Phase.FAILED,
     }
+
+
+def test_of_two_robots_waiting_for_each_other_the_greater_id_waits_on() -> None:
+    from robots.sim.base.obstacles import wait_for, yields_to
+
+    scene = object()  # the waits are kept per scene
+    wait_for(scene, "pr2_4", "little_helper_3")  # type: ignore[arg-type]
+    assert not yields_to(scene, "pr2_4", "little_helper_3")  # type: ignore[arg-type]
+    wait_for(scene, "little_helper_3", "pr2_4")  # type: ignore[arg-type]
+    assert yields_to(scene, "pr2_4", "little_helper_3")  # type: ignore[arg-type]
+    assert not yields_to(scene, "little_helper_3", "pr2_4")  # type: ignore[arg-type]
+    wait_for(scene, "little_helper_3", None)  # type: ignore[arg-type]
+    assert not yields_to(scene, "pr2_4", "little_helper_3")  # type: ignore[arg-type]
+    wait_for(scene, "pr2_4", None)  # type: ignore[arg-type]
