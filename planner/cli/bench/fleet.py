@@ -85,6 +85,11 @@ def run(args: argparse.Namespace) -> int:
         raise BadInputError(
             "--lab is not built for bench fleet; use `skillplan bench lab` for planner suites"
         )
+    if args.backend == "sim" and args.replan:
+        raise BadInputError(
+            "--replan times planning on the symbolic floors; drop it with --backend sim (its "
+            "floors replan when a step fails: the replans column)"
+        )
     if args.backend == "sim":
         return _sim(args)
     items = list(floors(_ints(args.robots or "8,10"), _ints(args.goals or "12,16"), args.seeds))

@@ -7,6 +7,8 @@ from __future__ import annotations
 import pytest
 
 from planner.bench.sim.fleet import SimFloor, format_table, run_floor
+from planner.cli import main
+from planner.cli.common import EXIT_BAD_INPUT
 
 
 @pytest.mark.sim
@@ -17,3 +19,10 @@ def test_a_four_robot_floor_reaches_its_goals_as_planned_without_contact() -> No
     assert row.contacts == 0 and row.lost == 0 and row.duplicated == 0
     assert row.executed_s <= 1.15 * row.planned_s, (row.executed_s, row.planned_s)
     assert "every goal reached on 1/1 floors" in format_table([row])
+
+
+def test_replan_timing_is_refused_on_the_sim_backend_with_the_way_out(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["bench", "fleet", "--backend", "sim", "--replan"]) == EXIT_BAD_INPUT
+    assert "drop it with --backend sim" in capsys.readouterr().err
