@@ -13,9 +13,9 @@ from planner.cli.common import EXIT_BAD_INPUT
 
 @pytest.mark.sim
 def test_a_four_robot_floor_reaches_its_goals_as_planned_without_contact() -> None:
-    row = run_floor(SimFloor(robots=4, goals=2, seed=0))
+    row = run_floor(SimFloor(robots=4, goals=4, seed=0))
     assert row.status == "succeeded", row.message
-    assert row.reached and row.goals == 2
+    assert row.reached and row.goals == 4
     assert row.contacts == 0 and row.lost == 0 and row.duplicated == 0
     assert row.executed_s <= 1.15 * row.planned_s, (row.executed_s, row.planned_s)
     assert "every goal reached on 1/1 floors" in format_table([row])
