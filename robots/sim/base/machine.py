@@ -20,7 +20,7 @@ from domain.world.pose import Pose
 from robots.sim.base import ahead
 from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Driver, Halt, HaltKind, TickKind
 from robots.sim.base.legs import Leg, LegPlan, LegStatus, length
-from robots.sim.base.obstacles import first_in_way
+from robots.sim.base.obstacles import first_in_way, wait_for, yields_to
 from robots.sim.base.phases import Event, NavStep, Phase, Used, transition
 from robots.sim.base.scene_legs import NavConfig, floor_pose, plan_legs, reapproach_legs
 from robots.sim.world.scene import Scene
@@ -91,6 +91,7 @@ class Navigation:
         self._seen = ahead.others_at(scene, robot_id)  # the others where shorter ways were looked
         self._until_way = math.inf  # [s] WAIT_FOR_WAY: the end of the wait ...
         self._next_plan = math.nan  # ... and of this second of it (nan: not begun)
+        self._waited_way = False  # REROUTE found no way once and waited for one
         self.phase = self._start()
 
     def _start(self) -> Phase:
@@ -127,6 +128,8 @@ class Navigation:
     def _enter(self, phase: Phase, used: Used) -> None:
         if phase is not self.phase:
             self._rested = False
+            if self.phase is Phase.WAIT:
+                wait_for(self.scene, self.robot_id, None)
             if self.phase is Phase.DRIVE:
                 self.drv.end_leg()
             if phase is Phase.DRIVE:
@@ -251,6 +254,7 @@ class Navigation:
         if self._wait is None:
             there = scene.base_pose(self._blocker)
             self._wait = _Wait(self._blocker, scene.time + cfg.wait_s, scene.time, there)
+            wait_for(scene, self.robot_id, self._blocker)
             log.info("navigate %s: waiting for %s", self.robot_id, self._blocker)
         w = self._wait
         if scene.time >= w.end:
@@ -268,13 +272,20 @@ class Navigation:
         if clear and not ahead.crossed(self.drv, remaining):
             self._next = remaining
             return Event.WAY_CLEAR
-        if scene.time - w.since >= cfg.still_s:
-            return Event.STANDS_STILL
+        if scene.time - w.since >= cfg.still_s and not yields_to(scene, self.robot_id, w.robot):
+            return Event.STANDS_STILL  # (a robot that yields waits on: the other drives round)
         return Event.GOING_ON
 
     def _reroute(self) -> Event:
-        """A new route round the robot that stays in the way, where it stands."""
+        """A new route round the robot that stays in the way, where it stands; none while
+        other robots move (the one in the way turning to leave, say): wait for a way, once
+        per navigation (NO_ROUTE_YET)."""
         plan = plan_legs(self.scene, self.robot_id, self.goal, self.cfg)
+        if not plan.ok and not self._waited_way and ahead.others_moving(self.scene, self.robot_id):
+            self._waited_way = True
+            self._no_way, self._until_way = plan, self.scene.time + self.cfg.wait_s
+            self._next_plan = math.nan
+            return Event.NO_ROUTE_YET
         if not plan.ok:
             self.status, self.detail = NavStatus.NO_PATH, f"{self.detail}; {plan.detail}"
             self._name_plan(plan)

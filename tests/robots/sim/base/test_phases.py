@@ -57,6 +57,11 @@ def test_no_route_round_it_fails_the_navigation() -> None:
     assert _run(Phase.REROUTE, Event.NO_ROUTE)[0] == [Phase.FAILED]
 
 
+def test_no_route_round_it_while_others_move_waits_for_a_way() -> None:
+    phases = _run(Phase.REROUTE, Event.NO_ROUTE_YET, Event.GOING_ON, Event.ROUTE_FOUND)[0]
+    assert phases == [Phase.WAIT_FOR_WAY, Phase.WAIT_FOR_WAY, Phase.DRIVE]
+
+
 def test_a_shorter_way_is_taken_and_driven() -> None:
     phases, used = _run(Phase.DRIVE, Event.SHORTER_WAY, Event.TAKEN)
     assert phases == [Phase.SHORTCUT, Phase.DRIVE]
@@ -115,3 +120,17 @@ def test_waiting_rerouting_and_the_end_begin_at_rest() -> None:
         Phase.DONE,
         Phase.FAILED,
     }
+
+
+def test_of_two_robots_waiting_for_each_other_the_greater_id_waits_on() -> None:
+    from robots.sim.base.obstacles import wait_for, yields_to
+
+    scene = object()  # the waits are kept per scene
+    wait_for(scene, "pr2_4", "little_helper_3")  # type: ignore[arg-type]
+    assert not yields_to(scene, "pr2_4", "little_helper_3")  # type: ignore[arg-type]
+    wait_for(scene, "little_helper_3", "pr2_4")  # type: ignore[arg-type]
+    assert yields_to(scene, "pr2_4", "little_helper_3")  # type: ignore[arg-type]
+    assert not yields_to(scene, "little_helper_3", "pr2_4")  # type: ignore[arg-type]
+    wait_for(scene, "little_helper_3", None)  # type: ignore[arg-type]
+    assert not yields_to(scene, "pr2_4", "little_helper_3")  # type: ignore[arg-type]
+    wait_for(scene, "pr2_4", None)  # type: ignore[arg-type]
