@@ -7,7 +7,8 @@ other's grasp). Among the valid spots it prefers
 those straight ahead of the robot (in its cameras' view, so the place can be verified) and near the
 median reach distance (away from the reach limits), with seeded jitter; spots ``REACH_MARGIN``
 inside the reach shell are taken before the shell's rim, so that the robot can pick the object
-again from its dock. Spots near one where this
+again from its dock, and spots beside other objects before those in front of them (between the
+robot and an object, where the placed one would hide it from the cameras). Spots near one where this
 robot's place already failed to reach (``World.bad_spots``) are left out.
 """
 
@@ -52,6 +53,26 @@ def _occupied(ctx: SkillContext, surface_id: str, obj: WorldObject, xy: np.ndarr
     return hit
 
 
+def _in_front(
+    ctx: SkillContext, surface_id: str, obj: WorldObject, xy: np.ndarray, eye: np.ndarray
+) -> np.ndarray:
+    """(N,) mask of spots (world ``xy``) between ``eye`` (the robot's base, under its cameras)
+    and another object on the surface, near its line of sight: an object placed there hides
+    that one from the robot's cameras."""
+    hit = np.zeros(len(xy), dtype=bool)
+    mine = float(np.hypot(*obj.size[:2])) / 2
+    for other in ctx.world.objects_on(surface_id):
+        if other.id == obj.id or not isinstance(other.location, OnSurface):
+            continue
+        d = ctx.world.object_pose(other.id).t[:2] - eye
+        rel = xy - eye
+        t = rel @ d / max(float(d @ d), 1e-9)  # (N,) along the line of sight, 1 at the object
+        side = np.linalg.norm(rel - t[:, None] * d[None, :], axis=1)
+        near = side < mine + float(np.hypot(*other.size[:2])) / 2
+        hit |= near & (t > 0.0) & (t < 1.0)
+    return hit
+
+
 def _failed_before(ctx: SkillContext, surface_id: str, xy: np.ndarray) -> np.ndarray:
     """(N,) mask of grid spots near a spot where this robot's place already failed to reach."""
     bad = [(x, y) for r, s, x, y in ctx.world.bad_spots if r == ctx.robot and s == surface_id]
@@ -85,6 +106,9 @@ def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[f
     if inner.any():  # else the shell's rim: placed, though a later pick may not reach it
         ok = inner
     base = _robot_base(ctx, surface_id)
+    clear = ok & ~_in_front(ctx, surface_id, obj, world[:, :2], base.t[:2])
+    if clear.any():  # else in front of another object: placed, though it hides that one
+        ok = clear
     rel = (world[:, :2] - base.t[:2]) @ base.rotation[:2, :2]  # (N, 2) in the base frame
     planar = np.linalg.norm(world[:, :2] - shoulder[:2], axis=1)
     target = float(np.median(planar[ok]))

@@ -92,3 +92,33 @@ def test_placement_sampler_keeps_inside_the_reach_shells_rim(rotor):
     x, y = sample_spot(ctx, table, world.object("box1"))
     point = pose @ Pose((x, y, 0.05))
     assert np.linalg.norm(point.t - shoulder) <= ctx.profile.reach_max - REACH_MARGIN
+
+
+def test_placement_sampler_keeps_out_of_the_line_of_sight_to_other_objects(rotor):
+    """Offered a spot straight ahead of the robot in front of another object (between it and
+    the robot's cameras) and one beside that object, the sampler takes the one beside: the
+    object placed in front would hide the other from the robot's cameras."""
+    ctx = _holding_box1(rotor)
+    world, table = ctx.world, "warehouse_table"
+    pose, base = world.surface_pose(table), world.robot(ctx.robot).pose
+    ahead = np.array([np.cos(base.yaw), np.sin(base.yaw)])
+
+    def local(point: np.ndarray) -> tuple[float, float]:
+        p = pose.inverse() @ Pose((float(point[0]), float(point[1]), pose.t[2]))
+        return float(p.position[0]), float(p.position[1])
+
+    far = base.t[:2] + ahead * 1.1  # another object far ahead on the table
+    world.put_on_at("box2", table, *local(far), 0.0)
+    front = local(base.t[:2] + ahead * 0.95)  # between the robot and box2
+    side = np.array([-ahead[1], ahead[0]])
+    beside = local(base.t[:2] + ahead * 0.95 - side * 0.25)  # box3 stands on the other side
+    keep = [np.array(front), np.array(beside)]
+    sx, sy = world.surface(table).size
+    grid = [np.array((x / 40, y / 40)) for x in range(int(sx * 40) + 1) for y in range(int(sy * 40) + 1)]  # fmt: skip
+    world.bad_spots |= {
+        (ctx.robot, table, float(p[0]), float(p[1]))
+        for p in grid
+        if min(np.linalg.norm(p - k) for k in keep) > BAD_RADIUS + 0.03
+    }
+    x, y = sample_spot(ctx, table, world.object("box1"))
+    assert np.linalg.norm(np.array((x, y)) - keep[1]) < np.linalg.norm(np.array((x, y)) - keep[0])

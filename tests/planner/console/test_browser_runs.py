@@ -57,7 +57,9 @@ def test_reload_during_a_run_reattaches_and_stop_works(
 def test_two_robots_marks_follow_plan_index_per_robot(
     browser: Any, gated_server: str, gate: Gate
 ) -> None:
-    gate.at = 5  # steps 1-4 (Little Helper) and 6 (the PR2's drive) have ended; 5 is next
+    # the plan: Little Helper 1-4, 8, 9; PR2 5-7, 10 (its drive in waits for the Little Helper to
+    # leave the warehouse). Held before 9 (at 68.3 s): 1-6 and 8 have ended, the PR2's 7 runs
+    gate.at = 9
     open_console(browser, gated_server)
     select = by_css(browser, "#scenario")
     browser.execute_script(
@@ -70,13 +72,13 @@ def test_two_robots_marks_follow_plan_index_per_robot(
     wait(browser, lambda d: run.is_enabled())
     run.click()
     assert gate.reached.wait(30)
-    wait(browser, lambda d: "step 1/4" in by_css(d, '.robot-now[data-robot="pr2"]').text)
+    wait(browser, lambda d: "step 5/6" in by_css(d, '.robot-now[data-robot="little_helper"]').text)
     done = {k for k, c in classes(browser, "#plan .steps li").items() if c == "done"}
-    assert done == {"1", "2", "3", "4", "6"}  # by plan index, not by how many have ended
+    assert done == {"1", "2", "3", "4", "5", "6", "8"}  # by plan index, not by how many ended
     pr2 = wait(browser, lambda d: by_css(d, '.robot-now[data-robot="pr2"]').text)
     helper = wait(browser, lambda d: by_css(d, '.robot-now[data-robot="little_helper"]').text)
-    assert "step 1/4: drive_to_station(station=warehouse" in pr2 and "succeeded" in pr2
-    assert "step 4/6: drive_to_station(station=assembly" in helper
+    assert "step 3/4: drive_to_station(station=assembly" in pr2
+    assert "step 5/6: pick(object=box2" in helper and "succeeded" in helper
     gate.release.set()
     wait(browser, lambda d: by_css(d, "#run-status").text == "succeeded")
     marks = classes(browser, "#plan .steps li")
