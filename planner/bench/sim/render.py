@@ -8,8 +8,8 @@ Figures:
   a sim run with keyframes, the same run with rendering off, a symbolic run;
 * the time of one video frame (480 x 360, the camera following a robot) and one ``skillplan
   render`` picture (1280 x 720, the overview), drawn in this process with each setting;
-* the real-time factor of a ``--video`` run: simulated seconds (the steps' sum, exact) over
-  the command's wall time, with the 1-minute load average before and after it (the machine
+* the real-time factor of a ``--video`` run: the world's simulated seconds (the run's
+  makespan: robots working at once count once) over the command's wall time, with the 1-minute load average before and after it (the machine
   is shared: quiet it, repeat with ``repeat``); and, steadier on a busy machine, simulated
   seconds per CPU second of the run (its threads and ffmpeg included).
 
@@ -99,15 +99,19 @@ def run_child(argv: Sequence[str], mode: str, workdir: Path) -> RunFigures:
 
 
 def _sim_seconds(stdout: str) -> float | None:
-    """The simulated seconds of a ``--json`` run result (the steps' sum), None if not a sim run."""
+    """The world's simulated seconds of a ``--json`` run result: its makespan (two robots at
+    work for 10 s are 10 simulated seconds, not 20; the steps' sum when the result has no
+    makespan), None if not a sim run."""
     try:
-        steps = json.loads(stdout).get("steps", [])
+        result = json.loads(stdout)
+        steps = result.get("steps", [])
     except (json.JSONDecodeError, AttributeError):
         return None
     times = [s.get("sim_time_s") for s in steps]
     if not times or any(t is None for t in times) or sum(times) <= 0.0:
         return None  # symbolic: no simulated time
-    return float(sum(times))
+    span = result.get("makespan_s")
+    return float(span) if isinstance(span, int | float) and span > 0 else float(sum(times))
 
 
 def frame_times(

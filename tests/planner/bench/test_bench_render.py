@@ -30,9 +30,10 @@ def test_a_failing_child_names_its_command(tmp_path: Path) -> None:
         run_child(("plan", "no_such_scenario", "--goal", "x"), "lean", tmp_path / "c")
 
 
-def test_simulated_seconds_are_the_steps_sum() -> None:
-    steps = [{"sim_time_s": 1.5}, {"sim_time_s": 2.25}]
-    assert _sim_seconds(json.dumps({"steps": steps})) == 3.75
+def test_simulated_seconds_are_the_worlds_not_the_steps_sum() -> None:
+    steps = [{"sim_time_s": 1.5}, {"sim_time_s": 2.25}]  # two robots at once
+    assert _sim_seconds(json.dumps({"steps": steps, "makespan_s": 2.25})) == 2.25
+    assert _sim_seconds(json.dumps({"steps": steps})) == 3.75  # no makespan: the steps' sum
     assert _sim_seconds(json.dumps({"steps": [{"sim_time_s": 0.0}]})) is None  # symbolic
     assert _sim_seconds("not json") is None
 
