@@ -25,12 +25,10 @@ from typing import Any
 
 from lab.environments import Environment
 from lab.experiment import Experiment
-from lab.parser import Parser
 
 from planner.bench.fleet import FleetRow, Floor, Settings, format_table, measure, write
-from planner.bench.planning.lab import STEPS, run_steps
+from planner.bench.planning.lab import ROW, STEPS, add_steps, name_run, row_parser, run_steps
 
-ROW = "row.json"
 ALGORITHM = "bench-fleet"
 LAB_SLACK_S = 300.0  # [s] lab's wall-clock limit: the floor's planner limits plus this backstop
 
@@ -74,27 +72,9 @@ def build_experiment(
         cmd = [sys.executable, "-m", "planner.bench.fleet_lab", "job", str(robots), str(goals),
                str(seed), f"{timeout_s:g}", f"{temporal_timeout_s:g}", str(int(replan))]  # fmt: skip
         run.add_command("job", cmd, wall_time_limit=limit + LAB_SLACK_S)
-        domain, problem = f"fleet-{robots}x{goals}", f"seed-{seed}"
-        run.set_property("id", [ALGORITHM, domain, problem])
-        run.set_property("algorithm", ALGORITHM)
-        run.set_property("domain", domain)
-        run.set_property("problem", problem)
-    exp.add_step("build", exp.build)
-    exp.add_step("start", exp.start_runs)
-    exp.add_step("parse", exp.parse)
-    exp.add_fetcher(name="fetch", merge=False)
-    exp.add_step("summarize", summarize, Path(exp.eval_dir), results)
+        name_run(run, ALGORITHM, f"fleet-{robots}x{goals}", f"seed-{seed}")
+    add_steps(exp, summarize, Path(exp.eval_dir), results)
     return exp
-
-
-def _read_row(content: str, props: Any) -> None:
-    props.update(json.loads(content))
-
-
-def row_parser() -> Parser:
-    parser = Parser()
-    parser.add_function(_read_row, file=ROW)
-    return parser
 
 
 def rows_of(props: dict[str, dict[str, Any]]) -> list[FleetRow]:

@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -75,16 +75,27 @@ def build_experiment(
             cmd = [sys.executable, "-m", "planner.bench.planning.lab", "job", str(suite_dir.resolve()),
                    problem.id, name, f"{timeout_s:g}", str(memory_mb)]  # fmt: skip
             run.add_command("job", cmd, wall_time_limit=timeout_s + LAB_SLACK_S)
-            run.set_property("id", [name, problem.id])
-            run.set_property("algorithm", name)
-            run.set_property("domain", problem.family)
-            run.set_property("problem", problem.id)
+            name_run(run, name, problem.family, problem.id)
+    add_steps(exp, summarize, Path(exp.eval_dir), results, planners, timeout_s)
+    return exp
+
+
+def name_run(run: Any, algorithm: str, domain: str, problem: str) -> None:
+    """The properties lab's reports key a run by."""
+    run.set_property("id", [algorithm, domain, problem])
+    run.set_property("algorithm", algorithm)
+    run.set_property("domain", domain)
+    run.set_property("problem", problem)
+
+
+def add_steps(exp: Experiment, summarize: Callable[..., None], *args: Any) -> None:
+    """The experiment's steps (:data:`STEPS`): build, start, parse, fetch, then
+    ``summarize(*args)``."""
     exp.add_step("build", exp.build)
     exp.add_step("start", exp.start_runs)
     exp.add_step("parse", exp.parse)
     exp.add_fetcher(name="fetch", merge=False)
-    exp.add_step("summarize", summarize, Path(exp.eval_dir), results, planners, timeout_s)
-    return exp
+    exp.add_step("summarize", summarize, *args)
 
 
 def _read_row(content: str, props: Any) -> None:

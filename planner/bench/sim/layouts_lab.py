@@ -19,7 +19,7 @@ from pathlib import Path
 from lab.environments import Environment
 from lab.experiment import Experiment
 
-from planner.bench.planning.lab import ROW, row_parser
+from planner.bench.planning.lab import ROW, add_steps, name_run, row_parser
 from planner.bench.sim.layouts import LayoutJob, format_table, run_job, write_csv
 
 JOB_LIMIT_S = 1800.0  # lab's wall-clock backstop per layout [s]
@@ -58,15 +58,8 @@ def build_experiment(
         run = exp.add_run()
         cmd = [sys.executable, "-m", "planner.bench.sim.layouts_lab", "job", str(seed), concurrency]
         run.add_command("job", cmd, wall_time_limit=JOB_LIMIT_S)
-        run.set_property("id", ["layouts", f"layout-{seed}"])
-        run.set_property("algorithm", "layouts")
-        run.set_property("domain", "layouts")
-        run.set_property("problem", f"layout-{seed}")
-    exp.add_step("build", exp.build)
-    exp.add_step("start", exp.start_runs)
-    exp.add_step("parse", exp.parse)
-    exp.add_fetcher(name="fetch", merge=False)
-    exp.add_step("summarize", summarize, Path(exp.eval_dir), results)
+        name_run(run, "layouts", "layouts", f"layout-{seed}")
+    add_steps(exp, summarize, Path(exp.eval_dir), results)
     return exp
 
 
