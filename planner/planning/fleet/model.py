@@ -42,13 +42,17 @@ from planner.planning.fleet.formulation import (
 )
 from planner.planning.fleet.greedy import replay, sequences
 from planner.planning.fleet.improve import TOTAL, improve_all
-from planner.planning.fleet.neighbourhoods import neighbourhoods
+from planner.planning.fleet.neighbourhoods import LNS_WORK, neighbourhoods
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import from_visits, hint_times, read
-from planner.planning.fleet.solver import make_solver
+from planner.planning.fleet.solver import LOAD_ONLY, make_solver, work_of
 
 __all__ = ["UNIT", "Hint", "Objective", "solve"]
 LNS_PER_S = 10  # neighbourhoods solved per second of the time limit (a count, never a clock)
+
+
+LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time limit, at most
+# LNS_WORK: 0.03 in 2.5 s, 0.01 in a replan's 0.3 s
 
 
 EVALS_PER_S = 100  # list schedules the local search times per second of the time limit (a
@@ -72,7 +76,9 @@ def solve(
     :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
     starts there) and at most the start's (the horizon). Every duration is first rounded to
     the model's :data:`UNIT`, so that the start schedule is a solution of the model as it is
-    (a complete hint)."""
+    (a complete hint). A limit whose whole-model work would only load the model
+    (:data:`~planner.planning.fleet.solver.LOAD_ONLY`: a replan's) goes from the start straight
+    to the neighbourhoods, its bound the lower bound's."""
     fleet = rounded(fleet)
     starts = [
         improve_all(fleet, sequences(fleet), min(TOTAL, round(EVALS_PER_S * time_limit_s))),
@@ -83,17 +89,24 @@ def solve(
     h = horizon(fleet)
     if best is not None and objective == "makespan":  # no better schedule ends later
         h = min(h, units(best.makespan_s) + 2 * fleet.tasks + 2)
-    model = cp_model.CpModel()
-    v = build(model, fleet, h)
-    if best is not None:
-        hint_times(model, fleet, v, best.order, h)
-    weight = objective_of(model, fleet, v, h, objective)
     # the bound in model units, less the rounding of each transport's two durations
     floor = (
         max(0, math.floor(lower_bound_s(fleet) / UNIT) - fleet.tasks)
         if objective == "makespan"
         else 0
     )
+    lns = round(LNS_PER_S * time_limit_s)
+    work = LNS_WORK_PER_S * time_limit_s
+    if best is not None and objective == "makespan" and work_of(time_limit_s) < LOAD_ONLY:
+        # the whole model's work would only load it and return its start: straight to the
+        # neighbourhoods (the bound: the lower bound's)
+        got = replace(best, bound_s=min(floor * UNIT, best.value_s))
+        return neighbourhoods(fleet, got, h, lns, min(LNS_WORK, work))
+    model = cp_model.CpModel()
+    v = build(model, fleet, h)
+    if best is not None:
+        hint_times(model, fleet, v, best.order, h)
+    weight = objective_of(model, fleet, v, h, objective)
     model.add(v.makespan >= floor)
     solver = make_solver(time_limit_s)
     code = solver.solve(model)
@@ -107,5 +120,5 @@ def solve(
         status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
         return Solution(status, {}, 0.0, 0.0, 0.0)
     if got.status is SolveStatus.FEASIBLE and objective == "makespan":
-        got = neighbourhoods(fleet, got, h, round(LNS_PER_S * time_limit_s))
+        got = neighbourhoods(fleet, got, h, lns, min(LNS_WORK, work))
     return got

@@ -15,22 +15,27 @@ from planner.planning.fleet.solver import BACKSTOP, SEED, make_solver
 LNS_FREE = 2  # robots solved again with the one that finishes last (3: worse within the work)
 
 
-LNS_WORK = 0.01  # the solver's deterministic work limit per neighbourhood (about 60 ms here)
+LNS_WORK = 0.03  # the solver's deterministic work limit per neighbourhood (about 0.1 s here):
+# on the four worst floors of bench fleet (8/16 seeds 1, 4; 10/16 seed 1; 8/12 seed 1), 25 rounds
+# of 0.03 reached a mean makespan of 140.1 s, 25 of 0.01 167.3 s (CP-SAT alone given 90 s on two
+# workers: 132.2 s)
 
 
-def neighbourhoods(fleet: Fleet, sol: Solution, h: int, rounds: int) -> Solution:
+def neighbourhoods(
+    fleet: Fleet, sol: Solution, h: int, rounds: int, work: float = LNS_WORK
+) -> Solution:
     """Large neighbourhood search: ``rounds`` times, the robot that finishes last and
     :data:`LNS_FREE` others (a fixed sequence of draws) are solved again together, on a model of
     only their transports' options and the others' own (the other robots keep their transports
     and their order, their times free); a better solution is kept. Each round has a work limit
-    (:data:`LNS_WORK`), never a clock."""
+    (``work``, :data:`LNS_WORK` unless told), never a clock."""
     rng = random.Random(SEED)
     for _ in range(rounds):
         ends = {r: max((x.start_s + busy_s(fleet, x) for x in xs), default=0.0) for r, xs in sol.order.items()}  # fmt: skip
         last = max(sorted(ends), key=lambda r: ends[r])
         others = [r for r in fleet.robots if r != last]
         free = {last, *rng.sample(others, min(LNS_FREE, len(others)))}
-        got = _again(fleet, sol, free, h)
+        got = _again(fleet, sol, free, h, work)
         if got is not None and _rank(fleet, got) < _rank(fleet, sol):
             sol = replace(got, status=sol.status, bound_s=sol.bound_s)
     return sol
@@ -42,7 +47,7 @@ def _rank(fleet: Fleet, sol: Solution) -> tuple[float, float, float]:
     return (units(sol.makespan_s), units(ends), units(sol.sum_s))
 
 
-def _again(fleet: Fleet, sol: Solution, free: set[str], h: int) -> Solution | None:
+def _again(fleet: Fleet, sol: Solution, free: set[str], h: int, work: float) -> Solution | None:
     """``sol`` with the robots ``free`` solved again (see :func:`~planner.planning.fleet.neighbourhoods.neighbourhoods`)."""
     kept = {x.option for r, xs in sol.order.items() if r not in free for x in xs}
     done = {fleet.options[k].task for k in kept}
@@ -62,7 +67,7 @@ def _again(fleet: Fleet, sol: Solution, free: set[str], h: int) -> Solution | No
         if r not in free:
             keep_order(model, sub, v, r, [x.option for x in order.get(r, ())])
     solver = make_solver(0.0)
-    solver.parameters.max_deterministic_time = LNS_WORK
+    solver.parameters.max_deterministic_time = work
     solver.parameters.max_time_in_seconds = BACKSTOP
     code = solver.solve(model)
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):

@@ -23,13 +23,22 @@ BACKSTOP = 3.0  # the solver's wall-clock limit, in time limits (a backstop only
 GAP_LIMIT = 0.02  # stop once the makespan is within 2% of the proven bound
 
 
+LOAD_ONLY = 0.01  # a work limit under this only loads the whole model and returns its start (a
+# replan's 0.3 s: 0.0054, in 0.1-0.2 s of building and loading the model on ten robots)
+
+
+def work_of(time_limit_s: float) -> float:
+    """The whole model's deterministic work limit for a time limit [s]."""
+    return WORK_PER_S * SEARCH_SHARE * time_limit_s
+
+
 def make_solver(time_limit_s: float) -> cp_model.CpSolver:
     """The solver for a time limit [s]: its work limit is deterministic (:data:`WORK_PER_S`);
     one search worker with a fixed seed (two race: the plan would depend on the machine's
     load); no presolve and no linear relaxation (its probing and the circuits' LP cost it a
     second on fleets of ten before the first neighbourhood search)."""
     s = cp_model.CpSolver()
-    s.parameters.max_deterministic_time = WORK_PER_S * SEARCH_SHARE * time_limit_s
+    s.parameters.max_deterministic_time = work_of(time_limit_s)
     s.parameters.max_time_in_seconds = BACKSTOP * time_limit_s
     s.parameters.num_workers = WORKERS
     s.parameters.cp_model_presolve = False
