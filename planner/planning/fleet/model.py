@@ -48,11 +48,12 @@ from planner.planning.fleet.reading import from_visits, hint_times, read
 from planner.planning.fleet.solver import LOAD_ONLY, make_solver, work_of
 
 __all__ = ["UNIT", "Hint", "Objective", "solve"]
-LNS_PER_S = 10  # neighbourhoods solved per second of the time limit (a count, never a clock)
+LNS_PER_S = 7  # neighbourhoods solved per second of the time limit (a count, never a clock): 18
+# in 2.5 s, 2 in a replan's 0.3 s
 
 
 LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time limit, at most
-# LNS_WORK: 0.03 in 2.5 s, 0.01 in a replan's 0.3 s
+# LNS_WORK: 0.02 in 2.5 s, 0.01 in a replan's 0.3 s
 
 
 EVALS_PER_S = 100  # list schedules the local search times per second of the time limit (a

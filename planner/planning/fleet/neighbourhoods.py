@@ -15,10 +15,10 @@ from planner.planning.fleet.solver import BACKSTOP, SEED, make_solver
 LNS_FREE = 2  # robots solved again with the one that finishes last (3: worse within the work)
 
 
-LNS_WORK = 0.03  # the solver's deterministic work limit per neighbourhood (about 0.1 s here):
-# on the four worst floors of bench fleet (8/16 seeds 1, 4; 10/16 seed 1; 8/12 seed 1), 25 rounds
-# of 0.03 reached a mean makespan of 140.1 s, 25 of 0.01 167.3 s (CP-SAT alone given 90 s on two
-# workers: 132.2 s)
+LNS_WORK = 0.02  # the solver's deterministic work limit per neighbourhood (about 0.1 s here):
+# on the four worst floors of bench fleet (8/16 seeds 1, 4; 10/16 seed 1; 8/12 seed 1), from the
+# same start, 25 rounds of 0.01 reached a mean makespan of 167.3 s, 12 of 0.03 148.7 s, 18 of
+# 0.02 145.3 s, 25 of 0.03 140.1 s (CP-SAT alone given 90 s on two workers: 132.2 s)
 
 
 def neighbourhoods(
