@@ -56,8 +56,10 @@ LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time
 # LNS_WORK: 0.02 in 2.5 s, 0.01 in a replan's 0.3 s
 
 
-EVALS_PER_S = 100  # list schedules the local search times per second of the time limit (a
-# count from the limit, never the clock: 250 in 2.5 s, about 0.6 s on ten robots here)
+EVALS_PER_S = 40  # list schedules the local search times per second of the time limit (a
+# count from the limit, never the clock: 100 in 2.5 s, 12 in a replan's 0.3 s); the
+# neighbourhoods reach as good a plan from the first list schedule as from 250 or 1000 evals'
+# (the four worst floors: 141.6 s, 145.3 s and 142.1 s mean after 18 neighbourhoods of 0.02)
 
 
 def solve(
@@ -78,8 +80,8 @@ def solve(
     starts there) and at most the start's (the horizon). Every duration is first rounded to
     the model's :data:`UNIT`, so that the start schedule is a solution of the model as it is
     (a complete hint). A limit whose whole-model work would only load the model
-    (:data:`~planner.planning.fleet.solver.LOAD_ONLY`: a replan's) goes from the start straight
-    to the neighbourhoods, its bound the lower bound's."""
+    (:data:`~planner.planning.fleet.solver.LOAD_ONLY` per option: fleets of 8-10 robots) goes
+    from the start straight to the neighbourhoods, its bound the lower bound's."""
     fleet = rounded(fleet)
     starts = [
         improve_all(fleet, sequences(fleet), min(TOTAL, round(EVALS_PER_S * time_limit_s))),
@@ -98,7 +100,8 @@ def solve(
     )
     lns = round(LNS_PER_S * time_limit_s)
     work = LNS_WORK_PER_S * time_limit_s
-    if best is not None and objective == "makespan" and work_of(time_limit_s) < LOAD_ONLY:
+    loads_only = work_of(time_limit_s) < LOAD_ONLY * len(fleet.options)
+    if best is not None and objective == "makespan" and loads_only:
         # the whole model's work would only load it and return its start: straight to the
         # neighbourhoods (the bound: the lower bound's)
         got = replace(best, bound_s=min(floor * UNIT, best.value_s))

@@ -23,8 +23,9 @@ BACKSTOP = 3.0  # the solver's wall-clock limit, in time limits (a backstop only
 GAP_LIMIT = 0.02  # stop once the makespan is within 2% of the proven bound
 
 
-LOAD_ONLY = 0.01  # a work limit under this only loads the whole model and returns its start (a
-# replan's 0.3 s: 0.0054, in 0.1-0.2 s of building and loading the model on ten robots)
+LOAD_ONLY = 0.001  # per option of the model: a work limit under this only loads the whole model
+# and returns its start (every floor of bench fleet, 96-160 options: 0.045 in 2.5 s gave the same
+# plans as no whole-model solve at all, in 0.3-0.6 s less; a replan's 0.0054 likewise)
 
 
 def work_of(time_limit_s: float) -> float:
