@@ -284,3 +284,16 @@ def test_a_transport_into_a_busy_station_waits_near_it_not_at_its_source() -> No
     clear = order["b"][0].start_s + only[b].arrive_s - only[b].drive_s + 6.0
     window = visit.start_s + only[a].arrive_s + visit.wait_s - stage_s(only[a].drive_s)
     assert window >= clear - 1e-9
+
+
+def test_a_replans_limit_goes_from_its_start_to_the_neighbourhoods_and_still_finds_the_optimum() -> (
+    None
+):
+    # 0.3 s: too little work per option for the whole model (it would only load it); the
+    # neighbourhoods (both robots free: the robot that finishes last and another) solve it
+    fleet = _fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5")])
+    sol = model.solve(fleet, time_limit_s=0.3)
+    assert sol.found
+    assert abs(sol.makespan_s - _brute_force(fleet)) <= 0.1 * 6  # rounding to UNIT per step
+    assert 0.0 <= sol.bound_s <= sol.makespan_s + 1e-9
+    assert sol.bound_s >= bounds.lower_bound_s(fleet) - 0.1 * (fleet.tasks + 1)
