@@ -262,8 +262,10 @@ def objective_of(
     model: cp_model.CpModel, fleet: Fleet, v: Vars, h: int, objective: Objective
 ) -> int:
     """Minimise the first objective times its weight plus the rest; returns the weight. The
-    makespan first: then the sum of the transports' ends (no robot idle while a transport
-    waits that it could do sooner), then the sum of durations; the sum of durations first
+    makespan first: then the robots left idle (as many robots at work as the makespan allows:
+    with the ends first, the neighbourhoods left 3 of 10 robots idle on a 12-goal floor), then
+    the sum of the transports' ends (no robot idle while a transport waits that it could do
+    sooner), then the sum of durations; the sum of durations first
     (``"cost"``): then the makespan."""
     total = cp_model.LinearExpr.weighted_sum(
         [*v.pres, *v.travel, *v.park],
@@ -275,8 +277,10 @@ def objective_of(
         # not taken ends at its least (its body: a constant)
         ends = cp_model.LinearExpr.sum(v.end)
         flow = n * h + 1
-        weight = flow * (n * h + 1)
-        model.minimize(weight * v.makespan + flow * ends + total)
+        spread = flow * (n * h + 1)
+        idle = cp_model.LinearExpr.sum([arcs[(0, 0)] for arcs in v.arcs.values()])
+        weight = spread * (len(fleet.robots) + 1)
+        model.minimize(weight * v.makespan + spread * idle + flow * ends + total)
         return weight
     weight = h + 1
     model.minimize(weight * total + v.makespan)

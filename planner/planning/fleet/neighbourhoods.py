@@ -41,10 +41,12 @@ def neighbourhoods(
     return sol
 
 
-def _rank(fleet: Fleet, sol: Solution) -> tuple[float, float, float]:
-    """The makespan, the sum of the transports' ends, the sum of durations (model units)."""
+def _rank(fleet: Fleet, sol: Solution) -> tuple[float, int, float, float]:
+    """The makespan, the robots left idle, the sum of the transports' ends, the sum of
+    durations (model units): the model's objective, in its order."""
     ends = sum(x.start_s + fleet.options[x.option].body_s + x.wait_s for xs in sol.order.values() for x in xs)  # fmt: skip
-    return (units(sol.makespan_s), units(ends), units(sol.sum_s))
+    idle = sum(not sol.order.get(r) for r in fleet.robots)
+    return (units(sol.makespan_s), idle, units(ends), units(sol.sum_s))
 
 
 def _again(fleet: Fleet, sol: Solution, free: set[str], h: int, work: float) -> Solution | None:
