@@ -5,8 +5,9 @@
 - planner ``auto``, and a goal made only of positive "object on surface" clauses whose objects
   rest on a station's surface (plus clauses true already), every acting robot's gripper and
   platform empty: the fleet model (:mod:`planner.planning.fleet`, OR-Tools CP-SAT) allocates
-  the transports to robots and orders them, least makespan first, then least sum of the
-  transports' ends (no robot idle while a transport waits), then least sum of durations
+  the transports to robots and orders them, least makespan first, then fewest robots idle,
+  then least sum of the transports' ends (no robot idle while a transport waits), then least sum
+  of durations
   (``objective="cost"``: the other way round); its plan is checked by unified-planning's plan
   validator and carries the solver's proven bound (``bound_s``, ``gap``);
 - every other goal (negations, existential clauses, objects held or unknown, robots holding

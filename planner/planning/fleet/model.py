@@ -17,8 +17,9 @@ rest) are a sequential plan whose partial order the schedule times as the model 
 leaves a station in the plan before the next one drives in, though it may arrive after it).
 The gripper and the platform hold one object because a robot does one transport at a time (the
 circuit); each object has one transport (a goal puts an object in one place), so transports on
-one object need no precedence. Objective: the makespan, then the sum of the transports' ends
-(no robot idle while a transport waits that it could do sooner), then the sum of durations.
+one object need no precedence. Objective: the makespan, then the robots left idle, then the sum of
+the transports' ends (no robot idle while a transport waits that it could do sooner), then the
+sum of durations.
 Times in units of :data:`UNIT` [s].
 """
 
