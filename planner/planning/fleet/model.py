@@ -17,8 +17,9 @@ rest) are a sequential plan whose partial order the schedule times as the model 
 leaves a station in the plan before the next one drives in, though it may arrive after it).
 The gripper and the platform hold one object because a robot does one transport at a time (the
 circuit); each object has one transport (a goal puts an object in one place), so transports on
-one object need no precedence. Objective: the makespan, then the sum of the transports' ends
-(no robot idle while a transport waits that it could do sooner), then the sum of durations.
+one object need no precedence. Objective: the makespan, then the robots left idle, then the sum of
+the transports' ends (no robot idle while a transport waits that it could do sooner), then the
+sum of durations.
 Times in units of :data:`UNIT` [s].
 """
 
@@ -42,17 +43,24 @@ from planner.planning.fleet.formulation import (
 )
 from planner.planning.fleet.greedy import replay, sequences
 from planner.planning.fleet.improve import TOTAL, improve_all
-from planner.planning.fleet.neighbourhoods import neighbourhoods
+from planner.planning.fleet.neighbourhoods import LNS_WORK, neighbourhoods
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import from_visits, hint_times, read
-from planner.planning.fleet.solver import make_solver
+from planner.planning.fleet.solver import LOAD_ONLY, make_solver, work_of
 
 __all__ = ["UNIT", "Hint", "Objective", "solve"]
-LNS_PER_S = 10  # neighbourhoods solved per second of the time limit (a count, never a clock)
+LNS_PER_S = 7  # neighbourhoods solved per second of the time limit (a count, never a clock): 18
+# in 2.5 s, 2 in a replan's 0.3 s
 
 
-EVALS_PER_S = 100  # list schedules the local search times per second of the time limit (a
-# count from the limit, never the clock: 250 in 2.5 s, about 0.6 s on ten robots here)
+LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time limit, at most
+# LNS_WORK: 0.02 in 2.5 s, 0.01 in a replan's 0.3 s
+
+
+EVALS_PER_S = 40  # list schedules the local search times per second of the time limit (a
+# count from the limit, never the clock: 100 in 2.5 s, 12 in a replan's 0.3 s); the
+# neighbourhoods reach as good a plan from the first list schedule as from 250 or 1000 evals'
+# (the four worst floors: 141.6 s, 145.3 s and 142.1 s mean after 18 neighbourhoods of 0.02)
 
 
 def solve(
@@ -72,7 +80,9 @@ def solve(
     :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
     starts there) and at most the start's (the horizon). Every duration is first rounded to
     the model's :data:`UNIT`, so that the start schedule is a solution of the model as it is
-    (a complete hint)."""
+    (a complete hint). A limit whose whole-model work would only load the model
+    (:data:`~planner.planning.fleet.solver.LOAD_ONLY` per option: fleets of 8-10 robots) goes
+    from the start straight to the neighbourhoods, its bound the lower bound's."""
     fleet = rounded(fleet)
     starts = [
         improve_all(fleet, sequences(fleet), min(TOTAL, round(EVALS_PER_S * time_limit_s))),
@@ -83,17 +93,25 @@ def solve(
     h = horizon(fleet)
     if best is not None and objective == "makespan":  # no better schedule ends later
         h = min(h, units(best.makespan_s) + 2 * fleet.tasks + 2)
-    model = cp_model.CpModel()
-    v = build(model, fleet, h)
-    if best is not None:
-        hint_times(model, fleet, v, best.order, h)
-    weight = objective_of(model, fleet, v, h, objective)
     # the bound in model units, less the rounding of each transport's two durations
     floor = (
         max(0, math.floor(lower_bound_s(fleet) / UNIT) - fleet.tasks)
         if objective == "makespan"
         else 0
     )
+    lns = round(LNS_PER_S * time_limit_s)
+    work = LNS_WORK_PER_S * time_limit_s
+    loads_only = work_of(time_limit_s) < LOAD_ONLY * len(fleet.options)
+    if best is not None and objective == "makespan" and loads_only:
+        # the whole model's work would only load it and return its start: straight to the
+        # neighbourhoods (the bound: the lower bound's)
+        got = replace(best, bound_s=min(floor * UNIT, best.value_s))
+        return neighbourhoods(fleet, got, h, lns, min(LNS_WORK, work))
+    model = cp_model.CpModel()
+    v = build(model, fleet, h)
+    if best is not None:
+        hint_times(model, fleet, v, best.order, h)
+    weight = objective_of(model, fleet, v, h, objective)
     model.add(v.makespan >= floor)
     solver = make_solver(time_limit_s)
     code = solver.solve(model)
@@ -107,5 +125,5 @@ def solve(
         status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
         return Solution(status, {}, 0.0, 0.0, 0.0)
     if got.status is SolveStatus.FEASIBLE and objective == "makespan":
-        got = neighbourhoods(fleet, got, h, round(LNS_PER_S * time_limit_s))
+        got = neighbourhoods(fleet, got, h, lns, min(LNS_WORK, work))
     return got
