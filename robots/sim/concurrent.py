@@ -29,6 +29,8 @@ class SimClock:
         for k, rid in enumerate(self.names):
             owner[np.asarray(self.scene.robot(rid).geom_ids, dtype=int)] = k
         self._owner = owner
+        robot = owner >= 0  # (ngeom, ngeom): a pair of geoms of two different robots
+        self._between = robot[:, None] & robot[None, :] & (owner[:, None] != owner[None, :])
         self.touching: set[str] = set()
         self.contacts = 0  # ticks with robot-robot contact
 
@@ -61,12 +63,11 @@ class SimClock:
         self.touching = set()
         if d.ncon == 0:
             return
-        g1 = self._owner[d.contact.geom1[: d.ncon]]
-        g2 = self._owner[d.contact.geom2[: d.ncon]]
-        hit = (g1 >= 0) & (g2 >= 0) & (g1 != g2)
-        if np.any(hit):
+        geom = d.contact.geom[: d.ncon]  # (ncon, 2)
+        hit = self._between[geom[:, 0], geom[:, 1]]
+        if hit.any():
             self.contacts += 1
-            for k in np.unique(np.concatenate([g1[hit], g2[hit]])):
+            for k in np.unique(self._owner[geom[hit]]):
                 self.touching.add(self.names[int(k)])
 
     def close(self) -> None:

@@ -26,7 +26,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from robots.sim.sensing.render import check_size, select_backend
+from robots.sim.sensing.render import check_size, context_fields, select_backend
 from robots.sim.sensing.worker import pose_state
 from robots.sim.world.offscreen import Quality
 
@@ -45,15 +45,10 @@ class _Context:
         from mujoco.rendering.classic import gl_context
 
         self.size, self.shadowsize = (width, height), shadowsize
-        glob, vq = model.vis.global_, model.vis.quality
-        saved = (glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples)
-        glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = width, height, shadowsize, 0
-        try:
+        with context_fields(model, (width, height), shadowsize, 0):
             self.gl = gl_context.GLContext(width, height)
             self.gl.make_current()
             self.con = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
-        finally:
-            glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = saved
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self.con)
         self.con.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
         self.scene = mujoco.MjvScene(model, maxgeom=model.ngeom + model.nsite + SCENE_MARGIN)

@@ -10,7 +10,10 @@ from __future__ import annotations
 import logging
 import math
 import os
+import threading
 import weakref
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # effective only if mujoco is not imported yet
@@ -108,11 +111,7 @@ def make_renderer(
         )
     q = quality or s.still
     select_backend()
-    glob, vq = model.vis.global_, model.vis.quality
-    saved = (glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples)
-    glob.offwidth, glob.offheight = buffer
-    vq.shadowsize, vq.offsamples = q.shadowsize, q.samples
-    try:
+    with context_fields(model, buffer, q.shadowsize, q.samples):
         renderer = mujoco.Renderer(
             model,
             height=height,
@@ -120,10 +119,42 @@ def make_renderer(
             max_geom=model.ngeom + model.nsite + SCENE_MARGIN,
             font_scale=mujoco.mjtFontScale.mjFONTSCALE_50,
         )
-    finally:
-        glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = saved
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = q.shadows
     return renderer
+
+
+PLANE_GRID = 0.5  # [m] the side of the quads a plane is drawn with, at least
+
+_MAKING = threading.Lock()  # one context made at a time: each restores what it found
+
+
+@contextmanager
+def context_fields(
+    model: mujoco.MjModel, buffer: tuple[int, int], shadowsize: int, samples: int
+) -> Iterator[None]:
+    """The model's fields an OpenGL context is made from, set while it is made and then
+    restored (MuJoCo reads them only then; the physics never reads them): the offscreen
+    ``buffer`` (width, height) [px], the shadow map's side [px], the multisampling [samples a
+    pixel], and planes drawn in quads of at least :data:`PLANE_GRID` a side.
+
+    The scenes' floors are planes with a 5 cm rendering grid (MuJoCo's default), which is 32,000
+    quads for a 10 x 8 m floor: with per-pixel lighting an image of them is the same to a few
+    pixels as of a 0.5 m grid, and 40 % more work for Mesa's llvmpipe (a 480 x 360 video frame
+    of factory_small's floor: 16 against 10 ms of CPU). A plane's third size is its rendering
+    grid only."""
+    glob, vq = model.vis.global_, model.vis.quality
+    planes = model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE
+    with _MAKING:
+        saved = (glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples)
+        grid = model.geom_size[planes, 2].copy()
+        glob.offwidth, glob.offheight = buffer
+        vq.shadowsize, vq.offsamples = shadowsize, samples
+        model.geom_size[planes, 2] = np.maximum(grid, PLANE_GRID)
+        try:
+            yield
+        finally:
+            glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = saved
+            model.geom_size[planes, 2] = grid
 
 
 class Renderers:

@@ -6,6 +6,12 @@ but only one thread runs at any moment: the main loop gives every robot a turn i
 (:meth:`Lockstep.tick`: it has written its controls for the tick) or its skill ends, and once
 every active robot has had its turn the main loop steps the physics once. No two threads ever run
 together, so a run is deterministic for a seed (the order of turns is fixed, there are no races).
+
+The turn is handed over as a baton: every thread waits on a lock of its own (held until its turn
+comes) and the thread whose turn ends releases the next one's, so a hand-over wakes only the
+thread whose turn it is (one shared condition woke every waiting thread at every hand-over,
+each to take the GIL and go back to sleep: about half of a two-robot tick's cost, and more on a
+busy machine, where each wake-up waits for a core).
 """
 
 from __future__ import annotations
@@ -15,7 +21,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-MAIN = "<main>"
+
+def _baton() -> threading.Lock:
+    """A lock already held: its owner's turn starts when another thread releases it."""
+    lock = threading.Lock()
+    lock.acquire()
+    return lock
 
 
 @dataclass
@@ -26,7 +37,8 @@ class _Worker:
     done: bool = False
     result: Any = None
     error: BaseException | None = None
-    stop: bool = field(default=False)
+    stop: bool = False
+    turn: threading.Lock = field(default_factory=_baton)  # released: this robot's turn
 
 
 class Stopped(Exception):
@@ -35,8 +47,7 @@ class Stopped(Exception):
 
 class Lockstep:
     def __init__(self) -> None:
-        self._cond = threading.Condition()
-        self._turn = MAIN
+        self._main = _baton()  # released: the main loop's turn
         self._workers: dict[str, _Worker] = {}
 
     @property
@@ -63,12 +74,11 @@ class Lockstep:
     def tick(self, robot: str) -> None:
         """From ``robot``'s thread: its controls for this tick are set; wait for the next turn
         (after the physics has stepped)."""
-        with self._cond:
-            self._turn = MAIN
-            self._cond.notify_all()
-            self._cond.wait_for(lambda: self._turn == robot)
-            if self._workers[robot].stop:
-                raise Stopped(robot)
+        w = self._workers[robot]
+        self._main.release()
+        w.turn.acquire()
+        if w.stop:
+            raise Stopped(robot)
 
     def round(self) -> list[tuple[str, Any, BaseException | None]]:
         """Give every active robot one turn, in order; the robots whose skill ended in it, with
@@ -86,22 +96,18 @@ class Lockstep:
         return ended
 
     def _pass(self, robot: str) -> None:
-        with self._cond:
-            self._turn = robot
-            self._cond.notify_all()
-            self._cond.wait_for(lambda: self._turn == MAIN)
+        """``robot``'s turn; back here when it ticks or its skill ends."""
+        self._workers[robot].turn.release()
+        self._main.acquire()
 
     def _body(self, w: _Worker) -> None:
-        with self._cond:
-            self._cond.wait_for(lambda: self._turn == w.robot)
+        w.turn.acquire()
         try:
             w.result = w.fn()
         except BaseException as e:  # handed to the main thread
             w.error = e
-        with self._cond:
-            w.done = True
-            self._turn = MAIN
-            self._cond.notify_all()
+        w.done = True
+        self._main.release()
 
     def close(self) -> None:
         """Stop every robot thread still waiting for a turn (their skills raise Stopped)."""
