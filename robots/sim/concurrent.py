@@ -65,7 +65,7 @@ class SimClock:
             return
         geom = d.contact.geom[: d.ncon]  # (ncon, 2)
         hit = self._between[geom[:, 0], geom[:, 1]]
-        if hit.any():
+        if np.count_nonzero(hit):
             self.contacts += 1
             for k in np.unique(self._owner[geom[hit]]):
                 self.touching.add(self.names[int(k)])

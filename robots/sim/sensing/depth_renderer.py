@@ -1,8 +1,9 @@
 """Rendering depth and segmentation images of a scene's cameras (and its keyframes' pictures),
 in one thread of its own.
 
-Skills run in threads of their own (one per skill call, :mod:`robots.sim.world.lockstep`) and an
-OpenGL context belongs to the thread that made it, so the images are drawn by one long-lived
+Skills run in the thread of whoever runs them (robots at once: the dispatcher's, each skill a
+greenlet, :mod:`robots.sim.world.lockstep`; the console runs each run in a thread of its own) and
+an OpenGL context belongs to the thread that made it, so the images are drawn by one long-lived
 thread per scene: it owns one OpenGL context, made on first use, whose offscreen buffer is the
 largest image asked for so far; an image of another size is drawn in a viewport of it (a
 context per image size cost 20-30 MB each with Mesa's llvmpipe). It keeps an ``MjData`` of its

@@ -1,53 +1,48 @@
 """One physics clock for several robots running skills at once.
 
-Skill code calls blocking primitives; each active robot runs its skill in a thread of its own,
-but only one thread runs at any moment: the main loop gives every robot a turn in a fixed order
-(sorted robot ids), a robot's turn lasts until its primitive reaches its next physics step
-(:meth:`Lockstep.tick`: it has written its controls for the tick) or its skill ends, and once
-every active robot has had its turn the main loop steps the physics once. No two threads ever run
-together, so a run is deterministic for a seed (the order of turns is fixed, there are no races).
+Skill code calls blocking primitives; each active robot runs its skill in a greenlet of its own
+(a coroutine with a stack of its own, in the thread of the main loop), and the main loop gives
+every robot a turn in a fixed order (sorted robot ids): a robot's turn lasts until its primitive
+reaches its next physics step (:meth:`Lockstep.tick`: it has written its controls for the tick)
+or its skill ends, and once every active robot has had its turn the main loop steps the physics
+once. One turn runs at any moment and a turn is handed over only at these points, so a run is
+deterministic for a seed (the order of turns is fixed, there are no races).
 
-The turn is handed over as a baton: every thread waits on a lock of its own (held until its turn
-comes) and the thread whose turn ends releases the next one's, so a hand-over wakes only the
-thread whose turn it is (one shared condition woke every waiting thread at every hand-over,
-each to take the GIL and go back to sleep: about half of a two-robot tick's cost, and more on a
-busy machine, where each wake-up waits for a core).
+Greenlets, not threads: handing a turn from one thread to another woke that thread through the
+operating system and the GIL, four hand-overs a tick with two robots (33,000 ticks in
+factory_small's two-goal run): 50-100 us a hand-over on a quiet machine, and on a busy one each
+wait for a core (half the run's wall time at a load of 3 on two cores). A greenlet switch is a
+microsecond and leaves the second core to the video's render thread.
 """
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
-
-def _baton() -> threading.Lock:
-    """A lock already held: its owner's turn starts when another thread releases it."""
-    lock = threading.Lock()
-    lock.acquire()
-    return lock
+import greenlet
 
 
 @dataclass
 class _Worker:
     robot: str
     fn: Callable[[], Any]
-    thread: threading.Thread | None = None
+    glet: greenlet.greenlet | None = None
     done: bool = False
     result: Any = None
     error: BaseException | None = None
     stop: bool = False
-    turn: threading.Lock = field(default_factory=_baton)  # released: this robot's turn
 
 
 class Stopped(Exception):
-    """Raised in a robot's thread when the run is torn down (internal)."""
+    """Raised in a robot's skill when the run is torn down (internal)."""
 
 
 class Lockstep:
+    """The turns of the robots' skills; made, started, ticked and closed in one thread."""
+
     def __init__(self) -> None:
-        self._main = _baton()  # released: the main loop's turn
         self._workers: dict[str, _Worker] = {}
 
     @property
@@ -60,23 +55,20 @@ class Lockstep:
         if robot in self._workers:
             raise RuntimeError(f"{robot} already runs a skill")
         w = _Worker(robot, fn)
-        w.thread = threading.Thread(
-            target=self._body, args=(w,), name=f"robot-{robot}", daemon=True
-        )
+        w.glet = greenlet.greenlet(lambda: self._body(w), parent=greenlet.getcurrent())
         self._workers[robot] = w
-        w.thread.start()
 
     def owns(self, robot: str) -> bool:
-        """Whether the calling thread is ``robot``'s skill thread."""
+        """Whether the caller runs in ``robot``'s skill."""
         w = self._workers.get(robot)
-        return w is not None and threading.current_thread() is w.thread
+        return w is not None and greenlet.getcurrent() is w.glet
 
     def tick(self, robot: str) -> None:
-        """From ``robot``'s thread: its controls for this tick are set; wait for the next turn
+        """From ``robot``'s skill: its controls for this tick are set; wait for the next turn
         (after the physics has stepped)."""
         w = self._workers[robot]
-        self._main.release()
-        w.turn.acquire()
+        assert w.glet is not None and w.glet.parent is not None
+        w.glet.parent.switch()
         if w.stop:
             raise Stopped(robot)
 
@@ -86,34 +78,26 @@ class Lockstep:
         ended = []
         for robot in sorted(self._workers):
             w = self._workers[robot]
-            self._pass(robot)
+            assert w.glet is not None
+            w.glet.switch()
             if w.done:
                 ended.append((robot, w.result, w.error))
         for robot, _, _ in ended:
-            w = self._workers.pop(robot)
-            assert w.thread is not None
-            w.thread.join()
+            del self._workers[robot]
         return ended
 
-    def _pass(self, robot: str) -> None:
-        """``robot``'s turn; back here when it ticks or its skill ends."""
-        self._workers[robot].turn.release()
-        self._main.acquire()
-
     def _body(self, w: _Worker) -> None:
-        w.turn.acquire()
         try:
             w.result = w.fn()
-        except BaseException as e:  # handed to the main thread
+        except BaseException as e:  # handed to the main loop
             w.error = e
         w.done = True
-        self._main.release()
 
     def close(self) -> None:
-        """Stop every robot thread still waiting for a turn (their skills raise Stopped)."""
+        """Stop every robot's skill that is waiting for a turn (its tick raises Stopped); a
+        skill that never had a turn does not start."""
         for robot in list(self._workers):
-            self._workers[robot].stop = True
-            self._pass(robot)
             w = self._workers.pop(robot)
-            assert w.thread is not None
-            w.thread.join(timeout=5.0)
+            w.stop = True
+            if w.glet:  # started and not ended
+                w.glet.switch()
