@@ -9,9 +9,10 @@ state is never touched: rendering cannot change the physics.
 Frames are drawn in the order they were submitted; at most ``depth`` wait, after which
 :meth:`RenderWorker.submit` blocks (memory stays bounded when drawing is slower than physics).
 A waiting frame is its joint positions and camera (under a kilobyte), so the default lets the
-render thread, which runs at a lower priority, fall 3.2 simulated seconds behind (at ten frames
-a second) before the physics waits for it: with 4 the physics of the factory_small video run
-waited 2-3 s for frames on a busy machine, with 64 not at all.
+render thread, which runs at a lower priority, fall a minute of simulated time behind (at ten
+frames a second, half a megabyte) before the physics waits for it: on a busy machine the render
+thread gets less of a core than the physics, and with 32 the physics of the factory_small video
+run waited for it (with 4, 2-3 s); what is left at the end is drawn by :meth:`close`.
 """
 
 from __future__ import annotations
@@ -70,7 +71,7 @@ class RenderWorker:
         width: int,
         height: int,
         settings: RenderSettings | None = None,
-        depth: int = 32,
+        depth: int = 600,
     ) -> None:
         self.model, self.size, self.settings = model, (width, height), settings
         self.error: BaseException | None = None
