@@ -8,7 +8,7 @@ without waiting for its release: the skill waits near the station for its guard
 (:class:`~planner.execution.release.Release`), which the dispatcher releases as it would have started an unstaged one.
 ``sequential`` runs one step at a time in plan order. Time is one clock:
 
-- ``sim``: the physics. In parallel every running skill has a thread in lockstep with the
+- ``sim``: the physics. In parallel every running skill is a greenlet in lockstep with the
   stepping loop (:mod:`robots.sim.concurrent`): deterministic for a seed. Robot-robot contact
   fails the steps of the robots that touched. Sequential runs skills in this thread, as before.
 - ``symbolic``: a simulated clock. A step's skill runs (conditions, declared effects) when it is
