@@ -140,7 +140,7 @@ def context_fields(
     The scenes' floors are planes with a 5 cm rendering grid (MuJoCo's default), which is 32,000
     quads for a 10 x 8 m floor: with per-pixel lighting an image of them is the same to a few
     pixels as of a 0.5 m grid, and 40 % more work for Mesa's llvmpipe (a 480 x 360 video frame
-    of factory_small's floor: 16 against 10 ms of CPU). A plane's third size is its rendering
+    of factory_small's floor: 16 against 11 ms of CPU). A plane's third size is its rendering
     grid only."""
     glob, vq = model.vis.global_, model.vis.quality
     planes = model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE
