@@ -1,8 +1,9 @@
 """Rendering depth and segmentation images of a scene's cameras (and its keyframes' pictures),
 in one thread of its own.
 
-Skills run in threads of their own (one per skill call, :mod:`robots.sim.world.lockstep`) and an
-OpenGL context belongs to the thread that made it, so the images are drawn by one long-lived
+Skills run in the thread of whoever runs them (robots at once: the dispatcher's, each skill a
+greenlet, :mod:`robots.sim.world.lockstep`; the console runs each run in a thread of its own) and
+an OpenGL context belongs to the thread that made it, so the images are drawn by one long-lived
 thread per scene: it owns one OpenGL context, made on first use, whose offscreen buffer is the
 largest image asked for so far; an image of another size is drawn in a viewport of it (a
 context per image size cost 20-30 MB each with Mesa's llvmpipe). It keeps an ``MjData`` of its
@@ -26,7 +27,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from robots.sim.sensing.render import check_size, select_backend
+from robots.sim.sensing.render import check_size, context_fields, select_backend
 from robots.sim.sensing.worker import pose_state
 from robots.sim.world.offscreen import Quality
 
@@ -45,15 +46,10 @@ class _Context:
         from mujoco.rendering.classic import gl_context
 
         self.size, self.shadowsize = (width, height), shadowsize
-        glob, vq = model.vis.global_, model.vis.quality
-        saved = (glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples)
-        glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = width, height, shadowsize, 0
-        try:
+        with context_fields(model, (width, height), shadowsize, 0):
             self.gl = gl_context.GLContext(width, height)
             self.gl.make_current()
             self.con = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
-        finally:
-            glob.offwidth, glob.offheight, vq.shadowsize, vq.offsamples = saved
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self.con)
         self.con.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
         self.scene = mujoco.MjvScene(model, maxgeom=model.ngeom + model.nsite + SCENE_MARGIN)
