@@ -2,8 +2,8 @@
 
 Preconditions: object known in world model, object within reach, gripper empty.
 Execution: look at the object where it is believed to be, redetect it and update its pose (not
-seen there: it is missing; no camera can be turned to it: the pick fails before the arm moves
-towards it); open gripper; choose grasp and pregrasp; planned collision-free motion to the
+seen there, also with the arm home, out of the camera's way: it is missing; no camera can be
+turned to it: the pick fails before the arm moves towards it); open gripper; choose grasp and pregrasp; planned collision-free motion to the
 pregrasp; Cartesian motion into the grasp (distance or contact); close gripper; Cartesian lift
 normal to the surface.
 Postconditions: object in gripper, object not at its previous location.
@@ -127,6 +127,8 @@ class Pick(Skill):
         prims, b = ctx.primitives, call.binding
         looked = self._look(ctx, ctx.world.object_pose(b["object"]))
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
+        if b["object"] not in seen and looked and prims.move_arm_posture("home").ok:
+            seen = {d.object_id: d for d in prims.detect(b["surface"])}  # the arm hid it?
         if b["object"] not in seen and not looked:
             return _failed(PickFailure.OUT_OF_SIGHT, call)
         if b["object"] not in seen:

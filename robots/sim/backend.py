@@ -269,6 +269,8 @@ class SimBackend:
                 world.put_on(
                     d.object_id, d.surface, world.surface_pose(d.surface).inverse() @ d.pose
                 )
+            elif self._where_believed(world, d.object_id, d.pose):
+                seen.add(d.object_id)  # seen there, not fitted (partly hidden): not missing
         self._unseen.clear()
         if holding and world.held_by(ctx.robot) is None:
             self._adopt(world, ctx.robot)
@@ -277,8 +279,18 @@ class SimBackend:
             lost_hold = isinstance(loc, InGripper) and loc.robot == ctx.robot and not holding
             if obj.id in seen or not (lost_hold or isinstance(loc, OnSurface)):
                 continue
-            if lost_hold or prims.in_view(world.object_pose(obj.id)):
+            if lost_hold or prims.in_plain_view(world.object_pose(obj.id), obj.size):
                 self._lose(world, obj.id)
+
+    @staticmethod
+    def _where_believed(world: World, obj_id: str, pose: Pose) -> bool:
+        """Whether a detection with no surface (its box not fitted: partly hidden, its points'
+        centroid as position) lies within the object's diagonal of where the belief has it on
+        a surface: the object is there, its belief stays."""
+        obj = world.object(obj_id)
+        if not isinstance(obj.location, OnSurface):
+            return False
+        return world.object_pose(obj_id).distance(pose) <= float(np.linalg.norm(obj.size))
 
     def _held_by_someone(self, world: World, obj_id: str, pose: Pose) -> bool:
         """Whether a robot's closed gripper has the detected object between its fingers; the

@@ -59,6 +59,7 @@ PERCEPTION: tuple[Perception, ...] = ("images", "geometric")
 BASE_HOLD_GAIN = 5.0  # [1/s]: velocity command per unit of base pose error
 BASE_HOLD_CAP = np.array([0.05, 0.05, 0.1])  # [m/s, m/s, rad/s]
 LOOK_SAMPLES = 8  # head configurations checked against the arm on the way of a look
+SELF_HIDE_TOL = 1e-3  # [m] a hit this close to the point looked at is the point's own surface
 
 
 class SimPrimitives:
@@ -202,18 +203,71 @@ class SimPrimitives:
 
     def in_view(self, target: Pose) -> bool:
         """Whether ``target``'s position lies in the field of view of one of the robot's
-        cameras."""
+        cameras and, with image perception, is not hidden behind the robot's own body or what
+        it holds (the images see the arm: a part behind the gripper is not in them)."""
+        return any(self._sees(self._kinematics(), c, target.t) for c in self.cameras)
+
+    def in_plain_view(self, target: Pose, size: tuple[float, float, float]) -> bool:
+        """Whether a box of ``size`` (x, y, z) [m] at ``target`` would be seen whole: its centre
+        in view (:meth:`in_view`) and, with image perception, none of its sample points (centre
+        and corners pulled 20 % in) behind the robot's own body for a camera that frames it.
+        Where the arm hides a part of it, the images may not show it: not seeing it there says
+        nothing about whether it is there."""
+        if not self.in_view(target):
+            return False
+        if self.eyes is None:
+            return True
+        d, half = self._kinematics(), 0.8 * np.asarray(size) / 2
+        signs = np.array([(a, b, c) for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)])
+        points = np.vstack([target.t, (signs * half) @ target.rotation.T + target.t])  # (9, 3)
+        return any(
+            self._sees(d, c, target.t)
+            and not any(self._hidden_by_self(d, c, p, True) for p in points)
+            for c in self.cameras
+        )
+
+    def _framed(self, target: Pose) -> bool:
+        """Whether ``target``'s position lies in the field of view of one of the cameras."""
         d, point = self._kinematics(), target.t
         return any(
             perception.in_view(self.model, d, perception.Camera(c), point) for c in self.cameras
         )
 
+    def _sees(
+        self, d: mujoco.MjData, cam: int, point: NDArray[np.float64], held: bool = True
+    ) -> bool:
+        """Whether camera ``cam`` (kinematics of ``d`` current) frames ``point`` (3,) and, with
+        image perception, the robot's own geoms (and, if ``held``, its held object) do not
+        hide it."""
+        if not perception.in_view(self.model, d, perception.Camera(cam), point):
+            return False
+        return self.eyes is None or not self._hidden_by_self(d, cam, point, held)
+
+    def _hidden_by_self(
+        self, d: mujoco.MjData, cam: int, point: NDArray[np.float64], held: bool
+    ) -> bool:
+        """Whether the first thing on the ray from camera ``cam`` to ``point`` (3,), short of
+        it, is the robot's own body or (``held``) the object it holds."""
+        eye = d.cam_xpos[cam]
+        ray = np.asarray(point, dtype=float) - eye
+        dist = float(np.linalg.norm(ray))
+        if dist < 1e-6:
+            return False
+        g, t = perception.first_hit(self.model, d, eye, ray / dist, frozenset())
+        if g < 0 or t >= dist - SELF_HIDE_TOL:
+            return False
+        own = {int(b) for b in self.handle.body_ids}
+        if held and self.attached is not None:
+            own.add(int(self.scene.object_body(self.attached[0])))
+        return int(self.model.geom_bodyid[g]) in own
+
     def look_at(self, target: Pose, *, timeout_s: float = 2.0) -> ViewStatus:
         """Servo the joints that carry the main camera (the PR2's head pan and tilt; none on a
         fixed camera) to point it at ``target``'s position (:mod:`robots.sim.sensing.gaze`),
         wait until they settle (at most ``timeout_s`` of simulated time), then whether the point
-        is in view of one of the robot's cameras (BLOCKED: not, and the head stopped short of
-        its aim not to touch the arm)."""
+        is in view of one of the robot's cameras (:meth:`in_view`; BLOCKED: not, and the head
+        stopped short of its aim not to touch the arm, or the point is framed but the robot's
+        own arm hides it: a fixed camera behind the arm)."""
         blocked = False
         if not self.gaze.fixed:
             q0 = self.data.qpos[self.gaze.qadr].copy()
@@ -224,13 +278,16 @@ class SimPrimitives:
             self._settle_extras(timeout_s)
         if self.in_view(target):
             return ViewStatus.IN_VIEW
-        return ViewStatus.BLOCKED if blocked else ViewStatus.OUT_OF_VIEW
+        if blocked or self._framed(target):  # framed but hidden: the arm is in the way
+            return ViewStatus.BLOCKED
+        return ViewStatus.OUT_OF_VIEW
 
     def could_see(self, base: Pose, target: Pose) -> bool:
         """Whether ``target``'s position would be in view with the base at ``base`` (a floor
         pose), torso and arm in the home posture and the camera turned to it (the pick's look
-        from its dock). A kinematic check: the simulation is not touched, the head's contacts
-        with the arm are not checked (at home the arm is out of the camera's way)."""
+        from its dock), not hidden behind the robot's own body there (image perception: what
+        the images would frame). A kinematic check: the simulation is not touched, the head's
+        contacts with the arm are not checked, nor what it holds now (it will have put it down)."""
         point = np.asarray(target.position, dtype=float)
         d, h = self._scratch(), self.handle
         d.qpos[h.base_qpos] = (base.position[0], base.position[1], base.yaw)
@@ -239,9 +296,7 @@ class SimPrimitives:
         for j, adr in zip(h.profile.extra_joints, h.extra_qpos, strict=True):
             d.qpos[adr] = home.get(j, d.qpos[adr])
         gaze.aim(self.model, d, self.gaze, point)  # leaves d at the aimed configuration
-        return any(
-            perception.in_view(self.model, d, perception.Camera(c), point) for c in self.cameras
-        )
+        return any(self._sees(d, c, point, held=False) for c in self.cameras)
 
     def _clear_turn(self, q0: NDArray[np.float64], q1: NDArray[np.float64]) -> NDArray[np.float64]:
         """How far (k,) the camera joints may turn on the way from ``q0`` towards ``q1`` before

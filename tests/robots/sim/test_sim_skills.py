@@ -14,7 +14,7 @@ from domain.world.pose import Pose
 from planner.bench.sim.trials import TOLERANCE, run_trial
 from planner.execution.backends import BackendOptions, make_backend
 from planner.execution.executor import Executor
-from planner.execution.session import open_session
+from planner.execution.session import SKILL_PROFILES, open_session
 from skills.context import SkillContext
 from skills.faults import FaultPlan
 from skills.library import get_skill
@@ -162,3 +162,28 @@ def test_parts_at_the_edges_of_the_view_are_picked_and_placed_without_a_replan()
     for part in ("near_part", "right_part"):  # the physics agrees
         local = world.surface_pose("shelf").inverse() @ backend.scene.object_pose(part)
         assert world.surface("shelf").contains(*local.position[:2])
+
+
+@pytest.mark.sim
+def test_a_part_the_little_helpers_carried_gripper_hides_is_not_lost_and_is_picked():
+    """After a drive the arm is in transport, its gripper before the fixed mast camera: a part
+    it hides is not in view (the look says the arm is in the way), the belief keeps it, and the
+    pick takes the arm home, sees it and picks it (4-robot warehouse floor, seed 2: part 7 was
+    called missing)."""
+    from skills.primitives import ViewStatus
+    from tests.robots.sim_worlds import table_world, table_xy
+
+    x, y = table_xy(1.213, 1.21)  # 21 cm ahead of the station point, 21 cm to its left
+    world = table_world("little_helper", {"part": (x, y, (0.051, 0.091, 0.119), 0.5)}, height=0.66)
+    backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 2))
+    prims = backend.primitives("r1")
+    assert prims.move_arm_posture("transport").ok
+    part = backend.scene.object_pose("part")
+    assert not prims.in_view(part)
+    assert prims.look_at(part) is ViewStatus.BLOCKED
+    ctx = SkillContext(world, "r1", backend.profiles["little_helper"], backend)
+    pick = get_skill("pick")
+    result = pick.run(ctx, pick.bind(ctx, object="part"))
+    assert result.ok, result.describe()
+    assert isinstance(world.object("part").location, InGripper)
+    assert prims.gripper_state().holding
