@@ -17,7 +17,7 @@ from typing import ClassVar
 import mujoco
 
 from domain.world.pose import Pose
-from robots.sim.base import ahead
+from robots.sim.base import ahead, routes
 from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Driver, Halt, HaltKind, TickKind
 from robots.sim.base.legs import Leg, LegPlan, LegStatus, length
 from robots.sim.base.obstacles import first_in_way, wait_for, yields_to
@@ -30,6 +30,7 @@ log = logging.getLogger(__name__)
 MOVED_M = 0.5  # [m] the others moved this much since the last look for a shorter way
 SHORTER_M = 1.5  # [m] a shorter way is taken on the way when it saves this much ...
 SHORTER = 0.8  # ... and is at most this fraction of what is left of the route
+SOONER_S = 2.0  # [s] or when the route estimate (its turns in place too) saves this much
 
 StepHook = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
@@ -224,7 +225,9 @@ class Navigation:
     def _shorter(self, s: float) -> bool:
         """Once the other robots moved ``MOVED_M`` since the last look, plan again from here:
         True (the new legs are next) when they are shorter than what is left of the route
-        (``s`` [m] along the leg driven now) by ``SHORTER_M`` and by the factor ``SHORTER``."""
+        (``s`` [m] along the leg driven now) by ``SHORTER_M`` and by the factor ``SHORTER``, or
+        sooner by ``SOONER_S`` by the route estimate's laws (a detour round a robot that has
+        left since costs its stops and turns in place more than its length)."""
         now = ahead.others_at(self.scene, self.robot_id)
         if not ahead.moved(self._seen, now, MOVED_M):
             return False
@@ -233,13 +236,22 @@ class Navigation:
         if not plan.ok:
             return False
         left = length(self.legs[self.k :]) - s
-        if plan.length >= min(left - SHORTER_M, SHORTER * left):
+        profile, heading = (
+            self.scene.robot(self.robot_id).profile,
+            self.scene.base_pose(self.robot_id).yaw,
+        )
+        old = routes.legs_time(profile, self.legs[self.k :], heading, self.goal.yaw, s).time_s
+        new = routes.legs_time(profile, plan.legs, heading, self.goal.yaw).time_s
+        shorter = plan.length < min(left - SHORTER_M, SHORTER * left)
+        if not shorter and new > old - SOONER_S:
             return False
         log.info(
-            "navigate %s: a shorter way is free (%.1f m, not %.1f m)",
+            "navigate %s: a shorter way is free (%.1f m in %.1f s, not %.1f m in %.1f s)",
             self.robot_id,
             plan.length,
+            new,
             left,
+            old,
         )
         self._next = list(plan.legs)
         return True

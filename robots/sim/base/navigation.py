@@ -17,8 +17,9 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
   there when this one is (its velocity held; robots give way by id, :func:`obstacles.crossing`):
   brake, then WAIT (at most ``waits`` times), else REROUTE. Once the others have moved
   (``MOVED_M``), plan again from here and, when that way is much shorter than what is left
-  (``SHORTER_M``, ``SHORTER``), SHORTCUT to it (at most ``shortcuts`` times): a route round a
-  robot that stood in the way and has left since is a detour.
+  (``SHORTER_M``, ``SHORTER``) or sooner by the route estimate (``SOONER_S``: its stops and
+  turns in place count), SHORTCUT to it (at most ``shortcuts`` times): a route round a robot
+  that stood in the way and has left since is a detour.
 - WAIT: stand while the robot is in the way ahead (at most ``wait_s``); the way ahead
   (``clear_ahead``) free again: DRIVE on along the same route; the robot stood still
   (``still_s``) or the wait ran out: REROUTE. Of two robots waiting for each other, the one

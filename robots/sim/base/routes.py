@@ -15,6 +15,7 @@ docking leg included), and a differential base settles its heading on the goal. 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from domain.world.model import World
@@ -97,10 +98,24 @@ def _layout_key(world: World) -> tuple[object, ...]:
 
 
 def _estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> RouteEstimate:
+    return legs_time(profile, _cached_legs(world, profile, start, goal), start.yaw, goal.yaw)
+
+
+def legs_time(
+    profile: SimProfile,
+    route: Sequence[Leg],
+    heading: float,
+    goal_yaw: float,
+    driven: float = 0.0,
+) -> RouteEstimate:
+    """Length, in-place turning and time of driving ``route`` from rest at heading ``heading``
+    [rad] onto a goal heading ``goal_yaw`` [rad], by the driver's laws (the module docstring);
+    ``driven`` [m] of the first leg already behind the base (what is left of a route on the
+    way: navigation compares it with a new route, :mod:`robots.sim.base.machine`)."""
     lim, holonomic = profile.base_limits, profile.holonomic
-    length, turn, t, heading = 0.0, 0.0, 0.0, start.yaw
-    for leg in _cached_legs(world, profile, start, goal):
-        bend = _bend(heading, leg.heading(end=False))
+    length, turn, t = 0.0, 0.0, 0.0
+    for k, leg in enumerate(route):
+        bend = _bend(heading, leg.heading(end=False)) if not (k == 0 and driven > 0) else 0.0
         if leg.final and not holonomic:  # faces along the docking leg first
             tol = speed.ALIGN_TOL
         else:
@@ -111,11 +126,12 @@ def _estimate(world: World, profile: SimProfile, start: Pose, goal: Pose) -> Rou
         end_tol = (
             speed.END_TOL_FINAL if leg.final else speed.END_TOL_STOP if leg.stop else speed.END_TOL
         )
-        length += leg.length
-        t += speed.leg_time(leg.length, end_tol, leg.final, lim)
+        rest = max(leg.length - (driven if k == 0 else 0.0), 0.0)
+        length += rest
+        t += speed.leg_time(rest, end_tol, leg.final, lim)
         heading = leg.heading(end=True)
     if not holonomic:  # settles its heading on the goal, from within the alignment at least
-        bend = max(_bend(heading, goal.yaw), speed.ALIGN_TOL)
+        bend = max(_bend(heading, goal_yaw), speed.ALIGN_TOL)
         turn += bend
         t += speed.turn_time(bend, speed.SETTLE_YAW_TOL, lim)
     return RouteEstimate(length, turn, t)
