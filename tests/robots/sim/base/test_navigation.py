@@ -20,6 +20,7 @@ from domain.world.entities import Obstacle
 from domain.world.pose import Pose
 from robots.profiles import get_profile
 from robots.sim.base import routes, speed
+from robots.sim.base.machine import SHORTER_M
 from robots.sim.base.navigation import NavConfig, Navigation, NavStep, navigate, plan_legs
 from robots.sim.base.obstacles import heading_for
 from robots.sim.base.phases import Phase
@@ -371,3 +372,28 @@ def test_a_route_round_a_robot_that_has_left_is_shortened_on_the_way() -> None:
     assert result is not None and result.status is NavStatus.ARRIVED, result
     assert trace.order == [DRIVE, SHORTCUT, DRIVE, SETTLE, DONE]  # round the top, then the door
     assert at_wall and 4.2 < at_wall[0] < 5.8
+
+
+@pytest.mark.sim
+def test_a_detour_that_costs_turns_more_than_length_is_left_once_its_robot_has_gone() -> None:
+    # The PR2 stands beside the Little Helper's straight way to table C: the route round it is
+    # hardly longer (under the 1.5 m a length rule asks) but stops to turn in place; once the
+    # PR2 has driven off (1 s in), the Little Helper takes the straight way and arrives within
+    # 15% of the route estimate's time on the empty floor.
+    scene = build_scene(two_robot_world())
+    goal = _goal(scene, "lh", "table_c_station")
+    estimate = _estimate_s(scene, "lh", goal)
+    straight = plan_legs(scene, "lh", goal, NavConfig())
+    _move_base(scene, "pr2", 4.0, 5.3)
+    detour = plan_legs(scene, "lh", goal, NavConfig())
+    assert detour.ok and detour.length < straight.length + SHORTER_M
+    assert detour.legs[0].stop  # a sharp bend round the PR2
+
+    def leave(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if 1.0 < data.time < 1.1:
+            _move_base(scene, "pr2", 9.5, 0.6)  # it drove off (moved by hand)
+
+    trace = _trace(scene, "lh", goal, on_step=leave)
+    assert trace.result is not None and trace.result.status is NavStatus.ARRIVED, trace.result
+    assert SHORTCUT in trace.order
+    assert scene.time < 1.15 * estimate  # kept round where the PR2 stood: 1.23x
