@@ -115,7 +115,7 @@ class NavigationResult:
 class ViewStatus(Enum):
     IN_VIEW = "in_view"  # the point lies in the field of view of one of the robot's cameras
     OUT_OF_VIEW = "out_of_view"  # no camera can be turned to it from where the robot stands
-    BLOCKED = "blocked"  # the camera stopped turning short of it: the arm is in its way
+    BLOCKED = "blocked"  # the arm is in its way (the camera stopped short of it, or it hides it)
 
 
 @dataclass(frozen=True)
@@ -136,7 +136,8 @@ class Primitives(Protocol):
 
     def in_view(self, target: Pose) -> bool:
         """Whether the position of ``target`` (world) lies in the field of view of one of the
-        robot's cameras now (occlusion not checked)."""
+        robot's cameras now, not hidden behind the robot's own body where its sensing sees that
+        (occlusion by anything else not checked)."""
         ...
 
     def look_at(self, target: Pose, *, timeout_s: float = 2.0) -> ViewStatus:

@@ -203,8 +203,9 @@ class SimPrimitives:
 
     def in_view(self, target: Pose) -> bool:
         """Whether ``target``'s position lies in the field of view of one of the robot's
-        cameras (what hides it not checked: :meth:`in_plain_view`)."""
-        return self._framed(target)
+        cameras and, with image perception, is not hidden behind the robot's own body or what
+        it holds (the images see the arm: a part behind the gripper is not in them)."""
+        return any(self._sees(self._kinematics(), c, target.t) for c in self.cameras)
 
     def in_plain_view(self, target: Pose, size: tuple[float, float, float]) -> bool:
         """Whether a box of ``size`` (x, y, z) [m] at ``target`` would be seen whole: its centre
@@ -212,7 +213,7 @@ class SimPrimitives:
         and corners pulled 20 % in) behind the robot's own body for a camera that frames it.
         Where the arm hides a part of it, the images may not show it: not seeing it there says
         nothing about whether it is there."""
-        if not self._framed(target):
+        if not self.in_view(target):
             return False
         if self.eyes is None:
             return True
@@ -264,8 +265,9 @@ class SimPrimitives:
         """Servo the joints that carry the main camera (the PR2's head pan and tilt; none on a
         fixed camera) to point it at ``target``'s position (:mod:`robots.sim.sensing.gaze`),
         wait until they settle (at most ``timeout_s`` of simulated time), then whether the point
-        is in view of one of the robot's cameras (BLOCKED: not, and the head stopped short of
-        its aim not to touch the arm)."""
+        is in view of one of the robot's cameras (:meth:`in_view`; BLOCKED: not, and the head
+        stopped short of its aim not to touch the arm, or the point is framed but the robot's
+        own arm hides it: a fixed camera behind the arm)."""
         blocked = False
         if not self.gaze.fixed:
             q0 = self.data.qpos[self.gaze.qadr].copy()
@@ -276,7 +278,9 @@ class SimPrimitives:
             self._settle_extras(timeout_s)
         if self.in_view(target):
             return ViewStatus.IN_VIEW
-        return ViewStatus.BLOCKED if blocked else ViewStatus.OUT_OF_VIEW
+        if blocked or self._framed(target):  # framed but hidden: the arm is in the way
+            return ViewStatus.BLOCKED
+        return ViewStatus.OUT_OF_VIEW
 
     def could_see(self, base: Pose, target: Pose) -> bool:
         """Whether ``target``'s position would be in view with the base at ``base`` (a floor

@@ -167,9 +167,10 @@ def test_parts_at_the_edges_of_the_view_are_picked_and_placed_without_a_replan()
 @pytest.mark.sim
 def test_a_part_the_little_helpers_carried_gripper_hides_is_not_lost_and_is_picked():
     """After a drive the arm is in transport, its gripper before the fixed mast camera: a part
-    it hides is not in plain view, the belief keeps it, and the pick, not seeing it, takes the
-    arm home, sees it and picks it (4-robot warehouse floor, seed 2: part 7 was called
-    missing)."""
+    it hides is not in view (the look says the arm is in the way), the belief keeps it, and the
+    pick takes the arm home, sees it and picks it (4-robot warehouse floor, seed 2: part 7 was
+    called missing)."""
+    from skills.primitives import ViewStatus
     from tests.robots.sim_worlds import table_world, table_xy
 
     x, y = table_xy(1.213, 1.21)  # 21 cm ahead of the station point, 21 cm to its left
@@ -178,8 +179,8 @@ def test_a_part_the_little_helpers_carried_gripper_hides_is_not_lost_and_is_pick
     prims = backend.primitives("r1")
     assert prims.move_arm_posture("transport").ok
     part = backend.scene.object_pose("part")
-    assert prims.in_view(part) and not prims.in_plain_view(part, (0.051, 0.091, 0.119))
-    assert "part" not in {d.object_id for d in prims.detect("table")}  # not fitted
+    assert not prims.in_view(part)
+    assert prims.look_at(part) is ViewStatus.BLOCKED
     ctx = SkillContext(world, "r1", backend.profiles["little_helper"], backend)
     pick = get_skill("pick")
     result = pick.run(ctx, pick.bind(ctx, object="part"))
