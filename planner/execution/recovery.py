@@ -47,7 +47,6 @@ class Recovery:
         self.searched: set[str] = set()  # stations searched this run
         self.last_scan_s = 0.0
         self.failures: Counter[tuple[str, ...]] = Counter()  # (skill, robot, target, how)
-        self.missed: dict[str, str] = {}  # object -> the robot whose pick did not see it
 
     # never the same failed call again ----------------------------------------------------------
     def learn(self, failed: SkillResult | None) -> str | None:
@@ -69,9 +68,6 @@ class Recovery:
         self.failures[key] += 1
         tried = 0 if failed.outcome is Outcome.PRECONDITION_FAILED else self.failures[key]
         conditions = {c.name for c in failed.failed_conditions}
-        obj = world.objects.get(target)
-        if failed.call.skill == "pick" and obj is not None and isinstance(obj.location, Missing):
-            self.missed[target] = robot  # it looked from where it picks and did not see it
         if failed.call.skill == "pick" and (
             (isinstance(failure, PickFailed) and failure.kind in UNREACHABLE_PICKS)
             or OBJECT_WITHIN_REACH.name in conditions
@@ -179,21 +175,9 @@ class Recovery:
             if world.robot(robot).station in stations - {None}:
                 ctx = self.ex.context(robot)
                 self.ex.run_call(get_skill("scan").bind(ctx, back=LOOK_BACK), attempt=-1)
-                self._blame_view(robot, missing)
                 if not any(isinstance(world.object(m).location, Missing) for m in missing):
                     return True
         return False
-
-    def _blame_view(self, robot: str, missing: list[str]) -> None:
-        """What ``robot``'s pick did not see from its dock and its scan from a step back found:
-        out of its view where it picks (its camera misses it there), so the next plan gives it
-        to another robot."""
-        world = self.ex.world
-        for m in missing:
-            found = not isinstance(world.object(m).location, Missing)
-            if found and self.missed.get(m) == robot:
-                log.info("%s: not seen from %s's dock, seen from a step back", m, robot)
-                world.out_of_reach.add((robot, m))
 
     def _look_at_robots(self, missing: list[str]) -> bool:
         """Every robot senses its gripper and looks at its platform and around it (a scan where

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from domain.errors import BadInputError
-from domain.world.entities import InGripper, Missing, OnSurface
+from domain.world.entities import InGripper, OnSurface
 from domain.world.model import World
 from domain.world.pose import Pose
 from robots.sim.arm import approach
@@ -82,7 +82,6 @@ class SimBackend:
         self._origin: dict[str, OnSurface] = {}  # where held objects were last known to rest
         self._reach_solvers: dict[str, IKSolver] = {}
         self._handled: dict[str, str] = {}  # robot -> the object of its last pick or place
-        self._missing: dict[str, set[str]] = {}  # robot -> objects missing as its step began
 
     def reach_ik(
         self, robot_id: str, base: Pose, targets: Sequence[Pose], touching: Collection[str] = ()
@@ -255,7 +254,6 @@ class SimBackend:
             for fault in self.faults.due(self.step, call.skill):
                 self._inject(fault, ctx, call, BEFORE)
         prims, world = self.prims[ctx.robot], ctx.world
-        found = self._found_by_step(world, ctx.robot, phase)
         base = prims.base_pose()
         world.move_robot(ctx.robot, base, self._station_at(world, ctx.profile, base))
         world.set_tool(ctx.robot, prims.tool_pose())
@@ -279,26 +277,10 @@ class SimBackend:
         for obj in list(world.objects.values()):
             loc = obj.location
             lost_hold = isinstance(loc, InGripper) and loc.robot == ctx.robot and not holding
-            if obj.id in seen | found or not (lost_hold or isinstance(loc, OnSurface)):
+            if obj.id in seen or not (lost_hold or isinstance(loc, OnSurface)):
                 continue
             if lost_hold or prims.in_plain_view(world.object_pose(obj.id), obj.size):
                 self._lose(world, obj.id)
-        if phase == "pre":
-            missing = {o.id for o in world.objects.values() if isinstance(o.location, Missing)}
-            self._missing[ctx.robot] = missing
-
-    def _found_by_step(self, world: World, robot: str, phase: Phase) -> set[str]:
-        """After a step (``phase`` "post"): the objects missing when it began that its own
-        detections put back on a surface (a scan from a step back saw what the view from where
-        it returned to does not show): found, not lost again by the look after it."""
-        if phase != "post":
-            return set()
-        before = self._missing.pop(robot, set())
-        return {
-            o
-            for o in before
-            if o in world.objects and isinstance(world.objects[o].location, OnSurface)
-        }
 
     @staticmethod
     def _where_believed(world: World, obj_id: str, pose: Pose) -> bool:
