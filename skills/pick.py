@@ -3,9 +3,9 @@
 Preconditions: object known in world model, object within reach, gripper empty.
 Execution: look at the object where it is believed to be, redetect it and update its pose (not
 seen there, also with the arm home, out of the camera's way: it is missing; no camera can be
-turned to it: the pick fails before the arm moves towards it); open gripper; choose grasp and pregrasp; planned collision-free motion to the
-pregrasp; Cartesian motion into the grasp (distance or contact); close gripper; Cartesian lift
-normal to the surface.
+turned to it: the pick fails before the arm moves towards it); open gripper; choose grasp and
+pregrasp; planned collision-free motion to the pregrasp; Cartesian motion into the grasp
+(distance or contact); close gripper; Cartesian lift normal to the surface.
 Postconditions: object in gripper, object not at its previous location.
 """
 

@@ -27,30 +27,19 @@ from lab.environments import Environment
 from lab.experiment import Experiment
 
 from planner.bench.fleet import FleetRow, Floor, Settings, format_table, measure, write
-from planner.bench.planning.lab import ROW, STEPS, add_steps, name_run, row_parser, run_steps
+from planner.bench.planning.lab import (
+    PLACES,
+    ROW,
+    STEPS,
+    add_steps,
+    name_run,
+    row_parser,
+    run_steps,
+    write_experiment,
+)
 
 ALGORITHM = "bench-fleet"
 LAB_SLACK_S = 300.0  # [s] lab's wall-clock limit: the floor's planner limits plus this backstop
-
-SCRIPT = '''#! /usr/bin/env python
-"""Downward Lab experiment written by `skillplan bench fleet --lab`. Run steps with
-`python experiment.py build start parse fetch summarize` (or --all). On a Slurm cluster, replace
-ENVIRONMENT by a SlurmEnvironment subclass and run the same steps; see skillplan's docs/benchmarks.md."""
-
-from pathlib import Path
-
-from lab.environments import LocalEnvironment
-
-from planner.bench.fleet_lab import build_experiment
-
-ENVIRONMENT = LocalEnvironment(processes={jobs!r})
-
-HERE = Path(__file__).resolve().parent
-exp = build_experiment(
-    {floors!r}, {timeout!r}, {temporal!r}, {replan!r}, HERE / "exp", HERE, ENVIRONMENT
-)
-exp.run_steps()
-'''
 
 
 def build_experiment(
@@ -111,13 +100,10 @@ def job(argv: Sequence[str]) -> int:
 
 def write_script(out: Path, floors: Sequence[Floor], jobs: int, settings: Settings) -> Path:
     """``out/experiment.py``: the experiment for ``floors`` (absolute paths: it runs anywhere)."""
-    script = out.resolve() / "experiment.py"
-    text = SCRIPT.format(
-        jobs=jobs, floors=[(f.robots, f.goals, f.seed) for f in floors],
-        timeout=settings.timeout_s, temporal=settings.temporal_timeout_s, replan=settings.replan,
-    )  # fmt: skip
-    script.write_text(text, encoding="utf-8")
-    return script
+    at = [(f.robots, f.goals, f.seed) for f in floors]
+    s = settings
+    args = f"{at!r}, {s.timeout_s!r}, {s.temporal_timeout_s!r}, {s.replan!r}, {PLACES}"
+    return write_experiment(out, "bench fleet --lab", "planner.bench.fleet_lab", jobs, args)
 
 
 __all__ = ["STEPS", "build_experiment", "job", "rows_of", "run_steps", "summarize", "write_script"]

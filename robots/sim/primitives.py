@@ -15,6 +15,7 @@ the base to the navigation controller and parks it again where it arrives.
 
 from __future__ import annotations
 
+import functools
 import logging
 from collections.abc import Callable
 from typing import Literal
@@ -173,10 +174,16 @@ class SimPrimitives:
         for oid, body in self.scene.object_bodies.items():
             sx, sy, sz = self.scene.world.objects[oid].size
             targets.append(perception.Target(oid, body, (sx / 2, sy / 2, sz / 2)))
-        robot = frozenset(int(b) for b in self.handle.body_ids)
         cams = [perception.Camera(c) for c in self.cameras]
         return perception.detect(
-            self.model, d, cams, targets, robot, self._surface_geoms(), self.rng, surface=surface
+            self.model,
+            d,
+            cams,
+            targets,
+            self._own_bodies,
+            self._surface_geoms(),
+            self.rng,
+            surface=surface,
         )
 
     def _detect_in_images(self, d: mujoco.MjData, surface: str | None) -> tuple[Detection, ...]:
@@ -213,10 +220,8 @@ class SimPrimitives:
         and corners pulled 20 % in) behind the robot's own body for a camera that frames it.
         Where the arm hides a part of it, the images may not show it: not seeing it there says
         nothing about whether it is there."""
-        if not self.in_view(target):
-            return False
         if self.eyes is None:
-            return True
+            return self.in_view(target)
         d, half = self._kinematics(), 0.8 * np.asarray(size) / 2
         signs = np.array([(a, b, c) for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)])
         points = np.vstack([target.t, (signs * half) @ target.rotation.T + target.t])  # (9, 3)
@@ -225,6 +230,11 @@ class SimPrimitives:
             and not any(self._hidden_by_self(d, c, p, True) for p in points)
             for c in self.cameras
         )
+
+    @functools.cached_property
+    def _own_bodies(self) -> frozenset[int]:
+        """The ids of the robot's own bodies."""
+        return frozenset(int(b) for b in self.handle.body_ids)
 
     def _framed(self, target: Pose) -> bool:
         """Whether ``target``'s position lies in the field of view of one of the cameras."""
@@ -256,10 +266,12 @@ class SimPrimitives:
         g, t = perception.first_hit(self.model, d, eye, ray / dist, frozenset())
         if g < 0 or t >= dist - SELF_HIDE_TOL:
             return False
-        own = {int(b) for b in self.handle.body_ids}
-        if held and self.attached is not None:
-            own.add(int(self.scene.object_body(self.attached[0])))
-        return int(self.model.geom_bodyid[g]) in own
+        body = int(self.model.geom_bodyid[g])
+        if body in self._own_bodies:
+            return True
+        return (
+            held and self.attached is not None and body == self.scene.object_body(self.attached[0])
+        )
 
     def look_at(self, target: Pose, *, timeout_s: float = 2.0) -> ViewStatus:
         """Servo the joints that carry the main camera (the PR2's head pan and tilt; none on a

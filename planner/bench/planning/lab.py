@@ -35,7 +35,7 @@ ROW = "row.json"
 LAB_SLACK_S = 120.0  # lab's own wall-clock limit is the job's limit plus this backstop [s]
 
 SCRIPT = '''#! /usr/bin/env python
-"""Downward Lab experiment written by `skillplan bench lab`. Run steps with
+"""Downward Lab experiment written by `skillplan {command}`. Run steps with
 `python experiment.py build start parse fetch summarize` (or --all). On a Slurm cluster, replace
 ENVIRONMENT by a SlurmEnvironment subclass and run the same steps; see skillplan's docs/benchmarks.md."""
 
@@ -43,16 +43,27 @@ from pathlib import Path
 
 from lab.environments import LocalEnvironment
 
-from planner.bench.planning.lab import build_experiment
+from {module} import build_experiment
 
 ENVIRONMENT = LocalEnvironment(processes={jobs!r})
 
 HERE = Path(__file__).resolve().parent
-exp = build_experiment(
-    Path({suite!r}), {planners!r}, {timeout!r}, {memory!r}, HERE / "exp", HERE, ENVIRONMENT
-)
+exp = build_experiment({args})
 exp.run_steps()
 '''
+
+
+PLACES = 'HERE / "exp", HERE, ENVIRONMENT'  # build_experiment's path, results, environment
+
+
+def write_experiment(out: Path, command: str, module: str, jobs: int, args: str) -> Path:
+    """``out/experiment.py``: the Downward Lab experiment that ``skillplan {command}`` writes,
+    calling ``module``'s ``build_experiment(args)`` (``args``: its arguments as Python text, the
+    names ``HERE``, the script's folder, and ``ENVIRONMENT`` in scope) on ``jobs`` processes."""
+    script = out.resolve() / "experiment.py"
+    text = SCRIPT.format(command=command, module=module, jobs=jobs, args=args)
+    script.write_text(text, encoding="utf-8")
+    return script
 
 
 def build_experiment(
@@ -142,13 +153,9 @@ def write_script(
     out: Path, suite: Path, planners: Sequence[str], jobs: int, timeout_s: float, memory_mb: int
 ) -> Path:
     """``out/experiment.py``: the experiment for ``suite`` (absolute paths, so it runs anywhere)."""
-    script = out.resolve() / "experiment.py"
-    text = SCRIPT.format(
-        jobs=jobs, suite=str(suite.resolve()), planners=tuple(planners),
-        timeout=timeout_s, memory=memory_mb,
-    )  # fmt: skip
-    script.write_text(text, encoding="utf-8")
-    return script
+    at = str(suite.resolve())
+    args = f"Path({at!r}), {tuple(planners)!r}, {timeout_s!r}, {memory_mb!r}, {PLACES}"
+    return write_experiment(out, "bench lab", "planner.bench.planning.lab", jobs, args)
 
 
 def run_steps(script: Path) -> int:

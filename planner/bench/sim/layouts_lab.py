@@ -19,28 +19,17 @@ from pathlib import Path
 from lab.environments import Environment
 from lab.experiment import Experiment
 
-from planner.bench.planning.lab import ROW, add_steps, name_run, row_parser
+from planner.bench.planning.lab import (
+    PLACES,
+    ROW,
+    add_steps,
+    name_run,
+    row_parser,
+    write_experiment,
+)
 from planner.bench.sim.layouts import LayoutJob, format_table, run_job, write_csv
 
 JOB_LIMIT_S = 1800.0  # lab's wall-clock backstop per layout [s]
-
-SCRIPT = '''#! /usr/bin/env python
-"""Downward Lab experiment written by `skillplan bench layouts --lab`. Run its steps with
-`python experiment.py build start parse fetch summarize`. On a Slurm cluster, replace
-ENVIRONMENT by a SlurmEnvironment subclass and run the same steps; see skillplan's docs/benchmarks.md."""
-
-from pathlib import Path
-
-from lab.environments import LocalEnvironment
-
-from planner.bench.sim.layouts_lab import build_experiment
-
-ENVIRONMENT = LocalEnvironment(processes={jobs!r})
-
-HERE = Path(__file__).resolve().parent
-exp = build_experiment({seeds!r}, HERE / "exp", HERE, ENVIRONMENT, {concurrency!r})
-exp.run_steps()
-'''
 
 
 def build_experiment(
@@ -86,10 +75,8 @@ def job(argv: Sequence[str]) -> int:
 
 
 def write_script(out: Path, seeds: Sequence[int], jobs: int, concurrency: str = "parallel") -> Path:
-    script = out.resolve() / "experiment.py"
-    text = SCRIPT.format(jobs=jobs, seeds=list(seeds), concurrency=concurrency)
-    script.write_text(text, encoding="utf-8")
-    return script
+    args = f"{list(seeds)!r}, {PLACES}, {concurrency!r}"
+    return write_experiment(out, "bench layouts --lab", "planner.bench.sim.layouts_lab", jobs, args)
 
 
 if __name__ == "__main__" and sys.argv[1:2] == ["job"]:
