@@ -21,10 +21,40 @@ from numpy.typing import NDArray
 from domain.world.pose import Pose
 from skills.floor import FloorMap, Points, footprint_points
 
+LEG_CHUNK = 8  # footprints checked at once along a leg
+CUSHION = 0.01  # [m] kept over the reach when leaving out rectangles (:func:`within`)
+FOOT_STEP = 0.05  # [m] spacing of the points footprint_points covers a footprint with (its default)
+
 
 def footprint_clearance(fmap: FloorMap, pose: Pose, footprint: tuple[float, float]) -> float:
     """Distance [m] from a base's footprint at ``pose`` to the nearest obstacle (0 touching)."""
     return float(np.min(fmap.clearance(footprint_points(pose, footprint))))
+
+
+def footprints_clearance(
+    fmap: FloorMap, xy: Points, yaw: float, footprint: tuple[float, float]
+) -> NDArray[np.float64]:
+    """:func:`footprint_clearance` [m] of a base at each of the positions ``xy`` (m, 2), all
+    with the heading of ``Pose.from_xyz_yaw(x, y, 0, yaw)``: the same numbers, in one call."""
+    heading = Pose.from_xyz_yaw(0.0, 0.0, 0.0, yaw).yaw
+    # footprint_points' own arithmetic for each position, term by term (the numbers are equal)
+    gx, gy = _grid_of(footprint)  # (k,)
+    c, s = math.cos(heading), math.sin(heading)
+    x = xy[:, 0, None] + c * gx - s * gy  # (m, k)
+    y = xy[:, 1, None] + s * gx + c * gy
+    pts = np.stack([x.ravel(), y.ravel()], axis=1)
+    return fmap.clearance(pts).reshape(len(xy), len(gx)).min(axis=1)
+
+
+@functools.lru_cache(maxsize=16)
+def _grid_of(footprint: tuple[float, float]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The footprint's points in its own frame (x, y), each (k,), as :func:`footprint_points`
+    lays them (shared: not to be changed)."""
+    hx, hy = footprint[0] / 2, footprint[1] / 2
+    xs = np.linspace(-hx, hx, max(2, math.ceil(2 * hx / FOOT_STEP) + 1))
+    ys = np.linspace(-hy, hy, max(2, math.ceil(2 * hy / FOOT_STEP) + 1))
+    gx, gy = np.meshgrid(xs, ys)
+    return gx.ravel(), gy.ravel()
 
 
 def leg_is_free(
@@ -36,20 +66,43 @@ def leg_is_free(
     *,
     from_contact: bool = False,
 ) -> bool:
-    """Whether the footprint swept from ``start`` to ``end`` (same heading) keeps ``margin``;
-    ``from_contact``: a start closer than that (a base that stopped touching something) is
-    allowed, as long as the leg never gets closer than it starts."""
+    """Whether the footprint swept from ``start`` to ``end`` (same heading) keeps ``margin``
+    (checked every 5 cm at most); ``from_contact``: a start closer than that (a base that
+    stopped touching something) is allowed, as long as the leg never gets closer than it
+    starts."""
     n = max(2, math.ceil(start.distance(end) / 0.05) + 1)
     need = margin
     if from_contact:
         need = min(margin, footprint_clearance(fmap, start, footprint) - 1e-4)
-    for k in range(n):
-        a = k / (n - 1)
-        x, y = start.t[:2] * (1 - a) + end.t[:2] * a
-        p = Pose.from_xyz_yaw(float(x), float(y), 0.0, start.yaw)
-        if footprint_clearance(fmap, p, footprint) < need:
+    a = (np.arange(n) / (n - 1))[:, None]
+    xy = start.t[:2] * (1 - a) + end.t[:2] * a  # (n, 2)
+    near = within(fmap, xy, math.hypot(*footprint) / 2 + need)
+    yaw = start.yaw
+    for k in range(0, n, LEG_CHUNK):  # in order, so that a leg blocked early is seen early
+        if np.any(footprints_clearance(near, xy[k : k + LEG_CHUNK], yaw, footprint) < need):
             return False
     return True
+
+
+def within(fmap: FloorMap, xy: Points, reach: float) -> FloorMap:
+    """``fmap`` with only the rectangles that may come within ``reach`` [m] of a point ``xy``
+    (n, 2): every other one is farther (by ``CUSHION`` at least) from all of them, so a
+    clearance compared with ``reach`` or less compares the same on either map."""
+    if not fmap.rects:
+        return fmap
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    x, y, radius = _discs(fmap)
+    dx = np.maximum(np.maximum(lo[0] - x, x - hi[0]), 0.0)
+    dy = np.maximum(np.maximum(lo[1] - y, y - hi[1]), 0.0)
+    keep = np.hypot(dx, dy) - radius <= reach + CUSHION
+    return FloorMap(fmap.size, tuple(r for r, k in zip(fmap.rects, keep, strict=True) if k))
+
+
+@functools.lru_cache(maxsize=64)
+def _discs(fmap: FloorMap) -> tuple[NDArray[np.float64], ...]:
+    """The centres (x, y) [m] of the map's rectangles and the radii [m] of discs round them."""
+    rows = np.array([(r.x, r.y, math.hypot(r.hx, r.hy)) for r in fmap.rects]).reshape(-1, 3)
+    return rows[:, 0], rows[:, 1], rows[:, 2]
 
 
 def along(pose: Pose, d: float) -> Pose:
@@ -69,16 +122,24 @@ def leg_point(
     *,
     from_contact: bool = False,
 ) -> Pose | None:
-    """The nearest pose at least ``d_min`` [m] along ``sign`` * heading from ``pose`` whose
-    clearance is ``radius`` and whose straight leg from ``pose`` is free (see
-    :func:`leg_is_free` for ``from_contact``); None if none."""
+    """The nearest pose at least ``d_min`` [m] along ``sign`` * heading from ``pose`` (in 5 cm
+    steps up to ``d_max``) whose clearance is ``radius`` and whose straight leg from ``pose`` is
+    free (see :func:`leg_is_free` for ``from_contact``); None if none."""
+    ds = []
     d = d_min
     while d <= d_max + 1e-9:
-        p = along(pose, sign * d)
-        clear = fmap.clearance(p.t[None, :2])[0] >= radius
-        if clear and leg_is_free(fmap, pose, p, footprint, 0.005, from_contact=from_contact):
-            return p
+        ds.append(sign * d)
         d += 0.05
+    if not ds:
+        return None
+    yaw = pose.yaw
+    c, s = math.cos(yaw), math.sin(yaw)
+    x, y = pose.position[0], pose.position[1]
+    pts = np.array([(x + c * e, y + s * e) for e in ds])  # as along(pose, e)
+    for k in np.flatnonzero(fmap.clearance(pts) >= radius):
+        p = Pose.from_xyz_yaw(float(pts[k, 0]), float(pts[k, 1]), 0.0, yaw)
+        if leg_is_free(fmap, pose, p, footprint, 0.005, from_contact=from_contact):
+            return p
     return None
 
 

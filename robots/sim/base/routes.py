@@ -15,6 +15,7 @@ docking leg included), and a differential base settles its heading on the goal. 
 from __future__ import annotations
 
 import math
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -87,7 +88,26 @@ def _key(p: Pose) -> tuple[float, float, float]:
 def _layout_key(world: World) -> tuple[object, ...]:
     """What the legs are planned on (:func:`skills.floor.world_map`): the floor, the tables
     (surfaces no robot carries: a platform moves with its robot and is no obstacle) and the
-    obstacles."""
+    obstacles. Kept per world while its floor, surfaces and obstacles are the same objects
+    (entities are frozen: a world changes one by replacing it), so that the estimates of one
+    plan compute it once."""
+    seen = (world.floor, *world.surfaces.values(), *world.obstacles.values())
+    hit = _LAYOUTS.get(id(world))
+    if hit is not None and hit[0]() is world and _same(hit[1], seen):
+        return hit[2]
+    key, k = _compute_layout_key(world), id(world)
+    _LAYOUTS[k] = (weakref.ref(world, lambda _: _LAYOUTS.pop(k, None)), seen, key)
+    return key
+
+
+_LAYOUTS: dict[int, tuple[weakref.ref[World], tuple[object, ...], tuple[object, ...]]] = {}
+
+
+def _same(a: tuple[object, ...], b: tuple[object, ...]) -> bool:
+    return len(a) == len(b) and all(x is y for x, y in zip(a, b, strict=True))
+
+
+def _compute_layout_key(world: World) -> tuple[object, ...]:
     tables = tuple(
         sorted(
             (s.id, _key(s.origin), s.size) for s in world.surfaces.values() if s.carried_by is None
