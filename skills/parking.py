@@ -35,6 +35,7 @@ BACK = (0.8, 1.6, 2.4)  # [m]
 ASIDE = (0.0, 1.2, -1.2, 2.0, -2.0)  # [m]
 GRID_STEP = 0.5  # [m] the floor-wide candidates
 PARK_TRIES = 3  # parking spots tried, nearest first
+CUSHION = 0.05  # [m] kept over the reach of a body when marking the cells near it
 MAX_CHECKED = 40  # candidates whose ways on the floor are checked, at most (about 30 ms each)
 Profiles = Mapping[str, RobotProfile]  # by robot model name
 
@@ -105,7 +106,7 @@ def parking_poses(
         if not ways[0].room_at(pose):
             continue
         checked += 1
-        there = floor.rect_grid(floor.Rect.of_base(robot_id, pose, size), ways[0].size) >= wide
+        there = _clear_of(floor.Rect.of_base(robot_id, pose, size), ways[0].size, wide)
         if all(w.kept(there) for w in ways):
             out.append(pose)
         if len(out) == tries or checked == MAX_CHECKED:
@@ -136,18 +137,25 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
     point behind or ahead of it), found along a straight way that a body passes."""
     static = floor.world_map(world)
     half = max([f[1] for f in others.values()], default=0.0) / 2
-    clear = floor.clearance_grid(static)
+    free = floor.clearance_grid(static) >= wide
     bodies = {
-        rid: floor.rect_grid(floor.Rect.of_base(rid, world.robot(rid).pose, f), static.size)
+        rid: _clear_of(floor.Rect.of_base(rid, world.robot(rid).pose, f), static.size, wide)
         for rid, f in others.items()
     }
-    views = [_Ways(clear >= wide, wide, static.size)]
+    labels: dict[bytes, floor.Regions] = {}  # shared by the views: many see the same cells
+    views = [_Ways(free, wide, static.size, labels)]
     for rid in others:
-        seen = [clear, *(b for o, b in bodies.items() if o != rid)]
-        views.append(_Ways(np.minimum.reduce(seen) >= wide, wide, static.size))
+        seen = [free, *(b for o, b in bodies.items() if o != rid)]
+        views.append(_Ways(np.logical_and.reduce(seen), wide, static.size, labels))
+    ways_in: dict[int, list[tuple[float, float]]] = {}  # per regions (by id: they are shared)
     for view in views:
-        for st in world.stations.values():
-            view.anchors += floor.way_in(static, view.before, st.pose, half)
+        if id(view.before) not in ways_in:
+            ways_in[id(view.before)] = [
+                p
+                for st in world.stations.values()
+                for p in floor.way_in(static, view.before, st.pose, half)
+            ]
+        view.anchors += ways_in[id(view.before)]
     for rid, view in zip(others, views[1:], strict=True):
         view.anchors += floor.way_out(
             static, view.before, world.robot(rid).pose, others[rid][1] / 2
@@ -155,15 +163,53 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
     return views
 
 
+def _clear_of(rect: floor.Rect, size: tuple[float, float], wide: float) -> np.ndarray:
+    """``floor.rect_grid(rect, size) >= wide``: the grid cells (nx, ny) a disc of radius ``wide``
+    [m] centred there fits in beside ``rect``, computed only near it (farther cells are clear)."""
+    cells = floor.grid_centres(size).reshape(*_shape(size), 2)
+    out = np.ones(cells.shape[:2], dtype=bool)
+    reach = math.hypot(rect.hx, rect.hy) + wide + CUSHION
+    i0, i1 = _span(rect.x, reach, out.shape[0])
+    j0, j1 = _span(rect.y, reach, out.shape[1])
+    if i0 < i1 and j0 < j1:
+        near = cells[i0:i1, j0:j1].reshape(-1, 2)
+        out[i0:i1, j0:j1] = (rect.distance(near) >= wide).reshape(i1 - i0, j1 - j0)
+    return out
+
+
+def _shape(size: tuple[float, float]) -> tuple[int, int]:
+    return int(size[0] / floor.GRID), int(size[1] / floor.GRID)
+
+
+def _span(centre: float, reach: float, n: int) -> tuple[int, int]:
+    """The cell indices [i0, i1) whose centres may lie within ``reach`` [m] of ``centre``."""
+    lo = max(0, math.floor((centre - reach) / floor.GRID))
+    return lo, min(n, math.ceil((centre + reach) / floor.GRID) + 1)
+
+
 class _Ways:
     """The ways on a floor for a disc of radius ``wide`` [m]: the cells where it fits (``free``,
     the floor grid's), their regions, anchors (the points that must stay connected) and whether
     a robot standing somewhere keeps them."""
 
-    def __init__(self, free: np.ndarray, wide: float, size: tuple[float, float]) -> None:
-        self.free, self.wide, self.size = free, wide, size
-        self.before = floor.label(free, wide)
+    def __init__(
+        self,
+        free: np.ndarray,
+        wide: float,
+        size: tuple[float, float],
+        labels: dict[bytes, floor.Regions],
+    ) -> None:
+        self.free, self.wide, self.size, self.labels = free, wide, size, labels
+        self.before = self.label(free)
         self.anchors: list[tuple[float, float]] = []
+
+    def label(self, free: np.ndarray) -> floor.Regions:
+        """The regions of the cells ``free``, labelled once for all the views that share
+        ``labels`` (the same cells, the same regions)."""
+        key = free.tobytes()
+        if key not in self.labels:
+            self.labels[key] = floor.label(free, self.wide)
+        return self.labels[key]
 
     def room_at(self, pose: Pose) -> bool:
         """Room to turn at ``pose``, in a region with an anchor (a way back to work)."""
@@ -173,7 +219,9 @@ class _Ways:
     def kept(self, there: np.ndarray) -> bool:
         """Whether every two anchors connected now stay connected with a robot standing where
         the cells ``there`` (the grid's) are false: those the disc no longer fits in."""
-        after = floor.label(self.free & there, self.wide)
+        if not (self.free & ~there).any():  # it takes no cell the disc fits in
+            return True
+        after = self.label(self.free & there)
         return _same_ways(
             [self.before.at(a) for a in self.anchors], [after.at(a) for a in self.anchors]
         )
