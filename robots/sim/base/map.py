@@ -1,7 +1,8 @@
-"""The floor map and path planning for navigation: a networkx grid over the free floor.
+"""The floor map and path planning for navigation: A* on a grid graph over the free floor.
 
 Obstacles are oriented rectangles on the floor (:class:`skills.floor.FloorMap`, shared with the
-choice of parking spots): tables, obstacles, other robots' footprints, objects lying on the floor. A grid cell is free when its clearance (distance to the nearest
+choice of parking spots): tables, obstacles, other robots' footprints, objects lying on the
+floor. A grid cell is free when its clearance (distance to the nearest
 obstacle or floor edge) is at least the robot's circumscribed radius plus a margin, so that the
 robot may turn in place anywhere on the graph. Start and goal poses near tables (a docked robot)
 are joined to the graph by straight legs along their headings: a departure leg driven in
@@ -12,13 +13,14 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
-import networkx as nx
 import numpy as np
 from numpy.typing import NDArray
 
 from domain.world.pose import Pose
+from robots.sim.base import grid
 from skills.floor import FloorMap, Points, footprint_points
 
 LEG_CHUNK = 8  # footprints checked at once along a leg
@@ -173,45 +175,36 @@ def _grid(fmap: FloorMap, res: float) -> tuple[Points, NDArray[np.float64], tupl
 
 
 @functools.lru_cache(maxsize=8)
-def grid_graph(fmap: FloorMap, radius: float, res: float) -> tuple[nx.Graph, float]:
+def grid_graph(fmap: FloorMap, radius: float, res: float) -> grid.Grid:
     """8-connected graph of free cells (clearance >= ``radius``); edge weight = length [m]
-    times a penalty up to 2x for cells within 0.3 m of the clearance limit. Cached (the last
-    8 maps: the layout's, reused by every route estimate on it): the graph is shared, not to be
-    changed."""
-    _, clear, (nx_, ny_) = _grid(fmap, res)
-    free = clear >= radius
-    g: nx.Graph[tuple[int, int]] = nx.Graph()
+    times a penalty up to 2x for cells within 0.3 m of the clearance limit (:mod:`grid`).
+    Cached (the last 8 maps: the layout's, reused by every route estimate on it): the graph
+    is shared, not to be changed."""
+    _, clear, _ = _grid(fmap, res)
     penalty = 1.0 + np.clip((radius + 0.3 - clear) / 0.3, 0.0, 1.0)
-    for i, j in zip(*np.nonzero(free), strict=True):
-        for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
-            a, b = i + di, j + dj
-            if 0 <= a < nx_ and 0 <= b < ny_ and free[a, b]:
-                w = res * math.hypot(di, dj) * 0.5 * (penalty[i, j] + penalty[a, b])
-                g.add_edge((int(i), int(j)), (int(a), int(b)), weight=w)
-    return g, res
-
-
-def _cell(g: nx.Graph, res: float, xy: NDArray[np.float64]) -> tuple[int, int] | None:
-    """The graph node nearest to point ``xy`` (the first in the graph's order of the nearest)."""
-    nodes = _nodes(g)
-    if not len(nodes):
-        return None
-    d = np.hypot((nodes[:, 0] + 0.5) * res - xy[0], (nodes[:, 1] + 0.5) * res - xy[1])
-    k = int(np.argmin(d))
-    return (int(nodes[k, 0]), int(nodes[k, 1])) if d[k] <= 3 * res else None
-
-
-@functools.lru_cache(maxsize=8)
-def _nodes(g: nx.Graph) -> NDArray[np.int64]:
-    """The nodes of a (shared, unchanged: :func:`grid_graph`) graph as an array (n, 2)."""
-    return np.array(list(g.nodes), dtype=np.int64).reshape(-1, 2)
+    return grid.build(clear >= radius, penalty, res)
 
 
 def segment_free(fmap: FloorMap, a: Points, b: Points, radius: float) -> bool:
     """Whether the straight segment a-b keeps clearance ``radius`` [m] all along."""
+    return bool(segments_free(fmap, a, [b], radius)[0])
+
+
+def _samples(a: Points, b: Points) -> Points:
+    """The points every 5 cm at most along the segment a-b, its ends included, (n, 2)."""
     n = max(2, math.ceil(float(np.linalg.norm(b - a)) / 0.05) + 1)
     t = np.linspace(0.0, 1.0, n)[:, None]
-    return bool(np.all(fmap.clearance(a[None, :] * (1 - t) + b[None, :] * t) >= radius))
+    return a[None, :] * (1 - t) + b[None, :] * t
+
+
+def segments_free(fmap: FloorMap, a: Points, ends: Sequence[Points], radius: float) -> list[bool]:
+    """:func:`segment_free` of the segments from ``a`` to each of ``ends``, in one clearance call
+    (on the rectangles that may come within ``radius``)."""
+    samples = [_samples(a, b) for b in ends]
+    pts = np.concatenate(samples)
+    clear = within(fmap, pts, radius).clearance(pts) >= radius
+    cuts = np.cumsum([len(x) for x in samples])[:-1]
+    return [bool(c.all()) for c in np.split(clear, cuts)]
 
 
 def shortcut(fmap: FloorMap, pts: list[Points], radius: float) -> list[Points]:
@@ -219,9 +212,13 @@ def shortcut(fmap: FloorMap, pts: list[Points], radius: float) -> list[Points]:
     out = [pts[0]]
     i = 0
     while i < len(pts) - 1:
-        j = len(pts) - 1
-        while j > i + 1 and not segment_free(fmap, pts[i], pts[j], radius):
-            j -= 1
+        j = i + 1  # the farthest point the straight line reaches, checked from the last one
+        for top in range(len(pts) - 1, i + 1, -LEG_CHUNK):
+            ends = list(range(top, max(i + 1, top - LEG_CHUNK), -1))
+            free = segments_free(fmap, pts[i], [pts[e] for e in ends], radius)
+            if any(free):
+                j = ends[free.index(True)]
+                break
         out.append(pts[j])
         i = j
     return out
@@ -234,17 +231,12 @@ def plan_route(
     pa, pb = a.t[:2], b.t[:2]
     if segment_free(fmap, pa, pb, radius):
         return [pa, pb]
-    g, res = grid_graph(fmap, radius, res)
-    ca, cb = _cell(g, res, pa), _cell(g, res, pb)
+    g = grid_graph(fmap, radius, res)
+    ca, cb = grid.nearest(g, pa), grid.nearest(g, pb)
     if ca is None or cb is None:
         return None
-
-    def h(u: tuple[int, int], v: tuple[int, int]) -> float:
-        return res * math.hypot(u[0] - v[0], u[1] - v[1])
-
-    try:
-        cells = nx.astar_path(g, ca, cb, heuristic=h, weight="weight")
-    except nx.NetworkXNoPath:
+    nodes = grid.astar(g, ca, cb)
+    if nodes is None:
         return None
-    mid = [np.array([(i + 0.5) * res, (j + 0.5) * res]) for i, j in cells]
+    mid = [np.array([(g.ci[n] + 0.5) * res, (g.cj[n] + 0.5) * res]) for n in nodes]
     return shortcut(fmap, [pa, *mid, pb], radius * 0.98)
