@@ -25,6 +25,7 @@ from skills.floor import FloorMap, Points, footprint_points
 
 LEG_CHUNK = 8  # footprints checked at once along a leg
 CUSHION = 0.01  # [m] kept over the reach when leaving out rectangles (:func:`within`)
+BOUND_SLACK = 1e-9  # [m] over the clearance grid's bound (rounding)
 FOOT_STEP = 0.05  # [m] spacing of the points footprint_points covers a footprint with (its default)
 
 
@@ -167,11 +168,16 @@ def departure(
     return None
 
 
-def _grid(fmap: FloorMap, res: float) -> tuple[Points, NDArray[np.float64], tuple[int, int]]:
+@functools.lru_cache(maxsize=8)
+def clearance_grid(fmap: FloorMap, res: float) -> NDArray[np.float64]:
+    """:meth:`FloorMap.clearance` [m] at the centre of every cell (nx, ny) of side ``res`` [m]
+    (cached: read-only)."""
     nx_, ny_ = int(fmap.size[0] / res), int(fmap.size[1] / res)
     gx, gy = np.meshgrid((np.arange(nx_) + 0.5) * res, (np.arange(ny_) + 0.5) * res, indexing="ij")
     pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
-    return pts, fmap.clearance(pts).reshape(nx_, ny_), (nx_, ny_)
+    out = fmap.clearance(pts).reshape(nx_, ny_)
+    out.setflags(write=False)
+    return out
 
 
 @functools.lru_cache(maxsize=8)
@@ -180,7 +186,7 @@ def grid_graph(fmap: FloorMap, radius: float, res: float) -> grid.Grid:
     times a penalty up to 2x for cells within 0.3 m of the clearance limit (:mod:`grid`).
     Cached (the last 8 maps: the layout's, reused by every route estimate on it): the graph
     is shared, not to be changed."""
-    _, clear, _ = _grid(fmap, res)
+    clear = clearance_grid(fmap, res)
     penalty = 1.0 + np.clip((radius + 0.3 - clear) / 0.3, 0.0, 1.0)
     return grid.build(clear >= radius, penalty, res)
 
@@ -197,25 +203,52 @@ def _samples(a: Points, b: Points) -> Points:
     return a[None, :] * (1 - t) + b[None, :] * t
 
 
-def segments_free(fmap: FloorMap, a: Points, ends: Sequence[Points], radius: float) -> list[bool]:
+def segments_free(
+    fmap: FloorMap, a: Points, ends: Sequence[Points], radius: float, res: float | None = None
+) -> list[bool]:
     """:func:`segment_free` of the segments from ``a`` to each of ``ends``, in one clearance call
-    (on the rectangles that may come within ``radius``)."""
+    (on the rectangles that may come within ``radius``). With ``res``, a segment with a point
+    that the clearance grid of that cell side (:func:`clearance_grid`) shows to be closer than
+    ``radius`` is blocked without that call: the clearance changes by no more than the distance
+    moved, so a point at ``d`` [m] from a cell centre of clearance below ``radius - d`` has
+    clearance below ``radius`` too (the answers are the same)."""
     samples = [_samples(a, b) for b in ends]
-    pts = np.concatenate(samples)
-    clear = within(fmap, pts, radius).clearance(pts) >= radius
-    cuts = np.cumsum([len(x) for x in samples])[:-1]
-    return [bool(c.all()) for c in np.split(clear, cuts)]
+    todo = list(range(len(ends)))
+    if res is not None:
+        sure = _surely_closer(fmap, res, np.concatenate(samples), radius)
+        cuts = np.cumsum([len(x) for x in samples])[:-1]
+        todo = [k for k, s in enumerate(np.split(sure, cuts)) if not s.any()]
+    out = [False] * len(ends)
+    if todo:
+        pts = np.concatenate([samples[k] for k in todo])
+        clear = within(fmap, pts, radius).clearance(pts) >= radius
+        cuts = np.cumsum([len(samples[k]) for k in todo])[:-1]
+        for k, c in zip(todo, np.split(clear, cuts), strict=True):
+            out[k] = bool(c.all())
+    return out
 
 
-def shortcut(fmap: FloorMap, pts: list[Points], radius: float) -> list[Points]:
-    """String-pulling: keep a waypoint only where the straight line to a later one is blocked."""
+def _surely_closer(fmap: FloorMap, res: float, pts: Points, radius: float) -> NDArray[np.bool_]:
+    """Per point (n, 2): whether the clearance grid bounds its clearance below ``radius``."""
+    clear = clearance_grid(fmap, res)
+    i = np.clip(np.floor(pts[:, 0] / res).astype(np.int64), 0, clear.shape[0] - 1)
+    j = np.clip(np.floor(pts[:, 1] / res).astype(np.int64), 0, clear.shape[1] - 1)
+    off = np.hypot(pts[:, 0] - (i + 0.5) * res, pts[:, 1] - (j + 0.5) * res)
+    return clear[i, j] + off + BOUND_SLACK < radius
+
+
+def shortcut(
+    fmap: FloorMap, pts: list[Points], radius: float, res: float | None = None
+) -> list[Points]:
+    """String-pulling: keep a waypoint only where the straight line to a later one is blocked
+    (``res``: see :func:`segments_free`)."""
     out = [pts[0]]
     i = 0
     while i < len(pts) - 1:
         j = i + 1  # the farthest point the straight line reaches, checked from the last one
         for top in range(len(pts) - 1, i + 1, -LEG_CHUNK):
             ends = list(range(top, max(i + 1, top - LEG_CHUNK), -1))
-            free = segments_free(fmap, pts[i], [pts[e] for e in ends], radius)
+            free = segments_free(fmap, pts[i], [pts[e] for e in ends], radius, res)
             if any(free):
                 j = ends[free.index(True)]
                 break
@@ -239,4 +272,4 @@ def plan_route(
     if nodes is None:
         return None
     mid = [np.array([(g.ci[n] + 0.5) * res, (g.cj[n] + 0.5) * res]) for n in nodes]
-    return shortcut(fmap, [pa, *mid, pb], radius * 0.98)
+    return shortcut(fmap, [pa, *mid, pb], radius * 0.98, res)

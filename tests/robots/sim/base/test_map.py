@@ -76,3 +76,18 @@ def test_out_of_a_docking_pose_the_leg_ends_at_the_nearest_point_with_room_to_tu
     room = fmap.clearance(out.t[None, :2])[0]
     assert RADIUS <= room < RADIUS + 0.05 + 1e-9  # 5 cm nearer has no room
     assert out.position[0] < docked.position[0] and out.position[1] == pytest.approx(5.0)
+
+
+def test_straight_lines_ruled_out_by_the_clearance_grid_are_those_the_exact_check_rules_out() -> (
+    None
+):
+    rng = np.random.default_rng(11)
+    for n in (5, 30):
+        fmap = _random_map(rng, n)
+        for _ in range(30):
+            a = rng.uniform(0.0, 8.0, 2)
+            ends = list(rng.uniform(0.0, 8.0, (8, 2)))
+            radius = float(rng.uniform(0.1, 0.6))
+            exact = nav_map.segments_free(fmap, a, ends, radius)
+            assert nav_map.segments_free(fmap, a, ends, radius, 0.1) == exact
+            assert exact == [nav_map.segment_free(fmap, a, b, radius) for b in ends]
