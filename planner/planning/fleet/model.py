@@ -50,23 +50,26 @@ from planner.planning.fleet.reading import from_visits, hint_times, read
 from planner.planning.fleet.solver import LOAD_ONLY, make_solver, work_of
 
 __all__ = ["UNIT", "Hint", "Objective", "solve"]
-LNS_PER_S = 7  # neighbourhoods solved per second of a short time limit, at most (a count, never
-# a clock): 2 in a replan's 0.3 s
+LNS_PER_S = 7  # neighbourhoods of the search's first phase per second of the time limit (a count,
+# never a clock): 18 in 2.5 s, 2 in a replan's 0.3 s (all it does)
 
 
-LNS_FULL_PER_S = 40  # per second of a limit from FULL_FROM_S: 100 in 2.5 s (most floors of bench
-# fleet end earlier: no gain from the largest neighbourhoods, or the work budget spent)
+LNS_FULL_PER_S = 40  # neighbourhoods in all per second of a limit from FULL_FROM_S: 100 in 2.5 s
+# (bench fleet's floors end earlier: the descent stalls, or the work budget is spent)
 
 
-LNS_WORK_PER_S = 0.034  # a pair neighbourhood's work limit per second of the time limit, at most
-# LNS_WORK: 0.01 in a replan's 0.3 s
+LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time limit, at most
+# LNS_WORK: 0.02 in 2.5 s, 0.01 in a replan's 0.3 s
 
 
-LNS_BUDGET_PER_S = 0.3  # the neighbourhoods' deterministic work in all per second of the limit
+LNS_BUDGET_PER_S = 0.25  # the neighbourhoods' deterministic work in all per second of the limit:
+# on bench fleet's 20 floors (2.5 s) the first phase's 18 rounds and the descent until it stalls
+# take 3.2 s of CPU (mean; the first phase alone 2.2 s): makespan <= 1.25x the bound 16/20, mean
+# makespan 140.4 s (the first phase alone 144.3 s), no floor worse
 
 
 FULL_FROM_S = 1.0  # [s] limits from this one compute the cover bound (tens of ms on fleets of
-# ten) and search on with LNS_FULL_PER_S; a replan's short limit keeps its bound and its count
+# ten) and go on to the search's descent; a replan's short limit keeps its bound and its count
 
 
 EVALS_PER_S = 40  # list schedules the local search times per second of the time limit (a
@@ -114,7 +117,8 @@ def solve(
     full = time_limit_s >= FULL_FROM_S
     if best is not None and objective == "makespan" and full:
         floor = round(cover_bound_s(fleet, best.makespan_s, floor * UNIT) / UNIT)
-    lns = round((LNS_FULL_PER_S if full else LNS_PER_S) * time_limit_s)
+    first = round(LNS_PER_S * time_limit_s)
+    lns = round(LNS_FULL_PER_S * time_limit_s) if full else first
     work = min(LNS_WORK, LNS_WORK_PER_S * time_limit_s)
     budget = LNS_BUDGET_PER_S * time_limit_s
     loads_only = work_of(time_limit_s) < LOAD_ONLY * len(fleet.options)
@@ -122,7 +126,7 @@ def solve(
         # the whole model's work would only load it and return its start: straight to the
         # neighbourhoods (the bound: the lower bound's)
         got = replace(best, bound_s=min(floor * UNIT, best.value_s))
-        return neighbourhoods(fleet, got, h, lns, budget, work)
+        return neighbourhoods(fleet, got, h, first, lns, budget, work)
     model = cp_model.CpModel()
     v = build(model, fleet, h)
     if best is not None:
@@ -141,5 +145,5 @@ def solve(
         status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
         return Solution(status, {}, 0.0, 0.0, 0.0)
     if got.status is SolveStatus.FEASIBLE and objective == "makespan":
-        got = neighbourhoods(fleet, got, h, lns, budget, work)
+        got = neighbourhoods(fleet, got, h, first, lns, budget, work)
     return got

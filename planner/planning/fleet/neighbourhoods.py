@@ -1,4 +1,16 @@
-"""Large neighbourhood search on a fleet model's solution: robots solved again together."""
+"""Large neighbourhood search on a fleet model's solution: robots solved again together.
+
+Two phases. First (:func:`neighbourhoods`' ``first`` rounds) the robot that finishes last and
+:data:`LNS_FREE` others drawn by a fixed seed. Then, on a plan's longer limit, a descent that
+starts small: the last robot with one other (each other robot once, in a seeded order; a pair's
+model is small and often solved to optimality, so a pair tried is not tried again while neither
+robot's transports change), once no pair gains with 2, then 3 others (:data:`LARGEST`), each
+size :data:`TRIES` times without a gain; any gain goes back to pairs. On bench fleet's 20 floors
+pairs gained 23 s of makespan per CPU second, 3 and 4 robots 2-4 s. The search ends when the
+makespan is the bound's, when :data:`FLAT` neighbourhoods in a row did not shorten it, when the
+largest size failed :data:`STALL` times in a row, or when its work budget is spent: counts and
+work limits, never a clock.
+"""
 
 from __future__ import annotations
 
@@ -12,66 +24,78 @@ from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import busy_s, hint_times, read
 from planner.planning.fleet.solver import BACKSTOP, SEED, make_solver
 
-LNS_WORK = 0.01  # the solver's deterministic work limit of a neighbourhood of two robots (about
-# 0.05 s here); each size up (:data:`GROW`) doubles it
+LNS_FREE = 2  # others freed with the last robot in the first phase (3: worse within the work)
 
 
-GROW = 2.0  # the work limit's factor per robot freed beyond two
+LNS_WORK = 0.02  # the solver's deterministic work limit per neighbourhood of three robots (about
+# 0.1 s here); a pair's is half (GROW). On the four worst floors of bench fleet (8/16 seeds 1, 4;
+# 10/16 seed 1; 8/12 seed 1), from the same start, 25 rounds of 0.01 reached a mean makespan of
+# 167.3 s, 12 of 0.03 148.7 s, 18 of 0.02 145.3 s, 25 of 0.03 140.1 s (CP-SAT alone given 90 s
+# on two workers: 132.2 s)
 
 
-LARGEST = 3  # robots freed with the one that finishes last, at most
+GROW = 2.0  # the work limit's factor per robot freed
 
 
-TRIES = 6  # neighbourhoods of more than two robots in a row without a gain before the next size
-# (after the largest: the search ends). On the five worst floors of bench fleet (8/16 seeds 0, 1,
-# 4; 10/16 seed 2; 8/12 seed 2), from the same start: the last robot and 2 random others, 18
-# rounds of 0.02, mean makespan 161.4 s; 36 of 0.02: 157.3 s; pairs first (each other robot in
-# a seeded order until one gains), then 3, then 4 robots: 142.0 s in 0.72 work
+LARGEST = 3  # others freed with the last robot in the descent, at most
+
+
+TRIES = 6  # neighbourhoods of a size between pairs and the largest without a gain: the next size
 
 
 STALL = 15  # neighbourhoods of the largest size in a row without a gain: the search ends
 
 
+FLAT = 30  # neighbourhoods in a row that did not shorten the makespan: the search ends
+
+
 def neighbourhoods(
-    fleet: Fleet, sol: Solution, h: int, rounds: int, budget: float, work: float = LNS_WORK
+    fleet: Fleet,
+    sol: Solution,
+    h: int,
+    first: int,
+    rounds: int,
+    budget: float,
+    work: float = LNS_WORK,
 ) -> Solution:
-    """Large neighbourhood search: the robot that finishes last and others are solved again
-    together, on a model of only their transports' options and the others' own (the other
-    robots keep their transports and their order, their times free); a better solution is kept.
-    First with one other robot each (in a fixed seeded order; a pair's model is small, often
-    solved to optimality, and a pair tried is not tried again while neither robot's transports
-    change), once no pair gains with 2, then up to :data:`LARGEST` others drawn by a fixed seed,
-    :data:`TRIES` times each size without a gain; any gain goes back to pairs. At most
-    ``rounds`` neighbourhoods and ``budget`` of the solver's deterministic work in all
-    (``work`` each for a pair, :data:`GROW` times more per robot more); it ends early once the
-    makespan is the bound's or :data:`STALL` neighbourhoods of the largest size in a row gained
-    nothing: a count and a work limit, never a clock."""
+    """Large neighbourhood search (see the module docstring): ``first`` rounds of the first
+    phase, then the descent, ``rounds`` neighbourhoods in all at most; each solves the robots
+    freed again together, on a model of only their transports' options and the others' own (the
+    other robots keep their transports and their order, their times free), and a better
+    solution is kept. ``work``: a neighbourhood of three robots' work limit (:data:`LNS_WORK`
+    unless told), :data:`GROW` times less or more per robot; ``budget``: the work in all (a
+    neighbourhood counts at least a pair's limit)."""
     rng = random.Random(SEED)
-    size, fails, spent = 1, 0, 0.0
+    size, fails, spent, flat = 1, 0, 0.0, 0
     tried: set[tuple[str, str]] = set()
-    for _ in range(rounds):
-        if spent >= budget or sol.makespan_s <= sol.bound_s + 1e-6:
+    for n in range(rounds):
+        if spent >= budget or flat >= FLAT or sol.makespan_s <= sol.bound_s + 1e-6:
             break
         last = _last(fleet, sol)
         others = [r for r in fleet.robots if r != last]
         if not others:
             break
         left = [r for r in others if (last, r) not in tried]
-        if size == 1 and left:
+        if n < first:
+            pick = rng.sample(others, min(LNS_FREE, len(others)))
+        elif size == 1 and left:
             pick = [rng.choice(left)]
             tried.add((last, pick[0]))
         else:
             size = max(size, 2)
             pick = rng.sample(others, min(size, len(others)))
-        limit = work * GROW ** (len(pick) - 1)
+        limit = work * GROW ** (len(pick) - LNS_FREE)
         got, used = _again(fleet, sol, {last, *pick}, h, limit)
-        spent += used
+        spent += max(used, work / GROW)  # at least a pair's: its model's build
+        flat += 1
         if got is not None and _rank(fleet, got) < _rank(fleet, sol):
+            if units(got.makespan_s) < units(sol.makespan_s):
+                flat = 0
             moved = {last, *pick}
             tried = {p for p in tried if not set(p) & moved}
             sol = replace(got, status=sol.status, bound_s=sol.bound_s)
             size, fails = 1, 0
-        elif size > 1:
+        elif n >= first and size > 1:
             fails += 1
             if size >= min(LARGEST, len(others)):
                 if fails >= STALL:

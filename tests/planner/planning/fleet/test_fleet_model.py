@@ -8,7 +8,7 @@ import itertools
 from dataclasses import replace
 
 from domain.predicates import OFF_STATION
-from planner.planning.fleet import bounds, model
+from planner.planning.fleet import bounds, cover, model
 from planner.planning.fleet.greedy import (
     first_sequence,
     first_solution,
@@ -297,3 +297,51 @@ def test_a_replans_limit_goes_from_its_start_to_the_neighbourhoods_and_still_fin
     assert abs(sol.makespan_s - _brute_force(fleet)) <= 0.1 * 6  # rounding to UNIT per step
     assert 0.0 <= sol.bound_s <= sol.makespan_s + 1e-9
     assert sol.bound_s >= bounds.lower_bound_s(fleet) - 0.1 * (fleet.tasks + 1)
+
+
+def test_the_cover_bound_is_below_the_brute_force_optimum_and_above_the_load_bound() -> None:
+    for pairs in (
+        [("s0", "s1"), ("s2", "s3"), ("s4", "s5")],
+        [("s0", "s1"), ("s2", "s3"), ("s4", "s5"), ("s1", "s4")],
+        [("s0", "s1"), ("s2", "s3"), ("s4", "s5"), ("s1", "s2"), ("s3", "s0")],
+        [("s5", "s0"), ("s4", "s1"), ("s3", "s2"), ("s0", "s5"), ("s2", "s4")],
+    ):  # stations shared by one robot at most in the optimum: the brute force is exact
+        fleet = _fleet(pairs)
+        best = _brute_force(fleet)
+        got = cover.cover_bound_s(fleet, upper_s=best)
+        assert got <= best + 1e-9
+        # with one robot per group, the cover's sets are the robots' own: exact sequences
+        assert got >= bounds.load_bound_s(fleet) - 1e-9
+
+
+def test_the_cover_bound_is_the_brute_force_optimum_when_stations_never_meet() -> None:
+    """Disjoint stations, robots that never wait: the optimum is the best split of the
+    transports between the robots in the best orders, which is what the cover finds."""
+    fleet = _fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5")])
+    best = _brute_force(fleet)
+    assert abs(cover.cover_bound_s(fleet, upper_s=best) - best) <= 1e-9
+
+
+def test_the_cover_bound_is_below_the_proven_optimum_with_shared_stations() -> None:
+    for pairs in (
+        [("s0", "s1"), ("s0", "s2"), ("s0", "s3")],
+        [("s0", "s1"), ("s1", "s2"), ("s2", "s0")],
+        [("s1", "s0"), ("s2", "s0"), ("s3", "s0"), ("s0", "s4")],
+    ):
+        fleet = _fleet(pairs, leave_s=2.0)
+        sol = model.solve(fleet, time_limit_s=20.0)
+        assert sol.status is SolveStatus.OPTIMAL
+        rounding = 2 * model.UNIT * fleet.tasks
+        assert cover.cover_bound_s(fleet, upper_s=sol.makespan_s) <= sol.makespan_s + rounding
+        assert sol.bound_s <= sol.makespan_s + 1e-9
+
+
+def test_robots_that_differ_only_in_their_start_share_a_group() -> None:
+    base = _fleet([("s0", "s1"), ("s2", "s3")])
+    twin = {(("c" if r == "b" else r), x, y): d for (r, x, y), d in base.travel.items()}
+    twin |= {(r, x, y): d for (r, x, y), d in base.travel.items() if r == "b"}
+    twin[("c", OFF_STATION, "s2")] = 0.5  # c starts elsewhere: near s2
+    options = (*base.options, *(replace(o, robot="c") for o in base.options if o.robot == "b"))
+    fleet = replace(base, robots=("a", "b", "c"), options=options, travel=twin,
+                    start={"a": OFF_STATION, "b": OFF_STATION, "c": OFF_STATION})  # fmt: skip
+    assert sorted(map(sorted, cover.groups(fleet))) == [["a"], ["b", "c"]]
