@@ -46,7 +46,9 @@ TRIES = 6  # neighbourhoods of a size between pairs and the largest without a ga
 STALL = 15  # neighbourhoods of the largest size in a row without a gain: the search ends
 
 
-FLAT = 30  # neighbourhoods in a row that did not shorten the makespan: the search ends
+FLAT = 16  # neighbourhoods in a row that did not shorten the makespan: the search ends (on bench
+# fleet's 20 floors: 30 gave 16/20 within 1.25x the bound, mean makespan 140.4 s, 3.2 s of CPU;
+# 16 the same 16/20, 141.5 s, 2.6 s; 12 15/20, 143.0 s, 2.2 s)
 
 
 def neighbourhoods(
