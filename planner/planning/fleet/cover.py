@@ -8,8 +8,8 @@ with ``seq(S) <= T`` (exact: a dynamic programme over the sets and their last tr
 known makespan). Robots that differ only in their start (same options, same drives between
 stations: one robot model) are one group, their first drive the least of the group's: a set is
 then one group's, up to as many sets as the group has robots (no symmetry between the robots of
-a group, so CP-SAT proves a ``T`` infeasible in milliseconds where one column per robot took it
-seconds). A relaxation of the model, so the least ``T`` is a lower bound; a cover CP-SAT cannot
+a group, so CP-SAT decides a ``T`` in milliseconds where with one column per robot it left most
+undecided after 5 s). A relaxation of the model, so the least ``T`` is a lower bound; a cover CP-SAT cannot
 decide within its work counts as feasible, so the bound stays one. A robot with a transport
 under way is its own group (the transport first).
 """

@@ -64,8 +64,8 @@ LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time
 
 LNS_BUDGET_PER_S = 0.25  # the neighbourhoods' deterministic work in all per second of the limit:
 # on bench fleet's 20 floors (2.5 s) the first phase's 18 rounds and the descent until it stalls
-# take 3.2 s of CPU (mean; the first phase alone 2.2 s): makespan <= 1.25x the bound 16/20, mean
-# makespan 140.4 s (the first phase alone 144.3 s), no floor worse
+# take 2.6 s of CPU (mean; the first phase alone 2.2 s): makespan <= 1.25x the bound 16/20, mean
+# makespan 141.5 s (the first phase alone 144.3 s), no floor worse
 
 
 FULL_FROM_S = 1.0  # [s] limits from this one compute the cover bound (tens of ms on fleets of
@@ -92,8 +92,9 @@ def solve(
     (a previous plan); the solver starts from the better of it and the list schedule improved
     by local search (:mod:`planner.planning.fleet.greedy`, :mod:`~planner.planning.fleet.
     improve`), and returns that one if it finds nothing better. The makespan is at least
-    :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
-    starts there) and at most the start's (the horizon). Every duration is first rounded to
+    :func:`planner.planning.fleet.bounds.lower_bound_s` and, on a limit from
+    :data:`FULL_FROM_S`, :func:`planner.planning.fleet.cover.cover_bound_s` (a constraint: the
+    solver's bound starts there) and at most the start's (the horizon). Every duration is first rounded to
     the model's :data:`UNIT`, so that the start schedule is a solution of the model as it is
     (a complete hint). A limit whose whole-model work would only load the model
     (:data:`~planner.planning.fleet.solver.LOAD_ONLY` per option: fleets of 8-10 robots) goes
