@@ -9,7 +9,9 @@ size :data:`TRIES` times without a gain; any gain goes back to pairs. On bench f
 pairs gained 23 s of makespan per CPU second, 3 and 4 robots 2-4 s. The search ends when the
 makespan is the bound's, when :data:`FLAT` neighbourhoods in a row did not shorten it, when the
 largest size failed :data:`STALL` times in a row, or when its work budget is spent: counts and
-work limits, never a clock.
+work limits, never a clock. A neighbourhood drawn again on the same solution is not solved
+again (the same model, hint and work limit: the same result, rejected), its work counted as the
+first time's: the same plans in fewer solves.
 """
 
 from __future__ import annotations
@@ -70,6 +72,7 @@ def neighbourhoods(
     rng = random.Random(SEED)
     size, fails, spent, flat = 1, 0, 0.0, 0
     tried: set[tuple[str, str]] = set()
+    seen: dict[frozenset[str], float] = {}  # neighbourhoods solved on this solution: their work
     for n in range(rounds):
         if spent >= budget or flat >= FLAT or sol.makespan_s <= sol.bound_s + 1e-6:
             break
@@ -87,7 +90,12 @@ def neighbourhoods(
             size = max(size, 2)
             pick = rng.sample(others, min(size, len(others)))
         limit = work * GROW ** (len(pick) - LNS_FREE)
-        got, used = _again(fleet, sol, {last, *pick}, h, limit)
+        free = frozenset({last, *pick})
+        if free in seen:  # the same model, hint and limit: the same (rejected) result
+            got, used = None, seen[free]
+        else:
+            got, used = _again(fleet, sol, set(free), h, limit)
+            seen[free] = used
         spent += max(used, work / GROW)  # at least a pair's: its model's build
         flat += 1
         if got is not None and _rank(fleet, got) < _rank(fleet, sol):
@@ -96,6 +104,7 @@ def neighbourhoods(
             moved = {last, *pick}
             tried = {p for p in tried if not set(p) & moved}
             sol = replace(got, status=sol.status, bound_s=sol.bound_s)
+            seen.clear()
             size, fails = 1, 0
         elif n >= first and size > 1:
             fails += 1

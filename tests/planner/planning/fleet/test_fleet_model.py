@@ -7,8 +7,10 @@ from __future__ import annotations
 import itertools
 from dataclasses import replace
 
+import pytest
+
 from domain.predicates import OFF_STATION
-from planner.planning.fleet import bounds, cover, model
+from planner.planning.fleet import bounds, cover, model, neighbourhoods
 from planner.planning.fleet.greedy import (
     first_sequence,
     first_solution,
@@ -17,7 +19,7 @@ from planner.planning.fleet.greedy import (
     sequences,
 )
 from planner.planning.fleet.improve import improve, improve_all
-from planner.planning.fleet.problem import Fleet, Option, SolveStatus, Visit
+from planner.planning.fleet.problem import Fleet, Option, Solution, SolveStatus, Visit
 from planner.planning.schedule import stage_s
 
 ROBOTS = ("a", "b")
@@ -345,3 +347,25 @@ def test_robots_that_differ_only_in_their_start_share_a_group() -> None:
     fleet = replace(base, robots=("a", "b", "c"), options=options, travel=twin,
                     start={"a": OFF_STATION, "b": OFF_STATION, "c": OFF_STATION})  # fmt: skip
     assert sorted(map(sorted, cover.groups(fleet))) == [["a"], ["b", "c"]]
+
+
+def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # three robots: the first phase frees all three every round; with nothing gained the
+    # same model, hint and work limit would give the same result again
+    fleet = replace(_fleet([("s0", "s1"), ("s2", "s3")]), robots=("a", "b", "c"))
+    solved: list[frozenset[str]] = []
+
+    def again(
+        fleet: Fleet, sol: Solution, free: set[str], h: int, work: float
+    ) -> tuple[Solution | None, float]:
+        solved.append(frozenset(free))
+        return None, 0.01
+
+    monkeypatch.setattr(neighbourhoods, "_again", again)
+    monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
+    sol = Solution(SolveStatus.FEASIBLE, {}, 30.0, 30.0, 0.0, 30.0)
+    got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0)
+    assert got == sol
+    assert solved and len(solved) == len(set(solved))
