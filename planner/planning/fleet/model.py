@@ -31,6 +31,7 @@ from dataclasses import replace
 from ortools.sat.python import cp_model
 
 from planner.planning.fleet.bounds import lower_bound_s
+from planner.planning.fleet.cover import cover_bound_s
 from planner.planning.fleet.formulation import (
     UNIT,
     Hint,
@@ -49,12 +50,26 @@ from planner.planning.fleet.reading import from_visits, hint_times, read
 from planner.planning.fleet.solver import LOAD_ONLY, make_solver, work_of
 
 __all__ = ["UNIT", "Hint", "Objective", "solve"]
-LNS_PER_S = 7  # neighbourhoods solved per second of the time limit (a count, never a clock): 18
-# in 2.5 s, 2 in a replan's 0.3 s
+LNS_PER_S = 7  # neighbourhoods of the search's first phase per second of the time limit (a count,
+# never a clock): 18 in 2.5 s, 2 in a replan's 0.3 s (all it does)
+
+
+LNS_FULL_PER_S = 40  # neighbourhoods in all per second of a limit from FULL_FROM_S: 100 in 2.5 s
+# (bench fleet's floors end earlier: the descent stalls, or the work budget is spent)
 
 
 LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time limit, at most
 # LNS_WORK: 0.02 in 2.5 s, 0.01 in a replan's 0.3 s
+
+
+LNS_BUDGET_PER_S = 0.25  # the neighbourhoods' deterministic work in all per second of the limit:
+# on bench fleet's 20 floors (2.5 s) the first phase's 18 rounds and the descent until it stalls
+# take 2.6 s of CPU (mean; the first phase alone 2.2 s): makespan <= 1.25x the bound 16/20, mean
+# makespan 141.5 s (the first phase alone 144.3 s), no floor worse
+
+
+FULL_FROM_S = 1.0  # [s] limits from this one compute the cover bound (tens of ms on fleets of
+# ten) and go on to the search's descent; a replan's short limit keeps its bound and its count
 
 
 EVALS_PER_S = 40  # list schedules the local search times per second of the time limit (a
@@ -77,8 +92,9 @@ def solve(
     (a previous plan); the solver starts from the better of it and the list schedule improved
     by local search (:mod:`planner.planning.fleet.greedy`, :mod:`~planner.planning.fleet.
     improve`), and returns that one if it finds nothing better. The makespan is at least
-    :func:`planner.planning.fleet.bounds.lower_bound_s` (a constraint: the solver's bound
-    starts there) and at most the start's (the horizon). Every duration is first rounded to
+    :func:`planner.planning.fleet.bounds.lower_bound_s` and, on a limit from
+    :data:`FULL_FROM_S`, :func:`planner.planning.fleet.cover.cover_bound_s` (a constraint: the
+    solver's bound starts there) and at most the start's (the horizon). Every duration is first rounded to
     the model's :data:`UNIT`, so that the start schedule is a solution of the model as it is
     (a complete hint). A limit whose whole-model work would only load the model
     (:data:`~planner.planning.fleet.solver.LOAD_ONLY` per option: fleets of 8-10 robots) goes
@@ -99,14 +115,19 @@ def solve(
         if objective == "makespan"
         else 0
     )
-    lns = round(LNS_PER_S * time_limit_s)
-    work = LNS_WORK_PER_S * time_limit_s
+    full = time_limit_s >= FULL_FROM_S
+    if best is not None and objective == "makespan" and full:
+        floor = round(cover_bound_s(fleet, best.makespan_s, floor * UNIT) / UNIT)
+    first = round(LNS_PER_S * time_limit_s)
+    lns = round(LNS_FULL_PER_S * time_limit_s) if full else first
+    work = min(LNS_WORK, LNS_WORK_PER_S * time_limit_s)
+    budget = LNS_BUDGET_PER_S * time_limit_s
     loads_only = work_of(time_limit_s) < LOAD_ONLY * len(fleet.options)
     if best is not None and objective == "makespan" and loads_only:
         # the whole model's work would only load it and return its start: straight to the
         # neighbourhoods (the bound: the lower bound's)
         got = replace(best, bound_s=min(floor * UNIT, best.value_s))
-        return neighbourhoods(fleet, got, h, lns, min(LNS_WORK, work))
+        return neighbourhoods(fleet, got, h, first, lns, budget, work)
     model = cp_model.CpModel()
     v = build(model, fleet, h)
     if best is not None:
@@ -125,5 +146,5 @@ def solve(
         status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
         return Solution(status, {}, 0.0, 0.0, 0.0)
     if got.status is SolveStatus.FEASIBLE and objective == "makespan":
-        got = neighbourhoods(fleet, got, h, lns, min(LNS_WORK, work))
+        got = neighbourhoods(fleet, got, h, first, lns, budget, work)
     return got
