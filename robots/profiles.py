@@ -74,6 +74,7 @@ class BaseLimits:
 
 
 MEASURED_BY = "skillplan bench trials --trials 6 --jobs 1"
+FLEET_MEASURED_BY = "skillplan bench fleet --backend sim --robots 4,6 --seeds 6 --jobs 1"
 
 
 @dataclass(frozen=True)
@@ -253,8 +254,11 @@ PR2 = SimProfile(
         # b0b1d6c before session 5's clear way in): pick 7.33 s, place 8.22 s; drive extra over
         # the route estimate 2.52 s from a station (10 drives; 2.80 s in session 5), 1.74 s from
         # the start (4). leave_s: 9.4 s from assembly on factory_trio's bundled goal, 9.7 s on
-        # factory_small's (bench makespan --backend sim --bundled-only), 1 m from the dock
-        durations=SkillDurations(7.33, 8.22, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
+        # factory_small's (bench makespan --backend sim --bundled-only), 1 m from the dock.
+        # Pick and place re-measured with the pick's look from the arm's home (session 6): the
+        # medians of 34 picks and 33 places on 12 generated floors (FLEET_MEASURED_BY, seeds
+        # 0-5 of 4 and 6 robots, on 1a41a58): pick 7.67 s, place 8.46 s
+        durations=SkillDurations(7.67, 8.46, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
     ),
     mjcf="pr2.xml",
     footprint=_PR2_REACH.footprint,
@@ -346,8 +350,21 @@ LITTLE_HELPER = SimProfile(
         # extra over the route estimate 2.50 s from a station, 1.92 s from the start (12 drives
         # each).
         # leave_s: 9.2 / 9.4 s from warehouse and press on factory_trio's bundled goal (bench
-        # makespan --backend sim --bundled-only), 1 m from the dock
-        durations=SkillDurations(7.2, 10.0, 2.5, MEASURED_BY, leave_s=9.3, start_extra_s=1.9),
+        # makespan --backend sim --bundled-only), 1 m from the dock.
+        # Per surface (session 6; the medians of 27 calls each on 12 generated floors,
+        # FLEET_MEASURED_BY, seeds 0-5 of 4 and 6 robots, on 1a41a58): pick from a table 6.80 s,
+        # from the platform 8.49 s (the arm reaches back over the base); place onto a table
+        # 10.78 s, onto the platform 10.13 s
+        durations=SkillDurations(
+            6.8,
+            10.8,
+            2.5,
+            MEASURED_BY,
+            leave_s=9.3,
+            start_extra_s=1.9,
+            pick_platform_s=8.5,
+            place_platform_s=10.1,
+        ),
     ),
     mjcf="little_helper.xml",
     footprint=_LH_REACH.footprint,

@@ -35,8 +35,9 @@ class RouteModel(Protocol):
 @dataclass(frozen=True)
 class SkillDurations:
     """Measured simulated seconds of a robot's skills, the data behind plan durations (action
-    costs): median ``pick_s`` / ``place_s`` [s] per call (tables and the robot's own platform
-    together); ``drive_extra_s`` [s] that a drive from a station takes beyond its route estimate
+    costs): median ``pick_s`` / ``place_s`` [s] per call from or onto a table, and
+    ``pick_platform_s`` / ``place_platform_s`` from or onto the robot's own platform (None: as
+    from or onto a table); ``drive_extra_s`` [s] that a drive from a station takes beyond its route estimate
     (mostly the arm's move from where it worked into the transport posture before the base
     moves), ``start_extra_s`` [s] the same for a drive from off any station (the arm from its
     home or transport posture); ``leave_s`` [s] from the start of a drive until the robot is 1 m
@@ -49,6 +50,8 @@ class SkillDurations:
     measured_by: str
     leave_s: float = 5.0
     start_extra_s: float | None = None  # None: as ``drive_extra_s``
+    pick_platform_s: float | None = None  # None: as ``pick_s``
+    place_platform_s: float | None = None  # None: as ``place_s``
 
     def extra_s(self, from_station: bool) -> float:
         """The drive extra [s] of a drive from a station or from off any station."""
@@ -63,8 +66,11 @@ class SkillDurations:
                 f"no measured duration figure {name!r}; known figures: {', '.join(FIGURES)}"
             )
         value = getattr(self, name)
-        return float(self.drive_extra_s if value is None else value)
+        return float(getattr(self, _AS[name]) if value is None else value)
 
+
+_AS = {"start_extra_s": "drive_extra_s", "pick_platform_s": "pick_s", "place_platform_s": "place_s"}
+"""The figure a figure left unmeasured (None) is taken as."""
 
 FIGURES: tuple[str, ...] = tuple(f.name for f in fields(SkillDurations) if f.name != "measured_by")
 """The names of the measured figures a duration model may rest on."""

@@ -43,7 +43,8 @@ _EFFECTS = (
 
 class Pick(Skill):
     name = "pick"
-    figures = ("pick_s",)
+    figures = ("pick_s", "pick_platform_s")
+    duration_params = ("robot", "surface")
     schemas = (
         ActionSchema(
             "pick",
@@ -82,8 +83,9 @@ class Pick(Skill):
     pre_checks = (OBJECT_WITHIN_REACH,)
 
     def duration_s(self, t: Timing) -> float:
-        """The robot's measured median ``pick_s`` [s] (from a table or its platform alike)."""
-        return t.profile.durations.pick_s
+        """The robot's measured median ``pick_s`` [s] from a table, ``pick_platform_s`` from its
+        platform (a surface the robot carries)."""
+        return t.profile.durations.figure("pick_platform_s" if t.on_platform() else "pick_s")
 
     def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
         obj = ctx.world.object(str(inputs["object"]))

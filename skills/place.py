@@ -49,7 +49,8 @@ _XY = (Param("x", "number", doc="[m] along the surface"), Param("y", "number", d
 
 class Place(Skill):
     name = "place"
-    figures = ("place_s",)
+    figures = ("place_s", "place_platform_s")
+    duration_params = ("robot", "surface")
     schemas = (
         ActionSchema(
             "place",
@@ -81,8 +82,9 @@ class Place(Skill):
     post_checks = (OBJECT_AT_LOCATION, GRIPPER_AWAY)
 
     def duration_s(self, t: Timing) -> float:
-        """The robot's measured median ``place_s`` [s] (onto a table or its platform alike)."""
-        return t.profile.durations.place_s
+        """The robot's measured median ``place_s`` [s] onto a table, ``place_platform_s`` onto
+        its platform (a surface the robot carries)."""
+        return t.profile.durations.figure("place_platform_s" if t.on_platform() else "place_s")
 
     def bind(self, ctx: SkillContext, **inputs: Any) -> SkillCall:
         surface = ctx.world.surface(ctx.world.surface_id(str(inputs["surface"])))

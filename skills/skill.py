@@ -48,6 +48,11 @@ class Timing:
     world: World
     routes: RouteModel
 
+    def on_platform(self) -> bool:
+        """Whether the call's ``surface`` is a platform (a surface a robot carries)."""
+        surface = self.world.surfaces.get(str(self.binding.get("surface", "")))
+        return surface is not None and surface.carried_by is not None
+
 
 class Skill(ABC):
     """Subclasses declare ``name``, ``schemas``, ``pre_checks``, ``post_checks`` and implement

@@ -14,7 +14,7 @@ from domain.world.pose import Pose
 from planner.execution.session import open_session
 from robots.profiles import MEASURED_BY, PROFILES
 from skills.context import SkillContext
-from skills.durations import FIGURES
+from skills.durations import FIGURES, SkillDurations
 from skills.library import SKILLS, check_duration_models, planning_schemas
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill, Timing
@@ -53,9 +53,28 @@ def test_pick_and_place_take_the_measured_median(skill: str, model: str) -> None
     world = open_session("factory_small").world
     robot = next(r.id for r in world.robots.values() if r.model == model)
     prof = PROFILES[model].skill
-    (figure,) = SKILLS[skill].figures
-    seconds = SKILLS[skill].duration_s(Timing({"robot": robot}, prof, world, FixedRoutes()))
-    assert seconds == prof.durations.figure(figure) > 0
+    table = next(s.id for s in world.surfaces.values() if s.carried_by is None)
+    timing = Timing({"robot": robot, "surface": table}, prof, world, FixedRoutes())
+    assert SKILLS[skill].duration_s(timing) == prof.durations.figure(f"{skill}_s") > 0
+
+
+@pytest.mark.parametrize("skill", ["pick", "place"])
+def test_pick_and_place_on_a_platform_take_the_platforms_median(skill: str) -> None:
+    """The Little Helper's arm reaches back over its base to its platform: measured apart."""
+    world = open_session("factory_small").world
+    robot = next(r for r in world.robots.values() if r.model == "little_helper")
+    platform = next(s.id for s in world.surfaces.values() if s.carried_by == robot.id)
+    prof = PROFILES[robot.model].skill
+    timing = Timing({"robot": robot.id, "surface": platform}, prof, world, FixedRoutes())
+    seconds = SKILLS[skill].duration_s(timing)
+    assert seconds == prof.durations.figure(f"{skill}_platform_s")
+    assert seconds != prof.durations.figure(f"{skill}_s")
+
+
+def test_an_unmeasured_platform_figure_is_the_tables() -> None:
+    d = SkillDurations(7.0, 9.0, 2.0, "assumed")
+    assert d.figure("pick_platform_s") == 7.0 and d.figure("place_platform_s") == 9.0
+    assert d.figure("start_extra_s") == 2.0
 
 
 @pytest.mark.parametrize("model", sorted(PROFILES))

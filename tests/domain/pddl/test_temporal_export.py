@@ -67,8 +67,13 @@ def test_durations_read_back_are_the_skills_models(
             want = durations.of("drive_to_station", binding)
             got = _seconds(read_back, "duration_drive_to_station", robot, origin, station)
             assert float(got) == pytest.approx(want, abs=float(RESOLUTION) / 2)
-    pick = _seconds(read_back, "duration_pick", robot)
-    assert float(pick) == pytest.approx(durations.of("pick", {"robot": "little_helper"}))
+    seen = set()
+    for surface in (o.name for o in read_back.objects(read_back.user_type("surface"))):
+        binding = {"robot": "little_helper", "surface": names.ident(surface)}
+        pick = _seconds(read_back, "duration_pick", robot, surface)
+        assert float(pick) == pytest.approx(durations.of("pick", binding))
+        seen.add(float(pick))
+    assert len(seen) == 2  # from a table, from the robot's platform
 
 
 def _timed(action: upm.DurativeAction) -> tuple[dict[str, set[str]], dict[str, set[str]]]:
