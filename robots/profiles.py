@@ -74,7 +74,6 @@ class BaseLimits:
 
 
 MEASURED_BY = "skillplan bench trials --trials 6 --jobs 1"
-FLEET_MEASURED_BY = "skillplan bench fleet --backend sim --robots 4,6 --seeds 6 --jobs 1"
 
 
 @dataclass(frozen=True)
@@ -256,8 +255,9 @@ PR2 = SimProfile(
         # the start (4). leave_s: 9.4 s from assembly on factory_trio's bundled goal, 9.7 s on
         # factory_small's (bench makespan --backend sim --bundled-only), 1 m from the dock.
         # Pick and place re-measured with the pick's look from the arm's home (session 6): the
-        # medians of 34 picks and 33 places on 12 generated floors (FLEET_MEASURED_BY, seeds
-        # 0-5 of 4 and 6 robots, on 1a41a58): pick 7.67 s, place 8.46 s
+        # medians of 34 picks and 33 places on 12 generated floors (the steps JSON of `skillplan
+        # bench fleet --backend sim --robots 4,6 --seeds 3 --out DIR`, seeds 0-2, and of seeds
+        # 3-5 by planner.bench.sim.fleet.floors(first=3), on 1a41a58): pick 7.67 s, place 8.46 s
         durations=SkillDurations(7.67, 8.46, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
     ),
     mjcf="pr2.xml",
@@ -351,8 +351,8 @@ LITTLE_HELPER = SimProfile(
         # each).
         # leave_s: 9.2 / 9.4 s from warehouse and press on factory_trio's bundled goal (bench
         # makespan --backend sim --bundled-only), 1 m from the dock.
-        # Per surface (session 6; the medians of 27 calls each on 12 generated floors,
-        # FLEET_MEASURED_BY, seeds 0-5 of 4 and 6 robots, on 1a41a58): pick from a table 6.80 s,
+        # Per surface (session 6; the medians of 27 calls each on the same 12 generated floors
+        # as the PR2's, on 1a41a58): pick from a table 6.80 s,
         # from the platform 8.49 s (the arm reaches back over the base); place onto a table
         # 10.78 s, onto the platform 10.13 s
         durations=SkillDurations(

@@ -23,6 +23,7 @@ from domain.world.pose import Pose
 
 Points = NDArray[np.float64]  # (n, 2)
 GRID = 0.1  # [m] cell side of the floor grid used by :func:`regions`
+RECT_CUSHION = 0.05  # [m] over a rectangle's reach where rect_clear computes its distances
 BROADCAST = 1 << 15  # points x rectangles computed at once, at most (more: one rectangle at a time)
 
 
@@ -96,16 +97,28 @@ class FloorMap:
         return FloorMap(self.size, (*self.rects, *extra))
 
 
-def footprint_points(pose: Pose, footprint: tuple[float, float], step: float = 0.05) -> Points:
-    """Points (n, 2) covering the footprint rectangle of a base at ``pose`` (world)."""
+@functools.lru_cache(maxsize=16)
+def footprint_grid(
+    footprint: tuple[float, float], step: float = 0.05
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The points (x, y), each (k,), covering a footprint rectangle in the base's own frame,
+    ``step`` [m] apart at most (cached: read-only)."""
     hx, hy = footprint[0] / 2, footprint[1] / 2
     xs = np.linspace(-hx, hx, max(2, math.ceil(2 * hx / step) + 1))
     ys = np.linspace(-hy, hy, max(2, math.ceil(2 * hy / step) + 1))
-    gx, gy = np.meshgrid(xs, ys)
+    gx, gy = (g.ravel() for g in np.meshgrid(xs, ys))
+    gx.setflags(write=False)
+    gy.setflags(write=False)
+    return gx, gy
+
+
+def footprint_points(pose: Pose, footprint: tuple[float, float], step: float = 0.05) -> Points:
+    """Points (n, 2) covering the footprint rectangle of a base at ``pose`` (world)."""
+    gx, gy = footprint_grid(footprint, step)
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
     x = pose.position[0] + c * gx - s * gy
     y = pose.position[1] + s * gx + c * gy
-    return np.stack([x.ravel(), y.ravel()], axis=1)
+    return np.stack([x, y], axis=1)
 
 
 def static_rects(world: World) -> list[Rect]:
@@ -171,6 +184,29 @@ def clearance_grid(fmap: FloorMap) -> NDArray[np.float64]:
 def rect_grid(rect: Rect, size: tuple[float, float]) -> NDArray[np.float64]:
     """:meth:`Rect.distance` at the centre of every grid cell (nx, ny) of a floor of ``size``."""
     return rect.distance(grid_centres(size)).reshape(_cells(size))
+
+
+def rect_clear(rect: Rect, size: tuple[float, float], wide: float) -> NDArray[np.bool_]:
+    """``rect_grid(rect, size) >= wide``: the grid cells (nx, ny) of a floor of ``size`` where a
+    disc of radius ``wide`` [m] fits beside ``rect``, the distances computed only near it
+    (farther cells are clear)."""
+    shape = _cells(size)
+    cells = grid_centres(size).reshape(*shape, 2)
+    out = np.ones(shape, dtype=bool)
+    reach = math.hypot(rect.hx, rect.hy) + wide + RECT_CUSHION
+    i0, i1 = _span(rect.x, reach, shape[0])
+    j0, j1 = _span(rect.y, reach, shape[1])
+    if i0 < i1 and j0 < j1:
+        near = cells[i0:i1, j0:j1].reshape(-1, 2)
+        out[i0:i1, j0:j1] = (rect.distance(near) >= wide).reshape(i1 - i0, j1 - j0)
+    return out
+
+
+def _span(centre: float, reach: float, n: int) -> tuple[int, int]:
+    """The cell indices [i0, i1) of ``n`` whose centres may lie within ``reach`` [m] of
+    ``centre``."""
+    lo = max(0, math.floor((centre - reach) / GRID))
+    return lo, min(n, math.ceil((centre + reach) / GRID) + 1)
 
 
 def _cells(size: tuple[float, float]) -> tuple[int, int]:

@@ -35,7 +35,6 @@ BACK = (0.8, 1.6, 2.4)  # [m]
 ASIDE = (0.0, 1.2, -1.2, 2.0, -2.0)  # [m]
 GRID_STEP = 0.5  # [m] the floor-wide candidates
 PARK_TRIES = 3  # parking spots tried, nearest first
-CUSHION = 0.05  # [m] kept over the reach of a body when marking the cells near it
 MAX_CHECKED = 40  # candidates whose ways on the floor are checked, at most (about 30 ms each)
 Profiles = Mapping[str, RobotProfile]  # by robot model name
 
@@ -106,7 +105,7 @@ def parking_poses(
         if not ways[0].room_at(pose):
             continue
         checked += 1
-        there = _clear_of(floor.Rect.of_base(robot_id, pose, size), ways[0].size, wide)
+        there = floor.rect_clear(floor.Rect.of_base(robot_id, pose, size), ways[0].size, wide)
         if all(w.kept(there) for w in ways):
             out.append(pose)
         if len(out) == tries or checked == MAX_CHECKED:
@@ -139,7 +138,7 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
     half = max([f[1] for f in others.values()], default=0.0) / 2
     free = floor.clearance_grid(static) >= wide
     bodies = {
-        rid: _clear_of(floor.Rect.of_base(rid, world.robot(rid).pose, f), static.size, wide)
+        rid: floor.rect_clear(floor.Rect.of_base(rid, world.robot(rid).pose, f), static.size, wide)
         for rid, f in others.items()
     }
     labels: dict[bytes, floor.Regions] = {}  # shared by the views: many see the same cells
@@ -161,30 +160,6 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
             static, view.before, world.robot(rid).pose, others[rid][1] / 2
         )
     return views
-
-
-def _clear_of(rect: floor.Rect, size: tuple[float, float], wide: float) -> np.ndarray:
-    """``floor.rect_grid(rect, size) >= wide``: the grid cells (nx, ny) a disc of radius ``wide``
-    [m] centred there fits in beside ``rect``, computed only near it (farther cells are clear)."""
-    cells = floor.grid_centres(size).reshape(*_shape(size), 2)
-    out = np.ones(cells.shape[:2], dtype=bool)
-    reach = math.hypot(rect.hx, rect.hy) + wide + CUSHION
-    i0, i1 = _span(rect.x, reach, out.shape[0])
-    j0, j1 = _span(rect.y, reach, out.shape[1])
-    if i0 < i1 and j0 < j1:
-        near = cells[i0:i1, j0:j1].reshape(-1, 2)
-        out[i0:i1, j0:j1] = (rect.distance(near) >= wide).reshape(i1 - i0, j1 - j0)
-    return out
-
-
-def _shape(size: tuple[float, float]) -> tuple[int, int]:
-    return int(size[0] / floor.GRID), int(size[1] / floor.GRID)
-
-
-def _span(centre: float, reach: float, n: int) -> tuple[int, int]:
-    """The cell indices [i0, i1) whose centres may lie within ``reach`` [m] of ``centre``."""
-    lo = max(0, math.floor((centre - reach) / floor.GRID))
-    return lo, min(n, math.ceil((centre + reach) / floor.GRID) + 1)
 
 
 class _Ways:

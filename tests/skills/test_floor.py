@@ -45,3 +45,18 @@ def test_regions_with_a_rectangle_are_those_of_the_map_that_has_it() -> None:
     free = floor.clearance_grid(fmap) >= radius
     there = floor.rect_grid(extra, fmap.size) >= radius
     assert np.array_equal(floor.label(free & there, radius).labels, with_it.labels)
+
+
+def test_the_cells_clear_of_a_rectangle_are_those_its_full_grid_of_distances_gives() -> None:
+    """rect_clear computes distances only near the rectangle: the same cells as rect_grid,
+    rectangles anywhere on the floor, at its edges and off it, of any heading and disc."""
+    rng = np.random.default_rng(3)
+    size = (12.0, 10.0)
+    for _ in range(60):
+        rect = Rect(
+            "r", *rng.uniform(-1.0, 13.0, 2), rng.uniform(-3.0, 3.0), *rng.uniform(0.1, 1.5, 2)
+        )
+        wide = float(rng.uniform(0.1, 1.0))
+        assert np.array_equal(
+            floor.rect_clear(rect, size, wide), floor.rect_grid(rect, size) >= wide
+        )

@@ -101,8 +101,7 @@ def neighbourhoods(
         if got is not None and _rank(fleet, got) < _rank(fleet, sol):
             if units(got.makespan_s) < units(sol.makespan_s):
                 flat = 0
-            moved = {last, *pick}
-            tried = {p for p in tried if not set(p) & moved}
+            tried = {p for p in tried if not set(p) & free}
             sol = replace(got, status=sol.status, bound_s=sol.bound_s)
             seen.clear()
             size, fails = 1, 0

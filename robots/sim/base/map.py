@@ -21,12 +21,11 @@ from numpy.typing import NDArray
 
 from domain.world.pose import Pose
 from robots.sim.base import grid
-from skills.floor import FloorMap, Points, footprint_points
+from skills.floor import FloorMap, Points, footprint_grid, footprint_points
 
 LEG_CHUNK = 8  # footprints checked at once along a leg
 CUSHION = 0.01  # [m] kept over the reach when leaving out rectangles (:func:`within`)
 BOUND_SLACK = 1e-9  # [m] over the clearance grid's bound (rounding)
-FOOT_STEP = 0.05  # [m] spacing of the points footprint_points covers a footprint with (its default)
 
 
 def footprint_clearance(fmap: FloorMap, pose: Pose, footprint: tuple[float, float]) -> float:
@@ -41,23 +40,12 @@ def footprints_clearance(
     with the heading of ``Pose.from_xyz_yaw(x, y, 0, yaw)``: the same numbers, in one call."""
     heading = Pose.from_xyz_yaw(0.0, 0.0, 0.0, yaw).yaw
     # footprint_points' own arithmetic for each position, term by term (the numbers are equal)
-    gx, gy = _grid_of(footprint)  # (k,)
+    gx, gy = footprint_grid(footprint)  # (k,)
     c, s = math.cos(heading), math.sin(heading)
     x = xy[:, 0, None] + c * gx - s * gy  # (m, k)
     y = xy[:, 1, None] + s * gx + c * gy
     pts = np.stack([x.ravel(), y.ravel()], axis=1)
     return fmap.clearance(pts).reshape(len(xy), len(gx)).min(axis=1)
-
-
-@functools.lru_cache(maxsize=16)
-def _grid_of(footprint: tuple[float, float]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The footprint's points in its own frame (x, y), each (k,), as :func:`footprint_points`
-    lays them (shared: not to be changed)."""
-    hx, hy = footprint[0] / 2, footprint[1] / 2
-    xs = np.linspace(-hx, hx, max(2, math.ceil(2 * hx / FOOT_STEP) + 1))
-    ys = np.linspace(-hy, hy, max(2, math.ceil(2 * hy / FOOT_STEP) + 1))
-    gx, gy = np.meshgrid(xs, ys)
-    return gx.ravel(), gy.ravel()
 
 
 def leg_is_free(

@@ -251,7 +251,9 @@ def test_a_robot_enters_a_station_once_the_one_before_it_is_clear_not_once_it_ar
     assert v2.start_s < v1.start_s + first.arrive_s  # before the first reaches s5
 
 
-def test_the_lower_bound_is_below_the_proven_optimum_with_shared_stations() -> None:
+def test_the_bounds_are_below_the_proven_optimum_with_shared_stations() -> None:
+    """The load, station and cover bounds, and the solver's own, stay below the optimum where
+    robots wait for each other at stations (no brute force: CP-SAT proves the optimum)."""
     for pairs in (
         [("s0", "s1"), ("s0", "s2"), ("s0", "s3")],
         [("s0", "s1"), ("s1", "s2"), ("s2", "s0")],
@@ -264,6 +266,8 @@ def test_the_lower_bound_is_below_the_proven_optimum_with_shared_stations() -> N
         rounding = 2 * model.UNIT * fleet.tasks
         assert bounds.lower_bound_s(fleet) <= sol.makespan_s + rounding
         assert bounds.station_bound_s(fleet) <= sol.makespan_s + rounding
+        assert cover.cover_bound_s(fleet, upper_s=sol.makespan_s) <= sol.makespan_s + rounding
+        assert sol.bound_s <= sol.makespan_s + 1e-9
 
 
 def test_the_same_problem_gets_the_same_schedule() -> None:
@@ -322,20 +326,6 @@ def test_the_cover_bound_is_the_brute_force_optimum_when_stations_never_meet() -
     fleet = _fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5")])
     best = _brute_force(fleet)
     assert abs(cover.cover_bound_s(fleet, upper_s=best) - best) <= 1e-9
-
-
-def test_the_cover_bound_is_below_the_proven_optimum_with_shared_stations() -> None:
-    for pairs in (
-        [("s0", "s1"), ("s0", "s2"), ("s0", "s3")],
-        [("s0", "s1"), ("s1", "s2"), ("s2", "s0")],
-        [("s1", "s0"), ("s2", "s0"), ("s3", "s0"), ("s0", "s4")],
-    ):
-        fleet = _fleet(pairs, leave_s=2.0)
-        sol = model.solve(fleet, time_limit_s=20.0)
-        assert sol.status is SolveStatus.OPTIMAL
-        rounding = 2 * model.UNIT * fleet.tasks
-        assert cover.cover_bound_s(fleet, upper_s=sol.makespan_s) <= sol.makespan_s + rounding
-        assert sol.bound_s <= sol.makespan_s + 1e-9
 
 
 def test_robots_that_differ_only_in_their_start_share_a_group() -> None:
