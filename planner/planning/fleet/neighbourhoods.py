@@ -1,39 +1,55 @@
 """Large neighbourhood search on a fleet model's solution: robots solved again together.
 
-Two phases. First (:func:`neighbourhoods`' ``first`` rounds) the robot that finishes last and
-:data:`LNS_FREE` others drawn by a fixed seed. Then, on a plan's longer limit, a descent that
-starts small: the last robot with one other (each other robot once, in a seeded order; a pair's
-model is small and often solved to optimality, so a pair tried is not tried again while neither
-robot's transports change), once no pair gains with 2, then 3 others (:data:`LARGEST`), each
-size :data:`TRIES` times without a gain; any gain goes back to pairs. On bench fleet's 20 floors
-pairs gained 23 s of makespan per CPU second, 3 and 4 robots 2-4 s. The search ends when the
-makespan is the bound's, when :data:`FLAT` neighbourhoods in a row did not shorten it, when the
-largest size failed :data:`STALL` times in a row, or when its work budget is spent: counts and
-work limits, never a clock. A neighbourhood drawn again on the same solution is not solved
-again (the same model, hint and work limit: the same result, rejected), its work counted as the
-first time's: the same plans in fewer solves.
+Two arms search at once, one per core (threads: CP-SAT's solve releases the interpreter), in
+lockstep rounds: each round each arm solves one neighbourhood of its own solution, and the
+search's best is the better of the arms'. The arms differ in what their neighbourhood models
+minimise (:data:`ARMS`): the makespan alone, or the makespan then the sum of the transports'
+ends. Both accept a neighbourhood's solution by the fleet model's own order (the makespan, the
+robots left idle, the ends, the durations: :func:`_rank`). Their courses differ, and on bench
+fleet's floors each reaches plans the other misses (the makespan alone: 17/20 within 1.25x the
+bound; then the ends: 17/20; the better of the two: 19/20). The weighted objective of the whole
+model (weights of about 1e13, :func:`~planner.planning.fleet.formulation.objective_of`) in the
+neighbourhoods reached 13/20: with such weights CP-SAT proves little in a neighbourhood's work.
+
+An arm's course, as before there were two: first (``first`` rounds) the robot that finishes
+last and :data:`LNS_FREE` others drawn by the arm's seed. Then, on a plan's longer limit, a
+descent that starts small: the last robot with one other (each other robot once, in a seeded
+order; a pair's model is small and often solved to optimality, so a pair tried is not tried again
+while neither robot's transports change), once no pair gains with 2, then 3 others
+(:data:`LARGEST`), each size :data:`TRIES` times without a gain; any gain goes back to pairs. An
+arm stops when its largest size failed :data:`STALL` times in a row or its work budget is spent. The
+search ends when the best makespan is the bound's, when :data:`FLAT` rounds in a row did not
+shorten it, or when both arms stopped: counts and work limits, never a clock, so the plan is the
+same on a loaded machine (each arm's course depends on its own solutions only). A neighbourhood
+an arm draws again on the same solution is not solved again (the same model, hint and work
+limit: the same result, rejected), its work counted as the first time's.
 """
 
 from __future__ import annotations
 
 import random
-from dataclasses import replace
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field, replace
+from typing import Literal
 
 from ortools.sat.python import cp_model
 
-from planner.planning.fleet.formulation import build, keep_order, objective_of, units
+from planner.planning.fleet.formulation import build, keep_order, units
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import busy_s, hint_times, read
 from planner.planning.fleet.solver import BACKSTOP, SEED, make_solver
+
+Aim = Literal["makespan", "ends"]
+
+
+ARMS: tuple[Aim, ...] = ("makespan", "ends")  # what each arm's neighbourhoods minimise
+
 
 LNS_FREE = 2  # others freed with the last robot in the first phase (3: worse within the work)
 
 
 LNS_WORK = 0.02  # the solver's deterministic work limit per neighbourhood of three robots (about
-# 0.1 s here); a pair's is half (GROW). On the four worst floors of bench fleet (8/16 seeds 1, 4;
-# 10/16 seed 1; 8/12 seed 1), from the same start, 25 rounds of 0.01 reached a mean makespan of
-# 167.3 s, 12 of 0.03 148.7 s, 18 of 0.02 145.3 s, 25 of 0.03 140.1 s (CP-SAT alone given 90 s
-# on two workers: 132.2 s)
+# 0.1 s here); a pair's is half (GROW)
 
 
 GROW = 2.0  # the work limit's factor per robot freed
@@ -45,12 +61,27 @@ LARGEST = 3  # others freed with the last robot in the descent, at most
 TRIES = 6  # neighbourhoods of a size between pairs and the largest without a gain: the next size
 
 
-STALL = 15  # neighbourhoods of the largest size in a row without a gain: the search ends
+STALL = 10  # neighbourhoods of the largest size in a row without a gain: the arm stops
 
 
-FLAT = 16  # neighbourhoods in a row that did not shorten the makespan: the search ends (on bench
-# fleet's 20 floors: 30 gave 16/20 within 1.25x the bound, mean makespan 140.4 s, 3.2 s of CPU;
-# 16 the same 16/20, 141.5 s, 2.6 s; 12 15/20, 143.0 s, 2.2 s)
+FLAT = 10  # rounds in a row that did not shorten the best makespan: the search ends. On bench
+# fleet's 20 floors (dumped fleets, 2.5 s limit): FLAT 16 / STALL 15 gave 19/20 within 1.25x the
+# bound (mean 1.169x) for 3.1 s of solving on two idle cores (the longest neighbourhood of each
+# round); FLAT 12: 18/20, 1.173x, 2.2 s; FLAT 10 / STALL 10: 18/20, 1.176x, 1.9 s; FLAT 8: 16/20
+
+
+@dataclass
+class _Arm:
+    aim: Aim
+    sol: Solution
+    rng: random.Random
+    size: int = 1
+    fails: int = 0
+    spent: float = 0.0
+    drawn: int = 0
+    stopped: bool = False
+    tried: set[tuple[str, str]] = field(default_factory=set)
+    seen: dict[frozenset[str], float] = field(default_factory=dict)  # solved on this solution
 
 
 def neighbourhoods(
@@ -63,56 +94,90 @@ def neighbourhoods(
     work: float = LNS_WORK,
 ) -> Solution:
     """Large neighbourhood search (see the module docstring): ``first`` rounds of the first
-    phase, then the descent, ``rounds`` neighbourhoods in all at most; each solves the robots
-    freed again together, on a model of only their transports' options and the others' own (the
-    other robots keep their transports and their order, their times free), and a better
-    solution is kept. ``work``: a neighbourhood of three robots' work limit (:data:`LNS_WORK`
-    unless told), :data:`GROW` times less or more per robot; ``budget``: the work in all (a
-    neighbourhood counts at least a pair's limit)."""
-    rng = random.Random(SEED)
-    size, fails, spent, flat = 1, 0, 0.0, 0
-    tried: set[tuple[str, str]] = set()
-    seen: dict[frozenset[str], float] = {}  # neighbourhoods solved on this solution: their work
-    for n in range(rounds):
-        if spent >= budget or flat >= FLAT or sol.makespan_s <= sol.bound_s + 1e-6:
-            break
-        last = _last(fleet, sol)
-        others = [r for r in fleet.robots if r != last]
-        if not others:
-            break
-        left = [r for r in others if (last, r) not in tried]
-        if n < first:
-            pick = rng.sample(others, min(LNS_FREE, len(others)))
-        elif size == 1 and left:
-            pick = [rng.choice(left)]
-            tried.add((last, pick[0]))
-        else:
-            size = max(size, 2)
-            pick = rng.sample(others, min(size, len(others)))
-        limit = work * GROW ** (len(pick) - LNS_FREE)
-        free = frozenset({last, *pick})
-        if free in seen:  # the same model, hint and limit: the same (rejected) result
-            got, used = None, seen[free]
-        else:
-            got, used = _again(fleet, sol, set(free), h, limit)
-            seen[free] = used
-        spent += max(used, work / GROW)  # at least a pair's: its model's build
-        flat += 1
-        if got is not None and _rank(fleet, got) < _rank(fleet, sol):
-            if units(got.makespan_s) < units(sol.makespan_s):
-                flat = 0
-            tried = {p for p in tried if not set(p) & free}
-            sol = replace(got, status=sol.status, bound_s=sol.bound_s)
-            seen.clear()
-            size, fails = 1, 0
-        elif n >= first and size > 1:
-            fails += 1
-            if size >= min(LARGEST, len(others)):
-                if fails >= STALL:
-                    break
-            elif fails >= TRIES:
-                size, fails = size + 1, 0
-    return sol
+    phase, then the descent, ``rounds`` rounds in all at most; each neighbourhood solves the
+    robots freed again together, on a model of only their transports' options and the others'
+    own (the other robots keep their transports and their order, their times free), and an arm
+    keeps a better solution. ``work``: a neighbourhood of three robots' work limit
+    (:data:`LNS_WORK` unless told), :data:`GROW` times less or more per robot; ``budget``: each
+    arm's work in all (a neighbourhood counts at least a pair's limit)."""
+    arms = [_Arm(aim, sol, random.Random(SEED + i)) for i, aim in enumerate(ARMS)]
+    best, flat = sol, 0
+    with ThreadPoolExecutor(len(arms)) as pool:
+        for _ in range(rounds):
+            if flat >= FLAT or best.makespan_s <= best.bound_s + 1e-6:
+                break
+            live = [a for a in arms if not a.stopped]
+            if not live:
+                break
+            drawn = [(a, _draw(fleet, a, first, work)) for a in live]
+            solved = list(pool.map(lambda d: _solve(fleet, d[0], d[1], h), drawn))
+            for (arm, (free, _)), (got, used) in zip(drawn, solved, strict=True):
+                _take(fleet, arm, free, got, used, first, budget, work)
+            now = min((a.sol for a in arms), key=lambda s: _rank(fleet, s))
+            flat = 0 if units(now.makespan_s) < units(best.makespan_s) else flat + 1
+            if _rank(fleet, now) < _rank(fleet, best):
+                best = now
+    return best
+
+
+def _draw(fleet: Fleet, arm: _Arm, first: int, work: float) -> tuple[frozenset[str], float]:
+    """The robots the arm frees next and the neighbourhood's work limit."""
+    last = _last(fleet, arm.sol)
+    others = [r for r in fleet.robots if r != last]
+    left = [r for r in others if (last, r) not in arm.tried]
+    if not others:
+        pick: list[str] = []
+    elif arm.drawn < first:
+        pick = arm.rng.sample(others, min(LNS_FREE, len(others)))
+    elif arm.size == 1 and left:
+        pick = [arm.rng.choice(left)]
+        arm.tried.add((last, pick[0]))
+    else:
+        arm.size = max(arm.size, 2)
+        pick = arm.rng.sample(others, min(arm.size, len(others)))
+    arm.drawn += 1
+    return frozenset({last, *pick}), work * GROW ** (len(pick) - LNS_FREE)
+
+
+def _solve(
+    fleet: Fleet, arm: _Arm, drawn: tuple[frozenset[str], float], h: int
+) -> tuple[Solution | None, float]:
+    free, limit = drawn
+    if len(free) < 2:  # one robot: nothing to exchange
+        return None, 0.0
+    if free in arm.seen:  # the same model, hint and limit: the same (rejected) result
+        return None, arm.seen[free]
+    return _again(fleet, arm.sol, set(free), h, limit, arm.aim)
+
+
+def _take(
+    fleet: Fleet,
+    arm: _Arm,
+    free: frozenset[str],
+    got: Solution | None,
+    used: float,
+    first: int,
+    budget: float,
+    work: float,
+) -> None:
+    """The arm after its neighbourhood ``free`` gave ``got`` for ``used`` work."""
+    arm.seen.setdefault(free, used)
+    arm.spent += max(used, work / GROW)  # at least a pair's: its model's build
+    if len(free) < 2:
+        arm.stopped = True
+    elif got is not None and _rank(fleet, got) < _rank(fleet, arm.sol):
+        arm.tried = {p for p in arm.tried if not set(p) & free}
+        arm.sol = replace(got, status=arm.sol.status, bound_s=arm.sol.bound_s)
+        arm.seen.clear()
+        arm.size, arm.fails = 1, 0
+    elif arm.drawn > first and arm.size > 1:
+        arm.fails += 1
+        if arm.size >= min(LARGEST, len(fleet.robots) - 1):
+            arm.stopped = arm.fails >= STALL
+        elif arm.fails >= TRIES:
+            arm.size, arm.fails = arm.size + 1, 0
+    if arm.spent >= budget:
+        arm.stopped = True
 
 
 def _last(fleet: Fleet, sol: Solution) -> str:
@@ -129,10 +194,10 @@ def _rank(fleet: Fleet, sol: Solution) -> tuple[float, int, float, float]:
 
 
 def _again(
-    fleet: Fleet, sol: Solution, free: set[str], h: int, work: float
+    fleet: Fleet, sol: Solution, free: set[str], h: int, work: float, aim: Aim = "makespan"
 ) -> tuple[Solution | None, float]:
-    """``sol`` with the robots ``free`` solved again (see :func:`neighbourhoods`), and the
-    solver's deterministic work it took."""
+    """``sol`` with the robots ``free`` solved again (see :func:`neighbourhoods`), minimising
+    ``aim``, and the solver's deterministic work it took."""
     kept = {x.option for r, xs in sol.order.items() if r not in free for x in xs}
     done = {fleet.options[k].task for k in kept}
     keep = [
@@ -146,7 +211,11 @@ def _again(
     model = cp_model.CpModel()
     v = build(model, sub, h)
     hint_times(model, sub, v, order, h)
-    objective_of(model, sub, v, h, "makespan")
+    if aim == "makespan":
+        model.minimize(v.makespan)
+    else:  # each end is at most h, so the weight puts the makespan first
+        weight = len(sub.options) * h + 1
+        model.minimize(weight * v.makespan + cp_model.LinearExpr.sum(v.end))
     for r in fleet.robots:
         if r not in free:
             keep_order(model, sub, v, r, [x.option for x in order.get(r, ())])

@@ -343,14 +343,14 @@ def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     # three robots: the first phase frees all three every round; with nothing gained the
-    # same model, hint and work limit would give the same result again
+    # same model, hint and work limit would give an arm the same result again
     fleet = replace(_fleet([("s0", "s1"), ("s2", "s3")]), robots=("a", "b", "c"))
-    solved: list[frozenset[str]] = []
+    solved: list[tuple[str, frozenset[str]]] = []
 
     def again(
-        fleet: Fleet, sol: Solution, free: set[str], h: int, work: float
+        fleet: Fleet, sol: Solution, free: set[str], h: int, work: float, aim: str
     ) -> tuple[Solution | None, float]:
-        solved.append(frozenset(free))
+        solved.append((aim, frozenset(free)))
         return None, 0.01
 
     monkeypatch.setattr(neighbourhoods, "_again", again)
@@ -358,4 +358,27 @@ def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     sol = Solution(SolveStatus.FEASIBLE, {}, 30.0, 30.0, 0.0, 30.0)
     got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0)
     assert got == sol
+    assert {aim for aim, _ in solved} == set(neighbourhoods.ARMS)
     assert solved and len(solved) == len(set(solved))
+
+
+@pytest.mark.parametrize("finder", ["makespan", "ends"])
+def test_the_neighbourhood_search_returns_the_better_of_its_arms(
+    monkeypatch: pytest.MonkeyPatch, finder: str
+) -> None:
+    # only one arm's neighbourhoods ever find a shorter plan: the search returns that one
+    fleet = replace(_fleet([("s0", "s1"), ("s2", "s3")]), robots=("a", "b", "c"))
+    sol = Solution(SolveStatus.FEASIBLE, {}, 30.0, 30.0, 0.0, 10.0)
+
+    def again(
+        fleet: Fleet, cur: Solution, free: set[str], h: int, work: float, aim: str
+    ) -> tuple[Solution | None, float]:
+        if aim != finder or cur.makespan_s <= 20.0:
+            return None, 0.01
+        return replace(cur, makespan_s=cur.makespan_s - 5.0), 0.01
+
+    monkeypatch.setattr(neighbourhoods, "_again", again)
+    monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
+    got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0)
+    assert got.makespan_s == 20.0
+    assert got.bound_s == sol.bound_s and got.status is sol.status
