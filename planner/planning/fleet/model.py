@@ -44,7 +44,7 @@ from planner.planning.fleet.formulation import (
 )
 from planner.planning.fleet.greedy import replay, sequences
 from planner.planning.fleet.improve import TOTAL, improve_all
-from planner.planning.fleet.neighbourhoods import LNS_WORK, neighbourhoods
+from planner.planning.fleet.neighbourhoods import LNS_WORK, SPREAD, neighbourhoods
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import from_visits, hint_times, read
 from planner.planning.fleet.solver import LOAD_ONLY, make_solver, work_of
@@ -127,7 +127,7 @@ def solve(
         # the whole model's work would only load it and return its start: straight to the
         # neighbourhoods (the bound: the lower bound's)
         got = replace(best, bound_s=min(floor * UNIT, best.value_s))
-        return neighbourhoods(fleet, got, h, first, lns, budget, work)
+        return neighbourhoods(fleet, got, h, first, lns, budget, work, SPREAD if full else 0)
     model = cp_model.CpModel()
     v = build(model, fleet, h)
     if best is not None:
@@ -146,5 +146,5 @@ def solve(
         status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
         return Solution(status, {}, 0.0, 0.0, 0.0)
     if got.status is SolveStatus.FEASIBLE and objective == "makespan":
-        got = neighbourhoods(fleet, got, h, first, lns, budget, work)
+        got = neighbourhoods(fleet, got, h, first, lns, budget, work, SPREAD if full else 0)
     return got

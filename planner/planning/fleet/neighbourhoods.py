@@ -30,6 +30,7 @@ from __future__ import annotations
 import random
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
+from functools import partial
 from typing import Literal
 
 from ortools.sat.python import cp_model
@@ -39,7 +40,7 @@ from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import busy_s, hint_times, read
 from planner.planning.fleet.solver import BACKSTOP, SEED, make_solver
 
-Aim = Literal["makespan", "ends"]
+Aim = Literal["makespan", "ends", "spread"]
 
 
 ARMS: tuple[Aim, ...] = ("makespan", "ends")  # what each arm's neighbourhoods minimise
@@ -62,6 +63,9 @@ TRIES = 6  # neighbourhoods of a size between pairs and the largest without a ga
 
 
 STALL = 10  # neighbourhoods of the largest size in a row without a gain: the arm stops
+
+
+SPREAD = 2  # neighbourhoods at most that give idle robots work within the makespan, at the end
 
 
 FLAT = 10  # rounds in a row that did not shorten the best makespan: the search ends. On bench
@@ -92,6 +96,7 @@ def neighbourhoods(
     rounds: int,
     budget: float,
     work: float = LNS_WORK,
+    spread: int = SPREAD,
 ) -> Solution:
     """Large neighbourhood search (see the module docstring): ``first`` rounds of the first
     phase, then the descent, ``rounds`` rounds in all at most; each neighbourhood solves the
@@ -99,7 +104,8 @@ def neighbourhoods(
     own (the other robots keep their transports and their order, their times free), and an arm
     keeps a better solution. ``work``: a neighbourhood of three robots' work limit
     (:data:`LNS_WORK` unless told), :data:`GROW` times less or more per robot; ``budget``: each
-    arm's work in all (a neighbourhood counts at least a pair's limit)."""
+    arm's work in all (a neighbourhood counts at least a pair's limit); then up to ``spread``
+    neighbourhoods give robots left idle work within the makespan (:func:`_spread`)."""
     arms = [_Arm(aim, sol, random.Random(SEED + i)) for i, aim in enumerate(ARMS)]
     best, flat = sol, 0
     with ThreadPoolExecutor(len(arms)) as pool:
@@ -117,7 +123,43 @@ def neighbourhoods(
             flat = 0 if units(now.makespan_s) < units(best.makespan_s) else flat + 1
             if _rank(fleet, now) < _rank(fleet, best):
                 best = now
-    return best
+        return _spread(fleet, best, h, work, pool, spread)
+
+
+def _spread(
+    fleet: Fleet, sol: Solution, h: int, work: float, pool: ThreadPoolExecutor, most: int
+) -> Solution:
+    """``sol`` with robots it leaves idle given transports of the robots that do several, where
+    that keeps its makespan (``most`` neighbourhoods at most, two at a time): the makespan alone
+    does not ask for them (on a floor of ten robots and ten goals the search left four idle for
+    1.4 s of makespan). Each neighbourhood frees two idle robots and the two with the most
+    transports (the two lists in turn), its makespan at most ``sol``'s, and minimises the robots
+    left idle, then the ends."""
+    cap = units(sol.makespan_s)
+    for _ in range(0, most, 2):  # two at a time, from the better of the last two
+        idle = [r for r in fleet.robots if not sol.order.get(r)]
+        many = [r for r in fleet.robots if len(sol.order.get(r, ())) > 1]
+        many.sort(key=lambda r: -len(sol.order[r]))
+        if not idle or not many:
+            break
+        frees = sorted(
+            {frozenset({*idle[:2], *many[:2]}), frozenset({*_next2(idle), *_next2(many)})},
+            key=sorted,
+        )
+        before = sol
+        again = partial(_again, fleet, before, h=h, work=work, aim="spread", cap=cap)
+        solved = pool.map(again, [set(f) for f in frees])
+        for got, _ in solved:
+            if got is not None and _rank(fleet, got) < _rank(fleet, sol):
+                sol = replace(got, status=sol.status, bound_s=sol.bound_s)
+        if sol is before:
+            break
+    return sol
+
+
+def _next2(xs: list[str]) -> list[str]:
+    """The third and fourth of ``xs``, or its first two when it has no third."""
+    return xs[2:4] if len(xs) > 2 else xs[:2]
 
 
 def _draw(fleet: Fleet, arm: _Arm, first: int, work: float) -> tuple[frozenset[str], float]:
@@ -194,10 +236,17 @@ def _rank(fleet: Fleet, sol: Solution) -> tuple[float, int, float, float]:
 
 
 def _again(
-    fleet: Fleet, sol: Solution, free: set[str], h: int, work: float, aim: Aim = "makespan"
+    fleet: Fleet,
+    sol: Solution,
+    free: set[str],
+    h: int,
+    work: float,
+    aim: Aim = "makespan",
+    cap: int | None = None,
 ) -> tuple[Solution | None, float]:
     """``sol`` with the robots ``free`` solved again (see :func:`neighbourhoods`), minimising
-    ``aim``, and the solver's deterministic work it took."""
+    ``aim`` (``"spread"``: the robots left idle, then the ends; the makespan at most ``cap``
+    units), and the solver's deterministic work it took."""
     kept = {x.option for r, xs in sol.order.items() if r not in free for x in xs}
     done = {fleet.options[k].task for k in kept}
     keep = [
@@ -211,11 +260,16 @@ def _again(
     model = cp_model.CpModel()
     v = build(model, sub, h)
     hint_times(model, sub, v, order, h)
+    ends = cp_model.LinearExpr.sum(v.end)
+    weight = len(sub.options) * h + 1  # each end is at most h: the first term comes first
     if aim == "makespan":
         model.minimize(v.makespan)
-    else:  # each end is at most h, so the weight puts the makespan first
-        weight = len(sub.options) * h + 1
-        model.minimize(weight * v.makespan + cp_model.LinearExpr.sum(v.end))
+    elif aim == "ends":
+        model.minimize(weight * v.makespan + ends)
+    else:
+        idle = cp_model.LinearExpr.sum([arcs[(0, 0)] for arcs in v.arcs.values()])
+        model.add(v.makespan <= (h if cap is None else cap))
+        model.minimize(weight * idle + ends)
     for r in fleet.robots:
         if r not in free:
             keep_order(model, sub, v, r, [x.option for x in order.get(r, ())])

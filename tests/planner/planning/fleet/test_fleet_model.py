@@ -20,6 +20,7 @@ from planner.planning.fleet.greedy import (
 )
 from planner.planning.fleet.improve import improve, improve_all
 from planner.planning.fleet.problem import Fleet, Option, Solution, SolveStatus, Visit
+from planner.planning.fleet.reading import from_visits
 from planner.planning.schedule import stage_s
 
 ROBOTS = ("a", "b")
@@ -382,3 +383,28 @@ def test_the_neighbourhood_search_returns_the_better_of_its_arms(
     got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0)
     assert got.makespan_s == 20.0
     assert got.bound_s == sol.bound_s and got.status is sol.status
+
+
+def test_the_search_gives_an_idle_robot_work_that_keeps_the_makespan() -> None:
+    # a's one long transport sets the makespan; b does two short ones well within it while c,
+    # as quick as b, stands idle: after the search c does one of them, the makespan no longer
+    two = _fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5")], body={"a": 60.0, "b": 7.0})
+    travel = {**two.travel, **{("c", x, y): t for (r, x, y), t in two.travel.items() if r == "b"}}
+    options = (*two.options, *(replace(o, robot="c") for o in two.options if o.robot == "b"))
+    fleet = replace(
+        two,
+        robots=("a", "b", "c"),
+        options=options,
+        travel=travel,
+        start={**two.start, "c": OFF_STATION},
+        park_s={**two.park_s, "c": 2.0},
+        leave_s={**two.leave_s, "c": 0.0},
+    )
+    pick = {(o.task, o.robot): k for k, o in enumerate(fleet.options)}
+    order = in_sequence(fleet, [pick[(0, "a")], pick[(1, "b")], pick[(2, "b")]])
+    assert order is not None
+    sol = from_visits(fleet, order, "makespan")
+    assert not sol.order.get("c") and sol.makespan_s > _span(fleet, "b", (1, 2))
+    got = neighbourhoods.neighbourhoods(fleet, sol, 10_000, 0, 0, 1.0)
+    assert got.order.get("c") and got.makespan_s <= sol.makespan_s + 1e-9
+    assert sorted(fleet.options[x.option].task for xs in got.order.values() for x in xs) == [0, 1, 2]
