@@ -407,4 +407,8 @@ def test_the_search_gives_an_idle_robot_work_that_keeps_the_makespan() -> None:
     assert not sol.order.get("c") and sol.makespan_s > _span(fleet, "b", (1, 2))
     got = neighbourhoods.neighbourhoods(fleet, sol, 10_000, 0, 0, 1.0)
     assert got.order.get("c") and got.makespan_s <= sol.makespan_s + 1e-9
-    assert sorted(fleet.options[x.option].task for xs in got.order.values() for x in xs) == [0, 1, 2]
+    assert sorted(fleet.options[x.option].task for xs in got.order.values() for x in xs) == [
+        0,
+        1,
+        2,
+    ]
