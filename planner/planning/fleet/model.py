@@ -32,6 +32,7 @@ from ortools.sat.python import cp_model
 
 from planner.planning.fleet.bounds import lower_bound_s
 from planner.planning.fleet.cover import cover_bound_s
+from planner.planning.fleet.cycles import cycle_bound_s
 from planner.planning.fleet.formulation import (
     UNIT,
     Hint,
@@ -92,7 +93,8 @@ def solve(
     (a previous plan); the solver starts from the better of it and the list schedule improved
     by local search (:mod:`planner.planning.fleet.greedy`, :mod:`~planner.planning.fleet.
     improve`), and returns that one if it finds nothing better. The makespan is at least
-    :func:`planner.planning.fleet.bounds.lower_bound_s` and, on a limit from
+    :func:`planner.planning.fleet.bounds.lower_bound_s` and
+    :func:`planner.planning.fleet.cycles.cycle_bound_s` and, on a limit from
     :data:`FULL_FROM_S`, :func:`planner.planning.fleet.cover.cover_bound_s` (a constraint: the
     solver's bound starts there) and at most the start's (the horizon). Every duration is first rounded to
     the model's :data:`UNIT`, so that the start schedule is a solution of the model as it is
@@ -111,7 +113,7 @@ def solve(
         h = min(h, units(best.makespan_s) + 2 * fleet.tasks + 2)
     # the bound in model units, less the rounding of each transport's two durations
     floor = (
-        max(0, math.floor(lower_bound_s(fleet) / UNIT) - fleet.tasks)
+        max(0, math.floor(max(lower_bound_s(fleet), cycle_bound_s(fleet)) / UNIT) - fleet.tasks)
         if objective == "makespan"
         else 0
     )

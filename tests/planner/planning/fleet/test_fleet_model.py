@@ -10,7 +10,7 @@ from dataclasses import replace
 import pytest
 
 from domain.predicates import OFF_STATION
-from planner.planning.fleet import bounds, cover, model, neighbourhoods
+from planner.planning.fleet import bounds, cover, cycles, model, neighbourhoods
 from planner.planning.fleet.greedy import (
     first_sequence,
     first_solution,
@@ -412,3 +412,40 @@ def test_the_search_gives_an_idle_robot_work_that_keeps_the_makespan() -> None:
         1,
         2,
     ]
+
+
+@pytest.mark.parametrize(
+    "pairs",
+    [
+        [("s0", "s1"), ("s1", "s0")],
+        [("s0", "s1"), ("s1", "s2"), ("s2", "s0")],
+        [("s0", "s3"), ("s3", "s0"), ("s1", "s2")],
+        [("s0", "s1"), ("s1", "s2"), ("s2", "s0"), ("s1", "s0")],
+    ],
+)
+def test_the_cycle_bound_is_below_the_proven_optimum(pairs: list[tuple[str, str]]) -> None:
+    # transports that swap stations or go round a cycle cannot all be under way at once
+    fleet = _fleet(pairs, leave_s=2.0)
+    sol = model.solve(fleet, time_limit_s=20.0)
+    assert sol.status is SolveStatus.OPTIMAL
+    rounding = 2 * model.UNIT * fleet.tasks
+    got = cycles.cycle_bound_s(fleet)
+    assert 0.0 < got <= sol.makespan_s + rounding
+    assert sol.bound_s >= got - rounding
+
+
+def test_a_swap_of_two_stations_takes_both_transports_one_after_the_other() -> None:
+    # two robots, one transport each: the load and station bounds see each alone; the optimum
+    # and the cycle bound see one end before the other starts
+    fleet = _fleet([("s0", "s3"), ("s3", "s0")], leave_s=2.0)
+    sol = model.solve(fleet, time_limit_s=20.0)
+    assert sol.status is SolveStatus.OPTIMAL
+    quickest = min(o.body_s for o in fleet.options)
+    assert sol.makespan_s >= 2 * quickest
+    assert bounds.lower_bound_s(fleet) < 1.5 * quickest
+    assert cycles.cycle_bound_s(fleet) >= 2 * quickest
+
+
+def test_the_cycle_bound_is_nought_without_a_cycle() -> None:
+    fleet = _fleet([("s0", "s1"), ("s1", "s2"), ("s2", "s3"), ("s4", "s5")])
+    assert cycles.cycle_bound_s(fleet) == 0.0
