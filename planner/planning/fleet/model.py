@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import Any
 
 from ortools.sat.python import cp_model
 
@@ -45,7 +46,7 @@ from planner.planning.fleet.formulation import (
 )
 from planner.planning.fleet.greedy import replay, sequences
 from planner.planning.fleet.improve import TOTAL, improve_all
-from planner.planning.fleet.neighbourhoods import LNS_WORK, SPREAD, neighbourhoods
+from planner.planning.fleet.neighbourhoods import ARMS, LNS_WORK, SPREAD, neighbourhoods
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import from_visits, hint_times, read
 from planner.planning.fleet.solver import LOAD_ONLY, make_solver, work_of
@@ -129,7 +130,7 @@ def solve(
         # the whole model's work would only load it and return its start: straight to the
         # neighbourhoods (the bound: the lower bound's)
         got = replace(best, bound_s=min(floor * UNIT, best.value_s))
-        return neighbourhoods(fleet, got, h, first, lns, budget, work, SPREAD if full else 0)
+        return neighbourhoods(fleet, got, h, first, lns, budget, work, **_search(full))
     model = cp_model.CpModel()
     v = build(model, fleet, h)
     if best is not None:
@@ -148,5 +149,13 @@ def solve(
         status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
         return Solution(status, {}, 0.0, 0.0, 0.0)
     if got.status is SolveStatus.FEASIBLE and objective == "makespan":
-        got = neighbourhoods(fleet, got, h, first, lns, budget, work, SPREAD if full else 0)
+        got = neighbourhoods(fleet, got, h, first, lns, budget, work, **_search(full))
     return got
+
+
+def _search(full: bool) -> dict[str, Any]:
+    """The neighbourhood search's settings for a plan's limit (``full``) or a replan's: a
+    replan's short search has one arm (the makespan alone; two cost twice the CPU for a 1.2%
+    shorter mean makespan over bench fleet's 20 replans: 101.0 s against 102.2 s) and does not
+    spread the work to idle robots."""
+    return {"spread": SPREAD, "aims": ARMS} if full else {"spread": 0, "aims": ARMS[:1]}

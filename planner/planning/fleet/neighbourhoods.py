@@ -28,6 +28,7 @@ limit: the same result, rejected), its work counted as the first time's.
 from __future__ import annotations
 
 import random
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from functools import partial
@@ -97,6 +98,7 @@ def neighbourhoods(
     budget: float,
     work: float = LNS_WORK,
     spread: int = SPREAD,
+    aims: Sequence[Aim] | None = None,
 ) -> Solution:
     """Large neighbourhood search (see the module docstring): ``first`` rounds of the first
     phase, then the descent, ``rounds`` rounds in all at most; each neighbourhood solves the
@@ -105,8 +107,9 @@ def neighbourhoods(
     keeps a better solution. ``work``: a neighbourhood of three robots' work limit
     (:data:`LNS_WORK` unless told), :data:`GROW` times less or more per robot; ``budget``: each
     arm's work in all (a neighbourhood counts at least a pair's limit); then up to ``spread``
-    neighbourhoods give robots left idle work within the makespan (:func:`_spread`)."""
-    arms = [_Arm(aim, sol, random.Random(SEED + i)) for i, aim in enumerate(ARMS)]
+    neighbourhoods give robots left idle work within the makespan (:func:`_spread`). ``aims``:
+    the arms (:data:`ARMS` unless told)."""
+    arms = [_Arm(aim, sol, random.Random(SEED + i)) for i, aim in enumerate(aims or ARMS)]
     best, flat = sol, 0
     with ThreadPoolExecutor(len(arms)) as pool:
         for _ in range(rounds):
