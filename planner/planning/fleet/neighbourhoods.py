@@ -10,8 +10,9 @@ fleet's floors each reaches plans the other misses (the makespan alone: 17/20 wi
 bound; then the ends: 17/20; the better of the two: 19/20). The weighted objective of the whole
 model (weights of about 1e13, :func:`~planner.planning.fleet.formulation.objective_of`) in the
 neighbourhoods reached 13/20: with such weights CP-SAT proves little in a neighbourhood's work.
+A replan's short search runs one arm (``aims``; :func:`planner.planning.fleet.model.solve`).
 
-An arm's course, as before there were two: first (``first`` rounds) the robot that finishes
+An arm's course: first (``first`` rounds) the robot that finishes
 last and :data:`LNS_FREE` others drawn by the arm's seed. Then, on a plan's longer limit, a
 descent that starts small: the last robot with one other (each other robot once, in a seeded
 order; a pair's model is small and often solved to optimality, so a pair tried is not tried again
