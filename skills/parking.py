@@ -11,6 +11,7 @@ spot itself stay connected for the largest robot as they were before.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
@@ -45,14 +46,28 @@ def _rect(center: Pose, size: tuple[float, float]) -> np.ndarray:
     return half @ np.array([[c, s], [-s, c]]) + np.array(center.position[:2])
 
 
-def _blocked(world: World) -> list[np.ndarray]:
+def _blocked(world: World) -> tuple[list[np.ndarray], np.ndarray]:
+    """The quads no parked robot may overlap (tables, obstacles, station approaches) and their
+    :func:`_reach`; kept per layout (the same entity objects: a world changes by replacing
+    them), as parking is asked for again and again on one floor."""
+    tables = [s for s in world.surfaces.values() if s.carried_by is None]
+    layout = (*world.obstacles.values(), *tables, *world.stations.values())
+    key = tuple(id(e) for e in layout)
+    hit = _LAYOUTS.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], layout, strict=True)):
+        return hit[1], hit[2]
     out = [_rect(o.pose, (o.size[0], o.size[1])) for o in world.obstacles.values()]
-    for s in world.surfaces.values():
-        if s.carried_by is None:
-            out.append(_rect(s.origin @ Pose((s.size[0] / 2, s.size[1] / 2, 0.0)), s.size))
+    for s in tables:
+        out.append(_rect(s.origin @ Pose((s.size[0] / 2, s.size[1] / 2, 0.0)), s.size))
     for st in world.stations.values():
         out.append(_rect(st.pose @ Pose((-APPROACH[0] / 2, 0.0, 0.0)), APPROACH))
-    return out
+    _LAYOUTS[key] = (layout, out, _reach(out))
+    while len(_LAYOUTS) > 8:
+        del _LAYOUTS[next(iter(_LAYOUTS))]
+    return out, _LAYOUTS[key][2]
+
+
+_LAYOUTS: dict[tuple[int, ...], tuple[tuple[object, ...], list[np.ndarray], np.ndarray]] = {}
 
 
 def footprint(profile: RobotProfile) -> tuple[float, float]:
@@ -63,14 +78,23 @@ def footprint(profile: RobotProfile) -> tuple[float, float]:
 def _candidates(world: World, here: Pose) -> Iterator[Pose]:
     near = [here @ Pose((-back, aside, 0.0)) for back in BACK for aside in ASIDE]
     yield from sorted(near, key=lambda p: p.distance(here))
-    xs = np.arange(GRID_STEP, world.floor[0], GRID_STEP)
-    ys = np.arange(GRID_STEP, world.floor[1], GRID_STEP)
-    cells = [(float(x), float(y)) for x in xs for y in ys]
-    # as Pose.distance to each cell's pose (computed before any pose is made)
-    far = [float(np.linalg.norm(np.array((x, y, 0.0)) - here.t)) for x, y in cells]
+    cells = _grid((float(world.floor[0]), float(world.floor[1])))
+    # as Pose.distance to each cell's pose (the same floats: the squares summed in order)
+    d = cells - here.t
+    far = np.sqrt((d * d).sum(axis=1)).tolist()
     yaw = here.yaw
     for k in sorted(range(len(cells)), key=far.__getitem__):
-        yield Pose.from_xyz_yaw(*cells[k], 0.0, yaw)
+        yield Pose.from_xyz_yaw(float(cells[k, 0]), float(cells[k, 1]), 0.0, yaw)
+
+
+@functools.lru_cache(maxsize=8)
+def _grid(size: tuple[float, float]) -> np.ndarray:
+    """The floor-wide candidates' points (n, 3) [m] (z = 0), row by row (read-only)."""
+    xs = np.arange(GRID_STEP, size[0], GRID_STEP)
+    ys = np.arange(GRID_STEP, size[1], GRID_STEP)
+    out = np.array([(float(x), float(y), 0.0) for x in xs for y in ys]).reshape(-1, 3)
+    out.setflags(write=False)
+    return out
 
 
 def parking_poses(
@@ -86,13 +110,12 @@ def parking_poses(
     size = footprint(profiles[robot.model])
     grown = (size[0] + 2 * CLEARANCE, size[1] + 2 * CLEARANCE)
     radius = math.hypot(*grown) / 2
-    blocked = _blocked(world)
+    blocked, reach = _blocked(world)
     others = {r.id: footprint(profiles[r.model]) for r in world.robots.values() if r.id != robot_id}
     wide = max(profiles[r.model].drive_radius for r in world.robots.values())
     ways = _views(world, others, wide)
     out: list[Pose] = []
     checked = 0  # candidates whose ways were checked (a few floor fills each)
-    reach = _reach(blocked)
     for pose in _candidates(world, robot.pose if near is None else near):
         x, y = pose.position[:2]
         if not (radius <= x <= world.floor[0] - radius and radius <= y <= world.floor[1] - radius):
@@ -146,13 +169,21 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
     for rid in others:
         seen = [free, *(b for o, b in bodies.items() if o != rid)]
         views.append(_Ways(np.logical_and.reduce(seen), wide, static.size, labels))
+    # a view's cells are some of the static view's, so a station's way in is the static view's
+    # where that point is in the view's regions too (no point before it is), none where the
+    # static view has none, and otherwise found again
+    static_in = [(st.pose, floor.way_in(static, views[0].before, st.pose, half)) for st in world.stations.values()]  # fmt: skip
     ways_in: dict[int, list[tuple[float, float]]] = {}  # per regions (by id: they are shared)
     for view in views:
         if id(view.before) not in ways_in:
             ways_in[id(view.before)] = [
                 p
-                for st in world.stations.values()
-                for p in floor.way_in(static, view.before, st.pose, half)
+                for pose, first in static_in
+                for p in (
+                    first
+                    if not first or view.before.at(first[0])
+                    else floor.way_in(static, view.before, pose, half)
+                )
             ]
         view.anchors += ways_in[id(view.before)]
     for rid, view in zip(others, views[1:], strict=True):

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from domain.predicates import OFF_STATION
@@ -35,20 +36,19 @@ def loads_s(fleet: Fleet) -> dict[str, list[float]]:
     options for: the least time it is busy doing ``k`` of them (nondecreasing in ``k``)."""
     out: dict[str, list[float]] = {}
     for r in fleet.robots:
+        mine = [fleet.options[k] for k in fleet.options_of(r)]
         body: dict[int, float] = {}
-        for k in fleet.options_of(r):
-            o = fleet.options[k]
+        src: dict[int, str] = {}  # each task's source, from its first option
+        for o in mine:
             body[o.task] = min(body.get(o.task, math.inf), o.body_s)
-        dst = {fleet.options[k].task: fleet.options[k].dst for k in fleet.options_of(r)}
+            src.setdefault(o.task, o.src)
+        dst = {o.task: o.dst for o in mine}
         here = fleet.start[r]
         quick, first = [], math.inf
         for t, b in body.items():
-            src = next(
-                fleet.options[k].src for k in fleet.options_of(r) if fleet.options[k].task == t
-            )
             before = [here, *(d for u, d in dst.items() if u != t)]
-            quick.append(b + min(fleet.travel.get((r, p, src), math.inf) for p in before))
-            first = min(first, b + fleet.travel[(r, here, src)])
+            quick.append(b + min(fleet.travel.get((r, p, src[t]), math.inf) for p in before))
+            first = min(first, b + fleet.travel[(r, here, src[t])])
         quick.sort()
         sums = [0.0, *itertools.accumulate(quick)]
         out[r] = [sums[0], *(max(sums[k], first + sums[k - 1]) for k in range(1, len(sums)))]
@@ -70,10 +70,12 @@ def load_bound_s(fleet: Fleet) -> float:
 def quickest_s(fleet: Fleet) -> float:
     """The longest transport at its quickest: its best option after the shortest approach its
     robot may have to its source [s]."""
+    near: dict[tuple[str, str], float] = {}  # (robot, to): its shortest approach there
+    for (r, _, to), d in fleet.travel.items():
+        near[(r, to)] = min(near.get((r, to), math.inf), d)
     quick = [math.inf] * fleet.tasks
     for o in fleet.options:
-        near = min(d for (r, _, to), d in fleet.travel.items() if r == o.robot and to == o.src)
-        quick[o.task] = min(quick[o.task], near + o.body_s)
+        quick[o.task] = min(quick[o.task], near[(o.robot, o.src)] + o.body_s)
     return max(quick, default=0.0)
 
 
@@ -98,11 +100,12 @@ def station_bound_s(fleet: Fleet) -> float:
         src[t], dst[t] = o.src, o.dst
     ready = {r: min((_first(fleet, k) for k in fleet.options_of(r)), default=math.inf) for r in fleet.robots}  # fmt: skip
     ends = set(dst.values())
+    windows = _approach_windows(fleet)
     stays: dict[str, list[_Stay]] = {}
     for t in range(fleet.tasks):
         h = min(_release(fleet, r, src[t], ready[r], ends) for r in fleet.robots)
         if src[t] != dst[t]:
-            w = _approach_window(fleet, t, src[t])
+            w = windows(t, src[t])
             stays.setdefault(src[t], []).append(_Stay(h - w, held[t] + w, tail[t], w, True))
         lv = leave[t]
         stays.setdefault(dst[t], []).append(_Stay(h + window[t], place[t] + lv, -lv, lv, False))
@@ -131,15 +134,22 @@ class _Stay:
     source: bool
 
 
-def _approach_window(fleet: Fleet, t: int, station: str) -> float:
-    """The least approach window [s] of a drive into ``station`` for transport ``t``."""
-    drives = [
-        d
-        for (r, frm, to), d in fleet.travel.items()
-        if to == station and frm != station and d > 0
-        and any(o.task == t and o.robot == r for o in fleet.options)
-    ]  # fmt: skip
-    return stage_s(min(drives)) if drives else 0.0
+def _approach_windows(fleet: Fleet) -> Callable[[int, str], float]:
+    """``(t, station)`` -> the least approach window [s] of a drive into ``station`` (from
+    elsewhere, of some time) by a robot with an option for transport ``t``."""
+    drive: dict[tuple[str, str], float] = {}  # (robot, to): its shortest drive in from elsewhere
+    for (r, frm, to), d in fleet.travel.items():
+        if to != frm and d > 0:
+            drive[(r, to)] = min(drive.get((r, to), math.inf), d)
+    robots: dict[int, set[str]] = {}
+    for o in fleet.options:
+        robots.setdefault(o.task, set()).add(o.robot)
+
+    def window(t: int, station: str) -> float:
+        d = min((drive.get((r, station), math.inf) for r in robots.get(t, ())), default=math.inf)
+        return stage_s(d) if d < math.inf else 0.0
+
+    return window
 
 
 def _one_machine(jobs: list[_Stay], merges: int, n_src: int) -> float:

@@ -1,16 +1,32 @@
-"""A sequential plan checked by unified-planning's plan validator on the real PDDL problem."""
+"""A sequential plan checked by unified-planning's plan validator on the real PDDL problem.
+
+The problem of a goal in a world (:func:`domain.pddl.export.build_problem`) is kept for the
+next check (a replan's, or the next plan of the goal) and reused when only its initial state
+differs: the same entities, acting robots, goal, usable schemas and goal atoms; the initial
+values are then set to the new world's facts (a quarter of a check's time saved where the world
+changed by a few facts; the validator grounds and runs the plan as on a freshly built problem).
+"""
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Sequence
+from collections import OrderedDict
+from collections.abc import Hashable, Sequence
 
 from unified_planning.engines import ValidationResultStatus
 from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import PlanValidator
 
 from domain.goals.goal import Goal
-from domain.pddl.export import PlannedAction, build_problem
+from domain.pddl.export import (
+    Export,
+    PlannedAction,
+    build_problem,
+    extra_goals,
+    problem_facts,
+    usable_schemas,
+)
+from domain.predicates import Atom
 from domain.world.model import World
 from skills.library import planning_schemas
 
@@ -23,7 +39,7 @@ def valid(
     """Whether ``actions`` in order reach ``goal`` from ``world`` with the acting ``robots``
     (every precondition declared by the skills, checked by the sequential plan validator on the
     problem of :func:`domain.pddl.export.build_problem`)."""
-    export = build_problem(world, goal, planning_schemas(), robots)
+    export = problem_of(world, goal, robots)
     problem = export.problem
     steps = []
     for a in actions:
@@ -43,3 +59,37 @@ def valid(
         log.warning("plan not valid: %s at %s", result.reason, result.inapplicable_action)
         return False
     return True
+
+
+KEPT = 4  # problems kept (the most recently checked)
+_KEPT: OrderedDict[Hashable, Export] = OrderedDict()
+
+
+def problem_of(world: World, goal: Goal, robots: Sequence[str]) -> Export:
+    """:func:`~domain.pddl.export.build_problem` of ``goal`` in ``world`` with the planning
+    schemas and the acting ``robots``: a kept one with its initial values set to ``world``'s
+    facts when only those differ (see the module docstring)."""
+    schemas = planning_schemas()
+    acting = tuple(sorted(robots))
+    entities, facts = problem_facts(world, acting, goal)
+    chosen = tuple(s.name for s in usable_schemas(schemas, facts))
+    layout = tuple((kind, tuple(ids)) for kind, ids in entities.items())
+    key = (acting, goal, schemas, layout, chosen, extra_goals(world, goal))
+    export = _KEPT.pop(key, None)
+    if export is None:
+        export = build_problem(world, goal, schemas, acting)
+    else:
+        _set_init(export, frozenset(facts))
+    _KEPT[key] = export
+    while len(_KEPT) > KEPT:
+        _KEPT.popitem(last=False)
+    return export
+
+
+def _set_init(export: Export, facts: frozenset[Atom]) -> None:
+    """Set the initial values of ``export``'s problem to ``facts`` (the others false)."""
+    problem = export.problem
+    for atom, value in [*((a, False) for a in export.init - facts), *((a, True) for a in facts - export.init)]:  # fmt: skip
+        args = [problem.object(export.names.pddl(a)) for a in atom.args]
+        problem.set_initial_value(problem.fluent(atom.predicate)(*args), value)
+    export.init = facts

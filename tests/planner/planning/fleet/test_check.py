@@ -1,0 +1,85 @@
+"""The plan check: unified-planning's sequential plan validator on the goal's PDDL problem; a
+problem kept from an earlier check (only its initial state differs) gives the verdicts of a
+freshly built one."""
+
+from __future__ import annotations
+
+from unified_planning.engines import ValidationResultStatus
+from unified_planning.plans import ActionInstance, SequentialPlan
+from unified_planning.shortcuts import PlanValidator
+
+from domain.goals.goal import Goal
+from domain.goals.parse import parse_goal
+from domain.pddl.export import PlannedAction, build_problem
+from domain.world.model import World
+from planner.execution.session import ROUTES, SKILL_PROFILES
+from planner.planning import plan
+from planner.planning.engines import bind_plan
+from planner.planning.fleet.check import problem_of, valid
+from robots.profiles import MODELS
+from scenarios.generators import logistics
+from skills.effects import apply_effects
+from skills.library import get_skill, planning_schemas
+
+
+def _floor() -> tuple[World, Goal, list[PlannedAction]]:
+    gen = logistics(4, 4, 3, MODELS, ("little_helper", "pr2"), seed=3)
+    goal = parse_goal(gen.goal, gen.world)
+    res = plan(gen.world, goal, SKILL_PROFILES, routes=ROUTES)
+    assert res.solved
+    schemas = {s.name: s for s in planning_schemas()}
+    return gen.world, goal, [PlannedAction(schemas[c.schema], dict(c.binding)) for c in res.calls]
+
+
+def _after(world: World, actions: list[PlannedAction], k: int) -> World:
+    """``world`` after the first ``k`` steps' declared effects."""
+    now = world.copy()
+    for call in bind_plan(world, actions, SKILL_PROFILES)[:k]:
+        apply_effects(now, get_skill(call.skill).schema(call.schema), call, SKILL_PROFILES)
+    return now
+
+
+def _fresh(world: World, goal: Goal, actions: list[PlannedAction]) -> bool:
+    """The verdict of the validator on a problem built for this check alone."""
+    export = build_problem(world, goal, planning_schemas(), sorted(world.robots))
+    problem = export.problem
+    steps = [
+        ActionInstance(
+            problem.action(a.schema.name),
+            [problem.object(export.names.pddl(a.binding[p.name])) for p in a.schema.entity_params],
+        )
+        for a in actions
+    ]
+    with PlanValidator(name="sequential_plan_validator") as validator:
+        result = validator.validate(problem, SequentialPlan(steps))
+    return result.status is ValidationResultStatus.VALID
+
+
+def test_a_kept_problem_gives_the_verdicts_of_a_fresh_one() -> None:
+    world, goal, actions = _floor()
+    k = len(actions) // 2
+    now = _after(world, actions, k)
+    robots = sorted(world.robots)
+    cases = [  # alternating worlds: each check after one in the other world
+        (world, actions, True),
+        (now, actions[k:], True),
+        (world, actions[k:], False),  # the rest does not run from the start
+        (now, actions, False),  # nor the whole plan from half way
+        (world, actions[:-1], False),  # one step short of the goal
+        (now, actions[k:], True),
+    ]
+    for w, steps, expected in cases:
+        assert valid(w, goal, robots, steps) is expected
+        assert _fresh(w, goal, steps) is expected
+
+
+def test_the_kept_problem_has_the_initial_state_of_the_world() -> None:
+    world, goal, actions = _floor()
+    now = _after(world, actions, len(actions) // 2)
+    robots = sorted(world.robots)
+    for w in (world, now, world):
+        kept = problem_of(w, goal, robots)
+        fresh = build_problem(w, goal, planning_schemas(), robots)
+        assert kept.init == fresh.init
+        true = {str(f) for f, v in kept.problem.explicit_initial_values.items() if v.is_true()}
+        assert true == {str(f) for f in fresh.problem.explicit_initial_values}
