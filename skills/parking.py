@@ -208,6 +208,7 @@ class _Ways:
         self.free, self.wide, self.size, self.labels = free, wide, size, labels
         self.before = self.label(free)
         self.anchors: list[tuple[float, float]] = []
+        self._anchored: tuple[int, set[int]] = (0, set())  # (anchors seen, their regions)
 
     def label(self, free: np.ndarray) -> floor.Regions:
         """The regions of the cells ``free``, labelled once for all the views that share
@@ -220,7 +221,9 @@ class _Ways:
     def room_at(self, pose: Pose) -> bool:
         """Room to turn at ``pose``, in a region with an anchor (a way back to work)."""
         here = self.before.at(pose.t[:2])
-        return bool(here) and any(self.before.at(a) == here for a in self.anchors)
+        if self._anchored[0] != len(self.anchors):  # anchors added since: their regions again
+            self._anchored = (len(self.anchors), {self.before.at(a) for a in self.anchors})
+        return bool(here) and here in self._anchored[1]
 
     def kept(self, there: np.ndarray) -> bool:
         """Whether every two anchors connected now stay connected with a robot standing where

@@ -17,7 +17,7 @@ import logging
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from domain.actions import ActionSchema
+from domain.actions import ActionSchema, Lit
 from domain.goals.goal import Goal
 from domain.pddl.export import PlannedAction
 from domain.predicates import OFF_STATION, PREDICATES, Atom
@@ -180,7 +180,23 @@ def allowed(steps: Sequence[PlannedAction], facts: frozenset[Atom]) -> bool:
     """Whether every static precondition of ``steps`` holds in ``facts`` (reach, platform,
     surfaces at stations: what no skill changes)."""
     for a in steps:
-        for atom in a.schema.preconditions(a.binding):
-            if PREDICATES[atom.predicate].static and (Atom(atom.predicate, atom.args) in facts) != atom.positive:  # fmt: skip
+        for lit in _static_pre(a.schema):
+            atom = Atom(lit.predicate, tuple(str(a.binding[x]) for x in lit.args))
+            if (atom in facts) != lit.positive:
                 return False
     return True
+
+
+def _static_pre(schema: ActionSchema) -> tuple[Lit, ...]:
+    """The schema's preconditions on static predicates, in order (kept per schema object:
+    hashing a schema costs more than this)."""
+    hit = _STATIC.get(id(schema))
+    if hit is None or hit[0] is not schema:
+        hit = _STATIC[id(schema)] = (
+            schema,
+            tuple(lit for lit in schema.pre if PREDICATES[lit.predicate].static),
+        )
+    return hit[1]
+
+
+_STATIC: dict[int, tuple[ActionSchema, tuple[Lit, ...]]] = {}
