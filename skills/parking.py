@@ -169,28 +169,66 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
     for rid in others:
         seen = [free, *(b for o, b in bodies.items() if o != rid)]
         views.append(_Ways(np.logical_and.reduce(seen), wide, static.size, labels))
-    # a view's cells are some of the static view's, so a station's way in is the static view's
-    # where that point is in the view's regions too (no point before it is), none where the
-    # static view has none, and otherwise found again
-    static_in = [(st.pose, floor.way_in(static, views[0].before, st.pose, half)) for st in world.stations.values()]  # fmt: skip
+    ins = _WaysIn(world, static, free.shape, bodies, half)
     ways_in: dict[int, list[tuple[float, float]]] = {}  # per regions (by id: they are shared)
-    for view in views:
+    for view, sees in zip(views, [(), *((o for o in others if o != rid) for rid in others)], strict=True):  # fmt: skip
         if id(view.before) not in ways_in:
-            ways_in[id(view.before)] = [
-                p
-                for pose, first in static_in
-                for p in (
-                    first
-                    if not first or view.before.at(first[0])
-                    else floor.way_in(static, view.before, pose, half)
-                )
-            ]
+            ways_in[id(view.before)] = ins.of(view.before, tuple(sees))
         view.anchors += ways_in[id(view.before)]
     for rid, view in zip(others, views[1:], strict=True):
         view.anchors += floor.way_out(
             static, view.before, world.robot(rid).pose, others[rid][1] / 2
         )
     return views
+
+
+class _WaysIn:
+    """The stations' ways in (:func:`skills.floor.way_in`) in the views of one parking check.
+    A way in depends on the view's cells along the line behind its station (a point is in a
+    region where its cell is free) and a view's cells are the static view's less the bodies it
+    sees: so views whose bodies near a station are the same share its way in, and a view where
+    the static view's point is free has that point (no point before it is free)."""
+
+    REACH = 3.2  # [m] about a station: the cells of every point of its line (within 3 m)
+
+    def __init__(
+        self,
+        world: World,
+        static: floor.FloorMap,
+        shape: tuple[int, ...],
+        bodies: Mapping[str, np.ndarray],
+        half: float,
+    ) -> None:
+        self.static, self.half = static, half
+        self.poses = [st.pose for st in world.stations.values()]
+        near = [self._window(p, shape) for p in self.poses]
+        # per body, the stations whose cells near it lacks
+        self.touch = {o: {k for k, w in enumerate(near) if not b[w].all()} for o, b in bodies.items()}  # fmt: skip
+        self.memo: dict[tuple[int, frozenset[str]], list[tuple[float, float]]] = {}
+        self.first: list[list[tuple[float, float]]] = []  # the static view's
+
+    def _window(self, pose: Pose, shape: tuple[int, ...]) -> tuple[slice, slice]:
+        x, y, r, g = float(pose.t[0]), float(pose.t[1]), self.REACH, floor.GRID
+        i0, i1 = max(0, math.floor((x - r) / g)), min(shape[0], math.floor((x + r) / g) + 1)
+        j0, j1 = max(0, math.floor((y - r) / g)), min(shape[1], math.floor((y + r) / g) + 1)
+        return slice(i0, max(i0, i1)), slice(j0, max(j0, j1))
+
+    def of(self, regions: floor.Regions, seen: tuple[str, ...]) -> list[tuple[float, float]]:
+        """The ways in of every station in the view of ``regions`` that sees the bodies of
+        ``seen`` (the static view first: no bodies)."""
+        if not self.first:
+            self.first = [floor.way_in(self.static, regions, p, self.half) for p in self.poses]
+        out: list[tuple[float, float]] = []
+        for k, pose in enumerate(self.poses):
+            key = (k, frozenset(o for o in seen if k in self.touch[o]))
+            if key not in self.memo:
+                first = self.first[k]
+                if not key[1] or not first or regions.at(first[0]):
+                    self.memo[key] = first
+                else:
+                    self.memo[key] = floor.way_in(self.static, regions, pose, self.half)
+            out += self.memo[key]
+        return out
 
 
 class _Ways:
