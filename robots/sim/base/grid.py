@@ -97,12 +97,14 @@ def astar(grid: Grid, source: int, target: int) -> list[int] | None:
         grid.start, grid.ends, grid.weights, grid.ci, grid.cj, grid.res
     )  # fmt: skip
     ti, tj = ci[target], cj[target]
+    push, pop, hypot = heapq.heappush, heapq.heappop, math.hypot
     c = itertools.count()
     queue: list[tuple[float, int, int, float, int | None]] = [(0, next(c), source, 0, None)]
     enqueued: dict[int, tuple[float, float]] = {}
     explored: dict[int, int | None] = {}
+    queued_as = enqueued.get
     while queue:
-        _, __, node, dist, parent = heapq.heappop(queue)
+        _, __, node, dist, parent = pop(queue)
         if node == target:
             return _path(explored, node, parent)
         if node in explored:
@@ -111,16 +113,18 @@ def astar(grid: Grid, source: int, target: int) -> list[int] | None:
             if enqueued[node][0] < dist:  # a better way to it was queued after this one
                 continue
         explored[node] = parent
-        for e in range(start[node], start[node + 1]):
-            other, cost = ends[e], dist + weights[e]
-            if other in enqueued:
-                queued, h = enqueued[other]
-                if queued <= cost:
+        a, b = start[node], start[node + 1]
+        for other, w in zip(ends[a:b], weights[a:b], strict=True):
+            cost = dist + w
+            hit = queued_as(other)
+            if hit is not None:
+                if hit[0] <= cost:
                     continue
+                h = hit[1]
             else:
-                h = res * math.hypot(ci[other] - ti, cj[other] - tj)
+                h = res * hypot(ci[other] - ti, cj[other] - tj)
             enqueued[other] = cost, h
-            heapq.heappush(queue, (cost + h, next(c), other, cost, node))
+            push(queue, (cost + h, next(c), other, cost, node))
     return None
 
 
