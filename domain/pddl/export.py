@@ -92,9 +92,10 @@ def _applicable(schema: ActionSchema, facts: set[str]) -> bool:
     return all(not PREDICATES[lit.predicate].static or lit.predicate in facts for lit in schema.pre)
 
 
-def problem_facts(
-    world: World, robots: Sequence[str], goal: Goal | None = None
-) -> tuple[dict[str, list[str]], list[Atom]]:
+Facts = tuple[dict[str, list[str]], list[Atom]]  # entities by type, the atoms true over them
+
+
+def problem_facts(world: World, robots: Sequence[str], goal: Goal | None = None) -> Facts:
     """The exported entities by type and the atoms true over them (``robots``: the acting ones),
     without the static facts ``goal``'s cleared surfaces and addressed objects rule out."""
     entities = _entities(world, robots)

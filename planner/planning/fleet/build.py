@@ -7,7 +7,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from domain.pddl.export import PlannedAction, problem_facts
+from domain.pddl.export import Facts, PlannedAction, problem_facts
 from domain.predicates import OFF_STATION, Atom
 from domain.world.model import World
 from planner.planning.costs import leave_s
@@ -29,6 +29,7 @@ class Built:
     chains: tuple[Chain, ...]  # per option
     bodies: tuple[tuple[PlannedAction, ...], ...]  # per option
     durations: tuple[tuple[float, ...], ...]  # per option, per body step [s]
+    facts: Facts  # :func:`~domain.pddl.export.problem_facts` of the world and the robots
 
 
 def build(
@@ -40,7 +41,7 @@ def build(
     seed: int = 0,
 ) -> Built | None:
     """The fleet of ``robots`` for ``todo``; None when a transport has no robot to do it."""
-    _, facts = problem_facts(world, robots)
+    entities, facts = problem_facts(world, robots)
     known = frozenset(facts)
     start = {r: world.robot(r).station or OFF_STATION for r in robots}
     options: list[Option] = []
@@ -68,7 +69,7 @@ def build(
     park = _park_s(world, dur, robots, chains, options, todo)
     leave = {r: leave_s(world, r) for r in robots}
     fleet = Fleet(len(todo), tuple(robots), start, tuple(options), travel, held, park, leave)
-    return Built(fleet, tuple(chains), tuple(bodies), tuple(times))
+    return Built(fleet, tuple(chains), tuple(bodies), tuple(times), (entities, facts))
 
 
 def _option(

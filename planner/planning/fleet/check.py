@@ -20,7 +20,9 @@ from unified_planning.shortcuts import PlanValidator
 from domain.goals.goal import Goal
 from domain.pddl.export import (
     Export,
+    Facts,
     PlannedAction,
+    allowed,
     build_problem,
     extra_goals,
     problem_facts,
@@ -34,12 +36,17 @@ log = logging.getLogger(__name__)
 
 
 def valid(
-    world: World, goal: Goal, robots: Sequence[str], actions: Sequence[PlannedAction]
+    world: World,
+    goal: Goal,
+    robots: Sequence[str],
+    actions: Sequence[PlannedAction],
+    facts: Facts | None = None,
 ) -> bool:
     """Whether ``actions`` in order reach ``goal`` from ``world`` with the acting ``robots``
     (every precondition declared by the skills, checked by the sequential plan validator on the
-    problem of :func:`domain.pddl.export.build_problem`)."""
-    export = problem_of(world, goal, robots)
+    problem of :func:`domain.pddl.export.build_problem`); ``facts``: the world's
+    :func:`~domain.pddl.export.problem_facts` with the sorted ``robots``, if known."""
+    export = problem_of(world, goal, robots, facts)
     problem = export.problem
     steps = []
     for a in actions:
@@ -65,13 +72,17 @@ KEPT = 4  # problems kept (the most recently checked)
 _KEPT: OrderedDict[Hashable, Export] = OrderedDict()
 
 
-def problem_of(world: World, goal: Goal, robots: Sequence[str]) -> Export:
+def problem_of(
+    world: World, goal: Goal, robots: Sequence[str], known: Facts | None = None
+) -> Export:
     """:func:`~domain.pddl.export.build_problem` of ``goal`` in ``world`` with the planning
     schemas and the acting ``robots``: a kept one with its initial values set to ``world``'s
-    facts when only those differ (see the module docstring)."""
+    facts when only those differ (see the module docstring). ``known``: the world's
+    :func:`~domain.pddl.export.problem_facts` with the sorted ``robots`` (computed if None)."""
     schemas = planning_schemas()
     acting = tuple(sorted(robots))
-    entities, facts = problem_facts(world, acting, goal)
+    entities, true = known if known is not None else problem_facts(world, acting)
+    facts = [f for f in true if allowed(f, goal)]
     chosen = tuple(s.name for s in usable_schemas(schemas, facts))
     layout = tuple((kind, tuple(ids)) for kind, ids in entities.items())
     key = (acting, goal, schemas, layout, chosen, extra_goals(world, goal))

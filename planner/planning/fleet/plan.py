@@ -75,7 +75,8 @@ def fleet_plan(
         log.info("fleet model: %s", sol.status.value)
         return None
     actions = steps(world, built, todo, sol)
-    if not valid(world, goal, robots, actions):
+    facts = built.facts if list(robots) == sorted(robots) else None  # as the check's
+    if not valid(world, goal, robots, actions, facts):
         log.error("fleet model's plan failed validation (a bug); planning classically")
         return None
     t3 = time.perf_counter()
