@@ -166,9 +166,16 @@ def _views(world: World, others: Mapping[str, tuple[float, float]], wide: float)
     }
     labels: dict[bytes, floor.Regions] = {}  # shared by the views: many see the same cells
     views = [_Ways(free, wide, static.size, labels)]
-    for rid in others:
-        seen = [free, *(b for o, b in bodies.items() if o != rid)]
-        views.append(_Ways(np.logical_and.reduce(seen), wide, static.size, labels))
+    masks = list(bodies.values())  # in the order of others
+    head = [free]  # head[k]: free and the bodies before k; tail[k]: the bodies from k on
+    for b in masks:
+        head.append(head[-1] & b)
+    tail = [np.ones_like(free)]
+    for b in reversed(masks):
+        tail.append(tail[-1] & b)
+    tail.reverse()
+    for k in range(len(masks)):  # the view of the k-th other robot: every body but its own
+        views.append(_Ways(head[k] & tail[k + 1], wide, static.size, labels))
     ins = _WaysIn(world, static, free.shape, bodies, half)
     ways_in: dict[int, list[tuple[float, float]]] = {}  # per regions (by id: they are shared)
     for view, sees in zip(views, [(), *((o for o in others if o != rid) for rid in others)], strict=True):  # fmt: skip
