@@ -36,6 +36,7 @@ BACK = (0.8, 1.6, 2.4)  # [m]
 ASIDE = (0.0, 1.2, -1.2, 2.0, -2.0)  # [m]
 GRID_STEP = 0.5  # [m] the floor-wide candidates
 PARK_TRIES = 3  # parking spots tried, nearest first
+AROUND = 20  # [cells] round the cells a parked robot takes: where a way may go round them
 MAX_CHECKED = 40  # candidates whose ways on the floor are checked, at most (about 30 ms each)
 Profiles = Mapping[str, RobotProfile]  # by robot model name
 
@@ -129,11 +130,25 @@ def parking_poses(
             continue
         checked += 1
         there = floor.rect_clear(floor.Rect.of_base(robot_id, pose, size), ways[0].size, wide)
-        if all(w.kept(there) for w in ways):
+        window = _around(there)
+        if all(w.kept(there, window) for w in ways):
             out.append(pose)
         if len(out) == tries or checked == MAX_CHECKED:
             break
     return out
+
+
+def _around(there: np.ndarray) -> tuple[slice, slice] | None:
+    """The window of grid cells round those ``there`` lacks, ``AROUND`` cells wider on every
+    side (within the grid); None when it lacks none."""
+    ii, jj = np.nonzero(~there)
+    if not len(ii):
+        return None
+    n, m = there.shape
+    return (
+        slice(max(int(ii.min()) - AROUND, 0), min(int(ii.max()) + AROUND + 1, n)),
+        slice(max(int(jj.min()) - AROUND, 0), min(int(jj.max()) + AROUND + 1, m)),
+    )
 
 
 def _reach(quads: Sequence[np.ndarray]) -> np.ndarray:
@@ -254,6 +269,7 @@ class _Ways:
         self.before = self.label(free)
         self.anchors: list[tuple[float, float]] = []
         self._anchored: tuple[int, set[int]] = (0, set())  # (anchors seen, their regions)
+        self._cells: tuple[int, list[tuple[int, int]]] = (0, [])  # (anchors seen, cells in regions)
 
     def label(self, free: np.ndarray) -> floor.Regions:
         """The regions of the cells ``free``, labelled once for all the views that share
@@ -270,15 +286,45 @@ class _Ways:
             self._anchored = (len(self.anchors), {self.before.at(a) for a in self.anchors})
         return bool(here) and here in self._anchored[1]
 
-    def kept(self, there: np.ndarray) -> bool:
+    def kept(self, there: np.ndarray, near: tuple[slice, slice] | None) -> bool:
         """Whether every two anchors connected now stay connected with a robot standing where
-        the cells ``there`` (the grid's) are false: those the disc no longer fits in."""
-        if not (self.free & ~there).any():  # it takes no cell the disc fits in
+        the cells ``there`` (the grid's) are false: those the disc no longer fits in (all
+        within the window ``near``, :func:`_around`)."""
+        if near is None:
+            return True
+        gone = self.free[near] & ~there[near]
+        if not gone.any():  # it takes no cell the disc fits in
+            return True
+        if self._round(gone, self.free[near] & there[near], near):
             return True
         after = self.label(self.free & there)
         return _same_ways(
             [self.before.at(a) for a in self.anchors], [after.at(a) for a in self.anchors]
         )
+
+    def _round(self, gone: np.ndarray, left: np.ndarray, near: tuple[slice, slice]) -> bool:
+        """Whether the anchors keep their ways for certain, seen in the window ``near`` alone
+        (``gone``: the cells taken there, ``left``: those still free): no anchor is in a cell
+        taken and the free cells next to the taken ones are connected within the window. Then
+        a way through the taken cells can go round them instead, and the floor's regions need
+        not be labelled again (False: they must)."""
+        if self._cells[0] != len(self.anchors):  # anchors added since: their cells again
+            g = floor.GRID
+            cells = [(int(a[0] // g), int(a[1] // g)) for a in self.anchors if self.before.at(a)]
+            self._cells = (len(self.anchors), cells)
+        (i0, i1), (j0, j1) = (near[0].start, near[0].stop), (near[1].start, near[1].stop)
+        for i, j in self._cells[1]:
+            if i0 <= i < i1 and j0 <= j < j1 and gone[i - i0, j - j0]:
+                return False
+        beside = np.zeros_like(gone)  # 4-adjacent to a taken cell (as the regions connect)
+        beside[1:, :] |= gone[:-1, :]
+        beside[:-1, :] |= gone[1:, :]
+        beside[:, 1:] |= gone[:, :-1]
+        beside[:, :-1] |= gone[:, 1:]
+        border = left & beside
+        if not border.any():  # the cells taken were regions of their own, with no anchor
+            return True
+        return len(np.unique(floor.label(left, self.wide).labels[border])) == 1
 
 
 def _same_ways(before: Sequence[int], after: Sequence[int]) -> bool:

@@ -4,13 +4,16 @@ can turn in place to leave again."""
 from __future__ import annotations
 
 import math
+import random
 
 from domain.world.entities import Obstacle, Robot, Station, Surface
 from domain.world.model import World
 from domain.world.pose import Pose
 from planner.execution.session import SKILL_PROFILES
+from robots.profiles import MODELS
+from scenarios.generators import logistics
 from skills import floor
-from skills.parking import footprint, parking_poses
+from skills.parking import _around, _same_ways, _views, footprint, parking_poses
 
 GAP = (4.55, 5.45, 3.3)  # x from, x to, y from: the only way between the two halves of the hall
 
@@ -65,3 +68,36 @@ def test_a_robot_in_the_only_way_is_parked_out_of_it_with_room_to_turn() -> None
         cells = labels.labels
         left, right = set(cells[:45].ravel()) - {0}, set(cells[55:].ravel()) - {0}
         assert left & right, pose
+
+
+def test_a_spot_keeps_the_ways_exactly_when_the_whole_floor_says_so() -> None:
+    """Whether a robot standing at a spot keeps the ways is decided near the spot where the
+    free cells round it stay connected there; the answer is the one of labelling the whole
+    floor again (on the hall and on a floor of docked robots, at spots everywhere)."""
+    gen = logistics(6, 6, 2, MODELS, ("little_helper", "pr2", "little_helper"), seed=2)
+    floors = [_hall(), gen.world]
+    for k, rid in enumerate(sorted(gen.world.robots)[:2]):  # two of them docked at stations
+        station = gen.world.stations[sorted(gen.world.stations)[k]]
+        model = SKILL_PROFILES[gen.world.robot(rid).model].model
+        gen.world.move_robot(rid, model.base_at(station.pose), station.id)
+    rng = random.Random(0)
+    checked = cut = 0
+    for world in floors:
+        rid = sorted(world.robots)[-1]
+        others = {r: footprint(SKILL_PROFILES[world.robot(r).model]) for r in world.robots if r != rid}  # fmt: skip
+        wide = max(SKILL_PROFILES[r.model].drive_radius for r in world.robots.values())
+        views = _views(world, others, wide)
+        size = footprint(SKILL_PROFILES[world.robot(rid).model])
+        for _ in range(60):
+            x, y = rng.uniform(0.0, world.floor[0]), rng.uniform(0.0, world.floor[1])
+            pose = Pose.from_xyz_yaw(x, y, 0.0, rng.uniform(-math.pi, math.pi))
+            there = floor.rect_clear(floor.Rect.of_base(rid, pose, size), views[0].size, wide)
+            for view in views:
+                after = floor.label(view.free & there, wide)
+                whole = _same_ways(
+                    [view.before.at(a) for a in view.anchors], [after.at(a) for a in view.anchors]
+                )
+                assert view.kept(there, _around(there)) == whole, (world.name, pose)
+                checked += 1
+                cut += not whole
+    assert cut > 0 and checked - cut > 0  # both answers came up
