@@ -10,6 +10,7 @@ changed by a few facts; the validator grounds and runs the plan as on a freshly 
 from __future__ import annotations
 
 import logging
+import threading
 from collections import OrderedDict
 from collections.abc import Hashable, Sequence
 
@@ -46,7 +47,11 @@ def valid(
     (every precondition declared by the skills, checked by the sequential plan validator on the
     problem of :func:`domain.pddl.export.build_problem`); ``facts``: the world's
     :func:`~domain.pddl.export.problem_facts` with the sorted ``robots``, if known."""
-    export = problem_of(world, goal, robots, facts)
+    with _LOCK:  # the kept problem's initial values are this check's until it is done
+        return _valid(problem_of(world, goal, robots, facts), actions)
+
+
+def _valid(export: Export, actions: Sequence[PlannedAction]) -> bool:
     problem = export.problem
     steps = []
     for a in actions:
@@ -70,6 +75,7 @@ def valid(
 
 KEPT = 4  # problems kept (the most recently checked)
 _KEPT: OrderedDict[Hashable, Export] = OrderedDict()
+_LOCK = threading.RLock()  # one check at a time on the kept problems (the console's threads)
 
 
 def problem_of(
@@ -78,7 +84,8 @@ def problem_of(
     """:func:`~domain.pddl.export.build_problem` of ``goal`` in ``world`` with the planning
     schemas and the acting ``robots``: a kept one with its initial values set to ``world``'s
     facts when only those differ (see the module docstring). ``known``: the world's
-    :func:`~domain.pddl.export.problem_facts` with the sorted ``robots`` (computed if None)."""
+    :func:`~domain.pddl.export.problem_facts` with the sorted ``robots`` (computed if None).
+    A kept problem is the caller's until the next call (:func:`valid` holds a lock over both)."""
     schemas = planning_schemas()
     acting = tuple(sorted(robots))
     entities, true = known if known is not None else problem_facts(world, acting)
