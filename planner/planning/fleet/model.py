@@ -46,7 +46,7 @@ from planner.planning.fleet.formulation import (
 )
 from planner.planning.fleet.greedy import replay, sequences
 from planner.planning.fleet.improve import TOTAL, improve_all
-from planner.planning.fleet.neighbourhoods import ARMS, LNS_WORK, SPREAD, neighbourhoods
+from planner.planning.fleet.neighbourhoods import LNS_WORK, SPREAD, neighbourhoods
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import from_visits, hint_times, read
 from planner.planning.fleet.solver import LOAD_ONLY, make_solver, work_of
@@ -155,7 +155,5 @@ def solve(
 
 def _search(full: bool) -> dict[str, Any]:
     """The neighbourhood search's settings for a plan's limit (``full``) or a replan's: a
-    replan's short search has one arm (the makespan alone; two cost twice the CPU for a 1.2%
-    shorter mean makespan over bench fleet's 20 replans: 101.0 s against 102.2 s) and does not
-    spread the work to idle robots."""
-    return {"spread": SPREAD, "aims": ARMS} if full else {"spread": 0, "aims": ARMS[:1]}
+    replan's short search does not spread the work to idle robots."""
+    return {"spread": SPREAD if full else 0}

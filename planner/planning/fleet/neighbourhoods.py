@@ -1,16 +1,17 @@
 """Large neighbourhood search on a fleet model's solution: robots solved again together.
 
-Two arms search at once, one per core (threads: CP-SAT's solve releases the interpreter), in
-lockstep rounds: each round each arm solves one neighbourhood of its own solution, and the
-search's best is the better of the arms'. The arms differ in what their neighbourhood models
-minimise (:data:`ARMS`): the makespan alone, or the makespan then the sum of the transports'
-ends. Both accept a neighbourhood's solution by the fleet model's own order (the makespan, the
-robots left idle, the ends, the durations: :func:`_rank`). Their courses differ, and on bench
-fleet's floors each reaches plans the other misses (the makespan alone: 17/20 within 1.25x the
-bound; then the ends: 17/20; the better of the two: 19/20). The weighted objective of the whole
-model (weights of about 1e13, :func:`~planner.planning.fleet.formulation.objective_of`) in the
-neighbourhoods reached 13/20: with such weights CP-SAT proves little in a neighbourhood's work.
-A replan's short search runs one arm (``aims``; :func:`planner.planning.fleet.model.solve`).
+The search runs in **arms** (:data:`ARMS`), in lockstep rounds: each round each arm solves one
+neighbourhood of its own solution (the arms in threads, one per core), and the search's best is
+the better of the arms'. An arm's neighbourhood models minimise the makespan alone, or the
+makespan then the sum of the transports' ends (``"ends"``); every arm accepts a neighbourhood's
+solution by the fleet model's own order (the makespan, the robots left idle, the ends, the
+durations: :func:`_rank`). The whole model's weighted objective (weights of about 1e13,
+:func:`~planner.planning.fleet.formulation.objective_of`) in the neighbourhoods reached 13/20 of
+bench fleet's floors within 1.25x the bound: with such weights CP-SAT proves little within a
+neighbourhood's work; the makespan alone 17/20 in 0.82x the time (side by side). Two arms (the
+makespan alone; then the ends) reached 18/20, each arm plans the other misses, but in 1.4x the
+time: this machine's two cores run two solves at 1.35x the speed of one (each solve's CPU time
+1.2 -> 1.8 s beside the other), so one arm is the default; ``aims`` chooses others.
 
 An arm's course: first (``first`` rounds) the robot that finishes
 last and :data:`LNS_FREE` others drawn by the arm's seed. Then, on a plan's longer limit, a
@@ -20,7 +21,7 @@ while neither robot's transports change), once no pair gains with 2, then 3 othe
 (:data:`LARGEST`), each size :data:`TRIES` times without a gain; any gain goes back to pairs. An
 arm stops when its largest size failed :data:`STALL` times in a row or its work budget is spent. The
 search ends when the best makespan is the bound's, when :data:`FLAT` rounds in a row did not
-shorten it, or when both arms stopped: counts and work limits, never a clock, so the plan is the
+shorten it, or when every arm stopped: counts and work limits, never a clock, so the plan is the
 same on a loaded machine (each arm's course depends on its own solutions only). A neighbourhood
 an arm draws again on the same solution is not solved again (the same model, hint and work
 limit: the same result, rejected), its work counted as the first time's.
@@ -45,7 +46,7 @@ from planner.planning.fleet.solver import BACKSTOP, SEED, make_solver
 Aim = Literal["makespan", "ends", "spread"]
 
 
-ARMS: tuple[Aim, ...] = ("makespan", "ends")  # what each arm's neighbourhoods minimise
+ARMS: tuple[Aim, ...] = ("makespan",)  # what each arm's neighbourhoods minimise (one arm)
 
 
 LNS_FREE = 2  # others freed with the last robot in the first phase (3: worse within the work)
@@ -70,10 +71,9 @@ STALL = 10  # neighbourhoods of the largest size in a row without a gain: the ar
 SPREAD = 2  # neighbourhoods at most that give idle robots work within the makespan, at the end
 
 
-FLAT = 10  # rounds in a row that did not shorten the best makespan: the search ends. On bench
-# fleet's 20 floors (dumped fleets, 2.5 s limit): FLAT 16 / STALL 15 gave 19/20 within 1.25x the
-# bound (mean 1.169x) for 3.1 s of solving on two idle cores (the longest neighbourhood of each
-# round); FLAT 12: 18/20, 1.173x, 2.2 s; FLAT 10 / STALL 10: 18/20, 1.176x, 1.9 s; FLAT 8: 16/20
+FLAT = 12  # rounds in a row that did not shorten the best makespan: the search ends. On bench
+# fleet's 20 floors (dumped fleets, 2.5 s limit, the one arm): FLAT 16 / STALL 15 and FLAT 12 /
+# STALL 10 both 17/20 within 1.25x the bound, mean 1.204x, the longest floor 4.4 s and 3.2 s
 
 
 @dataclass
@@ -134,7 +134,7 @@ def _spread(
     fleet: Fleet, sol: Solution, h: int, work: float, pool: ThreadPoolExecutor, most: int
 ) -> Solution:
     """``sol`` with robots it leaves idle given transports of the robots that do several, where
-    that keeps its makespan (``most`` neighbourhoods at most, two at a time): the makespan alone
+    that keeps its makespan (``most`` neighbourhoods at most, two a round): the makespan alone
     does not ask for them (on a floor of ten robots and ten goals the search left four idle for
     1.4 s of makespan). Each neighbourhood frees two idle robots and the two with the most
     transports (the two lists in turn), its makespan at most ``sol``'s, and minimises the robots

@@ -357,9 +357,10 @@ def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     monkeypatch.setattr(neighbourhoods, "_again", again)
     monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
     sol = Solution(SolveStatus.FEASIBLE, {}, 30.0, 30.0, 0.0, 30.0)
-    got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0)
+    aims = ("makespan", "ends")
+    got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0, aims=aims)
     assert got == sol
-    assert {aim for aim, _ in solved} == set(neighbourhoods.ARMS)
+    assert {aim for aim, _ in solved} == set(aims)
     assert solved and len(solved) == len(set(solved))
 
 
@@ -380,7 +381,7 @@ def test_the_neighbourhood_search_returns_the_better_of_its_arms(
 
     monkeypatch.setattr(neighbourhoods, "_again", again)
     monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
-    got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0)
+    got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0, aims=("makespan", "ends"))
     assert got.makespan_s == 20.0
     assert got.bound_s == sol.bound_s and got.status is sol.status
 
