@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import Any
 
 from ortools.sat.python import cp_model
 
@@ -130,7 +129,7 @@ def solve(
         # the whole model's work would only load it and return its start: straight to the
         # neighbourhoods (the bound: the lower bound's)
         got = replace(best, bound_s=min(floor * UNIT, best.value_s))
-        return neighbourhoods(fleet, got, h, first, lns, budget, work, **_search(full))
+        return neighbourhoods(fleet, got, h, first, lns, budget, work, SPREAD if full else 0)
     model = cp_model.CpModel()
     v = build(model, fleet, h)
     if best is not None:
@@ -149,11 +148,5 @@ def solve(
         status = SolveStatus.INFEASIBLE if code == cp_model.INFEASIBLE else SolveStatus.UNKNOWN
         return Solution(status, {}, 0.0, 0.0, 0.0)
     if got.status is SolveStatus.FEASIBLE and objective == "makespan":
-        got = neighbourhoods(fleet, got, h, first, lns, budget, work, **_search(full))
+        got = neighbourhoods(fleet, got, h, first, lns, budget, work, SPREAD if full else 0)
     return got
-
-
-def _search(full: bool) -> dict[str, Any]:
-    """The neighbourhood search's settings for a plan's limit (``full``) or a replan's: a
-    replan's short search does not spread the work to idle robots."""
-    return {"spread": SPREAD if full else 0}
