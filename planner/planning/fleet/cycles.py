@@ -9,7 +9,7 @@ transport into it has ended there: its body starts after the other's ends. Which
 the makespan is at least the first one's earliest start, its body and the second's body
 (:func:`cycle_bound_s`). The load and station bounds see neither (each transport alone fits):
 on a warehouse floor of ten robots and ten goals with one swap (seed 3) they gave 80.5 s, the
-cycle bound 144.5 s, CP-SAT's proven optimum 145.2 s.
+cycle bound 141.8 s, CP-SAT's proven optimum 145.2 s.
 
 The argument needs the stays at both ends: transports under way (no approach), transports off
 every station or that do not drive, and tasks whose options differ in their stations are left
@@ -29,11 +29,12 @@ def cycle_bound_s(fleet: Fleet) -> float:
     """The least makespan [s] the cycles of two and three transports allow (0 without any):
     per cycle, the least over its consecutive pairs of the first's earliest start and both
     bodies at their quickest."""
-    ends = _ends(fleet)
-    rel = {t: _release(fleet, t) for t in ends}
-    body = {t: min(o.body_s for o in fleet.options if o.task == t) for t in ends}
+    cycles = _cycles(_ends(fleet))
+    tasks = {t for cycle in cycles for t in cycle}  # only theirs: most floors have none
+    rel = {t: _release(fleet, t) for t in tasks}
+    body = {t: min(o.body_s for o in fleet.options if o.task == t) for t in tasks}
     best = 0.0
-    for cycle in _cycles(ends):
+    for cycle in cycles:
         pairs = zip(cycle, (*cycle[1:], cycle[0]), strict=True)
         best = max(best, min(rel[t] + body[t] + body[u] for t, u in pairs))
     return best
