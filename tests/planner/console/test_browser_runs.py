@@ -5,6 +5,7 @@ and the routes are gone once it has."""
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import pytest
@@ -39,7 +40,7 @@ def test_reload_during_a_run_reattaches_and_stop_works(
     browser.refresh()
     wait(browser, lambda d: by_css(d, "#run-status").text == "running")
     assert by_css(browser, "#goal").get_attribute("value") == "box1 on press table"
-    marks = wait(browser, lambda d: classes(d, "#plan .steps li") or None)
+    marks = wait(browser, lambda d: (m := classes(d, "#plan .steps li")).get("2") and m)
     assert [marks[k] for k in ("1", "2")] == ["done", "done"]  # replayed from the first event
     assert not by_css(browser, "#run").is_enabled()
     by_css(browser, "#stop").click()
@@ -72,7 +73,12 @@ def test_two_robots_marks_follow_plan_index_per_robot(
     wait(browser, lambda d: run.is_enabled())
     run.click()
     assert gate.reached.wait(30)
-    wait(browser, lambda d: "step 5/6" in by_css(d, '.robot-now[data-robot="little_helper"]').text)
+    # the events reach the page after the gate holds: wait for step 8's end, not only its start
+    lh_step_8_ended = re.compile(r"step 5/6: .*succeeded", re.S)
+    wait(
+        browser,
+        lambda d: lh_step_8_ended.search(by_css(d, '.robot-now[data-robot="little_helper"]').text),
+    )
     done = {k for k, c in classes(browser, "#plan .steps li").items() if c == "done"}
     assert done == {"1", "2", "3", "4", "5", "6", "8"}  # by plan index, not by how many ended
     pr2 = wait(browser, lambda d: by_css(d, '.robot-now[data-robot="pr2"]').text)
