@@ -258,6 +258,24 @@ def keep_order(
             model.add(lit == (key in used))
 
 
+def keep_sequence(
+    model: cp_model.CpModel, fleet: Fleet, v: Vars, robot: str, order: Sequence[int]
+) -> None:
+    """``robot`` does the options ``order`` in that order (its times free), and may do others
+    between them: of two options of ``order`` an arc joins only consecutive ones, and each
+    begins after the one before it ended."""
+    for k in order:
+        model.add(v.pres[k] == 1)
+    mine = {i: a for a, i in enumerate(fleet.options_of(robot), 1)}
+    kept = {0, *(mine[i] for i in order)}
+    allowed = set(itertools.pairwise([0, *(mine[i] for i in order), 0]))
+    for (a, b), lit in v.arcs.get(robot, {}).items():
+        if a != b and a in kept and b in kept and (a, b) not in allowed:
+            model.add(lit == 0)
+    for i, j in itertools.pairwise(order):
+        model.add(v.dep[j] >= v.done[i])
+
+
 def objective_of(
     model: cp_model.CpModel, fleet: Fleet, v: Vars, h: int, objective: Objective
 ) -> int:

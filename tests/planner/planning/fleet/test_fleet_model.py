@@ -11,6 +11,7 @@ import pytest
 
 from domain.predicates import OFF_STATION
 from planner.planning.fleet import bounds, cover, cycles, model, neighbourhoods
+from planner.planning.fleet.formulation import horizon, rounded
 from planner.planning.fleet.greedy import (
     first_sequence,
     first_solution,
@@ -346,12 +347,18 @@ def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     # three robots: the first phase frees all three every round; with nothing gained the
     # same model, hint and work limit would give an arm the same result again
     fleet = replace(_fleet([("s0", "s1"), ("s2", "s3")]), robots=("a", "b", "c"))
-    solved: list[tuple[str, frozenset[str]]] = []
+    solved: list[tuple[str, frozenset[str], frozenset[int]]] = []
 
     def again(
-        fleet: Fleet, sol: Solution, free: set[str], h: int, work: float, aim: str
+        fleet: Fleet,
+        sol: Solution,
+        free: set[str],
+        h: int,
+        work: float,
+        aim: str,
+        tasks: frozenset[int] = frozenset(),
     ) -> tuple[Solution | None, float]:
-        solved.append((aim, frozenset(free)))
+        solved.append((aim, frozenset(free), tasks))
         return None, 0.01
 
     monkeypatch.setattr(neighbourhoods, "_again", again)
@@ -360,7 +367,7 @@ def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     aims = ("makespan", "ends")
     got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0, aims=aims)
     assert got == sol
-    assert {aim for aim, _ in solved} == set(aims)
+    assert {aim for aim, *_ in solved} == set(aims)
     assert solved and len(solved) == len(set(solved))
 
 
@@ -373,7 +380,13 @@ def test_the_neighbourhood_search_returns_the_better_of_its_arms(
     sol = Solution(SolveStatus.FEASIBLE, {}, 30.0, 30.0, 0.0, 10.0)
 
     def again(
-        fleet: Fleet, cur: Solution, free: set[str], h: int, work: float, aim: str
+        fleet: Fleet,
+        cur: Solution,
+        free: set[str],
+        h: int,
+        work: float,
+        aim: str,
+        tasks: frozenset[int] = frozenset(),
     ) -> tuple[Solution | None, float]:
         if aim != finder or cur.makespan_s <= 20.0:
             return None, 0.01
@@ -450,3 +463,42 @@ def test_a_swap_of_two_stations_takes_both_transports_one_after_the_other() -> N
 def test_the_cycle_bound_is_nought_without_a_cycle() -> None:
     fleet = _fleet([("s0", "s1"), ("s1", "s2"), ("s2", "s3"), ("s4", "s5")])
     assert cycles.cycle_bound_s(fleet) == 0.0
+
+
+def test_a_transports_neighbourhood_moves_freed_transports_and_keeps_the_rest_in_order() -> None:
+    # a does three transports, b two: freeing a's lets b take some, between or around its own
+    # two, which it keeps in their order
+    fleet = rounded(_fleet([("s0", "s1"), ("s2", "s3"), ("s4", "s5"), ("s1", "s2"), ("s3", "s4")]))
+    pick = {(o.task, o.robot): k for k, o in enumerate(fleet.options)}
+    seq = [pick[(0, "a")], pick[(1, "a")], pick[(2, "a")], pick[(3, "b")], pick[(4, "b")]]
+    order = in_sequence(fleet, seq)
+    assert order is not None
+    sol = from_visits(fleet, order, "makespan")
+    got, _ = neighbourhoods._again(
+        fleet, sol, set(), horizon(fleet), 1.0, tasks=frozenset({0, 1, 2})
+    )
+    assert got is not None and got.makespan_s < sol.makespan_s
+    mine = {r: [fleet.options[x.option].task for x in xs] for r, xs in got.order.items()}
+    assert [t for t in mine["b"] if t in (3, 4)] == [3, 4]  # b's own, in their order
+    assert len(mine["b"]) > 2  # and one of a's at least
+    assert sorted(mine["a"] + mine["b"]) == [0, 1, 2, 3, 4]
+
+
+def test_the_search_reallocates_over_more_robots_than_a_robots_neighbourhood_frees() -> None:
+    # bench fleet's 8 robots / 12 goals, seed 1: the robots' neighbourhoods alone stop at
+    # 132.3 s, 1.31x the bound; the transports' reach within 1.25x
+    from planner.bench.fleet import Floor, floor_world
+    from planner.execution.session import ROUTES, SKILL_PROFILES
+    from planner.planning import costs
+    from planner.planning.fleet.build import build
+    from planner.planning.fleet.durations import Durations
+    from planner.planning.fleet.tasks import tasks
+
+    world, goal = floor_world(Floor(8, 12, 1))
+    with costs.using(ROUTES):
+        built = build(
+            world, SKILL_PROFILES, sorted(world.robots), tasks(world, goal), Durations(world), 0
+        )
+    assert built is not None
+    sol = model.solve(built.fleet, 2.5)
+    assert sol.makespan_s <= 1.25 * sol.bound_s
