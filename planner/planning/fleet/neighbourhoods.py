@@ -35,9 +35,10 @@ row gain nothing; then back to robots'. An arm stops when both its descent and i
 neighbourhoods have stalled, or its work budget is spent. Side by side with the robots' alone
 (bench fleet's 20 floors' dumped fleets, 2.5 s): within 1.25x the bound 17/20 -> 20/20, mean
 1.204 -> 1.187x, in 1.15x the time; twelve floors of seeds 5-7 no bench row has: 9/12 -> 10/12
-(1.199 -> 1.190x) in 1.31x. The search ends when the best makespan is the bound's, when :data:`FLAT` rounds in a row did not
-shorten it, or when every arm stopped: counts and work limits, never a clock, so the plan is the
-same on a loaded machine (each arm's course depends on its own solutions only). A neighbourhood
+(1.199 -> 1.190x) in 1.31x. The search ends when the best makespan is the bound's, when
+:data:`FLAT` rounds in a row did not shorten it, or when every arm stopped: counts and work
+limits, never a clock, so the plan is the same on a loaded machine (each arm's course depends on
+its own solutions only). A neighbourhood
 an arm draws again on the same solution is not solved again (the same model, hint and work
 limit: the same result, rejected), its work counted as the first time's.
 """
@@ -54,7 +55,7 @@ from typing import Literal
 from ortools.sat.python import cp_model
 
 from planner.planning.fleet.formulation import build, keep_order, keep_sequence, units
-from planner.planning.fleet.problem import Fleet, Solution, SolveStatus, Visit
+from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import busy_s, hint_times, read
 from planner.planning.fleet.solver import BACKSTOP, SEED, make_solver
 
@@ -229,7 +230,7 @@ def _draw(fleet: Fleet, arm: _Arm, first: int, work: float) -> tuple[Hood, float
         arm.moving = False
     if arm.moving:
         mine = {fleet.options[x.option].task for x in arm.sol.order.get(last, ())}
-        rest = sorted({fleet.options[x.option].task for x in _visits(arm.sol)} - mine)
+        rest = [t for t in range(fleet.tasks) if t not in mine]
         moved = arm.rng.sample(rest, min(MOVED, len(rest)))
         return Hood(frozenset(), frozenset({*mine, *moved})), work * MOVE_WORK
     if arm.drawn <= first:
@@ -242,10 +243,6 @@ def _draw(fleet: Fleet, arm: _Arm, first: int, work: float) -> tuple[Hood, float
         arm.size = max(arm.size, 2)
         pick = arm.rng.sample(others, min(arm.size, len(others)))
     return Hood(frozenset({last, *pick})), work * GROW ** (len(pick) - LNS_FREE)
-
-
-def _visits(sol: Solution) -> list[Visit]:
-    return [x for xs in sol.order.values() for x in xs]
 
 
 def _solve(
@@ -272,16 +269,15 @@ def _take(
     """The arm after its neighbourhood ``hood`` gave ``got`` for ``used`` work."""
     arm.seen.setdefault(hood, used)
     arm.spent += max(used, work / GROW)  # at least a pair's: its model's build
+    gained = got is not None and _rank(fleet, got) < _rank(fleet, arm.sol)
     if len(hood.robots) < 2 and not hood.tasks:
         arm.stopped = True
-    elif got is not None and _rank(fleet, got) < _rank(fleet, arm.sol):
-        arm.tried = {p for p in arm.tried if not set(p) & hood.robots}
-        if hood.tasks:
-            arm.tried.clear()  # the transports moved between any robots
+    elif gained and got is not None:
+        # pairs to try again: those of robots whose transports changed (any, after a move)
+        arm.tried = set() if hood.tasks else {p for p in arm.tried if not set(p) & hood.robots}
         arm.sol = replace(got, status=arm.sol.status, bound_s=arm.sol.bound_s)
         arm.seen.clear()
         arm.size, arm.fails, arm.moves, arm.flat = 1, 0, 0, 0
-        return
     elif hood.tasks:
         arm.moves += 1
         if arm.moves >= MOVE_STALL:
@@ -294,19 +290,15 @@ def _take(
                 arm.robots_stalled = arm.moving = True
         elif arm.fails >= TRIES:
             arm.size, arm.fails = arm.size + 1, 0
-    arm.flat += 1
-    if arm.flat >= ROBOTS_FLAT:
-        arm.moving = True
+    if not gained:
+        arm.flat += 1
+        arm.moving = arm.moving or arm.flat >= ROBOTS_FLAT
     if arm.spent >= budget:
         arm.stopped = True
 
 
-def _ends(fleet: Fleet, sol: Solution) -> dict[str, float]:
-    return {r: max((x.start_s + busy_s(fleet, x) for x in xs), default=0.0) for r, xs in sol.order.items()}  # fmt: skip
-
-
 def _last(fleet: Fleet, sol: Solution) -> str:
-    ends = _ends(fleet, sol)
+    ends = {r: max((x.start_s + busy_s(fleet, x) for x in xs), default=0.0) for r, xs in sol.order.items()}  # fmt: skip
     return max(sorted(ends), key=lambda r: ends[r])
 
 
