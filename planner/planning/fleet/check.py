@@ -4,7 +4,15 @@ The problem of a goal in a world (:func:`domain.pddl.export.build_problem`) is k
 next check (a replan's, or the next plan of the goal) and reused when only its initial state
 differs: the same entities, acting robots, goal, usable schemas and goal atoms; the initial
 values are then set to the new world's facts (a quarter of a check's time saved where the world
-changed by a few facts; the validator grounds and runs the plan as on a freshly built problem).
+changed by a few facts).
+
+The check is the loop of unified-planning's ``SequentialPlanValidator`` (each step's
+conditions, then its effects, on unified-planning's sequential simulator; the goals at the
+end) on a simulator kept with the problem: the validator builds a simulator per validation,
+and its grounder grounds every step anew (two thirds of a check's time; a replan's plan shares
+most of its ground steps with the plan before). The simulator is built again when the value of
+a static fluent changes (its grounder simplified the steps it keeps with them); the initial
+state is the problem's current one at every check.
 """
 
 from __future__ import annotations
@@ -13,10 +21,16 @@ import logging
 import threading
 from collections import OrderedDict
 from collections.abc import Hashable, Sequence
+from dataclasses import dataclass
 
-from unified_planning.engines import ValidationResultStatus
-from unified_planning.plans import ActionInstance, SequentialPlan
-from unified_planning.shortcuts import PlanValidator
+from unified_planning.engines.sequential_simulator import UPSequentialSimulator
+from unified_planning.exceptions import (
+    UPConflictingEffectsException,
+    UPInvalidActionError,
+    UPUsageError,
+)
+from unified_planning.model import UPState
+from unified_planning.plans import ActionInstance
 
 from domain.goals.goal import Goal
 from domain.pddl.export import (
@@ -48,10 +62,11 @@ def valid(
     problem of :func:`domain.pddl.export.build_problem`); ``facts``: the world's
     :func:`~domain.pddl.export.problem_facts` with the sorted ``robots``, if known."""
     with _LOCK:  # the kept problem's initial values are this check's until it is done
-        return _valid(problem_of(world, goal, robots, facts), actions)
+        return _valid(_kept(world, goal, robots, facts), actions)
 
 
-def _valid(export: Export, actions: Sequence[PlannedAction]) -> bool:
+def _valid(kept: _Kept, actions: Sequence[PlannedAction]) -> bool:
+    export = kept.export
     problem = export.problem
     steps = []
     for a in actions:
@@ -62,19 +77,38 @@ def _valid(export: Export, actions: Sequence[PlannedAction]) -> bool:
             problem.object(export.names.pddl(a.binding[p.name])) for p in a.schema.entity_params
         ]
         steps.append(ActionInstance(problem.action(a.schema.name), args))
-    with PlanValidator(name="sequential_plan_validator") as validator:
-        # the export is always a problem this validator takes (classical, typed, negative
-        # conditions): computing the problem's kind to say so took a third of a validation
-        validator.skip_checks = True
-        result = validator.validate(problem, SequentialPlan(steps))
-    if result.status is not ValidationResultStatus.VALID:
-        log.warning("plan not valid: %s at %s", result.reason, result.inapplicable_action)
+    if kept.simulator is None:
+        kept.simulator = UPSequentialSimulator(problem, error_on_failed_checks=False)
+    simulator = kept.simulator
+    state = UPState(problem.explicit_initial_values, problem)
+    for i, step in enumerate(steps, 1):
+        try:
+            unsatisfied, _ = simulator.get_unsatisfied_conditions(state, step)
+            if unsatisfied:
+                log.warning("plan not valid: step %d %s: %s not satisfied", i, step, unsatisfied)
+                return False
+            state = simulator.apply_unsafe(state, step)
+        except (UPUsageError, UPInvalidActionError, UPConflictingEffectsException) as e:
+            log.warning("plan not valid: step %d %s: %s", i, step, e)
+            return False
+    unmet = simulator.get_unsatisfied_goals(state)
+    if unmet:
+        log.warning("plan not valid: goals %s not satisfied", unmet)
         return False
     return True
 
 
+@dataclass
+class _Kept:
+    """A kept problem, its static fluents and its simulator (None: to build)."""
+
+    export: Export
+    statics: frozenset[str]
+    simulator: UPSequentialSimulator | None = None
+
+
 KEPT = 4  # problems kept (the most recently checked)
-_KEPT: OrderedDict[Hashable, Export] = OrderedDict()
+_KEPT: OrderedDict[Hashable, _Kept] = OrderedDict()
 _LOCK = threading.RLock()  # one check at a time on the kept problems (the console's threads)
 
 
@@ -86,6 +120,10 @@ def problem_of(
     facts when only those differ (see the module docstring). ``known``: the world's
     :func:`~domain.pddl.export.problem_facts` with the sorted ``robots`` (computed if None).
     A kept problem is the caller's until the next call (:func:`valid` holds a lock over both)."""
+    return _kept(world, goal, robots, known).export
+
+
+def _kept(world: World, goal: Goal, robots: Sequence[str], known: Facts | None) -> _Kept:
     schemas = planning_schemas()
     acting = tuple(sorted(robots))
     entities, true = known if known is not None else problem_facts(world, acting)
@@ -93,21 +131,25 @@ def problem_of(
     chosen = tuple(s.name for s in usable_schemas(schemas, facts))
     layout = tuple((kind, tuple(ids)) for kind, ids in entities.items())
     key = (acting, goal, schemas, layout, chosen, extra_goals(world, goal))
-    export = _KEPT.pop(key, None)
-    if export is None:
+    kept = _KEPT.pop(key, None)
+    if kept is None:
         export = build_problem(world, goal, schemas, acting)
-    else:
-        _set_init(export, frozenset(facts))
-    _KEPT[key] = export
+        kept = _Kept(export, frozenset(f.name for f in export.problem.get_static_fluents()))
+    elif any(a.predicate in kept.statics for a in _set_init(kept.export, frozenset(facts))):
+        kept.simulator = None
+    _KEPT[key] = kept
     while len(_KEPT) > KEPT:
         _KEPT.popitem(last=False)
-    return export
+    return kept
 
 
-def _set_init(export: Export, facts: frozenset[Atom]) -> None:
-    """Set the initial values of ``export``'s problem to ``facts`` (the others false)."""
+def _set_init(export: Export, facts: frozenset[Atom]) -> frozenset[Atom]:
+    """Set the initial values of ``export``'s problem to ``facts`` (the others false); the
+    atoms whose value changed."""
     problem = export.problem
-    for atom, value in [*((a, False) for a in export.init - facts), *((a, True) for a in facts - export.init)]:  # fmt: skip
+    changed = export.init ^ facts
+    for atom in changed:
         args = [problem.object(export.names.pddl(a)) for a in atom.args]
-        problem.set_initial_value(problem.fluent(atom.predicate)(*args), value)
+        problem.set_initial_value(problem.fluent(atom.predicate)(*args), atom in facts)
     export.init = facts
+    return changed

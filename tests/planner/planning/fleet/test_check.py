@@ -83,3 +83,16 @@ def test_the_kept_problem_has_the_initial_state_of_the_world() -> None:
         assert kept.init == fresh.init
         true = {str(f) for f, v in kept.problem.explicit_initial_values.items() if v.is_true()}
         assert true == {str(f) for f in fresh.problem.explicit_initial_values}
+
+
+def test_a_static_fact_learned_since_the_last_check_is_checked() -> None:
+    """A robot found an object out of its reach (``may_reach``, a static fluent: no action
+    changes it) after a check that grounded its pick: the plan that picks it is not valid."""
+    world, goal, actions = _floor()
+    robots = sorted(world.robots)
+    pick = next(a for a in actions if "object" in a.binding and a.schema.skill == "pick")
+    learned = world.copy()
+    learned.out_of_reach.add((pick.binding["robot"], pick.binding["object"]))
+    for w, expected in [(world, True), (learned, False), (world, True)]:
+        assert valid(w, goal, robots, actions) is expected
+        assert _fresh(w, goal, actions) is expected
