@@ -15,16 +15,16 @@ from numpy.typing import NDArray
 Vec = NDArray[np.float64]
 
 
-def _quat_mul(a: Vec, b: Vec) -> Vec:
+def _quat_mul(
+    a: tuple[float, float, float, float], b: tuple[float, float, float, float]
+) -> tuple[float, float, float, float]:
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
-    return np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
+    return (
+        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+        w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+        w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
     )
 
 
@@ -58,15 +58,20 @@ class Pose:
     quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
-        q = np.asarray(self.quat, dtype=float)
-        n = float(np.linalg.norm(q))
-        if len(self.position) != 3 or q.shape != (4,) or not math.isfinite(n) or n < 1e-9:
+        # plain floats, not numpy: a pose is built per step of every plan's durations, and
+        # numpy's call overhead on 3- and 4-vectors was most of its time
+        try:
+            x, y, z = map(float, self.position)
+            qw, qx, qy, qz = map(float, self.quat)
+        except (TypeError, ValueError):
+            raise ValueError(f"invalid pose: position={self.position}, quat={self.quat}") from None
+        n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
+        if not math.isfinite(n) or n < 1e-9:
             raise ValueError(f"invalid pose: position={self.position}, quat={self.quat}")
-        q = q / n
-        if q[0] < 0:
-            q = -q
-        object.__setattr__(self, "position", tuple(float(v) for v in self.position))
-        object.__setattr__(self, "quat", tuple(float(v) for v in q))
+        if qw < 0:
+            n = -n
+        object.__setattr__(self, "position", (x, y, z))
+        object.__setattr__(self, "quat", (qw / n, qx / n, qy / n, qz / n))
 
     # construction -------------------------------------------------------------------------
     @staticmethod
@@ -113,30 +118,50 @@ class Pose:
     @property
     def yaw(self) -> float:
         """Heading [rad] of the frame's x axis projected on the parent's xy plane."""
-        r = self.rotation
-        return math.atan2(r[1, 0], r[0, 0])
+        w, x, y, z = self.quat
+        return math.atan2(2 * (x * y + z * w), 1 - 2 * (y * y + z * z))
 
     # algebra ------------------------------------------------------------------------------
     def __matmul__(self, other: Pose) -> Pose:
         """Composition: ``(a @ b)`` maps b's frame through a into a's parent."""
-        t = self.rotation @ other.t + self.t
-        q = _quat_mul(np.array(self.quat), np.array(other.quat))
-        return Pose(tuple(t), tuple(q))
+        return Pose(self._apply(other.position), _quat_mul(self.quat, other.quat))
+
+    def _apply(self, p: tuple[float, float, float]) -> tuple[float, float, float]:
+        """``R @ p + t`` in plain floats (the rotation of :attr:`rotation`)."""
+        w, x, y, z = self.quat
+        px, py, pz = p
+        tx, ty, tz = self.position
+        return (
+            (1 - 2 * (y * y + z * z)) * px
+            + 2 * (x * y - z * w) * py
+            + 2 * (x * z + y * w) * pz
+            + tx,
+            2 * (x * y + z * w) * px
+            + (1 - 2 * (x * x + z * z)) * py
+            + 2 * (y * z - x * w) * pz
+            + ty,
+            2 * (x * z - y * w) * px
+            + 2 * (y * z + x * w) * py
+            + (1 - 2 * (x * x + y * y)) * pz
+            + tz,
+        )
 
     def inverse(self) -> Pose:
-        r_t = self.rotation.T
         w, x, y, z = self.quat
-        return Pose(tuple(-r_t @ self.t), (w, -x, -y, -z))
+        back = Pose((0.0, 0.0, 0.0), (w, -x, -y, -z))
+        tx, ty, tz = self.position
+        return Pose(back._apply((-tx, -ty, -tz)), back.quat)
 
     def apply(self, point: Vec | tuple[float, float, float]) -> Vec:
         """A point [m] given in this frame, expressed in the parent frame."""
-        return self.rotation @ np.asarray(point, float) + self.t
+        x, y, z = map(float, point)
+        return np.array(self._apply((x, y, z)))
 
     def distance(self, other: Pose) -> float:
         """Euclidean distance [m] between the origins."""
-        return float(np.linalg.norm(self.t - other.t))
+        return math.dist(self.position, other.position)
 
     def angle_to(self, other: Pose) -> float:
         """Rotation angle [rad] between the two orientations, in [0, pi]."""
-        d = abs(float(np.dot(self.quat, other.quat)))
+        d = abs(sum(a * b for a, b in zip(self.quat, other.quat, strict=True)))
         return 2.0 * math.acos(min(1.0, d))
