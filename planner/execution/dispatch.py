@@ -133,9 +133,12 @@ class Dispatcher:
         run.running.update((r.step.robot, r) for r in self._carried)
         self._carried = []
         self._alarm_s = None if self.alarm is None else self.now()
-        if self.sim and self.mode == "parallel" and len({s.robot for s in sched.steps}) > 1:
+        # one robot in lockstep too when an alarm is set: it rings between physics ticks, not
+        # only between steps (a paced fleet keeps its pace within a step)
+        many = len({s.robot for s in sched.steps}) > 1 or self.alarm is not None
+        if self.sim and self.mode == "parallel" and many:
             self._run_lockstep(run)
-        else:  # symbolic, sequential or one robot: no threads
+        else:  # symbolic, sequential or one robot without an alarm: no threads
             self._run_events(run)
         self._halted()
         return run.failed

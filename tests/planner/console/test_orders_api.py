@@ -16,6 +16,7 @@ from test_api import GOAL, Gate
 from planner.console import Settings, create_app
 
 FINAL = {"done", "failed", "cancelled"}
+PACE = 4.0  # the sim fleet's simulated s per wall s at most
 
 
 @pytest.fixture
@@ -128,7 +129,9 @@ def test_the_floor_is_the_fleet_s_or_a_run_s(runs_root: Path) -> None:
 
 @pytest.mark.sim
 def test_a_sim_fleet_streams_its_robots_driving(runs_root: Path) -> None:
-    client = TestClient(create_app(Settings(runs_root=runs_root, pace=None, fleet_backend="sim")))
+    # paced (simulated s per wall s at most, kept within a step): flat out, the drive can end
+    # between two looks of the stream (every POLL_S of wall time)
+    client = TestClient(create_app(Settings(runs_root=runs_root, pace=PACE, fleet_backend="sim")))
     assert client.post("/api/orders", json={"goal": "go to warehouse"}).status_code == 201
     seen: list[tuple[str, dict[str, Any]]] = []
     kind = ""
