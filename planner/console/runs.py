@@ -84,6 +84,13 @@ class LiveRun:
         with self._lock:
             self.items.append((kind, data))
 
+    def finish(self, data: dict[str, Any]) -> None:
+        """Push the last item (the final state) and mark the run done, at once: a stream that
+        sees "done" has every item, and no item comes after the last."""
+        with self._lock:
+            self.items.append(("state", data))
+            self.state = "done"
+
     def since(self, index: int) -> tuple[list[Item], bool]:
         """The items from ``index`` on, and whether the run was done before they were read."""
         done = self.state == "done"
@@ -114,7 +121,10 @@ class LiveRun:
             poses = self._poses()
             if poses and poses != last:
                 last = poses
-                self.push("poses", {"t": self._clock(), "robots": poses})
+                item = {"t": self._clock(), "robots": poses}
+                with self._lock:  # none after the run's last item
+                    if self.state != "done":
+                        self.items.append(("poses", item))
 
     def _poses(self) -> dict[str, list[float]]:
         job = self.job
@@ -213,8 +223,7 @@ class RunManager:
                 run.job.trace.close()
         write_json(run.run_dir / "result.json", out)
         run.result = out
-        run.push("state", {"state": "done", "status": out["status"]})
-        run.state = "done"  # after the last item: a stream that sees "done" has every item
+        run.finish({"state": "done", "status": out["status"]})
 
     def _progress(self, run: LiveRun) -> Callable[[int, int, SkillCall, float], None]:
         def progress(k: int, n: int, call: SkillCall, elapsed: float) -> None:
