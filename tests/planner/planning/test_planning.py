@@ -65,6 +65,23 @@ def test_every_engine_gives_the_same_six_step_plan(rotor, engine):
     assert result.planner == engine
 
 
+@pytest.mark.parametrize("engine", ["fast-downward", "fast-downward-opt"])
+def test_fast_downward_plans_at_once_in_one_folder_do_not_mix(rotor, engine):
+    """Two Fast Downward plans at once in one working directory (threads here; pytest's
+    workers, ``bench --jobs 2``): each reads its own translation (the driver's default
+    output.sas in the working directory mixed them: 5-8 of 30 came back unsolvable)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    goal = parse_goal("box1 on press table", rotor.world)
+
+    def one(_: int) -> bool:
+        got = plan(rotor.world, goal, rotor.profiles, routes=ROUTES, planner=engine)
+        return got.solved and len(got.calls) == 6
+
+    with ThreadPoolExecutor(2) as pool:
+        assert all(pool.map(one, range(8)))
+
+
 def test_place_spots_are_bound_free_and_on_the_surface(rotor):
     result = plan(
         rotor.world,
