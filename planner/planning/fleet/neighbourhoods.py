@@ -31,11 +31,19 @@ while neither robot's transports change), once no pair gains with 2, then 3 othe
 After :data:`ROBOTS_FLAT` robots' neighbourhoods in a row without a gain, or once the descent's
 largest size failed :data:`STALL` times, an arm draws transports' neighbourhoods while its
 makespan is more than :data:`MOVE_GAP` above the bound, until :data:`MOVE_STALL` of them in a
-row gain nothing; then back to robots'. An arm stops when both its descent and its transports'
-neighbourhoods have stalled, or its work budget is spent. Side by side with the robots' alone
-(bench fleet's 20 floors' dumped fleets, 2.5 s): within 1.25x the bound 17/20 -> 20/20, mean
-1.204 -> 1.187x, in 1.15x the time; twelve floors of seeds 5-7 no bench row has: 9/12 -> 10/12
-(1.199 -> 1.190x) in 1.31x. The search ends when the best makespan is the bound's, when
+row gain nothing; then back to robots'. A transports' neighbourhood solved within half its work
+(:data:`SOLVED`) without a gain makes the next one free one transport more, up to
+:data:`MOVED_MOST`. An arm stops when both its descent and its transports' neighbourhoods have
+stalled, or its work budget is spent. Side by side with the robots' alone (bench fleet's 20
+floors' dumped fleets, 2.5 s): within 1.25x the bound 17/20 -> 20/20, mean 1.204 -> 1.187x, in
+1.15x the time; twelve floors of seeds 5-7 no bench row has: 9/12 -> 10/12 (1.199 -> 1.190x) in
+1.31x. The neighbourhoods' solver does not probe (most of a small model's work, see
+:func:`_again`); without probing the neighbourhoods that the descent and the transports' ones
+draw are solved to optimality more often, and a floor stalls where the probing solver's
+unfinished solves had wandered on (8 / 16 seed 4: 1.28x against 1.19x), which the growing
+transports' neighbourhoods reach again: side by side with the probing solver and fixed
+neighbourhoods of 3, the 20 floors 20/20 -> 20/20, mean 1.187 -> 1.182x, in 0.86x the time, the
+12 others 10/12 -> 11/12 (1.190 -> 1.188x) in 0.77x. The search ends when the best makespan is the bound's, when
 :data:`FLAT` rounds in a row did not shorten it, or when every arm stopped: counts and work
 limits, never a clock, so the plan is the same on a loaded machine (each arm's course depends on
 its own solutions only). A neighbourhood
@@ -91,6 +99,14 @@ MOVED = 3  # transports of other robots freed with the last robot's in a transpo
 MOVE_WORK = 2.0  # a transports' neighbourhood's work limit, in neighbourhoods of three robots'
 
 
+MOVED_MOST = 8  # others' transports a transports' neighbourhood frees at most: one that gained
+# nothing within SOLVED of its work limit (solved to optimality: nothing better among those
+# transports) makes the arm's next one free one more; a gain: MOVED again
+
+
+SOLVED = 0.5  # of a neighbourhood's work limit
+
+
 ROBOTS_FLAT = 6  # an arm's neighbourhoods in a row without a gain: it goes on to transports'
 
 
@@ -125,6 +141,7 @@ class _Arm:
     robots_stalled: bool = False
     flat: int = 0  # neighbourhoods since its last gain
     moves: int = 0  # transports' neighbourhoods in a row without a gain
+    moved: int = MOVED  # others' transports its next transports' neighbourhood frees
     tried: set[tuple[str, str]] = field(default_factory=set)
     seen: dict[Hood, float] = field(default_factory=dict)  # solved on this solution
 
@@ -231,7 +248,7 @@ def _draw(fleet: Fleet, arm: _Arm, first: int, work: float) -> tuple[Hood, float
     if arm.moving:
         mine = {fleet.options[x.option].task for x in arm.sol.order.get(last, ())}
         rest = [t for t in range(fleet.tasks) if t not in mine]
-        moved = arm.rng.sample(rest, min(MOVED, len(rest)))
+        moved = arm.rng.sample(rest, min(arm.moved, len(rest)))
         return Hood(frozenset(), frozenset({*mine, *moved})), work * MOVE_WORK
     if arm.drawn <= first:
         pick = arm.rng.sample(others, min(LNS_FREE, len(others)))
@@ -278,8 +295,11 @@ def _take(
         arm.sol = replace(got, status=arm.sol.status, bound_s=arm.sol.bound_s)
         arm.seen.clear()
         arm.size, arm.fails, arm.moves, arm.flat = 1, 0, 0, 0
+        arm.moved = MOVED
     elif hood.tasks:
         arm.moves += 1
+        if used < SOLVED * work * MOVE_WORK:  # solved: the next one frees one more
+            arm.moved = min(arm.moved + 1, MOVED_MOST)
         if arm.moves >= MOVE_STALL:
             arm.stopped = arm.robots_stalled
             arm.moving, arm.moves, arm.flat = False, 0, 0
@@ -359,6 +379,9 @@ def _again(
     solver = make_solver(0.0)
     solver.parameters.max_deterministic_time = work
     solver.parameters.max_time_in_seconds = BACKSTOP
+    # no probing: a neighbourhood's model is small and often solved to optimality, where the
+    # probing at the root was most of the work (the same optima in 0.0003 of work, not 0.004)
+    solver.parameters.cp_model_probing_level = 0
     code = solver.solve(model)
     used = solver.deterministic_time
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
