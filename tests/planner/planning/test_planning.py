@@ -175,3 +175,28 @@ def test_auto_gives_the_same_plan_in_every_process() -> None:
         out = subprocess.run(argv, env=env, capture_output=True, text=True, check=True).stdout
         plans.append(json.loads(out)["plan"])
     assert plans[0] == plans[1]
+
+
+def test_a_replan_the_short_solve_cannot_plan_gets_a_plan_s_limit(rotor, monkeypatch):
+    """A replan (warm-started from the remaining plan) whose short solve finds no plan, as when
+    no start schedule exists, is planned by the fleet model with a plan's limit before the
+    classical planners are asked."""
+    from planner.planning import makespan
+    from planner.planning.fleet import model
+    from planner.planning.fleet.problem import Solution, SolveStatus
+
+    goal = parse_goal("box1 on press table", rotor.world)
+    first = plan(rotor.world, goal, rotor.profiles, routes=ROUTES)
+    limits: list[float] = []
+    solve = model.solve
+
+    def short_finds_none(fleet, time_limit_s=5.0, hint=None, objective="makespan"):
+        limits.append(time_limit_s)
+        if time_limit_s < makespan.FLEET_LIMIT_S:
+            return Solution(SolveStatus.UNKNOWN, {}, 0.0, 0.0, 0.0)
+        return solve(fleet, time_limit_s, hint, objective)
+
+    monkeypatch.setattr(model, "solve", short_finds_none)
+    again = plan(rotor.world, goal, rotor.profiles, routes=ROUTES, hint=first.calls)
+    assert limits == [makespan.REPLAN_LIMIT_S, makespan.FLEET_LIMIT_S]
+    assert again.solved and again.planner == first.planner
