@@ -101,16 +101,12 @@ def _plan(
     t0 = time.perf_counter()
     acting = sorted(robots if robots is not None else world.robots)
     if planner == "auto":
-        limit = min(REPLAN_LIMIT_S if hint else FLEET_LIMIT_S, timeout_s)
+        full = min(FLEET_LIMIT_S, timeout_s)
+        limit = min(REPLAN_LIMIT_S, full) if hint else full
         kw = {"seed": seed, "time_limit_s": limit, "hint": hint, "objective": objective}
-        found = fleet_plan(world, goal, profiles, acting, **kw)  # type: ignore[arg-type]
-        if found is None and limit < min(FLEET_LIMIT_S, timeout_s):
-            # a replan's short solve found no plan (no start schedule: robots under way bound
-            # for each other's stations): the model again with a plan's limit, before the
-            # classical planners (bench fleet's 8/12 seed 3: 136.2 s in 2.7 s, the FD
-            # driver's 173.2 s in 0.7 s)
-            kw["time_limit_s"] = min(FLEET_LIMIT_S, timeout_s)
-            found = fleet_plan(world, goal, profiles, acting, **kw)  # type: ignore[arg-type]
+        # a replan's short solve that finds no plan: again with a plan's limit, before the
+        # classical planners
+        found = fleet_plan(world, goal, profiles, acting, again_s=full, **kw)  # type: ignore[arg-type]
         if found is not None:
             return found
     result = engines.plan(

@@ -48,7 +48,7 @@ def _fast_downward(name: str) -> Any:
         def _base_cmd(self, plan_filename: str) -> list[str]:
             cmd: list[str] = super()._base_cmd(plan_filename)
             sas = os.path.join(os.path.dirname(plan_filename), "output.sas")
-            return [*cmd[:2], "--sas-file", sas, *cmd[2:]]
+            return [*cmd[:2], "--sas-file", sas, *cmd[2:]]  # after the interpreter, the driver
 
     return PrivateSas
 

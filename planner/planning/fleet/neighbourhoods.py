@@ -43,12 +43,12 @@ draw are solved to optimality more often, and a floor stalls where the probing s
 unfinished solves had wandered on (8 / 16 seed 4: 1.28x against 1.19x), which the growing
 transports' neighbourhoods reach again: side by side with the probing solver and fixed
 neighbourhoods of 3, the 20 floors 20/20 -> 20/20, mean 1.187 -> 1.182x, in 0.86x the time, the
-12 others 10/12 -> 11/12 (1.190 -> 1.188x) in 0.77x. The search ends when the best makespan is the bound's, when
-:data:`FLAT` rounds in a row did not shorten it, or when every arm stopped: counts and work
-limits, never a clock, so the plan is the same on a loaded machine (each arm's course depends on
-its own solutions only). A neighbourhood
-an arm draws again on the same solution is not solved again (the same model, hint and work
-limit: the same result, rejected), its work counted as the first time's.
+12 others 10/12 -> 11/12 (1.190 -> 1.188x) in 0.77x. The search ends when the best makespan is
+the bound's, when :data:`FLAT` rounds in a row did not shorten it, or when every arm stopped:
+counts and work limits, never a clock, so the plan is the same on a loaded machine (each arm's
+course depends on its own solutions only). A neighbourhood an arm draws again on the same
+solution is not solved again (the same model, hint and work limit: the same result, rejected),
+its work counted as the first time's.
 """
 
 from __future__ import annotations

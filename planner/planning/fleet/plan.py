@@ -51,10 +51,14 @@ def fleet_plan(
     time_limit_s: float = 5.0,
     hint: Sequence[SkillCall] = (),
     objective: model.Objective = "makespan",
+    again_s: float | None = None,
 ) -> PlanResult | None:
     """The plan of the fleet model (module :mod:`planner.planning.fleet.model`), checked by the
     plan validator; None when the model does not cover the goal or finds no valid plan (the
-    caller plans classically)."""
+    caller plans classically). ``again_s``: a longer limit [s] to solve again with when
+    ``time_limit_s`` finds no plan (a replan's short solve has no start schedule when robots
+    under way are bound for each other's stations; bench fleet's 8/12 seed 3: 136.3 s in 2.5-3.3 s,
+    the FD driver's 173.2 s in 0.7 s)."""
     if not covers(world, goal, robots):
         return None
     # imported where used: OR-Tools' cp_model imports pandas, the validator unified-planning's
@@ -70,6 +74,11 @@ def fleet_plan(
     t1 = time.perf_counter()
     hinted = hint_of(built, todo, hint) if hint else None
     sol = model.solve(built.fleet, time_limit_s, hinted, objective)
+    if not sol.found and again_s is not None and again_s > time_limit_s:
+        log.info(
+            "fleet model: %s in %g s; again with %g s", sol.status.value, time_limit_s, again_s
+        )
+        sol = model.solve(built.fleet, again_s, hinted, objective)
     t2 = time.perf_counter()
     if not sol.found:
         log.info("fleet model: %s", sol.status.value)

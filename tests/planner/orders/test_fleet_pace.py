@@ -31,4 +31,4 @@ def test_a_one_robot_drive_keeps_the_pace_of_the_fleet(tmp_path: Path) -> None:
         fleet.close()
     assert fleet.order("o1").state is OrderState.DONE
     # a loaded machine only slows the clock; flat out it ran the drive in under a second
-    assert max(ahead) <= PACE * TICK_S + 0.5
+    assert ahead and max(ahead) <= PACE * TICK_S + 0.5
