@@ -23,7 +23,10 @@ time: this machine's two cores run two solves at 1.35x the speed of one (each so
 1.2 -> 1.8 s beside the other), so one arm is the default; ``aims`` chooses others.
 
 An arm's course: first (``first`` rounds) the robot that finishes
-last and :data:`LNS_FREE` others drawn by the arm's seed. Then, on a plan's longer limit, a
+last and :data:`LNS_FREE` others drawn by the arm's seed. Once :data:`SHARED_AFTER`
+neighbourhoods in a row gained nothing, and once per solution, the robots that share a station
+with the last one (:func:`shared_stations`: one robot per station makes them wait for each
+other). Then, on a plan's longer limit, a
 descent that starts small: the last robot with one other (each other robot once, in a seeded
 order; a pair's model is small and often solved to optimality, so a pair tried is not tried again
 while neither robot's transports change), once no pair gains with 2, then 3 others
@@ -62,6 +65,7 @@ from typing import Literal
 
 from ortools.sat.python import cp_model
 
+from domain.predicates import OFF_STATION
 from planner.planning.fleet.formulation import build, keep_order, keep_sequence, units
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import busy_s, hint_times, read
@@ -122,6 +126,16 @@ MOVE_GAP = 0.2  # an arm draws transports' neighbourhoods only while its makespa
 SPREAD = 2  # neighbourhoods at most that give idle robots work within the makespan, at the end
 
 
+SHARED_AFTER = 3  # an arm's neighbourhoods in a row without a gain: it draws, once per solution,
+# the robots' neighbourhoods of the robots that share a station with the last one (side by side on
+# bench fleet's 20 floors' dumped fleets: 20/20 within 1.25x the bound, mean 1.182x, as before,
+# in 0.93x the time; the 12 floors of seeds 5-7: 11/12 -> 12/12, mean 1.188 -> 1.168x, in 1.04x;
+# after 2: 18/20; after 4: 19/20)
+
+
+SHARED_MOST = 5  # robots at most in a neighbourhood of a station's robots
+
+
 FLAT = 12  # rounds in a row that did not shorten the best makespan: the search ends. On bench
 # fleet's 20 floors (dumped fleets, 2.5 s limit, the one arm): FLAT 16 / STALL 15 and FLAT 12 /
 # STALL 10 both 17/20 within 1.25x the bound, mean 1.204x, the longest floor 4.4 s and 3.2 s
@@ -144,6 +158,7 @@ class _Arm:
     moved: int = MOVED  # others' transports its next transports' neighbourhood frees
     tried: set[tuple[str, str]] = field(default_factory=set)
     seen: dict[Hood, float] = field(default_factory=dict)  # solved on this solution
+    shared: list[frozenset[str]] | None = None  # stations' neighbourhoods left, this solution
 
 
 @dataclass(frozen=True)
@@ -250,6 +265,12 @@ def _draw(fleet: Fleet, arm: _Arm, first: int, work: float) -> tuple[Hood, float
         rest = [t for t in range(fleet.tasks) if t not in mine]
         moved = arm.rng.sample(rest, min(arm.moved, len(rest)))
         return Hood(frozenset(), frozenset({*mine, *moved})), work * MOVE_WORK
+    if arm.flat >= SHARED_AFTER:
+        if arm.shared is None:
+            arm.shared = shared_stations(fleet, arm.sol, last)
+        if arm.shared:
+            free = arm.shared.pop(0)
+            return Hood(free), work * GROW ** (len(free) - 1 - LNS_FREE)
     if arm.drawn <= first:
         pick = arm.rng.sample(others, min(LNS_FREE, len(others)))
         return Hood(frozenset({last, *pick})), work
@@ -295,7 +316,7 @@ def _take(
         arm.sol = replace(got, status=arm.sol.status, bound_s=arm.sol.bound_s)
         arm.seen.clear()
         arm.size, arm.fails, arm.moves, arm.flat = 1, 0, 0, 0
-        arm.moved = MOVED
+        arm.moved, arm.shared = MOVED, None
     elif hood.tasks:
         arm.moves += 1
         if used < SOLVED * work * MOVE_WORK:  # solved: the next one frees one more
@@ -315,6 +336,27 @@ def _take(
         arm.moving = arm.moving or arm.flat >= ROBOTS_FLAT
     if arm.spent >= budget:
         arm.stopped = True
+
+
+def shared_stations(fleet: Fleet, sol: Solution, last: str) -> list[frozenset[str]]:
+    """Per station that a transport of ``last`` picks from or places at, ``last`` and the other
+    robots whose transports in ``sol`` use that station too (2 to :data:`SHARED_MOST` robots;
+    each set once), those of the most robots first: one robot per station makes them wait for
+    each other, and a neighbourhood of the last robot and two others drawn at random seldom holds
+    them all (bench fleet's 10 robots / 12 goals seed 3: six transports at one station, 162.7 s
+    after the first phase; the four robots at that station solved again, 154.6 s)."""
+    users: dict[str, set[str]] = {}
+    for r, xs in sol.order.items():
+        for x in xs:
+            o = fleet.options[x.option]
+            for st in (o.src, o.dst):
+                users.setdefault(st, set()).add(r)
+    mine = [fleet.options[x.option] for x in sol.order.get(last, ())]
+    stations = {st for o in mine for st in (o.src, o.dst) if st != OFF_STATION}
+    hoods = {frozenset(users[st] | {last}) for st in stations}
+    return sorted(
+        (f for f in hoods if 2 <= len(f) <= SHARED_MOST), key=lambda f: (-len(f), sorted(f))
+    )
 
 
 def _last(fleet: Fleet, sol: Solution) -> str:

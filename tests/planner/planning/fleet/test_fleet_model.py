@@ -341,6 +341,22 @@ def test_robots_that_differ_only_in_their_start_share_a_group() -> None:
     assert sorted(map(sorted, cover.groups(fleet))) == [["a"], ["b", "c"]]
 
 
+def test_the_robots_that_share_the_last_robots_stations_are_solved_again_together() -> None:
+    # a picks at s0 and places at s1, then picks at s4 and places at s2; b and c use s1 too, b
+    # also s2, d s4: per station of a's the robots there with a, those of the most robots first
+    # (s0 is a's alone: no neighbourhood), each set once
+    moves = [("a", "s0", "s1"), ("a", "s4", "s2"), ("b", "s2", "s1"), ("c", "s1", "s3"), ("d", "s4", "s5")]  # fmt: skip
+    options = tuple(Option(t, r, src, dst, 10.0, 5.0) for t, (r, src, dst) in enumerate(moves))
+    order: dict[str, list[Visit]] = {}
+    for k, o in enumerate(options):
+        order.setdefault(o.robot, []).append(Visit(k, 0.0, 0.0))
+    fleet = Fleet(len(moves), ("a", "b", "c", "d"), dict.fromkeys("abcd", OFF_STATION), options, {})  # fmt: skip
+    sol = Solution(SolveStatus.FEASIBLE, {r: tuple(xs) for r, xs in order.items()}, 50.0, 50.0, 0.0)  # fmt: skip
+    got = neighbourhoods.shared_stations(fleet, sol, "a")
+    assert got == [frozenset("abc"), frozenset("ab"), frozenset("ad")]
+    assert neighbourhoods.shared_stations(fleet, sol, "d") == [frozenset("ad")]
+
+
 def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
