@@ -60,7 +60,7 @@ LNS_FULL_PER_S = 40  # neighbourhoods in all per second of a limit from FULL_FRO
 
 
 LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time limit, at most
-# LNS_WORK: 0.04 in 2.5 s, 0.01 in a replan's 0.3 s
+# LNS_WORK: 0.02 in 2.5 s, 0.01 in a replan's 0.3 s
 
 
 LNS_BUDGET_PER_S = 0.25  # the neighbourhoods' deterministic work in all per second of the limit:

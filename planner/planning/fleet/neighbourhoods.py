@@ -80,13 +80,8 @@ ARMS: tuple[Aim, ...] = ("makespan",)  # what each arm's neighbourhoods minimise
 LNS_FREE = 2  # others freed with the last robot in the first phase (3: worse within the work)
 
 
-LNS_WORK = 0.04  # the solver's deterministic work limit per neighbourhood of three robots (about
-# 0.2-0.4 s here), at most; a pair's is half (GROW). Side by side with 0.02 (model.solve 2.5 s on
-# the dumped fleets of bench fleet's 20 floors with the drive figures of c055364): within 1.25x
-# the bound 18/20 -> 20/20, mean 1.197 -> 1.179x, in 0.96x the time (8 robots / 12 goals seed 3:
-# 1.306 -> 1.176x; its small neighbourhoods were solved to optimality at once, the search stalled);
-# on the 20 floors with the drive figures before, 20/20 -> 20/20, 1.182 -> 1.186x, 1.09x; seeds
-# 5-7, 12/12 -> 11/12, 1.168 -> 1.175x, 1.0x
+LNS_WORK = 0.02  # the solver's deterministic work limit per neighbourhood of three robots (about
+# 0.1 s here); a pair's is half (GROW)
 
 
 GROW = 2.0  # the work limit's factor per robot freed
