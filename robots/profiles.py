@@ -258,12 +258,7 @@ PR2 = SimProfile(
         # medians of 34 picks and 33 places on 12 generated floors (the steps JSON of `skillplan
         # bench fleet --backend sim --robots 4,6 --seeds 3 --out DIR`, seeds 0-2, and of seeds
         # 3-5 by planner.bench.sim.fleet.floors(first=3), on 1a41a58): pick 7.67 s, place 8.46 s
-        # drive extra from a station re-measured the same way (session 9): the median of the
-        # executed drive less its route estimate over the 20 drives from a station that went
-        # straight in (not staged) on 12 generated floors (planner.bench.sim.fleet.floors(),
-        # 4 and 6 robots, seeds 0-5, on dd1140d), 4.09 s: the arm's fold into the transport
-        # posture holding the part takes 3.81 s (median); 2.5 s before
-        durations=SkillDurations(7.67, 8.46, 4.1, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
+        durations=SkillDurations(7.67, 8.46, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
     ),
     mjcf="pr2.xml",
     footprint=_PR2_REACH.footprint,
@@ -360,13 +355,10 @@ LITTLE_HELPER = SimProfile(
         # as the PR2's, on 1a41a58): pick from a table 6.80 s,
         # from the platform 8.49 s (the arm reaches back over the base); place onto a table
         # 10.78 s, onto the platform 10.13 s
-        # Drive extra from a station re-measured on those floors (session 9: the PR2's
-        # comment): the median over 13 drives straight in, 3.52 s (the fold after a place 3.71
-        # s); 2.5 s before
         durations=SkillDurations(
             6.8,
             10.8,
-            3.5,
+            2.5,
             MEASURED_BY,
             leave_s=9.3,
             start_extra_s=1.9,
