@@ -17,7 +17,7 @@ from fastapi.testclient import TestClient
 from test_api import GOAL, Gate, events, run_to_end
 
 from planner.cli.app import main
-from planner.console import Settings, create_app
+from planner.console import Settings, create_app, runs
 from planner.execution.session import resume_run
 
 
@@ -135,14 +135,20 @@ def test_a_name_the_reading_chose_blocks_the_goal(client: TestClient) -> None:
 
 
 @pytest.mark.sim
-def test_a_sim_drive_streams_the_robot_moving(client: TestClient) -> None:
+def test_a_sim_drive_streams_the_robot_moving(
+    client: TestClient, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # the sim runs flat out (the drive in well under a second here) and the poses are read on the
+    # wall clock: read them at 20 Hz, not 4, so that the drive has samples on a loaded machine
+    monkeypatch.setattr(runs, "POSE_S", 0.05)
     _, stream = run_to_end(client, goal="go to warehouse", backend="sim")
     assert stream[-1][1]["status"] == "succeeded"
     kinds = [k for k, _ in stream]
     start, end = kinds.index("progress"), kinds.index("world", kinds.index("progress"))
     during = [d for k, d in stream[start:end] if k == "poses"]
-    xs = [d["robots"]["little_helper"][0] for d in during]
-    assert len(xs) >= 3 and len(set(xs)) >= 3  # moving, not a jump at the step's end
+    # the drive is mostly along y (3.0 -> 1.0 m): positions, not x alone, tell the samples apart
+    xys = [tuple(d["robots"]["little_helper"][:2]) for d in during]
+    assert len(xys) >= 3 and len(set(xys)) >= 3  # moving, not a jump at the step's end
     assert all(b["t"] > a["t"] for a, b in itertools.pairwise(during))
     last_world = [d for k, d in stream if k == "world"][-1]
     robot = last_world["robots"][0]
