@@ -269,8 +269,7 @@ def _draw(fleet: Fleet, arm: _Arm, first: int, work: float) -> tuple[Hood, float
         if arm.shared is None:
             arm.shared = shared_stations(fleet, arm.sol, last)
         if arm.shared:
-            free = arm.shared.pop(0)
-            return Hood(free), work * GROW ** (len(free) - 1 - LNS_FREE)
+            return _robots(arm.shared.pop(0), work)
     if arm.drawn <= first:
         pick = arm.rng.sample(others, min(LNS_FREE, len(others)))
         return Hood(frozenset({last, *pick})), work
@@ -280,7 +279,13 @@ def _draw(fleet: Fleet, arm: _Arm, first: int, work: float) -> tuple[Hood, float
     else:
         arm.size = max(arm.size, 2)
         pick = arm.rng.sample(others, min(arm.size, len(others)))
-    return Hood(frozenset({last, *pick})), work * GROW ** (len(pick) - LNS_FREE)
+    return _robots(frozenset({last, *pick}), work)
+
+
+def _robots(free: frozenset[str], work: float) -> tuple[Hood, float]:
+    """The robots' neighbourhood of ``free`` and its work limit: ``work`` for the last robot and
+    :data:`LNS_FREE` others, :data:`GROW` times less or more per robot."""
+    return Hood(free), work * GROW ** (len(free) - 1 - LNS_FREE)
 
 
 def _solve(
