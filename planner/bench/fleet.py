@@ -7,6 +7,10 @@ floor per (robots, goals, seed). Per floor:
 - the route estimates of every drive the fleet model may take are computed first (the route
   model's cache, as a session keeps it between plans; ``routes_s``), so that the planning times
   below are the planners', on the same footing;
+- once per process, before its first floor, each planner plans a small floor (:data:`WARM_UP`:
+  a session's first plan), so that neither planner's time holds the imports and first calls the
+  other's share (unified-planning's validator, CP-SAT, the PDDL export: about 2 s on this
+  machine, which the planner measured first paid alone);
 - ``auto`` (the CP-SAT fleet model, :mod:`planner.planning.fleet`): makespan of its schedule,
   the solver's proven bound and gap, the robots that do work, planning time;
 - the Fast Downward driver (``fast-downward``, then the schedule) and the temporal engine
@@ -46,6 +50,8 @@ from skills.results import SkillCall
 MODELS_CYCLE = ("little_helper", "pr2")
 FD, TEMPORAL = "fast-downward", "temporal"
 FAIL_AT = 1 / 3  # the failure's time as a share of the planned makespan
+WARM_UP = (2, 2, 0)  # robots, goals, seed: the floor each planner plans first in a process
+_warmed: set[str] = set()  # the planners that planned the warm-up floor in this process
 
 
 @dataclass(frozen=True)
@@ -132,8 +138,19 @@ def _warm(world: World, goal: Goal) -> float:
     return time.perf_counter() - t0
 
 
+def warm_up(planners: Sequence[str], timeout_s: float) -> None:
+    """Each planner of ``planners`` plans the :data:`WARM_UP` floor, once per process."""
+    for p in planners:
+        if p not in _warmed:
+            world, goal = floor_world(Floor(*WARM_UP))
+            _timed(world, goal, p, timeout_s)
+            _warmed.add(p)
+
+
 def measure(f: Floor, settings: Settings = Settings()) -> FleetRow:
     """One floor: the fleet model, the FD driver and the temporal engine (see the module)."""
+    temporal = (TEMPORAL,) if settings.temporal_timeout_s > 0 else ()
+    warm_up(("auto", FD, *temporal), settings.timeout_s)
     world, goal = floor_world(f)
     routes_s = _warm(world, goal)
     res, took = _timed(world, goal, "auto", settings.timeout_s)
