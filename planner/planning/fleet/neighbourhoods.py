@@ -47,7 +47,8 @@ unfinished solves had wandered on (8 / 16 seed 4: 1.28x against 1.19x), which th
 transports' neighbourhoods reach again: side by side with the probing solver and fixed
 neighbourhoods of 3, the 20 floors 20/20 -> 20/20, mean 1.187 -> 1.182x, in 0.86x the time, the
 12 others 10/12 -> 11/12 (1.190 -> 1.188x) in 0.77x. The search ends when the best makespan is
-the bound's, when :data:`FLAT` rounds in a row did not shorten it, or when every arm stopped:
+the bound's, when :data:`FLAT` rounds in a row did not shorten it (:data:`FLAT_NEAR` once it is
+within :data:`NEAR` of the bound), or when every arm stopped:
 counts and work limits, never a clock, so the plan is the same on a loaded machine (each arm's
 course depends on its own solutions only). A neighbourhood an arm draws again on the same
 solution is not solved again (the same model, hint and work limit: the same result, rejected),
@@ -141,6 +142,16 @@ FLAT = 12  # rounds in a row that did not shorten the best makespan: the search 
 # STALL 10 both 17/20 within 1.25x the bound, mean 1.204x, the longest floor 4.4 s and 3.2 s
 
 
+FLAT_NEAR = 6  # ... and once the makespan is within NEAR of the bound, this many: there (no
+# transports' neighbourhoods, MOVE_GAP) the later gains on bench fleet's floors came within six
+# rounds of the one before. Side by side (model.solve 2.5 s, the dumped fleets of bench
+# fleet's 20 floors and of 12 floors of seeds 5-7): the same makespan on all 32, in 0.96x and 0.94x
+# the time (after 3 rounds: 0.87x and 0.81x, mean 1.182 -> 1.185x and 1.168 -> 1.177x)
+
+
+NEAR = 0.2  # a makespan at most (1 + NEAR) times the bound ends the search after FLAT_NEAR rounds
+
+
 @dataclass
 class _Arm:
     aim: Aim
@@ -195,7 +206,8 @@ def neighbourhoods(
     best, flat = sol, 0
     with ThreadPoolExecutor(len(arms)) as pool:
         for _ in range(rounds):
-            if flat >= FLAT or best.makespan_s <= best.bound_s + 1e-6:
+            near = best.makespan_s <= (1 + NEAR) * best.bound_s
+            if flat >= (FLAT_NEAR if near else FLAT) or best.makespan_s <= best.bound_s + 1e-6:
                 break
             live = [a for a in arms if not a.stopped]
             if not live:

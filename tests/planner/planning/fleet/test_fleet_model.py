@@ -387,6 +387,25 @@ def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     assert solved and len(solved) == len(set(solved))
 
 
+@pytest.mark.parametrize(
+    ("makespan_s", "rounds"), [(30.0, neighbourhoods.FLAT), (11.0, neighbourhoods.FLAT_NEAR)]
+)
+def test_the_search_ends_sooner_without_a_gain_once_near_the_bound(
+    monkeypatch: pytest.MonkeyPatch, makespan_s: float, rounds: int
+) -> None:
+    # nothing ever gains: the search ends FLAT rounds after its start, or FLAT_NEAR once its
+    # makespan is within NEAR of the bound (10 s)
+    fleet = replace(_fleet([("s0", "s1"), ("s2", "s3")]), robots=("a", "b", "c"))
+    taken: list[object] = []
+    take = neighbourhoods._take
+    monkeypatch.setattr(neighbourhoods, "_again", lambda *a, **k: (None, 0.001))
+    monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
+    monkeypatch.setattr(neighbourhoods, "_take", lambda *a: (taken.append(a), take(*a))[1])
+    sol = Solution(SolveStatus.FEASIBLE, {}, makespan_s, makespan_s, 10.0, makespan_s)
+    assert neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0) == sol
+    assert len(taken) == rounds
+
+
 @pytest.mark.parametrize("finder", ["makespan", "ends"])
 def test_the_neighbourhood_search_returns_the_better_of_its_arms(
     monkeypatch: pytest.MonkeyPatch, finder: str
