@@ -129,7 +129,7 @@ class Navigation:
     def _enter(self, phase: Phase, used: Used) -> None:
         if phase is not self.phase:
             self._rested = False
-            if self.phase is Phase.WAIT:
+            if self.phase in (Phase.WAIT, Phase.WAIT_FOR_WAY):
                 wait_for(self.scene, self.robot_id, None)
             if self.phase is Phase.DRIVE:
                 self.drv.end_leg()
@@ -297,6 +297,8 @@ class Navigation:
             self._waited_way = True
             self._no_way, self._until_way = plan, self.scene.time + self.cfg.wait_s
             self._next_plan = math.nan
+            if self._blocker:  # it still waits for that robot: which waits on for it to move
+                wait_for(self.scene, self.robot_id, self._blocker)
             return Event.NO_ROUTE_YET
         if not plan.ok:
             self.status, self.detail = NavStatus.NO_PATH, f"{self.detail}; {plan.detail}"

@@ -25,7 +25,8 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
   (``still_s``) or the wait ran out: REROUTE. Of two robots waiting for each other, the one
   with the greater id waits on (``obstacles.yields_to``) while the other drives round it.
 - REROUTE: plan round the robot where it stands (at most ``reroutes`` times), then DRIVE;
-  no way round it while other robots move: WAIT_FOR_WAY (once per navigation).
+  no way round it while other robots move: WAIT_FOR_WAY (once per navigation), still waiting
+  for that robot (which, waiting for this one too, waits on: ``obstacles.yields_to``).
 - SETTLE: the fine alignment on the goal; a differential base that settled beside it backs up
   along the goal heading (where that is free) and approaches again (``retries``).
 - DONE: ARRIVED (within ``pos_tol`` and ``yaw_tol``, else TIMEOUT). FAILED: NO_PATH, BLOCKED

@@ -397,3 +397,31 @@ def test_a_detour_that_costs_turns_more_than_length_is_left_once_its_robot_has_g
     assert trace.result is not None and trace.result.status is NavStatus.ARRIVED, trace.result
     assert SHORTCUT in trace.order
     assert scene.time < 1.15 * estimate  # kept round where the PR2 stood: 1.23x
+
+
+@pytest.mark.sim
+def test_a_robot_that_waits_for_a_way_round_another_still_waits_for_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # no way round the PR2 in its way while others move: the Little Helper waits for a way,
+    # and still for the PR2, which (waiting for it too) waits on rather than drives round at
+    # the same time (on a generated floor of six robots, seed 1, both drove round together)
+    import robots.sim.base.machine as machine
+    from robots.sim.base.legs import LegPlan, LegStatus
+    from robots.sim.base.obstacles import wait_for, yields_to
+    from robots.sim.base.phases import Event, Used
+
+    scene = build_scene(two_robot_world())
+    goal = _goal(scene, "lh", "table_c_station")
+    with heading_for(scene, "lh", goal):
+        nav = Navigation(scene, "lh", goal, NavConfig())
+        monkeypatch.setattr(machine, "plan_legs", lambda *a: LegPlan(LegStatus.NO_ROUTE))
+        monkeypatch.setattr(machine.ahead, "others_moving", lambda *a: True)
+        nav._blocker = "pr2"
+        wait_for(scene, "pr2", "lh")
+        assert nav._reroute() is Event.NO_ROUTE_YET
+        nav._enter(Phase.WAIT_FOR_WAY, Used())
+        assert yields_to(scene, "pr2", "lh")  # the PR2 waits on
+        nav._enter(DRIVE, Used())  # a way found: it no longer waits for the PR2
+        assert not yields_to(scene, "pr2", "lh")
+        wait_for(scene, "pr2", None)
