@@ -1,0 +1,32 @@
+"""The fleet model's plans on the bundled floors: no step that no goal or robot needs."""
+
+from __future__ import annotations
+
+import pytest
+
+from domain.goals.parse import parse_goal
+from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
+from planner.planning import plan
+
+
+@pytest.mark.parametrize(
+    "goal",
+    [
+        "box2 on packing_table and box3 on assembly_table",  # bench makespan's gen-2r-8
+        "box4 on packing_table and box3 on assembly_table",  # and gen-2r-12
+    ],
+)
+def test_no_robot_parks_at_the_end_when_no_one_needs_its_station(goal: str) -> None:
+    # a relative gap on the model's one weighted objective (the makespan first) let the solver
+    # stop with a Little Helper's park as its last step, its station wanted by no one after it
+    world = open_session("factory_small").world
+    res = plan(world, parse_goal(goal, world), SKILL_PROFILES, routes=ROUTES, planner="auto")
+    assert res.solved and res.planner == "fleet-cpsat"
+    calls = res.calls
+    for i, c in enumerate(calls):
+        if c.schema != "park":
+            continue
+        later = calls[i + 1 :]
+        robot, station = c.binding["robot"], c.binding["origin"]
+        needed = any(station in (d.binding.get("station"), d.binding.get("origin")) for d in later)
+        assert needed or any(d.binding["robot"] == robot for d in later), (c, calls)
