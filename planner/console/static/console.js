@@ -130,7 +130,9 @@ function svg(tag, attrs = {}, text) {
 }
 function debounce(fn, ms) {
   let t;
-  return (...a) => { clearTimeout(t); t = setTimeout(() => fn(...a), ms); };
+  const call = (...a) => { clearTimeout(t); t = setTimeout(() => fn(...a), ms); };
+  call.cancel = () => clearTimeout(t);
+  return call;
 }
 function callText(step) {
   const args = Object.entries(step.args || {}).filter(([k]) => k !== "robot")
@@ -493,7 +495,11 @@ async function startRun() {
 }
 
 async function follow(id) {
-  // follow run ``id`` from its first event (a run started here, or found running on load)
+  // follow run ``id`` from its first event (a run started here, or found running on load); a
+  // goal's plan still to be asked (the page's load asks one) is not: the run's plan is on show,
+  // and one asked once the run has ended would replace it and draw its routes again
+  onGoal.cancel();
+  state.goalSeq += 1;
   state.run = newRun(id);
   state.current = {};
   state.fleetWorld = false;
