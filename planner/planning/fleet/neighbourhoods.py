@@ -127,6 +127,13 @@ MOVE_GAP = 0.2  # an arm draws transports' neighbourhoods only while its makespa
 SPREAD = 2  # neighbourhoods at most that give idle robots work within the makespan, at the end
 
 
+BUSY_SHARE = 0.8  # of the robots that could work (one per transport): fewer at work after those,
+# and one wide neighbourhood tries again (:func:`_spread_wide`)
+
+
+WIDE_WORK = 16.0  # its work limit, in neighbourhoods of three robots' (0.16 at a plan's limit)
+
+
 SHARED_AFTER = 3  # an arm's neighbourhoods in a row without a gain: it draws, once per solution,
 # the robots' neighbourhoods of the robots that share a station with the last one (side by side on
 # bench fleet's 20 floors' dumped fleets: 20/20 within 1.25x the bound, mean 1.182x, as before,
@@ -251,6 +258,29 @@ def _spread(
                 sol = replace(got, status=sol.status, bound_s=sol.bound_s)
         if sol is before:
             break
+    return _spread_wide(fleet, sol, h, work) if most else sol
+
+
+def _spread_wide(fleet: Fleet, sol: Solution, h: int, work: float) -> Solution:
+    """``sol``, or, while fewer than :data:`BUSY_SHARE` of the robots that could work (one per
+    transport) do, the solution of a transports' neighbourhood of every transport of the robots
+    that do several, which the idle robots (or any other) may take, its makespan at most
+    ``sol``'s, work :data:`WIDE_WORK` times ``work``: the robots' neighbourhoods free two of those
+    robots, whose transports an idle robot cannot take within the makespan while the others keep
+    theirs (bench fleet's 10 robots / 12 goals seed 5: seven at work at 120.3 s, three Little
+    Helpers idle and five PR2s with two transports each; this neighbourhood: eight at 120.3 s,
+    in 1.0 s; with four times its work, 119.8 s in 1.5 s)."""
+    idle = [r for r in fleet.robots if not sol.order.get(r)]
+    many = [r for r in fleet.robots if len(sol.order.get(r, ())) > 1]
+    could = min(len(fleet.robots), fleet.tasks)
+    if not idle or not many or len(fleet.robots) - len(idle) >= BUSY_SHARE * could:
+        return sol
+    tasks = frozenset(fleet.options[x.option].task for r in many for x in sol.order[r])
+    got, _ = _again(
+        fleet, sol, set(idle), h, work * WIDE_WORK, "spread", units(sol.makespan_s), tasks
+    )
+    if got is not None and _rank(fleet, got) < _rank(fleet, sol):
+        return replace(got, status=sol.status, bound_s=sol.bound_s)
     return sol
 
 

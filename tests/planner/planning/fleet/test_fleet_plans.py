@@ -30,3 +30,16 @@ def test_no_robot_parks_at_the_end_when_no_one_needs_its_station(goal: str) -> N
         robot, station = c.binding["robot"], c.binding["origin"]
         needed = any(station in (d.binding.get("station"), d.binding.get("origin")) for d in later)
         assert needed or any(d.binding["robot"] == robot for d in later), (c, calls)
+
+
+def test_most_robots_work_when_the_neighbourhoods_leave_many_idle() -> None:
+    # bench fleet's 10 robots / 12 goals, seed 5: the neighbourhoods stop with seven robots at
+    # work (three Little Helpers idle, five PR2s with two transports each, 120.3 s); the wide
+    # neighbourhood gives one of them a PR2's transport within that makespan
+    from planner.bench.fleet import Floor, floor_world
+
+    world, goal = floor_world(Floor(10, 12, 5))
+    res = plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner="auto")
+    assert res.solved and res.schedule is not None and res.bound_s is not None
+    assert len({c.binding["robot"] for c in res.calls}) >= 8
+    assert res.schedule.makespan_s <= 120.3 + 1e-6
