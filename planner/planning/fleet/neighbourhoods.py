@@ -131,7 +131,8 @@ BUSY_SHARE = 0.8  # of the robots that could work (one per transport): fewer at 
 # and one wide neighbourhood tries again (:func:`_spread_wide`)
 
 
-WIDE_WORK = 16.0  # its work limit, in neighbourhoods of three robots' (0.16 at a plan's limit)
+WIDE_WORK = 16.0  # its work limit, in neighbourhoods of three robots' (0.32 at a plan's limit;
+# half that found eight at work on 10 robots / 12 goals seed 5 in one model of it, not in another)
 
 
 SHARED_AFTER = 3  # an arm's neighbourhoods in a row without a gain: it draws, once per solution,
@@ -268,8 +269,9 @@ def _spread_wide(fleet: Fleet, sol: Solution, h: int, work: float) -> Solution:
     ``sol``'s, work :data:`WIDE_WORK` times ``work``: the robots' neighbourhoods free two of those
     robots, whose transports an idle robot cannot take within the makespan while the others keep
     theirs (bench fleet's 10 robots / 12 goals seed 5: seven at work at 120.3 s, three Little
-    Helpers idle and five PR2s with two transports each; this neighbourhood: eight at 120.3 s,
-    in 1.0 s; with four times its work, 119.8 s in 1.5 s)."""
+    Helpers idle and five PR2s with two transports each; this neighbourhood: eight at 119.8 s,
+    planning 1.5 s longer). Only then: on bench fleet's floors it would cost their planning time
+    where most robots already work."""
     idle = [r for r in fleet.robots if not sol.order.get(r)]
     many = [r for r in fleet.robots if len(sol.order.get(r, ())) > 1]
     could = min(len(fleet.robots), fleet.tasks)
