@@ -496,8 +496,8 @@ async function startRun() {
 
 async function follow(id) {
   // follow run ``id`` from its first event (a run started here, or found running on load); a
-  // goal's plan still to be asked (the page's load asks one) is not: the run's plan is on show,
-  // and one asked once the run has ended would replace it and draw its routes again
+  // goal's plan still to be asked (the page's load asks one) or on its way is not: the run's
+  // plan is on show, and one asked once the run has ended would replace it and draw its routes
   onGoal.cancel();
   state.goalSeq += 1;
   state.run = newRun(id);

@@ -239,12 +239,10 @@ def _spread(
     does not ask for them (a floor of ten robots and ten goals, logistics seed 12: six at work
     and 115.3 s without this step, eight and 114.8 s with it). Each neighbourhood frees two idle robots and the two with the most
     transports (the two lists in turn), its makespan at most ``sol``'s, and minimises the robots
-    left idle, then the ends."""
+    left idle, then the ends; then, with ``most``, :func:`_spread_wide`."""
     cap = units(sol.makespan_s)
     for _ in range(0, most, 2):  # two at a time, from the better of the last two
-        idle = [r for r in fleet.robots if not sol.order.get(r)]
-        many = [r for r in fleet.robots if len(sol.order.get(r, ())) > 1]
-        many.sort(key=lambda r: -len(sol.order[r]))
+        idle, many = _idle_and_busy(fleet, sol)
         if not idle or not many:
             break
         frees = sorted(
@@ -272,8 +270,7 @@ def _spread_wide(fleet: Fleet, sol: Solution, h: int, work: float) -> Solution:
     Helpers idle and five PR2s with two transports each; this neighbourhood: eight at 119.8 s,
     planning 1.5 s longer). Only then: on bench fleet's floors it would cost their planning time
     where most robots already work."""
-    idle = [r for r in fleet.robots if not sol.order.get(r)]
-    many = [r for r in fleet.robots if len(sol.order.get(r, ())) > 1]
+    idle, many = _idle_and_busy(fleet, sol)
     could = min(len(fleet.robots), fleet.tasks)
     if not idle or not many or len(fleet.robots) - len(idle) >= BUSY_SHARE * could:
         return sol
@@ -284,6 +281,14 @@ def _spread_wide(fleet: Fleet, sol: Solution, h: int, work: float) -> Solution:
     if got is not None and _rank(fleet, got) < _rank(fleet, sol):
         return replace(got, status=sol.status, bound_s=sol.bound_s)
     return sol
+
+
+def _idle_and_busy(fleet: Fleet, sol: Solution) -> tuple[list[str], list[str]]:
+    """The robots ``sol`` leaves idle, and those that do several transports, the most first."""
+    idle = [r for r in fleet.robots if not sol.order.get(r)]
+    many = [r for r in fleet.robots if len(sol.order.get(r, ())) > 1]
+    many.sort(key=lambda r: -len(sol.order[r]))
+    return idle, many
 
 
 def _next2(xs: list[str]) -> list[str]:

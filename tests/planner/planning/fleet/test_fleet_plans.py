@@ -1,4 +1,5 @@
-"""The fleet model's plans on the bundled floors: no step that no goal or robot needs."""
+"""The fleet model's plans: no step that no goal or robot needs (factory_small), and most of a
+fleet at work where its neighbourhoods alone left many robots idle (a generated floor)."""
 
 from __future__ import annotations
 
