@@ -474,7 +474,9 @@ def _again(
             (keep_sequence if tasks else keep_order)(model, sub, v, r, mine)
     solver = make_solver(0.0)
     solver.parameters.max_deterministic_time = work
-    solver.parameters.max_time_in_seconds = BACKSTOP
+    # the wall clock a backstop only, as long for more work (the wide neighbourhood's 0.32 took
+    # 1.5 s alone and over 3 s beside two physics runs, where a flat 3 s cut it: another plan)
+    solver.parameters.max_time_in_seconds = BACKSTOP * max(1.0, work / LNS_WORK)
     # no probing: a neighbourhood's model is small and often solved to optimality, where the
     # probing at the root was most of the work (the same optima in 0.0003 of work, not 0.004)
     solver.parameters.cp_model_probing_level = 0
