@@ -36,7 +36,10 @@ STATIC = Path(__file__).parent / "static"
 def create_app(settings: Settings, step_gate: StepGate | None = None) -> FastAPI:
     """The app; ``step_gate(run_id, k)`` is called before each step of a run (tests use it
     to hold a run at a step)."""
-    upload_dir = Path(tempfile.mkdtemp(prefix="skillplan-uploads-"))
+    # uploaded scenarios live as long as the app: removed at shutdown, or when the app is
+    # collected or the process exits (a test's app that never starts its lifespan)
+    uploads = tempfile.TemporaryDirectory(prefix="skillplan-uploads-")
+    upload_dir = Path(uploads.name)
     catalogue = Catalogue(upload_dir, settings.scenario)
     first = catalogue.entry(catalogue.default)
     spec = FleetSpec(first.name, first.source, settings.fleet_backend, settings.pace)
@@ -46,6 +49,7 @@ def create_app(settings: Settings, step_gate: StepGate | None = None) -> FastAPI
     async def lifespan(_: FastAPI) -> AsyncIterator[None]:
         yield
         fleet.close()  # the running steps finish and commit
+        uploads.cleanup()
 
     app = FastAPI(
         title="skillplan console",
@@ -59,6 +63,7 @@ def create_app(settings: Settings, step_gate: StepGate | None = None) -> FastAPI
     )
     fleet.resume_if_there()  # a server restarted after a crash continues the orders it had
     app.state.settings = settings
+    app.state.uploads = uploads  # kept with the app: its collection removes the folder
     app.state.console = Console(
         settings,
         catalogue,
