@@ -24,8 +24,6 @@ floor per (robots, goals, seed). Per floor:
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -36,6 +34,7 @@ from pathlib import Path
 from domain.goals.goal import Goal
 from domain.goals.parse import parse_goal
 from domain.world.model import World
+from planner.bench.results import write_rows
 from planner.execution.session import MODELS, ROUTES, SKILL_PROFILES
 from planner.planning import PlanResult, costs, plan
 from planner.planning.fleet.build import build
@@ -308,16 +307,12 @@ def _p50(xs: Sequence[float]) -> float:
     return ys[m] if len(ys) % 2 else (ys[m - 1] + ys[m]) / 2
 
 
-def write(rows: Sequence[FleetRow], out: Path) -> list[Path]:
-    """results.csv, results.json and fleet.png (makespan and planning time against fleet size)."""
-    out.mkdir(parents=True, exist_ok=True)
-    data = [asdict(r) for r in rows]
-    with (out / "results.csv").open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(data[0]) if data else ["robots"])
-        w.writeheader()
-        w.writerows(data)
-    (out / "results.json").write_text(json.dumps(data, indent=1, default=str))
-    return [out / "results.csv", out / "results.json", plot(rows, out / "fleet.png")]
+def write(rows: Sequence[FleetRow], out: Path, *, png: bool = True) -> list[Path]:
+    """results.csv, results.json (:mod:`planner.bench.results`: the floors measured so far are
+    written after each one) and, with ``png``, fleet.png (makespan and planning time against
+    fleet size)."""
+    made = write_rows([asdict(r) for r in rows], out)
+    return [*made, plot(rows, out / "fleet.png")] if png else made
 
 
 def plot(rows: Sequence[FleetRow], path: Path) -> Path:

@@ -14,7 +14,6 @@ between two robots' geoms), objects lost or duplicated counted in the physics (t
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import time
@@ -24,6 +23,8 @@ from dataclasses import asdict, dataclass
 from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
+
+from planner.bench.results import write_rows
 
 SIZES = (4, 6)  # robots per floor, by default
 
@@ -213,14 +214,8 @@ def format_table(rows: Sequence[SimFleetRow]) -> str:
 
 
 def write(rows: Sequence[SimFleetRow], out: Path) -> list[Path]:
-    """results.csv and results.json (a row per floor, with exec/planned)."""
-    out.mkdir(parents=True, exist_ok=True)
+    """results.csv and results.json (a row per floor, with exec/planned), each written whole or
+    not at all (the bench writes the floors run so far after each one)."""
     data = [{**asdict(r), "exec_over_planned": r.ratio} for r in rows]
-    fields = list(data[0]) if data else ["robots"]
-    with (out / "results.csv").open("w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=fields)
-        w.writeheader()
-        for d in data:
-            w.writerow({k: round(v, 3) if isinstance(v, float) else v for k, v in d.items()})
-    (out / "results.json").write_text(json.dumps(data, indent=1, default=str), encoding="utf-8")
-    return [out / "results.csv", out / "results.json"]
+    rounded = [{k: round(v, 3) if isinstance(v, float) else v for k, v in d.items()} for d in data]
+    return write_rows(data, out, rounded)

@@ -4,7 +4,8 @@ makespan, proven bound and gap, the robots doing work and the planning time, aga
 Downward driver and the temporal engine on the same problems (see planner/bench/fleet.py);
 with --replan, the replanning time after a failure a third of the way into the plan, warm-started
 from the remaining plan. A table with ratios, and results.csv, results.json and fleet.png in
---out. Progress on stderr, one line per floor. With --lab, the same floors as a Downward Lab
+--out (default ./bench-fleet); the two results files are written again after each floor, so an
+interrupted bench (Ctrl-C: exit 130) keeps the floors it finished. Progress on stderr, one line per floor. With --lab, the same floors as a Downward Lab
 experiment in --out (experiment.py, one lab run per floor: planner/bench/fleet_lab.py).
 
 With --backend sim: warehouse floors that MuJoCo can run (scenarios/warehouse.py: two rows of
@@ -107,10 +108,13 @@ def run(args: argparse.Namespace) -> int:
     settings = Settings(args.timeout, args.temporal_timeout, args.replan)
     if args.lab:
         return _lab(args.out, items, args.jobs, settings)
-    say(f"bench fleet: {len(items)} floors, {args.jobs} at a time")
+    say(f"bench fleet: {len(items)} floors, {args.jobs} at a time; rows so far in {args.out}")
+    done: dict[Floor, FleetRow] = {}
 
     def progress(k: int, n: int, row: FleetRow) -> None:
         say(f"[{k}/{n}] {describe(row)}")
+        done[Floor(row.robots, row.goals, row.seed)] = row
+        write([done[f] for f in items if f in done], args.out, png=False)  # kept if stopped
 
     rows = run_all(items, settings, args.jobs, progress)
     print(format_table(rows))
@@ -143,9 +147,12 @@ def _sim(args: argparse.Namespace) -> int:
     items = list(sim.floors(robots, goals, args.seeds))
     args.out.mkdir(parents=True, exist_ok=True)
     say(f"bench fleet --backend sim: {len(items)} floors, {args.jobs} at a time")
+    done: list[sim.SimFleetRow] = []
 
     def progress(k: int, n: int, row: sim.SimFleetRow) -> None:
         say(f"[{k}/{n}] {sim.describe(row)}")
+        done.append(row)
+        sim.write(done, args.out)  # the floors run so far, kept if the bench is stopped
 
     rows = sim.run_all(items, args.jobs, args.out, progress)
     print(sim.format_table(rows))

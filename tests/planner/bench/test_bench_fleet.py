@@ -98,3 +98,28 @@ def test_the_lab_experiment_of_a_floor_gives_the_rows_of_bench_fleet(
     assert "LocalEnvironment(processes=1)" in (out / "experiment.py").read_text()
     assert (out / "fleet.png").is_file() and (out / "exp-eval/properties").is_file()
     assert "makespan <= 1.25x bound" in capsys.readouterr().out
+
+
+def test_a_bench_stopped_part_way_keeps_the_floors_it_finished(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C during the second floor: exit 130, and results.csv/json hold the first floor's
+    row (written after each floor, whole or not at all)."""
+    import planner.bench.fleet as bench
+
+    measured: list[Floor] = []
+
+    def measure_or_stop(f: Floor, settings: Settings) -> bench.FleetRow:
+        if measured:
+            raise KeyboardInterrupt
+        measured.append(f)
+        return measure(f, settings)
+
+    monkeypatch.setattr(bench, "measure", measure_or_stop)
+    out = tmp_path / "bench"
+    args = ["bench", "fleet", "--robots", "2", "--goals", "2", "--seeds", "2"]
+    assert main([*args, "--temporal-timeout", "0", "--out", str(out)]) == 130
+    data = json.loads((out / "results.json").read_text())
+    assert [(r["robots"], r["goals"], r["seed"]) for r in data] == [(2, 2, 0)]
+    assert (out / "results.csv").read_text().count("\n") == 2  # the header and one row
+    assert sorted(p.name for p in out.iterdir()) == ["results.csv", "results.json"]
