@@ -120,11 +120,14 @@ class ViewStatus(Enum):
 
 @dataclass(frozen=True)
 class Detection:
-    """An object seen by the robot's camera: ``pose`` of its centre in the world frame."""
+    """An object seen by the robot's camera: ``pose`` of its centre in the world frame;
+    ``partial``: only part of it was in view (the rest hidden or out of the image), so its pose
+    rests on the part seen and is less sure."""
 
     object_id: str
     pose: Pose
     surface: str | None  # the surface it rests on, None if not resting on a known one
+    partial: bool = False
 
 
 class Primitives(Protocol):

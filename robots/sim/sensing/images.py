@@ -130,7 +130,9 @@ class ImagePerception:
             self.last = self._estimates(data, cameras, targets, surface_of, own)
             self._log += self.last
         return tuple(
-            Detection(e.object_id, e.pose, e.surface) for e in self.last if e.pose is not None
+            Detection(e.object_id, e.pose, e.surface, e.truncated)
+            for e in self.last
+            if e.pose is not None
         )
 
     def _estimates(
