@@ -3,7 +3,7 @@
 Preconditions: object known in world model, object within reach, gripper empty.
 Execution: look at the object where it is believed to be, redetect it and update its pose (not
 seen there, also with the arm home, out of the camera's way: it is missing; seen only in part:
-looked at again with the arm home, a whole view taken; no camera can be turned to it: the pick
+looked at again with the arm home, that view taken; no camera can be turned to it: the pick
 fails before the arm moves towards it); open gripper; choose grasp and
 pregrasp; planned collision-free motion to the pregrasp; Cartesian motion into the grasp
 (distance or contact); close gripper; Cartesian lift normal to the surface.
@@ -135,9 +135,9 @@ class Pick(Skill):
         if b["object"] in seen and seen[b["object"]].partial and prims.move_arm_posture("home").ok:
             # seen in part (the arm in front of the camera?): a pose from the part seen can be
             # centimetres off (6 cm on a generated floor of six robots, seed 4: an empty grasp
-            # and a replan); look again with the arm out of the way, and take a whole view
+            # and a replan); look again with the arm out of the way and take that view
             again = {d.object_id: d for d in prims.detect(b["surface"])}
-            if b["object"] in again and not again[b["object"]].partial:
+            if b["object"] in again:
                 seen = again
         if b["object"] not in seen and not looked:
             return _failed(PickFailure.OUT_OF_SIGHT, call)

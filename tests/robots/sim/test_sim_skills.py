@@ -18,6 +18,7 @@ from planner.execution.session import SKILL_PROFILES, open_session
 from skills.context import SkillContext
 from skills.faults import FaultPlan
 from skills.library import get_skill
+from skills.primitives import ArmPosture, Detection, MotionResult
 from skills.results import SkillResult
 from skills.task_api import drive_to_station, pick_up, place, task_session
 
@@ -186,4 +187,49 @@ def test_a_part_the_little_helpers_carried_gripper_hides_is_not_lost_and_is_pick
     result = pick.run(ctx, pick.bind(ctx, object="part"))
     assert result.ok, result.describe()
     assert isinstance(world.object("part").location, InGripper)
+    assert prims.gripper_state().holding
+
+
+@pytest.mark.sim
+def test_a_part_seen_in_part_is_looked_at_again_with_the_arm_home(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A detection of only part of the part (the rest hidden) gives a pose that can be
+    centimetres off (6-robot warehouse floor, seed 4: the PR2's head camera saw a part in part
+    past its arm, 6 cm off; the fingers closed on nothing, a replan): the pick looks again with
+    the arm home and takes that view. The first view here is the real one marked partial
+    and moved 6 cm as on that floor while the arm is not home; the rest is the physics."""
+    from dataclasses import replace
+
+    from tests.robots.sim_worlds import table_world, table_xy
+
+    x, y = table_xy(1.2, 1.2)
+    world = table_world("pr2", {"part": (x, y, (0.051, 0.091, 0.119), 0.5)}, height=0.66)
+    backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 2))
+    prims = backend.primitives("r1")
+    assert prims.move_arm_posture("transport").ok
+    real_detect, real_posture, views = prims.detect, prims.move_arm_posture, []
+    home: list[bool] = []
+
+    def detect(surface: str | None = None) -> tuple[Detection, ...]:
+        seen = real_detect(surface)
+        if not any(home):  # the arm in front: in part, the pose off by the floor's 6 cm
+            seen = tuple(
+                replace(d, pose=Pose((0.06, 0.0, 0.0)) @ d.pose, partial=True) for d in seen
+            )
+        views.append(seen)
+        return seen
+
+    def posture(name: ArmPosture, *, timeout_s: float = 5.0) -> MotionResult:
+        home.append(name == "home")
+        return real_posture(name, timeout_s=timeout_s)
+
+    monkeypatch.setattr(prims, "detect", detect)
+    monkeypatch.setattr(prims, "move_arm_posture", posture)
+    ctx = SkillContext(world, "r1", backend.profiles["pr2"], backend)
+    pick = get_skill("pick")
+    result = pick.run(ctx, pick.bind(ctx, object="part"))
+    assert result.ok, result.describe()
+    assert any(home)  # looked again with the arm home
+    assert backend.scene.object_pose("part").t[2] > 0.75  # lifted off the table (0.66 m high)
     assert prims.gripper_state().holding
