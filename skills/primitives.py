@@ -130,6 +130,9 @@ class Detection:
     partial: bool = False
 
 
+DOUBT_M = 0.02  # [m] a view in part this far from where the belief has the object is doubted
+
+
 class Primitives(Protocol):
     """What one robot offers the skills. One instance per robot."""
 

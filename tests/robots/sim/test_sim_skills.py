@@ -196,9 +196,10 @@ def test_a_part_seen_in_part_is_looked_at_again_with_the_arm_home(
 ) -> None:
     """A detection of only part of the part (the rest hidden) gives a pose that can be
     centimetres off (6-robot warehouse floor, seed 4: the PR2's head camera saw a part in part
-    past its arm, 6 cm off; the fingers closed on nothing, a replan): the pick looks again with
-    the arm home and takes that view. The first view here is the real one marked partial
-    and moved 6 cm as on that floor while the arm is not home; the rest is the physics."""
+    past its arm, 6 cm off; the fingers closed on nothing, a replan): one away from where the
+    belief has it neither moves the belief (the step's perception) nor is grasped; the pick
+    looks again with the arm home and takes that view. The views here are the real ones, marked
+    partial and moved 6 cm as on that floor while the arm is not home; the rest is the physics."""
     from dataclasses import replace
 
     from tests.robots.sim_worlds import table_world, table_xy
