@@ -63,10 +63,11 @@ LNS_WORK_PER_S = 0.034  # each neighbourhood's work limit per second of the time
 # LNS_WORK: 0.02 in 2.5 s, 0.01 in a replan's 0.3 s
 
 
-LNS_BUDGET_PER_S = 0.25  # the neighbourhoods' deterministic work in all per second of the limit:
-# on bench fleet's 20 floors (2.5 s) the first phase's 18 rounds and the descent until it stalls
-# take 2.6 s of CPU (mean; the first phase alone 2.2 s): makespan <= 1.25x the bound 16/20, mean
-# makespan 141.5 s (the first phase alone 144.3 s), no floor worse
+LNS_BUDGET_PER_S = 0.35  # the neighbourhoods' deterministic work in all per second of the limit
+# (0.875 in 2.5 s): most searches end by their rounds without a gain first; with 0.25, 8 / 16
+# seed 8 (no bench row has it) was stopped while still gaining at 1.264x the bound, 1.200x now
+# (0.9 s more); the other 39 dumped fleets of bench fleet's sizes, seeds 0-9, the same plans in
+# the same time (1.003x, side by side)
 
 
 FULL_FROM_S = 1.0  # [s] limits from this one compute the cover bound (tens of ms on fleets of

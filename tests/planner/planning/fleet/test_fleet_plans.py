@@ -1,5 +1,6 @@
-"""The fleet model's plans: no step that no goal or robot needs (factory_small), and most of a
-fleet at work where its neighbourhoods alone left many robots idle (a generated floor)."""
+"""The fleet model's plans: no step that no goal or robot needs (factory_small), most of a
+fleet at work where its neighbourhoods alone left many robots idle, and a search that still
+gains is not cut short by its work budget (generated floors)."""
 
 from __future__ import annotations
 
@@ -44,3 +45,14 @@ def test_most_robots_work_when_the_neighbourhoods_leave_many_idle() -> None:
     assert res.solved and res.schedule is not None and res.bound_s is not None
     assert len({c.binding["robot"] for c in res.calls}) >= 8
     assert res.schedule.makespan_s <= 120.3 + 1e-6
+
+
+def test_a_search_still_gaining_goes_on_within_its_work_budget() -> None:
+    # 8 robots / 16 goals, seed 8: a budget of 0.25 work per second of the limit stopped the
+    # neighbourhoods while they still gained, at 161.6 s (1.264x the bound); 0.35: 153.3 s
+    from planner.bench.fleet import Floor, floor_world
+
+    world, goal = floor_world(Floor(8, 16, 8))
+    res = plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner="auto")
+    assert res.solved and res.schedule is not None and res.bound_s is not None
+    assert res.schedule.makespan_s <= 1.25 * res.bound_s
