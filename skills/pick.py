@@ -2,10 +2,10 @@
 
 Preconditions: object known in world model, object within reach, gripper empty.
 Execution: look at the object where it is believed to be, redetect it and update its pose (not
-seen there, also with the arm home, out of the camera's way: it is missing; seen only in part away
-from where it was believed: looked at again with the arm home, that view taken; no camera can be turned to it: the pick
-fails before the arm moves towards it); open gripper; choose grasp and
-pregrasp; planned collision-free motion to the pregrasp; Cartesian motion into the grasp
+seen there, also with the arm home, out of the camera's way: it is missing; seen only in part
+away from where it was believed: looked at again with the arm home, that view taken; no camera
+can be turned to it: the pick fails before the arm moves towards it); open gripper; choose grasp
+and pregrasp; planned collision-free motion to the pregrasp; Cartesian motion into the grasp
 (distance or contact); close gripper; Cartesian lift normal to the surface.
 Postconditions: object in gripper, object not at its previous location.
 """
@@ -24,7 +24,7 @@ from skills.checks import OBJECT_WITHIN_REACH
 from skills.context import SkillContext
 from skills.failures import NOTHING_MOVED, GraspTry, PickFailed, PickFailure
 from skills.motion import planned, retreat, tff
-from skills.primitives import DOUBT_M, Approach, Detection, ViewStatus
+from skills.primitives import Approach, ViewStatus, doubted
 from skills.results import SkillCall, StepOutcome
 from skills.skill import Skill, Timing
 
@@ -132,7 +132,7 @@ class Pick(Skill):
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
         if b["object"] not in seen and looked and prims.move_arm_posture("home").ok:
             seen = {d.object_id: d for d in prims.detect(b["surface"])}  # the arm hid it?
-        if _doubted(ctx, seen.get(b["object"])) and prims.move_arm_posture("home").ok:
+        if doubted(ctx.world, seen.get(b["object"])) and prims.move_arm_posture("home").ok:
             # seen in part (the arm in front of the camera?) away from where it was believed: a
             # pose from the part seen can be centimetres off (6 cm on a generated floor of six
             # robots, seed 4: an empty grasp and a replan); look again with the arm out of the
@@ -185,14 +185,6 @@ class Pick(Skill):
         if lift.distance < LIFT * 0.8:
             return _failed(PickFailure.LIFT_STOPPED, call, lifted_m=lift.distance, stop=lift.stop)
         return StepOutcome()
-
-
-def _doubted(ctx: SkillContext, seen: Detection | None) -> bool:
-    """Whether ``seen`` is a view of only part of the object more than :data:`DOUBT_M` from
-    where the belief has it (a whole view, or one in part that agrees, is taken as it is)."""
-    if seen is None or not seen.partial:
-        return False
-    return ctx.world.object_pose(seen.object_id).distance(seen.pose) > DOUBT_M
 
 
 def _failed(kind: PickFailure, call: SkillCall, **fields: Any) -> StepOutcome:

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Literal, Protocol
 
+from domain.world.entities import OnSurface
+from domain.world.model import World
 from domain.world.pose import Pose
 
 Frame = Literal["world", "tool", "base"]
@@ -131,6 +133,18 @@ class Detection:
 
 
 DOUBT_M = 0.02  # [m] a view in part this far from where the belief has the object is doubted
+
+
+def doubted(world: World, seen: Detection | None) -> bool:
+    """Whether ``seen`` saw only part of its object, more than :data:`DOUBT_M` from where
+    ``world`` (the belief) has it on a surface: a pose from the part seen can be centimetres
+    off, so the belief stays and a pick looks again (a whole view, or one in part that agrees
+    with the belief, is taken as it is)."""
+    if seen is None or not seen.partial or seen.object_id not in world.objects:
+        return False
+    if not isinstance(world.object(seen.object_id).location, OnSurface):
+        return False
+    return world.object_pose(seen.object_id).distance(seen.pose) > DOUBT_M
 
 
 class Primitives(Protocol):

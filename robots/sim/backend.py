@@ -30,7 +30,7 @@ from robots.sim.world import checkpoint
 from robots.sim.world.scene import build_scene
 from skills.context import Executable, Phase, SkillContext
 from skills.faults import SIM_FAULTS, Change, Disturbance, Fault, FaultJournal, FaultPlan
-from skills.primitives import DOUBT_M, Detection
+from skills.primitives import doubted
 from skills.profile import RobotProfile
 from skills.results import SkillCall, StepOutcome
 
@@ -265,7 +265,7 @@ class SimBackend:
                 continue
             if self._held_by_someone(world, d.object_id, d.pose):
                 continue  # seen in a gripper: held, not on a surface
-            if d.surface is not None and self._doubted(world, d):
+            if d.surface is not None and doubted(world, d):
                 seen.add(d.object_id)  # seen there in part, away from the belief: kept (pick)
             elif d.surface is not None:
                 seen.add(d.object_id)
@@ -284,16 +284,6 @@ class SimBackend:
                 continue
             if lost_hold or prims.in_plain_view(world.object_pose(obj.id), obj.size):
                 self._lose(world, obj.id)
-
-    @staticmethod
-    def _doubted(world: World, d: Detection) -> bool:
-        """Whether ``d`` saw only part of its object, more than ``DOUBT_M`` from where the
-        belief has it on a surface: a pose from the part seen can be centimetres off, so the
-        belief stays and the pick looks again (skills.pick)."""
-        obj = world.object(d.object_id)
-        if not d.partial or not isinstance(obj.location, OnSurface):
-            return False
-        return world.object_pose(d.object_id).distance(d.pose) > DOUBT_M
 
     @staticmethod
     def _where_believed(world: World, obj_id: str, pose: Pose) -> bool:
