@@ -11,6 +11,7 @@ says how it ended; none raises for a physical failure.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
@@ -133,18 +134,26 @@ class Detection:
 
 
 DOUBT_M = 0.02  # [m] a view in part this far from where the belief has the object is doubted
+DOUBT_DEG = 10.0  # [deg] ... or turned this far from it (its footprint's symmetry aside)
+SQUARE_M = 0.01  # [m] a footprint whose sides differ by less looks the same turned a quarter
 
 
 def doubted(world: World, seen: Detection | None) -> bool:
     """Whether ``seen`` saw only part of its object, more than :data:`DOUBT_M` from where
-    ``world`` (the belief) has it on a surface: a pose from the part seen can be centimetres
-    off, so the belief stays and a pick looks again (a whole view, or one in part that agrees
-    with the belief, is taken as it is)."""
+    ``world`` (the belief) has it on a surface or turned more than :data:`DOUBT_DEG` from it (a
+    box looks the same turned half a turn, a square footprint a quarter): a pose from the part
+    seen can be centimetres or tens of degrees off, so the belief stays and a pick looks again
+    (a whole view, or one in part that agrees with the belief, is taken as it is)."""
     if seen is None or not seen.partial or seen.object_id not in world.objects:
         return False
-    if not isinstance(world.object(seen.object_id).location, OnSurface):
+    obj = world.object(seen.object_id)
+    if not isinstance(obj.location, OnSurface):
         return False
-    return world.object_pose(seen.object_id).distance(seen.pose) > DOUBT_M
+    belief = world.object_pose(seen.object_id)
+    if belief.distance(seen.pose) > DOUBT_M:
+        return True
+    turn = math.pi / 2 if abs(obj.size[0] - obj.size[1]) < SQUARE_M else math.pi
+    return abs(math.remainder(seen.pose.yaw - belief.yaw, turn)) > math.radians(DOUBT_DEG)
 
 
 class Primitives(Protocol):

@@ -64,3 +64,31 @@ def test_picks_from_the_robots_own_platform_without_a_station(rotor):
     call = PICK.bind(ctx, object="box1")
     assert call.schema == "pick_from_platform"
     assert PICK.run(ctx, call).ok
+
+
+def test_a_view_in_part_is_doubted_where_it_disagrees_with_the_belief():
+    # 6 robots seed 4: a view in part 6 cm off; seed 7: one turned 36 deg (both empty grasps)
+    import math
+
+    from domain.world.entities import OnSurface
+    from domain.world.model import World
+    from planner.execution.session import open_session
+    from skills.primitives import Detection, doubted
+
+    session = open_session("factory_trio")
+    world: World = session.world
+    obj = next(o for o in world.objects.values() if isinstance(o.location, OnSurface))
+    here = world.object_pose(obj.id)
+    square = abs(obj.size[0] - obj.size[1]) < 0.01
+
+    def view(dx: float = 0.0, turn_deg: float = 0.0, partial: bool = True) -> Detection:
+        x, y, z = here.t
+        pose = Pose.from_xyz_yaw(x + dx, y, z, here.yaw + math.radians(turn_deg))
+        return Detection(obj.id, pose, "s", partial)
+
+    assert doubted(world, view(dx=0.06))
+    assert doubted(world, view(turn_deg=36.0))
+    assert not doubted(world, view(dx=0.01, turn_deg=5.0))  # agrees: taken as it is
+    assert not doubted(world, view(turn_deg=180.0))  # a box turned half a turn looks the same
+    assert doubted(world, view(turn_deg=90.0)) is not square
+    assert not doubted(world, view(dx=0.06, partial=False))  # a whole view is taken

@@ -44,6 +44,9 @@ NEAR = 0.15  # [m] beyond the object's half diagonal, where its support must hav
 PLANE_SAMPLES = 3000  # surface points a plane is fitted to (subsampled)
 DEPTH_STEP = 0.01  # [m] a neighbour nearer than this is in front (the mask is cut there)
 CUT_RADIUS = 3  # [px] how far across the mask's boundary what is in front is looked for
+CUT_PARTIAL = 0.5  # of the mask's boundary next to something nearer or the image border: a view
+# in part (Detection.partial) even where the box fit found its extents whole (6 robots seed 7:
+# 0.57 of it cut, a heading 36 deg off, an empty grasp)
 
 
 @dataclass(frozen=True)
@@ -130,7 +133,7 @@ class ImagePerception:
             self.last = self._estimates(data, cameras, targets, surface_of, own)
             self._log += self.last
         return tuple(
-            Detection(e.object_id, e.pose, e.surface, e.truncated)
+            Detection(e.object_id, e.pose, e.surface, e.truncated or e.cut >= CUT_PARTIAL)
             for e in self.last
             if e.pose is not None
         )
