@@ -73,13 +73,13 @@ def test_a_view_in_part_is_doubted_where_it_disagrees_with_the_belief():
     from domain.world.entities import OnSurface
     from domain.world.model import World
     from planner.execution.session import open_session
-    from skills.primitives import Detection, doubted
+    from skills.primitives import SQUARE_M, Detection, doubted
 
     session = open_session("factory_trio")
     world: World = session.world
     obj = next(o for o in world.objects.values() if isinstance(o.location, OnSurface))
     here = world.object_pose(obj.id)
-    square = abs(obj.size[0] - obj.size[1]) < 0.01
+    square = abs(obj.size[0] - obj.size[1]) < SQUARE_M
 
     def view(dx: float = 0.0, turn_deg: float = 0.0, partial: bool = True) -> Detection:
         x, y, z = here.t

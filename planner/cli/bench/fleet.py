@@ -5,8 +5,9 @@ Downward driver and the temporal engine on the same problems (see planner/bench/
 with --replan, the replanning time after a failure a third of the way into the plan, warm-started
 from the remaining plan. A table with ratios, and results.csv, results.json and fleet.png in
 --out (default ./bench-fleet); the two results files are written again after each floor, so an
-interrupted bench (Ctrl-C: exit 130) keeps the floors it finished. Progress on stderr, one line per floor. With --lab, the same floors as a Downward Lab
-experiment in --out (experiment.py, one lab run per floor: planner/bench/fleet_lab.py).
+interrupted bench (Ctrl-C: exit 130) keeps the floors it finished. Progress on stderr, one line
+per floor. With --lab, the same floors as a Downward Lab experiment in --out (experiment.py, one
+lab run per floor: planner/bench/fleet_lab.py).
 
 With --backend sim: warehouse floors that MuJoCo can run (scenarios/warehouse.py: two rows of
 stations along an aisle, 4 and 6 robots by default, one "part on table" goal per robot), each

@@ -25,12 +25,12 @@ from numpy.typing import NDArray
 
 from domain.world.pose import Pose
 from robots.sim.sensing.plane import Plane, Points
+from skills.primitives import SQUARE_M  # a square footprint: the skills' doubt reads it too
 
 HEIGHT_TOL = 0.025  # [m] top of the points vs the known height, for resting on the plane
 SIZE_TOL = 0.02  # [m] an extent longer than the known size by this is a mismatch
 TRUNCATED = 0.012  # [m] an extent shorter than the known size by this is partly hidden
 CLEAR = 0.5  # hidden points this much nearer one end (mean distance) say the part is cut there
-SQUARE_TOL = 0.01  # [m] length and width this close: a square footprint
 COARSE = np.deg2rad(np.arange(0.0, 90.0, 1.0))
 HEADING_POINTS = 2000  # the heading search reads at most this many points (evenly subsampled)
 
@@ -103,7 +103,7 @@ def fit_box(
     c2 = axes.T @ np.array(centre2)
     centre = e1 * c2[0] + e2 * c2[1] + plane.normal * (plane.d + size[2] / 2)
     x_axis = e1 * axes[0, 0] + e2 * axes[0, 1]
-    pose = _pose(centre, x_axis, plane.normal, abs(size[0] - size[1]) < SQUARE_TOL)
+    pose = _pose(centre, x_axis, plane.normal, abs(size[0] - size[1]) < SQUARE_M)
     return BoxFit(FitStatus.FITTED, pose, (float(ext[0]), float(ext[1])), top, (cut[0], cut[1]))
 
 

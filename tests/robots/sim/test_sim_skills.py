@@ -209,7 +209,7 @@ def test_a_part_seen_in_part_is_looked_at_again_with_the_arm_home(
     backend = make_backend("sim", world.copy(), SKILL_PROFILES, BackendOptions(FaultPlan(), 2))
     prims = backend.primitives("r1")
     assert prims.move_arm_posture("transport").ok
-    real_detect, real_posture, views = prims.detect, prims.move_arm_posture, []
+    real_detect, real_posture = prims.detect, prims.move_arm_posture
     home: list[bool] = []
 
     def detect(surface: str | None = None) -> tuple[Detection, ...]:
@@ -218,7 +218,6 @@ def test_a_part_seen_in_part_is_looked_at_again_with_the_arm_home(
             seen = tuple(
                 replace(d, pose=Pose((0.06, 0.0, 0.0)) @ d.pose, partial=True) for d in seen
             )
-        views.append(seen)
         return seen
 
     def posture(name: ArmPosture, *, timeout_s: float = 5.0) -> MotionResult:
