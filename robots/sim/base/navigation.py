@@ -14,7 +14,8 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
 - WAIT_FOR_WAY: no route and another robot on the move (leaving the station this one drives to,
   say): stand, plan again every second, at most ``wait_s``; NO_PATH at once when none moves.
 - DRIVE: follow the legs. Another robot seen in the way ahead, or driving so that it will be
-  there when this one is (its velocity held; robots give way by id, :func:`obstacles.crossing`):
+  there when this one is (its velocity held; robots give way by id, :func:`obstacles.crossing`,
+  but not where they stand next to the other's goal: stopping there would keep it from it):
   brake, then WAIT (at most ``waits`` times), else REROUTE. Once the others have moved
   (``MOVED_M``), plan again from here and, when that way is much shorter than what is left
   (``SHORTER_M``, ``SHORTER``) or sooner by the route estimate (``SOONER_S``: its stops and
@@ -23,7 +24,8 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
 - WAIT: stand while the robot is in the way ahead (at most ``wait_s``); the way ahead
   (``clear_ahead``) free again: DRIVE on along the same route; the robot stood still
   (``still_s``) or the wait ran out: REROUTE. Of two robots waiting for each other, the one
-  with the greater id waits on (``obstacles.yields_to``) while the other drives round it.
+  with the greater id waits on (``obstacles.yields_to``) while the other drives round it,
+  unless it stands next to where the other is going (``obstacles.beside_goal``): it drives round.
 - REROUTE: plan round the robot where it stands (at most ``reroutes`` times), then DRIVE;
   no way round it while other robots move: WAIT_FOR_WAY (once per navigation), still waiting
   for that robot (which, waiting for this one too, waits on: ``obstacles.yields_to``).

@@ -22,6 +22,7 @@ from skills.floor import FloorMap, Rect, footprint_points, static_rects
 
 FLOOR_OBJECT_Z = 0.4  # an object whose centre is lower than this [m] lies on the floor
 MOVING = 0.05  # [m/s] a robot slower than this is standing (its footprint is watched as is)
+BESIDE_GOAL_M = 0.3  # [m] a robot this near another's goal does not stop there to let it by
 
 
 def _robot_rect(scene: Scene, robot_id: str) -> Rect:
@@ -82,8 +83,24 @@ def yields_to(scene: Scene, robot_id: str, other: str) -> bool:
     """Whether ``robot_id``, waiting for ``other`` in its way, keeps waiting while ``other``
     drives round it: ``other`` waits for it too and has the way (robots give way by id, the
     greater to the lesser, as in :func:`crossing`). Without this, two robots that each stand
-    in the other's way both drive round at once, often into each other's way again."""
-    return _WAITS.get(id(scene), {}).get(other) == robot_id and other < robot_id
+    in the other's way both drive round at once, often into each other's way again. Not
+    where it stands next to the goal of ``other`` (:func:`beside_goal`): waiting there keeps
+    ``other`` from its goal, so it drives round."""
+    if not (_WAITS.get(id(scene), {}).get(other) == robot_id and other < robot_id):
+        return False
+    return not beside_goal(scene, robot_id, other)
+
+
+def beside_goal(scene: Scene, robot_id: str, other: str) -> bool:
+    """Whether ``robot_id`` stands within ``BESIDE_GOAL_M`` of where ``other`` is driving to:
+    there, waiting for ``other`` keeps it from its goal, so ``robot_id`` drives on or round."""
+    goal = _GOALS.get(id(scene), {}).get(other)
+    if goal is None:
+        return False
+    fx, fy = scene.robot(other).profile.footprint
+    there = Rect(other, goal.position[0], goal.position[1], goal.yaw, fx / 2, fy / 2)
+    here = _robot_rect(scene, robot_id)
+    return float(np.min(here.distance(_rect_points(there)))) < BESIDE_GOAL_M
 
 
 def goal_rects(scene: Scene, robot_id: str) -> list[Rect]:
@@ -134,7 +151,9 @@ def crossing(
     its footprint comes within ``margin`` [m] of this robot's at the same time on the way ahead
     (``ahead``: (seconds from now, base pose)). Robots give way by id (the greater to the
     lesser), so that of two robots about to cross one drives on and the other waits: both
-    waiting would each see the other standing and drive on again, together."""
+    waiting would each see the other standing and drive on again, together. None gives way
+    where it stands next to the goal of the other (:func:`beside_goal`): it drives on, out of
+    the way the other needs."""
     fx, fy = scene.robot(robot_id).profile.footprint
     for rid in sorted(scene.robots):
         if rid >= robot_id:
@@ -143,6 +162,8 @@ def crossing(
         vx, vy, w = (float(v) for v in scene.data.qvel[h.base_dof])
         if math.hypot(vx, vy) < MOVING:
             continue
+        if beside_goal(scene, robot_id, rid):
+            continue  # stopping here would stand where it is going: drive on, out of its way
         p = scene.base_pose(rid)
         ox, oy = h.profile.footprint
         for t, pose in ahead:

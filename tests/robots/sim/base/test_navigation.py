@@ -425,3 +425,36 @@ def test_a_robot_that_waits_for_a_way_round_another_still_waits_for_it(
         nav._enter(DRIVE, Used())  # a way found: it no longer waits for the PR2
         assert not yields_to(scene, "pr2", "lh")
         wait_for(scene, "pr2", None)
+
+
+def _driving_at(scene: Scene, robot_id: str, x: float, y: float, vx: float) -> None:
+    """Put a robot's base at (x, y), driving along x at ``vx`` [m/s] (as seen by the others)."""
+    _move_base(scene, robot_id, x, y)
+    scene.data.qvel[scene.robot(robot_id).base_dof[0]] = vx
+    mujoco.mj_forward(scene.model, scene.data)
+
+
+@pytest.mark.sim
+def test_a_robot_does_not_give_way_standing_where_the_other_is_going() -> None:
+    # The Little Helper (the lesser id: it has the way) drives at the PR2 along y = 4; the PR2,
+    # driving towards it, gives way to it, unless the Little Helper is going to where the PR2
+    # stands: stopping there would keep it from its goal (on a generated floor of six robots,
+    # seed 1, a PR2 stood 10 s on the spot a Little Helper drove to wait at, waiting for it)
+    from robots.sim.base.obstacles import crossing, wait_for, yields_to
+
+    scene = build_scene(two_robot_world())
+    _driving_at(scene, "pr2", 4.0, 4.0, 0.0)
+    _driving_at(scene, "lh", 6.0, 4.0, -0.5)
+    ahead = [(0.5 * k, Pose.from_xyz_yaw(4.0 + 0.25 * k, 4.0, 0.0, 0.0)) for k in range(1, 11)]
+    far = Pose.from_xyz_yaw(1.0, 1.0, 0.0, 0.0)
+    with heading_for(scene, "lh", far):
+        assert crossing(scene, "pr2", ahead, 0.15) == "lh"
+        wait_for(scene, "lh", "pr2")
+        assert yields_to(scene, "pr2", "lh")
+        wait_for(scene, "lh", None)
+    beside = Pose.from_xyz_yaw(4.6, 4.1, 0.0, math.pi)  # next to where the PR2 stands
+    with heading_for(scene, "lh", beside):
+        assert crossing(scene, "pr2", ahead, 0.15) is None
+        wait_for(scene, "lh", "pr2")
+        assert not yields_to(scene, "pr2", "lh")  # it drives round instead of waiting on
+        wait_for(scene, "lh", None)
