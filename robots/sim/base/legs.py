@@ -179,7 +179,8 @@ def plan(
     assume the straight one rather than report it: a duration estimate on a layout, never a
     drive."""
     here = fmap.clearance(start.t[None, :2])[0] >= radius
-    out = None if here else nav_map.departure(fmap, start, radius, footprint)
+    beyond = max(radius - MARGIN - math.hypot(*footprint) / 2, 0.0)  # the arm, turning
+    out = None if here else nav_map.departure(fmap, start, radius, footprint, beyond)
     if not here and out is None and not assume_straight:
         near = fmap.nearest(start.t[None, :2])[0]
         return LegPlan(LegStatus.NO_ROOM_AT_START, near=near)

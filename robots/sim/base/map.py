@@ -144,16 +144,70 @@ class Departure:
 
 
 def departure(
-    fmap: FloorMap, start: Pose, radius: float, footprint: tuple[float, float]
+    fmap: FloorMap,
+    start: Pose,
+    radius: float,
+    footprint: tuple[float, float],
+    sweep_margin: float = 0.0,
 ) -> Departure | None:
     """Out of a start pose without room to turn, to the nearest pose that has it: backwards
     along the heading (out of a docking pose), else forwards; the leg may begin touching
-    something, as long as it moves away from it. None when neither way is free."""
+    something, as long as it moves away from it. None when neither way is free.
+
+    Where that way is longer than ``SHORT_DEPARTURE_M`` (a base that stopped turned along a
+    table, say), the least turn in place (in ``TURN_STEP`` steps) after which the way out is
+    short is taken instead, if the footprint turning there keeps ``sweep_margin`` [m] (what the
+    arm reaches beyond it) over :data:`TURN_CLEAR`: the departure's pose then has that heading
+    and the driver turns before it drives the leg."""
+    out = _departure_along(fmap, start, radius, footprint, from_contact=True)
+    if out is not None and out.pose.distance(start) <= SHORT_DEPARTURE_M:
+        return out
+    for turned in _free_turns(fmap, start, footprint, sweep_margin + TURN_CLEAR):
+        p = _departure_along(fmap, turned, radius, footprint, from_contact=False)
+        if p is not None and p.pose.distance(start) <= SHORT_DEPARTURE_M:
+            return p
+    return out
+
+
+SHORT_DEPARTURE_M = 0.6  # [m] a way out of a start pose longer than this: a turn may shorten it
+TURN_STEP = math.radians(15)  # [rad] the turns in place looked at for a shorter way out
+TURN_SWEEP = math.radians(5)  # [rad] the footprint checked every this much of a turn
+TURN_CLEAR = 0.02  # [m] kept by the footprint turning in place out of a start pose
+
+
+def _departure_along(
+    fmap: FloorMap,
+    start: Pose,
+    radius: float,
+    footprint: tuple[float, float],
+    *,
+    from_contact: bool,
+) -> Departure | None:
     for sign in (-1.0, 1.0):
-        p = leg_point(fmap, start, sign, radius, footprint, 0.05, from_contact=True)
+        p = leg_point(fmap, start, sign, radius, footprint, 0.05, from_contact=from_contact)
         if p is not None:
             return Departure(p, sign)
     return None
+
+
+def _free_turns(
+    fmap: FloorMap, start: Pose, footprint: tuple[float, float], margin: float
+) -> list[Pose]:
+    """The start pose turned in place by every multiple of ``TURN_STEP`` that the footprint
+    sweeps keeping ``margin`` [m] (each way until the first that does not), least turn first."""
+    x, y = float(start.position[0]), float(start.position[1])
+    xy = np.array([[x, y]])
+    near = within(fmap, xy, math.hypot(*footprint) / 2 + margin)
+    per = round(TURN_STEP / TURN_SWEEP)
+    reach: dict[float, list[Pose]] = {}
+    for way in (1.0, -1.0):
+        for k in range(1, round(math.pi / TURN_SWEEP) + 1):
+            yaw = start.yaw + way * k * TURN_SWEEP
+            if float(footprints_clearance(near, xy, yaw, footprint)[0]) < margin:
+                break
+            if k % per == 0:
+                reach.setdefault(k * TURN_SWEEP, []).append(Pose.from_xyz_yaw(x, y, 0.0, yaw))
+    return [p for turn in sorted(reach) for p in reach[turn]]
 
 
 @functools.lru_cache(maxsize=8)

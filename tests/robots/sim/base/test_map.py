@@ -78,6 +78,29 @@ def test_out_of_a_docking_pose_the_leg_ends_at_the_nearest_point_with_room_to_tu
     assert out.position[0] < docked.position[0] and out.position[1] == pytest.approx(5.0)
 
 
+def test_a_base_stopped_along_a_table_turns_in_place_for_a_short_way_out() -> None:
+    # a Little Helper's footprint (1.2 x 0.72 m) stopped along a table's edge, 3 cm short of
+    # room to turn: straight along its heading the way out passes the table's end (1.7 m);
+    # turned a little, it backs away from the table (on a generated floor of six robots,
+    # seed 9, one backed 1.6 m along a table before it drove on)
+    footprint, radius = (1.2, 0.72), math.hypot(0.6, 0.36) + 0.05
+    fmap = FloorMap((10.0, 10.0), (Rect("table", 5.0, 6.0, 0.0, 1.5, 0.4),))
+    along = Pose.from_xyz_yaw(5.0, 5.6 - 0.73, 0.0, 0.0)
+    straight = nav_map.leg_point(fmap, along, -1.0, radius, footprint, 0.05, from_contact=True)
+    assert straight is not None and straight.distance(along) > 1.5
+    out = nav_map.departure(fmap, along, radius, footprint)
+    assert out is not None and out.pose.distance(along) <= nav_map.SHORT_DEPARTURE_M
+    turn = math.remainder(out.pose.yaw - along.yaw, 2 * math.pi)
+    assert 0.0 < abs(turn) <= math.pi / 2
+    assert fmap.clearance(out.pose.t[None, :2])[0] >= radius
+    for k in range(11):  # the footprint keeps clear of the table all through the turn
+        turned = Pose.from_xyz_yaw(5.0, 5.6 - 0.73, 0.0, along.yaw + turn * k / 10)
+        assert nav_map.footprint_clearance(fmap, turned, footprint) > 0.0
+    docked = Pose.from_xyz_yaw(5.0, 5.6 - 0.65, 0.0, math.pi / 2)  # facing it: backs straight out
+    out = nav_map.departure(fmap, docked, radius, footprint)
+    assert out is not None and out.pose.yaw == pytest.approx(docked.yaw) and out.sign == -1.0
+
+
 def test_straight_lines_ruled_out_by_the_clearance_grid_are_those_the_exact_check_rules_out() -> (
     None
 ):
