@@ -6,7 +6,9 @@ floor. A grid cell is free when its clearance (distance to the nearest
 obstacle or floor edge) is at least the robot's circumscribed radius plus a margin, so that the
 robot may turn in place anywhere on the graph. Start and goal poses near tables (a docked robot)
 are joined to the graph by straight legs along their headings: a departure leg driven in
-reverse and a final approach leg driven forward.
+reverse and a final approach leg driven forward (a start with no short way out along its
+heading, a base stopped along a table, first turns in place where it sweeps free: the
+departure's heading is then another).
 """
 
 from __future__ import annotations
@@ -26,6 +28,10 @@ from skills.floor import FloorMap, Points, footprint_grid, footprint_points
 LEG_CHUNK = 8  # footprints checked at once along a leg
 CUSHION = 0.01  # [m] kept over the reach when leaving out rectangles (:func:`within`)
 BOUND_SLACK = 1e-9  # [m] over the clearance grid's bound (rounding)
+SHORT_DEPARTURE_M = 0.6  # [m] a way out of a start pose longer than this: a turn may shorten it
+TURN_STEP = math.radians(15)  # [rad] the turns in place looked at for a shorter way out
+TURN_SWEEP = math.radians(5)  # [rad] the footprint checked every this much of a turn
+TURN_CLEAR = 0.02  # [m] kept by the footprint turning in place out of a start pose
 
 
 def footprint_clearance(fmap: FloorMap, pose: Pose, footprint: tuple[float, float]) -> float:
@@ -167,12 +173,6 @@ def departure(
         if p is not None and p.pose.distance(start) <= SHORT_DEPARTURE_M:
             return p
     return out
-
-
-SHORT_DEPARTURE_M = 0.6  # [m] a way out of a start pose longer than this: a turn may shorten it
-TURN_STEP = math.radians(15)  # [rad] the turns in place looked at for a shorter way out
-TURN_SWEEP = math.radians(5)  # [rad] the footprint checked every this much of a turn
-TURN_CLEAR = 0.02  # [m] kept by the footprint turning in place out of a start pose
 
 
 def _departure_along(
