@@ -265,13 +265,11 @@ class SimBackend:
                 continue
             if self._held_by_someone(world, d.object_id, d.pose):
                 continue  # seen in a gripper: held, not on a surface
-            if d.surface is not None and doubted(world, d):
-                seen.add(d.object_id)  # seen there in part, away from the belief: kept (pick)
-            elif d.surface is not None:
+            if d.surface is not None:
                 seen.add(d.object_id)
-                world.put_on(
-                    d.object_id, d.surface, world.surface_pose(d.surface).inverse() @ d.pose
-                )
+                if not doubted(world, d):  # in part, away from the belief: kept (the pick looks)
+                    pose = world.surface_pose(d.surface).inverse() @ d.pose
+                    world.put_on(d.object_id, d.surface, pose)
             elif self._where_believed(world, d.object_id, d.pose):
                 seen.add(d.object_id)  # seen there, not fitted (partly hidden): not missing
         self._unseen.clear()
