@@ -20,7 +20,7 @@ from domain.world.pose import Pose
 from robots.sim.base import ahead, routes
 from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Driver, Halt, HaltKind, TickKind
 from robots.sim.base.legs import Leg, LegPlan, LegStatus, length
-from robots.sim.base.obstacles import first_in_way, wait_for, yields_to
+from robots.sim.base.obstacles import drives_round, first_in_way, wait_for, yields_to
 from robots.sim.base.phases import Event, NavStep, Phase, Used, transition
 from robots.sim.base.scene_legs import NavConfig, floor_pose, plan_legs, reapproach_legs
 from robots.sim.world.scene import Scene
@@ -131,6 +131,8 @@ class Navigation:
             self._rested = False
             if self.phase in (Phase.WAIT, Phase.WAIT_FOR_WAY):
                 wait_for(self.scene, self.robot_id, None)
+            if phase not in (Phase.DRIVE, Phase.SHORTCUT):  # its way round ends here
+                drives_round(self.scene, self.robot_id, None)
             if self.phase is Phase.DRIVE:
                 self.drv.end_leg()
             if phase is Phase.DRIVE:
@@ -305,6 +307,8 @@ class Navigation:
             self._name_plan(plan)
             return Event.NO_ROUTE
         self._next, self._retrying = list(plan.legs), False
+        if self._blocker and self.phase is Phase.REROUTE:  # round the robot that stood in its way
+            drives_round(self.scene, self.robot_id, self._blocker)
         return Event.ROUTE_FOUND
 
     def _settle(self) -> Event:

@@ -63,9 +63,11 @@ def heading_for(scene: Scene, robot_id: str, goal: Pose) -> Iterator[None]:
         if not goals:
             _GOALS.pop(id(scene), None)
         wait_for(scene, robot_id, None)
+        drives_round(scene, robot_id, None)
 
 
 _WAITS: dict[int, dict[str, str]] = {}  # per scene (its id): robot -> the robot it waits for
+_ROUNDS: dict[int, dict[str, str]] = {}  # per scene: robot -> the robot it drives round
 
 
 def wait_for(scene: Scene, robot_id: str, other: str | None) -> None:
@@ -79,14 +81,29 @@ def wait_for(scene: Scene, robot_id: str, other: str | None) -> None:
         _WAITS.pop(id(scene), None)
 
 
+def drives_round(scene: Scene, robot_id: str, other: str | None) -> None:
+    """``robot_id`` drives round ``other``, which stood in its way (None: round no one now)."""
+    rounds = _ROUNDS.setdefault(id(scene), {})
+    if other is None:
+        rounds.pop(robot_id, None)
+    else:
+        rounds[robot_id] = other
+    if not rounds:
+        _ROUNDS.pop(id(scene), None)
+
+
 def yields_to(scene: Scene, robot_id: str, other: str) -> bool:
     """Whether ``robot_id``, waiting for ``other`` in its way, keeps waiting while ``other``
-    drives round it: ``other`` waits for it too and has the way (robots give way by id, the
-    greater to the lesser, as in :func:`crossing`). Without this, two robots that each stand
-    in the other's way both drive round at once, often into each other's way again. Not
-    where it stands next to the goal of ``other`` (:func:`beside_goal`): waiting there keeps
-    ``other`` from its goal, so it drives round."""
-    if not (_WAITS.get(id(scene), {}).get(other) == robot_id and other < robot_id):
+    drives round it: ``other`` waits for it too, or has set out round it (:func:`drives_round`),
+    and has the way (robots give way by id, the greater to the lesser, as in :func:`crossing`).
+    Without this, two robots that each stand in the other's way both drive round at once, often
+    into each other's way again (the one that waited on saw the other set out, not yet moving:
+    standing still). Not where it stands next to the goal of ``other`` (:func:`beside_goal`):
+    waiting there keeps ``other`` from its goal, so it drives round."""
+    if other >= robot_id:
+        return False
+    waits = _WAITS.get(id(scene), {}).get(other) == robot_id
+    if not (waits or _ROUNDS.get(id(scene), {}).get(other) == robot_id):
         return False
     return not beside_goal(scene, robot_id, other)
 

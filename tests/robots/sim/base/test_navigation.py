@@ -427,6 +427,33 @@ def test_a_robot_that_waits_for_a_way_round_another_still_waits_for_it(
         wait_for(scene, "pr2", None)
 
 
+@pytest.mark.sim
+def test_a_robot_that_sets_out_round_another_giving_way_to_it_is_still_given_way() -> None:
+    # The Little Helper (the lesser id: it has the way) waited for the PR2 standing in its way,
+    # which gives way to it; it sets out round the PR2: the PR2 waits on while it drives round,
+    # until it stops driving round (on a generated floor of four robots, seed 12, the PR2 saw
+    # it stand as it set out, drove round at the same time and waited 4.8 s for it again)
+    from robots.sim.base.obstacles import wait_for, yields_to
+    from robots.sim.base.phases import Event, Used
+
+    scene = build_scene(two_robot_world())
+    goal = _goal(scene, "lh", "table_c_station")
+    with heading_for(scene, "lh", goal):
+        nav = Navigation(scene, "lh", goal, NavConfig())
+        wait_for(scene, "pr2", "lh")
+        nav._blocker = "pr2"
+        nav._enter(Phase.WAIT, Used())
+        wait_for(scene, "lh", "pr2")
+        assert yields_to(scene, "pr2", "lh")  # both stand: the PR2 waits on
+        nav._enter(Phase.REROUTE, Used())
+        assert nav._reroute() is Event.ROUTE_FOUND
+        nav._enter(DRIVE, Used())  # it sets out round the PR2 (not waiting for it now)
+        assert yields_to(scene, "pr2", "lh")
+        nav._enter(Phase.SETTLE, Used())  # its way round is over
+        assert not yields_to(scene, "pr2", "lh")
+        wait_for(scene, "pr2", None)
+
+
 def _driving_at(scene: Scene, robot_id: str, x: float, y: float, vx: float) -> None:
     """Put a robot's base at (x, y), driving along x at ``vx`` [m/s] (as seen by the others)."""
     _move_base(scene, robot_id, x, y)
