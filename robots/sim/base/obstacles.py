@@ -72,24 +72,22 @@ _ROUNDS: dict[int, dict[str, str]] = {}  # per scene: robot -> the robot it driv
 
 def wait_for(scene: Scene, robot_id: str, other: str | None) -> None:
     """``robot_id`` stands waiting for ``other`` in its way (None: it waits for no one now)."""
-    waits = _WAITS.setdefault(id(scene), {})
-    if other is None:
-        waits.pop(robot_id, None)
-    else:
-        waits[robot_id] = other
-    if not waits:
-        _WAITS.pop(id(scene), None)
+    _mark(_WAITS, scene, robot_id, other)
 
 
 def drives_round(scene: Scene, robot_id: str, other: str | None) -> None:
     """``robot_id`` drives round ``other``, which stood in its way (None: round no one now)."""
-    rounds = _ROUNDS.setdefault(id(scene), {})
+    _mark(_ROUNDS, scene, robot_id, other)
+
+
+def _mark(table: dict[int, dict[str, str]], scene: Scene, robot_id: str, other: str | None) -> None:
+    marks = table.setdefault(id(scene), {})
     if other is None:
-        rounds.pop(robot_id, None)
+        marks.pop(robot_id, None)
     else:
-        rounds[robot_id] = other
-    if not rounds:
-        _ROUNDS.pop(id(scene), None)
+        marks[robot_id] = other
+    if not marks:
+        table.pop(id(scene), None)
 
 
 def yields_to(scene: Scene, robot_id: str, other: str) -> bool:
