@@ -68,6 +68,7 @@ def heading_for(scene: Scene, robot_id: str, goal: Pose) -> Iterator[None]:
 
 _WAITS: dict[int, dict[str, str]] = {}  # per scene (its id): robot -> the robot it waits for
 _ROUNDS: dict[int, dict[str, str]] = {}  # per scene: robot -> the robot it drives round
+_MARKS = (_WAITS, _ROUNDS)  # what yields_to reads: waiting for the other, or driving round it
 
 
 def wait_for(scene: Scene, robot_id: str, other: str | None) -> None:
@@ -98,10 +99,7 @@ def yields_to(scene: Scene, robot_id: str, other: str) -> bool:
     into each other's way again (the one that waited on saw the other set out, not yet moving:
     standing still). Not where it stands next to the goal of ``other`` (:func:`beside_goal`):
     waiting there keeps ``other`` from its goal, so it drives round."""
-    if other >= robot_id:
-        return False
-    waits = _WAITS.get(id(scene), {}).get(other) == robot_id
-    if not (waits or _ROUNDS.get(id(scene), {}).get(other) == robot_id):
+    if other >= robot_id or all(t.get(id(scene), {}).get(other) != robot_id for t in _MARKS):
         return False
     return not beside_goal(scene, robot_id, other)
 
