@@ -133,7 +133,9 @@ def _warm(world: World, goal: Goal) -> float:
     """Compute (and cache) the route estimates of the floor's drives [s]."""
     t0 = time.perf_counter()
     with costs.using(ROUTES):
-        build(world, SKILL_PROFILES, sorted(world.robots), tasks(world, goal), Durations(world))
+        build(
+            world, SKILL_PROFILES, sorted(world.robots), goal, tasks(world, goal), Durations(world)
+        )
     return time.perf_counter() - t0
 
 

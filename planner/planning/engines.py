@@ -5,8 +5,9 @@ process when small, by the Fast Downward search binary on a SAS+ task otherwise;
 planner/planning/direct.py), and the unified-planning engines ``pyperplan``, ``fast-downward``
 and ``fast-downward-opt`` (through the PDDL export, domain/pddl.py), and ``temporal`` (the PDDL 2.1
 export with the skills' durations, solved by TAMER: planner/planning/temporal.py). Every
-planner's plan has its redundant steps eliminated and is then bound (place spots from the
-placement sampler).
+planner's plan has its redundant steps eliminated, is checked by unified-planning's plan
+validator (planner/planning/check.py; a plan that fails it is an error, not a plan) and is then
+bound (place spots from the placement sampler).
 """
 
 from __future__ import annotations
@@ -161,15 +162,25 @@ def plan(
     t2 = time.perf_counter()
     calls: tuple[SkillCall, ...] = ()
     chosen: list[Atom] = []
+    t3 = t2
     if status is PlanStatus.SOLVED:
         actions = eliminate_redundant(init, actions, goal)
         actions = drop_idle_moves(init, actions, goal)
         chosen = chosen_options(init, actions, goal)
-        calls = bind_plan(world, actions, profiles, seed)
-    t3 = time.perf_counter()
-    timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "bind_s": t3 - t2}
+        # imported where used: the validator loads unified-planning's engines (0.8 s, once)
+        from planner.planning.check import fault
+
+        why = fault(world, goal, acting, actions, chosen=chosen)
+        t3 = time.perf_counter()
+        if why is None:
+            calls = bind_plan(world, actions, profiles, seed)
+        else:
+            status, actions, chosen = PlanStatus.ERROR, [], []
+            message = f"the planner's plan failed unified-planning's plan validator: {why}"
+    t4 = time.perf_counter()
+    timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "check_s": t3 - t2, "bind_s": t4 - t3}
     name = f"auto:{engine}" if planner == "auto" else planner
-    return PlanResult(status, goal, name, calls, tuple(chosen), t3 - t0, timings, message)
+    return PlanResult(status, goal, name, calls, tuple(chosen), t4 - t0, timings, message)
 
 
 def _acting(world: World, robots: Sequence[str] | None) -> tuple[str, ...]:

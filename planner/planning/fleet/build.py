@@ -7,7 +7,9 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+from domain.goals.goal import Goal
 from domain.pddl.export import Facts, PlannedAction, problem_facts
+from domain.pddl.export import allowed as allowed_by
 from domain.predicates import OFF_STATION, Atom
 from domain.world.model import World
 from planner.planning.costs import leave_s
@@ -36,13 +38,17 @@ def build(
     world: World,
     profiles: Mapping[str, RobotProfile],
     robots: Sequence[str],
+    goal: Goal,
     todo: Sequence[Task],
     dur: Durations,
     seed: int = 0,
 ) -> Built | None:
-    """The fleet of ``robots`` for ``todo``; None when a transport has no robot to do it."""
+    """The fleet of ``robots`` for ``todo`` (the transports of ``goal``); None when a transport
+    has no robot to do it. The goal's constraints hold as in its PDDL problem
+    (:func:`domain.pddl.export.allowed`): an object addressed to a robot is picked by that
+    robot only, nothing is put on a cleared surface on the way."""
     entities, facts = problem_facts(world, robots)
-    known = frozenset(facts)
+    known = frozenset(f for f in facts if allowed_by(f, goal))
     start = {r: world.robot(r).station or OFF_STATION for r in robots}
     options: list[Option] = []
     chains: list[Chain] = []

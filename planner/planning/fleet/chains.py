@@ -8,7 +8,10 @@ whatever the domain allows it. The chain's first step is the approach: the drive
 ``chain`` declaration: the parameters it moves the base from and to) from where the robot stands
 (``here``) to ``src``. ``park``: the kind's way off a station to a spot off every station (the
 plan of "robot at OFF_STATION" from a station), which a robot may take after a transport to
-leave the station free. Chains are cached per kind: they depend on the domain, not on the world.
+leave the station free. Chains are cached per kind and whether other robots are on the floor:
+they depend on the domain, not on the world, but a robot alone learns no park (a chain learned
+on rotor_press left the Little Helpers of a later fleet floor in the same process without their
+way off a station: bench fleet's 10 robots / 12 goals seed 5 128.7 s against 119.7 s).
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from skills.results import SkillCall
 log = logging.getLogger(__name__)
 
 Roles = tuple[tuple[str, str], ...]  # (parameter, role)
-Kind = tuple[str, object]  # (robot model, capabilities)
+Kind = tuple[str, object, bool]  # (robot model, capabilities, with other robots)
 _CHAINS: dict[Kind, Chain | None] = {}
 TRIES = 3  # representative transports planned per kind before giving up
 
@@ -82,7 +85,8 @@ def chain_for(
 ) -> Chain | None:
     """``robot``'s kind's chain (cached), planned on a transport of ``todo`` it could start."""
     r = world.robot(robot)
-    kind: Kind = (r.model, r.capabilities)
+    # a robot alone learns no park (nobody to make way for): not the chain of a fleet's robot
+    kind: Kind = (r.model, r.capabilities, len(world.robots) > 1)
     if kind not in _CHAINS:
         found = None
         tasks, where = _representatives(world, robot, todo), world

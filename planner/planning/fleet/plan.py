@@ -63,12 +63,12 @@ def fleet_plan(
         return None
     # imported where used: OR-Tools' cp_model imports pandas, the validator unified-planning's
     # engines (with scipy.stats); a goal the model does not cover needs neither
+    from planner.planning.check import valid
     from planner.planning.fleet import model
-    from planner.planning.fleet.check import valid
 
     t0 = time.perf_counter()
     todo = tasks(world, goal)
-    built = build(world, profiles, robots, todo, Durations(world), seed)
+    built = build(world, profiles, robots, goal, todo, Durations(world), seed)
     if built is None:
         return None
     t1 = time.perf_counter()

@@ -1,8 +1,10 @@
-"""What planning a goal loads: the solvers' libraries only when their planner plans.
+"""What planning a goal loads: the fleet model's solver only when it plans; the plan
+validator (unified-planning's engines) for every plan.
 
-OR-Tools' cp_model imports pandas, unified-planning's engines import ConfigSpace and scipy.stats
-(together about 150 MB of a run's memory); a goal that ``auto`` grounds and searches itself
-needs neither. Each case runs in a fresh interpreter: the test process has imported them all.
+OR-Tools' cp_model imports pandas (about 50 MB of a run's memory); a goal that ``auto`` grounds
+and searches itself does not need it. Every plan is checked by unified-planning's validator,
+whose engines import ConfigSpace and scipy.stats. Each case runs in a fresh interpreter: the
+test process has imported them all.
 """
 
 from __future__ import annotations
@@ -30,11 +32,11 @@ def _plan_in_fresh_process(scenario: str, goal: str) -> dict[str, object]:
     return dict(json.loads(done.stdout.strip().splitlines()[-1]))
 
 
-def test_a_goal_auto_searches_itself_loads_no_solver_library() -> None:
+def test_a_goal_auto_searches_itself_loads_no_solver_library_but_the_validator() -> None:
     # "box" is any box: an existential clause, which the fleet model does not plan
     out = _plan_in_fresh_process("rotor_press", "box on press table")
     assert out["solved"] and out["planner"] == "auto:gbf-hff"
-    assert out["loaded"] == []
+    assert out["loaded"] == ["unified_planning.engines", "scipy.stats"]
 
 
 def test_a_transport_goal_loads_the_fleet_model_and_its_validator() -> None:

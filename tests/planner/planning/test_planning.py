@@ -200,3 +200,32 @@ def test_a_replan_the_short_solve_cannot_plan_gets_a_plan_s_limit(rotor, monkeyp
     again = plan(rotor.world, goal, rotor.profiles, routes=ROUTES, hint=first.calls)
     assert limits == [makespan.REPLAN_LIMIT_S, makespan.FLEET_LIMIT_S]
     assert again.solved and again.planner == first.planner
+
+
+@pytest.mark.parametrize("planner", ["auto", "pyperplan"])
+def test_a_plan_the_validator_refuses_is_an_error_not_a_plan(rotor, planner, monkeypatch):
+    """Every planner's plan is checked by unified-planning's plan validator before it is bound:
+    a search that returned a plan one pick short (a bug in it) gives an error naming the step
+    that fails, and no steps."""
+    from planner.planning import engines
+
+    goal = parse_goal("box on press table", rotor.world)
+    if planner == "auto":
+        solve = engines._solve_direct
+
+        def one_pick_short(task, timeout_s):
+            status, message, actions, engine = solve(task, timeout_s)
+            return status, message, [a for a in actions if a.schema.skill != "pick"][:3], engine
+
+        monkeypatch.setattr(engines, "_solve_direct", one_pick_short)
+    else:
+        solve_export = engines.solve_export
+
+        def one_pick_short(export, engine, timeout_s):
+            status, message, actions, chosen = solve_export(export, engine, timeout_s)
+            return status, message, [a for a in actions if a.schema.skill != "pick"][:3], chosen
+
+        monkeypatch.setattr(engines, "solve_export", one_pick_short)
+    res = engines.plan(rotor.world, goal, rotor.profiles, planner=planner)
+    assert res.status is PlanStatus.ERROR and not res.calls
+    assert "plan validator" in res.message and "step " in res.message

@@ -12,7 +12,7 @@ from domain.goals.parse import parse_goal
 from domain.pddl.export import PlannedAction
 from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
 from planner.planning import plan
-from planner.planning.fleet.check import valid
+from planner.planning.check import valid
 from planner.planning.schedule import orderings, schedule
 from robots.profiles import MODELS
 from scenarios.families import Size, generate

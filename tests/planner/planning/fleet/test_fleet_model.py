@@ -532,7 +532,13 @@ def test_the_search_reallocates_over_more_robots_than_a_robots_neighbourhood_fre
     world, goal = floor_world(Floor(8, 12, 1))
     with costs.using(ROUTES):
         built = build(
-            world, SKILL_PROFILES, sorted(world.robots), tasks(world, goal), Durations(world), 0
+            world,
+            SKILL_PROFILES,
+            sorted(world.robots),
+            goal,
+            tasks(world, goal),
+            Durations(world),
+            0,
         )
     assert built is not None
     sol = model.solve(built.fleet, 2.5)

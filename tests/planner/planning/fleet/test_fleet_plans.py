@@ -1,6 +1,7 @@
 """The fleet model's plans: no step that no goal or robot needs (factory_small), most of a
-fleet at work where its neighbourhoods alone left many robots idle, and a search that still
-gains is not cut short by its work budget (generated floors)."""
+fleet at work where its neighbourhoods alone left many robots idle, an object addressed to a
+robot moved by it alone, a chain learned by a robot alone no fleet's chain, and a search that
+still gains is not cut short by its work budget (generated floors)."""
 
 from __future__ import annotations
 
@@ -56,3 +57,40 @@ def test_a_search_still_gaining_goes_on_within_its_work_budget() -> None:
     res = plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner="auto")
     assert res.solved and res.schedule is not None and res.bound_s is not None
     assert res.schedule.makespan_s <= 1.25 * res.bound_s
+
+
+@pytest.mark.parametrize("seed", [0, 5])
+def test_an_object_addressed_to_a_robot_is_moved_by_that_robot_alone(seed: int) -> None:
+    """An object addressed to a robot ("little_helper_1: put box_0 on table_0"): the fleet
+    model plans it (its options as the PDDL problem allows: the other robots may not pick the
+    box), and the addressed robot picks."""
+    from robots.profiles import MODELS
+    from scenarios.generators import logistics
+
+    world = logistics(4, 4, 0, MODELS, ("little_helper", "pr2", "little_helper"), seed=seed).world
+    moved = [o for o in sorted(world.objects) if world.objects[o].location.surface != "table_0"]  # type: ignore[union-attr]
+    for robot in sorted(world.robots):
+        goal = parse_goal(f"{robot}: put {moved[0]} on table_0", world)
+        res = plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner="auto")
+        assert res.solved and res.planner == "fleet-cpsat"
+        assert {c.binding["robot"] for c in res.calls if c.skill == "pick"} == {robot}
+
+
+def test_a_chain_learned_by_a_robot_alone_leaves_a_fleet_its_way_off_a_station() -> None:
+    """A Little Helper alone (rotor_press) learns no park, there being nobody to make way for;
+    a fleet's Little Helpers planned later in the same process still have theirs."""
+    from planner.planning.fleet import chains
+    from planner.planning.fleet.tasks import tasks
+    from robots.profiles import MODELS
+    from scenarios.generators import logistics
+
+    chains._CHAINS.clear()
+    alone = open_session("rotor_press").world
+    goal = parse_goal("box1 on press table", alone)
+    assert plan(alone, goal, SKILL_PROFILES, routes=ROUTES, planner="auto").solved
+    gen = logistics(4, 4, 2, MODELS, ("little_helper", "little_helper"), seed=1)
+    world = gen.world
+    todo = tasks(world, parse_goal(gen.goal, world))
+    robot = sorted(world.robots)[0]
+    chain = chains.chain_for(world, SKILL_PROFILES, robot, todo, 0)
+    assert chain is not None and chain.park is not None

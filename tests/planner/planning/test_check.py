@@ -1,6 +1,6 @@
 """The plan check: unified-planning's sequential plan validator on the goal's PDDL problem; a
 problem kept from an earlier check (only its initial state differs) gives the verdicts of a
-freshly built one."""
+freshly built one; an existential goal is certified by an option the plan makes true."""
 
 from __future__ import annotations
 
@@ -12,10 +12,12 @@ from domain.goals.goal import Goal
 from domain.goals.parse import parse_goal
 from domain.pddl.export import PlannedAction, build_problem
 from domain.world.model import World
+from planner import open_session
 from planner.execution.session import ROUTES, SKILL_PROFILES
-from planner.planning import plan
+from planner.planning import PlanResult, plan
+from planner.planning.check import fault, problem_of, valid
 from planner.planning.engines import bind_plan
-from planner.planning.fleet.check import problem_of, valid
+from planner.planning.engines import plan as engines_plan
 from robots.profiles import MODELS
 from scenarios.generators import logistics
 from skills.effects import apply_effects
@@ -96,3 +98,46 @@ def test_a_static_fact_learned_since_the_last_check_is_checked() -> None:
     for w, expected in [(world, True), (learned, False), (world, True)]:
         assert valid(w, goal, robots, actions) is expected
         assert _fresh(w, goal, actions) is expected
+
+
+def _steps(res: PlanResult) -> list[PlannedAction]:
+    schemas = {s.name: s for s in planning_schemas()}
+    return [PlannedAction(schemas[c.schema], dict(c.binding)) for c in res.calls]
+
+
+def test_an_existential_goal_is_certified_by_an_option_its_plan_makes_true() -> None:
+    """ "box on press table": the check certifies the clause by the box the plan chose; a
+    chosen box the plan did not move is only a preference, not a verdict; a plan one place
+    short is refused, naming the clause's flag."""
+    s = open_session("rotor_press")
+    goal = parse_goal("box on press table", s.world)
+    res = engines_plan(s.world, goal, s.profiles)
+    assert res.solved and len(res.chosen) == 1
+    robots, actions = sorted(s.world.robots), _steps(res)
+    assert fault(s.world, goal, robots, actions, chosen=res.chosen) is None
+    other = next(o for o in goal.clauses[0].options if o not in res.chosen)  # type: ignore[union-attr]
+    assert fault(s.world, goal, robots, actions, chosen=[other]) is None
+    why = fault(s.world, goal, robots, actions[:-1], chosen=res.chosen)
+    assert why is not None and "goal_0" in why
+
+
+def test_a_count_needs_as_many_different_things_certified() -> None:
+    """ "two boxes on table 2" of four (a distinct group): the plan that places two is valid,
+    one that places one box is refused (its box cannot certify both clauses)."""
+    s = open_session("pr2_tabletop")
+    goal = parse_goal("two boxes on table 2", s.world)
+    assert goal.distinct
+    res = engines_plan(s.world, goal, s.profiles)
+    assert res.solved and len(res.chosen) == 2
+    robots, actions = sorted(s.world.robots), _steps(res)
+    assert fault(s.world, goal, robots, actions, chosen=res.chosen) is None
+    one = parse_goal("box on table 2", s.world)
+    first = engines_plan(s.world, one, s.profiles)
+    assert fault(s.world, goal, robots, _steps(first), chosen=first.chosen) is not None
+
+
+def test_a_plan_that_skips_a_step_names_the_step_that_fails() -> None:
+    world, goal, actions = _floor()
+    pick = next(i for i, a in enumerate(actions) if a.schema.skill == "pick")
+    why = fault(world, goal, sorted(world.robots), actions[:pick] + actions[pick + 1 :])
+    assert why is not None and why.startswith("step ")

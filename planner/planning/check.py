@@ -1,4 +1,12 @@
-"""A sequential plan checked by unified-planning's plan validator on the real PDDL problem.
+"""A sequential plan checked by unified-planning's plan validator on the real PDDL problem:
+every planner's plan (the fleet model's, ``auto``'s own search's, the unified-planning
+engines') before it is bound (:func:`planner.planning.engines.plan`,
+:func:`planner.planning.fleet.plan.fleet_plan`).
+
+A goal with existential clauses (or a ``distinct`` group) has a final phase in the problem
+(:mod:`domain.pddl.export`): the check appends ``finish`` and, per phased clause, the first of
+its ``achieve`` actions whose conditions hold, the options the plan chose first (``chosen``):
+the clause certified by the option the planner meant.
 
 The problem of a goal in a world (:func:`domain.pddl.export.build_problem`) is kept for the
 next check (a replan's, or the next plan of the goal) and reused when only its initial state
@@ -43,6 +51,7 @@ from domain.pddl.export import (
     problem_facts,
     usable_schemas,
 )
+from domain.pddl.names import FINISH
 from domain.predicates import Atom
 from domain.world.model import World
 from skills.library import planning_schemas
@@ -56,23 +65,40 @@ def valid(
     robots: Sequence[str],
     actions: Sequence[PlannedAction],
     facts: Facts | None = None,
+    chosen: Sequence[Atom] = (),
 ) -> bool:
-    """Whether ``actions`` in order reach ``goal`` from ``world`` with the acting ``robots``
-    (every precondition declared by the skills, checked by the sequential plan validator on the
-    problem of :func:`domain.pddl.export.build_problem`); ``facts``: the world's
-    :func:`~domain.pddl.export.problem_facts` with the sorted ``robots``, if known."""
+    """Whether ``actions`` in order reach ``goal`` from ``world`` (:func:`fault` is None)."""
+    return fault(world, goal, robots, actions, facts, chosen) is None
+
+
+def fault(
+    world: World,
+    goal: Goal,
+    robots: Sequence[str],
+    actions: Sequence[PlannedAction],
+    facts: Facts | None = None,
+    chosen: Sequence[Atom] = (),
+) -> str | None:
+    """Why ``actions`` in order do not reach ``goal`` from ``world`` with the acting ``robots``
+    (the first step whose conditions do not hold, or the goals unmet; checked by the sequential
+    plan validator on the problem of :func:`domain.pddl.export.build_problem`, every
+    precondition declared by the skills), or None when they do; ``facts``: the world's
+    :func:`~domain.pddl.export.problem_facts` with the sorted ``robots``, if known; ``chosen``:
+    the options of the existential clauses the plan reaches them by (see the module)."""
     with _LOCK:  # the kept problem's initial values are this check's until it is done
-        return _valid(_kept(world, goal, robots, facts), actions)
+        why = _fault(_kept(world, goal, robots, facts), actions, chosen)
+    if why is not None:
+        log.warning("plan not valid: %s", why)
+    return why
 
 
-def _valid(kept: _Kept, actions: Sequence[PlannedAction]) -> bool:
+def _fault(kept: _Kept, actions: Sequence[PlannedAction], chosen: Sequence[Atom]) -> str | None:
     export = kept.export
     problem = export.problem
     steps = []
     for a in actions:
         if not problem.has_action(a.schema.name):
-            log.warning("plan step %s: no such action in the problem", a.schema.name)
-            return False
+            return f"step {a.schema.name}: no such action in the problem"
         args = [
             problem.object(export.names.pddl(a.binding[p.name])) for p in a.schema.entity_params
         ]
@@ -85,17 +111,43 @@ def _valid(kept: _Kept, actions: Sequence[PlannedAction]) -> bool:
         try:
             unsatisfied, _ = simulator.get_unsatisfied_conditions(state, step)
             if unsatisfied:
-                log.warning("plan not valid: step %d %s: %s not satisfied", i, step, unsatisfied)
-                return False
+                return f"step {i} {step}: {unsatisfied} not satisfied"
             state = simulator.apply_unsafe(state, step)
         except (UPUsageError, UPInvalidActionError, UPConflictingEffectsException) as e:
-            log.warning("plan not valid: step %d %s: %s", i, step, e)
-            return False
+            return f"step {i} {step}: {e}"
+    if problem.has_action(FINISH):
+        state = _certify(export, simulator, state, chosen)
     unmet = simulator.get_unsatisfied_goals(state)
     if unmet:
-        log.warning("plan not valid: goals %s not satisfied", unmet)
-        return False
-    return True
+        return f"goals {unmet} not satisfied"
+    return None
+
+
+def _certify(
+    export: Export, simulator: UPSequentialSimulator, state: UPState, chosen: Sequence[Atom]
+) -> UPState:
+    """``state`` after the final phase: ``finish``, then per phased clause the first of its
+    ``achieve`` actions whose conditions hold (the options in ``chosen`` first); a clause no
+    option certifies keeps its flag false (the goals then say which)."""
+    problem = export.problem
+    finish = ActionInstance(problem.action(FINISH), [])
+    if simulator.get_unsatisfied_conditions(state, finish)[0]:
+        return state
+    state = simulator.apply_unsafe(state, finish)
+    by_clause: dict[str, list[str]] = {}
+    for name in export.goal_actions:  # achieve_goal_K_J, in the order K, J
+        by_clause.setdefault(name.rsplit("_", 1)[0], []).append(name)
+    wanted = list(chosen)
+    for names in by_clause.values():
+        ranked = sorted(names, key=lambda n: export.goal_actions[n] not in wanted)
+        for name in ranked:
+            act = ActionInstance(problem.action(name), [])
+            if not simulator.get_unsatisfied_conditions(state, act)[0]:
+                state = simulator.apply_unsafe(state, act)
+                if export.goal_actions[name] in wanted:
+                    wanted.remove(export.goal_actions[name])
+                break
+    return state
 
 
 @dataclass
