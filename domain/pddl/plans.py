@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from domain.goals.goal import AnyOf, Goal
+from domain.goals.goal import AnyOf, Goal, options_of
+from domain.goals.matching import assign
 from domain.pddl.export import PlannedAction
 from domain.predicates import Atom
 
@@ -48,21 +49,15 @@ def _reaches(init: frozenset[Atom], steps: Sequence[Step], goal: Goal) -> bool:
 def chosen_options(
     init: frozenset[Atom], actions: Sequence[PlannedAction], goal: Goal
 ) -> list[Atom]:
-    """For each existential clause, the first option true in the plan's final state (from the
-    true facts ``init``); in a ``distinct`` group, options about different things."""
+    """For each existential clause that holds, an option true in the plan's final state (from
+    the true facts ``init``), the first where it can be; in a ``distinct`` group, options about
+    different things (:func:`domain.goals.matching.assign`)."""
     state = _replay(init, [_ground(a) for a in actions]) or set()
-    used: dict[int, set[str]] = {}
-    group_of = {k: g for g, group in enumerate(goal.distinct) for k in group}
-    out = []
-    for k, c in enumerate(goal.clauses):
-        if not isinstance(c, AnyOf) or not _clause_holds(c, state):
-            continue
-        taken = used.setdefault(group_of.get(k, -1 - k), set())
-        true = [o for o in c.options if _clause_holds(o, state)]
-        pick = next((o for o in true if o.args[0] not in taken), true[0])
-        taken.add(pick.args[0])
-        out.append(pick)
-    return out
+    true = {
+        k: [o for o in options_of(c) if _clause_holds(o, state)] for k, c in enumerate(goal.clauses)
+    }
+    picked = assign(true, goal.distinct)
+    return [picked[k] for k, c in enumerate(goal.clauses) if isinstance(c, AnyOf) and k in picked]
 
 
 def _clause_holds(clause: Atom | AnyOf, state: set[Atom]) -> bool:

@@ -5,8 +5,8 @@ engines') before it is bound (:func:`planner.planning.engines.plan`,
 
 A goal with existential clauses (or a ``distinct`` group) has a final phase in the problem
 (:mod:`domain.pddl.export`): the check appends ``finish`` and, per phased clause, the first of
-its ``achieve`` actions whose conditions hold, the options the plan chose first (``chosen``):
-the clause certified by the option the planner meant.
+its ``achieve`` actions whose conditions hold, the option the plan chose for it first
+(``chosen``): the clause certified by the option the planner meant.
 
 The problem of a goal in a world (:func:`domain.pddl.export.build_problem`) is kept for the
 next check (a replan's, or the next plan of the goal) and reused when only its initial state
@@ -37,10 +37,11 @@ from unified_planning.exceptions import (
     UPInvalidActionError,
     UPUsageError,
 )
-from unified_planning.model import UPState
+from unified_planning.model import Problem, UPState
 from unified_planning.plans import ActionInstance
 
-from domain.goals.goal import Goal
+from domain.goals.goal import AnyOf, Goal
+from domain.goals.matching import assign
 from domain.pddl.export import (
     Export,
     Facts,
@@ -86,13 +87,15 @@ def fault(
     :func:`~domain.pddl.export.problem_facts` with the sorted ``robots``, if known; ``chosen``:
     the options of the existential clauses the plan reaches them by (see the module)."""
     with _LOCK:  # the kept problem's initial values are this check's until it is done
-        why = _fault(_kept(world, goal, robots, facts), actions, chosen)
+        why = _fault(_kept(world, goal, robots, facts), goal, actions, chosen)
     if why is not None:
         log.warning("plan not valid: %s", why)
     return why
 
 
-def _fault(kept: _Kept, actions: Sequence[PlannedAction], chosen: Sequence[Atom]) -> str | None:
+def _fault(
+    kept: _Kept, goal: Goal, actions: Sequence[PlannedAction], chosen: Sequence[Atom]
+) -> str | None:
     export = kept.export
     problem = export.problem
     steps = []
@@ -116,23 +119,49 @@ def _fault(kept: _Kept, actions: Sequence[PlannedAction], chosen: Sequence[Atom]
         except (UPUsageError, UPInvalidActionError, UPConflictingEffectsException) as e:
             return f"step {i} {step}: {e}"
     if problem.has_action(FINISH):
-        state = _certify(export, simulator, state, chosen)
+        state = _certify(export, goal, simulator, state, chosen)
     unmet = simulator.get_unsatisfied_goals(state)
     if unmet:
         return f"goals {unmet} not satisfied"
     return None
 
 
+def _unmet(simulator: UPSequentialSimulator, state: UPState, problem: Problem, name: str) -> bool:
+    """Whether the 0-ary action ``name`` has conditions unmet in ``state``."""
+    act = ActionInstance(problem.action(name), [])
+    return bool(simulator.get_unsatisfied_conditions(state, act)[0])
+
+
 def _certify(
-    export: Export, simulator: UPSequentialSimulator, state: UPState, chosen: Sequence[Atom]
+    export: Export,
+    goal: Goal,
+    simulator: UPSequentialSimulator,
+    state: UPState,
+    chosen: Sequence[Atom],
 ) -> UPState:
     """``state`` after the final phase: ``finish``, then per phased clause the first of its
-    ``achieve`` actions whose conditions hold (the options in ``chosen`` first); a clause no
-    option certifies keeps its flag false (the goals then say which)."""
+    ``achieve`` actions whose conditions hold, the option the plan chose for it first
+    (``chosen``: one per existential clause, in the goal's order, as
+    :func:`domain.pddl.plans.chosen_options` gives them), options about different things in a
+    ``distinct`` group (:func:`domain.goals.matching.assign`); a clause no option certifies keeps
+    its flag false (the goals then say which)."""
     problem = export.problem
     finish = ActionInstance(problem.action(FINISH), [])
     if simulator.get_unsatisfied_conditions(state, finish)[0]:
         return state
+    state = simulator.apply_unsafe(state, finish)
+    meant = iter(chosen)
+    prefer = {k: next(meant, None) for k, c in enumerate(goal.clauses) if isinstance(c, AnyOf)}
+    names: dict[int, dict[Atom, str]] = {}  # clause -> option -> its achieve action
+    for name, option in export.goal_actions.items():  # achieve_goal_K_J
+        names.setdefault(int(name.rsplit("_", 2)[-2]), {})[option] = name
+    holds: dict[int, list[Atom]] = {}  # clause -> its options that hold, the chosen first
+    for k, mine in names.items():
+        true = [o for o, n in mine.items() if not _unmet(simulator, state, problem, n)]
+        holds[k] = [o for o in true if o == prefer.get(k)] + [o for o in true if o != prefer.get(k)]
+    for k, option in sorted(assign(holds, goal.distinct).items()):
+        state = simulator.apply_unsafe(state, ActionInstance(problem.action(names[k][option]), []))
+    return state
     state = simulator.apply_unsafe(state, finish)
     by_clause: dict[str, list[str]] = {}
     for name in export.goal_actions:  # achieve_goal_K_J, in the order K, J

@@ -167,7 +167,8 @@ def plan(
         actions = eliminate_redundant(init, actions, goal)
         actions = drop_idle_moves(init, actions, goal)
         chosen = chosen_options(init, actions, goal)
-        # imported where used: the validator loads unified-planning's engines (0.8 s, once)
+        # imported here, not at the top: unified-planning's engines (0.8 s once per process)
+        # load when a plan is checked, not for the commands that plan nothing
         from planner.planning.check import fault
 
         why = fault(world, goal, acting, actions, chosen=chosen)

@@ -141,3 +141,14 @@ def test_a_plan_that_skips_a_step_names_the_step_that_fails() -> None:
     pick = next(i for i, a in enumerate(actions) if a.schema.skill == "pick")
     why = fault(world, goal, sorted(world.robots), actions[:pick] + actions[pick + 1 :])
     assert why is not None and why.startswith("step ")
+
+
+def test_clauses_of_a_group_whose_first_options_collide_are_certified_by_different_things() -> None:
+    """ "a box on a table and another box on table 2": the first option true in the end of both
+    clauses can be the same box on table 2; the plan is valid, by two different boxes."""
+    s = open_session("pr2_tabletop")
+    goal = parse_goal("a box on a table and another box on table 2", s.world)
+    res = engines_plan(s.world, goal, s.profiles)
+    assert res.solved, res.message
+    assert len({a.args[0] for a in res.chosen}) == 2
+    assert fault(s.world, goal, sorted(s.world.robots), _steps(res), chosen=()) is None
