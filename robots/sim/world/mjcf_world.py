@@ -165,9 +165,35 @@ def add_objects(
             size=[v / 2 for v in obj.size],
             mass=obj.mass,
             friction=[object_friction(seed, i), 0.005, 0.0001],
-            rgba=_colour(i),
+            rgba=colour_of(obj.label, i),
         )
         g.contype, g.conaffinity = WORLD_CONTYPE, affinity
+
+
+NAMED_COLOURS: dict[str, tuple[float, float, float]] = {
+    "red": (0.85, 0.15, 0.12),
+    "orange": (0.95, 0.55, 0.1),
+    "yellow": (0.92, 0.82, 0.15),
+    "green": (0.2, 0.68, 0.25),
+    "blue": (0.15, 0.32, 0.85),
+    "purple": (0.55, 0.25, 0.7),
+    "pink": (0.95, 0.5, 0.7),
+    "brown": (0.5, 0.32, 0.15),
+    "black": (0.1, 0.1, 0.1),
+    "white": (0.92, 0.92, 0.92),
+    "grey": (0.5, 0.5, 0.5),
+    "gray": (0.5, 0.5, 0.5),
+}
+"""Colour words an object's label may hold ("blue box"): it is drawn in that colour."""
+
+
+def colour_of(label: str, i: int) -> list[float]:
+    """An object's colour: the first colour word of its label (:data:`NAMED_COLOURS`), else the
+    ``i``-th of a hue cycle (so that neighbours differ)."""
+    for word in label.lower().replace("-", " ").replace("_", " ").split():
+        if word in NAMED_COLOURS:
+            return [*NAMED_COLOURS[word], 1.0]
+    return _colour(i)
 
 
 def _colour(i: int) -> list[float]:

@@ -105,3 +105,17 @@ def test_tool_frame_is_between_the_pads_z_along_fingers_y_closing(model: str) ->
     assert abs(closing @ tool.rotation[:, 1]) == pytest.approx(1.0, abs=1e-6)
     palm = scene.body_pose(int(h.gripper_body_ids[0])).t
     assert (tool.t - palm) @ tool.rotation[:, 2] > 0.1  # +z points out of the palm
+
+
+def test_an_object_whose_label_names_a_colour_is_drawn_in_it() -> None:
+    """pr2_tabletop's "blue box" is blue and its "green box" green (the hue cycle drew them
+    green and blue); a label without a colour word keeps the cycle's colour."""
+    from planner.execution.session import open_session
+    from robots.sim.world.mjcf_world import NAMED_COLOURS, colour_of
+
+    world = open_session("pr2_tabletop").world
+    scene = build_scene(world)
+    for oid, colour in (("blue_box", "blue"), ("green_box", "green"), ("red_box", "red")):
+        rgba = scene.model.geom(oid).rgba
+        assert np.allclose(rgba[:3], NAMED_COLOURS[colour])
+    assert colour_of("small box", 3) == colour_of("box", 3) != colour_of("box", 4)
