@@ -1,5 +1,6 @@
 """Which option certifies each clause: the preferred (first) option where it leaves the clauses
-of a distinct group different things, else a matching that gives every clause one."""
+of a distinct group different things, else a matching that gives as many clauses one as can,
+the same every time."""
 
 from __future__ import annotations
 
@@ -28,4 +29,5 @@ def test_clauses_outside_a_group_may_share_a_thing_and_a_clause_without_options_
 ):
     got = assign({0: [on("a", "t1")], 1: [on("a", "t1")], 2: []}, [])
     assert got == {0: on("a", "t1"), 1: on("a", "t1")}
-    assert assign({0: [on("a", "t1")], 1: [on("a", "t2")]}, [(0, 1)]).keys() == {0}
+    # one thing for two clauses of a group: the earlier clause has it, in every process
+    assert assign({0: [on("a", "t1")], 1: [on("a", "t2")]}, [(0, 1)]) == {0: on("a", "t1")}
