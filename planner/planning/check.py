@@ -4,9 +4,10 @@ engines') before it is bound (:func:`planner.planning.engines.plan`,
 :func:`planner.planning.fleet.plan.fleet_plan`).
 
 A goal with existential clauses (or a ``distinct`` group) has a final phase in the problem
-(:mod:`domain.pddl.export`): the check appends ``finish`` and, per phased clause, the first of
-its ``achieve`` actions whose conditions hold, the option the plan chose for it first
-(``chosen``): the clause certified by the option the planner meant.
+(:mod:`domain.pddl.export`): the check appends ``finish`` and, per phased clause, one of its
+``achieve`` actions whose conditions hold, the option the plan chose for it first (``chosen``:
+the clause certified by the option the planner meant), the clauses of a ``distinct`` group by
+different things (:func:`domain.goals.matching.assign`).
 
 The problem of a goal in a world (:func:`domain.pddl.export.build_problem`) is kept for the
 next check (a replan's, or the next plan of the goal) and reused when only its initial state
@@ -58,18 +59,6 @@ from domain.world.model import World
 from skills.library import planning_schemas
 
 log = logging.getLogger(__name__)
-
-
-def valid(
-    world: World,
-    goal: Goal,
-    robots: Sequence[str],
-    actions: Sequence[PlannedAction],
-    facts: Facts | None = None,
-    chosen: Sequence[Atom] = (),
-) -> bool:
-    """Whether ``actions`` in order reach ``goal`` from ``world`` (:func:`fault` is None)."""
-    return fault(world, goal, robots, actions, facts, chosen) is None
 
 
 def fault(
@@ -139,17 +128,16 @@ def _certify(
     state: UPState,
     chosen: Sequence[Atom],
 ) -> UPState:
-    """``state`` after the final phase: ``finish``, then per phased clause the first of its
+    """``state`` after the final phase: ``finish``, then per phased clause one of its
     ``achieve`` actions whose conditions hold, the option the plan chose for it first
     (``chosen``: one per existential clause, in the goal's order, as
     :func:`domain.pddl.plans.chosen_options` gives them), options about different things in a
     ``distinct`` group (:func:`domain.goals.matching.assign`); a clause no option certifies keeps
     its flag false (the goals then say which)."""
     problem = export.problem
-    finish = ActionInstance(problem.action(FINISH), [])
-    if simulator.get_unsatisfied_conditions(state, finish)[0]:
+    if _unmet(simulator, state, problem, FINISH):
         return state
-    state = simulator.apply_unsafe(state, finish)
+    state = simulator.apply_unsafe(state, ActionInstance(problem.action(FINISH), []))
     meant = iter(chosen)
     prefer = {k: next(meant, None) for k, c in enumerate(goal.clauses) if isinstance(c, AnyOf)}
     names: dict[int, dict[Atom, str]] = {}  # clause -> option -> its achieve action
@@ -161,21 +149,6 @@ def _certify(
         holds[k] = [o for o in true if o == prefer.get(k)] + [o for o in true if o != prefer.get(k)]
     for k, option in sorted(assign(holds, goal.distinct).items()):
         state = simulator.apply_unsafe(state, ActionInstance(problem.action(names[k][option]), []))
-    return state
-    state = simulator.apply_unsafe(state, finish)
-    by_clause: dict[str, list[str]] = {}
-    for name in export.goal_actions:  # achieve_goal_K_J, in the order K, J
-        by_clause.setdefault(name.rsplit("_", 1)[0], []).append(name)
-    wanted = list(chosen)
-    for names in by_clause.values():
-        ranked = sorted(names, key=lambda n: export.goal_actions[n] not in wanted)
-        for name in ranked:
-            act = ActionInstance(problem.action(name), [])
-            if not simulator.get_unsatisfied_conditions(state, act)[0]:
-                state = simulator.apply_unsafe(state, act)
-                if export.goal_actions[name] in wanted:
-                    wanted.remove(export.goal_actions[name])
-                break
     return state
 
 

@@ -176,7 +176,7 @@ def plan(
         if why is None:
             calls = bind_plan(world, actions, profiles, seed)
         else:
-            status, actions, chosen = PlanStatus.ERROR, [], []
+            status, chosen = PlanStatus.ERROR, []
             message = f"the planner's plan failed unified-planning's plan validator: {why}"
     t4 = time.perf_counter()
     timings = {"build_s": t1 - t0, "solve_s": t2 - t1, "check_s": t3 - t2, "bind_s": t4 - t3}

@@ -63,7 +63,7 @@ def fleet_plan(
         return None
     # imported where used: OR-Tools' cp_model imports pandas, the validator unified-planning's
     # engines (with scipy.stats); a goal the model does not cover needs neither
-    from planner.planning.check import valid
+    from planner.planning.check import fault
     from planner.planning.fleet import model
 
     t0 = time.perf_counter()
@@ -85,8 +85,9 @@ def fleet_plan(
         return None
     actions = steps(world, built, todo, sol)
     facts = built.facts if list(robots) == sorted(robots) else None  # as the check's
-    if not valid(world, goal, robots, actions, facts):
-        log.error("fleet model's plan failed validation (a bug); planning classically")
+    why = fault(world, goal, robots, actions, facts)
+    if why is not None:
+        log.error("fleet model's plan failed validation (a bug: %s); planning classically", why)
         return None
     t3 = time.perf_counter()
     calls = engines.bind_plan(world, actions, profiles, seed)

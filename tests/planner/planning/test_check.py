@@ -15,7 +15,7 @@ from domain.world.model import World
 from planner import open_session
 from planner.execution.session import ROUTES, SKILL_PROFILES
 from planner.planning import PlanResult, plan
-from planner.planning.check import fault, problem_of, valid
+from planner.planning.check import fault, problem_of
 from planner.planning.engines import bind_plan
 from planner.planning.engines import plan as engines_plan
 from robots.profiles import MODELS
@@ -71,7 +71,7 @@ def test_a_kept_problem_gives_the_verdicts_of_a_fresh_one() -> None:
         (now, actions[k:], True),
     ]
     for w, steps, expected in cases:
-        assert valid(w, goal, robots, steps) is expected
+        assert (fault(w, goal, robots, steps) is None) is expected
         assert _fresh(w, goal, steps) is expected
 
 
@@ -96,7 +96,7 @@ def test_a_static_fact_learned_since_the_last_check_is_checked() -> None:
     learned = world.copy()
     learned.out_of_reach.add((pick.binding["robot"], pick.binding["object"]))
     for w, expected in [(world, True), (learned, False), (world, True)]:
-        assert valid(w, goal, robots, actions) is expected
+        assert (fault(w, goal, robots, actions) is None) is expected
         assert _fresh(w, goal, actions) is expected
 
 

@@ -12,7 +12,7 @@ from domain.goals.parse import parse_goal
 from domain.pddl.export import PlannedAction
 from planner.execution.session import ROUTES, SKILL_PROFILES, open_session
 from planner.planning import plan
-from planner.planning.check import valid
+from planner.planning.check import fault
 from planner.planning.schedule import orderings, schedule
 from robots.profiles import MODELS
 from scenarios.families import Size, generate
@@ -33,7 +33,7 @@ def _valid_in_start_order(world, result) -> bool:  # type: ignore[no-untyped-def
     schemas = {a.name: a for a in planning_schemas()}
     steps = sorted(result.schedule.steps, key=lambda s: (s.entry_s or s.start_s, s.index))
     actions = [PlannedAction(schemas[s.call.schema], s.call.binding) for s in steps]
-    return valid(world, result.goal, sorted(world.robots), actions)
+    return fault(world, result.goal, sorted(world.robots), actions) is None
 
 
 @settings(max_examples=6, deadline=None)
