@@ -20,24 +20,35 @@ from planner.cli.common import (
     EXIT_TERMINATED,
 )
 
-COMMANDS = {  # name -> the module that makes its parser (add_parser) and runs it
-    "scenarios": "planner.cli.scenarios",
-    "plan": "planner.cli.plan",
-    "export-pddl": "planner.cli.export",
-    "run": "planner.cli.run",
-    "task": "planner.cli.task",
-    "render": "planner.cli.render",
-    "serve": "planner.cli.serve",
-    "order": "planner.cli.order",
-    "bench": "planner.cli.bench",
-    "schema": "planner.cli.schema",
+COMMANDS = {  # name -> the module that makes its parser (add_parser) and runs it, its line
+    "scenarios": ("planner.cli.scenarios", "list the bundled scenarios"),
+    "plan": ("planner.cli.plan", "plan a goal (no execution)"),
+    "export-pddl": ("planner.cli.export", "write the PDDL domain and problem"),
+    "run": ("planner.cli.run", "plan and execute a goal"),
+    "task": ("planner.cli.task", "run a task script"),
+    "render": ("planner.cli.render", "render the scenario's MuJoCo scene to a PNG"),
+    "serve": (
+        "planner.cli.serve",
+        "the web console: goal, plan, live run, map, world table, history, orders",
+    ),
+    "order": ("planner.cli.order", "orders for the fleet of a running `skillplan serve`"),
+    "bench": ("planner.cli.bench", "run a benchmark"),
+    "schema": (
+        "planner.cli.schema",
+        "print the JSON Schema of the scenario file format (for editors)",
+    ),
 }
 
 
-def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+def build_parser(
+    argv: Sequence[str] | None = None, *, brief: bool = False
+) -> argparse.ArgumentParser:
     """The whole command line; given ``argv`` that names a command, only that command's module
     is imported (the others get a bare entry): a run does not load the console's web stack,
-    the benchmarks' plotting or Downward Lab (about 40 MB of a sim run's memory)."""
+    the benchmarks' plotting or Downward Lab (about 40 MB of a sim run's memory). ``brief``:
+    when ``argv`` names no command (``skillplan --help``), no command's module is imported
+    either, each listed by its line in :data:`COMMANDS` (the modules load the planning and
+    simulation libraries: 3 s of imports to print the list)."""
     parser = argparse.ArgumentParser(
         prog="skillplan",
         description="Task-level programming of mobile manipulators: say what you want "
@@ -47,9 +58,11 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     parser.add_argument("-v", "--verbose", action="store_true", help="log what happens inside")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     wanted = _command_of(argv)
-    for name, module in COMMANDS.items():
-        if wanted is None or name == wanted:
+    for name, (module, about) in COMMANDS.items():
+        if name == wanted or (wanted is None and not brief):
             importlib.import_module(module).add_parser(sub)
+        elif wanted is None:
+            sub.add_parser(name, help=about)
         else:
             sub.add_parser(name)
     return parser
@@ -71,7 +84,7 @@ def _terminate(signum: int, _frame: object) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser(argv)
+    parser = build_parser(argv, brief=True)
     args = parser.parse_args(argv)
     before = None
     if threading.current_thread() is threading.main_thread():

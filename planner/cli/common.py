@@ -6,11 +6,14 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from domain.goals.grammar import grammar_table
 from domain.goals.limits import MAX_GOAL_CHARS
-from planner.execution.session import Session, open_session
+
+if TYPE_CHECKING:  # the session loads the planning and simulation libraries: imported
+    # where a command opens one, not by `skillplan --help`
+    from planner.execution.session import Session
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED = 0, 2, 3
 EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143  # 128 + SIGINT, 128 + SIGTERM
@@ -64,6 +67,8 @@ def add_json(p: argparse.ArgumentParser) -> None:
 
 def session_of(args: argparse.Namespace) -> Session:
     """The session of a command's SCENARIO and --robot."""
+    from planner.execution.session import open_session
+
     return open_session(args.scenario, args.robot)
 
 

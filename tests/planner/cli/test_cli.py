@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from planner.cli.app import main
+from planner.cli.app import COMMANDS, build_parser, main
 
 ROOT = Path(__file__).parents[3]
 EXAMPLE = ROOT / "examples" / "get_box_of_rotor_caps.py"
@@ -179,6 +179,32 @@ def test_every_command_has_help(capsys):
             main([command, "--help"])
         assert done.value.code == 0
     assert "grasp_slip@2" in capsys.readouterr().out
+
+
+def _listed(parser) -> dict[str, str]:
+    """The commands of ``parser``'s list (its --help), each with its line."""
+    (sub,) = [a for a in parser._actions if a.dest == "command"]
+    return {c.dest: c.help for c in sub._choices_actions}
+
+
+def test_the_list_of_commands_says_what_each_command_says_of_itself():
+    """`skillplan --help` lists the commands from the registry without importing them; each
+    line is the one the command's own module gives."""
+    brief = _listed(build_parser([], brief=True))
+    assert brief == {name: about for name, (_, about) in COMMANDS.items()}
+    assert brief == _listed(build_parser([]))
+
+
+def test_the_list_of_commands_loads_no_command():
+    code = (
+        "import sys; from planner.cli import main\n"
+        "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+        "print([m for m in ('planner.execution.session', 'mujoco', 'unified_planning')"
+        " if m in sys.modules])"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "plan a goal (no execution)" in done.stdout
+    assert done.stdout.strip().splitlines()[-1] == "[]"
 
 
 def test_output_cut_short_by_its_reader_is_not_an_error() -> None:
