@@ -97,10 +97,12 @@ class Settings:
     replan: bool = False
 
 
-def floors(robots: Sequence[int], goals: Sequence[int], seeds: int) -> Iterator[Floor]:
+def floors(
+    robots: Sequence[int], goals: Sequence[int], seeds: int, first: int = 0
+) -> Iterator[Floor]:
     for r in robots:
         for g in goals:
-            for s in range(seeds):
+            for s in range(first, first + seeds):
                 yield Floor(r, g, s)
 
 

@@ -17,7 +17,11 @@ without waiting for its release: the skill waits near the station for its guard
 
 Each step commits (world + journal + trace) when it ends, in the order steps end. When one
 fails, no new step starts; the running ones finish and commit; then the executor observes and
-replans for all robots.
+replans for all robots. In the sim's lockstep with :attr:`Dispatcher.carry_failures` (the
+executor's default there) the running ones instead run on into the replan in the same clock:
+:meth:`Dispatcher.run_aside` runs the recovery's scan beside them, the executor plans from the
+world as they will leave it (:attr:`Dispatcher.carried`), their robots are busy until they end,
+and a step of the new plan that names a station or an object of theirs waits for them.
 
 A stop (an exception from the progress callback before a step starts, or from the ``alarm``
 called at the times it asks for, between step starts: a fleet's new order) keeps new steps from
@@ -39,13 +43,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
+from domain.predicates import OFF_STATION
 from planner.execution.port import StepHost
 from planner.execution.release import Release
 from planner.planning import PlanResult, costs
 from planner.planning.schedule import Schedule, Scheduled, schedule, stage_s
 from skills.failures import DriveFailed, DriveFailure, StepFailed, StepFailure
 from skills.library import get_skill
-from skills.results import Outcome, SkillResult
+from skills.results import Outcome, SkillCall, SkillResult
 
 log = logging.getLogger(__name__)
 
@@ -105,6 +110,11 @@ class Dispatcher:
         # robots busy until they end) instead of waiting for them (see carry)
         self.carry = False
         self._carried: list[_Running] = []
+        # sim in parallel: a failure leaves the other robots' running steps running into the
+        # replan (their robots busy until they end) instead of waiting for them (see
+        # carry_failures)
+        self.carry_failures = False
+        self._clock: Any = None  # the lockstep clock the carried steps run in (sim)
 
     @property
     def makespan_s(self) -> float:
@@ -136,6 +146,7 @@ class Dispatcher:
         # one robot in lockstep too when an alarm is set: it rings between physics ticks, not
         # only between steps (a paced fleet keeps its pace within a step)
         many = len({s.robot for s in sched.steps}) > 1 or self.alarm is not None
+        many = many or self._clock is not None  # carried steps run in the lockstep clock
         if self.sim and self.mode == "parallel" and many:
             self._run_lockstep(run)
         else:  # symbolic, sequential or one robot without an alarm: no threads
@@ -147,6 +158,9 @@ class Dispatcher:
     def _ready(self, s: Scheduled, run: _Run) -> bool:
         if s.robot in run.running:
             return False
+        carried = [r.step for r in run.running.values() if r.carried is not None]
+        if self.sim and any(_shares(c, s) for c in carried):
+            return False  # planned as if that step had ended (sim): it has to, first
         if self.mode == "sequential":
             return not run.running and all(i in run.done for i in range(s.index))
         now = self.now()
@@ -264,9 +278,93 @@ class Dispatcher:
         run.running.clear()
         return True
 
+    def _carry_failure(self, run: _Run) -> bool:
+        """After a failure in the sim's lockstep with :attr:`carry_failures` set, keep the
+        other robots' running steps running into the replan (in the clock, which stays) and
+        return at once; not while a staged drive waits for a drive of this plan that has not
+        started (it never will), nor after a stop: then the running steps finish first."""
+        if not self.carry_failures or run.failed is None or self._halt is not None:
+            return False
+        if not run.running:
+            return False
+        for r in run.running.values():
+            g = r.guard
+            if g is not None and g.at is None and not set(g.s.released_by) <= set(run.started):
+                return False
+        for r in run.running.values():
+            if r.carried is None:
+                r.carried = run.attempt
+            self._carried.append(r)
+        run.running.clear()
+        return True
+
+    @property
+    def carried(self) -> tuple[SkillCall, ...]:
+        """The calls of the steps still running from an earlier plan."""
+        return tuple(r.step.call for r in self._carried)
+
+    def run_aside(self, robot: str, body: Callable[[], SkillResult]) -> SkillResult | None:
+        """Sim, steps carried in the lockstep clock: run ``body`` (a skill of ``robot``: the
+        recovery's scan) in the clock beside them, committing those that end meanwhile, and
+        return its result; None when nothing is carried there (run it directly)."""
+        clock = self._clock
+        if clock is None or not self._carried:
+            return None
+        if any(r.step.robot == robot for r in self._carried):  # its own step first
+            self.finish_carried()
+            return None
+        run = _Run(Schedule(()), 0, 0, [])
+        for r in self._carried:
+            run.running[r.step.robot] = r
+        self._carried = []
+        clock.start(robot, body)
+        got: SkillResult | None = None
+        try:
+            while got is None:
+                for who, value, error in clock.advance():
+                    if error is not None:
+                        raise error
+                    if who == robot and robot not in run.running:
+                        got = value
+                        continue
+                    r = run.running[who]
+                    r.outcome, r.end_s = value, self.now()
+                    self._end(run, r, failing=False)
+                for who in clock.touching & set(run.running):
+                    run.running[who].touched = True
+        finally:
+            self._carried = list(run.running.values())
+            self._settle_clock()
+        return got
+
+    def _settle_clock(self) -> None:
+        """Close the lockstep clock once nothing carried runs in it."""
+        if self._clock is not None and not self._carried:
+            self.contacts += self._clock.contacts
+            self._clock.close()
+            self._clock = None
+
     def finish_carried(self) -> None:
         """Run the steps kept running from an earlier plan to their ends and commit them
         (nothing more will be planned now)."""
+        if self._clock is not None:  # sim: in the lockstep clock
+            run = _Run(Schedule(()), 0, 0, [])
+            run.running.update((r.step.robot, r) for r in self._carried)
+            self._carried = []
+            try:
+                while run.running:
+                    for who, value, error in self._clock.advance():
+                        if error is not None:
+                            raise error
+                        r = run.running[who]
+                        r.outcome, r.end_s = value, self.now()
+                        self._end(run, r, failing=False)
+                    for who in self._clock.touching & set(run.running):
+                        run.running[who].touched = True
+            finally:
+                self._carried = list(run.running.values())
+                self._settle_clock()
+            return
         while self._carried:
             r = min(self._carried, key=lambda x: (x.end_s, x.step.robot))
             self._carried.remove(r)
@@ -280,8 +378,9 @@ class Dispatcher:
             halt, self._halt = self._halt, None
             raise halt
 
-    def _end(self, run: _Run, r: _Running) -> None:
-        """Commit a step that ended; the first failure stops new steps."""
+    def _end(self, run: _Run, r: _Running, failing: bool = True) -> None:
+        """Commit a step that ended; the first failure stops new steps (``failing``: a plan's
+        run, not the carried steps finished outside one)."""
         del run.running[r.step.robot]
         if r.carried is None:
             run.done.add(r.step.index)
@@ -294,7 +393,7 @@ class Dispatcher:
         attempt = run.attempt if r.carried is None else r.carried
         self.port.commit_step(outcome, attempt, r.began, r.start_s, r.end_s)
         self.record("step_end", robot=r.step.robot, plan_step=r.step.index + 1, t=round(r.end_s, 4))
-        if not outcome.ok and run.failed is None:
+        if not outcome.ok and run.failed is None and failing:
             run.failed, self.failed = outcome, True
 
     # the symbolic clock, and sequential sim -------------------------------------------------
@@ -359,7 +458,9 @@ class Dispatcher:
     def _run_lockstep(self, run: _Run) -> None:
         from robots.sim.concurrent import SimClock  # the sim backend only
 
-        clock = SimClock(self.port.backend)  # type: ignore[arg-type]
+        if self._clock is None:
+            self._clock = SimClock(self.port.backend)  # type: ignore[arg-type]
+        clock = self._clock
         launch: Launch = lambda s, guard: self._spawn(clock, s, run.alternative, guard)  # noqa: E731
         try:
             while run.pending or run.running:
@@ -376,9 +477,12 @@ class Dispatcher:
                 for robot in clock.touching & set(run.running):
                     run.running[robot].touched = True
                 self._ring()
+                if self._carry_failure(run):
+                    break
         finally:
-            self.contacts += clock.contacts
-            clock.close()
+            if run.running:  # an error: nothing is carried
+                self._carried = []
+            self._settle_clock()
 
     def _spawn(self, clock: Any, s: Scheduled, alternative: int, guard: Release | None) -> _Running:
         start, began = self.now(), time.time()
@@ -387,3 +491,14 @@ class Dispatcher:
         body: Callable[[], SkillResult] = lambda: skill.run(ctx, s.call)  # noqa: E731
         clock.start(s.robot, body)
         return _Running(s, start, began, guard=guard)
+
+
+def _places(step: Scheduled) -> set[str]:
+    b = step.call.binding
+    return {str(b[k]) for k in ("station", "origin", "object") if b.get(k) is not None}
+
+
+def _shares(carried: Scheduled, s: Scheduled) -> bool:
+    """Whether ``s`` names a station or an object that the carried step ``carried`` does (a
+    plan made as if that step had ended: ``s`` waits for it to end)."""
+    return bool(_places(carried) & _places(s) - {OFF_STATION})

@@ -33,6 +33,7 @@ from planner.planning import PlanResult, plan
 from robots.sim.base.routes import MapRoutes
 from skills.context import Backend, Guard, SkillContext
 from skills.durations import RouteModel
+from skills.effects import apply_effects
 from skills.faults import Disturbance
 from skills.library import get_skill
 from skills.profile import RobotProfile
@@ -138,9 +139,15 @@ class Executor:
     committed: Callable[[StepRecord], None] | None = None  # told of each step once committed
     planned: Callable[[PlanResult], None] | None = None  # told of each plan made, before it runs
     last_plan: PlanResult | None = None  # the plan being run (or the last one made)
+    # sim in parallel: a failure does not wait for the other robots' running steps; the replan
+    # is made as if they had ended, and they run on into it (see Dispatcher.carry_failures)
+    carry_failures: bool = True
 
     def __post_init__(self) -> None:
         self.dispatcher = Dispatcher(self, self.concurrency)
+        self.dispatcher.carry_failures = (
+            self.carry_failures and self.concurrency == "parallel" and self.backend.name == "sim"
+        )
         self.backend.journal = self.journal_fault
 
     def journal_fault(self, d: Disturbance) -> None:
@@ -160,9 +167,11 @@ class Executor:
     def run_call(self, call: SkillCall, attempt: int, alternative: int = 0) -> SkillResult:
         """Run one call and commit its outcome (world + journal + trace)."""
         began = time.time()
-        outcome = get_skill(call.skill).run(
-            self.context(str(call.binding["robot"]), alternative), call
-        )
+        skill, ctx = get_skill(call.skill), self.context(str(call.binding["robot"]), alternative)
+        # beside the steps still running from a plan (sim), in their lockstep clock
+        outcome = self.dispatcher.run_aside(ctx.robot, lambda: skill.run(ctx, call))
+        if outcome is None:
+            outcome = skill.run(ctx, call)
         self.commit_step(outcome, attempt, began)
         return outcome
 
@@ -251,6 +260,8 @@ class Executor:
             t0 = time.perf_counter()
             recovery.perceive(failed)
             recovery.last_scan_s = time.perf_counter() - t0
+        if self.dispatcher.sim:
+            self.dispatcher.finish_carried()  # what still runs ends and commits
         return self._finish(goal, status, message, replans, start, plans, latencies)
 
     def _check_geometry(self, goal: Goal) -> None:
@@ -309,7 +320,7 @@ class Executor:
         start (what is left of it: the transports done are no longer in the goal's work)."""
         objective = self.objective or ("makespan" if self.concurrency == "parallel" else "cost")
         return plan(
-            self.world,
+            self._expected(),
             goal,
             self.profiles,
             routes=self.routes,
@@ -319,6 +330,18 @@ class Executor:
             objective=objective,
             hint=hint,
         )
+
+    def _expected(self) -> World:
+        """The world to plan from: the belief, or, while steps of an earlier plan still run
+        (the sim after a failure), a copy of it with their declared effects, as if they had
+        ended (their robots start the plan where those steps leave them)."""
+        carried = self.dispatcher.carried
+        if not carried or not self.dispatcher.sim:  # the symbolic clock applied them already
+            return self.world
+        world = self.world.copy()
+        for call in carried:
+            apply_effects(world, get_skill(call.skill).schema(call.schema), call, self.profiles)
+        return world
 
     def _commit(self, outcome: SkillResult, began: float) -> None:
         for seen in getattr(self.backend, "drain_detections", list)():  # sim with images

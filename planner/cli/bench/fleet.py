@@ -64,6 +64,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--seeds", type=int, default=None, help="floors per size (default 5; with --backend sim 3)"
     )
     p.add_argument(
+        "--first-seed",
+        type=int,
+        default=0,
+        metavar="N",
+        help="the first floor's seed (default 0): seeds N to N + SEEDS - 1, e.g. floors no "
+        "table of the docs has",
+    )
+    p.add_argument(
         "--backend",
         default="symbolic",
         choices=("symbolic", "sim"),
@@ -95,6 +103,8 @@ def run(args: argparse.Namespace) -> int:
         args.seeds = 3 if args.backend == "sim" else 5
     if args.seeds < 1 or args.jobs < 1:
         raise BadInputError(f"--seeds and --jobs must be >= 1, found {args.seeds} and {args.jobs}")
+    if args.first_seed < 0:
+        raise BadInputError(f"--first-seed must be >= 0, found {args.first_seed}")
     if args.timeout <= 0 or args.temporal_timeout < 0:
         raise BadInputError("--timeout must be > 0 and --temporal-timeout >= 0 (0: not run)")
     if args.backend == "sim" and (args.replan or args.lab):
@@ -105,7 +115,8 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.backend == "sim":
         return _sim(args)
-    items = list(floors(_ints(args.robots or "8,10"), _ints(args.goals or "12,16"), args.seeds))
+    robots, goals = _ints(args.robots or "8,10"), _ints(args.goals or "12,16")
+    items = list(floors(robots, goals, args.seeds, args.first_seed))
     settings = Settings(args.timeout, args.temporal_timeout, args.replan)
     if args.lab:
         return _lab(args.out, items, args.jobs, settings)
@@ -145,7 +156,7 @@ def _sim(args: argparse.Namespace) -> int:
 
     robots = _ints(args.robots) if args.robots else list(sim.SIZES)
     goals = _ints(args.goals) if args.goals else []
-    items = list(sim.floors(robots, goals, args.seeds))
+    items = list(sim.floors(robots, goals, args.seeds, args.first_seed))
     args.out.mkdir(parents=True, exist_ok=True)
     say(f"bench fleet --backend sim: {len(items)} floors, {args.jobs} at a time")
     done: list[sim.SimFleetRow] = []

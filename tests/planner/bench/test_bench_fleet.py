@@ -15,6 +15,7 @@ from planner.bench.fleet import (
     Settings,
     after_failure,
     floor_world,
+    floors,
     format_table,
     measure,
     write,
@@ -123,3 +124,14 @@ def test_a_bench_stopped_part_way_keeps_the_floors_it_finished(
     assert [(r["robots"], r["goals"], r["seed"]) for r in data] == [(2, 2, 0)]
     assert (out / "results.csv").read_text().count("\n") == 2  # the header and one row
     assert sorted(p.name for p in out.iterdir()) == ["results.csv", "results.json"]
+
+
+def test_first_seed_starts_the_floors_there() -> None:
+    assert [f.seed for f in floors([3], [3], 2, first=7)] == [7, 8]
+
+
+def test_a_negative_first_seed_is_refused_with_the_way_out(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["bench", "fleet", "--first-seed", "-1"]) == 2
+    assert "--first-seed must be >= 0" in capsys.readouterr().err
