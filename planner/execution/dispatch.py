@@ -313,28 +313,40 @@ class Dispatcher:
         if any(r.step.robot == robot for r in self._carried):  # its own step first
             self.finish_carried()
             return None
-        run = _Run(Schedule(()), 0, 0, [])
-        for r in self._carried:
-            run.running[r.step.robot] = r
-        self._carried = []
+        run = self._take_carried()
         clock.start(robot, body)
         got: SkillResult | None = None
         try:
             while got is None:
-                for who, value, error in clock.advance():
-                    if error is not None:
-                        raise error
-                    if who == robot and robot not in run.running:
-                        got = value
-                        continue
-                    r = run.running[who]
-                    r.outcome, r.end_s = value, self.now()
-                    self._end(run, r, failing=False)
-                for who in clock.touching & set(run.running):
-                    run.running[who].touched = True
+                got = self._tick_carried(run, robot)
         finally:
             self._carried = list(run.running.values())
             self._settle_clock()
+        return got
+
+    def _take_carried(self) -> _Run:
+        """The carried steps as a run of their own (no plan), to tick them outside a plan's."""
+        run = _Run(Schedule(()), 0, 0, [])
+        run.running.update((r.step.robot, r) for r in self._carried)
+        self._carried = []
+        return run
+
+    def _tick_carried(self, run: _Run, aside: str | None = None) -> SkillResult | None:
+        """One tick of the lockstep clock for the carried steps of ``run`` (committed as they
+        end; a failure among them is committed, not this run's) and the skill of ``aside`` run
+        beside them: its result once it ends."""
+        got = None
+        for who, value, error in self._clock.advance():
+            if error is not None:
+                raise error
+            if who == aside and who not in run.running:
+                got = value
+                continue
+            r = run.running[who]
+            r.outcome, r.end_s = value, self.now()
+            self._end(run, r, failing=False)
+        for who in self._clock.touching & set(run.running):
+            run.running[who].touched = True
         return got
 
     def _settle_clock(self) -> None:
@@ -348,19 +360,10 @@ class Dispatcher:
         """Run the steps kept running from an earlier plan to their ends and commit them
         (nothing more will be planned now)."""
         if self._clock is not None:  # sim: in the lockstep clock
-            run = _Run(Schedule(()), 0, 0, [])
-            run.running.update((r.step.robot, r) for r in self._carried)
-            self._carried = []
+            run = self._take_carried()
             try:
                 while run.running:
-                    for who, value, error in self._clock.advance():
-                        if error is not None:
-                            raise error
-                        r = run.running[who]
-                        r.outcome, r.end_s = value, self.now()
-                        self._end(run, r, failing=False)
-                    for who in self._clock.touching & set(run.running):
-                        run.running[who].touched = True
+                    self._tick_carried(run)
             finally:
                 self._carried = list(run.running.values())
                 self._settle_clock()
