@@ -158,9 +158,10 @@ class Dispatcher:
     def _ready(self, s: Scheduled, run: _Run) -> bool:
         if s.robot in run.running:
             return False
-        carried = [r.step for r in run.running.values() if r.carried is not None]
-        if self.sim and any(_shares(c, s) for c in carried):
-            return False  # planned as if that step had ended (sim): it has to, first
+        if self.sim and any(
+            r.carried is not None and _shares(r.step, s) for r in run.running.values()
+        ):
+            return False  # planned as if that carried step had ended (sim): it has to, first
         if self.mode == "sequential":
             return not run.running and all(i in run.done for i in range(s.index))
         now = self.now()
@@ -271,11 +272,7 @@ class Dispatcher:
             return False
         if any(r.guard is not None and r.outcome is None for r in run.running.values()):
             return False
-        for r in run.running.values():
-            if r.carried is None:
-                r.carried = run.attempt
-            self._carried.append(r)
-        run.running.clear()
+        self._keep_running(run)
         return True
 
     def _carry_failure(self, run: _Run) -> bool:
@@ -285,18 +282,21 @@ class Dispatcher:
         started (it never will), nor after a stop: then the running steps finish first."""
         if not self.carry_failures or run.failed is None or self._halt is not None:
             return False
-        if not run.running:
-            return False
         for r in run.running.values():
             g = r.guard
             if g is not None and g.at is None and not set(g.s.released_by) <= set(run.started):
                 return False
+        self._keep_running(run)
+        return bool(self._carried)
+
+    def _keep_running(self, run: _Run) -> None:
+        """Keep ``run``'s running steps running into the next plan (carried, their plan's
+        attempt kept)."""
         for r in run.running.values():
             if r.carried is None:
                 r.carried = run.attempt
             self._carried.append(r)
         run.running.clear()
-        return True
 
     @property
     def carried(self) -> tuple[SkillCall, ...]:

@@ -3,27 +3,23 @@ running steps had ended, they run on into it, and the robot that failed starts a
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
-from domain.goals.parse import parse_goal
-from planner.execution.backends import BackendOptions, make_backend
-from planner.execution.executor import Executor
-from planner.execution.session import SKILL_PROFILES, open_session
-from skills.faults import parse_faults
+from planner.execution.session import open_session
 
 GOAL = "finished pump on packing table and full rotor box on assembly table"
 
 
 @pytest.mark.sim
-def test_the_pr2_picks_again_while_the_little_helper_still_drives_from_the_first_plan() -> None:
-    session = open_session("factory_small")
-    faults = parse_faults("grasp_slip@4")  # the PR2's pick; the Little Helper then drives
-    backend = make_backend("sim", session.world.copy(), SKILL_PROFILES, BackendOptions(faults, 0))
-    try:
-        ex = Executor(session.world, backend, SKILL_PROFILES, concurrency="parallel", seed=0)
-        run = ex.run(parse_goal(GOAL, session.world))
-    finally:
-        backend.close()
+def test_the_pr2_picks_again_while_the_little_helper_still_drives_from_the_first_plan(
+    tmp_path: Path,
+) -> None:
+    # the PR2's pick slips (step 4); the Little Helper is then driving
+    run = open_session("factory_small").run(
+        GOAL, backend="sim", faults="grasp_slip@4", run_dir=tmp_path / "run"
+    )
     assert run.ok, run.message
     assert run.replans == 1 and run.robot_contacts == 0
     failed = next(s for s in run.steps if not s.result.ok)
