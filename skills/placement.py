@@ -8,8 +8,10 @@ those straight ahead of the robot (in its cameras' view, so the place can be ver
 median reach distance (away from the reach limits), with seeded jitter; spots ``REACH_MARGIN``
 inside the reach shell are taken before the shell's rim, so that the robot can pick the object
 again from its dock, and spots beside other objects before those in front of them (between the
-robot and an object, where the placed one would hide it from the cameras). Spots near one where this
-robot's place already failed to reach (``World.bad_spots``) are left out.
+robot and an object, where the placed one would hide it from the cameras) and those the arm reaches
+without passing over another object (one near the line from the shoulder to the spot: the arm comes
+in at about the height of what stands on the table, and its elbow or forearm meets it). Spots near
+one where this robot's place already failed to reach (``World.bad_spots``) are left out.
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ GAP = 0.065  # clearance to other objects [m]: room for the open fingers of a la
 # collision clearance, and detection noise)
 EDGE = 0.04  # clearance to the surface's edges [m]
 BAD_RADIUS = 0.08  # keep this far from spots where a place failed to reach [m]
+ARM_CLEAR = 0.06  # [m] half the width the arm sweeps along its reach (links and their clearance):
+# 4 robots seed 19, an elbow met a part 6.7 cm beside its reach's line, 3/4 of the way out
 REACH_MARGIN = 0.02  # spots this far inside the reach shell are preferred [m]: the object must stay
 # pickable where it lands, and the pick's check takes the base 1 cm behind its dock (docking slack)
 # and sees the object within detection noise (~3 mm) of the spot
@@ -73,6 +77,25 @@ def _in_front(
     return hit
 
 
+def _reaches_over(
+    ctx: SkillContext, surface_id: str, obj: WorldObject, xy: np.ndarray, shoulder: np.ndarray
+) -> np.ndarray:
+    """(N,) mask of spots (world ``xy``) whose reach from ``shoulder`` (planar) passes over
+    another object on the surface: the object between the shoulder and the spot, within its
+    half diagonal and ``ARM_CLEAR`` of the line."""
+    hit = np.zeros(len(xy), dtype=bool)
+    rel = xy - shoulder  # (N, 2)
+    reach = np.maximum(np.einsum("ij,ij->i", rel, rel), 1e-9)
+    for other in ctx.world.objects_on(surface_id):
+        if other.id == obj.id or not isinstance(other.location, OnSurface):
+            continue
+        o = ctx.world.object_pose(other.id).t[:2] - shoulder
+        t = rel @ o / reach  # (N,) the object's place along each reach, 1 at the spot
+        side = np.abs(rel[:, 0] * o[1] - rel[:, 1] * o[0]) / np.sqrt(reach)
+        hit |= (t > 0.0) & (t < 1.0) & (side < float(np.hypot(*other.size[:2])) / 2 + ARM_CLEAR)
+    return hit
+
+
 def _failed_before(ctx: SkillContext, surface_id: str, xy: np.ndarray) -> np.ndarray:
     """(N,) mask of grid spots near a spot where this robot's place already failed to reach."""
     bad = [(x, y) for r, s, x, y in ctx.world.bad_spots if r == ctx.robot and s == surface_id]
@@ -106,6 +129,9 @@ def sample_spot(ctx: SkillContext, surface_id: str, obj: WorldObject) -> tuple[f
     if inner.any():  # else the shell's rim: placed, though a later pick may not reach it
         ok = inner
     base = _robot_base(ctx, surface_id)
+    free = ok & ~_reaches_over(ctx, surface_id, obj, world[:, :2], shoulder[:2])
+    if free.any():  # else reached over another object, as the arm's planning allows
+        ok = free
     clear = ok & ~_in_front(ctx, surface_id, obj, world[:, :2], base.t[:2])
     if clear.any():  # else in front of another object: placed, though it hides that one
         ok = clear

@@ -81,10 +81,12 @@ def test_a_view_in_part_is_doubted_where_it_disagrees_with_the_belief():
     here = world.object_pose(obj.id)
     square = abs(obj.size[0] - obj.size[1]) < SQUARE_M
 
-    def view(dx: float = 0.0, turn_deg: float = 0.0, partial: bool = True) -> Detection:
+    def view(
+        dx: float = 0.0, turn_deg: float = 0.0, partial: bool = True, by_self: bool = False
+    ) -> Detection:
         x, y, z = here.t
         pose = Pose.from_xyz_yaw(x + dx, y, z, here.yaw + math.radians(turn_deg))
-        return Detection(obj.id, pose, "s", partial)
+        return Detection(obj.id, pose, "s", partial, by_self)
 
     assert doubted(world, view(dx=0.06))
     assert doubted(world, view(turn_deg=36.0))
@@ -92,3 +94,8 @@ def test_a_view_in_part_is_doubted_where_it_disagrees_with_the_belief():
     assert not doubted(world, view(turn_deg=180.0))  # a box turned half a turn looks the same
     assert doubted(world, view(turn_deg=90.0)) is not square
     assert not doubted(world, view(dx=0.06, partial=False))  # a whole view is taken
+    # behind the robot's own arm (which moves away: then the view is whole), doubted sooner
+    # (4 robots seeds 14 and 19: 26 mm and 30 deg, then 10 mm off, both empty grasps)
+    assert doubted(world, view(dx=0.01, by_self=True))
+    assert doubted(world, view(turn_deg=8.0, by_self=True))
+    assert not doubted(world, view(dx=0.003, turn_deg=3.0, by_self=True))

@@ -122,3 +122,35 @@ def test_placement_sampler_keeps_out_of_the_line_of_sight_to_other_objects(rotor
     }
     x, y = sample_spot(ctx, table, world.object("box1"))
     assert np.linalg.norm(np.array((x, y)) - keep[1]) < np.linalg.norm(np.array((x, y)) - keep[0])
+
+
+def test_placement_sampler_keeps_the_arm_from_reaching_over_other_objects(rotor):
+    """Offered a spot behind another object as the arm reaches from its shoulder (the line
+    passes over that object) and one beside it, the sampler takes the one beside: the arm
+    comes in at about the height of what stands on the table, and its elbow would meet it
+    (4 robots seed 19: no IK solution clear of the part the PR2's elbow met)."""
+    ctx = _holding_box1(rotor)
+    world, table = ctx.world, "warehouse_table"
+    pose, base = world.surface_pose(table), world.robot(ctx.robot).pose
+    shoulder = np.array(ctx.profile.shoulder(base))[:2]
+    ahead = np.array([np.cos(base.yaw), np.sin(base.yaw)])
+    side = np.array([-ahead[1], ahead[0]])
+
+    def local(point: np.ndarray) -> tuple[float, float]:
+        p = pose.inverse() @ Pose((float(point[0]), float(point[1]), pose.t[2]))
+        return float(p.position[0]), float(p.position[1])
+
+    reach = 0.6  # a comfortable reach, straight ahead of the shoulder
+    world.put_on_at("box2", table, *local(shoulder + ahead * (reach - 0.2)), 0.0)
+    over = local(shoulder + ahead * reach)
+    beside = local(shoulder + ahead * (reach - 0.05) - side * 0.25)  # box3 is on the other side
+    keep = [np.array(over), np.array(beside)]
+    sx, sy = world.surface(table).size
+    grid = [np.array((x / 40, y / 40)) for x in range(int(sx * 40) + 1) for y in range(int(sy * 40) + 1)]  # fmt: skip
+    world.bad_spots |= {
+        (ctx.robot, table, float(p[0]), float(p[1]))
+        for p in grid
+        if min(np.linalg.norm(p - k) for k in keep) > BAD_RADIUS + 0.03
+    }
+    x, y = sample_spot(ctx, table, world.object("box1"))
+    assert np.linalg.norm(np.array((x, y)) - keep[1]) < np.linalg.norm(np.array((x, y)) - keep[0])

@@ -47,6 +47,9 @@ CUT_RADIUS = 3  # [px] how far across the mask's boundary what is in front is lo
 CUT_PARTIAL = 0.5  # of the mask's boundary next to something nearer or the image border: a view
 # in part (Detection.partial) even where the box fit found its extents whole (6 robots seed 7:
 # 0.57 of it cut, a heading 36 deg off, an empty grasp)
+OWN_PARTIAL = 0.1  # of it next to the robot's own body: a view in part, behind an arm that can
+# move (4 robots seed 14: a Little Helper's gripper, in the transport posture before its mast
+# camera, cut 0.48 of the outline, all of the cut: 26 mm and 30 deg off, an empty grasp)
 
 
 @dataclass(frozen=True)
@@ -73,12 +76,20 @@ class Estimate:
     distance: float
     cut: float
     truncated: bool = False
+    own_cut: float = 0.0  # of the mask's boundary next to the robot's own body, nearer
+
+    @property
+    def partial(self) -> bool:
+        """Only part of it in view: a side truncated, much of its outline next to something
+        nearer, or some of it behind the robot's own body (an arm the robot can move away)."""
+        return self.truncated or self.cut >= CUT_PARTIAL or self.own_cut >= OWN_PARTIAL
 
     def to_json(self) -> dict[str, object]:
         out: dict[str, object] = {"object": self.object_id, "camera": self.camera}
         out |= {"status": self.status, "surface": self.surface, "pixels": self.pixels}
         out |= {"distance_m": round(self.distance, 3), "cut": round(self.cut, 3)}
         out["truncated"] = self.truncated
+        out["own_cut"] = round(self.own_cut, 3)
         if self.pose is not None:
             out["xyz"] = [round(float(v), 4) for v in self.pose.t]
             out["yaw_deg"] = round(math.degrees(self.pose.yaw), 2)
@@ -133,7 +144,7 @@ class ImagePerception:
             self.last = self._estimates(data, cameras, targets, surface_of, own)
             self._log += self.last
         return tuple(
-            Detection(e.object_id, e.pose, e.surface, e.truncated or e.cut >= CUT_PARTIAL)
+            Detection(e.object_id, e.pose, e.surface, e.partial, e.own_cut >= OWN_PARTIAL)
             for e in self.last
             if e.pose is not None
         )
@@ -203,26 +214,30 @@ def _estimate(
     if not mask.any():
         return None
     pts = _object_points(img, mask, t.size)
-    hidden_px, near = _cut_boundary(img, mask, own)
-    boundary = int((mask & ~ndimage.binary_erosion(mask)).sum())
-    cut = float(hidden_px.sum()) / max(boundary, 1)
+    hidden_px, near, by_own = _cut_boundary(img, mask, own)
+    boundary = max(int((mask & ~ndimage.binary_erosion(mask)).sum()), 1)
+    cut, own_cut = float(hidden_px.sum()) / boundary, float(by_own.sum()) / boundary
     n = len(pts)
     dist = float(np.linalg.norm(pts.mean(axis=0) - img.pos)) if n else math.inf
     if n < MIN_PIXELS:
-        return Estimate(t.object_id, img.camera, "too few pixels", None, None, n, dist, cut)
+        return Estimate(
+            t.object_id, img.camera, "too few pixels", None, None, n, dist, cut, own_cut=own_cut
+        )
     hidden = _points_at(img, hidden_px, near)
     fit, surface = _support(pts, planes, t.size, hidden, img.pos)
     if fit is None or fit.pose is None:
         status = fit.status.value if fit is not None else "no support plane seen"
         if fit is not None and fit.status in (FitStatus.SIZE_MISMATCH, FitStatus.TOO_HIDDEN):
-            return Estimate(t.object_id, img.camera, status, None, None, n, dist, cut)
+            return Estimate(
+                t.object_id, img.camera, status, None, None, n, dist, cut, own_cut=own_cut
+            )
         c = pts.mean(axis=0)
         pose = Pose.from_xyz_yaw(float(c[0]), float(c[1]), float(c[2]), 0.0)
-        return Estimate(t.object_id, img.camera, status, pose, None, n, dist, cut)
+        return Estimate(t.object_id, img.camera, status, pose, None, n, dist, cut, own_cut=own_cut)
     dist = float(np.linalg.norm(fit.pose.t - img.pos))
     part = any(fit.truncated)
     return Estimate(
-        t.object_id, img.camera, fit.status.value, fit.pose, surface, n, dist, cut, part
+        t.object_id, img.camera, fit.status.value, fit.pose, surface, n, dist, cut, part, own_cut
     )
 
 
@@ -274,14 +289,15 @@ def _object_points(
 
 def _cut_boundary(
     img: DepthImage, mask: NDArray[np.bool_], own: Sequence[int] = ()
-) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+) -> tuple[NDArray[np.bool_], NDArray[np.float64], NDArray[np.bool_]]:
     """The pixels of ``mask``'s boundary where a part of the object may be hidden: on the image
     border, or within ``CUT_RADIUS`` px of a valid pixel of something else nearer (by
     ``DEPTH_STEP``) than the object's nearest valid pixel within that radius (a depth edge's own
     pixels drop out, so what is in front is looked for a few pixels across), or of a pixel of
     the robot's ``own`` geoms with no depth (an arm too near the camera to be measured); and
     that nearest object depth per pixel [m] (inf where none), the depth the hidden boundary is
-    placed at."""
+    placed at; and the boundary pixels among the first that the robot's own body is in front
+    of."""
     h, w = mask.shape
     vs, us = np.nonzero(mask)
     r = CUT_RADIUS + 1
@@ -292,11 +308,14 @@ def _cut_boundary(
     size = 2 * CUT_RADIUS + 1
     seen = ndimage.minimum_filter(np.where(m & valid, d, np.inf), size=size, mode="nearest")
     front = np.where(~m & valid, d, np.inf)
-    if len(own):
-        front[~m & ~valid & np.isin(img.labels[v0:v1, u0:u1], own)] = 0.0
+    mine = np.isin(img.labels[v0:v1, u0:u1], own) & ~m if len(own) else np.zeros_like(m)
+    front[mine & ~valid] = 0.0
     other = ndimage.minimum_filter(front, size=size, mode="nearest")
     edge = m & ~ndimage.binary_erosion(m, border_value=1)
     crop = edge & np.isfinite(seen) & (other < seen - DEPTH_STEP)
+    own_front = ndimage.minimum_filter(np.where(mine, front, np.inf), size=size, mode="nearest")
+    by_own = np.zeros_like(mask)
+    by_own[v0:v1, u0:u1] = crop & (own_front < seen - DEPTH_STEP)
     cut = np.zeros_like(mask)
     cut[v0:v1, u0:u1] = crop
     cut[0, :] |= mask[0, :]
@@ -305,7 +324,7 @@ def _cut_boundary(
     cut[:, -1] |= mask[:, -1]
     near = np.full(mask.shape, np.inf)
     near[v0:v1, u0:u1] = seen
-    return cut, near
+    return cut, near, by_own
 
 
 def _points_at(

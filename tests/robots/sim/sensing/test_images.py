@@ -5,10 +5,14 @@ from __future__ import annotations
 import functools
 import math
 
+import mujoco
 import numpy as np
 import pytest
+from scene_probes import set_arm_joints
 from sim_worlds import table_world, table_xy
 
+from domain.world.pose import Pose
+from robots.sim.arm.ik import IKSolver
 from robots.sim.primitives import SimPrimitives
 from robots.sim.world.scene import Scene, build_scene
 
@@ -98,3 +102,28 @@ def test_asked_again_before_anything_moved_the_cameras_give_the_same_frame() -> 
     finally:
         qpos[0] = was
     assert not np.array_equal(moved["seen"], first["seen"])
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_a_view_cut_by_the_robots_own_arm_is_in_part_and_says_so(robot: str) -> None:
+    """The gripper put between the camera and a box, beside the line of sight: the part of the
+    box behind it is not seen, and the detection says the robot's own body hid it (an arm it
+    can move away); with the arm at home the same box is seen whole."""
+    world = table_world(robot, {"seen": (*table_xy(1.35, 1.0), BOX, 0.3)})
+    prim = SimPrimitives(build_scene(world), "r1", perception="images")
+    whole = {d.object_id: d for d in prim.detect()}["seen"]
+    assert not whole.partial and not whole.by_self
+    d = prim._kinematics()
+    mujoco.mj_camlight(prim.model, d)
+    eye, box = d.cam_xpos[prim.handle.camera].copy(), prim.scene.object_pose("seen").t
+    ik = IKSolver(prim.model, prim.ik.site, prim.arm.joints, orientation_cost=0.0)
+    cut = []
+    for side in (-0.04, -0.02, 0.02, 0.04):
+        res = ik.solve(Pose(tuple(eye + 0.55 * (box - eye) + (0.0, side, 0.0))), prim.data.qpos)
+        set_arm_joints(prim.scene, "r1", res.q)
+        seen = {x.object_id: x for x in prim.detect()}
+        if "seen" in seen and seen["seen"].by_self:
+            cut.append(seen["seen"])
+    assert cut, "the gripper hid no part of the box"
+    assert all(x.partial for x in cut)
