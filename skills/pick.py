@@ -132,7 +132,10 @@ class Pick(Skill):
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
         if b["object"] not in seen and looked and prims.move_arm_posture("home").ok:
             seen = {d.object_id: d for d in prims.detect(b["surface"])}  # the arm hid it?
-        if doubted(ctx.world, seen.get(b["object"])) and prims.move_arm_posture("home").ok:
+        if (
+            doubted(ctx.world, seen.get(b["object"]), _room(ctx, b["object"]))
+            and prims.move_arm_posture("home").ok
+        ):
             # seen in part (the arm in front of the camera?) away from where it was believed: a
             # pose from the part seen can be centimetres off (6 cm on a generated floor of six
             # robots, seed 4: an empty grasp and a replan); look again with the arm out of the
@@ -185,6 +188,22 @@ class Pick(Skill):
         if lift.distance < LIFT * 0.8:
             return _failed(PickFailure.LIFT_STOPPED, call, lifted_m=lift.distance, stop=lift.stop)
         return StepOutcome()
+
+
+def _room(ctx: SkillContext, object_id: str) -> float:
+    """The room [m] the open fingers leave beside the object, per side, for its widest grasp
+    (a square footprint may be grasped across either side: its heading is seen a quarter turn
+    either way); none fits: 0."""
+    obj = ctx.world.object(object_id)
+    options = grasps.candidates(obj, ctx.profile.gripper_max_width, ctx.profile.finger_length)
+    return max(
+        0.0,
+        (
+            ctx.profile.gripper_max_width
+            - max((g.width for g in options), default=ctx.profile.gripper_max_width)
+        )
+        / 2,
+    )
 
 
 def _failed(kind: PickFailure, call: SkillCall, **fields: Any) -> StepOutcome:

@@ -137,33 +137,31 @@ class Detection:
 
 DOUBT_M = 0.02  # [m] a view in part this far from where the belief has the object is doubted
 DOUBT_DEG = 10.0  # [deg] ... or turned this far from it (its footprint's symmetry aside)
-DOUBT_SELF_M = 0.005  # [m] ... and a view in part behind the robot's own body this far: the arm
-# moved away, the view is whole (4 robots seed 19: a gripper, still over the table after a
-# place, hid part of the next object to pick: 10 mm off where a whole view had it, an empty grasp;
-# a whole view's noise is 1-3 mm)
-DOUBT_SELF_DEG = 5.0  # [deg] ... or turned this far
 SQUARE_M = 0.01  # [m] a footprint whose sides differ by less looks the same turned a quarter
 
 
-def doubted(world: World, seen: Detection | None) -> bool:
+def doubted(world: World, seen: Detection | None, clearance_m: float = math.inf) -> bool:
     """Whether ``seen`` saw only part of its object, more than :data:`DOUBT_M` from where
     ``world`` (the belief) has it on a surface or turned more than :data:`DOUBT_DEG` from it (a
     box looks the same turned half a turn, a square footprint a quarter): a pose from the part
     seen can be centimetres or tens of degrees off, so the belief stays and a pick looks again
     (a whole view, or one in part that agrees with the belief, is taken as it is). A view that
-    the robot's own body cut is doubted at :data:`DOUBT_SELF_M` and :data:`DOUBT_SELF_DEG`:
-    with the arm out of the way the view is whole, which settles the doubt."""
+    the robot's own body cut is doubted already half ``clearance_m`` from the belief (the room
+    [m] the open fingers leave beside the object, per side): with the arm out of the way the view
+    is whole, which settles the doubt before a finger lands on the object (4 robots seed 19: a
+    gripper, over the table after a place, hid part of the next object, 10 mm off where a whole
+    view had it and 9.5 mm of room: an empty grasp; a whole view's noise is 1-3 mm)."""
     if seen is None or not seen.partial or seen.object_id not in world.objects:
         return False
     obj = world.object(seen.object_id)
     if not isinstance(obj.location, OnSurface):
         return False
     belief = world.object_pose(seen.object_id)
-    far, deg = (DOUBT_SELF_M, DOUBT_SELF_DEG) if seen.by_self else (DOUBT_M, DOUBT_DEG)
+    far = min(DOUBT_M, clearance_m / 2) if seen.by_self else DOUBT_M
     if belief.distance(seen.pose) > far:
         return True
     turn = math.pi / 2 if abs(obj.size[0] - obj.size[1]) < SQUARE_M else math.pi
-    return abs(math.remainder(seen.pose.yaw - belief.yaw, turn)) > math.radians(deg)
+    return abs(math.remainder(seen.pose.yaw - belief.yaw, turn)) > math.radians(DOUBT_DEG)
 
 
 class Primitives(Protocol):

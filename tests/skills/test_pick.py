@@ -94,8 +94,11 @@ def test_a_view_in_part_is_doubted_where_it_disagrees_with_the_belief():
     assert not doubted(world, view(turn_deg=180.0))  # a box turned half a turn looks the same
     assert doubted(world, view(turn_deg=90.0)) is not square
     assert not doubted(world, view(dx=0.06, partial=False))  # a whole view is taken
-    # behind the robot's own arm (which moves away: then the view is whole), doubted sooner
-    # (4 robots seeds 14 and 19: 26 mm and 30 deg, then 10 mm off, both empty grasps)
-    assert doubted(world, view(dx=0.01, by_self=True))
-    assert doubted(world, view(turn_deg=8.0, by_self=True))
-    assert not doubted(world, view(dx=0.003, turn_deg=3.0, by_self=True))
+    # behind the robot's own arm (which moves away: then the view is whole), doubted at half
+    # the room the open fingers leave beside the object (4 robots seed 19: 10 mm off, 9.5 mm
+    # of room, an empty grasp); with room to spare it is taken (6 robots seed 2: 6-10 mm off on
+    # a Little Helper's platform, 21-30 mm of room, each look again 3-5 s)
+    assert doubted(world, view(dx=0.01, by_self=True), clearance_m=0.0095)
+    assert not doubted(world, view(dx=0.01, by_self=True), clearance_m=0.0215)
+    assert not doubted(world, view(dx=0.01, by_self=False), clearance_m=0.0095)
+    assert doubted(world, view(dx=0.06, by_self=True), clearance_m=0.05)  # never past DOUBT_M
