@@ -194,16 +194,10 @@ def _room(ctx: SkillContext, object_id: str) -> float:
     """The room [m] the open fingers leave beside the object, per side, for its widest grasp
     (a square footprint may be grasped across either side: its heading is seen a quarter turn
     either way); none fits: 0."""
-    obj = ctx.world.object(object_id)
-    options = grasps.candidates(obj, ctx.profile.gripper_max_width, ctx.profile.finger_length)
-    return max(
-        0.0,
-        (
-            ctx.profile.gripper_max_width
-            - max((g.width for g in options), default=ctx.profile.gripper_max_width)
-        )
-        / 2,
-    )
+    obj, width = ctx.world.object(object_id), ctx.profile.gripper_max_width
+    options = grasps.candidates(obj, width, ctx.profile.finger_length)
+    widest = max((g.width for g in options), default=width)
+    return max(0.0, (width - widest) / 2)
 
 
 def _failed(kind: PickFailure, call: SkillCall, **fields: Any) -> StepOutcome:
