@@ -63,6 +63,12 @@ LOOK_SAMPLES = 8  # head configurations checked against the arm on the way of a 
 SELF_HIDE_TOL = 1e-3  # [m] a hit this close to the point looked at is the point's own surface
 
 
+IK_ATTEMPTS = 12  # IK solves from different starts before a target counts as out of reach: at 6,
+# 4 PR2 places of 16 generated floors found no clear solution (each in collision, its approach
+# blocked, or none converged), and 10 more solves found one for each of the two tried (4 robots
+# seeds 12 and 14)
+
+
 class SimPrimitives:
     """Primitives of robot ``robot_id`` in ``scene``.
 
@@ -369,10 +375,11 @@ class SimPrimitives:
         return self._solvers[free].solve(target, self.data.qpos.copy(), rng=self.rng)
 
     def _ik_goal(
-        self, target: Pose, then: Approach | None = None, attempts: int = 6
+        self, target: Pose, then: Approach | None = None, attempts: int = IK_ATTEMPTS
     ) -> NDArray[np.float64] | str:
         """A collision-free IK solution (k,) for ``target`` (from which ``then`` is clear), or
-        why there is none: first from the current joints, then from random arm configurations."""
+        why there is none: first from the current joints, then from random arm configurations
+        (``attempts`` in all)."""
         self.checker.sync(self.data.qpos)
         why = "no IK solution"
         for k in range(attempts):
