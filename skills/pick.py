@@ -128,12 +128,14 @@ class Pick(Skill):
 
     def _pick(self, ctx: SkillContext, call: SkillCall) -> StepOutcome:
         prims, b = ctx.primitives, call.binding
+        width = ctx.profile.gripper_max_width
+        options = grasps.candidates(ctx.world.object(b["object"]), width, ctx.profile.finger_length)
         looked = self._look(ctx, ctx.world.object_pose(b["object"]))
         seen = {d.object_id: d for d in prims.detect(b["surface"])}
         if b["object"] not in seen and looked and prims.move_arm_posture("home").ok:
             seen = {d.object_id: d for d in prims.detect(b["surface"])}  # the arm hid it?
         if (
-            doubted(ctx.world, seen.get(b["object"]), _room(ctx, b["object"]))
+            doubted(ctx.world, seen.get(b["object"]), _room(width, options))
             and prims.move_arm_posture("home").ok
         ):
             # seen in part (the arm in front of the camera?) away from where it was believed: a
@@ -153,7 +155,6 @@ class Pick(Skill):
             obj.id, b["surface"], ctx.world.surface_pose(b["surface"]).inverse() @ seen[obj.id].pose
         )
         prims.open_gripper()
-        options = grasps.candidates(obj, ctx.profile.gripper_max_width, ctx.profile.finger_length)
         if not options:
             return _failed(PickFailure.TOO_WIDE, call)
         tries = []
@@ -190,12 +191,10 @@ class Pick(Skill):
         return StepOutcome()
 
 
-def _room(ctx: SkillContext, object_id: str) -> float:
-    """The room [m] the open fingers leave beside the object, per side, for its widest grasp
-    (a square footprint may be grasped across either side: its heading is seen a quarter turn
-    either way); none fits: 0."""
-    obj, width = ctx.world.object(object_id), ctx.profile.gripper_max_width
-    options = grasps.candidates(obj, width, ctx.profile.finger_length)
+def _room(width: float, options: list[grasps.Grasp]) -> float:
+    """The room [m] fingers open ``width`` leave beside the object, per side, for its widest
+    grasp of ``options`` (a square footprint may be grasped across either side: its heading is
+    seen a quarter turn either way); none fits: 0."""
     widest = max((g.width for g in options), default=width)
     return max(0.0, (width - widest) / 2)
 

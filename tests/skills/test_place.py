@@ -21,6 +21,30 @@ def _holding_box1(session):
     return ctx
 
 
+def _offer_only(ctx, table: str, keep: list[np.ndarray]) -> None:
+    """Mark every spot of the table's grid farther than the sampler's bad-spot radius (and a
+    margin) from ``keep`` as a spot where the place failed: the sampler chooses among those."""
+    sx, sy = ctx.world.surface(table).size
+    grid = [np.array((x / 40, y / 40)) for x in range(int(sx * 40) + 1) for y in range(int(sy * 40) + 1)]  # fmt: skip
+    ctx.world.bad_spots |= {
+        (ctx.robot, table, float(p[0]), float(p[1]))
+        for p in grid
+        if min(np.linalg.norm(p - k) for k in keep) > BAD_RADIUS + 0.03
+    }
+
+
+def _in_table(pose: Pose, point: np.ndarray) -> tuple[float, float]:
+    """A world point (x, y) in the frame of the table at ``pose``."""
+    p = pose.inverse() @ Pose((float(point[0]), float(point[1]), pose.t[2]))
+    return float(p.position[0]), float(p.position[1])
+
+
+def _nearer(x: float, y: float, a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether (x, y) is nearer ``a`` than ``b``."""
+    xy = np.array((x, y))
+    return bool(np.linalg.norm(xy - a) < np.linalg.norm(xy - b))
+
+
 def test_places_at_the_given_location_in_the_surface_frame(rotor):
     ctx = _holding_box1(rotor)
     with task_session(ctx):
@@ -87,8 +111,7 @@ def test_placement_sampler_keeps_inside_the_reach_shells_rim(rotor):
     inside = dist < ctx.profile.reach_max - 3 * REACH_MARGIN
     assert rim.any() and inside.any()
     keep = [xy[np.flatnonzero(rim)[len(np.flatnonzero(rim)) // 2]], xy[np.flatnonzero(inside)[0]]]
-    far = [p for p in xy if min(np.linalg.norm(p - k) for k in keep) > BAD_RADIUS + 0.03]
-    world.bad_spots |= {(ctx.robot, table, float(x), float(y)) for x, y in far}
+    _offer_only(ctx, table, keep)
     x, y = sample_spot(ctx, table, world.object("box1"))
     point = pose @ Pose((x, y, 0.05))
     assert np.linalg.norm(point.t - shoulder) <= ctx.profile.reach_max - REACH_MARGIN
@@ -104,8 +127,7 @@ def test_placement_sampler_keeps_out_of_the_line_of_sight_to_other_objects(rotor
     ahead = np.array([np.cos(base.yaw), np.sin(base.yaw)])
 
     def local(point: np.ndarray) -> tuple[float, float]:
-        p = pose.inverse() @ Pose((float(point[0]), float(point[1]), pose.t[2]))
-        return float(p.position[0]), float(p.position[1])
+        return _in_table(pose, point)
 
     far = base.t[:2] + ahead * 1.1  # another object far ahead on the table
     world.put_on_at("box2", table, *local(far), 0.0)
@@ -113,15 +135,9 @@ def test_placement_sampler_keeps_out_of_the_line_of_sight_to_other_objects(rotor
     side = np.array([-ahead[1], ahead[0]])
     beside = local(base.t[:2] + ahead * 0.95 - side * 0.25)  # box3 stands on the other side
     keep = [np.array(front), np.array(beside)]
-    sx, sy = world.surface(table).size
-    grid = [np.array((x / 40, y / 40)) for x in range(int(sx * 40) + 1) for y in range(int(sy * 40) + 1)]  # fmt: skip
-    world.bad_spots |= {
-        (ctx.robot, table, float(p[0]), float(p[1]))
-        for p in grid
-        if min(np.linalg.norm(p - k) for k in keep) > BAD_RADIUS + 0.03
-    }
+    _offer_only(ctx, table, keep)
     x, y = sample_spot(ctx, table, world.object("box1"))
-    assert np.linalg.norm(np.array((x, y)) - keep[1]) < np.linalg.norm(np.array((x, y)) - keep[0])
+    assert _nearer(x, y, keep[1], keep[0])
 
 
 def test_placement_sampler_keeps_the_arm_from_reaching_over_other_objects(rotor):
@@ -137,20 +153,13 @@ def test_placement_sampler_keeps_the_arm_from_reaching_over_other_objects(rotor)
     side = np.array([-ahead[1], ahead[0]])
 
     def local(point: np.ndarray) -> tuple[float, float]:
-        p = pose.inverse() @ Pose((float(point[0]), float(point[1]), pose.t[2]))
-        return float(p.position[0]), float(p.position[1])
+        return _in_table(pose, point)
 
     reach = 0.6  # a comfortable reach, straight ahead of the shoulder
     world.put_on_at("box2", table, *local(shoulder + ahead * (reach - 0.2)), 0.0)
     over = local(shoulder + ahead * reach)
     beside = local(shoulder + ahead * (reach - 0.05) - side * 0.25)  # box3 is on the other side
     keep = [np.array(over), np.array(beside)]
-    sx, sy = world.surface(table).size
-    grid = [np.array((x / 40, y / 40)) for x in range(int(sx * 40) + 1) for y in range(int(sy * 40) + 1)]  # fmt: skip
-    world.bad_spots |= {
-        (ctx.robot, table, float(p[0]), float(p[1]))
-        for p in grid
-        if min(np.linalg.norm(p - k) for k in keep) > BAD_RADIUS + 0.03
-    }
+    _offer_only(ctx, table, keep)
     x, y = sample_spot(ctx, table, world.object("box1"))
-    assert np.linalg.norm(np.array((x, y)) - keep[1]) < np.linalg.norm(np.array((x, y)) - keep[0])
+    assert _nearer(x, y, keep[1], keep[0])
