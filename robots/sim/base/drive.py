@@ -142,6 +142,7 @@ class Driver:
         self._aligning = False  # turning to face along a final leg before driving it
         self._settle_end = math.inf  # [s] sim time the settling gives up
         self._braked = 0  # control periods braked so far
+        self.round_way = ""  # a robot whose way the legs go round: its crossings are not given way
 
     def pose(self) -> Pose:
         return self.scene.base_pose(self.h.robot_id)
@@ -240,13 +241,13 @@ class Driver:
         total = leg.length
         for k in range(1, int(WATCH_AHEAD / 0.15) + 1):
             poses.append(leg.pose(min(s + 0.15 * k, total)))
-        hit = first_in_way(self.scene, self.h.robot_id, poses, WATCH_MARGIN)
+        hit = first_in_way(self.scene, self.h.robot_id, poses, WATCH_MARGIN, departing=leg.depart)
         if hit is not None:
             where = f"({hit[1][0]:.2f}, {hit[1][1]:.2f})"
             return Halt(HaltKind.IN_WAY, f"{hit[0]!r} is in the way at {where}", thing=hit[0])
         if not leg.depart:
             timed = timed_way([leg], s, self.speed_ahead())
-            other = crossing(self.scene, self.h.robot_id, timed, CROSS_MARGIN)
+            other = crossing(self.scene, self.h.robot_id, timed, CROSS_MARGIN, self.round_way)
             if other is not None:
                 return Halt(HaltKind.CROSSING, f"{other!r} is about to cross the way", other)
         t0, p0 = self._progress

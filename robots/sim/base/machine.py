@@ -20,9 +20,26 @@ from domain.world.pose import Pose
 from robots.sim.base import ahead, routes
 from robots.sim.base.drive import WATCH_EVERY, WATCH_MARGIN, Driver, Halt, HaltKind, TickKind
 from robots.sim.base.legs import Leg, LegPlan, LegStatus, length
-from robots.sim.base.obstacles import drives_round, first_in_way, wait_for, yields_to
+from robots.sim.base.obstacles import (
+    drives_round,
+    first_in_way,
+    going_along,
+    stands_in_way,
+    wait_for,
+    way_of,
+    way_rects,
+    yields_to,
+)
 from robots.sim.base.phases import Event, NavStep, Phase, Used, transition
-from robots.sim.base.scene_legs import NavConfig, floor_pose, plan_legs, reapproach_legs
+from robots.sim.base.scene_legs import (
+    NavConfig,
+    floor_pose,
+    free_but_for,
+    legs_round,
+    plan_legs,
+    reapproach_legs,
+    sweep_radius,
+)
 from robots.sim.world.scene import Scene
 from skills.primitives import NavigationResult, NavStatus
 
@@ -31,6 +48,14 @@ MOVED_M = 0.5  # [m] the others moved this much since the last look for a shorte
 SHORTER_M = 1.5  # [m] a shorter way is taken on the way when it saves this much ...
 SHORTER = 0.8  # ... and is at most this fraction of what is left of the route
 SOONER_S = 2.0  # [s] or when the route estimate (its turns in place too) saves this much
+BEYOND_M = 1.5  # [m] of the way of a robot it gives way to, beyond where this one stands, that a
+# sidestep keeps out of
+IN_WAY_M = 0.1  # [m] standing this near the footprint of a robot on its way ahead is in its way
+SIDESTEP_S = 15.0  # [s] a way round another's way is taken when the route estimate says it
+# costs at most this much more than what is left of the route: waiting in its way, this one
+# would wait while the other stops, stands still_s and drives round it, a detour much like its
+# own round the other's way (the two bases' offsets aside of one line), so its own cost is
+# about the same, and the other's is saved; only a way round much of the floor is not taken
 
 StepHook = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
@@ -93,7 +118,16 @@ class Navigation:
         self._until_way = math.inf  # [s] WAIT_FOR_WAY: the end of the wait ...
         self._next_plan = math.nan  # ... and of this second of it (nan: not begun)
         self._waited_way = False  # REROUTE found no way once and waited for one
+        self._round_next = ""  # the robot whose way the legs DRIVE takes on next go round
         self.phase = self._start()
+        going_along(scene, robot_id, self._way_ahead)
+
+    def _way_ahead(self, ahead_m: float) -> list[Pose]:
+        """Its base poses over the next ``ahead_m`` [m] of the route it drives now (none while
+        it does not drive one: waiting, settling, done)."""
+        if self.phase is not Phase.DRIVE or self.k >= len(self.legs):
+            return []
+        return ahead.way_ahead(self.drv, self.legs[self.k :], ahead_m)
 
     def _start(self) -> Phase:
         plan = plan_legs(self.scene, self.robot_id, self.goal, self.cfg)
@@ -141,8 +175,10 @@ class Navigation:
         self.phase, self.used = phase, used
 
     def _take(self, legs: list[Leg]) -> None:
-        """Set out along ``legs``."""
+        """Set out along ``legs`` (round the way of ``_round_next``, if any: that robot's
+        crossings are not given way to on them, and no shorter way is looked for)."""
         self.legs, self.k = legs, 0
+        self.drv.round_way, self._round_next = self._round_next, ""
         if legs:
             self.drv.begin(legs[0])
 
@@ -184,7 +220,8 @@ class Navigation:
         if self.k >= len(self.legs):
             return Event.LEGS_DONE
         leg = self.legs[self.k]
-        look = not self._retrying and self.used.shortcuts < self.limits.shortcuts
+        look = not (self._retrying or self.drv.round_way)
+        look = look and self.used.shortcuts < self.limits.shortcuts
         tick = self.drv.follow(leg, look=look)
         if tick.kind is TickKind.LOOK:
             if self._shorter(tick.s):
@@ -197,8 +234,43 @@ class Navigation:
                 self.drv.begin(self.legs[self.k])
             return Event.GOING_ON
         if tick.halt is not None:
+            if tick.halt.kind is HaltKind.CROSSING and self._sidestep(tick.halt.thing, tick.s):
+                return Event.SIDESTEP
             return self._halted(tick.halt, in_way=True)
         return Event.GOING_ON
+
+    def _sidestep(self, other: str, s: float) -> bool:
+        """Whether to drive on round the way of ``other``, a robot this one gives way to that
+        is about to cross its way (``s`` [m] along the leg driven now): when waiting here would
+        stand in ``other``'s way ahead (it comes head on, say: it would stop, stand and drive
+        round this one, which waits until it has passed), a route that keeps out of that way
+        (but for where this one stands now) costing at most ``SIDESTEP_S`` more is next."""
+        scene, me = self.scene, self.robot_id
+        if self.used.sidesteps >= self.limits.sidesteps:
+            return False
+        gap = scene.base_pose(other).distance(scene.base_pose(me))
+        way = way_of(scene, other, gap + BEYOND_M)
+        if not way or not stands_in_way(scene, me, other, way, IN_WAY_M):
+            return False
+        clear = sweep_radius(scene, me) + self.cfg.margin + IN_WAY_M
+        plan = legs_round(scene, me, self.goal, self.cfg, way_rects(scene, me, other, way, clear))
+        if not plan.ok:
+            return False
+        profile, heading = scene.robot(me).profile, scene.base_pose(me).yaw
+        old = routes.legs_time(profile, self.legs[self.k :], heading, self.goal.yaw, s).time_s
+        new = routes.legs_time(profile, plan.legs, heading, self.goal.yaw).time_s
+        if new > old + SIDESTEP_S:
+            return False
+        log.info(
+            "navigate %s: round the way of %s (%.1f m in %.1f s, not %.1f s and a wait)",
+            me,
+            other,
+            plan.length,
+            new,
+            old,
+        )
+        self._next, self._round_next = list(plan.legs), other
+        return True
 
     def _halted(self, halt: Halt, *, in_way: bool = False) -> Event:
         """What stops the base, as the result's status; ``in_way``: a robot in the way ahead
@@ -282,7 +354,8 @@ class Navigation:
         if not ahead.still(w.there, now):
             self._wait = w = _Wait(w.robot, w.end, scene.time, now)
         way = ahead.way_ahead(self.drv, remaining, cfg.clear_ahead)
-        clear = first_in_way(scene, self.robot_id, way, WATCH_MARGIN) is None
+        departing = bool(remaining) and remaining[0].depart
+        clear = first_in_way(scene, self.robot_id, way, WATCH_MARGIN, departing=departing) is None
         if clear and not ahead.crossed(self.drv, remaining):
             self._next = remaining
             return Event.WAY_CLEAR
@@ -299,8 +372,16 @@ class Navigation:
             self._waited_way = True
             self._no_way, self._until_way = plan, self.scene.time + self.cfg.wait_s
             self._next_plan = math.nan
-            if self._blocker:  # it still waits for that robot: which waits on for it to move
-                wait_for(self.scene, self.robot_id, self._blocker)
+            # it still waits for that robot, which waits on for it to move; unless that robot
+            # is what leaves no way (it stands in the way to the goal, say): it may drive round
+            # this one then, not wait on (on a generated floor of six robots, seed 25, a PR2 on
+            # a Little Helper's way in to its station waited on 10 s, until the Little Helper's
+            # wait for a way had run out and its drive failed)
+            blocker = self._blocker
+            if blocker and not free_but_for(
+                self.scene, self.robot_id, self.goal, self.cfg, blocker
+            ):
+                wait_for(self.scene, self.robot_id, blocker)
             return Event.NO_ROUTE_YET
         if not plan.ok:
             self.status, self.detail = NavStatus.NO_PATH, f"{self.detail}; {plan.detail}"

@@ -15,12 +15,16 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
   say): stand, plan again every second, at most ``wait_s``; NO_PATH at once when none moves.
 - DRIVE: follow the legs. Another robot seen in the way ahead, or driving so that it will be
   there when this one is (its velocity held; robots give way by id, :func:`obstacles.crossing`,
-  but not where they stand next to the other's goal: stopping there would keep it from it):
-  brake, then WAIT (at most ``waits`` times), else REROUTE. Once the others have moved
-  (``MOVED_M``), plan again from here and, when that way is much shorter than what is left
-  (``SHORTER_M``, ``SHORTER``) or sooner by the route estimate (``SOONER_S``: its stops and
-  turns in place count), SHORTCUT to it (at most ``shortcuts`` times): a route round a robot
-  that stood in the way and has left since is a detour.
+  but not where they stand next to the other's goal: stopping there would keep it from it): brake, then WAIT (at
+  most ``waits`` times), else REROUTE. But where waiting would stand in the way ahead of the
+  robot it gives way to (announced by its navigation, :func:`obstacles.going_along`: it comes
+  head on, say), a route that keeps out of that way (``BEYOND_M`` past this robot, costing at
+  most ``SIDESTEP_S`` more by the route estimate) is driven on the move instead (SHORTCUT, at
+  most ``sidesteps`` times), that robot's crossings not given way to on it. Once the others
+  have moved (``MOVED_M``), plan again from here and, when that way is much shorter than what
+  is left (``SHORTER_M``, ``SHORTER``) or sooner by the route estimate (``SOONER_S``: its stops
+  and turns in place count), SHORTCUT to it (at most ``shortcuts`` times): a route round a
+  robot that stood in the way and has left since is a detour.
 - WAIT: stand while the robot is in the way ahead (at most ``wait_s``); the way ahead
   (``clear_ahead``) free again: DRIVE on along the same route; the robot stood still
   (``still_s``) or the wait ran out: REROUTE. Of two robots waiting for each other, the one
@@ -28,7 +32,8 @@ The phases and their transitions are data (:mod:`robots.sim.base.phases`):
   unless it stands next to where the other is going (``obstacles.beside_goal``): it drives round.
 - REROUTE: plan round the robot where it stands (at most ``reroutes`` times), then DRIVE;
   no way round it while other robots move: WAIT_FOR_WAY (once per navigation), still waiting
-  for that robot (which, waiting for this one too, waits on: ``obstacles.yields_to``).
+  for that robot (which, waiting for this one too, waits on: ``obstacles.yields_to``; unless
+  it is what leaves no way, ``scene_legs.free_but_for``: then it may drive round).
 - SETTLE: the fine alignment on the goal; a differential base that settled beside it backs up
   along the goal heading (where that is free) and approaches again (``retries``).
 - DONE: ARRIVED (within ``pos_tol`` and ``yaw_tol``, else TIMEOUT). FAILED: NO_PATH, BLOCKED

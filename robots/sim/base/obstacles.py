@@ -10,8 +10,9 @@ will stand (not watched while driving: it is not there yet).
 
 from __future__ import annotations
 
+import itertools
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 import numpy as np
@@ -23,6 +24,7 @@ from skills.floor import FloorMap, Rect, footprint_points, static_rects
 FLOOR_OBJECT_Z = 0.4  # an object whose centre is lower than this [m] lies on the floor
 MOVING = 0.05  # [m/s] a robot slower than this is standing (its footprint is watched as is)
 BESIDE_GOAL_M = 0.3  # [m] a robot this near another's goal does not stop there to let it by
+NEARER_M = 0.01  # [m] a path nearer than this to a thing beside the robot comes nearer to it
 
 
 def _robot_rect(scene: Scene, robot_id: str) -> Rect:
@@ -64,6 +66,57 @@ def heading_for(scene: Scene, robot_id: str, goal: Pose) -> Iterator[None]:
             _GOALS.pop(id(scene), None)
         wait_for(scene, robot_id, None)
         drives_round(scene, robot_id, None)
+        going_along(scene, robot_id, None)
+
+
+_WAYS: dict[int, dict[str, Callable[[float], list[Pose]]]] = {}  # per scene: robot -> its way
+
+
+def going_along(scene: Scene, robot_id: str, way: Callable[[float], list[Pose]] | None) -> None:
+    """``robot_id`` drives along the way that ``way(ahead)`` gives: its base poses over the
+    next ``ahead`` [m] from where it is, none when it is not driving a route now (None: it
+    drives no way now)."""
+    ways = _WAYS.setdefault(id(scene), {})
+    if way is None:
+        ways.pop(robot_id, None)
+    else:
+        ways[robot_id] = way
+    if not ways:
+        _WAYS.pop(id(scene), None)
+
+
+def way_of(scene: Scene, robot_id: str, ahead: float) -> list[Pose]:
+    """The base poses of ``robot_id`` over the next ``ahead`` [m] of the route it drives
+    (:func:`going_along`); none when it drives none."""
+    way = _WAYS.get(id(scene), {}).get(robot_id)
+    return [] if way is None else way(ahead)
+
+
+def stands_in_way(scene: Scene, robot_id: str, other: str, way: list[Pose], margin: float) -> bool:
+    """Whether ``robot_id``'s footprint where it stands comes within ``margin`` [m] of the
+    footprint of ``other`` at any of ``way`` (its base poses ahead): waiting here, it would
+    stand in ``other``'s way."""
+    fx, fy = scene.robot(other).profile.footprint
+    mine = _rect_points(_robot_rect(scene, robot_id))
+    for pose in way:
+        there = Rect(other, pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
+        if float(np.min(there.distance(mine))) < margin:
+            return True
+    return False
+
+
+def way_rects(scene: Scene, robot_id: str, other: str, way: list[Pose], clear: float) -> list[Rect]:
+    """The footprints of ``other`` along ``way`` (its base poses ahead) as obstacles for
+    ``robot_id``'s route, but those within ``clear`` [m] of where ``robot_id`` stands: a route
+    round them sets out from here and keeps out of the rest of ``other``'s way."""
+    fx, fy = scene.robot(other).profile.footprint
+    here = scene.base_pose(robot_id).t[None, :2]
+    out = []
+    for k, pose in enumerate(way):
+        r = Rect(f"{other}@{k}", pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
+        if float(r.distance(here)[0]) >= clear:
+            out.append(r)
+    return out
 
 
 _WAITS: dict[int, dict[str, str]] = {}  # per scene (its id): robot -> the robot it waits for
@@ -143,22 +196,68 @@ def _rect_points(r: Rect) -> np.ndarray:
 
 
 def first_in_way(
-    scene: Scene, robot_id: str, poses: list[Pose], margin: float
+    scene: Scene, robot_id: str, poses: list[Pose], margin: float, *, departing: bool = False
 ) -> tuple[str, tuple[float, float]] | None:
     """The first unmapped thing (name, position) within ``margin`` [m] of the robot's footprint
-    at any of ``poses`` (its path ahead), or None."""
+    at any of ``poses`` (its path ahead, from where it stands), or None. ``departing``: the path
+    is a departure leg (out of a start without room to turn; ``legs.Leg.depart``), which may
+    begin next to something as long as it moves away from it: a thing within ``margin`` at the
+    first pose already, and standing (a robot slower than :data:`MOVING`), is then in the way
+    only where the path comes nearer to it (by :data:`NEARER_M`). Two robots that stopped that
+    close each stood in the other's way from where it was, and neither could move (a generated
+    floor of six robots, seed 25); anywhere else, driving on so close touched (seed 21). Where
+    the heading turns from one pose to the next, the footprint turning in place is checked too
+    (:func:`_with_turns`: a Little Helper's corners sweep out of its flanks as it turns)."""
     fx, fy = scene.robot(robot_id).profile.footprint
     things = [(r, _rect_points(r)) for r in unmapped_rects(scene, robot_id)]
-    for pose in poses:
-        me = Rect(robot_id, pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
-        for r, pts in things:
-            if float(np.min(me.distance(pts))) < margin:
-                return r.name, (r.x, r.y)
+    poses = _with_turns(poses)
+    gaps = np.array(
+        [
+            [float(np.min(_base_rect(robot_id, pose, fx, fy).distance(pts))) for _, pts in things]
+            for pose in poses
+        ]
+    ).reshape(len(poses), len(things))
+    if not gaps.size:
+        return None
+    start = gaps[0]
+    standing = np.array([not _moving(scene, r.name) for r, _ in things], dtype=bool)
+    beside = (start < margin) & standing & departing
+    hit = np.where(beside, gaps < start - NEARER_M, gaps < margin)
+    for k in range(len(poses)):
+        for j in np.flatnonzero(hit[k]):
+            r = things[int(j)][0]
+            return r.name, (r.x, r.y)
     return None
 
 
+def _moving(scene: Scene, name: str) -> bool:
+    """Whether ``name`` is a robot whose base drives faster than :data:`MOVING` [m/s]."""
+    if name not in scene.robots:
+        return False
+    vx, vy, _ = (float(v) for v in scene.data.qvel[scene.robot(name).base_dof])
+    return math.hypot(vx, vy) >= MOVING
+
+
+def _with_turns(poses: list[Pose], step: float = math.radians(10.0)) -> list[Pose]:
+    """``poses`` with the headings a base turning in place passes through where the heading
+    changes by more than ``step`` [rad] from one pose to the next (at the first one's position:
+    the driver turns before it drives on)."""
+    out = poses[:1]
+    for a, b in itertools.pairwise(poses):
+        turn = math.remainder(b.yaw - a.yaw, 2 * math.pi)
+        n = int(abs(turn) / step)
+        x, y = float(a.position[0]), float(a.position[1])
+        out += [Pose.from_xyz_yaw(x, y, 0.0, a.yaw + turn * k / (n + 1)) for k in range(1, n + 1)]
+        out.append(b)
+    return out
+
+
+def _base_rect(robot_id: str, pose: Pose, fx: float, fy: float) -> Rect:
+    return Rect(robot_id, pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
+
+
 def crossing(
-    scene: Scene, robot_id: str, ahead: list[tuple[float, Pose]], margin: float
+    scene: Scene, robot_id: str, ahead: list[tuple[float, Pose]], margin: float, but: str = ""
 ) -> str | None:
     """The first other robot, driving, that this one gives way to: on at its present velocity,
     its footprint comes within ``margin`` [m] of this robot's at the same time on the way ahead
@@ -166,14 +265,14 @@ def crossing(
     lesser), so that of two robots about to cross one drives on and the other waits: both
     waiting would each see the other standing and drive on again, together. None gives way
     where it stands next to the goal of the other (:func:`beside_goal`): it drives on, out of
-    the way the other needs."""
+    the way the other needs; nor to ``but`` (a robot whose way its route goes round)."""
     fx, fy = scene.robot(robot_id).profile.footprint
     for rid in sorted(scene.robots):
         if rid >= robot_id:
             break  # those it has the way before
         h = scene.robot(rid)
         vx, vy, w = (float(v) for v in scene.data.qvel[h.base_dof])
-        if math.hypot(vx, vy) < MOVING:
+        if math.hypot(vx, vy) < MOVING or rid == but:
             continue
         if beside_goal(scene, robot_id, rid):
             continue  # stopping here would stand where it is going: drive on, out of its way

@@ -24,7 +24,7 @@ class Phase(Enum):
     DRIVE = "drive"  # follow the legs of the route
     WAIT = "wait"  # stand while another robot is in the way ahead
     REROUTE = "reroute"  # plan a new route round the robot that stays in the way
-    SHORTCUT = "shortcut"  # take the shorter way found on the way
+    SHORTCUT = "shortcut"  # take the way found on the way (shorter, or round another's way)
     SETTLE = "settle"  # fine alignment on the goal
     DONE = "done"  # settled on the goal (the result says whether within tolerance)
     FAILED = "failed"  # no way, blocked, out of time or stopped by the caller
@@ -52,6 +52,7 @@ class Event(Enum):
     LEGS_DONE = "legs_done"  # the end of the last leg is reached
     ROBOT_IN_WAY = "robot_in_way"  # another robot is in the way ahead, or about to cross it
     SHORTER_WAY = "shorter_way"  # the others moved: a much shorter way is free now
+    SIDESTEP = "sidestep"  # a robot it gives way to comes its way: a way round that robot's way
     HALTED = "halted"  # touched something, an object in the way, no progress, time up, stopped
     WAY_CLEAR = "way_clear"  # the robot waited for left the way ahead
     STANDS_STILL = "stands_still"  # the robot waited for stands still in the way
@@ -65,13 +66,15 @@ class Event(Enum):
 @dataclass(frozen=True)
 class Limits:
     """At most ``waits`` waits after which the route went on, ``reroutes`` new routes round
-    robots that stay in the way, ``shortcuts`` shorter ways taken and ``retries`` new approaches
-    after settling beside the goal, per navigation."""
+    robots that stay in the way, ``shortcuts`` shorter ways taken, ``retries`` new approaches
+    after settling beside the goal and ``sidesteps`` ways round the way of a robot it gives way
+    to, per navigation."""
 
     waits: int
     reroutes: int
     shortcuts: int
     retries: int
+    sidesteps: int = 0
 
 
 @dataclass(frozen=True)
@@ -82,6 +85,7 @@ class Used:
     reroutes: int = 0
     shortcuts: int = 0
     retries: int = 0
+    sidesteps: int = 0
 
 
 @dataclass(frozen=True)
@@ -117,6 +121,10 @@ def transition(phase: Phase, event: Event, used: Used, limits: Limits) -> tuple[
             return Phase.SETTLE, used
         case Phase.DRIVE, Event.SHORTER_WAY if used.shortcuts < limits.shortcuts:
             return Phase.SHORTCUT, replace(used, shortcuts=used.shortcuts + 1)
+        case Phase.DRIVE, Event.SIDESTEP if used.sidesteps < limits.sidesteps:
+            return Phase.SHORTCUT, replace(used, sidesteps=used.sidesteps + 1)
+        case Phase.DRIVE, Event.SIDESTEP:
+            return transition(phase, Event.ROBOT_IN_WAY, used, limits)
         case Phase.DRIVE, Event.ROBOT_IN_WAY if used.waits < limits.waits:
             return Phase.WAIT, used
         case (Phase.DRIVE, Event.ROBOT_IN_WAY) | (

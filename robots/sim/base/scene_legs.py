@@ -17,7 +17,7 @@ from robots.sim.base.legs import Leg, LegPlan, LegStatus
 from robots.sim.base.obstacles import floor_map, goal_rects, unmapped_rects
 from robots.sim.base.phases import Limits
 from robots.sim.world.scene import Scene
-from skills.floor import FloorMap, world_map
+from skills.floor import FloorMap, Rect, world_map
 
 
 @dataclass(frozen=True)
@@ -36,11 +36,12 @@ class NavConfig:
     waits: int = 4  # encounters where the way ahead cleared and the route went on, at most
     reroutes: int = 2  # new routes around robots that stay in the way
     shortcuts: int = 4  # shorter ways taken on the way (others moved off the direct one), at most
+    sidesteps: int = 2  # ways round the way of a robot it gives way to, taken on the way, at most
 
     def limits(self, holonomic: bool) -> Limits:
         """The budget of one navigation (a holonomic base never re-approaches)."""
         retries = 0 if holonomic else self.retries
-        return Limits(self.waits, self.reroutes, self.shortcuts, retries)
+        return Limits(self.waits, self.reroutes, self.shortcuts, retries, self.sidesteps)
 
 
 def floor_pose(p: Pose) -> Pose:
@@ -77,6 +78,23 @@ def plan_legs(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig) -> LegPla
         if blocking:
             return replace(plan, near=blocking[0])
     return plan
+
+
+def legs_round(
+    scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig, rects: list[Rect]
+) -> LegPlan:
+    """The legs to ``goal`` round the other robots where they stand and where they are driving
+    to, and round ``rects`` too (another robot's way ahead, say)."""
+    fmap = floor_map(scene, robot_id, goals=True)
+    return _plan_on(FloorMap(fmap.size, (*fmap.rects, *rects)), scene, robot_id, goal, cfg)
+
+
+def free_but_for(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig, other: str) -> bool:
+    """Whether there is a way to ``goal`` but for the robot ``other`` where it stands (round the
+    others where they stand): ``other`` is what leaves no way."""
+    fmap = floor_map(scene, robot_id)
+    fmap = FloorMap(fmap.size, tuple(r for r in fmap.rects if r.name != other))
+    return _plan_on(fmap, scene, robot_id, goal, cfg).ok
 
 
 def robots_across(scene: Scene, robot_id: str, goal: Pose, cfg: NavConfig) -> list[str]:

@@ -1,12 +1,13 @@
 """Navigation: both robots reach a station 5 m away, in about the time the route estimate gives;
 the Little Helper never moves sideways; a base leaves a pose where it touches something; each
 step of the state machine drives one control period; a robot in the way is waited for, then
-driven past or round (the phases gone through say which); a detour is shortened on the way."""
+driven past or round (the phases gone through say which), or, coming head on, its way driven
+round; a detour is shortened on the way."""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -17,6 +18,7 @@ from scene_probes import base_velocity, set_posture
 from worlds import two_robot_world
 
 from domain.world.entities import Obstacle
+from domain.world.model import World
 from domain.world.pose import Pose
 from robots.profiles import get_profile
 from robots.sim.base import routes, speed
@@ -417,12 +419,25 @@ def test_a_robot_that_waits_for_a_way_round_another_still_waits_for_it(
         nav = Navigation(scene, "lh", goal, NavConfig())
         monkeypatch.setattr(machine, "plan_legs", lambda *a: LegPlan(LegStatus.NO_ROUTE))
         monkeypatch.setattr(machine.ahead, "others_moving", lambda *a: True)
+        monkeypatch.setattr(machine, "free_but_for", lambda *a: False)  # others leave none
         nav._blocker = "pr2"
         wait_for(scene, "pr2", "lh")
         assert nav._reroute() is Event.NO_ROUTE_YET
         nav._enter(Phase.WAIT_FOR_WAY, Used())
         assert yields_to(scene, "pr2", "lh")  # the PR2 waits on
         nav._enter(DRIVE, Used())  # a way found: it no longer waits for the PR2
+        assert not yields_to(scene, "pr2", "lh")
+        # but where the PR2 is what leaves no way (there is one without it), the PR2 does not
+        # wait on: it may drive round (on a generated floor of six robots, seed 25, a PR2 on a
+        # Little Helper's way in to its station waited on until that drive failed)
+        monkeypatch.setattr(machine, "free_but_for", lambda *a: True)
+        nav._waited_way = False
+        nav._enter(Phase.WAIT, Used())
+        wait_for(scene, "lh", "pr2")
+        assert yields_to(scene, "pr2", "lh")  # both stand: the PR2 waits on
+        nav._enter(Phase.REROUTE, Used())
+        assert nav._reroute() is Event.NO_ROUTE_YET
+        nav._enter(Phase.WAIT_FOR_WAY, Used())
         assert not yields_to(scene, "pr2", "lh")
         wait_for(scene, "pr2", None)
 
@@ -485,3 +500,92 @@ def test_a_robot_does_not_give_way_standing_where_the_other_is_going() -> None:
         wait_for(scene, "lh", "pr2")
         assert not yields_to(scene, "pr2", "lh")  # it drives round instead of waiting on
         wait_for(scene, "lh", None)
+
+
+def _along_x(scene: Scene, robot_id: str, y: float, vx: float) -> Callable[[float], list[Pose]]:
+    """The way ahead of a robot driven by hand along y = ``y`` at ``vx`` [m/s], as its
+    navigation would announce it (:func:`robots.sim.base.obstacles.going_along`)."""
+
+    def way(ahead_m: float) -> list[Pose]:
+        x = float(scene.base_pose(robot_id).position[0])
+        step = math.copysign(0.15, vx)
+        yaw = 0.0 if vx > 0 else math.pi
+        n = int(ahead_m / 0.15) + 1
+        return [Pose.from_xyz_yaw(x + step * k, y, 0.0, yaw) for k in range(n)]
+
+    return way
+
+
+@pytest.mark.sim
+def test_a_robot_giving_way_to_one_that_comes_head_on_drives_round_its_way() -> None:
+    # In an empty hall the PR2 drives along y = 4; the Little Helper ("lh", the lesser id: it
+    # has the way) comes head on along that line at 0.5 m/s (moved by hand, announcing its
+    # way). Waiting would stand in its way (it would stop, stand and drive round: on a
+    # generated floor of four robots, seed 12, a PR2 waited 8 s so): the PR2 drives on round
+    # its way, without a wait, and keeps clear of it.
+    from worlds import add_robot
+
+    from robots.sim.base.obstacles import going_along
+
+    world = World("hall")
+    world.floor = (10.0, 8.0)
+    add_robot(world, "pr2", "pr2", Pose.from_xyz_yaw(1.5, 4.0, 0.0, 0.0))
+    add_robot(world, "lh", "little_helper", Pose.from_xyz_yaw(9.0, 7.0, 0.0, math.pi))
+    scene = build_scene(world)
+    gaps: list[float] = []
+    start: list[float] = []
+
+    def come(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if data.time < 0.5:
+            return
+        if not start:
+            start.append(data.time)
+        x = max(7.0 - 0.5 * (data.time - start[0]), 0.8)
+        _move_base(scene, "lh", x, 4.0)
+        scene.data.qpos[scene.robot("lh").base_qpos[2]] = math.pi
+        scene.data.qvel[scene.robot("lh").base_dof[0]] = -0.5 if x > 0.8 else 0.0
+        gaps.append(scene.base_pose("pr2").distance(scene.base_pose("lh")))
+
+    going_along(scene, "lh", _along_x(scene, "lh", 4.0, -0.5))
+    try:
+        trace = _trace(scene, "pr2", Pose.from_xyz_yaw(8.5, 4.0, 0.0, 0.0), on_step=come)
+    finally:
+        going_along(scene, "lh", None)
+    assert trace.result is not None and trace.result.status is NavStatus.ARRIVED, trace.result
+    assert SHORTCUT in trace.order and WAIT not in trace.order, trace.order
+    assert min(gaps) > 0.9  # the two bases' centres; they touch below about 0.7 m
+
+
+@pytest.mark.sim
+def test_a_robot_that_stopped_right_beside_another_may_depart_away_or_along_but_not_nearer() -> (
+    None
+):
+    # The PR2 stands 3 cm beside the Little Helper's flank (inside the 5 cm the watch keeps):
+    # a departure leg along the flank, or away from it, is free; one towards the PR2 is not,
+    # nor one that turns in place first (its corners sweep out of its flanks), nor any way that
+    # is no departure (on a generated floor of six robots, seed 25, two robots each stood within
+    # 5 cm of the other: each way out was "in the way", and neither could move; on seed 21 one
+    # drove on mid-route that close to another, and touched it)
+    from robots.sim.base.drive import WATCH_MARGIN
+    from robots.sim.base.obstacles import first_in_way
+
+    scene = build_scene(two_robot_world())
+    half_lh = scene.robot("lh").profile.footprint[1] / 2
+    half_pr2 = scene.robot("pr2").profile.footprint[1] / 2
+    _move_base(scene, "pr2", 1.5, 5.0 + half_lh + 0.03 + half_pr2)
+    mujoco.mj_forward(scene.model, scene.data)
+
+    def way(dx: float, dy: float) -> list[Pose]:
+        return [Pose.from_xyz_yaw(1.5 + dx * k, 5.0 + dy * k, 0.0, 0.0) for k in range(8)]
+
+    def in_way(poses: list[Pose], departing: bool = True) -> str | None:
+        hit = first_in_way(scene, "lh", poses, WATCH_MARGIN, departing=departing)
+        return None if hit is None else hit[0]
+
+    assert in_way(way(0.15, 0.0)) is None  # along
+    assert in_way(way(0.0, -0.05)) is None  # away
+    assert in_way(way(0.0, 0.02)) == "pr2"  # nearer
+    assert in_way(way(0.15, 0.0), departing=False) == "pr2"  # along, but no departure
+    # away, but turned in place first: its corners sweep through where the PR2 stands
+    turned = [Pose.from_xyz_yaw(1.5, 5.0 - 0.15 * k, 0.0, -math.pi / 2) for k in range(3, 10)]
+    assert in_way([Pose.from_xyz_yaw(1.5, 5.0, 0.0, 0.0), *turned]) == "pr2"

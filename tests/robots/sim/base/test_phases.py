@@ -1,5 +1,6 @@
 """Navigation's transitions: a robot in the way is waited for, then driven round (within the
-budget); a way that clears lets the route go on; a shorter way is taken on the way; the legs
+budget); a way that clears lets the route go on; a shorter way is taken on the way, and so is a
+way round the way of a robot coming head on (within the budget, else it is waited for); the legs
 done, the base settles and is done; anything that halts the base ends the navigation."""
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import pytest
 from domain.errors import SkillplanError
 from robots.sim.base.phases import Event, Limits, Phase, Used, transition
 
-LIMITS = Limits(waits=4, reroutes=2, shortcuts=4, retries=2)
+LIMITS = Limits(waits=4, reroutes=2, shortcuts=4, retries=2, sidesteps=2)
 NONE_USED = Used()
 
 
@@ -51,6 +52,17 @@ def test_after_the_last_reroute_a_robot_that_stays_in_the_way_fails_the_navigati
     assert _run(Phase.WAIT, Event.STANDS_STILL, used=spent)[0] == [Phase.FAILED]
     spent = Used(waits=LIMITS.waits, reroutes=LIMITS.reroutes)
     assert _run(Phase.DRIVE, Event.ROBOT_IN_WAY, used=spent)[0] == [Phase.FAILED]
+
+
+def test_a_way_round_the_way_of_a_robot_coming_head_on_is_taken_on_the_move() -> None:
+    phases, used = _run(Phase.DRIVE, Event.SIDESTEP, Event.TAKEN)
+    assert phases == [Phase.SHORTCUT, Phase.DRIVE]  # not at rest: it drives on
+    assert used == Used(sidesteps=1)
+
+
+def test_after_the_last_sidestep_a_robot_coming_head_on_is_waited_for() -> None:
+    spent = Used(sidesteps=LIMITS.sidesteps)
+    assert _run(Phase.DRIVE, Event.SIDESTEP, used=spent)[0] == [Phase.WAIT]
 
 
 def test_no_route_round_it_fails_the_navigation() -> None:
