@@ -14,6 +14,7 @@ import itertools
 import math
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import TypeVar
 
 import numpy as np
 
@@ -21,6 +22,7 @@ from domain.world.pose import Pose
 from robots.sim.world.scene import Scene
 from skills.floor import FloorMap, Rect, footprint_points, static_rects
 
+T = TypeVar("T")
 FLOOR_OBJECT_Z = 0.4  # an object whose centre is lower than this [m] lies on the floor
 MOVING = 0.05  # [m/s] a robot slower than this is standing (its footprint is watched as is)
 BESIDE_GOAL_M = 0.3  # [m] a robot this near another's goal does not stop there to let it by
@@ -76,13 +78,7 @@ def going_along(scene: Scene, robot_id: str, way: Callable[[float], list[Pose]] 
     """``robot_id`` drives along the way that ``way(ahead)`` gives: its base poses over the
     next ``ahead`` [m] from where it is, none when it is not driving a route now (None: it
     drives no way now)."""
-    ways = _WAYS.setdefault(id(scene), {})
-    if way is None:
-        ways.pop(robot_id, None)
-    else:
-        ways[robot_id] = way
-    if not ways:
-        _WAYS.pop(id(scene), None)
+    _mark(_WAYS, scene, robot_id, way)
 
 
 def way_of(scene: Scene, robot_id: str, ahead: float) -> list[Pose]:
@@ -96,27 +92,21 @@ def stands_in_way(scene: Scene, robot_id: str, other: str, way: list[Pose], marg
     """Whether ``robot_id``'s footprint where it stands comes within ``margin`` [m] of the
     footprint of ``other`` at any of ``way`` (its base poses ahead): waiting here, it would
     stand in ``other``'s way."""
-    fx, fy = scene.robot(other).profile.footprint
+    footprint = scene.robot(other).profile.footprint
     mine = _rect_points(_robot_rect(scene, robot_id))
-    for pose in way:
-        there = Rect(other, pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
-        if float(np.min(there.distance(mine))) < margin:
-            return True
-    return False
+    return any(
+        float(np.min(Rect.of_base(other, p, footprint).distance(mine))) < margin for p in way
+    )
 
 
 def way_rects(scene: Scene, robot_id: str, other: str, way: list[Pose], clear: float) -> list[Rect]:
     """The footprints of ``other`` along ``way`` (its base poses ahead) as obstacles for
     ``robot_id``'s route, but those within ``clear`` [m] of where ``robot_id`` stands: a route
     round them sets out from here and keeps out of the rest of ``other``'s way."""
-    fx, fy = scene.robot(other).profile.footprint
+    footprint = scene.robot(other).profile.footprint
     here = scene.base_pose(robot_id).t[None, :2]
-    out = []
-    for k, pose in enumerate(way):
-        r = Rect(f"{other}@{k}", pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
-        if float(r.distance(here)[0]) >= clear:
-            out.append(r)
-    return out
+    rects = (Rect.of_base(f"{other}@{k}", p, footprint) for k, p in enumerate(way))
+    return [r for r in rects if float(r.distance(here)[0]) >= clear]
 
 
 _WAITS: dict[int, dict[str, str]] = {}  # per scene (its id): robot -> the robot it waits for
@@ -134,12 +124,13 @@ def drives_round(scene: Scene, robot_id: str, other: str | None) -> None:
     _mark(_ROUNDS, scene, robot_id, other)
 
 
-def _mark(table: dict[int, dict[str, str]], scene: Scene, robot_id: str, other: str | None) -> None:
+def _mark(table: dict[int, dict[str, T]], scene: Scene, robot_id: str, value: T | None) -> None:
+    """Set (or, None, clear) ``robot_id``'s entry of ``table`` for ``scene``."""
     marks = table.setdefault(id(scene), {})
-    if other is None:
+    if value is None:
         marks.pop(robot_id, None)
     else:
-        marks[robot_id] = other
+        marks[robot_id] = value
     if not marks:
         table.pop(id(scene), None)
 
@@ -208,26 +199,26 @@ def first_in_way(
     floor of six robots, seed 25); anywhere else, driving on so close touched (seed 21). Where
     the heading turns from one pose to the next, the footprint turning in place is checked too
     (:func:`_with_turns`: a Little Helper's corners sweep out of its flanks as it turns)."""
-    fx, fy = scene.robot(robot_id).profile.footprint
+    footprint = scene.robot(robot_id).profile.footprint
     things = [(r, _rect_points(r)) for r in unmapped_rects(scene, robot_id)]
     poses = _with_turns(poses)
     gaps = np.array(
         [
-            [float(np.min(_base_rect(robot_id, pose, fx, fy).distance(pts))) for _, pts in things]
-            for pose in poses
+            [float(np.min(Rect.of_base(robot_id, p, footprint).distance(pts))) for _, pts in things]
+            for p in poses
         ]
     ).reshape(len(poses), len(things))
     if not gaps.size:
         return None
     start = gaps[0]
-    standing = np.array([not _moving(scene, r.name) for r, _ in things], dtype=bool)
-    beside = (start < margin) & standing & departing
-    hit = np.where(beside, gaps < start - NEARER_M, gaps < margin)
-    for k in range(len(poses)):
-        for j in np.flatnonzero(hit[k]):
-            r = things[int(j)][0]
-            return r.name, (r.x, r.y)
-    return None
+    beside = (start < margin) & departing
+    if beside.any():
+        beside &= np.array([not _moving(scene, r.name) for r, _ in things], dtype=bool)
+    hits = np.argwhere(np.where(beside, gaps < start - NEARER_M, gaps < margin))
+    if not len(hits):
+        return None
+    r = things[int(hits[0][1])][0]  # the first pose's first thing (row-major)
+    return r.name, (r.x, r.y)
 
 
 def _moving(scene: Scene, name: str) -> bool:
@@ -250,10 +241,6 @@ def _with_turns(poses: list[Pose], step: float = math.radians(10.0)) -> list[Pos
         out += [Pose.from_xyz_yaw(x, y, 0.0, a.yaw + turn * k / (n + 1)) for k in range(1, n + 1)]
         out.append(b)
     return out
-
-
-def _base_rect(robot_id: str, pose: Pose, fx: float, fy: float) -> Rect:
-    return Rect(robot_id, pose.position[0], pose.position[1], pose.yaw, fx / 2, fy / 2)
 
 
 def crossing(
