@@ -9,7 +9,7 @@ planner never builds one: robots.sim.base.routes.MapRoutes drives the navigation
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Protocol
 
 from domain.errors import BadInputError
@@ -67,6 +67,11 @@ class SkillDurations:
             )
         value = getattr(self, name)
         return float(getattr(self, _AS[name]) if value is None else value)
+
+    def with_figure(self, name: str, seconds: float) -> SkillDurations:
+        """These figures with ``name`` set to ``seconds`` [s] (a measurement's what-if)."""
+        self.figure(name)  # a known figure, or BadInputError
+        return replace(self, **{name: seconds})  # type: ignore[arg-type]
 
 
 _AS = {"start_extra_s": "drive_extra_s", "pick_platform_s": "pick_s", "place_platform_s": "place_s"}

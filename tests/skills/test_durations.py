@@ -124,6 +124,15 @@ def test_a_park_costs_the_longest_drive_on_top_in_cost_optimal_search() -> None:
 def test_an_unknown_figure_names_the_known_ones() -> None:
     with pytest.raises(BadInputError, match="pick_s"):
         PROFILES["pr2"].skill.durations.figure("lunch_s")
+    with pytest.raises(BadInputError, match="pick_s"):
+        PROFILES["pr2"].skill.durations.with_figure("lunch_s", 1.0)
+
+
+def test_setting_a_figure_changes_that_one_only() -> None:
+    durations = SkillDurations(8.0, 9.0, 1.0, "assumed")
+    longer = durations.with_figure("start_extra_s", 3.0)
+    assert longer.figure("start_extra_s") == 3.0 and longer.figure("drive_extra_s") == 1.0
+    assert durations.figure("start_extra_s") == 1.0  # unmeasured: as drive_extra_s
 
 
 class _Unmodelled(Skill):

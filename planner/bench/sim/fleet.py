@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from planner.bench.results import write_rows
+from planner.bench.sim.figures import Sample
 
 SIZES = (4, 6)  # robots per floor, by default
 
@@ -53,6 +54,7 @@ class SimFleetRow:
     wall_s: float
     goal: str
     message: str = ""
+    figures: tuple[Sample, ...] = ()  # the duration figures measured (planner/bench/sim/figures)
 
     @property
     def ratio(self) -> float:
@@ -88,10 +90,11 @@ def _row(f: SimFloor, goals: int, status: str, wall: float, goal: str, msg: str)
 
 def _floor(f: SimFloor, out_dir: str | None, start: float) -> SimFleetRow:
     from domain.goals.parse import parse_goal
+    from planner.bench.sim.figures import samples
     from planner.bench.sim.layouts import audit, one_robot_feasible
     from planner.execution.backends import BackendOptions, make_backend
     from planner.execution.executor import Executor
-    from planner.execution.session import MODELS, SKILL_PROFILES
+    from planner.execution.session import MODELS, ROUTES, SKILL_PROFILES
     from scenarios.layouts import Rejected, to_toml
     from scenarios.warehouse import floor_goals, warehouse
     from skills.faults import FaultPlan
@@ -137,6 +140,7 @@ def _floor(f: SimFloor, out_dir: str | None, start: float) -> SimFleetRow:
         time.perf_counter() - start,
         goal,
         result.message if not result.ok else "",
+        tuple(samples(layout.world, result, ROUTES, SKILL_PROFILES)),
     )
 
 
@@ -210,6 +214,13 @@ def format_table(rows: Sequence[SimFleetRow]) -> str:
         ]
     lines += [f"not reached: seed {r.seed} ({r.robots} robots): {r.message}" for r in rows
               if not r.reached and r.message]  # fmt: skip
+    measured = [x for r in rows for x in r.figures]
+    if measured:
+        from planner.bench.sim.figures import format_figures
+        from planner.execution.session import SKILL_PROFILES
+
+        lines += ["", "duration figures as the steps took them:"]
+        lines += format_figures(measured, SKILL_PROFILES)
     return "\n".join(lines)
 
 
@@ -217,5 +228,8 @@ def write(rows: Sequence[SimFleetRow], out: Path) -> list[Path]:
     """results.csv and results.json (a row per floor, with exec/planned), each written whole or
     not at all (the bench writes the floors run so far after each one)."""
     data = [{**asdict(r), "exec_over_planned": r.ratio} for r in rows]
-    rounded = [{k: round(v, 3) if isinstance(v, float) else v for k, v in d.items()} for d in data]
+    rounded = [
+        {k: round(v, 3) if isinstance(v, float) else v for k, v in d.items() if k != "figures"}
+        for d in data
+    ]
     return write_rows(data, out, rounded)
