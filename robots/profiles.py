@@ -73,7 +73,10 @@ class BaseLimits:
     yaw_accel: float
 
 
-MEASURED_BY = "skillplan bench trials --trials 6 --jobs 1"
+MEASURED_BY = (
+    "skillplan bench fleet --backend sim --robots 2 --seeds 16 --first-seed 100; "
+    "--robots 4 --seeds 8 --first-seed 100 (the duration figures table, pooled)"
+)
 
 
 @dataclass(frozen=True)
@@ -247,18 +250,18 @@ PR2 = SimProfile(
         finger_length=0.08,
         grip_force=_PR2_GRIP_N,
         turn_radius=0.56,  # the elbow, 0.1 m beyond the footprint's corners (tests/robots)
-        # sim medians over pr2-tabletop and pr2-rotor-cap (10 calls each; the "robot model"
-        # table of MEASURED_BY, re-run in session 5 with --jobs 2, sim seconds being the same:
-        # 7.33 s and 8.22 s; 6.95 s and 7.80 s as measured in session 4, 7.36 s and 8.15 s on
-        # b0b1d6c before session 5's clear way in): pick 7.33 s, place 8.22 s; drive extra over
-        # the route estimate 2.52 s from a station (10 drives; 2.80 s in session 5), 1.74 s from
-        # the start (4). leave_s: 9.4 s from assembly on factory_trio's bundled goal, 9.7 s on
-        # factory_small's (bench makespan --backend sim --bundled-only), 1 m from the dock.
-        # Pick and place re-measured with the pick's look from the arm's home (session 6): the
-        # medians of 34 picks and 33 places on 12 generated floors (the steps JSON of `skillplan
-        # bench fleet --backend sim --robots 4,6 --seeds 3 --out DIR`, seeds 0-2, and of seeds
-        # 3-5 by planner.bench.sim.fleet.floors(first=3), on 1a41a58): pick 7.67 s, place 8.46 s
-        durations=SkillDurations(7.67, 8.46, 2.5, MEASURED_BY, leave_s=9.5, start_extra_s=1.75),
+        # The means over 24 generated floors no bench table has (`skillplan bench fleet
+        # --backend sim --robots 2 --seeds 16 --first-seed 100` and `--robots 4 --seeds 8
+        # --first-seed 100`: its duration figures table, pooled; on a67847a): pick 8.34 s, place
+        # 8.70 s (37 calls each); drive extra over the route estimate 5.74 s from a station (37;
+        # the arm's fold holding the part, each segment of its path timed from rest to rest),
+        # 2.74 s from the start (32). Means, not medians: a plan adds the durations along each
+        # robot's chain, and the figures are skewed (medians 7.63, 8.90, 4.79 and 1.85 s; the
+        # medians before, of the bundled scenarios and of the floors of seeds 0-5, had 4 and
+        # 6 robots' floors run 9% over their plans on average). leave_s: 9.4 s from assembly on
+        # factory_trio's bundled goal, 9.7 s on factory_small's (bench makespan --backend sim
+        # --bundled-only), 1 m from the dock.
+        durations=SkillDurations(8.35, 8.7, 5.75, MEASURED_BY, leave_s=9.5, start_extra_s=2.75),
     ),
     mjcf="pr2.xml",
     footprint=_PR2_REACH.footprint,
@@ -345,25 +348,21 @@ LITTLE_HELPER = SimProfile(
         finger_length=0.078,
         grip_force=_LH_GRIP_N,
         turn_radius=0.70,  # the footprint's corners: the folded arm stays inside (tests/robots)
-        # sim medians over lh-rotor-cap and lh-factory (the "robot model" table of MEASURED_BY):
-        # pick 7.22 s, place 10.01 s (24 calls each, from or onto a table or the platform); drive
-        # extra over the route estimate 2.50 s from a station, 1.92 s from the start (12 drives
-        # each).
-        # leave_s: 9.2 / 9.4 s from warehouse and press on factory_trio's bundled goal (bench
-        # makespan --backend sim --bundled-only), 1 m from the dock.
-        # Per surface (session 6; the medians of 27 calls each on the same 12 generated floors
-        # as the PR2's, on 1a41a58): pick from a table 6.80 s,
-        # from the platform 8.49 s (the arm reaches back over the base); place onto a table
-        # 10.78 s, onto the platform 10.13 s
+        # The means over the same 24 generated floors as the PR2's (27 calls each): pick 7.04 s
+        # from a table, 8.75 s from its platform (the arm reaches back over the base); place
+        # 11.32 s onto a table, 10.18 s onto its platform; drive extra over the route estimate
+        # 4.95 s from a station (the arm's fold), 1.66 s from the start. leave_s: 9.2 / 9.4 s
+        # from warehouse and press on factory_trio's bundled goal (bench makespan --backend sim
+        # --bundled-only), 1 m from the dock.
         durations=SkillDurations(
-            6.8,
-            10.8,
-            2.5,
+            7.05,
+            11.3,
+            4.95,
             MEASURED_BY,
             leave_s=9.3,
-            start_extra_s=1.9,
-            pick_platform_s=8.5,
-            place_platform_s=10.1,
+            start_extra_s=1.65,
+            pick_platform_s=8.75,
+            place_platform_s=10.2,
         ),
     ),
     mjcf="little_helper.xml",

@@ -35,14 +35,16 @@ class RouteModel(Protocol):
 @dataclass(frozen=True)
 class SkillDurations:
     """Measured simulated seconds of a robot's skills, the data behind plan durations (action
-    costs): median ``pick_s`` / ``place_s`` [s] per call from or onto a table, and
+    costs): the mean ``pick_s`` / ``place_s`` [s] per call from or onto a table, and
     ``pick_platform_s`` / ``place_platform_s`` from or onto the robot's own platform (None: as
     from or onto a table); ``drive_extra_s`` [s] that a drive from a station takes beyond its route estimate
     (mostly the arm's move from where it worked into the transport posture before the base
     moves), ``start_extra_s`` [s] the same for a drive from off any station (the arm from its
     home or transport posture); ``leave_s`` [s] from the start of a drive until the robot is 1 m
     from the dock it leaves (the arm to transport, backing out, turning). ``measured_by``: the
-    command."""
+    command (`skillplan bench fleet --backend sim` measures each figure as its steps took it:
+    planner/bench/sim/figures.py). Means, not medians: a plan adds the durations along each
+    robot's chain of steps, and a skewed figure's median under-estimates the sum."""
 
     pick_s: float
     place_s: float

@@ -84,7 +84,7 @@ class Pick(Skill):
     pre_checks = (OBJECT_WITHIN_REACH,)
 
     def duration_s(self, t: Timing) -> float:
-        """The robot's measured median ``pick_s`` [s] from a table, ``pick_platform_s`` from its
+        """The robot's measured mean ``pick_s`` [s] from a table, ``pick_platform_s`` from its
         platform (a surface the robot carries)."""
         return t.profile.durations.figure("pick_platform_s" if t.on_platform() else "pick_s")
 

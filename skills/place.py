@@ -82,7 +82,7 @@ class Place(Skill):
     post_checks = (OBJECT_AT_LOCATION, GRIPPER_AWAY)
 
     def duration_s(self, t: Timing) -> float:
-        """The robot's measured median ``place_s`` [s] onto a table, ``place_platform_s`` onto
+        """The robot's measured mean ``place_s`` [s] onto a table, ``place_platform_s`` onto
         its platform (a surface the robot carries)."""
         return t.profile.durations.figure("place_platform_s" if t.on_platform() else "place_s")
 

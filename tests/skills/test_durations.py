@@ -49,7 +49,7 @@ def test_every_planned_skill_has_a_model_on_measured_figures() -> None:
 
 @pytest.mark.parametrize("model", sorted(PROFILES))
 @pytest.mark.parametrize("skill", ["pick", "place"])
-def test_pick_and_place_take_the_measured_median(skill: str, model: str) -> None:
+def test_pick_and_place_take_the_measured_mean(skill: str, model: str) -> None:
     world = open_session("factory_small").world
     robot = next(r.id for r in world.robots.values() if r.model == model)
     prof = PROFILES[model].skill
@@ -59,7 +59,7 @@ def test_pick_and_place_take_the_measured_median(skill: str, model: str) -> None
 
 
 @pytest.mark.parametrize("skill", ["pick", "place"])
-def test_pick_and_place_on_a_platform_take_the_platforms_median(skill: str) -> None:
+def test_pick_and_place_on_a_platform_take_the_platforms_mean(skill: str) -> None:
     """The Little Helper's arm reaches back over its base to its platform: measured apart."""
     world = open_session("factory_small").world
     robot = next(r for r in world.robots.values() if r.model == "little_helper")
