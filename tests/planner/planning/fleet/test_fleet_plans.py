@@ -36,16 +36,17 @@ def test_no_robot_parks_at_the_end_when_no_one_needs_its_station(goal: str) -> N
 
 
 def test_most_robots_work_when_the_neighbourhoods_leave_many_idle() -> None:
-    # bench fleet's 10 robots / 12 goals, seed 5: the neighbourhoods stop with seven robots at
-    # work (three Little Helpers idle, five PR2s with two transports each, 120.3 s); the wide
-    # neighbourhood gives one of them a PR2's transport within that makespan
+    # bench fleet's 10 robots / 12 goals, seed 5: the neighbourhoods stopped with seven robots
+    # at work (three Little Helpers idle, five PR2s with two transports each; 120.3 s with the
+    # duration figures before 7a1c22a); the wide neighbourhood gives one of them a PR2's
+    # transport within that makespan
     from planner.bench.fleet import Floor, floor_world
 
     world, goal = floor_world(Floor(10, 12, 5))
     res = plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner="auto")
     assert res.solved and res.schedule is not None and res.bound_s is not None
     assert len({c.binding["robot"] for c in res.calls}) >= 8
-    assert res.schedule.makespan_s <= 120.3 + 1e-6
+    assert res.schedule.makespan_s <= 1.25 * res.bound_s
 
 
 def test_a_search_still_gaining_goes_on_within_its_work_budget() -> None:
