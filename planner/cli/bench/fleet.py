@@ -13,8 +13,11 @@ With --backend sim: warehouse floors that MuJoCo can run (scenarios/warehouse.py
 stations along an aisle, 4 and 6 robots by default, one "part on table" goal per robot), each
 run by the executor in the physics as `skillplan run` does; per floor whether every goal was
 reached, planned and executed makespan, robot-robot contacts, objects lost, replans and wall
-time (planner/bench/sim/fleet.py); results.csv, results.json, and per floor its scenario file
-(floor-rN-sS.toml) and its steps planned and executed (floor-rN-sS.json) in --out."""
+time (planner/bench/sim/fleet.py); under the table, each robot model's duration figures as the
+floors' steps took them (calls, mean and median against the profile's value:
+planner/bench/sim/figures.py); results.csv, results.json (with each floor's figures), and per
+floor its scenario file (floor-rN-sS.toml) and its steps planned and executed (floor-rN-sS.json)
+in --out."""
 
 from __future__ import annotations
 
