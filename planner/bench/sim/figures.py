@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import statistics
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import fields, replace
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -58,9 +58,9 @@ def samples(
         call = step.result.call
         skill = SKILLS.get(call.skill)
         robot = str(call.binding.get("robot", ""))
-        if step.start_s is None or step.end_s is None:
+        if step.start_s is None or step.end_s is None or skill is None or not step.result.ok:
             continue
-        if not step.result.ok or skill is None or robot not in world.robots:
+        if robot not in world.robots:
             continue
         model = world.robot(robot).model
         if model not in base:
@@ -99,6 +99,8 @@ def _rests_on(
 
 def format_figures(measured: Sequence[Sample], profiles: Mapping[str, RobotProfile]) -> list[str]:
     """Per robot model and figure: the profile's value, the calls, their mean and median."""
+    from skills.durations import FIGURES
+
     per: dict[tuple[str, str], list[float]] = {}
     for model, figure, seconds in measured:
         per.setdefault((model, figure), []).append(seconds)
@@ -106,8 +108,9 @@ def format_figures(measured: Sequence[Sample], profiles: Mapping[str, RobotProfi
         f"{'robot model':<14} {'figure':<17} {'profile [s]':>11} {'calls':>5} "
         f"{'mean [s]':>8} {'median [s]':>10}"
     ]
-    order = {f.name: k for k, f in enumerate(fields(type(next(iter(profiles.values())).durations)))}
-    for (model, figure), xs in sorted(per.items(), key=lambda kv: (kv[0][0], order[kv[0][1]])):
+    for (model, figure), xs in sorted(
+        per.items(), key=lambda kv: (kv[0][0], FIGURES.index(kv[0][1]))
+    ):
         value = profiles[model].durations.figure(figure)
         lines.append(
             f"{model:<14} {figure:<17} {value:>11.2f} {len(xs):>5} {statistics.mean(xs):>8.2f} "
