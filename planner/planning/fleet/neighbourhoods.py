@@ -22,6 +22,17 @@ makespan alone; then the ends) reached 18/20, each arm plans the other misses, b
 time: this machine's two cores run two solves at 1.35x the speed of one (each solve's CPU time
 1.2 -> 1.8 s beside the other), so one arm is the default; ``aims`` chooses others.
 
+One arm keeps the other core busy by **solving ahead** (:data:`AHEAD`, :class:`_Run`): while
+the solver works on the neighbourhood the arm drew, the other core solves the one the arm would
+draw next should this one gain nothing (drawn on a copy of the arm), and the arm takes that
+result when it does draw it on that solution with that work limit; any other is stopped. Each
+model is built in the calling thread and solved in the pool (the solver releases the
+interpreter; two builds at once in the pool took turns on it). The same model, hint and work
+limit give the same result, so the search and its plan are those of one neighbourhood at a
+time: side by side on the dumped fleets of bench fleet's sizes, seeds 0-9 (40 floors, 2.5 s),
+the same 40 plans in 0.84x the wall time (1.25x the CPU time: the neighbourhoods that gained
+throw away the one solved after them, a quarter of them).
+
 An arm's course: first (``first`` rounds) the robot that finishes
 last and :data:`LNS_FREE` others drawn by the arm's seed. Once :data:`SHARED_AFTER`
 neighbourhoods in a row gained nothing, and once per solution, the robots that share a station
@@ -58,8 +69,9 @@ its work counted as the first time's.
 from __future__ import annotations
 
 import random
+import threading
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from functools import partial
 from typing import Literal
@@ -67,7 +79,7 @@ from typing import Literal
 from ortools.sat.python import cp_model
 
 from domain.predicates import OFF_STATION
-from planner.planning.fleet.formulation import build, keep_order, keep_sequence, units
+from planner.planning.fleet.formulation import Vars, build, keep_order, keep_sequence, units
 from planner.planning.fleet.problem import Fleet, Solution, SolveStatus
 from planner.planning.fleet.reading import busy_s, hint_times, read
 from planner.planning.fleet.solver import BACKSTOP, SEED, make_solver
@@ -107,6 +119,9 @@ MOVE_WORK = 2.0  # a transports' neighbourhood's work limit, in neighbourhoods o
 MOVED_MOST = 8  # others' transports a transports' neighbourhood frees at most: one that gained
 # nothing within SOLVED of its work limit (solved to optimality: nothing better among those
 # transports) makes the arm's next one free one more; a gain: MOVED again
+
+
+AHEAD = True  # one arm solves its next neighbourhood ahead on the other core (see _Run)
 
 
 SOLVED = 0.5  # of a neighbourhood's work limit
@@ -212,7 +227,8 @@ def neighbourhoods(
     the arms (:data:`ARMS` unless told)."""
     arms = [_Arm(aim, sol, random.Random(SEED + i)) for i, aim in enumerate(aims or ARMS)]
     best, flat = sol, 0
-    with ThreadPoolExecutor(len(arms)) as pool:
+    ahead: _Run | None = None  # one arm: its next neighbourhood, solved ahead (see _Run)
+    with ThreadPoolExecutor(max(2, len(arms))) as pool:
         for _ in range(rounds):
             near = best.makespan_s <= (1 + NEAR) * best.bound_s
             if flat >= (FLAT_NEAR if near else FLAT) or best.makespan_s <= best.bound_s + 1e-6:
@@ -221,13 +237,21 @@ def neighbourhoods(
             if not live:
                 break
             drawn = [(a, _draw(fleet, a, first, work)) for a in live]
-            solved = list(pool.map(lambda d: _solve(fleet, d[0], d[1], h), drawn))
+            if len(arms) == 1:  # the other core solves the arm's next neighbourhood ahead
+                ((arm, d),) = drawn
+                current = _current(pool, fleet, arm, d, h, ahead)
+                ahead = _ahead(pool, fleet, arm, d, h, first, budget, work)
+                solved = [current.result()]
+            else:
+                solved = list(pool.map(lambda d: _solve(fleet, d[0], d[1], h), drawn))
             for (arm, (hood, _)), (got, used) in zip(drawn, solved, strict=True):
                 _take(fleet, arm, hood, got, used, first, budget, work)
             now = min((a.sol for a in arms), key=lambda s: _rank(fleet, s))
             flat = 0 if units(now.makespan_s) < units(best.makespan_s) else flat + 1
             if _rank(fleet, now) < _rank(fleet, best):
                 best = now
+        if ahead is not None:
+            ahead.cancel()
         return _spread(fleet, best, h, work, pool, spread)
 
 
@@ -341,11 +365,137 @@ def _solve(
     fleet: Fleet, arm: _Arm, drawn: tuple[Hood, float], h: int
 ) -> tuple[Solution | None, float]:
     hood, limit = drawn
-    if len(hood.robots) < 2 and not hood.tasks:  # one robot: nothing to exchange
-        return None, 0.0
-    if hood in arm.seen:  # the same model, hint and limit: the same (rejected) result
-        return None, arm.seen[hood]
+    known = _trivial(arm, hood)
+    if known is not None:
+        return known
     return _again(fleet, arm.sol, set(hood.robots), h, limit, arm.aim, tasks=hood.tasks)
+
+
+class _Stop:
+    """Stops a neighbourhood's solve from another thread (one solved ahead, not wanted)."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._solver: cp_model.CpSolver | None = None
+        self._stopped = False
+
+    def attach(self, solver: cp_model.CpSolver) -> bool:
+        """Whether the solve may run (False: stopped before it began)."""
+        with self._lock:
+            self._solver = solver
+            return not self._stopped
+
+    def stop(self) -> None:
+        with self._lock:
+            self._stopped = True
+            if self._solver is not None:
+                self._solver.stop_search()
+
+
+@dataclass
+class _Run:
+    """A neighbourhood's solve in the pool: with one arm, the one the arm would draw next
+    should the one it solves now gain nothing (drawn on a copy of the arm), solved on the
+    other core meanwhile, and taken when the arm draws it on that solution with that work
+    limit, so the search and its plan are those of solving one at a time (the same model,
+    hint and work limit: the same result); stopped when the arm draws another."""
+
+    sol: Solution
+    hood: Hood
+    limit: float
+    future: Future[tuple[Solution | None, float]]
+    stopper: _Stop
+
+    def fits(self, sol: Solution, drawn: tuple[Hood, float]) -> bool:
+        return sol is self.sol and drawn == (self.hood, self.limit)
+
+    def result(self) -> tuple[Solution | None, float]:
+        return self.future.result()
+
+    def cancel(self) -> None:
+        self.stopper.stop()
+        self.future.cancel()
+
+
+class _Done:
+    """A neighbourhood's result known without a solve (see :func:`_solve`)."""
+
+    def __init__(self, got: tuple[Solution | None, float]) -> None:
+        self._got = got
+
+    def result(self) -> tuple[Solution | None, float]:
+        return self._got
+
+
+def _trivial(arm: _Arm, hood: Hood) -> tuple[Solution | None, float] | None:
+    """A neighbourhood's result without a solve: one robot (nothing to exchange), or one
+    solved on this solution before (the same model, hint and limit: the same result)."""
+    if len(hood.robots) < 2 and not hood.tasks:
+        return None, 0.0
+    if hood in arm.seen:
+        return None, arm.seen[hood]
+    return None
+
+
+def _start(
+    pool: ThreadPoolExecutor, fleet: Fleet, arm: _Arm, drawn: tuple[Hood, float], h: int
+) -> _Run:
+    """The drawn neighbourhood's model, built here (the interpreter's: two builds at once
+    take turns) and solved in the pool (the solver releases the interpreter)."""
+    hood, limit = drawn
+    stopper = _Stop()
+    model = _model(fleet, arm.sol, set(hood.robots), h, limit, arm.aim, tasks=hood.tasks)
+    return _Run(arm.sol, hood, limit, pool.submit(_run, model, stopper), stopper)
+
+
+def _current(
+    pool: ThreadPoolExecutor,
+    fleet: Fleet,
+    arm: _Arm,
+    drawn: tuple[Hood, float],
+    h: int,
+    ahead: _Run | None,
+) -> _Run | _Done:
+    """The arm's drawn neighbourhood's result to come: the one solved ahead if it is that one
+    (any other is stopped), else its solve started."""
+    known = _trivial(arm, drawn[0])
+    if ahead is not None and known is None and ahead.fits(arm.sol, drawn):
+        return ahead
+    if ahead is not None:
+        ahead.cancel()
+    return _Done(known) if known is not None else _start(pool, fleet, arm, drawn, h)
+
+
+def _ahead(
+    pool: ThreadPoolExecutor,
+    fleet: Fleet,
+    arm: _Arm,
+    drawn: tuple[Hood, float],
+    h: int,
+    first: int,
+    budget: float,
+    work: float,
+) -> _Run | None:
+    """The solve of the arm's next neighbourhood should ``drawn`` gain nothing with all its
+    work limit (see :class:`_Run`), or None when there would be none to solve."""
+    if not AHEAD or arm.stopped or _trivial(arm, drawn[0]) is not None:
+        return None
+    rng = random.Random()
+    rng.setstate(arm.rng.getstate())
+    twin = replace(
+        arm,
+        rng=rng,
+        tried=set(arm.tried),
+        seen=dict(arm.seen),
+        shared=None if arm.shared is None else list(arm.shared),
+    )
+    _take(fleet, twin, drawn[0], None, drawn[1], first, budget, work)
+    if twin.stopped:
+        return None
+    nxt = _draw(fleet, twin, first, work)
+    if twin.stopped or _trivial(twin, nxt[0]) is not None:
+        return None
+    return _start(pool, fleet, twin, nxt, h)
 
 
 def _take(
@@ -439,6 +589,31 @@ def _again(
     """``sol`` with the robots ``free`` and the transports ``tasks`` solved again (see
     :class:`Hood`), minimising ``aim`` (``"spread"``: the robots left idle, then the ends; the
     makespan at most ``cap`` units), and the solver's deterministic work it took."""
+    return _run(_model(fleet, sol, free, h, work, aim, cap=cap, tasks=tasks))
+
+
+@dataclass
+class _Model:
+    """A neighbourhood's CP-SAT model (:func:`_model`), to solve (:func:`_run`)."""
+
+    model: cp_model.CpModel
+    sub: Fleet
+    v: Vars
+    keep: list[int]  # the sub-fleet's options' indices in the fleet's
+    work: float
+
+
+def _model(
+    fleet: Fleet,
+    sol: Solution,
+    free: set[str],
+    h: int,
+    work: float,
+    aim: Aim = "makespan",
+    cap: int | None = None,
+    tasks: frozenset[int] = frozenset(),
+) -> _Model:
+    """The model of :func:`_again`'s neighbourhood, ``sol`` its hint."""
     kept = {
         x.option
         for r, xs in sol.order.items()
@@ -472,18 +647,28 @@ def _again(
         if r not in free:
             mine = [x.option for x in order.get(r, ()) if sub.options[x.option].task not in tasks]
             (keep_sequence if tasks else keep_order)(model, sub, v, r, mine)
+    return _Model(model, sub, v, keep, work)
+
+
+def _run(m: _Model, stopper: _Stop | None = None) -> tuple[Solution | None, float]:
+    """The best solution of a neighbourhood's model within its work limit (None: none) and
+    the solver's deterministic work it took; ``stopper`` may stop it from another thread."""
     solver = make_solver(0.0)
-    solver.parameters.max_deterministic_time = work
+    solver.parameters.max_deterministic_time = m.work
     # the wall clock a backstop only, as long for more work (the wide neighbourhood's 0.32 took
     # 1.5 s alone and over 3 s beside two physics runs, where a flat 3 s cut it: another plan)
-    solver.parameters.max_time_in_seconds = BACKSTOP * max(1.0, work / LNS_WORK)
+    solver.parameters.max_time_in_seconds = BACKSTOP * max(1.0, m.work / LNS_WORK)
     # no probing: a neighbourhood's model is small and often solved to optimality, where the
     # probing at the root was most of the work (the same optima in 0.0003 of work, not 0.004)
     solver.parameters.cp_model_probing_level = 0
-    code = solver.solve(model)
+    if stopper is not None and not stopper.attach(solver):
+        return None, 0.0
+    code = solver.solve(m.model)
     used = solver.deterministic_time
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         return None, used
-    got = read(sub, v, solver, SolveStatus.FEASIBLE, 0.0, "makespan")
-    back = {r: tuple(replace(x, option=keep[x.option]) for x in xs) for r, xs in got.order.items()}
+    got = read(m.sub, m.v, solver, SolveStatus.FEASIBLE, 0.0, "makespan")
+    back = {
+        r: tuple(replace(x, option=m.keep[x.option]) for x in xs) for r, xs in got.order.items()
+    }
     return replace(got, order=back), used

@@ -5,6 +5,7 @@ worse than its hint, one robot per station, a transport under way is its robot's
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import replace
 
 import pytest
@@ -357,6 +358,19 @@ def test_the_robots_that_share_the_last_robots_stations_are_solved_again_togethe
     assert neighbourhoods.shared_stations(fleet, sol, "d") == [frozenset("ad")]
 
 
+def _solved_by(
+    monkeypatch: pytest.MonkeyPatch, again: Callable[..., tuple[Solution | None, float]]
+) -> None:
+    """The search's neighbourhoods solved by ``again`` (fleet, solution, robots freed, horizon,
+    work limit, aim, ``tasks=`` the transports freed), not by CP-SAT."""
+    monkeypatch.setattr(neighbourhoods, "_model", lambda *a, **k: (a, k))
+    monkeypatch.setattr(
+        neighbourhoods,
+        "_run",
+        lambda m, stopper=None: again(*m[0], **{k: v for k, v in m[1].items() if k != "cap"}),
+    )
+
+
 def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
@@ -398,12 +412,49 @@ def test_the_search_ends_sooner_without_a_gain_once_near_the_bound(
     fleet = replace(_fleet([("s0", "s1"), ("s2", "s3")]), robots=("a", "b", "c"))
     taken: list[object] = []
     take = neighbourhoods._take
-    monkeypatch.setattr(neighbourhoods, "_again", lambda *a, **k: (None, 0.001))
+    _solved_by(monkeypatch, lambda *a, **k: (None, 0.001))
+    monkeypatch.setattr(neighbourhoods, "AHEAD", False)  # only the arm's own neighbourhoods
     monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
     monkeypatch.setattr(neighbourhoods, "_take", lambda *a: (taken.append(a), take(*a))[1])
     sol = Solution(SolveStatus.FEASIBLE, {}, makespan_s, makespan_s, 10.0, makespan_s)
     assert neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0) == sol
     assert len(taken) == rounds
+
+
+def test_solving_ahead_gives_the_search_of_one_neighbourhood_at_a_time(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # one arm; a neighbourhood that frees b gains 1 s while the makespan is above 25 s, the
+    # rest gain nothing: with the next neighbourhood solved ahead (on the guess that the one
+    # under way gains nothing) the search ends with the same solution, and no neighbourhood of
+    # a solution is solved twice
+    fleet = replace(_fleet([("s0", "s1"), ("s2", "s3")]), robots=("a", "b", "c", "d"))
+    sol = Solution(SolveStatus.FEASIBLE, {}, 30.0, 30.0, 0.0, 10.0)
+    asked: list[tuple[float, frozenset[str], frozenset[int]]] = []
+
+    def again(
+        fleet: Fleet,
+        cur: Solution,
+        free: set[str],
+        h: int,
+        work: float,
+        aim: str,
+        tasks: frozenset[int] = frozenset(),
+    ) -> tuple[Solution | None, float]:
+        asked.append((cur.makespan_s, frozenset(free), tasks))
+        if "b" in free and cur.makespan_s > 25.0:
+            return replace(cur, makespan_s=cur.makespan_s - 1.0), 0.005
+        return None, 0.01
+
+    _solved_by(monkeypatch, again)
+    monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
+    got = {}
+    for ahead in (False, True):
+        monkeypatch.setattr(neighbourhoods, "AHEAD", ahead)
+        asked.clear()
+        got[ahead] = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0, spread=0)
+        assert len(asked) == len(set(asked))
+    assert got[True] == got[False] and got[True].makespan_s == 25.0
 
 
 @pytest.mark.parametrize("finder", ["makespan", "ends"])

@@ -1,7 +1,8 @@
 """The fleet model's plans: no step that no goal or robot needs (factory_small), most of a
 fleet at work where its neighbourhoods alone left many robots idle, an object addressed to a
 robot moved by it alone, a chain learned by a robot alone no fleet's chain, and a search that
-still gains is not cut short by its work budget (generated floors)."""
+still gains is not cut short by its work budget, and solving neighbourhoods ahead changes no
+plan (generated floors)."""
 
 from __future__ import annotations
 
@@ -95,3 +96,21 @@ def test_a_chain_learned_by_a_robot_alone_leaves_a_fleet_its_way_off_a_station()
     robot = sorted(world.robots)[0]
     chain = chains.chain_for(world, SKILL_PROFILES, robot, todo, 0)
     assert chain is not None and chain.park is not None
+
+
+def test_solving_the_next_neighbourhood_ahead_leaves_the_plan_as_it_was(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # 8 robots / 12 goals, seed 2 (a bench fleet floor): the same model, hint and work limit
+    # give the same result on either core, so the plan is that of one neighbourhood at a time
+    from planner.bench.fleet import Floor, floor_world
+    from planner.planning.fleet import neighbourhoods
+
+    world, goal = floor_world(Floor(8, 12, 2))
+    plans = {}
+    for ahead in (False, True):
+        monkeypatch.setattr(neighbourhoods, "AHEAD", ahead)
+        res = plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner="auto")
+        assert res.solved and res.schedule is not None
+        plans[ahead] = (res.calls, res.schedule.makespan_s)
+    assert plans[True] == plans[False]
