@@ -90,7 +90,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--replan", action="store_true", help="also time a replan after a failure on each floor"
     )
-    p.add_argument("--jobs", type=int, default=1, help="floors measured at once (default 1)")
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=1,
+        help=(
+            "floors measured at once (default 1; the fleet model's search solves on two cores,"
+            " so the planning times are the planners' own with 1)"
+        ),
+    )
     p.add_argument("--timeout", type=float, default=60.0, help="per classical planner call [s]")
     p.add_argument("--out", type=Path, default=Path("bench-fleet"), help="results folder")
     p.add_argument(
