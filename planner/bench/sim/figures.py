@@ -85,8 +85,8 @@ def _rests_on(
     from planner.planning.costs import Durations
 
     on: list[str] = []
+    prof = base[model]
     for name in figures:
-        prof = base[model]
         longer = prof.durations.with_figure(name, prof.durations.figure(name) + PROBE_S)
         probe = Durations(world, routes, {**base, model: replace(prof, durations=longer)})
         seconds = probe.of(call.skill, call.binding)

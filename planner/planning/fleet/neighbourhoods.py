@@ -52,7 +52,7 @@ stalled, or its work budget is spent. Side by side with the robots' alone (bench
 floors' dumped fleets, 2.5 s): within 1.25x the bound 17/20 -> 20/20, mean 1.204 -> 1.187x, in
 1.15x the time; twelve floors of seeds 5-7 no bench row has: 9/12 -> 10/12 (1.199 -> 1.190x) in
 1.31x. The neighbourhoods' solver does not probe (most of a small model's work, see
-:func:`_again`); without probing the neighbourhoods that the descent and the transports' ones
+:func:`_run`); without probing the neighbourhoods that the descent and the transports' ones
 draw are solved to optimality more often, and a floor stalls where the probing solver's
 unfinished solves had wandered on (8 / 16 seed 4: 1.28x against 1.19x), which the growing
 transports' neighbourhoods reach again: side by side with the probing solver and fixed
@@ -73,7 +73,6 @@ import threading
 from collections.abc import Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
-from functools import partial
 from typing import Literal
 
 from ortools.sat.python import cp_model
@@ -239,11 +238,11 @@ def neighbourhoods(
             drawn = [(a, _draw(fleet, a, first, work)) for a in live]
             if len(arms) == 1:  # the other core solves the arm's next neighbourhood ahead
                 ((arm, d),) = drawn
-                current = _current(pool, fleet, arm, d, h, ahead)
+                runs = [_current(pool, fleet, arm, d, h, ahead)]
                 ahead = _ahead(pool, fleet, arm, d, h, first, budget, work)
-                solved = [current.result()]
-            else:
-                solved = list(pool.map(lambda d: _solve(fleet, d[0], d[1], h), drawn))
+            else:  # the arms' neighbourhoods at once
+                runs = [_current(pool, fleet, a, d, h, None) for a, d in drawn]
+            solved = [r.result() for r in runs]
             for (arm, (hood, _)), (got, used) in zip(drawn, solved, strict=True):
                 _take(fleet, arm, hood, got, used, first, budget, work)
             now = min((a.sol for a in arms), key=lambda s: _rank(fleet, s))
@@ -274,8 +273,8 @@ def _spread(
             key=sorted,
         )
         before = sol
-        again = partial(_again, fleet, before, h=h, work=work, aim="spread", cap=cap)
-        solved = pool.map(again, [set(f) for f in frees])
+        models = [_model(fleet, before, set(f), h, work, "spread", cap=cap) for f in frees]
+        solved = pool.map(_run, models)
         for got, _ in solved:
             if got is not None and _rank(fleet, got) < _rank(fleet, sol):
                 sol = replace(got, status=sol.status, bound_s=sol.bound_s)
@@ -299,8 +298,8 @@ def _spread_wide(fleet: Fleet, sol: Solution, h: int, work: float) -> Solution:
     if not idle or not many or len(fleet.robots) - len(idle) >= BUSY_SHARE * could:
         return sol
     tasks = frozenset(fleet.options[x.option].task for r in many for x in sol.order[r])
-    got, _ = _again(
-        fleet, sol, set(idle), h, work * WIDE_WORK, "spread", units(sol.makespan_s), tasks
+    got, _ = _run(
+        _model(fleet, sol, set(idle), h, work * WIDE_WORK, "spread", units(sol.makespan_s), tasks)
     )
     if got is not None and _rank(fleet, got) < _rank(fleet, sol):
         return replace(got, status=sol.status, bound_s=sol.bound_s)
@@ -361,16 +360,6 @@ def _robots(free: frozenset[str], work: float) -> tuple[Hood, float]:
     return Hood(free), work * GROW ** (len(free) - 1 - LNS_FREE)
 
 
-def _solve(
-    fleet: Fleet, arm: _Arm, drawn: tuple[Hood, float], h: int
-) -> tuple[Solution | None, float]:
-    hood, limit = drawn
-    known = _trivial(arm, hood)
-    if known is not None:
-        return known
-    return _again(fleet, arm.sol, set(hood.robots), h, limit, arm.aim, tasks=hood.tasks)
-
-
 class _Stop:
     """Stops a neighbourhood's solve from another thread (one solved ahead, not wanted)."""
 
@@ -418,7 +407,7 @@ class _Run:
 
 
 class _Done:
-    """A neighbourhood's result known without a solve (see :func:`_solve`)."""
+    """A neighbourhood's result known without a solve (see :func:`_trivial`)."""
 
     def __init__(self, got: tuple[Solution | None, float]) -> None:
         self._got = got
@@ -576,22 +565,6 @@ def _rank(fleet: Fleet, sol: Solution) -> tuple[float, int, float, float]:
     return (units(sol.makespan_s), idle, units(ends), units(sol.sum_s))
 
 
-def _again(
-    fleet: Fleet,
-    sol: Solution,
-    free: set[str],
-    h: int,
-    work: float,
-    aim: Aim = "makespan",
-    cap: int | None = None,
-    tasks: frozenset[int] = frozenset(),
-) -> tuple[Solution | None, float]:
-    """``sol`` with the robots ``free`` and the transports ``tasks`` solved again (see
-    :class:`Hood`), minimising ``aim`` (``"spread"``: the robots left idle, then the ends; the
-    makespan at most ``cap`` units), and the solver's deterministic work it took."""
-    return _run(_model(fleet, sol, free, h, work, aim, cap=cap, tasks=tasks))
-
-
 @dataclass
 class _Model:
     """A neighbourhood's CP-SAT model (:func:`_model`), to solve (:func:`_run`)."""
@@ -613,7 +586,9 @@ def _model(
     cap: int | None = None,
     tasks: frozenset[int] = frozenset(),
 ) -> _Model:
-    """The model of :func:`_again`'s neighbourhood, ``sol`` its hint."""
+    """The model of ``sol`` with the robots ``free`` and the transports ``tasks`` solved again
+    (see :class:`Hood`), minimising ``aim`` (``"spread"``: the robots left idle, then the ends;
+    the makespan at most ``cap`` units), ``sol`` its hint."""
     kept = {
         x.option
         for r, xs in sol.order.items()

@@ -4,9 +4,11 @@ worse than its hint, one robot per station, a transport under way is its robot's
 
 from __future__ import annotations
 
+import inspect
 import itertools
 from collections.abc import Callable
 from dataclasses import replace
+from typing import Any
 
 import pytest
 
@@ -358,17 +360,22 @@ def test_the_robots_that_share_the_last_robots_stations_are_solved_again_togethe
     assert neighbourhoods.shared_stations(fleet, sol, "d") == [frozenset("ad")]
 
 
-def _solved_by(
-    monkeypatch: pytest.MonkeyPatch, again: Callable[..., tuple[Solution | None, float]]
-) -> None:
-    """The search's neighbourhoods solved by ``again`` (fleet, solution, robots freed, horizon,
-    work limit, aim, ``tasks=`` the transports freed), not by CP-SAT."""
-    monkeypatch.setattr(neighbourhoods, "_model", lambda *a, **k: (a, k))
-    monkeypatch.setattr(
-        neighbourhoods,
-        "_run",
-        lambda m, stopper=None: again(*m[0], **{k: v for k, v in m[1].items() if k != "cap"}),
-    )
+Again = Callable[[Solution, frozenset[str], str, frozenset[int]], tuple[Solution | None, float]]
+
+
+def _solved_by(monkeypatch: pytest.MonkeyPatch, again: Again) -> None:
+    """The search's neighbourhoods solved by ``again`` (the solution, the robots freed, the aim,
+    the transports freed), not by CP-SAT."""
+    signature = inspect.signature(neighbourhoods._model)
+
+    def model(*args: object, **kwargs: object) -> tuple[object, ...]:
+        bound = signature.bind(*args, **kwargs)
+        bound.apply_defaults()
+        x = bound.arguments
+        return x["sol"], frozenset(x["free"]), x["aim"], x["tasks"]
+
+    monkeypatch.setattr(neighbourhoods, "_model", model)
+    monkeypatch.setattr(neighbourhoods, "_run", lambda m, stopper=None: again(*m))
 
 
 def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
@@ -380,21 +387,15 @@ def test_the_neighbourhood_search_solves_a_neighbourhood_of_one_solution_once(
     solved: list[tuple[str, frozenset[str], frozenset[int]]] = []
 
     def again(
-        fleet: Fleet,
-        sol: Solution,
-        free: set[str],
-        h: int,
-        work: float,
-        aim: str,
-        tasks: frozenset[int] = frozenset(),
+        sol: Solution, free: frozenset[str], aim: str, tasks: frozenset[int]
     ) -> tuple[Solution | None, float]:
-        solved.append((aim, frozenset(free), tasks))
+        solved.append((aim, free, tasks))
         return None, 0.01
 
-    monkeypatch.setattr(neighbourhoods, "_again", again)
+    _solved_by(monkeypatch, again)
     monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
     sol = Solution(SolveStatus.FEASIBLE, {}, 30.0, 30.0, 0.0, 30.0)
-    aims = ("makespan", "ends")
+    aims: tuple[neighbourhoods.Aim, ...] = ("makespan", "ends")
     got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0, aims=aims)
     assert got == sol
     assert {aim for aim, *_ in solved} == set(aims)
@@ -412,10 +413,15 @@ def test_the_search_ends_sooner_without_a_gain_once_near_the_bound(
     fleet = replace(_fleet([("s0", "s1"), ("s2", "s3")]), robots=("a", "b", "c"))
     taken: list[object] = []
     take = neighbourhoods._take
-    _solved_by(monkeypatch, lambda *a, **k: (None, 0.001))
+    _solved_by(monkeypatch, lambda *a: (None, 0.001))
     monkeypatch.setattr(neighbourhoods, "AHEAD", False)  # only the arm's own neighbourhoods
     monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
-    monkeypatch.setattr(neighbourhoods, "_take", lambda *a: (taken.append(a), take(*a))[1])
+
+    def counted(*args: Any) -> None:
+        taken.append(args)
+        take(*args)
+
+    monkeypatch.setattr(neighbourhoods, "_take", counted)
     sol = Solution(SolveStatus.FEASIBLE, {}, makespan_s, makespan_s, 10.0, makespan_s)
     assert neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0) == sol
     assert len(taken) == rounds
@@ -433,15 +439,9 @@ def test_solving_ahead_gives_the_search_of_one_neighbourhood_at_a_time(
     asked: list[tuple[float, frozenset[str], frozenset[int]]] = []
 
     def again(
-        fleet: Fleet,
-        cur: Solution,
-        free: set[str],
-        h: int,
-        work: float,
-        aim: str,
-        tasks: frozenset[int] = frozenset(),
+        cur: Solution, free: frozenset[str], aim: str, tasks: frozenset[int]
     ) -> tuple[Solution | None, float]:
-        asked.append((cur.makespan_s, frozenset(free), tasks))
+        asked.append((cur.makespan_s, free, tasks))
         if "b" in free and cur.makespan_s > 25.0:
             return replace(cur, makespan_s=cur.makespan_s - 1.0), 0.005
         return None, 0.01
@@ -466,19 +466,13 @@ def test_the_neighbourhood_search_returns_the_better_of_its_arms(
     sol = Solution(SolveStatus.FEASIBLE, {}, 30.0, 30.0, 0.0, 10.0)
 
     def again(
-        fleet: Fleet,
-        cur: Solution,
-        free: set[str],
-        h: int,
-        work: float,
-        aim: str,
-        tasks: frozenset[int] = frozenset(),
+        cur: Solution, free: frozenset[str], aim: str, tasks: frozenset[int]
     ) -> tuple[Solution | None, float]:
         if aim != finder or cur.makespan_s <= 20.0:
             return None, 0.01
         return replace(cur, makespan_s=cur.makespan_s - 5.0), 0.01
 
-    monkeypatch.setattr(neighbourhoods, "_again", again)
+    _solved_by(monkeypatch, again)
     monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
     got = neighbourhoods.neighbourhoods(fleet, sol, 1000, 18, 100, 10.0, aims=("makespan", "ends"))
     assert got.makespan_s == 20.0
@@ -560,8 +554,8 @@ def test_a_transports_neighbourhood_moves_freed_transports_and_keeps_the_rest_in
     order = in_sequence(fleet, seq)
     assert order is not None
     sol = from_visits(fleet, order, "makespan")
-    got, _ = neighbourhoods._again(
-        fleet, sol, set(), horizon(fleet), 1.0, tasks=frozenset({0, 1, 2})
+    got, _ = neighbourhoods._run(
+        neighbourhoods._model(fleet, sol, set(), horizon(fleet), 1.0, tasks=frozenset({0, 1, 2}))
     )
     assert got is not None and got.makespan_s < sol.makespan_s
     mine = {r: [fleet.options[x.option].task for x in xs] for r, xs in got.order.items()}
