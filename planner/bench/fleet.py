@@ -11,6 +11,10 @@ floor per (robots, goals, seed). Per floor:
   a session's first plan), so that neither planner's time holds the imports and first calls the
   other's share (unified-planning's validator, CP-SAT, the PDDL export: about 2 s on this
   machine, which the planner measured first paid alone);
+- the plan check's kept problems (:mod:`planner.planning.check`) are forgotten before each
+  planner plans the floor: each planner's check builds the floor's problem and grounds its
+  plan's steps, as a session's first plan of a floor does (kept, the planner measured first
+  built it for the next one: 0.1-0.15 s of the FD driver's check on 10 robots / 12 goals);
 - ``auto`` (the CP-SAT fleet model, :mod:`planner.planning.fleet`): makespan of its schedule,
   the solver's proven bound and gap, the robots that do work, planning time;
 - the Fast Downward driver (``fast-downward``, then the schedule) and the temporal engine
@@ -154,12 +158,18 @@ def measure(f: Floor, settings: Settings = Settings()) -> FleetRow:
     """One floor: the fleet model, the FD driver and the temporal engine (see the module)."""
     temporal = (TEMPORAL,) if settings.temporal_timeout_s > 0 else ()
     warm_up(("auto", FD, *temporal), settings.timeout_s)
+    # imported here: unified-planning's engines load with the plan check, not with the CLI
+    from planner.planning.check import forget
+
     world, goal = floor_world(f)
     routes_s = _warm(world, goal)
+    forget()  # each planner's check builds the floor's problem (see the module)
     res, took = _timed(world, goal, "auto", settings.timeout_s)
+    forget()
     fd, fd_s = _timed(world, goal, FD, settings.timeout_s)
     tm, tm_s = math.nan, math.nan
     if settings.temporal_timeout_s > 0:
+        forget()
         tres, tm_s = _timed(world, goal, TEMPORAL, settings.temporal_timeout_s)
         tm = _span(tres)
     row = FleetRow(

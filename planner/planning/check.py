@@ -166,6 +166,12 @@ _KEPT: OrderedDict[Hashable, _Kept] = OrderedDict()
 _LOCK = threading.RLock()  # one check at a time on the kept problems (the console's threads)
 
 
+def forget() -> None:
+    """Forget the kept problems (a benchmark's planners each check a floor as its first plan)."""
+    with _LOCK:
+        _KEPT.clear()
+
+
 def problem_of(
     world: World, goal: Goal, robots: Sequence[str], known: Facts | None = None
 ) -> Export:

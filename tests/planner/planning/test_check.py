@@ -15,7 +15,7 @@ from domain.world.model import World
 from planner import open_session
 from planner.execution.session import ROUTES, SKILL_PROFILES
 from planner.planning import PlanResult, plan
-from planner.planning.check import fault, problem_of
+from planner.planning.check import fault, forget, problem_of
 from planner.planning.engines import bind_plan
 from planner.planning.engines import plan as engines_plan
 from robots.profiles import MODELS
@@ -85,6 +85,19 @@ def test_the_kept_problem_has_the_initial_state_of_the_world() -> None:
         assert kept.init == fresh.init
         true = {str(f) for f, v in kept.problem.explicit_initial_values.items() if v.is_true()}
         assert true == {str(f) for f in fresh.problem.explicit_initial_values}
+
+
+def test_a_forgotten_problem_is_built_again_with_the_same_verdicts() -> None:
+    # a benchmark forgets the kept problems before each planner plans a floor
+    world, goal, actions = _floor()
+    robots = sorted(world.robots)
+    kept = problem_of(world, goal, robots)
+    assert problem_of(world, goal, robots) is kept
+    forget()
+    assert problem_of(world, goal, robots) is not kept
+    for steps, expected in ((actions, True), (actions[:-1], False)):
+        forget()
+        assert (fault(world, goal, robots, steps) is None) is expected
 
 
 def test_a_static_fact_learned_since_the_last_check_is_checked() -> None:
