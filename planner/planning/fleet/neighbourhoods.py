@@ -31,12 +31,7 @@ interpreter; two builds at once in the pool took turns on it). The same model, h
 limit give the same result, so the search and its plan are those of one neighbourhood at a
 time: side by side on the dumped fleets of bench fleet's sizes, seeds 0-9 (40 floors, 2.5 s),
 the same 40 plans in 0.84x the wall time (1.25x the CPU time: the neighbourhoods that gained
-throw away the one solved after them, a quarter of them). In the round whose gaining nothing
-ends the search (its rounds without a gain, the arm's stop, its last round) no next
-neighbourhood is wanted: the other core solves the spread's first pair on the search's best
-instead (:data:`EARLY`, :class:`_Pair`), used when the search ends on that solution (on those
-40 fleets the same plans in 0.98x the time; the spread runs where robots are idle, most of
-the 10 robots / 12 goals floors).
+throw away the one solved after them, a quarter of them).
 
 An arm's course: first (``first`` rounds) the robot that finishes
 last and :data:`LNS_FREE` others drawn by the arm's seed. Once :data:`SHARED_AFTER`
@@ -126,9 +121,6 @@ MOVED_MOST = 8  # others' transports a transports' neighbourhood frees at most: 
 
 
 AHEAD = True  # one arm solves its next neighbourhood ahead on the other core (see _Run)
-
-
-EARLY = True  # ... and in its last round, the spread's first pair (see _Pair)
 
 
 SOLVED = 0.5  # of a neighbourhood's work limit
@@ -235,27 +227,19 @@ def neighbourhoods(
     arms = [_Arm(aim, sol, random.Random(SEED + i)) for i, aim in enumerate(aims or ARMS)]
     best, flat = sol, 0
     ahead: _Run | None = None  # one arm: its next neighbourhood, solved ahead (see _Run)
-    early: _Pair | None = None  # one arm's last round: the spread's first pair (see _Pair)
     with ThreadPoolExecutor(max(2, len(arms))) as pool:
-        for k in range(rounds):
+        for _ in range(rounds):
             near = best.makespan_s <= (1 + NEAR) * best.bound_s
-            most = FLAT_NEAR if near else FLAT
-            if flat >= most or best.makespan_s <= best.bound_s + 1e-6:
+            if flat >= (FLAT_NEAR if near else FLAT) or best.makespan_s <= best.bound_s + 1e-6:
                 break
             live = [a for a in arms if not a.stopped]
             if not live:
                 break
             drawn = [(a, _draw(fleet, a, first, work)) for a in live]
-            if len(arms) == 1 and (AHEAD or EARLY):  # the other core solves ahead
+            if len(arms) == 1:  # the other core solves the arm's next neighbourhood ahead
                 ((arm, d),) = drawn
                 runs = [_current(pool, fleet, arm, d, h, ahead)]
-                nxt = _next(fleet, arm, d, first, budget, work)
-                if EARLY and (nxt is None or flat + 1 >= most or k + 1 == rounds):
-                    # the search ends should this one gain nothing: the spread's pair instead
-                    ahead = None
-                    early = _pair(fleet, best, h, work, pool) if spread else None
-                else:
-                    ahead = None if nxt is None else _ahead(pool, fleet, arm, d, h, nxt)
+                ahead = _ahead(pool, fleet, arm, d, h, first, budget, work)
             else:  # the arms' neighbourhoods at once
                 runs = [_current(pool, fleet, a, d, h, None) for a, d in drawn]
             solved = [r.result() for r in runs]
@@ -265,87 +249,38 @@ def neighbourhoods(
             flat = 0 if units(now.makespan_s) < units(best.makespan_s) else flat + 1
             if _rank(fleet, now) < _rank(fleet, best):
                 best = now
-            if early is not None and early.sol is not best:
-                early.cancel()
-                early = None
         if ahead is not None:
             ahead.cancel()
-        return _spread(fleet, best, h, work, pool, spread, early)
+        return _spread(fleet, best, h, work, pool, spread)
 
 
 def _spread(
-    fleet: Fleet,
-    sol: Solution,
-    h: int,
-    work: float,
-    pool: ThreadPoolExecutor,
-    most: int,
-    early: _Pair | None = None,
+    fleet: Fleet, sol: Solution, h: int, work: float, pool: ThreadPoolExecutor, most: int
 ) -> Solution:
     """``sol`` with robots it leaves idle given transports of the robots that do several, where
     that keeps its makespan (``most`` neighbourhoods at most, two a round): the makespan alone
     does not ask for them (a floor of ten robots and ten goals, logistics seed 12: six at work
     and 115.3 s without this step, eight and 114.8 s with it). Each neighbourhood frees two idle robots and the two with the most
     transports (the two lists in turn), its makespan at most ``sol``'s, and minimises the robots
-    left idle, then the ends; then, with ``most``, :func:`_spread_wide`. ``early``: the first
-    pair, started on a solution (used if it is ``sol``)."""
+    left idle, then the ends; then, with ``most``, :func:`_spread_wide`."""
+    cap = units(sol.makespan_s)
     for _ in range(0, most, 2):  # two at a time, from the better of the last two
+        idle, many = _idle_and_busy(fleet, sol)
+        if not idle or not many:
+            break
+        frees = sorted(
+            {frozenset({*idle[:2], *many[:2]}), frozenset({*_next2(idle), *_next2(many)})},
+            key=sorted,
+        )
         before = sol
-        if early is not None and early.sol is sol:
-            solved = [f.result() for f in early.futures]
-        else:
-            if early is not None:
-                early.cancel()
-            models = _pair_models(fleet, sol, h, work)
-            if not models:
-                break
-            solved = list(pool.map(_run, models))
-        early = None
+        models = [_model(fleet, before, set(f), h, work, "spread", cap=cap) for f in frees]
+        solved = pool.map(_run, models)
         for got, _ in solved:
             if got is not None and _rank(fleet, got) < _rank(fleet, sol):
                 sol = replace(got, status=sol.status, bound_s=sol.bound_s)
         if sol is before:
             break
-    if early is not None:
-        early.cancel()
     return _spread_wide(fleet, sol, h, work) if most else sol
-
-
-def _pair_models(fleet: Fleet, sol: Solution, h: int, work: float) -> list[_Model]:
-    """The models of :func:`_spread`'s pair of neighbourhoods on ``sol`` (none when no robot is
-    idle or none does several transports)."""
-    idle, many = _idle_and_busy(fleet, sol)
-    if not idle or not many:
-        return []
-    frees = sorted(
-        {frozenset({*idle[:2], *many[:2]}), frozenset({*_next2(idle), *_next2(many)})},
-        key=sorted,
-    )
-    cap = units(sol.makespan_s)
-    return [_model(fleet, sol, set(f), h, work, "spread", cap=cap) for f in frees]
-
-
-@dataclass
-class _Pair:
-    """:func:`_spread`'s first pair of neighbourhoods on ``sol``, started in the pool during
-    the search's last round (the one whose gaining nothing ends it) instead of a next
-    neighbourhood solved ahead: used when the search ends on ``sol``, else stopped."""
-
-    sol: Solution
-    futures: list[Future[tuple[Solution | None, float]]]
-    stoppers: list[_Stop]
-
-    def cancel(self) -> None:
-        for f, stopper in zip(self.futures, self.stoppers, strict=True):
-            stopper.stop()
-            f.cancel()
-
-
-def _pair(fleet: Fleet, sol: Solution, h: int, work: float, pool: ThreadPoolExecutor) -> _Pair:
-    stoppers = [_Stop(), _Stop()]
-    models = _pair_models(fleet, sol, h, work)
-    futures = [pool.submit(_run, m, x) for m, x in zip(models, stoppers, strict=False)]
-    return _Pair(sol, futures, stoppers[: len(futures)])
 
 
 def _spread_wide(fleet: Fleet, sol: Solution, h: int, work: float) -> Solution:
@@ -520,12 +455,19 @@ def _current(
     return _Done(known) if known is not None else _start(pool, fleet, arm, drawn, h)
 
 
-def _next(
-    fleet: Fleet, arm: _Arm, drawn: tuple[Hood, float], first: int, budget: float, work: float
-) -> tuple[_Arm, tuple[Hood, float]] | None:
-    """A copy of the arm after ``drawn`` gained nothing with all its work limit, and the
-    neighbourhood it draws next; None when it would stop instead."""
-    if arm.stopped:
+def _ahead(
+    pool: ThreadPoolExecutor,
+    fleet: Fleet,
+    arm: _Arm,
+    drawn: tuple[Hood, float],
+    h: int,
+    first: int,
+    budget: float,
+    work: float,
+) -> _Run | None:
+    """The solve of the arm's next neighbourhood should ``drawn`` gain nothing with all its
+    work limit (see :class:`_Run`), or None when there would be none to solve."""
+    if not AHEAD or arm.stopped or _trivial(arm, drawn[0]) is not None:
         return None
     rng = random.Random()
     rng.setstate(arm.rng.getstate())
@@ -540,23 +482,9 @@ def _next(
     if twin.stopped:
         return None
     nxt = _draw(fleet, twin, first, work)
-    return None if twin.stopped else (twin, nxt)
-
-
-def _ahead(
-    pool: ThreadPoolExecutor,
-    fleet: Fleet,
-    arm: _Arm,
-    drawn: tuple[Hood, float],
-    h: int,
-    nxt: tuple[_Arm, tuple[Hood, float]],
-) -> _Run | None:
-    """The solve of the arm's next neighbourhood ``nxt`` (:func:`_next`: should ``drawn``
-    gain nothing, see :class:`_Run`), or None when there is none to solve."""
-    twin, hood = nxt
-    if not AHEAD or _trivial(arm, drawn[0]) is not None or _trivial(twin, hood[0]) is not None:
+    if twin.stopped or _trivial(twin, nxt[0]) is not None:
         return None
-    return _start(pool, fleet, twin, hood, h)
+    return _start(pool, fleet, twin, nxt, h)
 
 
 def _take(

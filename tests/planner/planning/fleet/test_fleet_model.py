@@ -415,7 +415,6 @@ def test_the_search_ends_sooner_without_a_gain_once_near_the_bound(
     take = neighbourhoods._take
     _solved_by(monkeypatch, lambda *a: (None, 0.001))
     monkeypatch.setattr(neighbourhoods, "AHEAD", False)  # only the arm's own neighbourhoods
-    monkeypatch.setattr(neighbourhoods, "EARLY", False)
     monkeypatch.setattr(neighbourhoods, "_last", lambda fleet, sol: "a")
 
     def counted(*args: Any) -> None:

@@ -6,8 +6,6 @@ plan (generated floors)."""
 
 from __future__ import annotations
 
-from typing import Any
-
 import pytest
 
 from domain.goals.parse import parse_goal
@@ -100,30 +98,19 @@ def test_a_chain_learned_by_a_robot_alone_leaves_a_fleet_its_way_off_a_station()
     assert chain is not None and chain.park is not None
 
 
-def test_solving_ahead_leaves_the_plan_as_it_was(monkeypatch: pytest.MonkeyPatch) -> None:
-    # 10 robots / 12 goals, seed 2 (a bench fleet floor, a robot idle before the spread): the
-    # same model, hint and work limit give the same result on either core, so the plan is that
-    # of one neighbourhood at a time, the next one and the spread's first pair solved ahead or not
+def test_solving_the_next_neighbourhood_ahead_leaves_the_plan_as_it_was(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # 8 robots / 12 goals, seed 2 (a bench fleet floor): the same model, hint and work limit
+    # give the same result on either core, so the plan is that of one neighbourhood at a time
     from planner.bench.fleet import Floor, floor_world
     from planner.planning.fleet import neighbourhoods
 
-    world, goal = floor_world(Floor(10, 12, 2))
-    pairs: list[object] = []  # the solutions the spread's pairs were built on
-    built = neighbourhoods._pair_models
-
-    def pair_models(*args: Any) -> Any:
-        pairs.append(args[1])
-        return built(*args)
-
-    monkeypatch.setattr(neighbourhoods, "_pair_models", pair_models)
+    world, goal = floor_world(Floor(8, 12, 2))
     plans = {}
     for ahead in (False, True):
         monkeypatch.setattr(neighbourhoods, "AHEAD", ahead)
-        monkeypatch.setattr(neighbourhoods, "EARLY", ahead)
-        pairs.clear()
         res = plan(world, goal, SKILL_PROFILES, routes=ROUTES, planner="auto")
         assert res.solved and res.schedule is not None
         plans[ahead] = (res.calls, res.schedule.makespan_s)
-        assert pairs  # the spread ran (solved ahead: in the search's last round, once)
-    assert len(pairs) == len(set(map(id, pairs)))
     assert plans[True] == plans[False]
