@@ -14,7 +14,8 @@ floor per (robots, goals, seed). Per floor:
 - the plan check's kept problems (:mod:`planner.planning.check`) are forgotten before each
   planner plans the floor: each planner's check builds the floor's problem and grounds its
   plan's steps, as a session's first plan of a floor does (kept, the planner measured first
-  built it for the next one: 0.1-0.15 s of the FD driver's check on 10 robots / 12 goals);
+  built it for the next one: on 10 robots / 12 goals seed 3 the fleet model's first check took
+  0.19 s, the FD driver's after it 0.07 s);
 - ``auto`` (the CP-SAT fleet model, :mod:`planner.planning.fleet`): makespan of its schedule,
   the solver's proven bound and gap, the robots that do work, planning time;
 - the Fast Downward driver (``fast-downward``, then the schedule) and the temporal engine
@@ -127,6 +128,16 @@ def _timed(
     return res, time.perf_counter() - t0
 
 
+def _first(world: World, goal: Goal, planner: str, timeout_s: float) -> tuple[PlanResult, float]:
+    """:func:`_timed` as the planner's first plan of the floor: its check builds the floor's
+    problem (the kept ones forgotten, see the module)."""
+    # imported here: unified-planning's engines load with the plan check, not with the CLI
+    from planner.planning.check import forget
+
+    forget()
+    return _timed(world, goal, planner, timeout_s)
+
+
 def _span(res: PlanResult) -> float:
     return res.schedule.makespan_s if res.solved and res.schedule else math.nan
 
@@ -158,19 +169,13 @@ def measure(f: Floor, settings: Settings = Settings()) -> FleetRow:
     """One floor: the fleet model, the FD driver and the temporal engine (see the module)."""
     temporal = (TEMPORAL,) if settings.temporal_timeout_s > 0 else ()
     warm_up(("auto", FD, *temporal), settings.timeout_s)
-    # imported here: unified-planning's engines load with the plan check, not with the CLI
-    from planner.planning.check import forget
-
     world, goal = floor_world(f)
     routes_s = _warm(world, goal)
-    forget()  # each planner's check builds the floor's problem (see the module)
-    res, took = _timed(world, goal, "auto", settings.timeout_s)
-    forget()
-    fd, fd_s = _timed(world, goal, FD, settings.timeout_s)
+    res, took = _first(world, goal, "auto", settings.timeout_s)
+    fd, fd_s = _first(world, goal, FD, settings.timeout_s)
     tm, tm_s = math.nan, math.nan
     if settings.temporal_timeout_s > 0:
-        forget()
-        tres, tm_s = _timed(world, goal, TEMPORAL, settings.temporal_timeout_s)
+        tres, tm_s = _first(world, goal, TEMPORAL, settings.temporal_timeout_s)
         tm = _span(tres)
     row = FleetRow(
         f.robots, f.goals, f.seed, _used(res), _span(res),
